@@ -18,11 +18,39 @@ option(SPHERECOVER_WERROR "Treat warnings in the project's own code as errors" O
 option(SPHERECOVER_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(SPHERECOVER_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(SPHERECOVER_BUILD_APPS "Build the spherecover program" ${PROJECT_IS_TOP_LEVEL})
+option(SPHERECOVER_PYTHON "Build the Python bindings (lib/python) when pybind11 and Python 3 with NumPy are found" ON)
 
 set(SPHERECOVER_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
     -Wold-style-cast -Woverloaded-virtual)
 if(SPHERECOVER_WERROR)
   list(APPEND SPHERECOVER_WARNINGS -Werror)
+endif()
+
+# Sanitizer and fuzzing builds (tools/run.sh sanitize|tsan|fuzz,
+# docs/reliability.md). The flags are directory-wide compile and link options
+# set before any target exists, so they reach every target the project
+# defines (libraries, apps, tests, benchmarks) and nothing outside it; they
+# are not part of the exported targets' usage requirements.
+set(SPHERECOVER_SANITIZE "" CACHE STRING
+    "Sanitizers for the project's own targets (-fsanitize= list, e.g. address,undefined or thread); empty for none")
+option(SPHERECOVER_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; implies address,undefined)" OFF)
+if(SPHERECOVER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SPHERECOVER_FUZZ=ON needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14; "
+                        "got ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  if(SPHERECOVER_SANITIZE)
+    message(FATAL_ERROR "SPHERECOVER_FUZZ=ON already uses address,undefined; leave SPHERECOVER_SANITIZE empty")
+  endif()
+  # Libraries get the coverage instrumentation; only the fuzz targets link
+  # the libFuzzer driver (-fsanitize=fuzzer, tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+elseif(SPHERECOVER_SANITIZE)
+  add_compile_options(-fsanitize=${SPHERECOVER_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SPHERECOVER_SANITIZE})
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -49,6 +77,9 @@ configure_file(lib/include/spherecover/core/version.h.in
                ${PROJECT_BINARY_DIR}/include/spherecover/core/version.h @ONLY)
 
 add_subdirectory(lib)
+if(SPHERECOVER_PYTHON)
+  add_subdirectory(lib/python)  # skipped, with a status message, without pybind11
+endif()
 if(SPHERECOVER_BUILD_APPS)
   add_subdirectory(apps/spherecover)
   add_subdirectory(apps/examples)
@@ -61,6 +92,11 @@ if(SPHERECOVER_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+# API reference (target docs, test doxygen_no_warnings; after enable_testing).
+add_subdirectory(docs)
+if(SPHERECOVER_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Install: headers, libraries, the program, the data and a CMake package.

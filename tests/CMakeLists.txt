@@ -4,6 +4,8 @@ include(GoogleTest)
 
 function(spherecover_test_module module)
   file(GLOB _srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cc")
+  # The concurrency test has its own executable (below).
+  list(FILTER _srcs EXCLUDE REGEX "/concurrency_test\\.cc$")
   if(NOT _srcs)
     return()
   endif()
@@ -22,6 +24,15 @@ spherecover_test_module(core spherecover::core)
 spherecover_test_module(lattice spherecover::lattice PkgConfig::GMPXX)
 spherecover_test_module(cover spherecover::cover)
 spherecover_test_module(mpc spherecover::mpc)
+
+# Many threads on shared decoders, indexes, covers and certifiers
+# (tests/cover/concurrency_test.cc). Its own executable with the ctest label
+# `concurrency`, which CI runs under ThreadSanitizer; it calls no Ceres code.
+add_executable(concurrency_tests cover/concurrency_test.cc)
+target_link_libraries(concurrency_tests PRIVATE spherecover::cover GTest::gtest_main)
+target_compile_options(concurrency_tests PRIVATE ${SPHERECOVER_WARNINGS})
+target_include_directories(concurrency_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+gtest_discover_tests(concurrency_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS concurrency)
 if(TARGET spherecover)
   spherecover_test_module(apps spherecover::lattice)
   if(TARGET apps_tests)
@@ -42,4 +53,50 @@ if(TARGET spherecover)
   add_test(NAME install_and_consume
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(install_and_consume PROPERTIES TIMEOUT 900)
+endif()
+
+# The grid commands under MPI give the rows of a single process
+# (tests/mpi/grid_identical_test.sh; issue 4). Needs spherecover-mpi and an
+# mpirun (Debian's openmpi-bin).
+if(TARGET spherecover AND TARGET spherecover-mpi)
+  find_program(SPHERECOVER_MPIRUN NAMES mpirun mpiexec)
+  if(SPHERECOVER_MPIRUN)
+    add_test(NAME mpi_grid_identical
+             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mpi/grid_identical_test.sh
+                     $<TARGET_FILE:spherecover> $<TARGET_FILE:spherecover-mpi>
+                     ${SPHERECOVER_MPIRUN} ${PROJECT_BINARY_DIR}/mpi-test)
+    set_tests_properties(mpi_grid_identical PROPERTIES TIMEOUT 600 LABELS mpi)
+  endif()
+endif()
+
+# Every shell command in README.md and docs/*.md (tests/docs/doc_commands_test.py
+# says how a block may be skipped or shortened, always with a printed reason).
+if(TARGET spherecover)
+  find_program(SPHERECOVER_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(SPHERECOVER_PYTHON3)
+    add_test(NAME doc_commands
+             COMMAND ${SPHERECOVER_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/docs/doc_commands_test.py
+                     ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+    set_tests_properties(doc_commands PROPERTIES TIMEOUT 900 LABELS docs)
+  endif()
+endif()
+
+# The Python bindings (lib/python, issue 5): one ctest per tests/python/test_*.py
+# file (unittest, so pytest is not needed to run them) and the paper example
+# of examples/python at 5 horizons, headless.
+if(TARGET spherecover_python)
+  file(GLOB _py_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py")
+  foreach(_py_test IN LISTS _py_tests)
+    get_filename_component(_py_name ${_py_test} NAME_WE)
+    add_test(NAME python_${_py_name}
+             COMMAND ${SPHERECOVER_PYTHON_EXECUTABLE} -m unittest -v ${_py_name}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python_${_py_name} PROPERTIES TIMEOUT 300 LABELS python
+                         ENVIRONMENT "PYTHONPATH=${SPHERECOVER_PYTHONPATH};PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+  add_test(NAME python_paper_example
+           COMMAND ${SPHERECOVER_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/paper_example.py
+                   --horizons 5 --out ${PROJECT_BINARY_DIR}/python_paper_example_fig3.png)
+  set_tests_properties(python_paper_example PROPERTIES TIMEOUT 300 LABELS python
+                       ENVIRONMENT "PYTHONPATH=${SPHERECOVER_PYTHONPATH};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
 endif()

@@ -19,12 +19,45 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
 void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>>* runners);
 void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>>* runners);
 void RegisterTableCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>>* runners);
+void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>>* runners);
 
-// Writes `text` to `path` through a temporary file and a rename, so that an
-// interrupted run never leaves a truncated file. An existing file that
-// differs is replaced only with force (else InvalidArgumentError naming
-// --out). Returns false when the file already holds exactly `text`.
-bool WriteFileSafely(const std::string& path, const std::string& text, bool force);
+// Writes `text` to `path` atomically: into a temporary file in the same
+// directory (".<name>.tmp.<pid>.<random>", created exclusively, so two
+// concurrent runs never share one), flushed to disk, then renamed over
+// `path` (or, when `path` did not exist, hard-linked to it, which fails
+// instead of replacing a file another process created meanwhile). An
+// interrupted or killed run therefore leaves the old file or the complete
+// new one, never a truncated file; a failed write removes its temporary
+// file. Temporary files left by killed runs (their pid is gone) are
+// removed. An existing file that differs is replaced only with force.
+// Returns false when the file already holds exactly `text`.
+// Throws InvalidArgumentError naming --out (`flag`) and the path when the
+// path is empty, is a directory, its directory does not exist, it exists
+// and differs without force, or it cannot be written.
+bool WriteFileSafely(const std::string& path, const std::string& text, bool force,
+                     const std::string& flag = "--out");
+
+// Checks, before any work, that `path` could be written by WriteFileSafely
+// (not empty, not a directory, its directory exists) and, without force,
+// that it does not exist yet. Throws InvalidArgumentError naming `flag`.
+// A file that exists with exactly the output's content is accepted by
+// WriteFileSafely later, so `allow_existing` skips the existence check
+// for callers whose output is reproducible.
+void CheckOutputFile(const std::string& path, bool force, bool allow_existing,
+                     const std::string& flag = "--out");
+
+// Checks an output directory before any work: if it exists it must be a
+// directory, and without force none of `names` may exist in it. The
+// directory is not created here.
+void CheckOutputDirectory(const std::string& dir, const std::vector<std::string>& names, bool force,
+                          const std::string& flag = "--out");
+
+// CLI11 validators with one-line messages that give the value:
+// a non-negative integer that fits in 64 bits (CLI11 wraps "-1" for an
+// unsigned option), a finite number > 0, a finite number >= 0.
+CLI::Validator UnsignedInteger();
+CLI::Validator FinitePositive();
+CLI::Validator FiniteNonNegative();
 
 // Exit codes (documented in README.md): 0 success, 1 a failed check or an
 // internal error, 2 a usage error (bad flag, bad value), 3 a data file that

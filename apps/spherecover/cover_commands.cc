@@ -2,7 +2,10 @@
 //
 // `cover` and `verify`: lattice covers of a ball (the mouth of an MPC tube,
 // paper Sec. III-B) and the independent verifier of any cover file.
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -32,6 +35,45 @@ std::string CommandLine(int dim, double radius, double eps, const std::string& l
 
 json WitnessJson(const Eigen::VectorXd& w) { return std::vector<double>(w.data(), w.data() + w.size()); }
 
+std::string Num(double x) {
+  std::ostringstream os;
+  os << x;
+  return os.str();
+}
+
+// Refinement removes centres one by one and re-optimises the rest, so its
+// cost grows steeply with N (table.h: 2-D from 28 centres 16 s, 3-D from
+// 27 centres 5 min, one core). The limits keep a run within about an hour
+// at the default --starts.
+std::int64_t MaxRefineCentres(int dim) { return dim <= 1 ? 10000 : dim == 2 ? 150 : dim == 3 ? 60 : 30; }
+
+// The library names its fields (options.max_points); the command names
+// its flags. Rethrows a budget error with the flags and values.
+[[noreturn]] void RethrowWithFlags(const InvalidArgumentError& e, double radius, double eps) {
+  std::string what = e.what();
+  const std::string field = "options.max_points";
+  const auto at = what.find(field);
+  if (at == std::string::npos) throw e;
+  what.replace(at, field.size(), "the --max-points budget (max_points)");
+  const auto advice = what.find("; use CountLatticeCover");
+  if (advice != std::string::npos) what.erase(advice);
+  throw InvalidArgumentError("--radius " + Num(radius) + " --eps " + Num(eps) + ": " + what +
+                             "; use --count-only for the count, or a larger --eps");
+}
+
+// A rough cost model of MinimalCoveringRadius (refine.h), in seconds on one
+// core (Release): 2-D Chebyshev sweeps are O(N^2) per sweep, 300 sweeps a
+// start (N = 12, 120 starts: ~2 s); n >= 3 assigns min(400 N, 40000)
+// samples to N centres for 100 sweeps a start.
+double RefineSecondsEstimate(int dim, std::int64_t count, int starts) {
+  const double n = static_cast<double>(count);
+  if (dim <= 1 || count <= 1) return 0.0;
+  if (dim == 2) return 4e-7 * starts * 300.0 * n * n;
+  const double samples = std::min(400.0 * n, 40000.0);
+  return 2e-9 * starts * 100.0 * samples * n * dim;
+}
+constexpr double kMaxRefineSeconds = 3600.0;
+
 }  // namespace
 
 void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>>* runners) {
@@ -50,25 +92,42 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     };
     auto a = std::make_shared<Args>();
     sub->add_option("--dim", a->dim, "Dimension n (1-24)")->required()->check(CLI::Range(1, 24));
-    sub->add_option("--radius", a->radius, "Radius R of the ball to cover (> 0)")->required();
-    sub->add_option("--eps", a->eps, "Radius eps of the covering balls (> 0)")->required();
+    sub->add_option("--radius", a->radius, "Radius R of the ball to cover (> 0)")->required()->check(FinitePositive());
+    sub->add_option("--eps", a->eps, "Radius eps of the covering balls (> 0)")->required()->check(FinitePositive());
     sub->add_option("--lattice", a->lattice, "Catalog lattice name, or best");
     sub->add_option("--placement", a->placement, "centered or optimized")
         ->check(CLI::IsMember({"centered", "optimized"}));
     sub->add_option("--center", a->center, "Ball centre c (n numbers; default the origin)")->delimiter(',');
-    sub->add_option("--seed", a->seed, "Seed of the optimised placement");
-    sub->add_option("--max-points", a->max_points, "Budget of candidate lattice points")
-        ->check(CLI::Range(1LL, 1'000'000'000LL));
-    sub->add_option("--out", a->out, "Write the cover file here");
+    sub->add_option("--seed", a->seed, "Seed of the optimised placement")->check(UnsignedInteger());
+    // 5e6 candidates take ~1 GB (lattice_cover.h); 5e7 is the most that a
+    // workstation holds.
+    sub->add_option("--max-points", a->max_points, "Budget of candidate lattice points (at most 5e7, ~10 GB)")
+        ->check(CLI::Range(1LL, 50'000'000LL));
+    CLI::Option* sub_out = sub->add_option("--out", a->out, "Write the cover file here");
     sub->add_flag("--force", a->force, "Replace an existing --out file that differs");
     sub->add_flag("--count-only", a->count_only, "Only count (exactly within the budget, else estimate)");
     sub->add_flag("--refine", a->refine,
                   "Refine with Ceres: remove centres and re-optimise while the cover holds");
     sub->add_option("--starts", a->starts, "Multi-starts of the refinement")->check(CLI::Range(1, 100000));
     sub->add_flag("--json", a->json, "Print JSON");
-    runners->emplace_back(sub, [a]() {
+    runners->emplace_back(sub, [a, sub_out]() {
       if (a->refine && a->count_only) {
         throw InvalidArgumentError("--refine and --count-only cannot be combined");
+      }
+      if (a->count_only && !a->out.empty()) {
+        throw InvalidArgumentError("--out and --count-only cannot be combined (--count-only writes no cover)");
+      }
+      // --out '' is an error, not "no output": CLI11 tells them apart.
+      if (sub_out->count() > 0) CheckOutputFile(a->out, a->force, /*allow_existing=*/true);
+      for (std::size_t i = 0; i < a->center.size(); ++i) {
+        if (!std::isfinite(a->center[i])) {
+          throw InvalidArgumentError("--center: entry " + std::to_string(i) + " = " + Num(a->center[i]) +
+                                     " is not finite");
+        }
+      }
+      if (!std::isfinite(a->radius / a->eps)) {
+        throw InvalidArgumentError("--radius " + Num(a->radius) + " --eps " + Num(a->eps) +
+                                   ": the ratio R/eps is not finite");
       }
       Ball ball;
       if (a->center.empty()) {
@@ -82,12 +141,40 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
                                    " numbers, but --dim is " + std::to_string(a->dim));
       }
       ball.radius = a->radius;
-      const Lattice& lattice = Catalog::Default().Resolve(a->lattice, a->dim);
+      const Lattice* resolved = nullptr;
+      try {
+        resolved = &Catalog::Default().Resolve(a->lattice, a->dim);
+      } catch (const InvalidArgumentError& e) {
+        throw InvalidArgumentError("--lattice '" + a->lattice + "': " + e.what());
+      }
+      const Lattice& lattice = *resolved;
+      if (lattice.dim() != a->dim) {
+        throw InvalidArgumentError("--lattice '" + a->lattice + "' has dimension " + std::to_string(lattice.dim()) +
+                                   ", but --dim is " + std::to_string(a->dim));
+      }
       LatticeCoverOptions options;
       options.placement = a->placement == "optimized" ? LatticeCoverOptions::Placement::kOptimized
                                                       : LatticeCoverOptions::Placement::kCentered;
       options.seed = a->seed;
       options.max_points = a->max_points;
+      if (a->refine) {
+        // Fail fast: refinement of a large cover would run for hours.
+        LatticeCoverOptions probe = options;
+        probe.placement = LatticeCoverOptions::Placement::kCentered;
+        const std::int64_t limit = MaxRefineCentres(a->dim);
+        probe.max_points = limit;
+        const LatticeCoverCount c = CountLatticeCover(ball, a->eps, lattice, probe);
+        if (c.count > limit) {
+          const bool saturated = c.count == std::numeric_limits<std::int64_t>::max();
+          throw InvalidArgumentError("--refine: the lattice cover of --radius " + Num(a->radius) + " at --eps " +
+                                     Num(a->eps) + " has " +
+                                     (saturated ? std::string("more than 9.2e18") :
+                                                  (c.exact ? "" : "about ") + std::to_string(c.count)) +
+                                     " centres; in dimension " + std::to_string(a->dim) +
+                                     " refinement is limited to " + std::to_string(limit) +
+                                     " (drop --refine, or use a larger --eps)");
+        }
+      }
       if (a->count_only) {
         const LatticeCoverCount c = CountLatticeCover(ball, a->eps, lattice, options);
         if (a->json) {
@@ -103,22 +190,26 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       }
       BallCover cover;
       std::string refine_report;
-      if (a->refine) {
-        RefineOptions ro;
-        ro.seed = a->seed;
-        ro.starts = a->starts;
-        const RefineSummary summary = FewerBalls(ball, a->eps, lattice, ro);
-        cover = summary.cover;
-        refine_report = summary.BriefReport();
-      } else {
-        cover = MakeLatticeCover(ball, a->eps, lattice, options);
+      try {
+        if (a->refine) {
+          RefineOptions ro;
+          ro.seed = a->seed;
+          ro.starts = a->starts;
+          const RefineSummary summary = FewerBalls(ball, a->eps, lattice, ro);
+          cover = summary.cover;
+          refine_report = summary.BriefReport();
+        } else {
+          cover = MakeLatticeCover(ball, a->eps, lattice, options);
+        }
+      } catch (const InvalidArgumentError& e) {
+        RethrowWithFlags(e, a->radius, a->eps);
       }
       Provenance prov;
       prov.command = CommandLine(a->dim, a->radius, a->eps, a->lattice, a->placement, a->seed) +
                      (a->refine ? " --refine --starts " + std::to_string(a->starts) : "");
       prov.version = Version();
       prov.seed = a->seed;
-      const std::string text = CoverToJson(cover, prov);
+      const std::string text = (a->json || !a->out.empty()) ? CoverToJson(cover, prov) : std::string();
       if (!a->out.empty()) WriteFileSafely(a->out, text, a->force);
       if (a->json) {
         std::cout << text;
@@ -144,12 +235,22 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     auto a = std::make_shared<Args>();
     sub->add_option("--dim", a->dim, "Dimension n (1-24)")->required()->check(CLI::Range(1, 24));
     sub->add_option("--count", a->count, "Number N of balls")->required()->check(CLI::Range(1, 100000));
-    sub->add_option("--seed", a->seed, "Seed of the multi-start");
+    sub->add_option("--seed", a->seed, "Seed of the multi-start")->check(UnsignedInteger());
     sub->add_option("--starts", a->starts, "Multi-starts")->check(CLI::Range(1, 100000));
     sub->add_option("--out", a->out, "Write the cover file here");
     sub->add_flag("--force", a->force, "Replace an existing --out file that differs");
     sub->add_flag("--json", a->json, "Print JSON");
     runners->emplace_back(sub, [a]() {
+      if (!a->out.empty()) CheckOutputFile(a->out, a->force, /*allow_existing=*/true);
+      const double seconds = RefineSecondsEstimate(a->dim, a->count, a->starts);
+      if (seconds > kMaxRefineSeconds) {
+        std::ostringstream os;
+        os.precision(2);
+        os << "refine: --count " << a->count << " in --dim " << a->dim << " with --starts " << a->starts
+           << " would take about " << seconds << " s (estimate; the limit is " << kMaxRefineSeconds
+           << " s): use a smaller --count or fewer --starts";
+        throw InvalidArgumentError(os.str());
+      }
       RefineOptions ro;
       ro.seed = a->seed;
       ro.starts = a->starts;
@@ -199,8 +300,9 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     sub->add_flag("--json", *as_json, "Print JSON");
     sub->add_option("--samples", *samples, "Random samples for the empirical check (n >= 4)")
         ->check(CLI::Range(1LL, 1'000'000'000LL));
-    sub->add_option("--seed", *seed, "Seed of the empirical check");
+    sub->add_option("--seed", *seed, "Seed of the empirical check")->check(UnsignedInteger());
     runners->emplace_back(sub, [file, as_json, samples, seed]() {
+      if (std::filesystem::is_directory(*file)) throw DataFileError(*file, "", "is a directory, not a cover file");
       const BallCover cover = ReadCoverFile(*file);
       VerifyOptions vo;
       vo.empirical.samples = *samples;

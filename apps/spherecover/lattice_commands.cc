@@ -2,6 +2,7 @@
 //
 // `lattices`, `lattice-check`, `generate-lattices` and `export-lattice`:
 // the lattice catalog of DESIGN.md section 3 "apps".
+#include <Eigen/QR>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,8 @@
 #include "spherecover/core/data_dir.h"
 #include "spherecover/core/error.h"
 #include "spherecover/lattice/catalog.h"
+#include "spherecover/lattice/closest_point.h"
+#include "spherecover/lattice/enumeration.h"
 #include "spherecover/lattice/lattice_io.h"
 
 namespace spherecover::app {
@@ -33,6 +36,12 @@ json LatticeRow(const Lattice& l) {
   j["certificate"] = rho ? ToString(rho->certificate) : "unknown";
   j["thickness"] = certified ? json(*l.thickness()) : json(nullptr);
   j["normalized_thickness"] = certified ? json(*l.normalized_thickness()) : json(nullptr);
+  // With an upper-bound certificate the radius and thickness are what the
+  // lattice is certified to achieve, not necessarily its true values.
+  j["bound"] = !rho                                             ? "none"
+               : rho->certificate == RadiusCertificate::kUpperBound ? "upper"
+               : rho->certificate == RadiusCertificate::kLowerBound ? "lower"
+                                                                    : "exact";
   if (rho && rho->certificate == RadiusCertificate::kLowerBound) {
     j["covering_radius_lower_bound"] = std::sqrt(rho->squared);
     j["thickness_lower_bound"] = Thickness(l.dim(), rho->squared, l.det());
@@ -52,6 +61,30 @@ json LatticeRow(const Lattice& l) {
   j["aliases"] = l.aliases();
   return j;
 }
+
+// Nodes the generic decoder (Schnorr-Euchner enumeration on an LLL-reduced
+// basis) visits for one query far from the lattice, by the Gaussian
+// heuristic: sum over levels k of V_k r^k / (R_{n-k} ... R_{n-1}), with R the
+// Gram-Schmidt lengths and r = |diag R| / 2 >= the covering radius (Hanrot
+// & Stehle, "Improved analysis of Kannan's shortest lattice vector
+// algorithm", CRYPTO 2007, sec. 2). Exponential in n for thick lattices.
+double GenericDecodeNodes(const Lattice& l) {
+  const Eigen::MatrixXd M = l.basis() * LllReduce(l.gram()).cast<double>();
+  const Eigen::MatrixXd R = Eigen::HouseholderQR<Eigen::MatrixXd>(M).matrixQR();
+  const int n = l.dim();
+  const double r = 0.5 * R.diagonal().norm();
+  double log_prod = 0.0, nodes = 0.0;
+  for (int k = 1; k <= n; ++k) {
+    log_prod += std::log(std::fabs(R(n - k, n - k)));
+    nodes += std::exp(std::log(UnitBallVolume(k)) + k * std::log(r) - log_prod);
+  }
+  return nodes;
+}
+
+// The adversarial search of lattice-check makes about 200 decoder calls a
+// start (measured: 1918 calls for 10 starts on Z^16), and the generic
+// decoder visits about 3e7 nodes a second (measured on Z^16).
+constexpr double kCallsPerStart = 200.0, kNodesPerSecond = 3e7, kMaxCheckSeconds = 3600.0;
 
 std::string FileName(const std::string& lattice_name) {
   std::string f;
@@ -106,12 +139,13 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
         };
         std::cout << std::setw(11) << (r["name"].get<std::string>() + (r["best"].get<bool>() && (*all || *dim) ? " <" : ""))
                   << std::setw(4) << r["dim"].get<int>() << std::setw(13)
-                  << num(r["covering_radius"], 7) << std::setw(12) << num(r["thickness"], 7)
+                  << (r["bound"] == "upper" ? "<=" : "") + num(r["covering_radius"], 7)
+                  << std::setw(12) << (r["bound"] == "upper" ? "<=" : "") + num(r["thickness"], 7)
                   << std::setw(12) << num(r["best_known_thickness"], 7) << std::setw(9)
                   << num(r["ratio"], 5) << r["certificate"].get<std::string>() << "\n";
       }
       std::cout << "ratio = thickness / best known lattice covering thickness (literature); "
-                   "'<' marks best_covering(n).\n";
+                   "'<' marks best_covering(n); '<=' a proven upper bound.\n";
       for (const auto& r : rows) {
         if (r["best"].get<bool>() && r["record_status"] == "gap") {
           std::cout << "n = " << r["dim"].get<int>() << ": the record lattice ("
@@ -133,15 +167,30 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
     sub->add_option("lattice", *target, "Catalog name, or a lattice file (JSON or Nebe-Sloane)")->required();
     sub->add_flag("--json", *as_json, "Print a JSON object");
     sub->add_option("--starts", *starts, "Random starts of the adversarial search")->check(CLI::Range(1LL, 100000000LL));
-    sub->add_option("--seed", *seed, "Seed of the adversarial search");
+    sub->add_option("--seed", *seed, "Seed of the adversarial search")->check(UnsignedInteger());
     runners->emplace_back(sub, [target, as_json, starts, seed]() {
       std::optional<Lattice> owned;
       const Lattice* l = nullptr;
+      if (std::filesystem::is_directory(*target)) {
+        throw DataFileError(*target, "", "is a directory, not a lattice file");
+      }
       if (std::filesystem::exists(*target)) {
         owned.emplace(ReadLatticeFile(*target));
         l = &*owned;
       } else {
         l = &Catalog::Default().Get(*target);
+      }
+      if (MakeDecoder(*l)->name() == "generic") {
+        const double seconds = GenericDecodeNodes(*l) * kCallsPerStart * static_cast<double>(*starts) / kNodesPerSecond;
+        if (seconds > kMaxCheckSeconds) {
+          std::ostringstream os;
+          os.precision(2);
+          os << "lattice-check: '" << *target << "' (dimension " << l->dim()
+             << ") has no fast decoder; the adversarial search with --starts " << *starts
+             << " would take about " << seconds << " s (estimate; the limit is " << kMaxCheckSeconds
+             << " s): use fewer --starts";
+          throw InvalidArgumentError(os.str());
+        }
       }
       CertifyOptions options;
       options.adversarial.random_starts = *starts;
@@ -181,8 +230,16 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
     sub->add_flag("--force", *force, "Replace existing files that differ");
     sub->add_option("--only", *only, "Only the catalog entry of this name");
     runners->emplace_back(sub, [out, force, only]() {
+      if (!only->empty()) {
+        bool known = false;
+        for (const CatalogEntry& e : CatalogDefinition()) known = known || e.name == *only;
+        if (!known) throw InvalidArgumentError("--only: '" + *only + "' is not a catalog entry");
+      }
       const std::string dir = out->empty() ? DataDirectory() + "/lattices" : *out;
-      std::filesystem::create_directories(dir);
+      CheckOutputDirectory(dir, {}, /*force=*/true);
+      std::error_code ec;
+      std::filesystem::create_directories(dir, ec);
+      if (ec) throw InvalidArgumentError("--out: cannot create the directory '" + dir + "': " + ec.message());
       int written = 0, same = 0;
       for (const CatalogEntry& e : CatalogDefinition()) {
         if (!only->empty() && e.name != *only) continue;
@@ -208,6 +265,9 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
     sub->add_option("--format", *format, "nebe-sloane or json")->check(CLI::IsMember({"nebe-sloane", "json"}));
     sub->add_flag("--lower", *lower, "Nebe-Sloane lower triangle (%GRAM n 0)");
     runners->emplace_back(sub, [name, format, lower]() {
+      if (*lower && *format != "nebe-sloane") {
+        throw InvalidArgumentError("--lower applies to --format nebe-sloane only, not --format " + *format);
+      }
       const Lattice l = std::filesystem::exists(*name) ? ReadLatticeFile(*name) : Catalog::Default().Get(*name);
       std::cout << (*format == "json" ? LatticeToJson(l) : LatticeToNebeSloane(l, *lower));
       return 0;

@@ -28,8 +28,18 @@ int main(int argc, char** argv) {
   app::RegisterCoverCommands(app, &runners);
   app::RegisterMpcCommands(app, &runners);
   app::RegisterTableCommands(app, &runners);
+  app::RegisterStudyCommands(app, &runners);
   // CLI11 reports an unknown subcommand only as "a subcommand is required";
   // name the word the user typed instead.
+  // An option before any subcommand: CLI11 would only say that a
+  // subcommand is required.
+  if (argc > 1 && argv[1][0] == '-') {
+    const std::string first = argv[1];
+    if (first != "-h" && first != "--help" && first != "--version") {
+      std::cerr << "spherecover: unknown option '" << first << "' (a subcommand must come first; see --help)\n";
+      return app::kExitUsage;
+    }
+  }
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;
     std::string names;

@@ -203,20 +203,41 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
   sub->add_option("--lipschitz-samples", a->lipschitz_samples, "Samples of the Lipschitz estimate")
       ->check(CLI::Range(1, 10'000'000));
   sub->add_option("--variant-gain", a->variant_gain, "Gain K of the variant that reaches the goal")
-      ->check(CLI::PositiveNumber);
+      ->check(FinitePositive());
   sub->add_option("--variant-margin", a->variant_margin,
                   "Clearance from the obstacles assumed by the variant's Lipschitz estimate")
-      ->check(CLI::NonNegativeNumber);
+      ->check(FiniteNonNegative());
   sub->add_option("--variant-horizons", a->variant_horizons, "Most horizons of the variant")
       ->check(CLI::Range(1, 10'000'000));
   sub->add_option("--goal-radius", a->goal_radius, "The variant stops inside this distance of the goal")
-      ->check(CLI::PositiveNumber);
+      ->check(FinitePositive());
   runners->emplace_back(sub, [a]() {
-    if (a->start.size() != 2 || !std::isfinite(a->start[0]) || !std::isfinite(a->start[1])) {
+    if (a->start.size() != 2) {
       std::ostringstream os;
       os << "--start: need 2 finite numbers, got " << a->start.size();
       throw InvalidArgumentError(os.str());
     }
+    for (std::size_t i = 0; i < 2; ++i) {
+      if (!std::isfinite(a->start[i])) {
+        std::ostringstream os;
+        os << "--start: entry " << i << " = " << a->start[i] << " is not finite";
+        throw InvalidArgumentError(os.str());
+      }
+    }
+    // The files --out DIR receives, checked before the computation so that
+    // a user's file is never replaced without --force and nothing is
+    // written when the run would be refused.
+    std::vector<std::string> outputs;
+    for (const std::string what : {"trajectory", "nominal", "boundaries", "covers"}) {
+      outputs.push_back(what + ".csv");
+      outputs.push_back("paper_placement_" + what + ".csv");
+    }
+    for (const char* f : {"variant_boundaries.csv", "phi_grid.csv", "paper_example.json", "closed_loop.json"})
+      outputs.push_back(f);
+    if (!a->no_plots) {
+      for (const char* f : {"fig3.png", "fig3.svg", "fig4.png", "fig4.svg"}) outputs.push_back(f);
+    }
+    if (!a->out.empty()) CheckOutputDirectory(a->out, outputs, a->force);
     const SphereWorld world = SphereWorld::PaperExample();
     const Eigen::Vector2d x0(a->start[0], a->start[1]);
     if (!world.IsAdmissible(x0)) {
@@ -442,7 +463,9 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
     }
     if (!a->out.empty()) {
       namespace fs = std::filesystem;
-      fs::create_directories(a->out);
+      std::error_code ec;
+      fs::create_directories(a->out, ec);
+      if (ec) throw InvalidArgumentError("--out: cannot create the directory '" + a->out + "': " + ec.message());
       const std::string dir = a->out;
       for (const std::string what : {"trajectory", "nominal", "boundaries", "covers"}) {
         WriteFileSafely(dir + "/" + what + ".csv", Csv(best, what), a->force);

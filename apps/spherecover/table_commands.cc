@@ -8,7 +8,8 @@
 // Rogers thickness.
 //
 // Rows are computed on --threads threads (a work queue: each thread takes
-// the next row when it finishes one). After every row the whole table is
+// the next row when it finishes one), or on MPI ranks under spherecover-mpi
+// (grid_runner.h). After every row the whole table is
 // rewritten through WriteFileSafely (temporary file and rename), so an
 // interrupted run loses only the rows in flight, and a rerun computes only
 // the rows the file lacks (resume). Progress goes to stderr, one line per
@@ -28,10 +29,12 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "commands.h"
+#include "grid_runner.h"
 #include "spherecover/core/data_dir.h"
 #include "spherecover/core/error.h"
-#include "spherecover/core/thread_pool.h"
 #include "spherecover/cover/table.h"
 
 namespace spherecover::app {
@@ -202,6 +205,18 @@ void RegisterTableCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       }
       throw InvalidArgumentError(why);
     }
+    const std::unique_ptr<GridRunner> runner_owner = MakeGridRunner(a->threads);
+    GridRunner& runner = *runner_owner;
+    const GridRunner::Compute compute = [&options](const std::string& task) {
+      const nlohmann::json t = nlohmann::json::parse(task);
+      return CoveringTableRowJson(
+          ComputeCoveringTableRow(t.at("dim").get<int>(), t.at("ratio").get<double>(), options));
+    };
+    // Only the root reads and writes the table; other MPI ranks just work.
+    if (!runner.is_root()) {
+      runner.Run({}, compute, {});
+      return 0;
+    }
     namespace fs = std::filesystem;
     std::error_code ec;
     fs::create_directories(a->out, ec);
@@ -254,12 +269,19 @@ void RegisterTableCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
             << " --refine-starts " << options.refine_starts;
     const TableProvenance provenance{command.str(), Version()};
 
-    ThreadPool pool(a->threads);
+    // The rows go through the grid runner (grid_runner.h): the threads of
+    // this process, or MPI ranks under spherecover-mpi. A task is the pair
+    // as JSON, a result the row as JSON (round-trip precision, so a row
+    // read back serialises identically wherever it was computed).
+    std::vector<std::string> task_text;
+    for (const auto& [n, ratio] : tasks) {
+      std::ostringstream t;
+      t << std::setprecision(17) << "{\"dim\": " << n << ", \"ratio\": " << ratio << "}";
+      task_text.push_back(t.str());
+    }
     std::cerr << "table: " << dims.size() * ratios.size() << " rows requested; " << reused
               << " already in " << path << ", computing " << tasks.size() << " on "
-              << std::min<std::size_t>(pool.size(), std::max<std::size_t>(1, tasks.size()))
-              << " thread(s)\n";
-    std::mutex mutex;
+              << runner.Describe() << "\n";
     std::size_t done = 0;
     const auto t0 = std::chrono::steady_clock::now();
     auto save = [&]() {
@@ -267,15 +289,12 @@ void RegisterTableCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       for (const auto& [key, row] : table) rows.push_back(row);
       WriteFileSafely(path, CoveringTableToJson(rows, provenance), /*force=*/true);
     };
-    pool.ParallelFor(static_cast<std::int64_t>(tasks.size()), [&](std::int64_t i) {
-      const auto [n, ratio] = tasks[static_cast<std::size_t>(i)];
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        std::cerr << "table: start n = " << n << ", R/eps = " << ratio << "\n";
-      }
-      CoveringTableRow row = ComputeCoveringTableRow(n, ratio, options);
-      std::lock_guard<std::mutex> lock(mutex);
-      table[{n, ratio}] = row;
+    runner.Run(task_text, compute, [&](std::size_t i, const std::string& result) {
+      std::vector<CoveringTableRow> parsed = CoveringTableFromJson(
+          std::string("{\"format\": \"") + kTableFormat + "\", \"rows\": [" + result + "]}",
+          "result of " + task_text[i]);
+      CoveringTableRow& row = parsed.at(0);
+      table[{row.dim, row.ratio}] = row;
       save();  // an interruption loses only the rows in flight
       ++done;
       const double elapsed =

@@ -38,6 +38,16 @@ TEST(RationalTest, OverflowIsDetectedNotWrapped) {
   EXPECT_THROW(big * big, OverflowError);
 }
 
+// Found by the lattice-file fuzzer: an exponent near LONG_MIN overflowed the
+// exponent sum and reached GMP as 10^(2^63), which aborts the process.
+TEST(RationalTest, HugeExponentsAreAnErrorNotAnAbort) {
+  EXPECT_THROW(Rational::Parse("1e-9223372036854775808"), OverflowError);
+  EXPECT_THROW(Rational::Parse("1.5e-9223372036854775808"), OverflowError);
+  EXPECT_THROW(Rational::Parse("1e9223372036854775807"), OverflowError);
+  EXPECT_THROW(Rational::Parse("1e1000001"), OverflowError);
+  EXPECT_EQ(Rational::Parse("25e-2"), Rational(1, 4));
+}
+
 TEST(RationalMatrixTest, DeterminantInverseDefiniteness) {
   // Gram matrix of A2 (min norm 2): det 3.
   RationalMatrix g(2, 2);

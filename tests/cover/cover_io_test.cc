@@ -180,5 +180,36 @@ TEST(CoverIo, NotJsonAndOverflow) {
   EXPECT_THROW(CoverFromJson(big, "x.json"), DataFileError);
 }
 
+// Found with the fuzzing work (tests/fuzz): a short file with a large dim
+// and empty rows used to allocate the dim x dim P (and the dim x count
+// centres) before a row was checked -- quadratic memory from linear input.
+// The rows are now checked first. Also: a norm object without P names
+// "norm.P".
+TEST(CoverIo, FuzzerFindingsAreRejectedBeforeAllocating) {
+  const int dim = 20000;
+  std::string zeros, empties;
+  for (int k = 0; k < dim; ++k) {
+    zeros += k ? ",0" : "0";
+    empties += k ? ",[]" : "[]";
+  }
+  const std::string head = R"({"format": "spherecover-cover/1", "dim": )" + std::to_string(dim) +
+                           R"(, "ball_center": [)" + zeros + R"(], "radius": 1, "eps": 1)";
+  // Before the fix: 20000^2 doubles (3.2 GB) for P, and again for centres.
+  for (const auto& [text, field] :
+       {std::pair{head + R"(, "norm": {"P": [)" + empties + R"(]}, "centers": [[0]]})",
+                  std::string("norm.P[0]")},
+        std::pair{head + R"(, "centers": [)" + empties + "]}", std::string("centers[0]")},
+        std::pair{std::string(R"({"format": "spherecover-cover/1", "dim": 1, "ball_center": [0],
+              "radius": 1, "eps": 1, "norm": {}, "centers": [[0]]})"),
+                  std::string("norm.P")}}) {
+    try {
+      CoverFromJson(text, "x.json");
+      ADD_FAILURE() << "no error for field " << field;
+    } catch (const DataFileError& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace spherecover

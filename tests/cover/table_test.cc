@@ -356,6 +356,9 @@ TEST(CoveringTableTest, InvalidFilesNameTheField) {
   expect_error(edit([](auto& j) { j["rows"][0]["options"]["refine_starts"] = 0; }),
                "rows[0].options");
   expect_error(edit([](auto& j) { j["rows"].push_back(j["rows"][0]); }), "rows[1].ratio");
+  // 2^32 + 1 used to wrap to a valid 1 (found with the fuzzing work, tests/fuzz).
+  expect_error(edit([](auto& j) { j["rows"][0]["options"]["refine_starts"] = 4294967297LL; }),
+               "rows[0].options.refine_starts");
   EXPECT_THROW(ReadCoveringTableFile("/nonexistent/t.json"), DataFileError);
 }
 

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -91,6 +92,77 @@ TEST(CatalogTest, BestCoveringExistsForEveryDimensionAndIsCertified) {
   }
   EXPECT_THROW(c.BestCovering(0), InvalidArgumentError);
   EXPECT_THROW(c.BestCovering(25), InvalidArgumentError);
+}
+
+// The upper-bound certificates of Lambda23* and Lambda22* rest on one fact:
+// each contains the orthogonal projection of Leech onto its span, so it is a
+// superlattice of pi(Leech) and its covering radius is at most pi(Leech)'s,
+// which is at most Leech's, sqrt 2. This checks the containment directly:
+// every Leech basis vector, projected (in natural coordinates, Z^24 / sqrt 8)
+// off the minimal vectors v = (4, 4, 0^22) / sqrt 8 and w = (-4, 0, 4,
+// 0^21) / sqrt 8 (SPLAG ch. 6), has integer coordinates in the lattice's
+// basis. It is computed here from the natural bases alone, not from the
+// construction. Then the consequence for best_covering.
+TEST(CatalogTest, DualLaminatedLatticesContainTheProjectionOfLeech) {
+  const Catalog c = Catalog::Load(kDir);
+  const Lattice& leech = c.Get("Leech");
+  ASSERT_EQ(leech.natural_basis().rows(), 24);
+  ASSERT_EQ(leech.covering_radius()->certificate, RadiusCertificate::kLiterature);
+  EXPECT_DOUBLE_EQ(leech.covering_radius()->squared, 2.0);
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(24), w = Eigen::VectorXd::Zero(24);
+  v(0) = v(1) = 4 / std::sqrt(8.0);
+  w(0) = -4 / std::sqrt(8.0);
+  w(2) = 4 / std::sqrt(8.0);
+  struct Case {
+    const char* name;
+    int dim;
+    Eigen::MatrixXd off;  // the vectors projected away, as columns
+  };
+  Eigen::MatrixXd vw(24, 2);
+  vw << v, w;
+  const Case cases[] = {{"Lambda23*", 23, v}, {"Lambda22*", 22, vw}};
+  for (const Case& k : cases) {
+    SCOPED_TRACE(k.name);
+    const Lattice& l = c.Get(k.name);
+    ASSERT_EQ(l.dim(), k.dim);
+    const Eigen::MatrixXd& m = l.natural_basis();  // 24 x dim
+    ASSERT_EQ(m.rows(), 24);
+    const Eigen::MatrixXd& a = k.off;
+    const Eigen::MatrixXd proj = Eigen::MatrixXd::Identity(24, 24) -
+                                 a * (a.transpose() * a).inverse() * a.transpose();
+    // The lattice spans exactly the complement of the projected vectors.
+    EXPECT_LT((a.transpose() * m).norm(), 1e-9);
+    for (int i = 0; i < 24; ++i) {
+      const Eigen::VectorXd p = proj * leech.natural_basis().col(i);
+      const Eigen::VectorXd coeff = m.colPivHouseholderQr().solve(p);
+      EXPECT_LT((m * coeff - p).norm(), 1e-9) << "column " << i << " not in the span";
+      EXPECT_LT((coeff.array() - coeff.array().round()).abs().maxCoeff(), 1e-7)
+          << "column " << i << " of pi(Leech) is not a lattice vector";
+    }
+    const auto& rho = l.covering_radius();
+    ASSERT_TRUE(rho.has_value());
+    EXPECT_EQ(rho->certificate, RadiusCertificate::kUpperBound);
+    EXPECT_DOUBLE_EQ(rho->squared, 2.0);
+    EXPECT_EQ(rho->deep_hole.size(), 0);  // a bound has no point attaining it
+    // Certified thickness V_n 2^(n/2) / sqrt(det): det Lambda23* = 1/4 and
+    // det Lambda22* = 1/12 (det Lambda23 = |v|^2 = 4, det Lambda22 = det of
+    // the A2 Gram [[4, -2], [-2, 4]] = 12; SPLAG ch. 6 Table 6.1).
+    const double det = k.dim == 23 ? 0.25 : 1.0 / 12;
+    EXPECT_NEAR(l.det(), det, 1e-9);
+    EXPECT_NEAR(*l.thickness(), UnitBallVolume(k.dim) * std::pow(2.0, k.dim / 2.0) / std::sqrt(det),
+                1e-6 * *l.thickness());
+    // In 23 dimensions the bound (22.07) is far below A23*'s 53.0, so
+    // best_covering(23) is Lambda23*; in 22 it (52.3) is above A22*'s 44.4,
+    // so A22* stays.
+    const Lattice& an_star = c.Get("A" + std::to_string(k.dim) + "*");
+    if (k.dim == 23) {
+      EXPECT_LT(*l.thickness(), 0.6 * *an_star.thickness());
+      EXPECT_EQ(c.BestCovering(k.dim).name(), k.name);
+    } else {
+      EXPECT_GT(*l.thickness(), *an_star.thickness());
+      EXPECT_EQ(c.BestCovering(k.dim).name(), an_star.name());
+    }
+  }
 }
 
 // Where the literature's record holder is a lattice the catalog builds, the

@@ -142,5 +142,75 @@ TEST(LatticeIoTest, NebeSloaneErrorsNameTheField) {
   }
 }
 
+// Found with the fuzzing work (tests/fuzz, tools/run.sh fuzz): each used to
+// escape as a json::exception or abort inside GMP instead of being rejected
+// with a DataFileError. The same inputs are in tests/fuzz/corpus.
+TEST(LatticeIoTest, FuzzerFindingsAreDataFileErrors) {
+  const std::string head =
+      R"({"format": "spherecover-lattice/1", "name": "x", "dim": 1, "gram": [["1"]])";
+  const std::pair<std::string, const char*> json_cases[] = {
+      {head + R"(, "det": 1e400})", ""},  // number overflow (json out_of_range)
+      {head + R"(, "gram_exact": "yes"})", "gram_exact"},
+      {head + R"(, "aliases": 3})", "aliases"},
+      {head + R"(, "aliases": ["a", 2]})", "aliases"},
+      {head + R"(, "construction": 3})", "construction"},
+      {head + R"(, "covering_radius_squared": "1/4", "certificate": "computed", "source": 1})",
+       "source"},
+      {head + R"(, "natural_basis": [[1]], "family": 1})", "family"},
+  };
+  for (const auto& [text, field] : json_cases) {
+    try {
+      LatticeFromJson(text, "bad.json");
+      ADD_FAILURE() << "no error for: " << text;
+    } catch (const DataFileError& e) {
+      EXPECT_EQ(e.field(), field) << text << " -> " << e.what();
+    }
+  }
+  // A decimal exponent of LONG_MIN made Rational::Parse hand GMP a negative
+  // power and abort; such a number is now read as a double (here 0: the
+  // Gram is then not positive definite) or as a finite decimal.
+  EXPECT_THROW(LatticeFromNebeSloane("%GRAM 1 1\n1e-9223372036854775808\n", "x", "x.gram"),
+               DataFileError);
+  EXPECT_THROW(LatticeFromNebeSloane("%GRAM 1 1\n1.5e-9223372036854775808\n", "x", "x.gram"),
+               DataFileError);
+  // Finite entries whose symmetrisation (G + G') / 2 overflows used to give
+  // a lattice with an infinite Gram (tests/fuzz/nebe_sloane_fuzzer.cc).
+  try {
+    LatticeFromNebeSloane("%GRAM 2 2\n1.41e308 0.3\n0.3 2.7182\n", "x", "x.gram");
+    ADD_FAILURE() << "accepted an entry of 1.41e308";
+  } catch (const DataFileError& e) {
+    EXPECT_EQ(e.field(), "%GRAM") << e.what();
+  }
+  // A token that is not UTF-8 used to make the error message itself throw
+  // json::type_error 316 (tests/fuzz/nebe_sloane_fuzzer.cc).
+  const std::string not_utf8("%GRAM 1 1\n1e999\0\xff\n", 18);
+  try {
+    LatticeFromNebeSloane(not_utf8, "x", "x.gram");
+    ADD_FAILURE() << "accepted an infinite entry";
+  } catch (const DataFileError& e) {
+    EXPECT_EQ(e.field(), "%GRAM entry 1") << e.what();
+  }
+  // A singular Gram given in floating point passed the Cholesky test on
+  // rounding (pivot ~1e-16), while the same integers written exactly were
+  // rejected; and "1\0\0" was read as 1 (tests/fuzz/nebe_sloane_fuzzer.cc).
+  try {
+    LatticeFromJson(R"({"format": "spherecover-lattice/1", "name": "x", "dim": 4,
+        "gram": [[2, 1, 1, 1], [1, 1, 1, 0], [1, 1, 2, 1], [1, 0, 1, 2]]})",
+                    "bad.json");
+    ADD_FAILURE() << "accepted a singular floating Gram";
+  } catch (const DataFileError& e) {
+    EXPECT_EQ(e.field(), "gram") << e.what();
+  }
+  try {
+    LatticeFromNebeSloane(std::string("%GRAM 1 1\n1\0\0\n", 14), "x", "x.gram");
+    ADD_FAILURE() << "accepted 1\\0\\0 as a number";
+  } catch (const DataFileError& e) {
+    EXPECT_EQ(e.field(), "%GRAM entry 1") << e.what();
+  }
+  const Lattice tiny = LatticeFromNebeSloane("%GRAM 1 1\n1e-0000300\n", "x", "x.gram");
+  EXPECT_DOUBLE_EQ(tiny.gram()(0, 0), 1e-300);
+  EXPECT_FALSE(tiny.exact_gram().has_value());
+}
+
 }  // namespace
 }  // namespace spherecover

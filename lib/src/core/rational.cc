@@ -96,6 +96,12 @@ Rational Rational::Parse(const std::string& text) {
       const std::string e = s.substr(i + 1);
       const long ev = std::stol(e, &pos);
       if (pos != e.size()) return fail();
+      // Refuse a huge exponent before adding it: exp10 + ev could overflow,
+      // and std::abs(LONG_MIN) is undefined (the fuzzer's
+      // "1e-9223372036854775808" reached GMP with 2^63 and aborted).
+      if (ev > 1000000 || ev < -1000000) {
+        throw OverflowError("Rational: exponent too large in '" + text + "'");
+      }
       exp10 += ev;
       i = s.size();
     }

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <vector>
 
 #include "spherecover/core/data_dir.h"
 #include "spherecover/core/error.h"
@@ -149,16 +150,21 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
                                               norm.dump());
       }
     } else if (norm.is_object()) {
-      const json& P = Field(norm, "P", file);
+      if (!norm.contains("P")) throw DataFileError(file, "norm.P", "missing");
+      const json& P = norm.at("P");
       if (!P.is_array() || static_cast<int>(P.size()) != dim) {
         throw DataFileError(file, "norm.P", "expected a dim x dim array (dim = " +
                                                 std::to_string(dim) + ")");
       }
-      cover.ball.P.resize(dim, dim);
+      // Every row is checked before the dim x dim matrix is allocated, so
+      // that a short file cannot ask for dim^2 doubles ([[], [], ...]).
+      std::vector<Eigen::VectorXd> rows;
+      rows.reserve(dim);
       for (int r = 0; r < dim; ++r) {
-        cover.ball.P.row(r) =
-            Vector(P[r], dim, "norm.P[" + std::to_string(r) + "]", file).transpose();
+        rows.push_back(Vector(P[r], dim, "norm.P[" + std::to_string(r) + "]", file));
       }
+      cover.ball.P.resize(dim, dim);
+      for (int r = 0; r < dim; ++r) cover.ball.P.row(r) = rows[r].transpose();
       try {
         cover.ball.Validate();
       } catch (const InvalidArgumentError& e) {
@@ -180,10 +186,14 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
   }
   if (centers.empty()) throw DataFileError(file, "centers", "is empty");
   const int n = static_cast<int>(centers.size());
-  cover.centers.resize(dim, n);
+  // As for P: every centre is checked before the dim x n matrix is allocated.
+  std::vector<Eigen::VectorXd> columns;
+  columns.reserve(n);
   for (int i = 0; i < n; ++i) {
-    cover.centers.col(i) = Vector(centers[i], dim, "centers[" + std::to_string(i) + "]", file);
+    columns.push_back(Vector(centers[i], dim, "centers[" + std::to_string(i) + "]", file));
   }
+  cover.centers.resize(dim, n);
+  for (int i = 0; i < n; ++i) cover.centers.col(i) = columns[i];
   if (j.contains("count")) {
     const json& count = j.at("count");
     if (!count.is_number_integer() || count.get<std::int64_t>() != n) {

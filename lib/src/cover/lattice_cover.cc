@@ -348,7 +348,8 @@ void ValidateInputs(const Ball& ball, double eps, const Lattice& lattice,
   }
   const auto& cr = lattice.covering_radius();
   if (!cr || !(cr->certificate == RadiusCertificate::kComputed ||
-               cr->certificate == RadiusCertificate::kLiterature) ||
+               cr->certificate == RadiusCertificate::kLiterature ||
+               cr->certificate == RadiusCertificate::kUpperBound) ||
       !(cr->squared > 0)) {
     throw InvalidArgumentError("lattice cover: lattice '" + lattice.name() +
                                "' has no certified covering radius (certificate " +

@@ -553,6 +553,16 @@ std::string String(const json& v, const std::string& field, const std::string& f
   return v.get<std::string>();
 }
 
+// An int field: out of int's range is an error, not a silent wrap-around
+// (4294967297 must not become 1).
+int IntField(const json& v, const std::string& field, const std::string& file) {
+  const std::int64_t x = Integer(v, field, file);
+  if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) {
+    throw DataFileError(file, field, "integer out of range: " + v.dump());
+  }
+  return static_cast<int>(x);
+}
+
 CoveringTableOptions OptionsFromJson(const json& j, const std::string& field,
                                      const std::string& file) {
   CoveringTableOptions o;
@@ -561,18 +571,15 @@ CoveringTableOptions OptionsFromJson(const json& j, const std::string& field,
   };
   o.work_budget = Number(f("work_budget"), field + ".work_budget", file);
   o.max_points = Integer(f("max_points"), field + ".max_points", file);
-  o.optimization_starts =
-      static_cast<int>(Integer(f("optimization_starts"), field + ".optimization_starts", file));
+  o.optimization_starts = IntField(f("optimization_starts"), field + ".optimization_starts", file);
   if (!f("seed").is_number_unsigned()) {
     throw DataFileError(file, field + ".seed",
                         "expected a non-negative integer, got " + f("seed").dump());
   }
   o.seed = f("seed").get<std::uint64_t>();
-  o.refine_max_dim =
-      static_cast<int>(Integer(f("refine_max_dim"), field + ".refine_max_dim", file));
-  o.refine_max_count =
-      static_cast<int>(Integer(f("refine_max_count"), field + ".refine_max_count", file));
-  o.refine_starts = static_cast<int>(Integer(f("refine_starts"), field + ".refine_starts", file));
+  o.refine_max_dim = IntField(f("refine_max_dim"), field + ".refine_max_dim", file);
+  o.refine_max_count = IntField(f("refine_max_count"), field + ".refine_max_count", file);
+  o.refine_starts = IntField(f("refine_starts"), field + ".refine_starts", file);
   std::string why;
   if (!o.IsValid(&why)) throw DataFileError(file, field, why);
   return o;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <mutex>
 #include <sstream>
 
@@ -187,9 +188,22 @@ std::vector<CatalogEntry> Define() {
   }
   e.push_back({"SC6", MakeSc6, RadiusMethod::kVoronoi, std::nullopt, nullptr, ""});
   e.push_back({"Lambda22", MakeLambda22, RadiusMethod::kLowerBound, std::nullopt, nullptr, ""});
-  e.push_back({"Lambda22*", MakeLambda22Star, RadiusMethod::kLowerBound, std::nullopt, nullptr, ""});
+  // The duals of the sections of Leech are the projections of Leech (Leech
+  // is unimodular, and (L cap V)* = pi_V(L*) for a subspace V spanned by
+  // lattice vectors), so rho(Lambda23*), rho(Lambda22*) <= rho(Leech) =
+  // sqrt 2: every point of V is within sqrt 2 of a Leech point, and
+  // projecting onto V moves neither closer to the other. Their exact radii
+  // are not known to this project (the adversarial search finds 31/16 and
+  // 11/6), but the bound is certified and, scaled to eps, gives valid covers
+  // much thinner than A23*'s and A22*'s. tests/lattice/catalog_test.cc checks
+  // pi(Leech) within each lattice independently of the construction.
+  const std::string projection =
+      "upper bound rho^2 <= 2 = rho(Leech)^2: the lattice is the orthogonal projection of "
+      "Leech (unimodular) onto the span, and projection does not increase distances (Conway, "
+      "Parker & Sloane 1982 for rho(Leech) = sqrt 2; SPLAG ch. 6 for the laminated lattices)";
+  e.push_back({"Lambda22*", MakeLambda22Star, RadiusMethod::kUpperBound, Q(2), nullptr, projection});
   e.push_back({"Lambda23", MakeLambda23, RadiusMethod::kLowerBound, std::nullopt, nullptr, ""});
-  e.push_back({"Lambda23*", MakeLambda23Star, RadiusMethod::kLowerBound, std::nullopt, nullptr, ""});
+  e.push_back({"Lambda23*", MakeLambda23Star, RadiusMethod::kUpperBound, Q(2), nullptr, projection});
   e.push_back({"Leech", MakeLeech, RadiusMethod::kLiterature, Q(2),
                Natural([] { return Constant(24, 1.0 / std::sqrt(8.0)); }),
                "Conway, Parker & Sloane, \"The covering radius of the Leech lattice\", Proc. R. "
@@ -320,6 +334,28 @@ Lattice BuildCatalogLattice(const CatalogEntry& entry, const CertifyOptions& opt
            << adv.max_distance_squared << " beyond the literature value " << rho.squared;
         throw std::runtime_error(os.str());
       }
+      break;
+    }
+    case RadiusMethod::kUpperBound: {
+      // A proven bound; the adversarial search must stay below it (else the
+      // proof or the construction is wrong), and its best point is reported
+      // as a lower bound, so the reader sees the interval.
+      rho.squared_exact = entry.literature_radius_squared;
+      rho.squared = entry.literature_radius_squared->ToDouble();
+      rho.certificate = RadiusCertificate::kUpperBound;
+      AdversarialOptions ao = options.adversarial;
+      if (l.dim() > 12) ao.random_starts = std::min<std::int64_t>(ao.random_starts, 16);
+      const AdversarialResult adv = AdversarialCoveringSearch(l, *decoder, ao);
+      if (adv.max_distance_squared > rho.squared * (1 + 1e-9)) {
+        std::ostringstream os;
+        os << entry.name << ": adversarial search found squared distance "
+           << adv.max_distance_squared << " beyond the proven bound " << rho.squared;
+        throw std::runtime_error(os.str());
+      }
+      std::ostringstream os;
+      os << entry.source << "; the adversarial search (" << adv.samples << " decoder calls, seed "
+         << adv.seed << ") reached rho^2 >= " << std::setprecision(9) << adv.max_distance_squared;
+      rho.source = os.str();
       break;
     }
     case RadiusMethod::kLowerBound: {

@@ -64,10 +64,6 @@ void CheckDimension(const char* factory, int n, int min_n) {
   }
 }
 
-inline bool IsOdd(double integral_value) {
-  return (static_cast<std::int64_t>(integral_value) & 1) != 0;
-}
-
 // Nearest point of Z^n + shift*(1,...,1) to x, written to out (which may
 // alias x); returns the squared distance.
 inline double DecodeZnCoset(const double* x, double shift, int n, double* out) {

@@ -31,6 +31,7 @@ const char* ToString(RadiusCertificate certificate) {
     case RadiusCertificate::kComputed: return "computed";
     case RadiusCertificate::kLiterature: return "literature";
     case RadiusCertificate::kLowerBound: return "lower_bound";
+    case RadiusCertificate::kUpperBound: return "upper_bound";
   }
   return "?";
 }
@@ -44,6 +45,43 @@ Eigen::MatrixXd ToDouble(const RationalMatrix& g) {
   return m;
 }
 
+// " (gram[0][1] = 2 but gram[1][0] = 1)": the most asymmetric pair.
+std::string AsymmetryDetail(const Eigen::MatrixXd& g) {
+  int bi = 0, bj = 0;
+  double worst = -1.0;
+  for (int i = 0; i < g.rows(); ++i)
+    for (int j = i + 1; j < g.cols(); ++j)
+      if (std::fabs(g(i, j) - g(j, i)) > worst) {
+        worst = std::fabs(g(i, j) - g(j, i));
+        bi = i;
+        bj = j;
+      }
+  std::ostringstream os;
+  os.precision(17);
+  os << " (gram[" << bi << "][" << bj << "] = " << g(bi, bj) << " but gram[" << bj << "][" << bi
+     << "] = " << g(bj, bi) << ")";
+  return os.str();
+}
+
+// " (pivot 2 of the LDL' factorization is -3 <= 0)": where Gaussian
+// elimination of a symmetric matrix first meets a non-positive pivot.
+std::string DefinitenessDetail(const Eigen::MatrixXd& gram) {
+  Eigen::MatrixXd a = 0.5 * (gram + gram.transpose());
+  const int n = static_cast<int>(a.rows());
+  for (int k = 0; k < n; ++k) {
+    const double d = a(k, k);
+    if (!(d > 0)) {
+      std::ostringstream os;
+      os.precision(6);
+      os << " (pivot " << k << " of its LDL' factorization is " << d << " <= 0)";
+      return os.str();
+    }
+    for (int i = k + 1; i < n; ++i)
+      for (int j = k + 1; j < n; ++j) a(i, j) -= a(i, k) * a(k, j) / d;
+  }
+  return " (a leading principal minor is <= 0)";
+}
+
 }  // namespace
 
 Lattice::Lattice(std::string name, RationalMatrix gram) : name_(std::move(name)) {
@@ -54,10 +92,11 @@ Lattice::Lattice(std::string name, RationalMatrix gram) : name_(std::move(name))
     throw InvalidArgumentError(os.str());
   }
   if (!gram.IsSymmetric()) {
-    throw InvalidArgumentError("lattice '" + name_ + "': gram is not symmetric");
+    throw InvalidArgumentError("lattice '" + name_ + "': gram is not symmetric" + AsymmetryDetail(ToDouble(gram)));
   }
   if (!IsPositiveDefinite(gram)) {
-    throw InvalidArgumentError("lattice '" + name_ + "': gram is not positive definite");
+    throw InvalidArgumentError("lattice '" + name_ + "': gram is not positive definite" +
+                               DefinitenessDetail(ToDouble(gram)));
   }
   gram_ = ToDouble(gram);
   exact_gram_ = std::move(gram);
@@ -81,16 +120,17 @@ Lattice::Lattice(std::string name, const Eigen::MatrixXd& gram) : name_(std::mov
       }
   const double scale = gram.cwiseAbs().maxCoeff();
   if ((gram - gram.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale) {
-    throw InvalidArgumentError("lattice '" + name_ + "': gram is not symmetric");
+    throw InvalidArgumentError("lattice '" + name_ + "': gram is not symmetric" + AsymmetryDetail(gram));
   }
-  gram_ = 0.5 * (gram + gram.transpose());
+  gram_ = 0.5 * gram + 0.5 * gram.transpose();  // no overflow near DBL_MAX
   Init();
 }
 
 void Lattice::Init() {
   Eigen::LLT<Eigen::MatrixXd> llt(gram_);
   if (llt.info() != Eigen::Success || (llt.matrixL().toDenseMatrix().diagonal().array() <= 0).any()) {
-    throw InvalidArgumentError("lattice '" + name_ + "': gram is not positive definite");
+    throw InvalidArgumentError("lattice '" + name_ + "': gram is not positive definite" +
+                               DefinitenessDetail(gram_));
   }
   basis_ = llt.matrixU();
   basis_inverse_ = basis_.triangularView<Eigen::Upper>().solve(
@@ -154,6 +194,8 @@ double Thickness(int n, double covering_radius_squared, double det) {
 }
 
 std::optional<double> Lattice::thickness() const {
+  // An upper bound on rho gives an upper bound on Theta: the thickness that
+  // the lattice is certified to achieve, which is what a cover uses.
   if (!covering_radius_ || covering_radius_->certificate == RadiusCertificate::kUnknown ||
       covering_radius_->certificate == RadiusCertificate::kLowerBound) {
     return std::nullopt;

@@ -2,10 +2,13 @@
 #include "spherecover/lattice/lattice_io.h"
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "spherecover/core/error.h"
@@ -15,6 +18,10 @@ namespace {
 
 using nlohmann::json;
 
+// Nebe-Sloane tokens (and file names) are arbitrary bytes: dumping them into
+// a message (or a file) must not throw json::type_error 316 on invalid UTF-8.
+constexpr auto kReplaceInvalidUtf8 = json::error_handler_t::replace;
+std::string Dump(const json& v) { return v.dump(-1, ' ', false, kReplaceInvalidUtf8); }
 
 json RationalOrDouble(const std::optional<Rational>& exact, double value) {
   if (exact) return exact->ToString();
@@ -33,11 +40,11 @@ LatticeFamily FamilyFromString(const std::string& s, const std::string& file) {
 
 RadiusCertificate CertificateFromString(const std::string& s, const std::string& file) {
   for (RadiusCertificate c : {RadiusCertificate::kComputed, RadiusCertificate::kLiterature,
-                              RadiusCertificate::kLowerBound}) {
+                              RadiusCertificate::kLowerBound, RadiusCertificate::kUpperBound}) {
     if (s == ToString(c)) return c;
   }
   throw DataFileError(file, "certificate",
-                      "'" + s + "' is not one of computed, literature, lower_bound");
+                      "'" + s + "' is not one of computed, literature, lower_bound, upper_bound");
 }
 
 const json& Field(const json& j, const char* name, const std::string& file) {
@@ -47,8 +54,29 @@ const json& Field(const json& j, const char* name, const std::string& file) {
 
 std::string StringField(const json& j, const char* name, const std::string& file) {
   const json& v = Field(j, name, file);
-  if (!v.is_string()) throw DataFileError(file, name, "expected a string, got " + v.dump());
+  if (!v.is_string()) throw DataFileError(file, name, "expected a string, got " + Dump(v));
   return v.get<std::string>();
+}
+
+// An optional string field: `fallback` when absent, DataFileError when not a
+// string (json::value() would throw a json::type_error instead).
+std::string OptionalStringField(const json& j, const char* name, const std::string& fallback,
+                                const std::string& file) {
+  return j.contains(name) ? StringField(j, name, file) : fallback;
+}
+
+// Rational::Parse, for text that is a plausible rational: a decimal exponent
+// of more than six digits is refused here, before Parse sees it (Parse sums
+// the exponent into a long and must not be handed one near LONG_MIN).
+std::optional<Rational> ParseRational(const std::string& s) {
+  const auto e = s.find_first_of("eE");
+  if (e != std::string::npos) {
+    std::size_t digits = 0;
+    for (std::size_t i = e + 1; i < s.size(); ++i) {
+      if (std::isdigit(static_cast<unsigned char>(s[i])) && ++digits > 6) return std::nullopt;
+    }
+  }
+  return Rational::Parse(s);
 }
 
 double NumberField(const json& v, const std::string& field, const std::string& file) {
@@ -56,26 +84,34 @@ double NumberField(const json& v, const std::string& field, const std::string& f
   if (v.is_number()) {
     x = v.get<double>();
   } else if (v.is_string()) {
+    const std::string s = v.get<std::string>();
+    std::string why = "not a number: '" + s + "'";
+    std::optional<Rational> q;
     try {
-      x = Rational::Parse(v.get<std::string>()).ToDouble();
+      q = ParseRational(s);
     } catch (const std::exception& e) {
+      why = e.what();
+    }
+    if (q) {
+      x = q->ToDouble();
+    } else {
       // Decimals too long for a 64-bit rational are still valid numbers.
       char* end = nullptr;
-      const std::string s = v.get<std::string>();
       x = std::strtod(s.c_str(), &end);
-      if (end == s.c_str() || *end != '\0') throw DataFileError(file, field, e.what());
+      // The whole token, embedded NULs included ("1\0\0" is not a number).
+      if (end == s.c_str() || end != s.c_str() + s.size()) throw DataFileError(file, field, why);
     }
   } else {
-    throw DataFileError(file, field, "expected a number, got " + v.dump());
+    throw DataFileError(file, field, "expected a number, got " + Dump(v));
   }
-  if (!std::isfinite(x)) throw DataFileError(file, field, "not a finite number: " + v.dump());
+  if (!std::isfinite(x)) throw DataFileError(file, field, "not a finite number: " + Dump(v));
   return x;
 }
 
 std::optional<Rational> ExactField(const json& v) {
   if (!v.is_string()) return std::nullopt;
   try {
-    return Rational::Parse(v.get<std::string>());
+    return ParseRational(v.get<std::string>());
   } catch (const std::exception&) {
     return std::nullopt;
   }
@@ -121,11 +157,43 @@ json SnapCoordinate(double x) {
 Lattice ValidatedLattice(const std::string& name, bool use_exact, const RationalMatrix& rg,
                          const Eigen::MatrixXd& dg, const std::string& file, const char* field) {
   try {
-    return use_exact ? Lattice(name, rg) : Lattice(name, dg);
+    Lattice l = use_exact ? Lattice(name, rg) : Lattice(name, dg);
+    // Finite entries near the ends of the double range can still give an
+    // infinite Gram (the constructor symmetrises as (G + G') / 2) or a
+    // determinant that overflows or underflows; no later computation can
+    // use such a lattice.
+    if (!l.gram().allFinite() || !std::isfinite(l.det()) || !(l.det() > 0)) {
+      std::ostringstream os;
+      os << "entries too large or too small for double precision (det = " << l.det() << ")";
+      throw DataFileError(file, field, os.str());
+    }
+    // A floating Gram passes the constructor's Cholesky test when it is
+    // singular up to rounding (pivots of 1e-16); such a matrix is positive
+    // definite only by accident of rounding, and the same entries written
+    // exactly are rejected. Require the smallest eigenvalue to stand clear
+    // of rounding: lambda_min > 16 n eps lambda_max.
+    if (!use_exact) {
+      const Eigen::VectorXd lambda =
+          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(l.gram(), Eigen::EigenvaluesOnly)
+              .eigenvalues();
+      const double tol =
+          16.0 * l.dim() * std::numeric_limits<double>::epsilon() * lambda.maxCoeff();
+      if (!(lambda.minCoeff() > tol)) {
+        std::ostringstream os;
+        os.precision(3);
+        os << "numerically singular: smallest eigenvalue " << lambda.minCoeff()
+           << " against largest " << lambda.maxCoeff();
+        throw DataFileError(file, field, os.str());
+      }
+    }
+    return l;
   } catch (const InvalidArgumentError& e) {
     const std::string why = e.what();
     const auto colon = why.find(": ");
     throw DataFileError(file, field, colon == std::string::npos ? why : why.substr(colon + 2));
+  } catch (const OverflowError& e) {
+    throw DataFileError(file, field,
+                        std::string("entries too large for exact arithmetic: ") + e.what());
   }
 }
 
@@ -180,14 +248,14 @@ std::string LatticeToJson(const Lattice& l) {
     }
     j["natural_basis"] = m;
   }
-  return j.dump(1) + "\n";
+  return j.dump(1, ' ', false, kReplaceInvalidUtf8) + "\n";
 }
 
 Lattice LatticeFromJson(const std::string& text, const std::string& file) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, out_of_range (number overflow)
     throw DataFileError(file, "", std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) throw DataFileError(file, "", "expected a JSON object");
@@ -199,16 +267,23 @@ Lattice LatticeFromJson(const std::string& text, const std::string& file) {
   const std::string name = StringField(j, "name", file);
   const json& dim_j = Field(j, "dim", file);
   if (!dim_j.is_number_integer() || dim_j.get<long long>() < 1 || dim_j.get<long long>() > 64) {
-    throw DataFileError(file, "dim", "expected an integer from 1 to 64, got " + dim_j.dump());
+    throw DataFileError(file, "dim", "expected an integer from 1 to 64, got " + Dump(dim_j));
   }
   const int n = dim_j.get<int>();
   const json& g = Field(j, "gram", file);
   if (!g.is_array() || static_cast<int>(g.size()) != n) {
-    throw DataFileError(file, "gram", "expected " + std::to_string(n) + " rows for dim " +
-                                          std::to_string(n) + ", got " +
-                                          (g.is_array() ? std::to_string(g.size()) : g.dump()));
+    throw DataFileError(file, "gram",
+                        "expected " + std::to_string(n) + " rows for dim " + std::to_string(n) +
+                            ", got " + (g.is_array() ? std::to_string(g.size()) : Dump(g)));
   }
-  const bool exact = j.value("gram_exact", true);
+  bool exact = true;
+  if (j.contains("gram_exact")) {
+    if (!j.at("gram_exact").is_boolean()) {
+      throw DataFileError(file, "gram_exact",
+                          "expected true or false, got " + Dump(j.at("gram_exact")));
+    }
+    exact = j.at("gram_exact").get<bool>();
+  }
   RationalMatrix rg(n, n);
   Eigen::MatrixXd dg(n, n);
   bool all_rational = true;
@@ -229,8 +304,20 @@ Lattice LatticeFromJson(const std::string& text, const std::string& file) {
     }
   }
   Lattice l = ValidatedLattice(name, exact && all_rational, rg, dg, file, "gram");
-  if (j.contains("aliases")) l.set_aliases(j.at("aliases").get<std::vector<std::string>>());
-  l.set_construction(j.value("construction", std::string()));
+  if (j.contains("aliases")) {
+    const json& a = j.at("aliases");
+    std::vector<std::string> aliases;
+    if (!a.is_array())
+      throw DataFileError(file, "aliases", "expected an array of strings, got " + Dump(a));
+    for (const json& alias : a) {
+      if (!alias.is_string()) {
+        throw DataFileError(file, "aliases", "expected an array of strings, got " + Dump(a));
+      }
+      aliases.push_back(alias.get<std::string>());
+    }
+    l.set_aliases(std::move(aliases));
+  }
+  l.set_construction(OptionalStringField(j, "construction", "", file));
   // Stored values must agree with what the Gram matrix implies.
   if (j.contains("det")) {
     const auto q = ExactField(j.at("det"));
@@ -242,7 +329,8 @@ Lattice LatticeFromJson(const std::string& text, const std::string& file) {
   }
   if (j.contains("min_norm")) {
     const double mn = NumberField(j.at("min_norm"), "min_norm", file);
-    if (!(mn > 0)) throw DataFileError(file, "min_norm", "must be positive, got " + j.at("min_norm").dump());
+    if (!(mn > 0))
+      throw DataFileError(file, "min_norm", "must be positive, got " + Dump(j.at("min_norm")));
     l.set_min_norm(mn, ExactField(j.at("min_norm")));
   }
   if (j.contains("covering_radius_squared")) {
@@ -250,11 +338,11 @@ Lattice LatticeFromJson(const std::string& text, const std::string& file) {
     rho.squared = NumberField(j.at("covering_radius_squared"), "covering_radius_squared", file);
     if (!(rho.squared > 0)) {
       throw DataFileError(file, "covering_radius_squared",
-                          "must be positive, got " + j.at("covering_radius_squared").dump());
+                          "must be positive, got " + Dump(j.at("covering_radius_squared")));
     }
     rho.squared_exact = ExactField(j.at("covering_radius_squared"));
     rho.certificate = CertificateFromString(StringField(j, "certificate", file), file);
-    rho.source = j.value("source", std::string());
+    rho.source = OptionalStringField(j, "source", "", file);
     if (j.contains("deep_hole_coefficients")) {
       const json& d = j.at("deep_hole_coefficients");
       if (!d.is_array() || static_cast<int>(d.size()) != n) {
@@ -277,7 +365,7 @@ Lattice LatticeFromJson(const std::string& text, const std::string& file) {
     if (!implied) {
       throw DataFileError(file, "thickness",
                           "given, but the covering radius is not certified (certificate '" +
-                              j.value("certificate", std::string("none")) + "')");
+                              OptionalStringField(j, "certificate", "none", file) + "')");
     }
     CheckClose(t, *implied, 1e-6, file, "thickness");
   }
@@ -292,7 +380,8 @@ Lattice LatticeFromJson(const std::string& text, const std::string& file) {
       for (int c = 0; c < n; ++c) nb(r, c) = NumberField(m[r][c], "natural_basis", file);
     }
     try {
-      l.set_natural_embedding(FamilyFromString(j.value("family", std::string("generic")), file), nb);
+      l.set_natural_embedding(
+          FamilyFromString(OptionalStringField(j, "family", "generic", file), file), nb);
     } catch (const InvalidArgumentError& e) {
       throw DataFileError(file, "natural_basis", e.what());
     }

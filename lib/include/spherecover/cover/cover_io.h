@@ -1,34 +1,35 @@
 // Copyright 2026 The spherecover Authors.
-// Cover files: a BallCover as JSON, format "spherecover-cover/1".
-//
-//   {
-//     "format": "spherecover-cover/1",
-//     "dim": 2,
-//     "ball_center": [0, 0],
-//     "radius": 0.0275,
-//     "eps": 0.0117,
-//     "norm": "euclidean",            or {"P": [[..], ..]} (dim x dim, SPD)
-//     "method": "lattice:A2*:centered",
-//     "lattice": "A2*",               "" when not lattice-based
-//     "count": 13,
-//     "centers": [[x, y], ...],       count arrays of dim numbers
-//     "certificate": {"kind": "exact", "covered": true, "max_gap": ..,
-//                     "witness": [..], "samples": 0, "seed": 0, "method": ".."},
-//     "provenance": {"command": "spherecover cover ...", "version": "0.1.0",
-//                    "seed": 1}
-//   }
-//
-// Required on input: format, dim, ball_center, radius, eps, centers. The
-// rest is optional, so hand-written files are accepted: norm defaults to
-// "euclidean", method to "file", lattice to "", and a missing certificate
-// is kind "none". When count is present it must equal the number of
-// centres. Numbers are written with round-trip precision.
-//
-// Every validation failure throws DataFileError(file, field, reason), e.g.
-// "cover.json: field 'eps': must be > 0, got -1". Checked: the format
-// version; missing fields; types; NaN or infinite numbers; dim >= 1;
-// radius > 0; eps > 0; ball_center and every centre (and the witness) of
-// length dim; centers non-empty; count; P symmetric positive definite.
+/// \file
+/// Cover files: a BallCover as JSON, format "spherecover-cover/1".
+///
+///   {
+///     "format": "spherecover-cover/1",
+///     "dim": 2,
+///     "ball_center": [0, 0],
+///     "radius": 0.0275,
+///     "eps": 0.0117,
+///     "norm": "euclidean",            or {"P": [[..], ..]} (dim x dim, SPD)
+///     "method": "lattice:A2*:centered",
+///     "lattice": "A2*",               "" when not lattice-based
+///     "count": 13,
+///     "centers": [[x, y], ...],       count arrays of dim numbers
+///     "certificate": {"kind": "exact", "covered": true, "max_gap": ..,
+///                     "witness": [..], "samples": 0, "seed": 0, "method": ".."},
+///     "provenance": {"command": "spherecover cover ...", "version": "0.1.0",
+///                    "seed": 1}
+///   }
+///
+/// Required on input: format, dim, ball_center, radius, eps, centers. The
+/// rest is optional, so hand-written files are accepted: norm defaults to
+/// "euclidean", method to "file", lattice to "", and a missing certificate
+/// is kind "none". When count is present it must equal the number of
+/// centres. Numbers are written with round-trip precision.
+///
+/// Every validation failure throws DataFileError(file, field, reason), e.g.
+/// "cover.json: field 'eps': must be > 0, got -1". Checked: the format
+/// version; missing fields; types; NaN or infinite numbers; dim >= 1;
+/// radius > 0; eps > 0; ball_center and every centre (and the witness) of
+/// length dim; centers non-empty; count; P symmetric positive definite.
 #ifndef SPHERECOVER_COVER_COVER_IO_H_
 #define SPHERECOVER_COVER_COVER_IO_H_
 
@@ -39,31 +40,35 @@
 
 namespace spherecover {
 
+/// The format tag ("format" field) of the cover files this version reads
+/// and writes.
 inline constexpr const char* kCoverFormat = "spherecover-cover/1";
 
-// Where a cover file came from (DESIGN.md section 4 spirit: data files carry
-// their provenance).
+/// Where a cover file came from (DESIGN.md section 4 spirit: data files carry
+/// their provenance).
 struct Provenance {
-  std::string command;  // the command line that produced the file
-  std::string version;  // spherecover version; Version() when empty
-  std::uint64_t seed = 0;
+  std::string command;  ///< the command line that produced the file
+  std::string version;  ///< spherecover version; Version() when empty
+  std::uint64_t seed = 0;  ///< seed of the run that made the cover (0 if none)
 };
 
-// Pretty-printed JSON ending in a newline. Deterministic.
+/// Pretty-printed JSON ending in a newline. Deterministic.
 std::string CoverToJson(const BallCover& cover, const Provenance& provenance);
 
-// Parses and validates. `file` is used only in error messages. If
-// `provenance` is non-null it receives the file's provenance (empty fields
-// when absent).
+/// Parses and validates. `file` is used only in error messages. If
+/// `provenance` is non-null it receives the file's provenance (empty fields
+/// when absent).
+///@{
 BallCover CoverFromJson(const std::string& text, const std::string& file);
 BallCover CoverFromJson(const std::string& text, const std::string& file,
                         Provenance* provenance);
+///@}
 
-// Reads and validates a cover file; DataFileError (field "") when the file
-// cannot be opened or is not JSON.
+/// Reads and validates a cover file; DataFileError (field "") when the file
+/// cannot be opened or is not JSON.
 BallCover ReadCoverFile(const std::string& path, Provenance* provenance = nullptr);
 
-// Writes CoverToJson to path; DataFileError when the file cannot be written.
+/// Writes CoverToJson to path; DataFileError when the file cannot be written.
 void WriteCoverFile(const std::string& path, const BallCover& cover,
                     const Provenance& provenance);
 

@@ -1,68 +1,69 @@
 // Copyright 2026 The spherecover Authors.
-// Lattice ball covers: scale a lattice, place it, clip it to the ball.
-//
-// The construction of the paper's Sec. III-B (Fig. 2 and the example of
-// Sec. V, Fig. 4): a lattice L of covering radius rho is scaled by eps / rho,
-// so that every point of R^n lies within eps of a lattice point, and then
-// clipped to the ball B(c, R): a lattice point p is kept iff its Voronoi cell
-// V(p) = p + V(0) meets the OPEN ball, i.e. dist(c, V(p)) < R.
-//
-// Why the open ball is enough (and is the tight rule). Let x be any point of
-// the closed ball. The finitely many cells containing x cover a
-// neighbourhood U of x; U meets the interior of the ball in a non-empty open
-// set, which the cell boundaries (measure zero) cannot fill, so the interior
-// of one of those cells V(q) meets int B, and q is kept. Then
-// |x - q| <= rho(scaled) = eps. Cells that touch the ball only on its
-// boundary sphere (the six outer cells of the paper's Fig. 2, tangent at deep
-// holes when R = 2 eps) are therefore redundant and dropped, giving N = 7.
-//
-// The clip test (DESIGN.md section 3 "cover": conservative and tight):
-//   1. candidates: the lattice points with |p - c| <= R + eps (Fincke-Pohst
-//      style enumeration around c in the lattice's triangular basis, with a
-//      relative widening of 1e-9 so that rounding never loses one);
-//   2. quick accept when |p - c| - r_in < R (r_in = half the minimal
-//      distance: B(p, r_in) is inside V(p));
-//   3. otherwise p is dropped only if a separating hyperplane PROVES
-//      dist(c, V(p)) >= R: the projection of c onto V(p) is computed as a
-//      least-distance problem (Lawson & Hanson, "Solving Least Squares
-//      Problems", 1974, ch. 23, LDP via NNLS) whose multipliers lambda >= 0
-//      aggregate the cell's inequalities a_v.x <= |a_v|^2 / 2 into one valid
-//      inequality; its distance from c is a rigorous lower bound whatever the
-//      solver's accuracy, and p is dropped only when that bound exceeds
-//      R (1 + 1e-11) (a margin far above the rounding of the bound);
-//   4. in the narrow band where the bound and the projection both lie
-//      within 1e-9 R of R (exact tangency), the decision is made in exact
-//      GMP rational arithmetic when the data are exact (rational Gram
-//      matrix, exact rho^2; R, eps and the offset are taken as the exact
-//      rationals their doubles denote): the active set of the numerical
-//      projection is re-solved exactly, its KKT conditions are verified, and
-//      dist^2 is compared with R^2 exactly. When anything is not exact or the
-//      verification fails, p is kept.
-// The cell V(0) is cut out by the Voronoi-relevant vectors
-// (VoronoiRelevantVectors) for n <= 12, so step 3 is the exact distance. For
-// n > 12, relevant vectors are out of reach; the test then uses the
-// halfspaces of the shortest vectors (at most 4096 pairs): V(0) lies in each
-// {x : x.v <= |v|^2/2} for ANY lattice vector v, so the polytope they cut is
-// a superset of V(0), the distance to it is a lower bound on dist(c, V(p)),
-// and dropping on it is still conservative (and much tighter than R + eps,
-// though not exact). The bound max(that, |p - c| - eps) is used.
-//
-// Placement. kCentered puts a lattice point at c (paper Fig. 2). kOptimized
-// searches the offset of the lattice (in coefficient space, over the
-// fundamental cell [0,1)^n) for the smallest N: the centred and deep-hole
-// offsets plus random starts (std::mt19937_64 seeded with options.seed),
-// each followed by a pattern search with halving steps. Rotations are not
-// searched: the ball is invariant under rotations about c, and every rigid
-// motion is a rotation about c followed by a translation, so the count N
-// depends on the offset alone (in every dimension). For an ellipsoid the
-// search is done after the reduction below, where the same holds.
-//
-// Ellipsoids. For P != empty the set is {x : (x-c)' P (x-c) <= R^2} and the
-// distance |x|_P. With P = L L' (Cholesky), y = L'(x - c) maps the set onto
-// the Euclidean ball B(0, R) and |.|_P onto |.|; the cover is built there and
-// its centres are mapped back by x = c + L'^{-1} y.
-//
-// Thread safety: the functions are reentrant; they read the lattice only.
+/// \file
+/// Lattice ball covers: scale a lattice, place it, clip it to the ball.
+///
+/// The construction of the paper's Sec. III-B (Fig. 2 and the example of
+/// Sec. V, Fig. 4): a lattice L of covering radius rho is scaled by eps / rho,
+/// so that every point of R^n lies within eps of a lattice point, and then
+/// clipped to the ball B(c, R): a lattice point p is kept iff its Voronoi cell
+/// V(p) = p + V(0) meets the OPEN ball, i.e. dist(c, V(p)) < R.
+///
+/// Why the open ball is enough (and is the tight rule). Let x be any point of
+/// the closed ball. The finitely many cells containing x cover a
+/// neighbourhood U of x; U meets the interior of the ball in a non-empty open
+/// set, which the cell boundaries (measure zero) cannot fill, so the interior
+/// of one of those cells V(q) meets int B, and q is kept. Then
+/// |x - q| <= rho(scaled) = eps. Cells that touch the ball only on its
+/// boundary sphere (the six outer cells of the paper's Fig. 2, tangent at deep
+/// holes when R = 2 eps) are therefore redundant and dropped, giving N = 7.
+///
+/// The clip test (DESIGN.md section 3 "cover": conservative and tight):
+///   1. candidates: the lattice points with |p - c| <= R + eps (Fincke-Pohst
+///      style enumeration around c in the lattice's triangular basis, with a
+///      relative widening of 1e-9 so that rounding never loses one);
+///   2. quick accept when |p - c| - r_in < R (r_in = half the minimal
+///      distance: B(p, r_in) is inside V(p));
+///   3. otherwise p is dropped only if a separating hyperplane PROVES
+///      dist(c, V(p)) >= R: the projection of c onto V(p) is computed as a
+///      least-distance problem (Lawson & Hanson, "Solving Least Squares
+///      Problems", 1974, ch. 23, LDP via NNLS) whose multipliers lambda >= 0
+///      aggregate the cell's inequalities a_v.x <= |a_v|^2 / 2 into one valid
+///      inequality; its distance from c is a rigorous lower bound whatever the
+///      solver's accuracy, and p is dropped only when that bound exceeds
+///      R (1 + 1e-11) (a margin far above the rounding of the bound);
+///   4. in the narrow band where the bound and the projection both lie
+///      within 1e-9 R of R (exact tangency), the decision is made in exact
+///      GMP rational arithmetic when the data are exact (rational Gram
+///      matrix, exact rho^2; R, eps and the offset are taken as the exact
+///      rationals their doubles denote): the active set of the numerical
+///      projection is re-solved exactly, its KKT conditions are verified, and
+///      dist^2 is compared with R^2 exactly. When anything is not exact or the
+///      verification fails, p is kept.
+/// The cell V(0) is cut out by the Voronoi-relevant vectors
+/// (VoronoiRelevantVectors) for n <= 12, so step 3 is the exact distance. For
+/// n > 12, relevant vectors are out of reach; the test then uses the
+/// halfspaces of the shortest vectors (at most 4096 pairs): V(0) lies in each
+/// {x : x.v <= |v|^2/2} for ANY lattice vector v, so the polytope they cut is
+/// a superset of V(0), the distance to it is a lower bound on dist(c, V(p)),
+/// and dropping on it is still conservative (and much tighter than R + eps,
+/// though not exact). The bound max(that, |p - c| - eps) is used.
+///
+/// Placement. kCentered puts a lattice point at c (paper Fig. 2). kOptimized
+/// searches the offset of the lattice (in coefficient space, over the
+/// fundamental cell [0,1)^n) for the smallest N: the centred and deep-hole
+/// offsets plus random starts (std::mt19937_64 seeded with options.seed),
+/// each followed by a pattern search with halving steps. Rotations are not
+/// searched: the ball is invariant under rotations about c, and every rigid
+/// motion is a rotation about c followed by a translation, so the count N
+/// depends on the offset alone (in every dimension). For an ellipsoid the
+/// search is done after the reduction below, where the same holds.
+///
+/// Ellipsoids. For P != empty the set is {x : (x-c)' P (x-c) <= R^2} and the
+/// distance |x|_P. With P = L L' (Cholesky), y = L'(x - c) maps the set onto
+/// the Euclidean ball B(0, R) and |.|_P onto |.|; the cover is built there and
+/// its centres are mapped back by x = c + L'^{-1} y.
+///
+/// Thread safety: the functions are reentrant; they read the lattice only.
 #ifndef SPHERECOVER_COVER_LATTICE_COVER_H_
 #define SPHERECOVER_COVER_LATTICE_COVER_H_
 
@@ -74,60 +75,66 @@
 
 namespace spherecover {
 
+/// Placement, budget and seed of MakeLatticeCover and CountLatticeCover.
 struct LatticeCoverOptions {
+  /// Where the lattice sits relative to the ball's centre.
   enum class Placement {
-    kCentered,   // a lattice point at the centre (paper Fig. 2)
-    kOptimized,  // the offset minimising N (see the file comment)
+    kCentered,   ///< a lattice point at the centre (paper Fig. 2)
+    kOptimized,  ///< the offset minimising N (see the file comment)
   };
-  Placement placement = Placement::kCentered;
-  // Budget of candidate lattice points (those within R + eps of the centre)
-  // per clip. 5e6 candidates of dimension <= 24 take ~1 GB at most and a few
-  // seconds; beyond it MakeLatticeCover throws and CountLatticeCover
-  // estimates. Must be >= 1.
+  Placement placement = Placement::kCentered;  ///< paper Fig. 2 by default
+  /// Budget of candidate lattice points (those within R + eps of the centre)
+  /// per clip. 5e6 candidates of dimension <= 24 take ~1 GB at most and a few
+  /// seconds; beyond it MakeLatticeCover throws and CountLatticeCover
+  /// estimates. Must be >= 1.
   std::int64_t max_points = 5'000'000;
-  // Random starts of the offset search (kOptimized), in addition to the
-  // centred and deep-hole offsets. 24 starts find the best offset of the
-  // paper's example in a few milliseconds; each start costs about
-  // 4 n log2(64) clips. Must be >= 0.
+  /// Random starts of the offset search (kOptimized), in addition to the
+  /// centred and deep-hole offsets. 24 starts find the best offset of the
+  /// paper's example in a few milliseconds; each start costs about
+  /// 4 n log2(64) clips. Must be >= 0.
   int optimization_starts = 24;
-  // Seed of the offset search; results are identical for a seed.
+  /// Seed of the offset search; results are identical for a seed.
   std::uint64_t seed = 1;
-  // False, with *why naming the field, value and rule, if a field is out of
-  // range.
+  /// False, with *why naming the field, value and rule, if a field is out of
+  /// range.
   bool IsValid(std::string* why) const;
 };
+/// "centered" or "optimized" (as in method strings); "?" if invalid.
 const char* ToString(LatticeCoverOptions::Placement placement);
 
-// The lattice cover of ball (Euclidean or ellipsoidal) at radius eps.
-// centers are the kept lattice points; certificate is kLattice with
-// covered = true, max_gap = eps (the covering radius of the scaled lattice),
-// witness a deep hole of the scaled lattice inside the ball (else the
-// centre), and a method line naming lattice, placement and clip rule.
-// method is "lattice:<name>:<placement>", lattice the lattice's name.
-// Throws InvalidArgumentError (naming the argument and value) if eps is not
-// finite and > 0, the ball is invalid (Ball::Validate), the dimensions
-// differ, the lattice has no certified covering radius (kComputed or
-// kLiterature; a kLowerBound entry is refused), the options are invalid, or
-// the candidates exceed options.max_points (the message gives the estimated
-// count; use CountLatticeCover).
+/// The lattice cover of ball (Euclidean or ellipsoidal) at radius eps.
+/// centers are the kept lattice points; certificate is kLattice with
+/// covered = true, max_gap = eps (the covering radius of the scaled lattice),
+/// witness a deep hole of the scaled lattice inside the ball (else the
+/// centre), and a method line naming lattice, placement and clip rule.
+/// method is "lattice:<name>:<placement>", lattice the lattice's name.
+/// Throws InvalidArgumentError (naming the argument and value) if eps is not
+/// finite and > 0, the ball is invalid (Ball::Validate), the dimensions
+/// differ, the lattice has no certified covering radius (kComputed,
+/// kLiterature, or a proven kUpperBound, which is then what is scaled to
+/// eps, so the true covering radius is at most eps; a kLowerBound entry is
+/// refused), the options are invalid, or
+/// the candidates exceed options.max_points (the message gives the estimated
+/// count; use CountLatticeCover).
 BallCover MakeLatticeCover(const Ball& ball, double eps, const Lattice& lattice,
                            const LatticeCoverOptions& options = {});
 
+/// The result of CountLatticeCover.
 struct LatticeCoverCount {
-  std::int64_t count = 0;
-  // True when count is the exact number of centres MakeLatticeCover gives
-  // (same placement and seed); false for an estimate.
+  std::int64_t count = 0;  ///< number of centres N (exact or estimated)
+  /// True when count is the exact number of centres MakeLatticeCover gives
+  /// (same placement and seed); false for an estimate.
   bool exact = false;
-  // "enumeration: <candidates> candidates" or "estimate: ..." with the rule.
+  /// "enumeration: <candidates> candidates" or "estimate: ..." with the rule.
   std::string method;
 };
 
-// The number of centres of MakeLatticeCover without listing them: exact by
-// enumeration when the candidates fit options.max_points, otherwise an
-// estimate vol(B(R + t)) / vol(cell) with t = (r_in + eps) / 2 the mean of
-// the cell's in- and circumradius (exact = false; for kOptimized the
-// estimate ignores the placement). Same argument checks as MakeLatticeCover
-// except the budget.
+/// The number of centres of MakeLatticeCover without listing them: exact by
+/// enumeration when the candidates fit options.max_points, otherwise an
+/// estimate vol(B(R + t)) / vol(cell) with t = (r_in + eps) / 2 the mean of
+/// the cell's in- and circumradius (exact = false; for kOptimized the
+/// estimate ignores the placement). Same argument checks as MakeLatticeCover
+/// except the budget.
 LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice& lattice,
                                     const LatticeCoverOptions& options = {});
 

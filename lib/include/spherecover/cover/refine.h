@@ -1,45 +1,46 @@
 // Copyright 2026 The spherecover Authors.
-// Non-lattice cover refinement (DESIGN.md section 3 "cover", Refinement).
-//
-// Two problems:
-//
-//  - MinimalCoveringRadius: the classical one (Zahn 1962; Nurmela &
-//    Ostergard 2000 for disks): the smallest r_N such that N equal balls of
-//    radius r_N cover the unit ball, i.e. the minimum over centres x_1..x_N
-//    of the largest gap g(x) = max_{|y| <= 1} min_i |y - x_i|.
-//  - FewerBalls: a cover of B(c, R) at radius eps with fewer centres than
-//    the best lattice cover (paper Sec. V: 12 optimised lattice centres,
-//    the refined cover reaches the disk-covering minimum).
-//
-// Algorithm (2-D, the exact path). Multi-start from seeded random
-// configurations. Each start runs the Chebyshev-centre iteration: every
-// centre moves to the centre of the minimal enclosing circle (Welzl 1991) of
-// its Voronoi cell clipped to the disk (the cell is cut out by the N - 1
-// bisector half-planes; O(N^2) per sweep). This reaches the neighbourhood of
-// a local minimax configuration. It is then polished with Ceres (dense QR):
-// the critical points of g for the current Voronoi structure (Voronoi
-// vertices inside the disk = circumcentres of three centres; points of the
-// unit circle equidistant from two neighbouring centres; a centre's antipode
-// on the circle when it lies in its own cell) are smooth functions d_k(x)
-// of the centres, and the epigraph problem min r s.t. d_k(x) <= r is solved
-// by an exterior penalty, residuals w r and mu max(0, d_k(x) - r), with mu
-// raised over a few rounds and the structure recomputed between rounds.
-// Problems with more than 200 parameters use sparse normal Cholesky
-// (SuiteSparse) instead of dense QR.
-//
-// Other dimensions (3-D and n >= 4): the same multi-start with a discretised
-// minimax (sample points of the ball assigned to their nearest centre,
-// residuals max(0, |p - x_i| - r)), solved with Ceres. This is a heuristic
-// with no claim of reaching published values.
-//
-// Certification: the returned radius is ALWAYS the certified largest gap of
-// the returned centres: CertifyExact in 2-D and 3-D (kExact), and
-// CertifyEmpirical for n >= 4 (kEmpirical, a lower bound on the true gap;
-// the summary says so). So a 2-D/3-D cover is genuinely valid at `radius`.
-//
-// Determinism: results depend only on the arguments and options.seed
-// (std::mt19937_64, own uniform mapping); no threads are used.
-// Thread safety: the functions are reentrant.
+/// \file
+/// Non-lattice cover refinement (DESIGN.md section 3 "cover", Refinement).
+///
+/// Two problems:
+///
+///  - MinimalCoveringRadius: the classical one (Zahn 1962; Nurmela &
+///    Ostergard 2000 for disks): the smallest r_N such that N equal balls of
+///    radius r_N cover the unit ball, i.e. the minimum over centres x_1..x_N
+///    of the largest gap g(x) = max_{|y| <= 1} min_i |y - x_i|.
+///  - FewerBalls: a cover of B(c, R) at radius eps with fewer centres than
+///    the best lattice cover (paper Sec. V: 12 optimised lattice centres,
+///    the refined cover reaches the disk-covering minimum).
+///
+/// Algorithm (2-D, the exact path). Multi-start from seeded random
+/// configurations. Each start runs the Chebyshev-centre iteration: every
+/// centre moves to the centre of the minimal enclosing circle (Welzl 1991) of
+/// its Voronoi cell clipped to the disk (the cell is cut out by the N - 1
+/// bisector half-planes; O(N^2) per sweep). This reaches the neighbourhood of
+/// a local minimax configuration. It is then polished with Ceres (dense QR):
+/// the critical points of g for the current Voronoi structure (Voronoi
+/// vertices inside the disk = circumcentres of three centres; points of the
+/// unit circle equidistant from two neighbouring centres; a centre's antipode
+/// on the circle when it lies in its own cell) are smooth functions d_k(x)
+/// of the centres, and the epigraph problem min r s.t. d_k(x) <= r is solved
+/// by an exterior penalty, residuals w r and mu max(0, d_k(x) - r), with mu
+/// raised over a few rounds and the structure recomputed between rounds.
+/// Problems with more than 200 parameters use sparse normal Cholesky
+/// (SuiteSparse) instead of dense QR.
+///
+/// Other dimensions (3-D and n >= 4): the same multi-start with a discretised
+/// minimax (sample points of the ball assigned to their nearest centre,
+/// residuals max(0, |p - x_i| - r)), solved with Ceres. This is a heuristic
+/// with no claim of reaching published values.
+///
+/// Certification: the returned radius is ALWAYS the certified largest gap of
+/// the returned centres: CertifyExact in 2-D and 3-D (kExact), and
+/// CertifyEmpirical for n >= 4 (kEmpirical, a lower bound on the true gap;
+/// the summary says so). So a 2-D/3-D cover is genuinely valid at `radius`.
+///
+/// Determinism: results depend only on the arguments and options.seed
+/// (std::mt19937_64, own uniform mapping); no threads are used.
+/// Thread safety: the functions are reentrant.
 #ifndef SPHERECOVER_COVER_REFINE_H_
 #define SPHERECOVER_COVER_REFINE_H_
 
@@ -51,62 +52,66 @@
 
 namespace spherecover {
 
+/// Effort and seed of MinimalCoveringRadius and FewerBalls.
 struct RefineOptions {
-  // Starts of MinimalCoveringRadius (half random, half ring-shaped) and of
-  // FewerBalls' fresh multi-starts. The disk records for N <= 9 are found
-  // from 40 starts, but N = 10 (9 disks around a central one) needed ~120
-  // with seed 1 in our tests; 120 costs ~2 s for N = 12 (Release, one
-  // core). Must be >= 1.
+  /// Starts of MinimalCoveringRadius (half random, half ring-shaped) and of
+  /// FewerBalls' fresh multi-starts. The disk records for N <= 9 are found
+  /// from 40 starts, but N = 10 (9 disks around a central one) needed ~120
+  /// with seed 1 in our tests; 120 costs ~2 s for N = 12 (Release, one
+  /// core). Must be >= 1.
   int starts = 120;
-  // Sweeps of the Chebyshev-centre iteration per start. It converges
-  // linearly; 300 sweeps bring the gap within ~1e-4 of the local optimum,
-  // which the Ceres polish then closes. Must be >= 1.
+  /// Sweeps of the Chebyshev-centre iteration per start. It converges
+  /// linearly; 300 sweeps bring the gap within ~1e-4 of the local optimum,
+  /// which the Ceres polish then closes. Must be >= 1.
   int max_iterations = 300;
-  // Seed of std::mt19937_64; the same seed gives the same result.
+  /// Seed of std::mt19937_64; the same seed gives the same result.
   std::uint64_t seed = 1;
-  // False, with *why naming the field, value and rule, if a field is out of
-  // range.
+  /// False, with *why naming the field, value and rule, if a field is out of
+  /// range.
   bool IsValid(std::string* why) const;
 };
 
+/// The result of MinimalCoveringRadius and FewerBalls (STYLE.md 4).
 struct RefineSummary {
+  /// Why the refinement stopped.
   enum class Termination {
-    kConverged,  // the best start was polished to a local optimum
-    kNoImprovement,  // FewerBalls: no centre could be removed; the lattice
-                     // cover is returned
-    kReachedBudget,  // starts exhausted without a converged polish
+    kConverged,  ///< the best start was polished to a local optimum
+    kNoImprovement,  ///< FewerBalls: no centre could be removed; the lattice
+                     ///< cover is returned
+    kReachedBudget,  ///< starts exhausted without a converged polish
   };
-  Termination termination = Termination::kReachedBudget;
-  // The best cover. For MinimalCoveringRadius the ball is B(0, 1) and eps is
-  // `radius`; for FewerBalls the ball and eps of the call.
+  Termination termination = Termination::kReachedBudget;  ///< see Termination
+  /// The best cover. For MinimalCoveringRadius the ball is B(0, 1) and eps is
+  /// `radius`; for FewerBalls the ball and eps of the call.
   BallCover cover;
-  // The certified largest gap of cover.centers over cover.ball
-  // (cover.certificate.max_gap).
+  /// The certified largest gap of cover.centers over cover.ball
+  /// (cover.certificate.max_gap).
   double radius = 0.0;
-  int starts_run = 0;
-  // FewerBalls: centres of the optimised lattice cover it started from.
+  int starts_run = 0;  ///< starts actually run, over all removal attempts
+  /// FewerBalls: centres of the optimised lattice cover it started from.
   int initial_count = 0;
-  double seconds = 0.0;
-  std::string message;
-  // "refine: N = 9, radius = 0.414214 (exact), 40 starts, 0.3 s".
+  double seconds = 0.0;  ///< wall-clock time of the call
+  std::string message;   ///< BriefReport of the final cover's certificate
+  /// "refine: N = 9, radius = 0.414214 (exact), 40 starts, 0.3 s".
   std::string BriefReport() const;
 };
+/// "converged", "no-improvement" or "reached-budget"; "?" if invalid.
 const char* ToString(RefineSummary::Termination termination);
 
-// Smallest radius found for `count` equal balls covering the unit ball of
-// dimension `dim`. Throws InvalidArgumentError if dim < 1, count < 1 or the
-// options are invalid. dim = 1 is solved in closed form (r = 1 / count).
+/// Smallest radius found for `count` equal balls covering the unit ball of
+/// dimension `dim`. Throws InvalidArgumentError if dim < 1, count < 1 or the
+/// options are invalid. dim = 1 is solved in closed form (r = 1 / count).
 RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& options = {});
 
-// A cover of `ball` (Euclidean only) at radius eps with as few centres as
-// the refinement finds: starting from MakeLatticeCover(kOptimized), it
-// repeatedly removes one centre and re-optimises the remaining ones (warm
-// start, then fresh multi-starts) while the certified gap stays <= eps.
-// The returned cover has certificate.covered = true and
-// certificate.max_gap = radius <= eps (kExact in 2-D/3-D, kEmpirical above).
-// Throws InvalidArgumentError for an invalid ball, a non-Euclidean ball
-// (P non-empty), eps not finite and > 0, a lattice of another dimension,
-// or invalid options.
+/// A cover of `ball` (Euclidean only) at radius eps with as few centres as
+/// the refinement finds: starting from MakeLatticeCover(kOptimized), it
+/// repeatedly removes one centre and re-optimises the remaining ones (warm
+/// start, then fresh multi-starts) while the certified gap stays <= eps.
+/// The returned cover has certificate.covered = true and
+/// certificate.max_gap = radius <= eps (kExact in 2-D/3-D, kEmpirical above).
+/// Throws InvalidArgumentError for an invalid ball, a non-Euclidean ball
+/// (P non-empty), eps not finite and > 0, a lattice of another dimension,
+/// or invalid options.
 RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
                          const RefineOptions& options = {});
 

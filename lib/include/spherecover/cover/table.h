@@ -1,81 +1,82 @@
 // Copyright 2026 The spherecover Authors.
-// Covering tables (DESIGN.md section 3 "cover", Tables): for a dimension n
-// and a ratio R/eps, how many balls of radius eps cover a ball of radius R.
-//
-// One row holds
-//  - n_centered: the lattice cover of best_covering(n) with a lattice point
-//    at the centre (paper Fig. 2), counted by CountLatticeCover;
-//  - n_optimized: the same lattice with the offset search of
-//    LatticeCoverOptions::Placement::kOptimized;
-//  - n_refined: FewerBalls (refine.h), where feasible: n <= 3, where the
-//    refined cover is certified exactly, and a small optimised count (when
-//    the optimised count already equals lower_bound it is optimal and is
-//    taken as the refined count, as always in 1-D);
-//  - volume_bound = (R/eps)^n and lower_bound = ceil(volume_bound): a
-//    RIGOROUS lower bound on the number of balls of ANY cover, since N balls
-//    of radius eps cover a ball of radius R only if N V_n eps^n >= V_n R^n;
-//  - cfr_bound = tau_n (R/eps)^n: the paper's bound (9), N >= tau_2
-//    (R/eps)^2, generalised to n dimensions with the Coxeter-Few-Rogers
-//    thickness tau_n. It is the density bound for coverings of the whole
-//    space applied to one ball, as the paper does: a HEURISTIC for large
-//    R/eps, NOT a lower bound for a finite ratio (at R/eps = 1 one ball
-//    suffices, while tau_n > 1 for n >= 2). It is never called lower_bound.
-//
-// The Coxeter-Few-Rogers bound (H. S. M. Coxeter, L. Few, C. A. Rogers,
-// "Covering space with equal spheres", Mathematika 6 (1959) 147-157; Conway
-// & Sloane, SPLAG, ch. 2 sec. 1.3): every covering of R^n by equal balls has
-// thickness >= tau_n, where tau_n is the ratio of the sum of the volumes of
-// the intersections of a regular n-simplex with the n + 1 balls centred at
-// its vertices whose radius is the simplex's circumradius, to the volume of
-// the simplex. tau_n ~ n / (e sqrt(e)) (SPLAG ch. 2 sec. 1.3).
-//
-// How tau_n is computed here. The circumradius R_c of the regular simplex
-// with unit edges is sqrt(n / (2(n + 1))) and its height R_c (1 + 1/n)
-// exceeds R_c, so each ball meets the simplex exactly in the cone of the
-// simplex at that vertex: the intersection has volume omega_n V_n R_c^n,
-// where omega_n is the vertex's solid angle as a fraction of the whole
-// sphere. Hence
-//   tau_n = (n + 1) omega_n V_n R_c^n / vol(simplex),
-//   vol(simplex) = sqrt(n + 1) / (n! 2^(n/2)).
-// omega_n is the normalised volume of the regular spherical (n-1)-simplex
-// with dihedral angles arccos(1/n) (the vertex figure), computed from
-// Schlaefli's differential formula for spherical simplices, d vol_k =
-// 1/(k-1) sum over the codimension-2 faces F of vol_{k-2}(F) d(angle at F).
-// For the regular spherical k-simplex S_k(a) of dihedral angle a, all
-// k (k+1)/2 such faces are regular (k-2)-simplices of dihedral angle b with
-// sec b = sec a - 2 (project the facet normals, of mutual inner product
-// -cos a, off two of them), so
-//   dS_k/da = (k (k + 1) / 2) / (k - 1) * S_{k-2}(b(a)),
-// with S_k = 0 at the degenerate angle a = arccos(1/k) (the normals become
-// dependent and the simplex flat), S_1(a) = a and S_2(a) = 3a - pi (Girard).
-// This is the recursion behind Rogers' and Schlaefli's function in SPLAG
-// ch. 1. Each level is integrated by Gauss-Legendre quadrature in
-// t (a = a0 + (a - a0) t^2, which removes the half-integer power at the
-// degenerate end) and the lower level is interpolated in Chebyshev
-// polynomials of sqrt(a - a0). Integrating from the degenerate end keeps
-// every term positive, so there is no cancellation: the result is good to
-// about 1e-12 relatively for every n <= 32, the range accepted. The same omega_n gives Rogers'
-// packing bound sigma_n = (n + 1) omega_n V_n 2^-n / vol(simplex), which
-// SPLAG tabulates (Table 1.2), and tau_n = (2n / (n + 1))^(n/2) sigma_n
-// (the balls' radii differ by that factor: circumradius against half an
-// edge; SPLAG ch. 2 sec. 1.3); the tests check both against published
-// values.
-//
-// Counting costs (see CoveringTableOptions::work_budget): a clip enumerates
-// about Theta (R/eps + 1)^n candidates (Theta the lattice thickness), each
-// tested against the cell's facets, and the offset search repeats the clip
-// some 40 n times per start. Beyond the budget a centred count is the
-// volume estimate of CountLatticeCover (exact = false, says so) and an
-// optimised or refined count is not computed (kNotComputed, with the
-// reason). Above 12 dimensions the clip is conservative (lattice_cover.h):
-// exact counts there are those of valid but larger covers, and say so.
-// Where both are known the estimate is 0.45-1.43 times the exact count
-// (mostly low from n = 7 on): an order of magnitude, not a count.
-//
-// Determinism: a row depends only on (dim, ratio, options) -- never on
-// timing or threads -- except the `seconds` fields.
-// Thread safety: ComputeCoveringTableRow is reentrant; rows may be computed
-// concurrently from many threads.
+/// \file
+/// Covering tables (DESIGN.md section 3 "cover", Tables): for a dimension n
+/// and a ratio R/eps, how many balls of radius eps cover a ball of radius R.
+///
+/// One row holds
+///  - n_centered: the lattice cover of best_covering(n) with a lattice point
+///    at the centre (paper Fig. 2), counted by CountLatticeCover;
+///  - n_optimized: the same lattice with the offset search of
+///    LatticeCoverOptions::Placement::kOptimized;
+///  - n_refined: FewerBalls (refine.h), where feasible: n <= 3, where the
+///    refined cover is certified exactly, and a small optimised count (when
+///    the optimised count already equals lower_bound it is optimal and is
+///    taken as the refined count, as always in 1-D);
+///  - volume_bound = (R/eps)^n and lower_bound = ceil(volume_bound): a
+///    RIGOROUS lower bound on the number of balls of ANY cover, since N balls
+///    of radius eps cover a ball of radius R only if N V_n eps^n >= V_n R^n;
+///  - cfr_bound = tau_n (R/eps)^n: the paper's bound (9), N >= tau_2
+///    (R/eps)^2, generalised to n dimensions with the Coxeter-Few-Rogers
+///    thickness tau_n. It is the density bound for coverings of the whole
+///    space applied to one ball, as the paper does: a HEURISTIC for large
+///    R/eps, NOT a lower bound for a finite ratio (at R/eps = 1 one ball
+///    suffices, while tau_n > 1 for n >= 2). It is never called lower_bound.
+///
+/// The Coxeter-Few-Rogers bound (H. S. M. Coxeter, L. Few, C. A. Rogers,
+/// "Covering space with equal spheres", Mathematika 6 (1959) 147-157; Conway
+/// & Sloane, SPLAG, ch. 2 sec. 1.3): every covering of R^n by equal balls has
+/// thickness >= tau_n, where tau_n is the ratio of the sum of the volumes of
+/// the intersections of a regular n-simplex with the n + 1 balls centred at
+/// its vertices whose radius is the simplex's circumradius, to the volume of
+/// the simplex. tau_n ~ n / (e sqrt(e)) (SPLAG ch. 2 sec. 1.3).
+///
+/// How tau_n is computed here. The circumradius R_c of the regular simplex
+/// with unit edges is sqrt(n / (2(n + 1))) and its height R_c (1 + 1/n)
+/// exceeds R_c, so each ball meets the simplex exactly in the cone of the
+/// simplex at that vertex: the intersection has volume omega_n V_n R_c^n,
+/// where omega_n is the vertex's solid angle as a fraction of the whole
+/// sphere. Hence
+///   tau_n = (n + 1) omega_n V_n R_c^n / vol(simplex),
+///   vol(simplex) = sqrt(n + 1) / (n! 2^(n/2)).
+/// omega_n is the normalised volume of the regular spherical (n-1)-simplex
+/// with dihedral angles arccos(1/n) (the vertex figure), computed from
+/// Schlaefli's differential formula for spherical simplices, d vol_k =
+/// 1/(k-1) sum over the codimension-2 faces F of vol_{k-2}(F) d(angle at F).
+/// For the regular spherical k-simplex S_k(a) of dihedral angle a, all
+/// k (k+1)/2 such faces are regular (k-2)-simplices of dihedral angle b with
+/// sec b = sec a - 2 (project the facet normals, of mutual inner product
+/// -cos a, off two of them), so
+///   dS_k/da = (k (k + 1) / 2) / (k - 1) * S_{k-2}(b(a)),
+/// with S_k = 0 at the degenerate angle a = arccos(1/k) (the normals become
+/// dependent and the simplex flat), S_1(a) = a and S_2(a) = 3a - pi (Girard).
+/// This is the recursion behind Rogers' and Schlaefli's function in SPLAG
+/// ch. 1. Each level is integrated by Gauss-Legendre quadrature in
+/// t (a = a0 + (a - a0) t^2, which removes the half-integer power at the
+/// degenerate end) and the lower level is interpolated in Chebyshev
+/// polynomials of sqrt(a - a0). Integrating from the degenerate end keeps
+/// every term positive, so there is no cancellation: the result is good to
+/// about 1e-12 relatively for every n <= 32, the range accepted. The same omega_n gives Rogers'
+/// packing bound sigma_n = (n + 1) omega_n V_n 2^-n / vol(simplex), which
+/// SPLAG tabulates (Table 1.2), and tau_n = (2n / (n + 1))^(n/2) sigma_n
+/// (the balls' radii differ by that factor: circumradius against half an
+/// edge; SPLAG ch. 2 sec. 1.3); the tests check both against published
+/// values.
+///
+/// Counting costs (see CoveringTableOptions::work_budget): a clip enumerates
+/// about Theta (R/eps + 1)^n candidates (Theta the lattice thickness), each
+/// tested against the cell's facets, and the offset search repeats the clip
+/// some 40 n times per start. Beyond the budget a centred count is the
+/// volume estimate of CountLatticeCover (exact = false, says so) and an
+/// optimised or refined count is not computed (kNotComputed, with the
+/// reason). Above 12 dimensions the clip is conservative (lattice_cover.h):
+/// exact counts there are those of valid but larger covers, and say so.
+/// Where both are known the estimate is 0.45-1.43 times the exact count
+/// (mostly low from n = 7 on): an order of magnitude, not a count.
+///
+/// Determinism: a row depends only on (dim, ratio, options) -- never on
+/// timing or threads -- except the `seconds` fields.
+/// Thread safety: ComputeCoveringTableRow is reentrant; rows may be computed
+/// concurrently from many threads.
 #ifndef SPHERECOVER_COVER_TABLE_H_
 #define SPHERECOVER_COVER_TABLE_H_
 
@@ -85,136 +86,152 @@
 
 namespace spherecover {
 
+/// The format tag ("format" field) of the table files this version reads
+/// and writes (data/tables).
 inline constexpr const char* kTableFormat = "spherecover-table/1";
 
-// omega_n: the solid angle at a vertex of the regular n-simplex as a
-// fraction of the whole sphere (1/2 for n = 1, 1/6 for n = 2, arccos(23/27)
-// / (4 pi) for n = 3). Throws InvalidArgumentError unless 1 <= n <= 32.
+/// omega_n: the solid angle at a vertex of the regular n-simplex as a
+/// fraction of the whole sphere (1/2 for n = 1, 1/6 for n = 2, arccos(23/27)
+/// / (4 pi) for n = 3). Throws InvalidArgumentError unless 1 <= n <= 32.
 double RegularSimplexVertexAngle(int n);
-// Rogers' simplex bound sigma_n on the density of a packing of equal balls
-// (C. A. Rogers, Proc. London Math. Soc. 8 (1958) 609-620; SPLAG ch. 1 and
-// its Table 1.2, which lists the centre density sigma_n / V_n).
-// Same range as above.
+/// Rogers' simplex bound sigma_n on the density of a packing of equal balls
+/// (C. A. Rogers, Proc. London Math. Soc. 8 (1958) 609-620; SPLAG ch. 1 and
+/// its Table 1.2, which lists the centre density sigma_n / V_n).
+/// Same range as above.
 double RogersPackingBound(int n);
-// The Coxeter-Few-Rogers bound tau_n on the thickness of any covering of R^n
-// by equal balls (tau_1 = 1, tau_2 = 2 pi / (3 sqrt 3)). Same range.
+/// The Coxeter-Few-Rogers bound tau_n on the thickness of any covering of R^n
+/// by equal balls (tau_1 = 1, tau_2 = 2 pi / (3 sqrt 3)). Same range.
 double CoxeterFewRogersThickness(int n);
 
+/// Budgets and seeds of ComputeCoveringTableRow; stored with every row so a
+/// table can be reproduced (SameTableOptions).
 struct CoveringTableOptions {
-  // Work allowed for EACH count of a row, in units of one facet test: a
-  // clip of C candidates against a cell of P facet pairs costs
-  // C (P + 100) (the 100 is the enumeration and the quick accept of a
-  // candidate, measured against the facet tests). One unit takes about
-  // 0.05-0.3 microseconds on the project's machine, so the default allows a
-  // few minutes per count at most; with it the full table (n = 1..24, six
-  // ratios) took 15.5 min of CPU time (data/tables/README.md). Must be > 0.
+  /// Work allowed for EACH count of a row, in units of one facet test: a
+  /// clip of C candidates against a cell of P facet pairs costs
+  /// C (P + 100) (the 100 is the enumeration and the quick accept of a
+  /// candidate, measured against the facet tests). One unit takes about
+  /// 0.05-0.3 microseconds on the project's machine, so the default allows a
+  /// few minutes per count at most; with it the full table (n = 1..24, six
+  /// ratios) took 15.5 min of CPU time (data/tables/README.md). Must be > 0.
   double work_budget = 1e9;
-  // Hard cap on the candidates of one clip (memory: every candidate of a
-  // centred count is visited once, but none is stored). Must be >= 1.
+  /// Hard cap on the candidates of one clip (memory: every candidate of a
+  /// centred count is visited once, but none is stored). Must be >= 1.
   std::int64_t max_points = 2'000'000;
-  // Random starts of the offset search (LatticeCoverOptions). Fewer are
-  // used when the budget allows only fewer: (starts + 2) 40 n C (P + 100)
-  // must fit work_budget; below zero starts the optimised count is not
-  // computed. Must be >= 0.
+  /// Random starts of the offset search (LatticeCoverOptions). Fewer are
+  /// used when the budget allows only fewer: (starts + 2) 40 n C (P + 100)
+  /// must fit work_budget; below zero starts the optimised count is not
+  /// computed. Must be >= 0.
   int optimization_starts = 24;
-  // Seed of the offset search and the refinement.
+  /// Seed of the offset search and the refinement.
   std::uint64_t seed = 1;
-  // Refined counts are computed for n <= refine_max_dim, where FewerBalls'
-  // covers are certified exactly (kExact, CGAL; n = 1 exactly too). Above 3
-  // its certificate is only empirical, so 3 is the largest value allowed.
-  // Must be in 0..3.
+  /// Refined counts are computed for n <= refine_max_dim, where FewerBalls'
+  /// covers are certified exactly (kExact, CGAL; n = 1 exactly too). Above 3
+  /// its certificate is only empirical, so 3 is the largest value allowed.
+  /// Must be in 0..3.
   int refine_max_dim = 3;
-  // ... and only when the optimised lattice cover has at most this many
-  // centres: FewerBalls re-optimises all centres for every centre it tries
-  // to remove, so its cost grows steeply (2-D from 28 centres: 16 s; 3-D
-  // from 27 centres: 5 min, one core). Must be >= 1.
+  /// ... and only when the optimised lattice cover has at most this many
+  /// centres: FewerBalls re-optimises all centres for every centre it tries
+  /// to remove, so its cost grows steeply (2-D from 28 centres: 16 s; 3-D
+  /// from 27 centres: 5 min, one core). Must be >= 1.
   int refine_max_count = 30;
-  // RefineOptions::starts of the refinement. Must be >= 1.
+  /// RefineOptions::starts of the refinement. Must be >= 1.
   int refine_starts = 120;
-  // False, with *why naming the field, value and rule, if a field is out of
-  // range.
+  /// False, with *why naming the field, value and rule, if a field is out of
+  /// range.
   bool IsValid(std::string* why) const;
 };
 
-// One count of a row.
+/// One count of a row.
 struct TableCount {
+  /// Whether the value is exact, an estimate, or missing.
   enum class Kind {
-    kExact,        // the exact number of centres of the cover described
-    kEstimate,     // an estimate (the method says which)
-    kNotComputed,  // beyond the budget or not applicable (the method says why)
+    kExact,        ///< the exact number of centres of the cover described
+    kEstimate,     ///< an estimate (the method says which)
+    kNotComputed,  ///< beyond the budget or not applicable (the method says why)
   };
-  Kind kind = Kind::kNotComputed;
-  std::int64_t value = 0;  // 0 when kNotComputed
-  std::string method;      // how the count was obtained, or why it is missing
-  double seconds = 0.0;
+  Kind kind = Kind::kNotComputed;  ///< exact, estimate or not computed
+  std::int64_t value = 0;  ///< 0 when kNotComputed
+  std::string method;      ///< how the count was obtained, or why it is missing
+  double seconds = 0.0;    ///< wall-clock time spent on this count
+  /// True unless kind is kNotComputed.
   bool computed() const { return kind != Kind::kNotComputed; }
 };
+/// "exact", "estimate" or "not_computed"; "?" for an invalid value.
 const char* ToString(TableCount::Kind kind);
 
+/// One row of the covering table: the centre counts of one (n, R/eps).
 struct CoveringTableRow {
-  int dim = 0;
-  double ratio = 0.0;   // R / eps
-  std::string lattice;  // best_covering(dim).name()
-  double lattice_thickness = 0.0;
+  int dim = 0;          ///< n, 1..24
+  double ratio = 0.0;   ///< R / eps
+  std::string lattice;  ///< best_covering(dim).name()
+  double lattice_thickness = 0.0;  ///< that lattice's thickness Theta
+  /// Centres of the centred lattice cover (MakeLatticeCover kCentered), of
+  /// the optimised one (kOptimized) and of FewerBalls (n <= refine_max_dim).
+  ///@{
   TableCount centered, optimized, refined;
-  double volume_bound = 0.0;     // (R/eps)^n, rigorous
-  std::int64_t lower_bound = 0;  // ceil(volume_bound), rigorous (saturates)
-  double cfr_thickness = 0.0;    // tau_n
-  double cfr_bound = 0.0;        // tau_n (R/eps)^n: heuristic, see above
-  CoveringTableOptions options;  // what the row was computed with
-  double seconds = 0.0;
-  // "n = 2, R/eps = 2.35 (A2*): centered 13, optimized 12, refined 9;
-  //  lower bound 6, CFR 6.68 (2.1 s)", estimates marked with '~'.
+  ///@}
+  double volume_bound = 0.0;     ///< (R/eps)^n, rigorous
+  std::int64_t lower_bound = 0;  ///< ceil(volume_bound), rigorous (saturates)
+  double cfr_thickness = 0.0;    ///< tau_n
+  double cfr_bound = 0.0;        ///< tau_n (R/eps)^n: heuristic, see above
+  CoveringTableOptions options;  ///< what the row was computed with
+  double seconds = 0.0;          ///< wall-clock time of the whole row
+  /// "n = 2, R/eps = 2.35 (A2*): centered 13, optimized 12, refined 9;
+  ///  lower bound 6, CFR 6.68 (2.1 s)", estimates marked with '~'.
   std::string BriefReport() const;
 };
 
-// Computes one row: the ball B(0, ratio) covered at eps = 1 (counts depend
-// on R/eps only). Throws InvalidArgumentError if dim is outside 1..24 (the
-// catalog), ratio is not finite, > 0 and <= 1e6, or the options are invalid.
+/// Computes one row: the ball B(0, ratio) covered at eps = 1 (counts depend
+/// on R/eps only). Throws InvalidArgumentError if dim is outside 1..24 (the
+/// catalog), ratio is not finite, > 0 and <= 1e6, or the options are invalid.
 CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
                                          const CoveringTableOptions& options = {});
 
-// Where a table file came from.
+/// Where a table file came from.
 struct TableProvenance {
-  std::string command;  // the command line that wrote the file
-  std::string version;  // spherecover version; Version() when empty
+  std::string command;  ///< the command line that wrote the file
+  std::string version;  ///< spherecover version; Version() when empty
 };
 
-// A table file, format "spherecover-table/1":
-//   {"format": "spherecover-table/1",
-//    "provenance": {"command": "...", "version": "0.1.0"},
-//    "rows": [{"dim": 2, "ratio": 2.35, "lattice": "A2*",
-//              "lattice_thickness": 1.2092,
-//              "n_centered": 13, "n_centered_exact": true,
-//              "n_centered_method": "enumeration: ...",
-//              "n_optimized": ..., "n_refined": null,
-//              "n_refined_exact": null, "n_refined_method": "why not",
-//              "lower_bound": 6, "volume_bound": 5.5225,
-//              "cfr_thickness": 1.2092, "cfr_bound": 6.678,
-//              "options": {...}, "seconds": 2.1, ...}, ...]}
-// A count is null (with its _exact null too) when not computed; its _method
-// then says why. Rows are written sorted by (dim, ratio); numbers with
-// round-trip precision. Deterministic apart from the seconds fields.
-std::string CoveringTableRowJson(const CoveringTableRow& row);  // one object
+/// A table file, format "spherecover-table/1":
+///   {"format": "spherecover-table/1",
+///    "provenance": {"command": "...", "version": "0.1.0"},
+///    "rows": [{"dim": 2, "ratio": 2.35, "lattice": "A2*",
+///              "lattice_thickness": 1.2092,
+///              "n_centered": 13, "n_centered_exact": true,
+///              "n_centered_method": "enumeration: ...",
+///              "n_optimized": ..., "n_refined": null,
+///              "n_refined_exact": null, "n_refined_method": "why not",
+///              "lower_bound": 6, "volume_bound": 5.5225,
+///              "cfr_thickness": 1.2092, "cfr_bound": 6.678,
+///              "options": {...}, "seconds": 2.1, ...}, ...]}
+/// A count is null (with its _exact null too) when not computed; its _method
+/// then says why. Rows are written sorted by (dim, ratio); numbers with
+/// round-trip precision. Deterministic apart from the seconds fields.
+///@{
+std::string CoveringTableRowJson(const CoveringTableRow& row);  ///< one object
 std::string CoveringTableToJson(const std::vector<CoveringTableRow>& rows,
                                 const TableProvenance& provenance);
-// The rows only, as a JSON array (what `spherecover table --json` prints).
+///@}
+/// The rows only, as a JSON array (what `spherecover table --json` prints).
 std::string CoveringTableRowsJson(const std::vector<CoveringTableRow>& rows);
 
-// Parses and validates a table file (`file` names it in messages). Throws
-// DataFileError(file, field, reason) for invalid JSON, a wrong format, a
-// missing or mistyped field, a dimension outside 1..24, a ratio outside
-// (0, 1e6], invalid options, a count kind inconsistent with its value,
-// or two rows with the same (dim, ratio).
+/// Parses and validates a table file (`file` names it in messages). Throws
+/// DataFileError(file, field, reason) for invalid JSON, a wrong format, a
+/// missing or mistyped field, a dimension outside 1..24, a ratio outside
+/// (0, 1e6], invalid options, a count kind inconsistent with its value,
+/// or two rows with the same (dim, ratio).
 std::vector<CoveringTableRow> CoveringTableFromJson(const std::string& text,
                                                     const std::string& file,
                                                     TableProvenance* provenance = nullptr);
+/// Reads the file at path and parses it as CoveringTableFromJson does;
+/// DataFileError (field "") when the file cannot be opened.
 std::vector<CoveringTableRow> ReadCoveringTableFile(const std::string& path,
                                                     TableProvenance* provenance = nullptr);
 
-// True when the rows were computed with the same options (the seconds and
-// methods aside, a row then reproduces exactly); otherwise *why names the
-// first field that differs and both values.
+/// True when the rows were computed with the same options (the seconds and
+/// methods aside, a row then reproduces exactly); otherwise *why names the
+/// first field that differs and both values.
 bool SameTableOptions(const CoveringTableOptions& a, const CoveringTableOptions& b,
                       std::string* why);
 

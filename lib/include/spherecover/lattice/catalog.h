@@ -1,15 +1,17 @@
 // Copyright 2026 The spherecover Authors.
-// The lattice catalog: the stored lattices of data/lattices and best_covering.
-//
-// The catalog is defined in code (CatalogDefinition: which lattices, built
-// by which construction, with which covering-radius method) and stored as
-// one spherecover-lattice/1 file per lattice, written by
-// `spherecover generate-lattices`. At run time Catalog::Default() loads and
-// validates those files; a test regenerates them and compares.
-//
-// Names (DESIGN.md section 3): Z<n>, A<n>, A<n>*, D<n>, D<n>*, E6, E6*, E7,
-// E7*, E8, Leech, Lambda<n>, Lambda<n>*, A<n>^<r>, with aliases (hexagonal =
-// A2*, bcc = A3*, fcc = D3, Lambda24 = Leech). "best" means BestCovering(n).
+/// \file
+/// The lattice catalog: the stored lattices of data/lattices and best_covering.
+///
+/// The catalog is defined in code (CatalogDefinition: which lattices, built
+/// by which construction, with which covering-radius method) and stored as
+/// one spherecover-lattice/1 file per lattice, written by
+/// `spherecover generate-lattices`. At run time Catalog::Default() loads and
+/// validates those files; a test regenerates them and compares.
+///
+/// Names (DESIGN.md section 3): `Z<n>`, `A<n>`, `A<n>*`, `D<n>`, `D<n>*`, E6,
+/// E6*, E7, E7*, E8, Leech, `Lambda<n>`, `Lambda<n>*`, `A<n>^<r>`, with aliases
+/// (hexagonal = A2*, bcc = A3*, fcc = D3, Lambda24 = Leech). "best" means
+/// BestCovering(n).
 #ifndef SPHERECOVER_LATTICE_CATALOG_H_
 #define SPHERECOVER_LATTICE_CATALOG_H_
 
@@ -23,97 +25,117 @@
 
 namespace spherecover {
 
-// The thinnest lattice covering known in the literature for dimension n.
+/// The thinnest lattice covering known in the literature for dimension n.
 struct CoveringRecord {
-  int dim = 0;
-  // Empty where this project could not obtain the published value.
+  int dim = 0;  ///< n, 1..24
+  /// Empty where this project could not obtain the published value.
   std::optional<double> thickness;
-  std::string lattice;  // the record holder's name in its source
+  std::string lattice;  ///< the record holder's name in its source
+  /// Citation of the record (author, journal, year).
   std::string source;
 };
-// Literature values, an independent oracle: never computed by this library.
-// Defined for 1 <= n <= 24.
+/// Literature values, an independent oracle: never computed by this library.
+/// Defined for 1 <= n <= 24.
 CoveringRecord BestKnownCoveringRecord(int n);
 
-// How a catalog entry's covering radius is established.
+/// How a catalog entry's covering radius is established.
 enum class RadiusMethod {
-  kVoronoi,     // exact, from the Voronoi cell (n <= 8)
-  kLiterature,  // closed form with citation, checked both ways
-  kLowerBound,  // unknown: the best lower bound the adversarial search finds
+  kVoronoi,     ///< exact, from the Voronoi cell (n <= 8)
+  kLiterature,  ///< closed form with citation, checked both ways
+  kLowerBound,  ///< unknown: the best lower bound the adversarial search finds
+  kUpperBound,  ///< a proven upper bound (literature_radius_squared, the proof
+                ///< in source), checked against the adversarial search
 };
 
+/// One lattice of the catalog's definition: how to build it and how its
+/// covering radius is established (BuildCatalogLattice).
 struct CatalogEntry {
-  std::string name;
-  std::function<Lattice()> build;
-  RadiusMethod method = RadiusMethod::kVoronoi;
-  // For kLiterature: the exact squared covering radius at the lattice's
-  // scale, a deep hole in natural coordinates, and the citation.
+  std::string name;                 ///< catalog name; build() must return it
+  std::function<Lattice()> build;   ///< the construction (constructions.h)
+  RadiusMethod method = RadiusMethod::kVoronoi;  ///< how rho is established
+  /// For kLiterature: the exact squared covering radius at the lattice's
+  /// scale, a deep hole in natural coordinates, and the citation. For
+  /// kUpperBound: the bound, no deep hole, and the proof.
+  ///@{
   std::optional<Rational> literature_radius_squared;
   std::function<Eigen::VectorXd(const Lattice&)> literature_deep_hole;
   std::string source;
+  ///@}
 };
-// Every lattice the catalog stores, in a fixed order.
+/// Every lattice the catalog stores, in a fixed order.
 const std::vector<CatalogEntry>& CatalogDefinition();
 
+/// How BuildCatalogLattice and CheckLattice establish a covering radius.
 struct CertifyOptions {
-  // The exact Voronoi computation is run up to this dimension.
+  /// The exact Voronoi computation is run up to this dimension.
   int voronoi_max_dim = 8;
-  // The adversarial search that checks literature values and finds lower
-  // bounds; fixed seed so that generated files are reproducible. 256 starts
-  // keep regenerating the whole catalog within a few minutes on two cores;
-  // `lattice-check --starts` runs longer searches on demand.
+  /// The adversarial search that checks literature values and finds lower
+  /// bounds; fixed seed so that generated files are reproducible. 256 starts
+  /// keep regenerating the whole catalog within a few minutes on two cores;
+  /// `lattice-check --starts` runs longer searches on demand.
   AdversarialOptions adversarial = {/*random_starts=*/256, /*ascent_iterations=*/200, /*seed=*/1};
 };
 
-// Builds an entry and establishes its minimal norm and covering radius.
-// Throws std::runtime_error if a literature value fails its checks (the
-// stored deep hole is not at that distance from the lattice, or the
-// adversarial search exceeds it).
+/// Builds an entry and establishes its minimal norm and covering radius.
+/// Throws std::runtime_error if a literature value fails its checks (the
+/// stored deep hole is not at that distance from the lattice, or the
+/// adversarial search exceeds it).
 Lattice BuildCatalogLattice(const CatalogEntry& entry, const CertifyOptions& options = {});
 
-// What `spherecover lattice-check` reports.
+/// What `spherecover lattice-check` reports.
 struct LatticeCheckReport {
-  std::string name;
-  int dim = 0;
-  double covering_radius = 0.0;  // at the lattice's scale
-  std::string method;            // "voronoi", "literature", "lower_bound", ...
-  double deep_hole_distance = 0.0;  // decoder distance of the stored deep hole
-  double adversarial_max = 0.0;     // largest distance the search found
-  std::int64_t samples = 0;
-  std::int64_t voronoi_vertices = 0;
-  std::int64_t relevant_vectors = 0;
-  bool consistent = false;  // every check passed
-  std::string message;
+  std::string name;  ///< the lattice's name
+  int dim = 0;       ///< its dimension
+  double covering_radius = 0.0;  ///< at the lattice's scale
+  std::string method;            ///< "voronoi", "literature", "lower_bound", ...
+  double deep_hole_distance = 0.0;  ///< decoder distance of the stored deep hole
+  double adversarial_max = 0.0;     ///< largest distance the search found
+  std::int64_t samples = 0;           ///< decoder calls of the adversarial search
+  std::int64_t voronoi_vertices = 0;  ///< Voronoi cell vertices (0 if not computed)
+  std::int64_t relevant_vectors = 0;  ///< Voronoi-relevant vectors (0 if not computed)
+  bool consistent = false;  ///< every check passed
+  std::string message;      ///< "consistent", or which check failed and by how much
 };
-// Recomputes and certifies a lattice's covering radius: exactly from the
-// Voronoi cell when dim <= voronoi_max_dim; otherwise checks the stored
-// value both ways.
+/// Recomputes and certifies a lattice's covering radius: exactly from the
+/// Voronoi cell when dim <= voronoi_max_dim; otherwise checks the stored
+/// value both ways.
 LatticeCheckReport CheckLattice(const Lattice& lattice, const CertifyOptions& options = {});
 
+/// The stored lattices (data/lattices), validated on load.
+///
+/// Immutable after Load; Default() is a process-wide instance loaded on
+/// first use. All const methods may be called concurrently.
 class Catalog {
  public:
-  // Loads and validates every *.json file of a directory.
+  /// Loads and validates every *.json file of a directory (lattice_io.h).
+  /// Throws DataFileError if it is not a directory, holds no lattice file,
+  /// or a file fails validation.
   static Catalog Load(const std::string& directory);
-  // DataDirectory()/lattices, loaded once (thread-safe) and cached.
+  /// DataDirectory()/lattices, loaded once (thread-safe) and cached.
   static const Catalog& Default();
 
+  /// Every stored lattice, in file-name order.
   const std::vector<Lattice>& lattices() const { return lattices_; }
-  // By name or alias (case-sensitive); "best" is not accepted here. Throws
-  // InvalidArgumentError listing close names when not found.
+  /// By name or alias (case-sensitive); "best" is not accepted here. Throws
+  /// InvalidArgumentError listing close names when not found.
   const Lattice& Get(const std::string& name) const;
+  /// As Get, but returns nullptr instead of throwing; the pointer stays
+  /// valid as long as the catalog.
   const Lattice* Find(const std::string& name) const;
-  // The lattice of dimension n with the smallest certified thickness
-  // (computed or literature covering radius; never a lower-bound entry).
-  // Throws InvalidArgumentError for n outside 1..24 or with no entry.
+  /// The lattice of dimension n with the smallest certified thickness
+  /// (computed or literature covering radius; never a lower-bound entry).
+  /// Throws InvalidArgumentError for n outside 1..24 or with no entry.
   const Lattice& BestCovering(int n) const;
-  // Name or "best" with a dimension.
+  /// Name or "best" with a dimension: "best" is BestCovering(dim); a name is
+  /// Get(name), and throws InvalidArgumentError if dim > 0 and the
+  /// lattice's dimension differs (dim <= 0 accepts any).
   const Lattice& Resolve(const std::string& name, int dim) const;
 
  private:
   std::vector<Lattice> lattices_;
 };
 
-// Catalog::Default().BestCovering(n).
+/// Catalog::Default().BestCovering(n).
 const Lattice& best_covering(int n);
 
 }  // namespace spherecover

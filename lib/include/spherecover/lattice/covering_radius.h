@@ -1,12 +1,13 @@
 // Copyright 2026 The spherecover Authors.
-// The covering radius: exactly from the Voronoi cell, or checked both ways.
-//
-// The covering radius rho of a lattice is the circumradius of its Voronoi
-// cell V = {x : |x| <= |x - v| for all lattice v}, attained at a vertex of V
-// (a deep hole). V is cut out by the Voronoi-relevant vectors alone
-// (Voronoi 1908; Conway & Sloane, SPLAG ch. 21 and "On the Voronoi regions of
-// certain lattices", SIAM J. Alg. Disc. Meth. 5 (1984)): v is relevant iff
-// +-v are the only shortest vectors of the coset v + 2L.
+/// \file
+/// The covering radius: exactly from the Voronoi cell, or checked both ways.
+///
+/// The covering radius rho of a lattice is the circumradius of its Voronoi
+/// cell V = {x : |x| <= |x - v| for all lattice v}, attained at a vertex of V
+/// (a deep hole). V is cut out by the Voronoi-relevant vectors alone
+/// (Voronoi 1908; Conway & Sloane, SPLAG ch. 21 and "On the Voronoi regions of
+/// certain lattices", SIAM J. Alg. Disc. Meth. 5 (1984)): v is relevant iff
+/// +-v are the only shortest vectors of the coset v + 2L.
 #ifndef SPHERECOVER_LATTICE_COVERING_RADIUS_H_
 #define SPHERECOVER_LATTICE_COVERING_RADIUS_H_
 
@@ -22,96 +23,104 @@
 
 namespace spherecover {
 
-// The Voronoi-relevant vectors, one of each pair +-v, as coefficient vectors
-// (first nonzero entry positive), sorted by norm then lexicographically.
-// The shortest vectors of every nonzero class of L/2L are found by
-// Fincke-Pohst enumeration to a growing bound (never beyond 4 rho^2) and
-// compared exactly: on the exact Gram matrix, or, for a floating one, on the
-// exact rational values of its doubles (so a symmetry that rounding broke is
-// not restored). Cost grows as 2^n classes; throws InvalidArgumentError for
-// n > 12.
+/// The Voronoi-relevant vectors, one of each pair +-v, as coefficient vectors
+/// (first nonzero entry positive), sorted by norm then lexicographically.
+/// The shortest vectors of every nonzero class of L/2L are found by
+/// Fincke-Pohst enumeration to a growing bound (never beyond 4 rho^2) and
+/// compared exactly: on the exact Gram matrix, or, for a floating one, on the
+/// exact rational values of its doubles (so a symmetry that rounding broke is
+/// not restored). Cost grows as 2^n classes; throws InvalidArgumentError for
+/// n > 12.
 std::vector<IntVector> VoronoiRelevantVectors(const Lattice& lattice);
 
+/// Limits of ComputeVoronoiCell.
 struct VoronoiOptions {
-  // The vertex enumeration is exact (rational) and its cost explodes with
-  // dimension (A8* has 9! = 362880 vertices, a few seconds; a generic
-  // 9-dimensional cell can have 10! = 3.6 million); refuse beyond this.
+  /// The vertex enumeration is exact (rational) and its cost explodes with
+  /// dimension (A8* has 9! = 362880 vertices, a few seconds; a generic
+  /// 9-dimensional cell can have 10! = 3.6 million); refuse beyond this.
   int max_dim = 8;
 };
 
+/// The result of ComputeVoronoiCell: the cell's size, the covering radius and
+/// a deep hole.
 struct VoronoiCellSummary {
-  int dim = 0;
-  std::int64_t num_relevant_vectors = 0;  // counting +-v once each
-  std::int64_t num_vertices = 0;
-  // Squared covering radius: the largest vertex norm, exact (rational) when
-  // the Gram matrix is exact.
+  int dim = 0;                            ///< the lattice's dimension
+  std::int64_t num_relevant_vectors = 0;  ///< counting +-v once each
+  std::int64_t num_vertices = 0;          ///< vertices of the cell
+  /// Squared covering radius: the largest vertex norm, exact (rational) when
+  /// the Gram matrix is exact.
+  ///@{
   double covering_radius_squared = 0.0;
   std::optional<Rational> covering_radius_squared_exact;
-  // A vertex of largest norm (a deep hole), in the Cholesky frame.
+  ///@}
+  /// A vertex of largest norm (a deep hole), in the Cholesky frame.
   Eigen::VectorXd deep_hole;
-  // Number of vertices of largest norm (deep holes in the cell).
+  /// Number of vertices of largest norm (deep holes in the cell).
   std::int64_t num_deep_hole_vertices = 0;
-  double seconds = 0.0;  // wall-clock time of the whole computation
-  // How the cell was computed: the vertex backend, and for a floating Gram
-  // matrix the note that its doubles were taken as exact rationals.
+  double seconds = 0.0;  ///< wall-clock time of the whole computation
+  /// How the cell was computed: the vertex backend, and for a floating Gram
+  /// matrix the note that its doubles were taken as exact rationals.
   std::string method;
 };
 
-// Exact Voronoi cell computation. The cell in coefficient space is
-// {c : 2 c' G v <= v' G v for all relevant +-v}, scaled to integers; its
-// vertices are enumerated exactly, by default with lexicographic pivoting
-// over all feasible bases (the rule of Avis & Fukuda's reverse search and of
-// lrs, "A pivoting algorithm for convex hulls and vertex enumeration of
-// arrangements and polyhedra", Discrete Comput. Geom. 8 (1992)) with every
-// pivot decision exact; when entries are too large for that fast path
-// (beyond 2^53 in its intermediate integers) with cddlib's exact GMP double
-// description instead. rho^2 is the largest vertex norm, compared exactly.
-// For a floating Gram matrix, covering_radius_squared_exact stays empty
-// (the value is exact for the rationals of the stored doubles, which are
-// not the lattice's intended entries); for an exact one it is empty only if
-// the value does not fit a 64-bit Rational (method then says so).
-// Throws InvalidArgumentError if options.max_dim < 1 or lattice.dim() >
-// options.max_dim. Safe to call concurrently (the cddlib fallback is
-// serialised internally).
+/// Exact Voronoi cell computation. The cell in coefficient space is
+/// {c : 2 c' G v <= v' G v for all relevant +-v}, scaled to integers; its
+/// vertices are enumerated exactly, by default with lexicographic pivoting
+/// over all feasible bases (the rule of Avis & Fukuda's reverse search and of
+/// lrs, "A pivoting algorithm for convex hulls and vertex enumeration of
+/// arrangements and polyhedra", Discrete Comput. Geom. 8 (1992)) with every
+/// pivot decision exact; when entries are too large for that fast path
+/// (beyond 2^53 in its intermediate integers) with cddlib's exact GMP double
+/// description instead. rho^2 is the largest vertex norm, compared exactly.
+/// For a floating Gram matrix, covering_radius_squared_exact stays empty
+/// (the value is exact for the rationals of the stored doubles, which are
+/// not the lattice's intended entries); for an exact one it is empty only if
+/// the value does not fit a 64-bit Rational (method then says so).
+/// Throws InvalidArgumentError if options.max_dim < 1 or lattice.dim() >
+/// options.max_dim. Safe to call concurrently (the cddlib fallback is
+/// serialised internally).
 VoronoiCellSummary ComputeVoronoiCell(const Lattice& lattice, const VoronoiOptions& options = {});
 
+/// Effort and seed of AdversarialCoveringSearch.
 struct AdversarialOptions {
-  // Random starting points; each costs one decoder call plus its ascent
-  // (typically some tens of calls). In the tests, 300 starts already reach
-  // E8's deep holes (2160 of the cell's 19440 vertices) to 1e-4; the
-  // default leaves a wide margin for less symmetric lattices. Must be >= 1.
+  /// Random starting points; each costs one decoder call plus its ascent
+  /// (typically some tens of calls). In the tests, 300 starts already reach
+  /// E8's deep holes (2160 of the cell's 19440 vertices) to 1e-4; the
+  /// default leaves a wide margin for less symmetric lattices. Must be >= 1.
   std::int64_t random_starts = 2000;
-  // Trial steps per start (each one decoder call). An ascent ends at a
-  // hole once the step has halved below 1e-9 det^(1/n), usually within
-  // ~100 trials; 0 gives plain random sampling. Must be >= 0.
+  /// Trial steps per start (each one decoder call). An ascent ends at a
+  /// hole once the step has halved below 1e-9 det^(1/n), usually within
+  /// ~100 trials; 0 gives plain random sampling. Must be >= 0.
   int ascent_iterations = 200;
-  // Seed of std::mt19937_64; results are identical for a seed on every
-  // platform with the same floating-point arithmetic.
+  /// Seed of std::mt19937_64; results are identical for a seed on every
+  /// platform with the same floating-point arithmetic.
   std::uint64_t seed = 1;
 };
 
+/// The result of AdversarialCoveringSearch: a lower bound on rho^2 and where
+/// it is attained.
 struct AdversarialResult {
-  // Largest squared distance to the nearest lattice point that was found.
+  /// Largest squared distance to the nearest lattice point that was found.
   double max_distance_squared = 0.0;
-  Eigen::VectorXd point;  // where, in the Cholesky frame
-  std::int64_t samples = 0;  // decoder calls made
-  std::uint64_t seed = 0;
+  Eigen::VectorXd point;  ///< where, in the Cholesky frame
+  std::int64_t samples = 0;  ///< decoder calls made
+  std::uint64_t seed = 0;    ///< options.seed, to reproduce the search
 };
 
-// A lower bound on the covering radius: random starts in the fundamental
-// parallelepiped plus local ascent of the distance to the nearest lattice
-// point. The ascent direction at x is x - Closest(x) when one lattice point
-// is nearest; where several are nearly equidistant it is the minimum-norm
-// element of the convex hull of their unit directions (the steepest ascent
-// of a pointwise minimum, Demyanov & Malozemov, "Introduction to Minimax",
-// 1974), those points being learnt from the decoder's answers at rejected
-// trial points. A trial step is accepted only if the nearest distance
-// grows; the step grows by 1.5 on success and halves on failure. Every
-// decoder call is counted in samples. Deterministic for a given seed.
-// With an exact decoder the result never exceeds the covering radius.
-// Throws InvalidArgumentError if decoder.dim() != lattice.dim() (the decoder
-// must take Cholesky-frame queries, as MakeDecoder's do) or an option is out
-// of range.
+/// A lower bound on the covering radius: random starts in the fundamental
+/// parallelepiped plus local ascent of the distance to the nearest lattice
+/// point. The ascent direction at x is x - Closest(x) when one lattice point
+/// is nearest; where several are nearly equidistant it is the minimum-norm
+/// element of the convex hull of their unit directions (the steepest ascent
+/// of a pointwise minimum, Demyanov & Malozemov, "Introduction to Minimax",
+/// 1974), those points being learnt from the decoder's answers at rejected
+/// trial points. A trial step is accepted only if the nearest distance
+/// grows; the step grows by 1.5 on success and halves on failure. Every
+/// decoder call is counted in samples. Deterministic for a given seed.
+/// With an exact decoder the result never exceeds the covering radius.
+/// Throws InvalidArgumentError if decoder.dim() != lattice.dim() (the decoder
+/// must take Cholesky-frame queries, as MakeDecoder's do) or an option is out
+/// of range.
 AdversarialResult AdversarialCoveringSearch(const Lattice& lattice,
                                             const ClosestPointDecoder& decoder,
                                             const AdversarialOptions& options = {});

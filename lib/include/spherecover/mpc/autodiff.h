@@ -1,17 +1,18 @@
 // Copyright 2026 The spherecover Authors.
-// Exact Jacobians for user-written dynamics, by forward-mode automatic
-// differentiation with Ceres Jets (ceres/jet.h, header-only).
-//
-// This is the one public header that includes a Ceres header. Include it
-// only in the translation unit that defines your system; everything else
-// (the controller, tubes, OCP) sees the type-erased System of system.h.
-//
-// A functor for a map is any object with
-//   template <typename T> void operator()(const T* in, T* out) const;
-// and a functor for a system is any object with
-//   template <typename T> void operator()(const T* x, const T* u, T* xdot) const;
-// written once for every scalar type T (double and ceres::Jet). It must be
-// safe to call concurrently.
+/// \file
+/// Exact Jacobians for user-written dynamics, by forward-mode automatic
+/// differentiation with Ceres Jets (ceres/jet.h, header-only).
+///
+/// This is the one public header that includes a Ceres header. Include it
+/// only in the translation unit that defines your system; everything else
+/// (the controller, tubes, OCP) sees the type-erased System of system.h.
+///
+/// A functor for a map is any object with
+///   `template <typename T> void operator()(const T* in, T* out) const;`
+/// and a functor for a system is any object with
+///   `template <typename T> void operator()(const T* x, const T* u, T* xdot) const;`
+/// written once for every scalar type T (double and ceres::Jet). It must be
+/// safe to call concurrently.
 #ifndef SPHERECOVER_MPC_AUTODIFF_H_
 #define SPHERECOVER_MPC_AUTODIFF_H_
 
@@ -28,8 +29,8 @@ namespace spherecover::mpc {
 
 namespace internal {
 
-// Evaluates functor at `in` with Jets seeded for the inputs
-// [begin, begin + kStride) and copies those derivative columns into jac.
+/// Evaluates functor at `in` with Jets seeded for the inputs
+/// [begin, begin + kStride) and copies those derivative columns into jac.
 template <int kStride, typename Functor>
 void JetColumns(const Functor& functor, int in_dim, int out_dim, const double* in, double* out,
                 double* jac, int begin) {
@@ -62,8 +63,8 @@ struct SystemAsMap {
 
 }  // namespace internal
 
-// A map of fixed dimensions, differentiated in one pass with
-// ceres::Jet<double, kIn>. Fastest for small systems.
+/// A map of fixed dimensions, differentiated in one pass with
+/// ceres::Jet<double, kIn>. Fastest for small systems.
 template <int kIn, int kOut, typename Functor>
 DifferentiableMap MakeFixedAutoDiffMap(Functor functor) {
   static_assert(kIn >= 1 && kOut >= 1, "dimensions must be positive");
@@ -80,9 +81,9 @@ DifferentiableMap MakeFixedAutoDiffMap(Functor functor) {
   return map;
 }
 
-// A map whose dimensions are known only at run time, differentiated in
-// chunks of kStride input directions (as ceres::DynamicAutoDiffCostFunction
-// does), so any dimension works with one Jet type.
+/// A map whose dimensions are known only at run time, differentiated in
+/// chunks of kStride input directions (as ceres::DynamicAutoDiffCostFunction
+/// does), so any dimension works with one Jet type.
 template <typename Functor, int kStride = 8>
 DifferentiableMap MakeDynamicAutoDiffMap(Functor functor, int in_dim, int out_dim) {
   DifferentiableMap map;
@@ -99,7 +100,7 @@ DifferentiableMap MakeDynamicAutoDiffMap(Functor functor, int in_dim, int out_di
   return map;
 }
 
-// A System from a functor f(x, u, xdot), dimensions fixed at compile time.
+/// A System from a functor f(x, u, xdot), dimensions fixed at compile time.
 template <int kN, int kM, typename Functor>
 System MakeFixedAutoDiffSystem(std::string name, Functor functor, double mu, InputBounds bounds = {}) {
   return System(std::move(name), kN, kM,
@@ -107,7 +108,7 @@ System MakeFixedAutoDiffSystem(std::string name, Functor functor, double mu, Inp
                 std::move(bounds));
 }
 
-// A System from a functor f(x, u, xdot), dimensions given at run time.
+/// A System from a functor f(x, u, xdot), dimensions given at run time.
 template <typename Functor>
 System MakeAutoDiffSystem(std::string name, int state_dim, int input_dim, Functor functor, double mu,
                           InputBounds bounds = {}) {

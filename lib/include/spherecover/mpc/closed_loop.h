@@ -1,9 +1,10 @@
 // Copyright 2026 The spherecover Authors.
-// The closed loop: the true plant (5), xdot = f(x, u) + g, driven by
-// RobustCoverMpc over a number of control horizons, with everything the
-// paper's Figs. 3 and 4 show logged: the true trajectory, the nominal
-// trajectory of every horizon, the predicted tube mouths, their covers and
-// the chosen centres, and the compute time of every horizon.
+/// \file
+/// The closed loop: the true plant (5), xdot = f(x, u) + g, driven by
+/// RobustCoverMpc over a number of control horizons, with everything the
+/// paper's Figs. 3 and 4 show logged: the true trajectory, the nominal
+/// trajectory of every horizon, the predicted tube mouths, their covers and
+/// the chosen centres, and the compute time of every horizon.
 #ifndef SPHERECOVER_MPC_CLOSED_LOOP_H_
 #define SPHERECOVER_MPC_CLOSED_LOOP_H_
 
@@ -18,68 +19,76 @@
 
 namespace spherecover::mpc {
 
+/// Length, integrator and logging of RunClosedLoop.
 struct ClosedLoopOptions {
-  int horizons = 100;        // >= 1
-  SimulationOptions simulation;
-  // Keep the centres of every cover in the log (for figures); off for long
-  // Monte Carlo runs.
+  int horizons = 100;        ///< >= 1
+  SimulationOptions simulation;  ///< the true plant's integrator (simulation.h)
+  /// Keep the centres of every cover in the log (for figures); off for long
+  /// Monte Carlo runs.
   bool log_covers = true;
-  // Optional: stop early when this returns true at a boundary (e.g. the
-  // state reached the goal's neighbourhood).
+  /// Optional: stop early when this returns true at a boundary (e.g. the
+  /// state reached the goal's neighbourhood).
   std::function<bool(const Eigen::VectorXd& x)> stop;
 };
 
+/// What happened in one horizon [t0, t0 + delta] of a closed loop.
 struct HorizonLog {
-  double t0 = 0.0;
-  std::vector<double> times;                 // true trajectory over the horizon
-  std::vector<Eigen::VectorXd> states;
-  std::vector<Eigen::VectorXd> nominal;      // the applied plan's xhat on its knots
-  std::vector<double> nominal_times;         // absolute times of those knots
-  Eigen::MatrixXd cover_centers;             // the cover of this horizon's mouth (dim x N)
+  double t0 = 0.0;                           ///< absolute start time (s)
+  std::vector<double> times;                 ///< true trajectory over the horizon
+  std::vector<Eigen::VectorXd> states;       ///< true states at those times
+  std::vector<Eigen::VectorXd> nominal;      ///< the applied plan's xhat on its knots
+  std::vector<double> nominal_times;         ///< absolute times of those knots
+  Eigen::MatrixXd cover_centers;             ///< the cover of this horizon's mouth (dim x N)
 };
 
+/// The result of RunClosedLoop: the logs, the tube bounds of Theorem 1 and
+/// what was observed against them (STYLE.md 4).
 struct ClosedLoopResult {
-  std::vector<HorizonLog> horizons;
-  std::vector<BoundaryRecord> boundaries;  // one per completed horizon
-  double max_boundary_deviation = 0.0;     // max over boundaries of |x - p_k|
-  double steady_bound = 0.0;               // R* of (8)
-  double first_bound = 0.0;                // R1 (from eps0)
-  int violations = 0;                      // boundaries outside the tube mouth
-  double max_perturbation = 0.0;           // largest |g| met by the integrator
-  bool perturbation_bound_exceeded = false;  // |g| > mu somewhere
-  // With a world: the smallest clearance of the true trajectory (negative
-  // means a collision) and the number of horizons that had one.
+  std::vector<HorizonLog> horizons;        ///< one per simulated horizon
+  std::vector<BoundaryRecord> boundaries;  ///< one per completed horizon
+  double max_boundary_deviation = 0.0;     ///< max over boundaries of |x - p_k|
+  double steady_bound = 0.0;               ///< R* of (8)
+  double first_bound = 0.0;                ///< R1 (from eps0)
+  int violations = 0;                      ///< boundaries outside the tube mouth
+  double max_perturbation = 0.0;           ///< largest |g| met by the integrator
+  bool perturbation_bound_exceeded = false;  ///< |g| > mu somewhere
+  /// With a world: the smallest clearance of the true trajectory (negative
+  /// means a collision) and the number of horizons that had one.
+  ///@{
   double min_clearance = 0.0;
   int collisions = 0;
-  double setup_seconds = 0.0;              // covers computed before the loop
-  double max_compute_seconds = 0.0;        // over horizons
-  double mean_compute_seconds = 0.0;
-  int horizons_over_delta = 0;             // compute time > delta
-  Eigen::VectorXd final_state;
-  std::string termination;                 // "completed N horizons" / "stopped: ..." / simulation failure
+  ///@}
+  double setup_seconds = 0.0;              ///< covers computed before the loop
+  double max_compute_seconds = 0.0;        ///< over horizons
+  double mean_compute_seconds = 0.0;       ///< over horizons
+  int horizons_over_delta = 0;             ///< compute time > delta
+  Eigen::VectorXd final_state;             ///< true state at the end of the run
+  std::string termination;                 ///< "completed N horizons" / "stopped: ..." / simulation failure
 };
 
-// Runs `mpc` from x0 for options.horizons horizons against perturbation g.
-// world (may be null) is used only to measure clearance. Throws what
-// RobustCoverMpc and Simulate throw on bad arguments; a simulation failure
-// (non-finite state, step underflow) ends the run with its message in
-// termination.
+/// Runs `mpc` from x0 for options.horizons horizons against perturbation g.
+/// world (may be null) is used only to measure clearance. Throws what
+/// RobustCoverMpc and Simulate throw on bad arguments; a simulation failure
+/// (non-finite state, step underflow) ends the run with its message in
+/// termination.
 ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const Eigen::VectorXd& x0,
                                const ClosedLoopOptions& options, const SphereWorld* world = nullptr);
 
-// The logs as CSV text, one table each, with columns x0..x{n-1} for
-// states (any dimension):
-//  kTrajectory: horizon, t, x... (the true trajectory at the integrator's steps)
-//  kNominal:    horizon, t, x... (the applied plan's nominal trajectory)
-//  kBoundaries: k, t, predicted x..., tube_radius, measured x..., deviation,
-//               n_centers, chosen x..., chosen_distance, violation,
-//               cover_seconds, policy_seconds, compute_seconds
-//  kCovers:     horizon, x... (the centres of each horizon's mouth cover)
+/// The logs as CSV text, one table each, with columns x0..x{n-1} for
+/// states (any dimension):
+///  kTrajectory: horizon, t, x... (the true trajectory at the integrator's steps)
+///  kNominal:    horizon, t, x... (the applied plan's nominal trajectory)
+///  kBoundaries: k, t, predicted x..., tube_radius, measured x..., deviation,
+///               n_centers, chosen x..., chosen_distance, violation,
+///               cover_seconds, policy_seconds, compute_seconds
+///  kCovers:     horizon, x... (the centres of each horizon's mouth cover)
+///@{
 enum class ClosedLoopTable { kTrajectory, kNominal, kBoundaries, kCovers };
 std::string ClosedLoopCsv(const ClosedLoopResult& result, ClosedLoopTable table);
+///@}
 
-// A JSON summary (one object): the scalar fields of ClosedLoopResult and,
-// when with_boundaries, every BoundaryRecord.
+/// A JSON summary (one object): the scalar fields of ClosedLoopResult and,
+/// when with_boundaries, every BoundaryRecord.
 std::string ClosedLoopJson(const ClosedLoopResult& result, bool with_boundaries);
 
 }  // namespace spherecover::mpc

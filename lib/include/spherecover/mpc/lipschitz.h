@@ -1,29 +1,30 @@
 // Copyright 2026 The spherecover Authors.
-// The Lipschitz constant L of Assumption 1 and Theorem 1 of the paper:
-// either given by the user or estimated (DESIGN.md section 3 "mpc"). An
-// estimate is never called certified.
-//
-// The estimate is the largest spectral norm |J(x)|_2 of the Jacobian of the
-// nominal field found over admissible points. On a convex subset of the
-// free space sup |J|_2 is the Lipschitz constant; on the non-convex free
-// space it bounds |F(x) - F(y)| / |x - y| whenever the segment [x, y] stays
-// in it, which is what Theorem 1 uses when the tube ball (convex) is
-// admissible (tube.h). The sampled maximum is a LOWER bound on the true
-// supremum: sampling can miss the worst point, and the local ascent that
-// follows only narrows the gap. Inflate it (or use a proven bound with
-// Given()) when a guarantee is needed.
-//
-// The paper's Sec. V example (u = -0.01 grad phi, kappa = 2.3, the world of
-// SphereWorld::PaperExample()) states "L = 3" on the free space. This
-// estimator gives (4000 samples, seed 1; a fine scan of the worst circle
-// agrees to 6 digits): margin 0 -> 32.96, 0.005 -> 17.43, 0.01 -> 10.62,
-// 0.02 -> 5.039, 0.03 -> 2.889, 0.05 -> 1.280, 0.1 -> 0.379. The maximum
-// sits on the obstacle's side facing the goal, and L = 3 is reached at
-// margin ~0.0292: the paper's value holds only at clearance >= ~0.029 from
-// the obstacle (tests/mpc/lipschitz_test.cc).
-//
-// Thread safety: the functions are reentrant; each call evaluates the map
-// from the calling thread only.
+/// \file
+/// The Lipschitz constant L of Assumption 1 and Theorem 1 of the paper:
+/// either given by the user or estimated (DESIGN.md section 3 "mpc"). An
+/// estimate is never called certified.
+///
+/// The estimate is the largest spectral norm |J(x)|_2 of the Jacobian of the
+/// nominal field found over admissible points. On a convex subset of the
+/// free space sup |J|_2 is the Lipschitz constant; on the non-convex free
+/// space it bounds |F(x) - F(y)| / |x - y| whenever the segment [x, y] stays
+/// in it, which is what Theorem 1 uses when the tube ball (convex) is
+/// admissible (tube.h). The sampled maximum is a LOWER bound on the true
+/// supremum: sampling can miss the worst point, and the local ascent that
+/// follows only narrows the gap. Inflate it (or use a proven bound with
+/// Given()) when a guarantee is needed.
+///
+/// The paper's Sec. V example (u = -0.01 grad phi, kappa = 2.3, the world of
+/// SphereWorld::PaperExample()) states "L = 3" on the free space. This
+/// estimator gives (4000 samples, seed 1; a fine scan of the worst circle
+/// agrees to 6 digits): margin 0 -> 32.96, 0.005 -> 17.43, 0.01 -> 10.62,
+/// 0.02 -> 5.039, 0.03 -> 2.889, 0.05 -> 1.280, 0.1 -> 0.379. The maximum
+/// sits on the obstacle's side facing the goal, and L = 3 is reached at
+/// margin ~0.0292: the paper's value holds only at clearance >= ~0.029 from
+/// the obstacle (tests/mpc/lipschitz_test.cc).
+///
+/// Thread safety: the functions are reentrant; each call evaluates the map
+/// from the calling thread only.
 #ifndef SPHERECOVER_MPC_LIPSCHITZ_H_
 #define SPHERECOVER_MPC_LIPSCHITZ_H_
 
@@ -36,69 +37,78 @@
 
 namespace spherecover::mpc {
 
+/// The Lipschitz constant L of Assumption 1 / Theorem 1 with how it is known:
+/// given by the user (Given) or estimated by sampling (EstimateLipschitz).
 struct LipschitzConstant {
+  /// Where the value comes from.
   enum class Kind {
-    kGiven,      // supplied by the user (a proof is the user's)
-    kEstimated,  // a sampled lower bound on the supremum; never certified
+    kGiven,      ///< supplied by the user (a proof is the user's)
+    kEstimated,  ///< a sampled lower bound on the supremum; never certified
   };
-  double value = 0.0;
-  // The norm of Assumption 1: "euclidean" (the only one the estimator and
-  // the tubes use), "l1" or "linf" for user-given constants.
+  double value = 0.0;  ///< L >= 0 (1/s for a vector field)
+  /// The norm of Assumption 1: "euclidean" (the only one the estimator and
+  /// the tubes use), "l1" or "linf" for user-given constants.
   std::string norm = "euclidean";
-  Kind kind = Kind::kGiven;
-  // Estimates: the number of random admissible samples (the local ascent's
-  // extra evaluations are counted in `method`) and the seed.
+  Kind kind = Kind::kGiven;  ///< given or estimated
+  /// Estimates: the number of random admissible samples (the local ascent's
+  /// extra evaluations are counted in `method`) and the seed.
+  ///@{
   std::int64_t samples = 0;
   std::uint64_t seed = 0;
-  // Estimates: the point attaining `value`: x for a field, (x, u) stacked
-  // for a System.
+  ///@}
+  /// Estimates: the point attaining `value`: x for a field, (x, u) stacked
+  /// for a System.
   Eigen::VectorXd argmax;
-  // Estimates: the points considered have clearance >= margin from the
-  // obstacles and the workspace boundary.
+  /// Estimates: the points considered have clearance >= margin from the
+  /// obstacles and the workspace boundary.
   double margin = 0.0;
-  // How the value was obtained, in words.
+  /// How the value was obtained, in words.
   std::string method;
 
-  // Throws InvalidArgumentError if value is not finite or negative, or norm
-  // is not one of "euclidean", "l1", "linf".
+  /// Throws InvalidArgumentError if value is not finite or negative, or norm
+  /// is not one of "euclidean", "l1", "linf".
   static LipschitzConstant Given(double value, std::string norm = "euclidean");
-  // "L = 3.01 (estimated, euclidean, 4000 samples, seed 1, margin 0.02, at (0.31, 0.38))".
+  /// "L = 3.01 (estimated, euclidean, 4000 samples, seed 1, margin 0.02, at (0.31, 0.38))".
   std::string BriefReport() const;
 };
+/// "given" or "estimated" ("unknown" for an invalid value).
 const char* ToString(LipschitzConstant::Kind kind);
 
+/// The local ascent of EstimateLipschitz.
 struct LipschitzOptions {
-  // Local ascent starts from this many of the best samples. The maximum of
-  // |J|_2 is usually on the margin boundary near an obstacle; a few starts
-  // catch the neighbouring local maxima that sampling ranks close together.
+  /// Local ascent starts from this many of the best samples. The maximum of
+  /// |J|_2 is usually on the margin boundary near an obstacle; a few starts
+  /// catch the neighbouring local maxima that sampling ranks close together.
   int ascent_starts = 8;
-  // Iterations per ascent (each costs 2 dim + 1 Jacobian evaluations with
-  // central differences plus the line search).
+  /// Iterations per ascent (each costs 2 dim + 1 Jacobian evaluations with
+  /// central differences plus the line search).
   int ascent_iterations = 200;
+  /// True if ascent_starts >= 0 and ascent_iterations >= 0; otherwise false,
+  /// with the field, value and rule in *why (if not null).
   bool IsValid(std::string* why) const;
 };
 
-// L of an autonomous field F : R^n -> R^n (n = world.dim()), e.g.
-// FeedbackPolicy::ClosedLoop() or NavigationFeedbackLaw(): the largest
-// |dF/dx(x)|_2 over `samples` points of world.SampleAdmissible(samples,
-// margin, seed), then projected gradient ascent of |dF/dx|_2 (central
-// finite-difference gradient, radial projection onto the set
-// {Clearance >= margin}, step halving) from the best
-// options.ascent_starts samples. Every point evaluated satisfies
-// Clearance >= margin, so value <= sup over that set of |dF/dx|_2.
-// Deterministic per seed. kind = kEstimated.
-// Throws InvalidArgumentError if the field is not R^n -> R^n, samples < 1,
-// margin is invalid for SampleAdmissible, or the options are invalid.
+/// L of an autonomous field F : R^n -> R^n (n = world.dim()), e.g.
+/// FeedbackPolicy::ClosedLoop() or NavigationFeedbackLaw(): the largest
+/// |dF/dx(x)|_2 over `samples` points of world.SampleAdmissible(samples,
+/// margin, seed), then projected gradient ascent of |dF/dx|_2 (central
+/// finite-difference gradient, radial projection onto the set
+/// {Clearance >= margin}, step halving) from the best
+/// options.ascent_starts samples. Every point evaluated satisfies
+/// Clearance >= margin, so value <= sup over that set of |dF/dx|_2.
+/// Deterministic per seed. kind = kEstimated.
+/// Throws InvalidArgumentError if the field is not R^n -> R^n, samples < 1,
+/// margin is invalid for SampleAdmissible, or the options are invalid.
 LipschitzConstant EstimateLipschitz(const DifferentiableMap& field, const SphereWorld& world,
                                     double margin, int samples, std::uint64_t seed,
                                     const LipschitzOptions& options = {});
 
-// L of f(x, u) in x, uniformly in u (Assumption 1): the largest
-// |df/dx(x, u)|_2 over admissible x (as above) and u uniform in the
-// system's input bounds, then ascent over (x, u) with u clamped to the
-// bounds. argmax stacks (x, u). Throws InvalidArgumentError as above, if
-// system.state_dim() != world.dim(), or if the system has inputs whose
-// bounds are missing or not finite (u cannot be sampled uniformly).
+/// L of f(x, u) in x, uniformly in u (Assumption 1): the largest
+/// |df/dx(x, u)|_2 over admissible x (as above) and u uniform in the
+/// system's input bounds, then ascent over (x, u) with u clamped to the
+/// bounds. argmax stacks (x, u). Throws InvalidArgumentError as above, if
+/// system.state_dim() != world.dim(), or if the system has inputs whose
+/// bounds are missing or not finite (u cannot be sampled uniformly).
 LipschitzConstant EstimateLipschitz(const System& system, const SphereWorld& world, double margin,
                                     int samples, std::uint64_t seed,
                                     const LipschitzOptions& options = {});

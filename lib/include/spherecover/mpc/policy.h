@@ -1,19 +1,20 @@
 // Copyright 2026 The spherecover Authors.
-// Nominal receding-horizon policies (Sec. II-A and III of the paper).
-//
-// A policy turns a start state into a NominalPlan: the nominal trajectory
-// xhat(t; x0) of (1) over a prediction horizon, and the input that produces
-// it. The controller (robust_cover_mpc.h) asks for one plan from every cover
-// centre during a control horizon and applies one of them in the next.
-//
-// Two kinds (DESIGN.md section 3 "mpc"):
-//  - FeedbackPolicy: a state feedback law u = k(x), such as the paper's
-//    u = -K grad phi. The closed loop xdot = f(x, k(x)) is the "f" of
-//    Theorem 1, so its Lipschitz constant is that of x -> f(x, k(x)).
-//  - OcpPolicy (ocp.h): the finite-horizon optimal control problem (3),
-//    solved by multiple shooting; the input is open loop, piecewise
-//    constant, and Theorem 1 uses the Lipschitz constant of f in x,
-//    uniformly in u (Assumption 1).
+/// \file
+/// Nominal receding-horizon policies (Sec. II-A and III of the paper).
+///
+/// A policy turns a start state into a NominalPlan: the nominal trajectory
+/// xhat(t; x0) of (1) over a prediction horizon, and the input that produces
+/// it. The controller (robust_cover_mpc.h) asks for one plan from every cover
+/// centre during a control horizon and applies one of them in the next.
+///
+/// Two kinds (DESIGN.md section 3 "mpc"):
+///  - FeedbackPolicy: a state feedback law u = k(x), such as the paper's
+///    u = -K grad phi. The closed loop xdot = f(x, k(x)) is the "f" of
+///    Theorem 1, so its Lipschitz constant is that of x -> f(x, k(x)).
+///  - OcpPolicy (ocp.h): the finite-horizon optimal control problem (3),
+///    solved by multiple shooting; the input is open loop, piecewise
+///    constant, and Theorem 1 uses the Lipschitz constant of f in x,
+///    uniformly in u (Assumption 1).
 #ifndef SPHERECOVER_MPC_POLICY_H_
 #define SPHERECOVER_MPC_POLICY_H_
 
@@ -27,49 +28,59 @@
 
 namespace spherecover::mpc {
 
-// A nominal trajectory over [0, horizon] (time measured from the plan's
-// start). states[i] is xhat(times[i]); inputs[i] is the input held on
-// [times[i], times[i+1]) (the last one is repeated at the end).
+/// A nominal trajectory over [0, horizon] (time measured from the plan's
+/// start). states[i] is xhat(times[i]); inputs[i] is the input held on
+/// [times[i], times[i+1]) (the last one is repeated at the end).
 struct NominalPlan {
-  Eigen::VectorXd start;
-  double horizon = 0.0;
-  std::vector<double> times;
-  std::vector<Eigen::VectorXd> states;
-  std::vector<Eigen::VectorXd> inputs;
-  double cost = std::numeric_limits<double>::quiet_NaN();  // J_T of (3) where defined
+  Eigen::VectorXd start;    ///< xhat(0), the state the plan starts from
+  double horizon = 0.0;     ///< T (s), > 0
+  std::vector<double> times;  ///< knots, increasing from 0 to horizon
+  std::vector<Eigen::VectorXd> states;  ///< xhat at each knot (size n each)
+  std::vector<Eigen::VectorXd> inputs;  ///< input held from each knot (size m each)
+  double cost = std::numeric_limits<double>::quiet_NaN();  ///< J_T of (3) where defined
+  /// False when an iterative solver stopped without meeting its tolerances
+  /// (termination says why); always true for a feedback law.
   bool converged = true;
-  std::string termination;  // why the solver stopped ("feedback law" for FeedbackPolicy)
-  double solve_seconds = 0.0;
+  std::string termination;  ///< why the solver stopped ("feedback law" for FeedbackPolicy)
+  double solve_seconds = 0.0;  ///< wall-clock time of Plan()
 
-  // xhat(t) by linear interpolation between knots; t is clamped to
-  // [0, horizon].
+  /// xhat(t) by linear interpolation between knots; t is clamped to
+  /// [0, horizon].
   Eigen::VectorXd StateAt(double t) const;
-  // The input held at time t.
+  /// The input held at time t.
   Eigen::VectorXd InputAt(double t) const;
 };
 
+/// The nominal policy of the paper (Sec. II-A): plans the nominal
+/// trajectory from a state and gives the input to apply along it. The
+/// robust controller (robust_cover_mpc.h) runs one plan per cover centre.
+/// Implementations: FeedbackPolicy (below) and OcpPolicy (ocp.h).
 class NominalPolicy {
  public:
   virtual ~NominalPolicy() = default;
+  /// A short name for reports and logs.
   virtual std::string name() const = 0;
+  /// The nominal system the policy plans for.
   virtual const System& system() const = 0;
-  // The nominal plan from x0 over [0, horizon]. `warm` (may be null) is the
-  // previous plan, which an iterative solver shifts to start from.
-  // Thread-safe: the controller calls it from several threads at once.
+  /// The nominal plan from x0 over [0, horizon]. `warm` (may be null) is the
+  /// previous plan, which an iterative solver shifts to start from.
+  /// Thread-safe: the controller calls it from several threads at once.
   virtual NominalPlan Plan(const Eigen::VectorXd& x0, double horizon, const NominalPlan* warm) const = 0;
-  // The input to apply at time t of a plan when the true state is x. A
-  // feedback law uses x; an open-loop plan ignores it.
+  /// The input to apply at time t of a plan when the true state is x. A
+  /// feedback law uses x; an open-loop plan ignores it.
   virtual Eigen::VectorXd Control(const NominalPlan& plan, double t, const Eigen::VectorXd& x) const = 0;
+  /// True for a state-feedback law (Control depends on x), false for an
+  /// open-loop plan; decides which Lipschitz constant Theorem 1 needs.
   virtual bool is_feedback() const = 0;
 };
 
-// u = k(x): `law` maps R^n -> R^m (with its Jacobian, for the Lipschitz
-// constant of the closed loop). The input is clamped to the system's bounds.
-// Plans integrate the nominal closed loop with classical RK4 at `step`.
+/// u = k(x): `law` maps R^n -> R^m (with its Jacobian, for the Lipschitz
+/// constant of the closed loop). The input is clamped to the system's bounds.
+/// Plans integrate the nominal closed loop with classical RK4 at `step`.
 class FeedbackPolicy : public NominalPolicy {
  public:
-  // Throws InvalidArgumentError when the law's dimensions do not match the
-  // system or step is not finite and > 0.
+  /// Throws InvalidArgumentError when the law's dimensions do not match the
+  /// system or step is not finite and > 0.
   FeedbackPolicy(System system, DifferentiableMap law, double step, std::string name = "feedback");
   std::string name() const override { return name_; }
   const System& system() const override { return system_; }
@@ -77,9 +88,10 @@ class FeedbackPolicy : public NominalPolicy {
   Eigen::VectorXd Control(const NominalPlan& plan, double t, const Eigen::VectorXd& x) const override;
   bool is_feedback() const override { return true; }
 
+  /// The law k: R^n -> R^m given to the constructor (before clamping).
   const DifferentiableMap& law() const { return law_; }
-  // The closed-loop vector field x -> f(x, k(x)) with its Jacobian
-  // A + B dk/dx, the map whose Lipschitz constant Theorem 1 needs.
+  /// The closed-loop vector field x -> f(x, k(x)) with its Jacobian
+  /// A + B dk/dx, the map whose Lipschitz constant Theorem 1 needs.
   DifferentiableMap ClosedLoop() const;
 
  private:

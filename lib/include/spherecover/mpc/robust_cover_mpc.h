@@ -1,30 +1,31 @@
 // Copyright 2026 The spherecover Authors.
-// The paper's algorithm (Sec. III): robust receding-horizon control with a
-// constant worst-case bound, by covering the mouth of the tube.
-//
-// Horizon k runs on [t_k, t_k + delta]. At its start the controller holds
-// the plan it applies (from the centre chosen at t_k) and the predicted
-// nominal end point p_{k+1} = xhat(delta). By Theorem 1 the true state at
-// t_{k+1} lies in B(p_{k+1}, R) with R = eps e^{L delta} + mu (e^{L delta}
-// - 1)/L (8), where eps bounds the distance between the true state and the
-// plan's start. During the horizon the controller covers that ball with N
-// balls of radius eps (cover module; the cover of B(0, R) is computed once
-// and translated, since R and eps repeat) and computes, in parallel, the
-// nominal plan from every centre. At t_{k+1} it takes the measured state,
-// picks the nearest centre (one lattice decode for a lattice cover), and
-// applies that centre's plan: the distance to the new plan's start is at
-// most eps again, so the bound R stays constant instead of growing.
-//
-// If the measured state lies outside B(p_{k+1}, R), some assumption was
-// violated (|g| > mu, or L too small): the boundary is reported as a
-// violation, counted, and the controller recovers by planning from the
-// measured state itself (which costs one solve at the boundary, outside the
-// precomputed budget). It never continues silently.
-//
-// What is certified: the cover (its certificate), and the bound R given
-// the Lipschitz constant and mu. What is assumed: |g| <= mu along the true
-// trajectory and L valid over the region the tube sweeps. An estimated L
-// (lipschitz.h) makes the bound an estimate too; the report says which.
+/// \file
+/// The paper's algorithm (Sec. III): robust receding-horizon control with a
+/// constant worst-case bound, by covering the mouth of the tube.
+///
+/// Horizon k runs on [t_k, t_k + delta]. At its start the controller holds
+/// the plan it applies (from the centre chosen at t_k) and the predicted
+/// nominal end point p_{k+1} = xhat(delta). By Theorem 1 the true state at
+/// t_{k+1} lies in B(p_{k+1}, R) with R = eps e^{L delta} + mu (e^{L delta}
+/// - 1)/L (8), where eps bounds the distance between the true state and the
+/// plan's start. During the horizon the controller covers that ball with N
+/// balls of radius eps (cover module; the cover of B(0, R) is computed once
+/// and translated, since R and eps repeat) and computes, in parallel, the
+/// nominal plan from every centre. At t_{k+1} it takes the measured state,
+/// picks the nearest centre (one lattice decode for a lattice cover), and
+/// applies that centre's plan: the distance to the new plan's start is at
+/// most eps again, so the bound R stays constant instead of growing.
+///
+/// If the measured state lies outside B(p_{k+1}, R), some assumption was
+/// violated (|g| > mu, or L too small): the boundary is reported as a
+/// violation, counted, and the controller recovers by planning from the
+/// measured state itself (which costs one solve at the boundary, outside the
+/// precomputed budget). It never continues silently.
+///
+/// What is certified: the cover (its certificate), and the bound R given
+/// the Lipschitz constant and mu. What is assumed: |g| <= mu along the true
+/// trajectory and L valid over the region the tube sweeps. An estimated L
+/// (lipschitz.h) makes the bound an estimate too; the report says which.
 #ifndef SPHERECOVER_MPC_ROBUST_COVER_MPC_H_
 #define SPHERECOVER_MPC_ROBUST_COVER_MPC_H_
 
@@ -46,50 +47,55 @@ namespace spherecover::mpc {
 
 class CoverCache;
 
+/// The parameters of the paper's controller (Sec. III, Theorem 1) and of
+/// its covers; checked by Validate.
 struct RobustCoverMpcOptions {
-  double delta = 0.1;     // control horizon (s), > 0
-  double horizon = 0.0;   // prediction horizon T >= delta; 0 means delta
-  double eps = 0.0;       // radius of the cover balls: the reset tube radius, > 0
-  double eps0 = 0.0;      // uncertainty of the initial state, >= 0
-  double lipschitz = 0.0; // L of Theorem 1 for the policy's closed loop, >= 0
-  std::string lipschitz_kind = "given";  // "given" or "estimated" (reported)
-  // The cover of the tube mouth:
-  //  kCentered: the best lattice with a lattice point at the centre (Fig. 2);
-  //  kOptimized: the best lattice with the offset minimising N;
-  //  kRefined: FewerBalls (Ceres refinement; Euclidean 2-D and 3-D
-  //            exact-certified, empirical above) from the optimised cover;
-  //  kBest: the fewest centres of kOptimized and, where refinement is
-  //         feasible (dim <= 3, N <= 64), kRefined.
+  double delta = 0.1;     ///< control horizon (s), > 0
+  double horizon = 0.0;   ///< prediction horizon T >= delta; 0 means delta
+  double eps = 0.0;       ///< radius of the cover balls: the reset tube radius, > 0
+  double eps0 = 0.0;      ///< uncertainty of the initial state, >= 0
+  double lipschitz = 0.0; ///< L of Theorem 1 for the policy's closed loop, >= 0
+  std::string lipschitz_kind = "given";  ///< "given" or "estimated" (reported)
+  /// The cover of the tube mouth:
+  ///  kCentered: the best lattice with a lattice point at the centre (Fig. 2);
+  ///  kOptimized: the best lattice with the offset minimising N;
+  ///  kRefined: FewerBalls (Ceres refinement; Euclidean 2-D and 3-D
+  ///            exact-certified, empirical above) from the optimised cover;
+  ///  kBest: the fewest centres of kOptimized and, where refinement is
+  ///         feasible (dim <= 3, N <= 64), kRefined.
   enum class CoverKind { kCentered, kOptimized, kRefined, kBest };
-  CoverKind cover = CoverKind::kBest;
-  std::string lattice = "best";  // a catalog name or "best" (best_covering(n))
-  std::uint64_t seed = 1;        // cover search and refinement
-  int threads = 0;               // 0: all cores
-  // Covers shared between controllers (may be null: each controller then
-  // keeps its own). See CoverCache.
+  CoverKind cover = CoverKind::kBest;  ///< the fewest centres available
+  std::string lattice = "best";  ///< a catalog name or "best" (best_covering(n))
+  std::uint64_t seed = 1;        ///< cover search and refinement
+  int threads = 0;               ///< 0: all cores
+  /// Covers shared between controllers (may be null: each controller then
+  /// keeps its own). See CoverCache.
   std::shared_ptr<CoverCache> cover_cache;
-  // Throws InvalidArgumentError naming the field and value.
+  /// Throws InvalidArgumentError naming the field and value.
   void Validate() const;
 };
+/// "centered", "optimized", "refined" or "best"; "?" for an invalid value.
 const char* ToString(RobustCoverMpcOptions::CoverKind kind);
 
-// Covers of tube mouths, shared and reused. A cover of B(c, R) at eps is
-// the cover of B(0, R / eps) at 1, scaled by eps and translated by c, so the
-// cache keys on the dimension, the ratio, the cover kind, the lattice and
-// the seed. The ratio is rounded UP to 12 significant digits and the cover
-// is computed for that slightly larger ball, so a cached cover always
-// covers the mouth it is used for. Thread-safe.
+/// Covers of tube mouths, shared and reused. A cover of B(c, R) at eps is
+/// the cover of B(0, R / eps) at 1, scaled by eps and translated by c, so the
+/// cache keys on the dimension, the ratio, the cover kind, the lattice and
+/// the seed. The ratio is rounded UP to 12 significant digits and the cover
+/// is computed for that slightly larger ball, so a cached cover always
+/// covers the mouth it is used for. Thread-safe.
 class CoverCache {
  public:
+  /// One cached cover, immutable once stored.
   struct Entry {
-    BallCover cover;                 // of B(0, ratio) at eps = 1
-    const Lattice* lattice = nullptr;  // when cover is a lattice cover
-    double seconds = 0.0;            // time it took to compute
+    BallCover cover;                 ///< of B(0, ratio) at eps = 1
+    const Lattice* lattice = nullptr;  ///< when cover is a lattice cover
+    double seconds = 0.0;            ///< time it took to compute
   };
-  // The cover for a mouth of R / eps = ratio > 1 in dimension dim; *computed
-  // says whether this call computed it (else it came from the cache).
+  /// The cover for a mouth of R / eps = ratio > 1 in dimension dim; *computed
+  /// says whether this call computed it (else it came from the cache).
   std::shared_ptr<const Entry> Get(int dim, double ratio, RobustCoverMpcOptions::CoverKind kind,
                                    const std::string& lattice, std::uint64_t seed, bool* computed = nullptr);
+  /// Number of covers held.
   std::size_t size() const;
 
  private:
@@ -97,69 +103,92 @@ class CoverCache {
   std::map<std::string, std::shared_ptr<const Entry>> entries_;
 };
 
-// One horizon boundary t_k (k >= 1).
+/// One horizon boundary t_k (k >= 1).
 struct BoundaryRecord {
-  int k = 0;
-  double time = 0.0;
-  Eigen::VectorXd predicted;   // p_k, the centre of the tube mouth
-  double tube_radius = 0.0;    // R of the mouth
-  Eigen::VectorXd measured;    // the true state
-  double deviation = 0.0;      // |measured - predicted|; <= tube_radius unless violated
+  int k = 0;                   ///< boundary index, >= 1
+  double time = 0.0;           ///< t_k (s)
+  Eigen::VectorXd predicted;   ///< p_k, the centre of the tube mouth
+  double tube_radius = 0.0;    ///< R of the mouth
+  Eigen::VectorXd measured;    ///< the true state
+  double deviation = 0.0;      ///< |measured - predicted|; <= tube_radius unless violated
+  /// The measured state was outside the mouth (deviation > tube_radius) or
+  /// farther than eps from every centre: an assumption (|g| <= mu, L) failed
+  /// and the controller replanned from the measured state.
   bool violation = false;
-  int n_centers = 0;           // N of the cover of this mouth
-  std::string cover_method;    // e.g. "lattice:A2*:optimized", "refined", "single ball"
-  std::string certificate;     // kind and gap, e.g. "exact, gap 0.01135"
-  int chosen = -1;             // index of the chosen centre (-1 on a violation)
-  Eigen::VectorXd chosen_center;
-  double chosen_distance = 0.0;  // |measured - chosen centre| (<= eps when covered)
-  bool decoded = false;          // the lattice decoder found it
-  // Precomputation for this boundary, done during the previous horizon.
-  double cover_seconds = 0.0;    // 0 when the cover came from the cache
-  double policy_seconds = 0.0;   // wall time of the N plans (parallel)
-  double compute_seconds = 0.0;  // cover + plans
-  bool fits_in_delta = false;    // compute_seconds <= delta
-  int plans_not_converged = 0;
-  double plan_cost = 0.0;        // J_T of the applied plan (NaN if undefined)
+  int n_centers = 0;           ///< N of the cover of this mouth
+  std::string cover_method;    ///< e.g. "lattice:A2*:optimized", "refined", "single ball"
+  std::string certificate;     ///< kind and gap, e.g. "exact, gap 0.01135"
+  int chosen = -1;             ///< index of the chosen centre (-1 on a violation)
+  Eigen::VectorXd chosen_center;  ///< that centre (empty if deviation > tube_radius)
+  double chosen_distance = 0.0;  ///< |measured - chosen centre| (<= eps when covered)
+  bool decoded = false;          ///< the lattice decoder found it
+  /// Precomputation for this boundary, done during the previous horizon.
+  double cover_seconds = 0.0;    ///< 0 when the cover came from the cache
+  double policy_seconds = 0.0;   ///< wall time of the N plans (parallel)
+  double compute_seconds = 0.0;  ///< cover + plans
+  bool fits_in_delta = false;    ///< compute_seconds <= delta
+  int plans_not_converged = 0;  ///< of the N precomputed plans (NominalPlan::converged)
+  double plan_cost = 0.0;        ///< J_T of the applied plan (NaN if undefined)
 };
 
+/// The paper's robust controller (Sec. III, header comment): Reset once,
+/// then per horizon Control() during it and Boundary() at its end.
+///
+/// Owns a thread pool that runs the N plans of a horizon in parallel (with
+/// options.threads threads, 0: all cores), so the policy is called from
+/// several threads at once. Reset() and Boundary() modify the controller and
+/// must not run concurrently with any other call on it.
 class RobustCoverMpc {
  public:
-  // The policy must outlive the controller.
+  /// The policy must outlive the controller. Throws InvalidArgumentError
+  /// if the options are invalid (RobustCoverMpcOptions::Validate).
   RobustCoverMpc(const NominalPolicy& policy, RobustCoverMpcOptions options);
+  /// Joins the worker threads.
   ~RobustCoverMpc();
 
-  // Starts at x0 (known within options.eps0) at time t0. Computes the
-  // covers of the first mouth and of the steady-state mouth R* once (a
-  // deployment would load them from a table; setup_seconds() says how long
-  // they took), plans from x0 and precomputes the plans for the first
-  // boundary.
+  /// Starts at x0 (known within options.eps0) at time t0. Computes the
+  /// covers of the first mouth and of the steady-state mouth R* once (a
+  /// deployment would load them from a table; setup_seconds() says how long
+  /// they took), plans from x0 and precomputes the plans for the first
+  /// boundary.
   void Reset(const Eigen::VectorXd& x0, double t0 = 0.0);
 
-  // The input at time t in the current horizon [t_k, t_k + delta] when the
-  // true state is x.
+  /// The input at time t in the current horizon [t_k, t_k + delta] when the
+  /// true state is x.
   Eigen::VectorXd Control(double t, const Eigen::VectorXd& x) const;
 
-  // The boundary t_{k+1}: takes the measured state, chooses the plan for
-  // the next horizon and precomputes the one after. Returns its record
-  // (also appended to records()).
+  /// The boundary t_{k+1}: takes the measured state, chooses the plan for
+  /// the next horizon and precomputes the one after. Returns its record
+  /// (also appended to records()).
   const BoundaryRecord& Boundary(const Eigen::VectorXd& measured);
 
+  /// The plan applied in the current horizon and that horizon's start t_k.
+  ///@{
   const NominalPlan& current_plan() const { return plan_; }
   double horizon_start() const { return t_start_; }
-  // The predicted end point of the current horizon and the radius of the
-  // tube mouth around it.
+  ///@}
+  /// The predicted end point of the current horizon and the radius of the
+  /// tube mouth around it.
+  ///@{
   const Eigen::VectorXd& predicted() const { return predicted_; }
   double tube_radius() const { return radius_; }
-  // The steady-state bound R* of (8) with eps = options.eps.
+  ///@}
+  /// The steady-state bound R* of (8) with eps = options.eps.
   double steady_bound() const;
+  /// Every boundary since Reset, in order, and how many were violations.
+  ///@{
   const std::vector<BoundaryRecord>& records() const { return records_; }
   int violations() const { return violations_; }
-  // Time Reset spent computing covers before the loop started.
+  ///@}
+  /// Time Reset spent computing covers before the loop started.
   double setup_seconds() const { return setup_seconds_; }
-  // The cover of the next tube mouth (translated to predicted()).
+  /// The cover of the next tube mouth (translated to predicted()).
   const BallCover& next_cover() const;
+  /// The options and the policy given to the constructor.
+  ///@{
   const RobustCoverMpcOptions& options() const { return options_; }
   const NominalPolicy& policy() const { return policy_; }
+  ///@}
 
  private:
   struct Mouth;
@@ -169,18 +198,18 @@ class RobustCoverMpc {
   const NominalPolicy& policy_;
   RobustCoverMpcOptions options_;
   ThreadPool pool_;
-  NominalPlan plan_;          // applied in the current horizon
+  NominalPlan plan_;          ///< applied in the current horizon
   double t_start_ = 0.0;
   int k_ = 0;
   Eigen::VectorXd predicted_;
   double radius_ = 0.0;
-  // Precomputed for the next boundary.
+  /// Precomputed for the next boundary.
   std::shared_ptr<const Mouth> mouth_;
   BallCover next_cover_;
   std::vector<NominalPlan> next_plans_;
   double next_cover_seconds_ = 0.0;
   double next_policy_seconds_ = 0.0;
-  std::map<double, std::shared_ptr<const Mouth>> mouths_;  // by R
+  std::map<double, std::shared_ptr<const Mouth>> mouths_;  ///< by R
   std::vector<BoundaryRecord> records_;
   int violations_ = 0;
   double setup_seconds_ = 0.0;

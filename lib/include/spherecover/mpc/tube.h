@@ -1,17 +1,18 @@
 // Copyright 2026 The spherecover Authors.
-// Lipschitz tubes around nominal trajectories (Theorem 1, (8) and Sec. III-C
-// of the paper).
-//
-// Theorem 1 (the paper cites [17]; a Gronwall argument, cf. Khalil,
-// "Nonlinear Systems", Sec. 3.2, continuous dependence): if the
-// nominal field is L-Lipschitz in x on a set W containing both trajectories,
-// |g| <= mu (6) and |x(0) - xhat(0)| <= eps, then for t >= 0
-//   |x(t) - xhat(t)| <= R(t) = eps e^{Lt} + mu (e^{Lt} - 1) / L.
-// With the cover of the tube mouth at every horizon boundary the tube
-// restarts from eps, so the deviation at the boundaries never exceeds
-// R(delta) (8); without it the k-th boundary sees R(k delta).
-//
-// All norms are Euclidean. The functions are pure and thread-safe.
+/// \file
+/// Lipschitz tubes around nominal trajectories (Theorem 1, (8) and Sec. III-C
+/// of the paper).
+///
+/// Theorem 1 (the paper cites [17]; a Gronwall argument, cf. Khalil,
+/// "Nonlinear Systems", Sec. 3.2, continuous dependence): if the
+/// nominal field is L-Lipschitz in x on a set W containing both trajectories,
+/// |g| <= mu (6) and |x(0) - xhat(0)| <= eps, then for t >= 0
+///   |x(t) - xhat(t)| <= R(t) = eps e^{Lt} + mu (e^{Lt} - 1) / L.
+/// With the cover of the tube mouth at every horizon boundary the tube
+/// restarts from eps, so the deviation at the boundaries never exceeds
+/// R(delta) (8); without it the k-th boundary sees R(k delta).
+///
+/// All norms are Euclidean. The functions are pure and thread-safe.
 #ifndef SPHERECOVER_MPC_TUBE_H_
 #define SPHERECOVER_MPC_TUBE_H_
 
@@ -25,153 +26,165 @@
 
 namespace spherecover::mpc {
 
-// R(t) of Theorem 1. For L = 0 it is the limit eps + mu t. The term
-// (e^{Lt} - 1)/L is computed as expm1(Lt)/L, and for L t < 1e-5 by its
-// series t (1 + Lt/2 + ...), so small (even subnormal) L loses no digits
-// and R is continuous in L at 0. Overflow gives +inf.
-// Throws InvalidArgumentError (naming the argument and value) if any
-// argument is NaN or infinite, or eps, mu, L or t is negative.
+/// R(t) of Theorem 1. For L = 0 it is the limit eps + mu t. The term
+/// (e^{Lt} - 1)/L is computed as expm1(Lt)/L, and for L t < 1e-5 by its
+/// series t (1 + Lt/2 + ...), so small (even subnormal) L loses no digits
+/// and R is continuous in L at 0. Overflow gives +inf.
+/// Throws InvalidArgumentError (naming the argument and value) if any
+/// argument is NaN or infinite, or eps, mu, L or t is negative.
 double TubeRadius(double eps, double mu, double L, double t);
 
-// The constant worst-case deviation at the horizon boundaries with covering:
-// R of (8), = TubeRadius(eps, mu, L, delta). Throws as TubeRadius, and if
-// delta <= 0. Paper Sec. V: eps = 0.011662, mu = 0.1, L = 3, delta = 0.1
-// give 0.027404 (printed 0.0275 in the paper).
+/// The constant worst-case deviation at the horizon boundaries with covering:
+/// R of (8), = TubeRadius(eps, mu, L, delta). Throws as TubeRadius, and if
+/// delta <= 0. Paper Sec. V: eps = 0.011662, mu = 0.1, L = 3, delta = 0.1
+/// give 0.027404 (printed 0.0275 in the paper).
 double SteadyStateBound(double eps, double mu, double L, double delta);
 
-// The tube after k horizons without covering, starting from eps0:
-// TubeRadius(eps0, mu, L, k delta) (Theorem 1 applied over [0, k delta];
-// equal to applying (8) k times). Throws as SteadyStateBound, and if k < 0.
+/// The tube after k horizons without covering, starting from eps0:
+/// TubeRadius(eps0, mu, L, k delta) (Theorem 1 applied over [0, k delta];
+/// equal to applying (8) k times). Throws as SteadyStateBound, and if k < 0.
 double UncoveredRadius(double eps0, double mu, double L, double delta, int k);
 
-// ---------------------------------------------------------------------------
-// The feasibility check of Sec. III-C: does every tube ball
-// B(xhat(t), R(t)), t in [0, delta], lie inside the workspace and clear of
-// every obstacle?
-//
-// Between knots the plan only gives xhat at times[i] and times[i+1], so the
-// check bounds the motion in between. On a knot interval of length h the
-// nominal trajectory obeys xhat' = F(xhat) with F L-Lipschitz (the
-// closed-loop field of a feedback policy, or f(., u_i) with the input held
-// on the interval, policy.h). With a = (x_{i+1} - x_i)/h the mean velocity
-// and V the largest speed on the interval,
-//   |xhat'(t) - a| <= (1/h) int |F(xhat(t)) - F(xhat(s))| ds <= L V h / 2,
-// so V <= |a| / (1 - L h / 2) when L h < 2, and the deviation from the
-// chord, e(t) = xhat(t) - x_i - (t - t_i) a, with e = 0 at both knots,
-// satisfies |e(t)| <= (L V h / 2) min(t - t_i, t_{i+1} - t) <= L V h^2 / 4.
-// A speed bound V also confines xhat(t) to the ellipsoid with foci x_i,
-// x_{i+1} and major axis V h, which lies within b = sqrt((V h)^2 - c^2) / 2
-// of the chord (c = |x_{i+1} - x_i|); the smaller of the two bounds is
-// used. Because R is increasing, the tube over the interval lies within
-// b + R(min(t_{i+1}, delta)) of the chord segment, and the margin of the
-// interval is
-//   min( r_0 - max_end |x_end - c_0|, min_j (dist(c_j, chord) - r_j) ) - b - R,
-// exact for the chord (the workspace ball is convex, so its farthest chord
-// point is an end). The reported margin is the minimum over the intervals
-// that meet [0, delta]: a lower bound on min_t Clearance(xhat(t)) - R(t).
-//
-// Assumptions (not checkable from a plan): the knots are points of the
-// nominal trajectory (the integration error of the plan is neglected), and
-// L is valid along it. The Lipschitz constant of an estimate at margin m
-// (lipschitz.h) covers the points at clearance >= m only, so use it with
-// tubes whose margin is >= m; a feasible tube ball is convex and admissible,
-// so the segment between x(t) and xhat(t) stays where L holds, as Theorem 1
-// needs.
+/// ---------------------------------------------------------------------------
+/// The feasibility check of Sec. III-C: does every tube ball
+/// B(xhat(t), R(t)), t in [0, delta], lie inside the workspace and clear of
+/// every obstacle?
+///
+/// Between knots the plan only gives xhat at times[i] and times[i+1], so the
+/// check bounds the motion in between. On a knot interval of length h the
+/// nominal trajectory obeys xhat' = F(xhat) with F L-Lipschitz (the
+/// closed-loop field of a feedback policy, or f(., u_i) with the input held
+/// on the interval, policy.h). With a = (x_{i+1} - x_i)/h the mean velocity
+/// and V the largest speed on the interval,
+///   |xhat'(t) - a| <= (1/h) int |F(xhat(t)) - F(xhat(s))| ds <= L V h / 2,
+/// so V <= |a| / (1 - L h / 2) when L h < 2, and the deviation from the
+/// chord, e(t) = xhat(t) - x_i - (t - t_i) a, with e = 0 at both knots,
+/// satisfies |e(t)| <= (L V h / 2) min(t - t_i, t_{i+1} - t) <= L V h^2 / 4.
+/// A speed bound V also confines xhat(t) to the ellipsoid with foci x_i,
+/// x_{i+1} and major axis V h, which lies within b = sqrt((V h)^2 - c^2) / 2
+/// of the chord (c = |x_{i+1} - x_i|); the smaller of the two bounds is
+/// used. Because R is increasing, the tube over the interval lies within
+/// b + R(min(t_{i+1}, delta)) of the chord segment, and the margin of the
+/// interval is
+///   min( r_0 - max_end |x_end - c_0|, min_j (dist(c_j, chord) - r_j) ) - b - R,
+/// exact for the chord (the workspace ball is convex, so its farthest chord
+/// point is an end). The reported margin is the minimum over the intervals
+/// that meet [0, delta]: a lower bound on min_t Clearance(xhat(t)) - R(t).
+///
+/// Assumptions (not checkable from a plan): the knots are points of the
+/// nominal trajectory (the integration error of the plan is neglected), and
+/// L is valid along it. The Lipschitz constant of an estimate at margin m
+/// (lipschitz.h) covers the points at clearance >= m only, so use it with
+/// tubes whose margin is >= m; a feasible tube ball is convex and admissible,
+/// so the segment between x(t) and xhat(t) stays where L holds, as Theorem 1
+/// needs.
 struct TubeFeasibilityOptions {
-  // A bound on the nominal speed |xhat'| on [0, delta], if known (for
-  // instance K max |grad phi|). +inf: derived from the chord and L as
-  // above, which needs L h < 2 on every interval. Must be >= 0 (not NaN).
+  /// A bound on the nominal speed |xhat'| on [0, delta], if known (for
+  /// instance K max |grad phi|). +inf: derived from the chord and L as
+  /// above, which needs L h < 2 on every interval. Must be >= 0 (not NaN).
   double speed_bound = std::numeric_limits<double>::infinity();
+  /// True if speed_bound >= 0 (or +inf); otherwise false, with the field,
+  /// value and rule in *why (if not null).
   bool IsValid(std::string* why) const;
 };
 
+/// The result of CheckTubeFeasibility: Definition 2 for the tube of one
+/// control horizon (Sec. III-C).
 struct TubeFeasibility {
-  // margin > 0: every tube ball lies in the open free space (Definition 2).
+  /// margin > 0: every tube ball lies in the open free space (Definition 2).
   bool feasible = false;
-  // Lower bound on min over t in [0, delta] of Clearance(xhat(t)) - R(t)
-  // (the distance from the tube to the nearest boundary; negative when it
-  // crosses one), computed as described above.
+  /// Lower bound on min over t in [0, delta] of Clearance(xhat(t)) - R(t)
+  /// (the distance from the tube to the nearest boundary; negative when it
+  /// crosses one), computed as described above.
   double margin = 0.0;
-  // Where it is attained: the time of the closest chord point on the worst
-  // interval, the boundary (WorldClearance::kWorkspaceBoundary or an
-  // obstacle index) and the interval index.
+  /// Where it is attained: the time of the closest chord point on the worst
+  /// interval, the boundary (WorldClearance::kWorkspaceBoundary or an
+  /// obstacle index) and the interval index.
+  ///@{
   double time = 0.0;
   int nearest = WorldClearance::kWorkspaceBoundary;
   int interval = 0;
-  // R(delta), and the largest between-knot deviation bound b used.
+  ///@}
+  /// R(delta), and the largest between-knot deviation bound b used.
+  ///@{
   double max_radius = 0.0;
   double deviation_bound = 0.0;
-  // "tube feasible: margin 0.0123 at t = 0.05 (obstacle 0), R(delta) = 0.0117".
+  ///@}
+  /// "tube feasible: margin 0.0123 at t = 0.05 (obstacle 0), R(delta) = 0.0117".
   std::string BriefReport() const;
 };
 
-// Throws InvalidArgumentError if eps, mu, L are invalid (as TubeRadius),
-// delta is not finite and > 0, the options are invalid, the plan has fewer
-// than two knots, times are not increasing from 0 (|times[0]| <= 1e-12) or
-// end before delta (1e-9 relative slack), a state has the wrong dimension or
-// is not finite, or L h >= 2 on an interval when no speed bound is given.
+/// Throws InvalidArgumentError if eps, mu, L are invalid (as TubeRadius),
+/// delta is not finite and > 0, the options are invalid, the plan has fewer
+/// than two knots, times are not increasing from 0 (|times[0]| <= 1e-12) or
+/// end before delta (1e-9 relative slack), a state has the wrong dimension or
+/// is not finite, or L h >= 2 on an interval when no speed bound is given.
 TubeFeasibility CheckTubeFeasibility(const NominalPlan& plan, double delta, double eps, double mu,
                                      double L, const SphereWorld& world,
                                      const TubeFeasibilityOptions& options = {});
 
-// Bisection for the largest delta or eps whose tube is feasible
-// (Sec. III-C: "either by adjusting the length of the control horizon delta
-// or the uncertainty bound eps").
+/// Bisection for the largest delta or eps whose tube is feasible
+/// (Sec. III-C: "either by adjusting the length of the control horizon delta
+/// or the uncertainty bound eps").
 struct TubeSearchOptions {
-  // Stop when the bracket is shorter than tolerance times its initial
-  // upper end. 1e-9 is far below any meaningful change of a tube.
+  /// Stop when the bracket is shorter than tolerance times its initial
+  /// upper end. 1e-9 is far below any meaningful change of a tube.
   double tolerance = 1e-9;
-  // 100 halvings exceed double precision for any tolerance.
+  /// 100 halvings exceed double precision for any tolerance.
   int max_iterations = 100;
-  TubeFeasibilityOptions feasibility;
+  TubeFeasibilityOptions feasibility;  ///< the check run at each candidate
+  /// True if tolerance is in (0, 1), max_iterations >= 1 and feasibility is
+  /// valid; otherwise false, with the field, value and rule in *why (if
+  /// not null).
   bool IsValid(std::string* why) const;
 };
 
+/// The result of a tube search: the largest feasible delta or eps found.
 struct TubeSearchResult {
-  // False if even the smallest candidate (tolerance times the upper end for
-  // delta, 0 for eps) is infeasible; then value = 0.
+  /// False if even the smallest candidate (tolerance times the upper end for
+  /// delta, 0 for eps) is infeasible; then value = 0.
   bool found = false;
-  // The largest feasible value found (the feasible end of the final
-  // bracket); the true supremum lies in [value, value + tolerance * upper].
+  /// The largest feasible value found (the feasible end of the final
+  /// bracket); the true supremum lies in [value, value + tolerance * upper].
   double value = 0.0;
-  // The margin of the tube at `value` (>= 0 when found).
+  /// The margin of the tube at `value` (>= 0 when found).
   double margin = 0.0;
-  // The check at `value` (or at the smallest candidate when !found).
+  /// The check at `value` (or at the smallest candidate when !found).
   TubeFeasibility at_value;
-  int iterations = 0;
-  // "largest feasible delta = 0.137 (margin 1.2e-10, 34 iterations)".
+  int iterations = 0;  ///< bisection steps made
+  /// "largest feasible delta = 0.137 (margin 1.2e-10, 34 iterations)".
   std::string BriefReport(const std::string& what) const;
 };
 
-// The largest delta in (0, plan's last knot] whose tube from `plan` is
-// feasible. The plan is fixed: the control horizon [0, delta] is a prefix of
-// one nominal trajectory, so the margin is non-increasing in delta (longer
-// union, larger R) and bisection is exact up to the tolerance.
+/// The largest delta in (0, plan's last knot] whose tube from `plan` is
+/// feasible. The plan is fixed: the control horizon [0, delta] is a prefix of
+/// one nominal trajectory, so the margin is non-increasing in delta (longer
+/// union, larger R) and bisection is exact up to the tolerance.
 TubeSearchResult LargestFeasibleDelta(const NominalPlan& plan, double eps, double mu, double L,
                                       const SphereWorld& world,
                                       const TubeSearchOptions& options = {});
 
-// As above with the plan from policy.Plan(x0, delta_max, nullptr), computed
-// once: the prediction horizon is delta_max and delta is the control horizon
-// (delta <= T, as in the paper). For a FeedbackPolicy the nominal trajectory
-// does not depend on the horizon at all.
+/// As above with the plan from policy.Plan(x0, delta_max, nullptr), computed
+/// once: the prediction horizon is delta_max and delta is the control horizon
+/// (delta <= T, as in the paper). For a FeedbackPolicy the nominal trajectory
+/// does not depend on the horizon at all.
 TubeSearchResult LargestFeasibleDelta(const NominalPolicy& policy, const Eigen::VectorXd& x0,
                                       double delta_max, double eps, double mu, double L,
                                       const SphereWorld& world,
                                       const TubeSearchOptions& options = {});
 
-// As above with a plan recomputed for every candidate delta by
-// plan_for(delta), whose plan must reach at least delta (for instance an OCP
-// whose prediction horizon is tied to delta). Bisection then assumes that
-// feasibility is monotone in delta, which the callback must make true.
+/// As above with a plan recomputed for every candidate delta by
+/// plan_for(delta), whose plan must reach at least delta (for instance an OCP
+/// whose prediction horizon is tied to delta). Bisection then assumes that
+/// feasibility is monotone in delta, which the callback must make true.
 TubeSearchResult LargestFeasibleDelta(const std::function<NominalPlan(double delta)>& plan_for,
                                       double delta_max, double eps, double mu, double L,
                                       const SphereWorld& world,
                                       const TubeSearchOptions& options = {});
 
-// The largest eps in [0, Clearance(plan.states[0])) whose tube over
-// [0, delta] is feasible. The margin is affine and decreasing in eps
-// (R is), so bisection is exact up to the tolerance.
+/// The largest eps in [0, Clearance(plan.states[0])) whose tube over
+/// [0, delta] is feasible. The margin is affine and decreasing in eps
+/// (R is), so bisection is exact up to the tolerance.
 TubeSearchResult LargestFeasibleEps(const NominalPlan& plan, double delta, double mu, double L,
                                     const SphereWorld& world,
                                     const TubeSearchOptions& options = {});

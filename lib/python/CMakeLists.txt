@@ -1,0 +1,49 @@
+# Python bindings (issue 5, docs/python.md): the `spherecover` package, a
+# pure-python __init__.py over the compiled extension `_spherecover`, built
+# from two translation units with pybind11 and numpy.
+#
+# Optional: built only when Python 3 (with its headers and NumPy) and
+# pybind11's CMake package are found (Debian: python3-dev python3-numpy
+# pybind11-dev python3-pybind11). The interpreter defaults to /usr/bin/python3,
+# Debian's, which has numpy and matplotlib; a pyenv or venv python earlier on
+# PATH usually lacks them. Pass -DPython3_EXECUTABLE=... to use another.
+# Sanitizer and fuzzing builds instrument every target of the project; an
+# instrumented extension cannot be loaded by the uninstrumented interpreter
+# (the ASan runtime must come first), so those builds leave the bindings out.
+if(SPHERECOVER_SANITIZE OR SPHERECOVER_FUZZ)
+  message(STATUS "spherecover: Python bindings skipped in a sanitizer or fuzzing build")
+  return()
+endif()
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the spherecover bindings")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+if(Python3_FOUND)
+  # pybind11's config uses the Python3 found above (its FindPython mode).
+  find_package(pybind11 2.6 CONFIG)
+endif()
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  message(STATUS "spherecover: Python bindings skipped (need Python 3 with headers and NumPy, and "
+                 "pybind11's CMake package: Debian python3-dev python3-numpy pybind11-dev)")
+  return()
+endif()
+message(STATUS "spherecover: Python bindings for ${Python3_EXECUTABLE} (${Python3_VERSION}), pybind11 ${pybind11_VERSION}")
+
+# NO_EXTRAS: no link-time optimisation (the link would take minutes on the
+# project's two-core machines); visibility is set below instead.
+pybind11_add_module(spherecover_python MODULE NO_EXTRAS
+  spherecover_module.cc
+  mpc_bindings.cc)
+target_link_libraries(spherecover_python PRIVATE spherecover::mpc)
+# pybind11, Python and Eigen come from imported targets, so their headers are
+# SYSTEM includes and the project's warning flags apply to our code only.
+target_compile_options(spherecover_python PRIVATE ${SPHERECOVER_WARNINGS})
+set_target_properties(spherecover_python PROPERTIES
+  OUTPUT_NAME _spherecover
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/spherecover)
+# The package directory in the build tree: PYTHONPATH=<build>/lib/python.
+configure_file(spherecover/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/spherecover/__init__.py COPYONLY)
+set(SPHERECOVER_PYTHONPATH ${CMAKE_CURRENT_BINARY_DIR} CACHE INTERNAL "PYTHONPATH of the built spherecover package")
+set(SPHERECOVER_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "Interpreter of the spherecover bindings")

@@ -1,0 +1,748 @@
+// Copyright 2026 The spherecover Authors.
+// Python bindings of spherecover::mpc (issue 5, docs/python.md): tubes,
+// sphere worlds and navigation functions, systems and feedback laws defined
+// in Python or C++, the robust cover MPC, simulation and the closed loop.
+//
+// Threads and the GIL. RobustCoverMpc plans from every cover centre on its
+// own thread pool, so a system or law written in Python is called from C++
+// worker threads. The rule that keeps this correct and deadlock-free:
+//  1. every entry point that can reach such a callback (plan, simulate,
+//     Lipschitz estimates, the controller and the closed loop) releases the
+//     GIL before calling into C++ (py::gil_scoped_release), so the calling
+//     thread holds no lock the workers need;
+//  2. every callback takes the GIL itself (py::gil_scoped_acquire, which
+//     also works on threads Python has never seen, and nests on a thread
+//     that already holds it) for exactly the duration of the Python call;
+//  3. the Python objects captured by the library's std::functions are held
+//     through PyRef (conversions.h), so copying those functions on a worker
+//     thread touches no Python reference count.
+// Python callbacks therefore run one at a time: a Python system gains no
+// parallelism from the pool (docs/python.md measures the cost). An
+// exception raised in a callback propagates as py::error_already_set
+// through the pool (which rethrows the first one on the calling thread) and
+// reaches Python unchanged.
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "conversions.h"
+#include "spherecover/core/error.h"
+#include "spherecover/mpc/closed_loop.h"
+#include "spherecover/mpc/lipschitz.h"
+#include "spherecover/mpc/policy.h"
+#include "spherecover/mpc/robust_cover_mpc.h"
+#include "spherecover/mpc/simulation.h"
+#include "spherecover/mpc/sphere_world.h"
+#include "spherecover/mpc/system.h"
+#include "spherecover/mpc/tube.h"
+
+namespace spherecover::python {
+namespace {
+
+using namespace spherecover::mpc;
+
+// ---------------------------------------------------------------------------
+// Python callables as DifferentiableMaps.
+
+// A Python function R^in -> R^out. With split >= 0 it is called as
+// value(z[:split], z[split:]) (a system's f(x, u)), else as value(z). The
+// Jacobian callable (optional) returns the out x in matrix, or with split
+// the pair (A, B) = (d/dx, d/du). Without one, central finite differences
+// in the binding (2 in calls of value per Jacobian, step cbrt(machine eps)
+// max(1, |z_i|), error O(h^2)) stand in.
+struct PyFunction {
+  std::shared_ptr<PyRef> value;
+  std::shared_ptr<PyRef> jacobian;  // null: finite differences
+  int in_dim = 0;
+  int out_dim = 0;
+  int split = -1;
+  std::string what;  // "system f(x, u)", "feedback law k(x)", for messages
+};
+
+py::object CallValue(const PyFunction& f, const double* in) {
+  if (f.split < 0) return f.value->obj(ToNumpy(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(in, f.in_dim))));
+  const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(in, f.split);
+  const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(in + f.split, f.in_dim - f.split);
+  return f.value->obj(ToNumpy(x), ToNumpy(u));
+}
+
+void ReadValue(const PyFunction& f, const py::object& r, double* out) {
+  const Eigen::VectorXd v = ToVector(r, f.what + " (returned value)", f.out_dim, /*finite=*/false);
+  std::copy(v.data(), v.data() + f.out_dim, out);
+}
+
+void EvalPython(const PyFunction& f, const double* in, double* out, double* jac) {
+  py::gil_scoped_acquire gil;
+  ReadValue(f, CallValue(f, in), out);
+  if (jac == nullptr) return;
+  Eigen::Map<Eigen::MatrixXd> J(jac, f.out_dim, f.in_dim);
+  if (f.jacobian) {
+    if (f.split < 0) {
+      J = ToMatrix(f.jacobian->obj(ToNumpy(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(in, f.in_dim)))),
+                   f.what + " jacobian", f.out_dim, f.in_dim, false);
+      return;
+    }
+    const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(in, f.split);
+    const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(in + f.split, f.in_dim - f.split);
+    py::object r = f.jacobian->obj(ToNumpy(x), ToNumpy(u));
+    if (!(py::isinstance<py::tuple>(r) || py::isinstance<py::list>(r)) || py::len(r) != 2)
+      throw InvalidArgumentError(f.what + " jacobian: must return a pair (A, B) = (df/dx, df/du)");
+    py::sequence ab = py::reinterpret_borrow<py::sequence>(r);
+    J.leftCols(f.split) = ToMatrix(ab[0], f.what + " jacobian A", f.out_dim, f.split, false);
+    const int m = f.in_dim - f.split;
+    if (m > 0) J.rightCols(m) = ToMatrix(ab[1], f.what + " jacobian B", f.out_dim, m, false);
+    return;
+  }
+  // Central differences.
+  const double kStep = std::cbrt(std::numeric_limits<double>::epsilon());
+  Eigen::VectorXd z = Eigen::Map<const Eigen::VectorXd>(in, f.in_dim);
+  Eigen::VectorXd plus(f.out_dim), minus(f.out_dim);
+  for (int i = 0; i < f.in_dim; ++i) {
+    const double zi = z[i];
+    const double h = kStep * std::max(1.0, std::abs(zi));
+    z[i] = zi + h;
+    ReadValue(f, CallValue(f, z.data()), plus.data());
+    z[i] = zi - h;
+    ReadValue(f, CallValue(f, z.data()), minus.data());
+    z[i] = zi;
+    J.col(i) = (plus - minus) / (2 * h);
+  }
+}
+
+DifferentiableMap PythonMap(const py::object& value, const py::object& jacobian, int in_dim, int out_dim, int split,
+                            std::string what) {
+  if (!PyCallable_Check(value.ptr())) throw InvalidArgumentError(what + ": expected a callable");
+  if (!jacobian.is_none() && !PyCallable_Check(jacobian.ptr()))
+    throw InvalidArgumentError(what + " jacobian: expected a callable or None");
+  auto f = std::make_shared<PyFunction>();
+  f->value = std::make_shared<PyRef>(value);
+  if (!jacobian.is_none()) f->jacobian = std::make_shared<PyRef>(jacobian);
+  f->in_dim = in_dim;
+  f->out_dim = out_dim;
+  f->split = split;
+  f->what = std::move(what);
+  DifferentiableMap map;
+  map.in_dim = in_dim;
+  map.out_dim = out_dim;
+  map.eval = [f](const double* in, double* out, double* jac) { EvalPython(*f, in, out, jac); };
+  return map;
+}
+
+// A DifferentiableMap argument: a spherecover.DifferentiableMap (C++ or
+// Python), or a Python callable of one argument.
+DifferentiableMap MapArg(const py::object& obj, const py::object& jacobian, int in_dim, int out_dim,
+                         const std::string& what) {
+  if (py::isinstance<DifferentiableMap>(obj)) {
+    DifferentiableMap m = obj.cast<DifferentiableMap>();
+    if (m.in_dim != in_dim || m.out_dim != out_dim) {
+      std::ostringstream os;
+      os << what << ": map is R^" << m.in_dim << " -> R^" << m.out_dim << ", expected R^" << in_dim << " -> R^"
+         << out_dim;
+      throw InvalidArgumentError(os.str());
+    }
+    return m;
+  }
+  return PythonMap(obj, jacobian, in_dim, out_dim, -1, what);
+}
+
+// The C++ single integrator xdot = u of the paper's Sec. V (for comparing a
+// Python-defined system with the same one compiled).
+System SingleIntegrator(int n, double mu) {
+  if (n < 1) throw InvalidArgumentError("n: must be >= 1, got " + std::to_string(n));
+  DifferentiableMap f;
+  f.in_dim = 2 * n;
+  f.out_dim = n;
+  f.eval = [n](const double* xu, double* out, double* jac) {
+    for (int i = 0; i < n; ++i) out[i] = xu[n + i];
+    if (jac == nullptr) return;
+    Eigen::Map<Eigen::MatrixXd> J(jac, n, 2 * n);
+    J.setZero();
+    J.rightCols(n).setIdentity();
+  };
+  return System("single integrator (C++)", n, n, f, mu);
+}
+
+InputBounds Bounds(const py::object& lower, const py::object& upper, int m) {
+  InputBounds b;
+  if (lower.is_none() != upper.is_none()) throw InvalidArgumentError("lower, upper: give both or neither");
+  if (lower.is_none()) return b;
+  b.lower = ToVector(lower, "lower", m, false);
+  b.upper = ToVector(upper, "upper", m, false);
+  for (int i = 0; i < m; ++i)
+    if (std::isnan(b.lower[i]) || std::isnan(b.upper[i])) throw InvalidArgumentError("lower, upper: NaN bound");
+  return b;
+}
+
+// ---------------------------------------------------------------------------
+// Sphere worlds.
+
+SphereWorld MakeWorld(const py::object& center, double radius, const py::object& obstacles, const py::object& goal) {
+  const Eigen::VectorXd c = ToVector(center, "workspace_center");
+  std::vector<Sphere> obs;
+  std::size_t i = 0;
+  for (const py::handle item : py::iter(obstacles)) {
+    const std::string name = "obstacles[" + std::to_string(i++) + "]";
+    if (!PySequence_Check(item.ptr()) || py::len(item) != 2)
+      throw InvalidArgumentError(name + ": expected a pair (center, radius)");
+    py::sequence t = py::reinterpret_borrow<py::sequence>(item);
+    obs.push_back(Sphere{ToVector(t[0], name + " center", c.size()), t[1].cast<double>()});
+  }
+  return SphereWorld(c, radius, obs, goal.is_none() ? Eigen::VectorXd() : ToVector(goal, "goal", c.size()));
+}
+
+// Applies a scalar or vector function of a point to a batch.
+template <typename Fn>
+py::object Batched(const py::object& points, int dim, int out, Fn fn) {
+  bool one_d = false;
+  const RowMatrix x = ToPoints(points, "x", dim, &one_d);
+  RowMatrix y(x.rows(), out);
+  for (Eigen::Index i = 0; i < x.rows(); ++i) fn(x.row(i).data(), y.row(i).data());
+  if (out == 1) {
+    if (one_d) return py::float_(y(0, 0));
+    return ToNumpy(Eigen::VectorXd(y.col(0)));
+  }
+  return PointsResult(y, one_d);
+}
+
+void BindWorld(py::module_& m) {
+  py::class_<SphereWorld>(m, "SphereWorld", R"doc(
+A Rimon-Koditschek sphere world in R^n: the workspace ball minus disjoint
+spherical obstacles, with a goal (paper Sec. II-A and V).)doc")
+      .def(py::init(&MakeWorld), py::arg("workspace_center"), py::arg("workspace_radius"),
+           py::arg("obstacles") = py::tuple(), py::arg("goal") = py::none(),
+           "obstacles: list of (center, radius); goal defaults to the origin. Validated.")
+      .def_static("paper_example", &SphereWorld::PaperExample,
+                  "The paper's Sec. V world: unit disk, obstacle of radius 0.1 at (0.2, 0.3), goal the origin.")
+      .def_property_readonly("dim", &SphereWorld::dim)
+      .def_property_readonly("workspace_center", [](const SphereWorld& w) { return ToNumpy(w.workspace_center()); })
+      .def_property_readonly("workspace_radius", &SphereWorld::workspace_radius)
+      .def_property_readonly("obstacles",
+                             [](const SphereWorld& w) {
+                               py::list l;
+                               for (const Sphere& s : w.obstacles()) l.append(py::make_tuple(ToNumpy(s.center), s.radius));
+                               return l;
+                             },
+                             "List of (center, radius).")
+      .def_property_readonly("goal", [](const SphereWorld& w) { return ToNumpy(w.goal()); })
+      .def(
+          "clearance",
+          [](const SphereWorld& w, const py::object& x) {
+            const WorldClearance c = w.Clearance(ToVector(x, "x", w.dim()));
+            return py::make_tuple(c.distance, c.nearest);
+          },
+          py::arg("x"), "(signed distance to the free space's boundary, nearest: -1 workspace or obstacle index).")
+      .def(
+          "is_admissible",
+          [](const SphereWorld& w, const py::object& x, double margin) {
+            return w.IsAdmissible(ToVector(x, "x", w.dim()), margin);
+          },
+          py::arg("x"), py::arg("margin") = 0.0, "clearance(x) >= margin.")
+      .def(
+          "sample_admissible",
+          [](const SphereWorld& w, int count, double margin, std::uint64_t seed) {
+            return StackRows(w.SampleAdmissible(count, margin, seed), w.dim());
+          },
+          py::arg("count"), py::arg("margin") = 0.0, py::arg("seed") = 1,
+          "(count, dim) uniform points of the free space at clearance >= margin (seeded).")
+      .def("brief_report", &SphereWorld::BriefReport, "One line describing the world.")
+      .def("__repr__", [](const SphereWorld& w) { return "<spherecover." + w.BriefReport() + ">"; });
+
+  m.def(
+      "navigation_function",
+      [](const SphereWorld& w, double kappa, const py::object& x) {
+        ValidateKappa(kappa);
+        return Batched(x, w.dim(), 1, [&](const double* p, double* out) { *out = NavigationFunction(w, kappa, p); });
+      },
+      py::arg("world"), py::arg("kappa"), py::arg("x"),
+      "phi(x) of Rimon & Koditschek (1992), for one point (float) or a (m, n) batch ((m,) array).");
+  m.def(
+      "navigation_gradient",
+      [](const SphereWorld& w, double kappa, const py::object& x) {
+        ValidateKappa(kappa);
+        return Batched(x, w.dim(), w.dim(), [&](const double* p, double* out) { NavigationGradient(w, kappa, p, out); });
+      },
+      py::arg("world"), py::arg("kappa"), py::arg("x"), "grad phi at one point or a (m, n) batch.");
+  m.def("navigation_feedback_law", &NavigationFeedbackLaw, py::arg("world"), py::arg("kappa"), py::arg("K"),
+        "The paper's law u = -K grad phi as a C++ DifferentiableMap R^n -> R^n (Jacobian -K Hess phi, exact).");
+  m.def("navigation_function_map", &NavigationFunctionMap, py::arg("world"), py::arg("kappa"),
+        "phi as a C++ DifferentiableMap R^n -> R.");
+}
+
+// ---------------------------------------------------------------------------
+// Tubes and Lipschitz constants.
+
+void BindTubes(py::module_& m) {
+  m.def("tube_radius", py::vectorize(&TubeRadius), py::arg("eps"), py::arg("mu"), py::arg("L"), py::arg("t"), R"doc(
+R(t) = eps e^{Lt} + mu (e^{Lt} - 1)/L of Theorem 1 (eps + mu t for L = 0).
+Vectorised: any argument may be a numpy array (broadcast). Raises
+InvalidArgumentError for NaN, inf or negative arguments.)doc");
+  m.def("steady_state_bound", &SteadyStateBound, py::arg("eps"), py::arg("mu"), py::arg("L"), py::arg("delta"),
+        "R of (8): the constant worst-case deviation at the horizon boundaries with covering.");
+  m.def("uncovered_radius", &UncoveredRadius, py::arg("eps0"), py::arg("mu"), py::arg("L"), py::arg("delta"),
+        py::arg("k"), "The tube after k horizons without covering: tube_radius(eps0, mu, L, k delta).");
+
+  py::class_<TubeFeasibility>(m, "TubeFeasibility", "The Sec. III-C check of one horizon's tube.")
+      .def_readonly("feasible", &TubeFeasibility::feasible)
+      .def_readonly("margin", &TubeFeasibility::margin)
+      .def_readonly("time", &TubeFeasibility::time)
+      .def_readonly("nearest", &TubeFeasibility::nearest)
+      .def_readonly("interval", &TubeFeasibility::interval)
+      .def_readonly("max_radius", &TubeFeasibility::max_radius)
+      .def_readonly("deviation_bound", &TubeFeasibility::deviation_bound)
+      .def("brief_report", &TubeFeasibility::BriefReport, "'tube feasible: margin ... at t = ...'.");
+  m.def(
+      "check_tube_feasibility",
+      [](const NominalPlan& plan, double delta, double eps, double mu, double L, const SphereWorld& w,
+         double speed_bound) {
+        TubeFeasibilityOptions o;
+        o.speed_bound = speed_bound;
+        return CheckTubeFeasibility(plan, delta, eps, mu, L, w, o);
+      },
+      py::arg("plan"), py::arg("delta"), py::arg("eps"), py::arg("mu"), py::arg("L"), py::arg("world"),
+      py::arg("speed_bound") = std::numeric_limits<double>::infinity(),
+      "Does every tube ball B(xhat(t), R(t)), t in [0, delta], lie in the free space? (Sec. III-C)");
+
+  py::class_<LipschitzConstant>(m, "LipschitzConstant", R"doc(
+L of Assumption 1: given (your proof) or estimated (a sampled lower bound at a
+stated clearance margin, never certified).)doc")
+      .def_static("given", &LipschitzConstant::Given, py::arg("value"), py::arg("norm") = "euclidean",
+                  "A user-given L (norm 'euclidean', 'l1' or 'linf'); the proof is yours.")
+      .def_readonly("value", &LipschitzConstant::value)
+      .def_readonly("norm", &LipschitzConstant::norm)
+      .def_property_readonly("kind", [](const LipschitzConstant& l) { return std::string(ToString(l.kind)); })
+      .def_readonly("samples", &LipschitzConstant::samples)
+      .def_readonly("seed", &LipschitzConstant::seed)
+      .def_property_readonly("argmax", [](const LipschitzConstant& l) { return ToNumpy(l.argmax); })
+      .def_readonly("margin", &LipschitzConstant::margin)
+      .def_readonly("method", &LipschitzConstant::method)
+      .def("brief_report", &LipschitzConstant::BriefReport, "'L = ... (estimated, ...)'.")
+      .def("__repr__", [](const LipschitzConstant& l) { return "<spherecover." + l.BriefReport() + ">"; });
+  m.def(
+      "estimate_lipschitz",
+      [](const py::object& field, const SphereWorld& w, double margin, int samples, std::uint64_t seed,
+         int ascent_starts, int ascent_iterations) {
+        LipschitzOptions o;
+        o.ascent_starts = ascent_starts;
+        o.ascent_iterations = ascent_iterations;
+        if (py::isinstance<System>(field)) {
+          const System s = field.cast<System>();
+          py::gil_scoped_release release;
+          return EstimateLipschitz(s, w, margin, samples, seed, o);
+        }
+        const DifferentiableMap f = MapArg(field, py::none(), w.dim(), w.dim(), "field");
+        py::gil_scoped_release release;
+        return EstimateLipschitz(f, w, margin, samples, seed, o);
+      },
+      py::arg("field"), py::arg("world"), py::arg("margin"), py::arg("samples") = 4000, py::arg("seed") = 1,
+      py::arg("ascent_starts") = 8, py::arg("ascent_iterations") = 200, R"doc(
+Estimated L of a field R^n -> R^n (a DifferentiableMap, e.g.
+FeedbackPolicy.closed_loop(), or a Python callable F(x), differentiated by
+finite differences) or of a System (in x, uniformly in u over its bounds),
+over the free space at clearance >= margin.)doc");
+}
+
+// ---------------------------------------------------------------------------
+// Systems and policies.
+
+void BindSystems(py::module_& m) {
+  py::class_<DifferentiableMap>(m, "DifferentiableMap", R"doc(
+A map R^in -> R^out with its Jacobian, evaluated by C++ code (a C++ map such
+as navigation_feedback_law, or a Python function wrapped here). Call it:
+``F(z)``; ``F.linearize(z)`` gives ``(value, jacobian)``.)doc")
+      .def(py::init([](int in_dim, int out_dim, const py::object& f, const py::object& jacobian) {
+             if (in_dim < 1 || out_dim < 1) throw InvalidArgumentError("in_dim, out_dim: must be >= 1");
+             return PythonMap(f, jacobian, in_dim, out_dim, -1, "map");
+           }),
+           py::arg("in_dim"), py::arg("out_dim"), py::arg("f"), py::arg("jacobian") = py::none(), R"doc(
+A Python function f(z) -> (out_dim,) array; jacobian(z) -> (out_dim, in_dim)
+array, or None for central finite differences computed by the binding.)doc")
+      .def_readonly("in_dim", &DifferentiableMap::in_dim)
+      .def_readonly("out_dim", &DifferentiableMap::out_dim)
+      .def("__call__", [](const DifferentiableMap& f, const py::object& z) {
+        return ToNumpy(f.Value(ToVector(z, "z", f.in_dim)));
+      }, py::arg("z"), "The value at z ((in_dim,) array).")
+      .def("linearize", [](const DifferentiableMap& f, const py::object& z) {
+        Eigen::MatrixXd J;
+        const Eigen::VectorXd v = f.Linearize(ToVector(z, "z", f.in_dim), &J);
+        return py::make_tuple(ToNumpy(v), ToNumpy(RowMatrix(J)));
+      }, py::arg("z"), "(value, jacobian (out_dim, in_dim)) at z.");
+
+  py::class_<System>(m, "System", R"doc(
+The nominal dynamics xdot = f(x, u) of (1), with input bounds and the
+uncertainty bound mu of (6).)doc")
+      .def(py::init([](const std::string& name, int n, int mi, const py::object& f, double mu,
+                       const py::object& jacobian, const py::object& lower, const py::object& upper) {
+             if (n < 1) throw InvalidArgumentError("state_dim: must be >= 1, got " + std::to_string(n));
+             if (mi < 0) throw InvalidArgumentError("input_dim: must be >= 0, got " + std::to_string(mi));
+             DifferentiableMap map = py::isinstance<DifferentiableMap>(f)
+                                         ? MapArg(f, py::none(), n + mi, n, "f")
+                                         : PythonMap(f, jacobian, n + mi, n, n, "system f(x, u)");
+             return System(name, n, mi, map, mu, Bounds(lower, upper, mi));
+           }),
+           py::arg("name"), py::arg("state_dim"), py::arg("input_dim"), py::arg("f"), py::arg("mu"),
+           py::arg("jacobian") = py::none(), py::arg("lower") = py::none(), py::arg("upper") = py::none(), R"doc(
+``f`` is a Python function f(x, u) -> xdot ((state_dim,) arrays in and out),
+or a DifferentiableMap of the stacked (x, u). ``jacobian(x, u)`` returns
+(A, B) = (df/dx, df/du); without it the binding differentiates f by central
+finite differences (2 (n + m) calls of f per Jacobian). Python functions are
+called under the GIL, one at a time, from the controller's threads.)doc")
+      .def_property_readonly("name", &System::name)
+      .def_property_readonly("state_dim", &System::state_dim)
+      .def_property_readonly("input_dim", &System::input_dim)
+      .def_property_readonly("mu", &System::mu)
+      .def_property_readonly("map", &System::map, "f as a DifferentiableMap of the stacked (x, u).")
+      .def(
+          "evaluate",
+          [](const System& s, const py::object& x, const py::object& u) {
+            return ToNumpy(s.Evaluate(ToVector(x, "x", s.state_dim()), ToVector(u, "u", s.input_dim())));
+          },
+          py::arg("x"), py::arg("u"), "f(x, u).")
+      .def(
+          "linearize",
+          [](const System& s, const py::object& x, const py::object& u) {
+            Eigen::MatrixXd A, B;
+            const Eigen::VectorXd v =
+                s.Linearize(ToVector(x, "x", s.state_dim()), ToVector(u, "u", s.input_dim()), &A, &B);
+            return py::make_tuple(ToNumpy(v), ToNumpy(RowMatrix(A)), ToNumpy(RowMatrix(B)));
+          },
+          py::arg("x"), py::arg("u"), "(f, A, B).");
+  m.def("single_integrator", &SingleIntegrator, py::arg("n"), py::arg("mu"),
+        "The paper's xdot = u in R^n, compiled in C++ (for comparison with a Python-defined system).");
+
+  py::class_<NominalPlan>(m, "NominalPlan", "A nominal trajectory xhat over [0, horizon] and its inputs.")
+      .def_property_readonly("start", [](const NominalPlan& p) { return ToNumpy(p.start); })
+      .def_readonly("horizon", &NominalPlan::horizon)
+      .def_property_readonly("times", [](const NominalPlan& p) { return ToNumpy(p.times); })
+      .def_property_readonly("states", [](const NominalPlan& p) { return StackRows(p.states, p.start.size()); },
+                             "(knots, n).")
+      .def_property_readonly("inputs", [](const NominalPlan& p) { return StackRows(p.inputs, 0); }, "(knots, m).")
+      .def_readonly("cost", &NominalPlan::cost)
+      .def_readonly("converged", &NominalPlan::converged)
+      .def_readonly("termination", &NominalPlan::termination)
+      .def_readonly("solve_seconds", &NominalPlan::solve_seconds)
+      .def("state_at", [](const NominalPlan& p, double t) { return ToNumpy(p.StateAt(t)); }, py::arg("t"),
+           "xhat(t), interpolated linearly between knots (t clamped to [0, horizon]).");
+
+  py::class_<NominalPolicy>(m, "NominalPolicy", "A nominal receding-horizon policy (abstract).");
+  py::class_<FeedbackPolicy, NominalPolicy>(m, "FeedbackPolicy", R"doc(
+A state feedback law u = k(x) as the nominal policy; plans integrate the
+nominal closed loop with RK4 at ``step``.)doc")
+      .def(py::init([](const System& s, const py::object& law, double step, const std::string& name,
+                       const py::object& jacobian) {
+             const DifferentiableMap k = MapArg(law, jacobian, s.state_dim(), s.input_dim(), "feedback law k(x)");
+             return std::make_unique<FeedbackPolicy>(s, k, step, name);
+           }),
+           py::arg("system"), py::arg("law"), py::arg("step"), py::arg("name") = "feedback",
+           py::arg("jacobian") = py::none(), R"doc(
+``law`` is a DifferentiableMap (e.g. navigation_feedback_law, in C++) or a
+Python function k(x) -> u (its ``jacobian(x)`` -> dk/dx optional; finite
+differences otherwise).)doc")
+      .def_property_readonly("name", &FeedbackPolicy::name)
+      .def_property_readonly("system", &FeedbackPolicy::system)
+      .def("plan",
+           [](const FeedbackPolicy& p, const py::object& x0, double horizon) {
+             const Eigen::VectorXd x = ToVector(x0, "x0", p.system().state_dim());
+             py::gil_scoped_release release;
+             return p.Plan(x, horizon, nullptr);
+           },
+           py::arg("x0"), py::arg("horizon"), "The nominal plan from x0 over [0, horizon].")
+      .def("closed_loop", &FeedbackPolicy::ClosedLoop,
+           "x -> f(x, k(x)) with its Jacobian: the field whose Lipschitz constant Theorem 1 needs.");
+}
+
+// ---------------------------------------------------------------------------
+// The controller and the closed loop.
+
+RobustCoverMpcOptions::CoverKind CoverKindArg(const std::string& s) {
+  using K = RobustCoverMpcOptions::CoverKind;
+  if (s == "centered" || s == "centred") return K::kCentered;
+  if (s == "optimized" || s == "optimised") return K::kOptimized;
+  if (s == "refined") return K::kRefined;
+  if (s == "best") return K::kBest;
+  throw InvalidArgumentError("cover: expected 'centered', 'optimized', 'refined' or 'best', got '" + s + "'");
+}
+
+Perturbation MakePythonPerturbation(const py::object& g, double bound, const std::string& name, double lipschitz) {
+  if (!PyCallable_Check(g.ptr())) throw InvalidArgumentError("g: expected a callable g(t, x, u)");
+  auto ref = std::make_shared<PyRef>(g);
+  Perturbation p;
+  p.name = name;
+  p.bound = bound;
+  p.lipschitz = lipschitz;
+  p.g = [ref](double t, const Eigen::VectorXd& x, const Eigen::VectorXd& u) {
+    py::gil_scoped_acquire gil;
+    Eigen::VectorXd v = ToVector(ref->obj(t, ToNumpy(x), ToNumpy(u)), "perturbation g (returned value)", x.size(), false);
+    return v;
+  };
+  return p;
+}
+
+// The controller with the policy it references (kept alive by keep_alive).
+void BindController(py::module_& m) {
+  py::class_<CoverCache, std::shared_ptr<CoverCache>>(m, "CoverCache", R"doc(
+Covers of tube mouths shared between controllers (keyed on dimension,
+R/eps, cover kind, lattice and seed). Thread-safe.)doc")
+      .def(py::init<>())
+      .def("__len__", &CoverCache::size, "Number of cached covers.")
+      .def(
+          "get",
+          [](CoverCache& c, int dim, double ratio, const std::string& kind, const std::string& lattice,
+             std::uint64_t seed) {
+            const auto k = CoverKindArg(kind);
+            py::gil_scoped_release release;
+            return c.Get(dim, ratio, k, lattice, seed)->cover;
+          },
+          py::arg("dim"), py::arg("ratio"), py::arg("cover") = "best", py::arg("lattice") = "best",
+          py::arg("seed") = 1, "The cover of B(0, ratio) at eps = 1 (computed once, then cached).");
+
+  py::class_<BoundaryRecord>(m, "BoundaryRecord", "One horizon boundary t_k: the tube mouth and the chosen centre.")
+      .def_readonly("k", &BoundaryRecord::k)
+      .def_readonly("time", &BoundaryRecord::time)
+      .def_property_readonly("predicted", [](const BoundaryRecord& b) { return ToNumpy(b.predicted); })
+      .def_readonly("tube_radius", &BoundaryRecord::tube_radius)
+      .def_property_readonly("measured", [](const BoundaryRecord& b) { return ToNumpy(b.measured); })
+      .def_readonly("deviation", &BoundaryRecord::deviation)
+      .def_readonly("violation", &BoundaryRecord::violation)
+      .def_readonly("n_centers", &BoundaryRecord::n_centers)
+      .def_readonly("cover_method", &BoundaryRecord::cover_method)
+      .def_readonly("certificate", &BoundaryRecord::certificate)
+      .def_readonly("chosen", &BoundaryRecord::chosen)
+      .def_property_readonly("chosen_center", [](const BoundaryRecord& b) { return ToNumpy(b.chosen_center); })
+      .def_readonly("chosen_distance", &BoundaryRecord::chosen_distance)
+      .def_readonly("decoded", &BoundaryRecord::decoded)
+      .def_readonly("cover_seconds", &BoundaryRecord::cover_seconds)
+      .def_readonly("policy_seconds", &BoundaryRecord::policy_seconds)
+      .def_readonly("compute_seconds", &BoundaryRecord::compute_seconds)
+      .def_readonly("fits_in_delta", &BoundaryRecord::fits_in_delta)
+      .def_readonly("plans_not_converged", &BoundaryRecord::plans_not_converged)
+      .def_readonly("plan_cost", &BoundaryRecord::plan_cost);
+
+  py::class_<RobustCoverMpc>(m, "RobustCoverMpc", R"doc(
+The paper's robust cover MPC (Sec. III): during each horizon it covers the
+predicted tube mouth with balls of radius eps and plans, on a thread pool,
+from every centre; at the boundary it applies the plan of the centre nearest
+to the measured state.)doc")
+      .def(py::init([](const NominalPolicy& policy, double delta, double eps, double lipschitz, double eps0,
+                       double horizon, const std::string& lipschitz_kind, const std::string& cover,
+                       const std::string& lattice, std::uint64_t seed, int threads,
+                       std::shared_ptr<CoverCache> cache) {
+             RobustCoverMpcOptions o;
+             o.delta = delta;
+             o.horizon = horizon;
+             o.eps = eps;
+             o.eps0 = eps0;
+             o.lipschitz = lipschitz;
+             o.lipschitz_kind = lipschitz_kind;
+             o.cover = CoverKindArg(cover);
+             o.lattice = lattice;
+             o.seed = seed;
+             o.threads = threads;
+             o.cover_cache = std::move(cache);
+             o.Validate();
+             return std::make_unique<RobustCoverMpc>(policy, o);
+           }),
+           py::keep_alive<1, 2>(), py::arg("policy"), py::arg("delta"), py::arg("eps"), py::arg("lipschitz"),
+           py::arg("eps0") = 0.0, py::arg("horizon") = 0.0, py::arg("lipschitz_kind") = "given",
+           py::arg("cover") = "best", py::arg("lattice") = "best", py::arg("seed") = 1, py::arg("threads") = 0,
+           py::arg("cover_cache") = nullptr, R"doc(
+delta: control horizon; eps: radius of the cover balls (the reset tube
+radius); lipschitz: L of Theorem 1 for the policy's closed loop; eps0: the
+initial state's uncertainty; horizon: prediction horizon (0: delta); cover:
+'centered', 'optimized', 'refined' or 'best'; lattice: a catalog name or
+'best'; threads: 0 for all cores; cover_cache: a CoverCache to share covers.
+The policy is kept alive by the controller.)doc")
+      .def("reset",
+           [](RobustCoverMpc& c, const py::object& x0, double t0) {
+             const Eigen::VectorXd x = ToVector(x0, "x0", c.policy().system().state_dim());
+             py::gil_scoped_release release;
+             c.Reset(x, t0);
+           },
+           py::arg("x0"), py::arg("t0") = 0.0, "Starts at x0: computes the covers, plans, precomputes.")
+      .def("control",
+           [](const RobustCoverMpc& c, double t, const py::object& x) {
+             const Eigen::VectorXd xv = ToVector(x, "x", c.policy().system().state_dim());
+             py::gil_scoped_release release;
+             return c.Control(t, xv);
+           },
+           py::arg("t"), py::arg("x"), "The input at time t of the current horizon for the true state x.")
+      .def("boundary",
+           [](RobustCoverMpc& c, const py::object& measured) {
+             const Eigen::VectorXd x = ToVector(measured, "measured", c.policy().system().state_dim());
+             py::gil_scoped_release release;
+             return c.Boundary(x);
+           },
+           py::arg("measured"), "The boundary t_{k+1}: picks the next plan; returns its BoundaryRecord.")
+      .def_property_readonly("current_plan", &RobustCoverMpc::current_plan)
+      .def_property_readonly("horizon_start", &RobustCoverMpc::horizon_start)
+      .def_property_readonly("predicted", [](const RobustCoverMpc& c) { return ToNumpy(c.predicted()); })
+      .def_property_readonly("tube_radius", &RobustCoverMpc::tube_radius)
+      .def_property_readonly("steady_bound", &RobustCoverMpc::steady_bound, "R* of (8).")
+      .def_property_readonly("records", &RobustCoverMpc::records)
+      .def_property_readonly("violations", &RobustCoverMpc::violations)
+      .def_property_readonly("setup_seconds", &RobustCoverMpc::setup_seconds)
+      .def_property_readonly("next_cover", &RobustCoverMpc::next_cover);
+
+  py::class_<Perturbation>(m, "Perturbation", "An additive uncertainty g(t, x, u) of (5) with its claimed bound mu.")
+      .def(py::init(&MakePythonPerturbation), py::arg("g"), py::arg("bound"), py::arg("name") = "python",
+           py::arg("lipschitz") = std::numeric_limits<double>::quiet_NaN(),
+           "g(t, x, u) -> (n,) array, a Python function (called under the GIL).")
+      .def_readonly("name", &Perturbation::name)
+      .def_readonly("bound", &Perturbation::bound)
+      .def_readonly("lipschitz", &Perturbation::lipschitz)
+      .def(
+          "__call__",
+          [](const Perturbation& p, double t, const py::object& x, const py::object& u) {
+            const Eigen::VectorXd xv = ToVector(x, "x");
+            const Eigen::VectorXd uv = ToVector(u, "u");
+            if (!p.g) return ToNumpy(Eigen::VectorXd(Eigen::VectorXd::Zero(xv.size())));
+            return ToNumpy(p.g(t, xv, uv));
+          },
+          py::arg("t"), py::arg("x"), py::arg("u"), "g(t, x, u) (zeros for the zero perturbation).");
+  m.def("zero_perturbation", &ZeroPerturbation, "g = 0 (bound 0).");
+  m.def(
+      "paper_perturbation",
+      [](const py::object& x0, double amplitude) { return PaperPerturbation(ToVector(x0, "x0"), amplitude); },
+      py::arg("x0"), py::arg("amplitude") = 0.1,
+      "The paper's Delta = amplitude sin(x0 - x) (Sec. V), bound amplitude (holds while |x - x0| <= 1).");
+  m.def("random_admissible_perturbation", &RandomAdmissiblePerturbation, py::arg("dim"), py::arg("mu"),
+        py::arg("lipschitz"), py::arg("seed"), py::arg("modes") = 6,
+        "A seeded random smooth field with |g| <= mu everywhere and Lipschitz constant <= lipschitz.");
+
+  py::class_<HorizonLog>(m, "HorizonLog", "One horizon of the closed loop.")
+      .def_readonly("t0", &HorizonLog::t0)
+      .def_property_readonly("times", [](const HorizonLog& h) { return ToNumpy(h.times); })
+      .def_property_readonly("states", [](const HorizonLog& h) { return StackRows(h.states, 0); }, "(steps, n).")
+      .def_property_readonly("nominal", [](const HorizonLog& h) { return StackRows(h.nominal, 0); })
+      .def_property_readonly("nominal_times", [](const HorizonLog& h) { return ToNumpy(h.nominal_times); })
+      .def_property_readonly("cover_centers", [](const HorizonLog& h) { return ColumnsToRows(h.cover_centers); },
+                             "(N, n) centres of this horizon's mouth cover.");
+
+  py::class_<ClosedLoopResult>(m, "ClosedLoopResult", "The logs of run_closed_loop (paper Figs. 3 and 4).")
+      .def_readonly("horizons", &ClosedLoopResult::horizons)
+      .def_readonly("boundaries", &ClosedLoopResult::boundaries)
+      .def_readonly("max_boundary_deviation", &ClosedLoopResult::max_boundary_deviation)
+      .def_readonly("steady_bound", &ClosedLoopResult::steady_bound)
+      .def_readonly("first_bound", &ClosedLoopResult::first_bound)
+      .def_readonly("violations", &ClosedLoopResult::violations)
+      .def_readonly("max_perturbation", &ClosedLoopResult::max_perturbation)
+      .def_readonly("perturbation_bound_exceeded", &ClosedLoopResult::perturbation_bound_exceeded)
+      .def_readonly("min_clearance", &ClosedLoopResult::min_clearance)
+      .def_readonly("collisions", &ClosedLoopResult::collisions)
+      .def_readonly("setup_seconds", &ClosedLoopResult::setup_seconds)
+      .def_readonly("max_compute_seconds", &ClosedLoopResult::max_compute_seconds)
+      .def_readonly("mean_compute_seconds", &ClosedLoopResult::mean_compute_seconds)
+      .def_readonly("horizons_over_delta", &ClosedLoopResult::horizons_over_delta)
+      .def_property_readonly("final_state", [](const ClosedLoopResult& r) { return ToNumpy(r.final_state); })
+      .def_readonly("termination", &ClosedLoopResult::termination)
+      .def_property_readonly(
+          "trajectory",
+          [](const ClosedLoopResult& r) {
+            std::vector<double> t;
+            std::vector<Eigen::VectorXd> x;
+            for (const HorizonLog& h : r.horizons) {
+              t.insert(t.end(), h.times.begin(), h.times.end());
+              x.insert(x.end(), h.states.begin(), h.states.end());
+            }
+            return py::make_tuple(ToNumpy(t), StackRows(x, r.final_state.size()));
+          },
+          "(times, states): the true trajectory over all horizons.")
+      .def(
+          "csv",
+          [](const ClosedLoopResult& r, const std::string& table) {
+            ClosedLoopTable t;
+            if (table == "trajectory") t = ClosedLoopTable::kTrajectory;
+            else if (table == "nominal") t = ClosedLoopTable::kNominal;
+            else if (table == "boundaries") t = ClosedLoopTable::kBoundaries;
+            else if (table == "covers") t = ClosedLoopTable::kCovers;
+            else throw InvalidArgumentError("table: expected trajectory, nominal, boundaries or covers, got '" + table + "'");
+            return ClosedLoopCsv(r, t);
+          },
+          py::arg("table"), "The log as CSV text: 'trajectory', 'nominal', 'boundaries' or 'covers'.")
+      .def("json", &ClosedLoopJson, py::arg("with_boundaries") = false, "A JSON summary.");
+
+  m.def(
+      "run_closed_loop",
+      [](RobustCoverMpc& mpc, const Perturbation& g, const py::object& x0, int horizons, const SphereWorld* world,
+         bool log_covers, const py::object& stop, double abs_tol, double rel_tol, double max_step) {
+        ClosedLoopOptions o;
+        o.horizons = horizons;
+        o.log_covers = log_covers;
+        o.simulation.abs_tol = abs_tol;
+        o.simulation.rel_tol = rel_tol;
+        o.simulation.max_step = max_step;
+        if (!stop.is_none()) {
+          auto ref = std::make_shared<PyRef>(stop);
+          o.stop = [ref](const Eigen::VectorXd& x) {
+            py::gil_scoped_acquire gil;
+            return ref->obj(ToNumpy(x)).cast<bool>();
+          };
+        }
+        const Eigen::VectorXd x = ToVector(x0, "x0", mpc.policy().system().state_dim());
+        py::gil_scoped_release release;
+        return RunClosedLoop(mpc, g, x, o, world);
+      },
+      py::arg("mpc"), py::arg("perturbation"), py::arg("x0"), py::arg("horizons") = 100,
+      py::arg("world") = nullptr, py::arg("log_covers") = true, py::arg("stop") = py::none(),
+      py::arg("abs_tol") = 1e-9, py::arg("rel_tol") = 1e-9,
+      py::arg("max_step") = std::numeric_limits<double>::infinity(), R"doc(
+Runs the controller from x0 for ``horizons`` horizons against the true plant
+f + g (Dormand-Prince, tolerances abs_tol/rel_tol); ``world`` (optional)
+measures clearance; ``stop(x)`` (optional) ends the run at a boundary.
+Returns a ClosedLoopResult. The GIL is released; Python callbacks take it.)doc");
+
+  py::class_<SimulationResult>(m, "SimulationResult", "The result of simulate.")
+      .def_property_readonly("termination", [](const SimulationResult& r) { return std::string(ToString(r.termination)); })
+      .def_readonly("message", &SimulationResult::message)
+      .def_property_readonly("times", [](const SimulationResult& r) { return ToNumpy(r.times); })
+      .def_property_readonly("states", [](const SimulationResult& r) { return StackRows(r.states, 0); })
+      .def_property_readonly("inputs", [](const SimulationResult& r) { return StackRows(r.inputs, 0); })
+      .def_readonly("max_perturbation", &SimulationResult::max_perturbation)
+      .def_readonly("bound_exceeded", &SimulationResult::bound_exceeded)
+      .def_readonly("steps", &SimulationResult::steps)
+      .def_readonly("evaluations", &SimulationResult::evaluations)
+      .def_readonly("seconds", &SimulationResult::seconds)
+      .def("brief_report", &SimulationResult::BriefReport, "'simulate: completed to t = ..., ... steps'.");
+  m.def(
+      "simulate",
+      [](const System& s, const py::object& control, const Perturbation& g, const py::object& x0, double t0, double t1,
+         double abs_tol, double rel_tol, double max_step) {
+        ControlLaw law;
+        if (!control.is_none()) {
+          if (!PyCallable_Check(control.ptr())) throw InvalidArgumentError("control: expected a callable u(t, x)");
+          auto ref = std::make_shared<PyRef>(control);
+          const int mi = s.input_dim();
+          law = [ref, mi](double t, const Eigen::VectorXd& x) {
+            py::gil_scoped_acquire gil;
+            Eigen::VectorXd u = ToVector(ref->obj(t, ToNumpy(x)), "control u(t, x) (returned value)", mi, false);
+            return u;
+          };
+        }
+        SimulationOptions o;
+        o.abs_tol = abs_tol;
+        o.rel_tol = rel_tol;
+        o.max_step = max_step;
+        const Eigen::VectorXd x = ToVector(x0, "x0", s.state_dim());
+        py::gil_scoped_release release;
+        return Simulate(s, law, g, x, t0, t1, o);
+      },
+      py::arg("system"), py::arg("control"), py::arg("perturbation"), py::arg("x0"), py::arg("t0"), py::arg("t1"),
+      py::arg("abs_tol") = 1e-9, py::arg("rel_tol") = 1e-9,
+      py::arg("max_step") = std::numeric_limits<double>::infinity(),
+      "Integrates xdot = f(x, u) + g(t, x, u), u = control(t, x) (a Python function or None), over [t0, t1].");
+}
+
+}  // namespace
+
+void BindMpc(py::module_& m) {
+  BindWorld(m);
+  BindTubes(m);
+  BindSystems(m);
+  BindController(m);
+}
+
+}  // namespace spherecover::python

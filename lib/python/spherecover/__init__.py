@@ -1,0 +1,26 @@
+# Copyright 2026 The spherecover Authors.
+"""spherecover: ball covers from the best known covering lattices, for robust MPC.
+
+Python bindings of the C++ library (docs/python.md). Everything lives in the
+compiled extension ``spherecover._spherecover`` and is re-exported here:
+
+- lattices: ``catalog()``, ``lattice(name, dim=None)``, ``best_covering(n)``,
+  ``Lattice(gram)``; decoders: ``decoder(lattice).closest(points)``;
+- covers: ``Ball``, ``lattice_cover``, ``count_lattice_cover``,
+  ``verify_cover``, ``certify_exact``, ``certify_empirical``,
+  ``minimal_covering_radius``, ``fewer_balls``, ``read_cover``/``write_cover``;
+- tubes: ``tube_radius``, ``steady_state_bound``, ``uncovered_radius``,
+  ``estimate_lipschitz``;
+- mpc: ``System`` (f(x, u) in Python or C++), ``FeedbackPolicy``,
+  ``RobustCoverMpc``, ``run_closed_loop``, ``SphereWorld``,
+  ``navigation_feedback_law``, ``paper_perturbation``.
+
+Errors: ``InvalidArgumentError`` (a ValueError) and ``DataFileError`` (an
+OSError and a ValueError) carry the library's messages, which name the
+argument (or file and field) and the value.
+"""
+
+from ._spherecover import *  # noqa: F401,F403
+from ._spherecover import __version__  # noqa: F401
+
+__all__ = [name for name in dir() if not name.startswith("_")]

@@ -1,0 +1,542 @@
+// Copyright 2026 The spherecover Authors.
+// The dimension / overhead study. See spherecover/mpc/study.h.
+#include "spherecover/mpc/study.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <utility>
+
+#include "mpc/check_internal.h"
+#include "spherecover/cover/ball_cover.h"
+#include "spherecover/cover/lattice_cover.h"
+#include "spherecover/lattice/catalog.h"
+#include "spherecover/mpc/autodiff.h"
+#include "spherecover/mpc/ocp.h"
+#include "spherecover/mpc/policy.h"
+#include "spherecover/mpc/tube.h"
+
+namespace spherecover::mpc {
+namespace {
+
+constexpr int kMaxDim = 24;
+constexpr double kMaxLDelta = 10.0;
+constexpr double kMaxMuRatio = 1000.0;
+constexpr double kMaxRatio = 1e6;  // as the covering table
+constexpr double kMaxBudget = 1e15;
+
+std::string Num(double x) {
+  std::ostringstream os;
+  os.precision(6);
+  os << x;
+  return os.str();
+}
+
+std::string Exact(double x) {
+  std::ostringstream os;
+  os.precision(17);
+  os << x;
+  return os.str();
+}
+
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void CheckDim(const char* function, int dim) {
+  if (dim < 1 || dim > kMaxDim) {
+    internal::Fail(function, "dim = " + std::to_string(dim) + " (must be in 1..24, the catalog)");
+  }
+}
+
+void CheckLDelta(const char* function, double a) {
+  if (!std::isfinite(a) || !(a > 0) || a > kMaxLDelta) {
+    internal::Fail(function, "l_delta = " + Exact(a) + " (must be finite, > 0 and <= 10)");
+  }
+}
+
+void CheckOptions(const char* function, const StudyOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) internal::Fail(function, why);
+}
+
+// --- The representative system -----------------------------------------------
+
+// ceil(n/2) double integrators; an odd n ends with a single integrator.
+struct PointMasses {
+  int n;
+  template <typename T>
+  void operator()(const T* x, const T* u, T* xdot) const {
+    for (int i = 0; 2 * i < n; ++i) {
+      if (2 * i + 1 < n) {
+        xdot[2 * i] = x[2 * i + 1];
+        xdot[2 * i + 1] = u[i];
+      } else {
+        xdot[2 * i] = u[i];
+      }
+    }
+  }
+};
+
+// The saturated PD law u_i = -k1 x_{2i} - k2 x_{2i+1} (u_i = -k1 x_{2i} for
+// the trailing single integrator); System::ClampInput saturates it.
+struct PdLaw {
+  int n;
+  double k1, k2;
+  template <typename T>
+  void operator()(const T* x, T* u) const {
+    for (int i = 0; 2 * i < n; ++i) {
+      u[i] = -k1 * x[2 * i];
+      if (2 * i + 1 < n) u[i] -= k2 * x[2 * i + 1];
+    }
+  }
+};
+
+// V(x) = w |x|^2 as the residual sqrt(w) x (exact Gauss-Newton, ocp.h).
+struct ScaledIdentity {
+  double s;
+  int n;
+  template <typename T>
+  void operator()(const T* x, T* r) const {
+    for (int i = 0; i < n; ++i) r[i] = s * x[i];
+  }
+};
+
+int InputDim(int n) { return (n + 1) / 2; }
+
+// The nominal start: positions 0.8 cos(1.3 i), at rest.
+Eigen::VectorXd StudyStart(int n) {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  for (int i = 0; 2 * i < n; ++i) x[2 * i] = 0.8 * std::cos(1.3 * i);
+  return x;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t k = v.size() / 2;
+  return v.size() % 2 == 1 ? v[k] : 0.5 * (v[k - 1] + v[k]);
+}
+
+// --- JSON --------------------------------------------------------------------
+
+using nlohmann::json;
+
+void PutCount(json* j, const std::string& name, const TableCount& c) {
+  if (c.computed()) {
+    (*j)[name] = c.value;
+    (*j)[name + "_exact"] = c.kind == TableCount::Kind::kExact;
+  } else {
+    (*j)[name] = nullptr;
+    (*j)[name + "_exact"] = nullptr;
+  }
+  (*j)[name + "_method"] = c.method;
+  (*j)[name + "_seconds"] = c.seconds;
+}
+
+json TableOptionsJson(const CoveringTableOptions& o) {
+  return json{{"work_budget", o.work_budget},
+              {"max_points", o.max_points},
+              {"optimization_starts", o.optimization_starts},
+              {"seed", o.seed},
+              {"refine_max_dim", o.refine_max_dim},
+              {"refine_max_count", o.refine_max_count},
+              {"refine_starts", o.refine_starts}};
+}
+
+}  // namespace
+
+bool StudyOptions::IsValid(std::string* why) const {
+  std::ostringstream os;
+  std::string table_why;
+  if (!table.IsValid(&table_why)) {
+    os << "table." << table_why;
+  } else if (horizons < 1 || horizons > 1000) {
+    os << "horizons = " << horizons << " must be in 1..1000";
+  } else if (budget_max_points < 1) {
+    os << "budget_max_points = " << budget_max_points << " must be >= 1";
+  } else if (!std::isfinite(budget_tolerance) || budget_tolerance < 1e-12 ||
+             budget_tolerance > 0.1) {
+    os << "budget_tolerance = " << budget_tolerance << " must be in [1e-12, 0.1]";
+  } else if (timing_samples < 1) {
+    os << "timing_samples = " << timing_samples << " must be >= 1";
+  } else if (!std::isfinite(timing_horizon) || !(timing_horizon > 0)) {
+    os << "timing_horizon = " << timing_horizon << " must be finite and > 0";
+  } else if (timing_intervals < 1) {
+    os << "timing_intervals = " << timing_intervals << " must be >= 1";
+  } else {
+    return true;
+  }
+  if (why) *why = os.str();
+  return false;
+}
+
+double StudyRatio(double l_delta, double mu_ratio) {
+  CheckLDelta("StudyRatio", l_delta);
+  if (!std::isfinite(mu_ratio) || mu_ratio < 0) {
+    internal::Fail("StudyRatio", "mu_ratio = " + Exact(mu_ratio) + " (must be finite and >= 0)");
+  }
+  return std::exp(l_delta) + mu_ratio * std::expm1(l_delta);
+}
+
+double SteadyBoundOverMuL(double l_delta, double ratio) {
+  CheckLDelta("SteadyBoundOverMuL", l_delta);
+  if (!std::isfinite(ratio) || !(ratio > 0)) {
+    internal::Fail("SteadyBoundOverMuL", "ratio = " + Exact(ratio) + " (must be finite and > 0)");
+  }
+  const double ea = std::exp(l_delta);
+  if (!(ratio > ea)) return std::numeric_limits<double>::infinity();
+  return std::expm1(l_delta) * ratio / (ratio - ea);
+}
+
+double EpsOverMuL(double l_delta, double ratio) {
+  CheckLDelta("EpsOverMuL", l_delta);
+  if (!std::isfinite(ratio) || !(ratio > 0)) {
+    internal::Fail("EpsOverMuL", "ratio = " + Exact(ratio) + " (must be finite and > 0)");
+  }
+  const double ea = std::exp(l_delta);
+  if (!(ratio > ea)) return std::numeric_limits<double>::infinity();
+  return std::expm1(l_delta) / (ratio - ea);
+}
+
+std::string StudyRow::BriefReport() const {
+  std::ostringstream os;
+  os << "n = " << point.dim << ", L delta = " << point.l_delta
+     << ", mu/(L eps) = " << point.mu_ratio << ": R*/eps = " << Num(ratio) << ", N = ";
+  if (n_centers_kind == TableCount::Kind::kNotComputed) {
+    os << "-";
+  } else {
+    os << (n_centers_kind == TableCount::Kind::kEstimate ? "~" : "") << n_centers << " ("
+       << lattice << ", " << n_centers_from << ", " << ToString(n_centers_kind) << ")";
+  }
+  os << ", uncovered after " << horizons << " horizons " << Num(uncovered_bound_after_k) << " ("
+     << Num(seconds) << " s)";
+  return os.str();
+}
+
+StudyRow ComputeStudyRow(const StudyPoint& point, const StudyOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CheckDim("ComputeStudyRow", point.dim);
+  CheckLDelta("ComputeStudyRow", point.l_delta);
+  if (!std::isfinite(point.mu_ratio) || point.mu_ratio < 0 || point.mu_ratio > kMaxMuRatio) {
+    internal::Fail("ComputeStudyRow", "mu_ratio = " + Exact(point.mu_ratio) +
+                                          " (must be finite, >= 0 and <= 1000)");
+  }
+  CheckOptions("ComputeStudyRow", options);
+  StudyRow row;
+  row.point = point;
+  row.options = options;
+  row.ratio = StudyRatio(point.l_delta, point.mu_ratio);
+  if (row.ratio > kMaxRatio) {
+    internal::Fail("ComputeStudyRow", "R/eps = " + Exact(row.ratio) + " at l_delta = " +
+                                          Exact(point.l_delta) + ", mu_ratio = " +
+                                          Exact(point.mu_ratio) + " exceeds 1e6");
+  }
+  // (8) with eps = 1, L = 1: delta = a, mu = m.
+  row.steady_bound = SteadyStateBound(1.0, point.mu_ratio, 1.0, point.l_delta);
+  row.horizons = options.horizons;
+  row.uncovered_bound_after_k =
+      UncoveredRadius(1.0, point.mu_ratio, 1.0, point.l_delta, options.horizons);
+
+  const CoveringTableRow t = ComputeCoveringTableRow(point.dim, row.ratio, options.table);
+  row.lattice = t.lattice;
+  row.centered = t.centered;
+  row.optimized = t.optimized;
+  row.refined = t.refined;
+  row.lower_bound = t.lower_bound;
+  row.cfr_bound = t.cfr_bound;
+  const std::pair<const char*, const TableCount*> counts[] = {
+      {"centered", &row.centered}, {"optimized", &row.optimized}, {"refined", &row.refined}};
+  for (const auto& [name, c] : counts) {
+    if (!c->computed()) continue;
+    if (row.n_centers_kind == TableCount::Kind::kNotComputed || c->value < row.n_centers) {
+      row.n_centers = c->value;
+      row.n_centers_kind = c->kind;
+      row.n_centers_from = name;
+    }
+  }
+  row.volume_bound = t.volume_bound;
+  row.n_centers_saturated = row.n_centers == std::numeric_limits<std::int64_t>::max();
+  row.cfr_excess = row.cfr_bound > 0 ? static_cast<double>(row.n_centers) / row.cfr_bound : 0.0;
+  row.seconds = Seconds(t0);
+  return row;
+}
+
+std::string BudgetResult::BriefReport() const {
+  std::ostringstream os;
+  os << "n = " << dim << ", budget " << budget << " (" << lattice << "): r_B = " << Num(max_ratio)
+     << " (N = " << (exact ? "" : "~") << count_at_max_ratio << "; N(" << Num(ratio_above)
+     << ") = " << (exact ? "" : "~") << count_above << "), " << evaluations << " counts ("
+     << Num(seconds) << " s)";
+  return os.str();
+}
+
+BudgetResult LargestRatioWithinBudget(int dim, std::int64_t budget, const StudyOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CheckDim("LargestRatioWithinBudget", dim);
+  if (budget < 1 || static_cast<double>(budget) > kMaxBudget) {
+    internal::Fail("LargestRatioWithinBudget",
+                   "budget = " + std::to_string(budget) + " (must be in 1..1e15)");
+  }
+  CheckOptions("LargestRatioWithinBudget", options);
+  const Lattice& lattice = best_covering(dim);
+  BudgetResult result;
+  result.dim = dim;
+  result.budget = budget;
+  result.lattice = lattice.name();
+  result.options = options;
+
+  LatticeCoverOptions lo;
+  lo.placement = LatticeCoverOptions::Placement::kCentered;
+  lo.max_points = options.budget_max_points;
+  lo.seed = options.table.seed;
+  Ball ball;
+  ball.center = Eigen::VectorXd::Zero(dim);
+  auto count = [&](double r) {
+    ball.radius = r;
+    ++result.evaluations;
+    return CountLatticeCover(ball, 1.0, lattice, lo);
+  };
+  // N(r) = 1 for r <= 1: one ball at the centre (header).
+  double lo_r = 1.0, hi_r = 2.0;
+  LatticeCoverCount lo_c{1, true, "one ball at the centre covers B(0, r) for r <= 1"};
+  LatticeCoverCount hi_c = count(hi_r);
+  while (hi_c.count <= budget) {
+    lo_r = hi_r;
+    lo_c = hi_c;
+    hi_r *= 2.0;
+    if (hi_r > kMaxRatio) {
+      internal::Fail("LargestRatioWithinBudget",
+                     "budget = " + std::to_string(budget) + " is not exceeded below R/eps = 1e6");
+    }
+    hi_c = count(hi_r);
+  }
+  while (hi_r - lo_r > options.budget_tolerance * hi_r) {
+    const double mid = 0.5 * (lo_r + hi_r);
+    if (!(mid > lo_r && mid < hi_r)) break;
+    const LatticeCoverCount c = count(mid);
+    if (c.count <= budget) {
+      lo_r = mid;
+      lo_c = c;
+    } else {
+      hi_r = mid;
+      hi_c = c;
+    }
+  }
+  result.max_ratio = lo_r;
+  result.count_at_max_ratio = lo_c.count;
+  result.ratio_above = hi_r;
+  result.count_above = hi_c.count;
+  result.exact = lo_c.exact && hi_c.exact;
+  std::ostringstream os;
+  os << "bisection on R/eps of the centred lattice count (CountLatticeCover, max_points = "
+     << options.budget_max_points << ", relative bracket " << Num(options.budget_tolerance)
+     << "); at r_B: " << lo_c.method << "; above: " << hi_c.method;
+  result.method = os.str();
+  result.seconds = Seconds(t0);
+  return result;
+}
+
+System MakeStudySystem(int dim) {
+  CheckDim("MakeStudySystem", dim);
+  const int m = InputDim(dim);
+  InputBounds bounds;
+  bounds.lower = Eigen::VectorXd::Constant(m, -1.0);
+  bounds.upper = Eigen::VectorXd::Constant(m, 1.0);
+  return MakeAutoDiffSystem(std::to_string(m) + " point masses (n = " + std::to_string(dim) + ")",
+                            dim, m, PointMasses{dim}, 0.01, bounds);
+}
+
+PolicyTiming TimeRepresentativePolicy(int dim, const StudyOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CheckDim("TimeRepresentativePolicy", dim);
+  CheckOptions("TimeRepresentativePolicy", options);
+  const System system = MakeStudySystem(dim);
+  const int m = system.input_dim();
+  PolicyTiming timing;
+  timing.dim = dim;
+  timing.system = system.name();
+  timing.lipschitz = 1.0;  // MakeStudySystem: |df/dx|_2 = 1 exactly
+  timing.samples = options.timing_samples;
+  timing.options = options;
+
+  OcpOptions o;
+  o.horizon = options.timing_horizon;
+  o.intervals = options.timing_intervals;
+  o.substeps = 1;  // RK4 is exact for f linear in x with u held
+  o.state_weight = Eigen::VectorXd::Ones(dim);
+  o.input_weight = Eigen::VectorXd::Constant(m, 0.1);
+  o.terminal_residual = MakeDynamicAutoDiffMap(ScaledIdentity{std::sqrt(5.0), dim}, dim, dim);
+  // As the examples (double_integrator.cc): defects far below any tube.
+  o.defect_tolerance = 1e-8;
+  o.function_tolerance = 1e-8;
+  o.gradient_tolerance = 1e-8;
+  o.parameter_tolerance = 1e-8;
+  o.initial_penalty = 1e6;
+  const OcpPolicy ocp(system, o, "OCP (3)");
+  const FeedbackPolicy feedback(system,
+                                MakeDynamicAutoDiffMap(PdLaw{dim, 1.0, 1.5}, dim, m),
+                                options.timing_horizon / (10.0 * options.timing_intervals),
+                                "saturated PD");
+
+  const Eigen::VectorXd x0 = StudyStart(dim);
+  const NominalPlan first = ocp.Plan(x0, options.timing_horizon, nullptr);
+  // The controller's solves: from cover centres around the predicted end
+  // of the first control horizon (delta = T / K), warm-started from the
+  // plan being applied.
+  const double delta = options.timing_horizon / options.timing_intervals;
+  const Eigen::VectorXd mouth = first.StateAt(delta);
+  std::mt19937_64 rng(options.table.seed);
+  std::normal_distribution<double> normal;
+  std::vector<double> ocp_times, feedback_times;
+  OcpSummary summary;
+  for (int s = 0; s < options.timing_samples; ++s) {
+    Eigen::VectorXd d(dim);
+    for (int i = 0; i < dim; ++i) d[i] = normal(rng);
+    const Eigen::VectorXd start = mouth + 0.01 * d / d.norm();
+    auto t = std::chrono::steady_clock::now();
+    const NominalPlan plan = ocp.Solve(start, options.timing_horizon, &first, &summary);
+    ocp_times.push_back(Seconds(t));
+    if (summary.termination == OcpSummary::Termination::kConverged) ++timing.ocp_converged;
+    t = std::chrono::steady_clock::now();
+    const NominalPlan fb = feedback.Plan(start, options.timing_horizon, nullptr);
+    feedback_times.push_back(Seconds(t));
+    (void)plan;
+    (void)fb;
+  }
+  timing.ocp_seconds = Median(ocp_times);
+  timing.ocp_min_seconds = *std::min_element(ocp_times.begin(), ocp_times.end());
+  timing.ocp_max_seconds = *std::max_element(ocp_times.begin(), ocp_times.end());
+  timing.feedback_seconds = Median(feedback_times);
+  timing.ocp_variables = summary.variables;
+  std::ostringstream os;
+  os << "ocp: " << ToString(summary.termination) << ", " << summary.outer_iterations
+     << " rounds / " << summary.iterations << " iterations, " << ToString(summary.linear_solver)
+     << (summary.warm_started ? ", warm" : ", cold") << ", K = " << summary.intervals << ", "
+     << summary.variables << " variables";
+  timing.ocp_report = os.str();
+  timing.seconds = Seconds(t0);
+  return timing;
+}
+
+double HorizonSeconds(double n_policies, double policy_seconds, int cores) {
+  if (!(n_policies >= 0) || std::isnan(n_policies)) {
+    internal::Fail("HorizonSeconds", "n_policies = " + Exact(n_policies) + " (must be >= 0)");
+  }
+  if (cores < 1) internal::Fail("HorizonSeconds", "cores = " + std::to_string(cores) + " (must be >= 1)");
+  internal::CheckFiniteNonNegative("HorizonSeconds", "policy_seconds", policy_seconds);
+  return std::ceil(n_policies / cores) * policy_seconds;
+}
+
+double TimedMinSteadyBound(double max_ratio, std::int64_t budget, double policy_seconds, int cores,
+                           double lipschitz, double* l_delta_out) {
+  if (!(lipschitz > 0) || !std::isfinite(lipschitz)) {
+    internal::Fail("TimedMinSteadyBound",
+                   "lipschitz = " + Exact(lipschitz) + " (must be finite and > 0)");
+  }
+  if (budget < 1) {
+    internal::Fail("TimedMinSteadyBound", "budget = " + std::to_string(budget) + " (must be >= 1)");
+  }
+  const double seconds = HorizonSeconds(static_cast<double>(budget), policy_seconds, cores);
+  // A zero time would allow delta -> 0 and R* -> 0; take the smallest
+  // positive a instead, which gives the same limit.
+  const double a = std::max(lipschitz * seconds, std::numeric_limits<double>::min());
+  if (l_delta_out) *l_delta_out = a;
+  if (a > kMaxLDelta) return std::numeric_limits<double>::infinity();
+  return SteadyBoundOverMuL(a, max_ratio);
+}
+
+// --- JSON ----------------------------------------------------------------------
+
+std::string StudyRowOptionsJson(const StudyOptions& o) {
+  return json{{"table", TableOptionsJson(o.table)}, {"horizons", o.horizons}}.dump();
+}
+
+std::string BudgetOptionsJson(const StudyOptions& o) {
+  return json{{"budget_max_points", o.budget_max_points},
+              {"budget_tolerance", o.budget_tolerance},
+              {"seed", o.table.seed}}
+      .dump();
+}
+
+std::string TimingOptionsJson(const StudyOptions& o) {
+  return json{{"timing_samples", o.timing_samples},
+              {"timing_horizon", o.timing_horizon},
+              {"timing_intervals", o.timing_intervals},
+              {"seed", o.table.seed}}
+      .dump();
+}
+
+std::string StudyRowJson(const StudyRow& r) {
+  json j;
+  j["dim"] = r.point.dim;
+  j["l_delta"] = r.point.l_delta;
+  j["mu_ratio"] = r.point.mu_ratio;
+  j["ratio"] = r.ratio;
+  j["lattice"] = r.lattice;
+  if (r.n_centers_kind == TableCount::Kind::kNotComputed) {
+    j["n_centers"] = nullptr;
+    j["exact"] = nullptr;
+  } else {
+    j["n_centers"] = r.n_centers;
+    j["exact"] = r.n_centers_kind == TableCount::Kind::kExact;
+  }
+  j["n_centers_kind"] = ToString(r.n_centers_kind);
+  j["n_centers_from"] = r.n_centers_from;
+  PutCount(&j, "n_centered", r.centered);
+  PutCount(&j, "n_optimized", r.optimized);
+  PutCount(&j, "n_refined", r.refined);
+  j["n_centers_saturated"] = r.n_centers_saturated;
+  j["lower_bound"] = r.lower_bound;
+  j["volume_bound"] = r.volume_bound;
+  j["cfr_bound"] = r.cfr_bound;
+  j["cfr_excess"] = r.cfr_excess;
+  j["steady_bound"] = r.steady_bound;
+  j["horizons"] = r.horizons;
+  j["uncovered_bound_after_k"] = r.uncovered_bound_after_k;
+  j["options"] = json::parse(StudyRowOptionsJson(r.options));
+  j["row_seconds"] = r.seconds;
+  return j.dump();
+}
+
+std::string BudgetResultJson(const BudgetResult& b) {
+  json j;
+  j["dim"] = b.dim;
+  j["budget"] = b.budget;
+  j["lattice"] = b.lattice;
+  j["max_ratio"] = b.max_ratio;
+  j["count_at_max_ratio"] = b.count_at_max_ratio;
+  j["ratio_above"] = b.ratio_above;
+  j["count_above"] = b.count_above;
+  j["exact"] = b.exact;
+  j["method"] = b.method;
+  j["evaluations"] = b.evaluations;
+  j["options"] = json::parse(BudgetOptionsJson(b.options));
+  j["search_seconds"] = b.seconds;
+  return j.dump();
+}
+
+std::string PolicyTimingJson(const PolicyTiming& t) {
+  json j;
+  j["dim"] = t.dim;
+  j["system"] = t.system;
+  j["lipschitz"] = t.lipschitz;
+  j["samples"] = t.samples;
+  j["ocp_variables"] = t.ocp_variables;
+  j["ocp_converged"] = t.ocp_converged;
+  j["ocp_report"] = t.ocp_report;
+  // Measured: the *_seconds fields vary between runs.
+  j["ocp_seconds"] = t.ocp_seconds;
+  j["ocp_min_seconds"] = t.ocp_min_seconds;
+  j["ocp_max_seconds"] = t.ocp_max_seconds;
+  j["feedback_seconds"] = t.feedback_seconds;
+  j["options"] = json::parse(TimingOptionsJson(t.options));
+  j["timing_seconds"] = t.seconds;
+  return j.dump();
+}
+
+}  // namespace spherecover::mpc

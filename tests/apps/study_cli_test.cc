@@ -1,0 +1,191 @@
+// Copyright 2026 The spherecover Authors.
+//
+// `spherecover study` as a user runs it: a small grid over every dimension
+// 2..24 with the DESIGN.md fields, resume (a rerun computes nothing and
+// leaves the file as it is; an interrupted file is completed), rows that do
+// not depend on the thread count apart from the *_seconds fields, and
+// one-line errors with exit code 2 naming the flag and the value.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+CliRun Spherecover(const std::string& args) {
+  const std::string err_file =
+      ::testing::TempDir() + "/study_cli_stderr_" + std::to_string(getpid()) + ".txt";
+  const std::string cmd = std::string(SPHERECOVER_BINARY) + " " + args + " 2>" + err_file;
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err_file);
+  std::ostringstream e;
+  e << in.rdbuf();
+  r.err = e.str();
+  std::remove(err_file.c_str());
+  return r;
+}
+
+int ResultsComputed(const CliRun& r) {
+  int count = 0;
+  for (auto at = r.err.find("study: ["); at != std::string::npos;
+       at = r.err.find("study: [", at + 1))
+    ++count;
+  return count;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The deterministic part: rows and budgets without the *_seconds fields
+// (the "timings" section is measured as a whole).
+nlohmann::json Deterministic(const std::string& text) {
+  nlohmann::json j = nlohmann::json::parse(text);
+  nlohmann::json out;
+  for (const char* section : {"rows", "budgets"}) {
+    nlohmann::json rows = j[section];
+    for (auto& row : rows) {
+      for (auto it = row.begin(); it != row.end();) {
+        const std::string k = it.key();
+        if (k.size() >= 8 && k.compare(k.size() - 8, 8, "_seconds") == 0)
+          it = row.erase(it);
+        else
+          ++it;
+      }
+    }
+    out[section] = rows;
+  }
+  return out;
+}
+
+std::string FreshDir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/" + name + "_" + std::to_string(getpid());
+  fs::remove_all(dir);
+  return dir;
+}
+
+// Small: one grid point and one budget per dimension, one timing sample.
+const char* kGrid =
+    "study --l-delta 0.3 --mu-ratio 0.5 --budgets 10 --timing-samples 1 --work-budget 1e6 "
+    "--no-plots";
+
+TEST(StudyCliTest, EveryDimensionHasARowAndTheRunResumes) {
+  const std::string dir = FreshDir("study_cli");
+  const std::string file = dir + "/study.json";
+  const CliRun first = Spherecover(std::string(kGrid) + " --threads 2 --json --out " + dir);
+  ASSERT_EQ(first.code, 0) << first.err;
+  EXPECT_EQ(ResultsComputed(first), 3 * 23) << first.err;
+  const auto printed = nlohmann::json::parse(first.out);
+  ASSERT_EQ(printed["rows"].size(), 23u);
+  for (int n = 2; n <= 24; ++n) {
+    const auto& row = printed["rows"][n - 2];
+    EXPECT_EQ(row["dim"], n);
+    for (const char* f : {"dim", "lattice", "ratio", "n_centers", "exact", "steady_bound",
+                          "uncovered_bound_after_k", "policy_seconds", "horizon_seconds",
+                          "delta_seconds", "n_centers_from", "cfr_bound"}) {
+      EXPECT_TRUE(row.contains(f)) << "n = " << n << ": " << f;
+    }
+    EXPECT_FALSE(row["n_centers"].is_null()) << n;
+    EXPECT_TRUE(row["policy_seconds"].is_number()) << n;
+    EXPECT_EQ(row["steady_bound"], row["ratio"]);
+    EXPECT_GT(row["uncovered_bound_after_k"].get<double>(), row["steady_bound"].get<double>());
+  }
+  EXPECT_EQ(printed["rows"][22]["exact"], false);  // n = 24: an estimate, marked
+  EXPECT_EQ(printed["budgets"].size(), 23u);
+  EXPECT_EQ(printed["timings"].size(), 23u);
+  EXPECT_TRUE(fs::exists(dir + "/study.csv"));
+  EXPECT_TRUE(fs::exists(dir + "/study_budgets.csv"));
+  const std::string full = Slurp(file);
+
+  // Rerun: everything reused, the file left exactly as it is.
+  const CliRun again = Spherecover(std::string(kGrid) + " --out " + dir);
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(ResultsComputed(again), 0) << again.err;
+  EXPECT_NE(again.err.find("69 already in"), std::string::npos) << again.err;
+  EXPECT_EQ(Slurp(file), full);
+  EXPECT_NE(again.out.find("Budgets"), std::string::npos) << again.out;  // the text report
+
+  // An interrupted run: drop some results and resume.
+  nlohmann::json partial = nlohmann::json::parse(full);
+  partial["rows"].erase(partial["rows"].begin() + 5);
+  partial["rows"].erase(partial["rows"].begin());
+  partial["budgets"].erase(partial["budgets"].begin() + 3);
+  std::ofstream(file) << partial.dump(1);
+  const CliRun resumed = Spherecover(std::string(kGrid) + " --threads 2 --out " + dir);
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_EQ(ResultsComputed(resumed), 3) << resumed.err;
+  EXPECT_EQ(Deterministic(Slurp(file)), Deterministic(full));
+
+  // Other options for stored results: refused unless --force.
+  const CliRun other = Spherecover(
+      "study --dims 2 --l-delta 0.3 --mu-ratio 0.5 --budgets 10 --timing-samples 1 "
+      "--work-budget 2e6 --no-plots --out " + dir);
+  EXPECT_EQ(other.code, 2) << other.err;
+  EXPECT_NE(other.err.find("--force"), std::string::npos) << other.err;
+  fs::remove_all(dir);
+}
+
+TEST(StudyCliTest, RowsDoNotDependOnTheThreadCount) {
+  const std::string one = FreshDir("study_cli_one"), two = FreshDir("study_cli_two");
+  const std::string grid =
+      "study --dims 2-4,23 --l-delta 0.1,1 --mu-ratio 2 --budgets 10,100 --timing-samples 1 "
+      "--work-budget 1e6 --no-plots";
+  const CliRun a = Spherecover(grid + " --threads 1 --out " + one);
+  const CliRun b = Spherecover(grid + " --threads 2 --out " + two);
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_EQ(Deterministic(Slurp(one + "/study.json")), Deterministic(Slurp(two + "/study.json")));
+  fs::remove_all(one);
+  fs::remove_all(two);
+}
+
+TEST(StudyCliTest, BadInputExitsTwoNamingTheFlagAndTheValue) {
+  struct Case {
+    std::string args, flag, value;
+  };
+  const Case cases[] = {
+      {"--dims 1-25", "--dims", "25"},     {"--dims x", "--dims", "x"},
+      {"--l-delta 0", "--l-delta", "0"},   {"--l-delta nan", "--l-delta", "nan"},
+      {"--l-delta 11", "--l-delta", "11"}, {"--mu-ratio -1", "--mu-ratio", "-1"},
+      {"--mu-ratio abc", "--mu-ratio", "abc"}, {"--budgets 0", "--budgets", "0"},
+      {"--budgets 1.5", "--budgets", "1.5"},   {"--k 0", "--k", "0"},
+      {"--cores 0", "--cores", "0"},           {"--threads -1", "--threads", "-1"},
+      {"--work-budget -5", "--work-budget", "-5"},
+      {"--timing-samples -2", "--timing-samples", "-2"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = Spherecover("study --no-plots " + c.args);
+    EXPECT_EQ(r.code, 2) << c.args << " -> " << r.err;
+    EXPECT_NE(r.err.find(c.flag), std::string::npos) << c.args << " -> " << r.err;
+    EXPECT_NE(r.err.find(c.value), std::string::npos) << c.args << " -> " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << " -> " << r.err;
+  }
+}
+
+}  // namespace

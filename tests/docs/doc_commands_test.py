@@ -1,0 +1,168 @@
+#!/usr/bin/env python3
+"""Runs every shell command in README.md and docs/*.md, so the documentation cannot rot.
+
+Usage: doc_commands_test.py SOURCE_DIR BUILD_DIR [--list]
+
+Every line of a fenced block whose info string is ``sh`` is a command (a
+trailing backslash continues it; a line that is only a comment is skipped).
+Each runs with bash in a scratch directory that looks like a checkout whose
+build tree is BUILD_DIR (``build``, ``data``, ``docs``, ``examples``,
+``tools`` and ``lib`` are symbolic links), and must exit with status 0.
+Commands in one block run in order in the same directory, so a block may
+write a file (``--out cover.json``) that a later line reads.
+
+An HTML comment on the line just before a block changes how it is run, and
+the test prints every such change with its reason:
+
+  <!-- doc-test: skip REASON -->        the block is not run (REASON says
+                                        which test covers it instead, or why
+                                        it cannot run here: a cluster)
+  <!-- doc-test: append ARGS -->        each option of ARGS is appended to
+                                        every command of the block that does
+                                        not already give it (a smaller
+                                        workload: fewer Monte-Carlo runs)
+  <!-- doc-test: setup COMMAND -->      COMMAND runs first (a file that the
+                                        block expects the user to have)
+  <!-- doc-test: expect CODE -->        the commands must exit with CODE
+
+Several directives may be given in one comment, separated by " ; ".
+"""
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+
+FENCE = re.compile(r"^```(\S*)\s*$")
+DIRECTIVE = re.compile(r"^<!--\s*doc-test:\s*(.*?)\s*-->\s*$")
+
+
+def blocks(path):
+    """Yields (line number, directives, commands) for each ```sh block."""
+    lines = open(path, encoding="utf-8").read().split("\n")
+    i = 0
+    while i < len(lines):
+        m = FENCE.match(lines[i])
+        if not m:
+            i += 1
+            continue
+        info, start = m.group(1), i + 1
+        directives = []
+        d = DIRECTIVE.match(lines[i - 1]) if i > 0 else None
+        if d:
+            for part in d.group(1).split(" ; "):
+                word, _, rest = part.strip().partition(" ")
+                directives.append((word, rest.strip()))
+        j = start
+        while j < len(lines) and not lines[j].startswith("```"):
+            j += 1
+        if info == "sh":
+            commands, current = [], ""
+            for raw in lines[start:j]:
+                line = raw.rstrip()
+                if current:
+                    current += "\n" + line
+                elif not line.strip() or line.strip().startswith("#"):
+                    continue
+                else:
+                    current = line
+                if current.endswith("\\"):
+                    continue
+                commands.append(current)
+                current = ""
+            if current:
+                commands.append(current)
+            yield start, directives, commands
+        i = j + 1
+
+
+def strip_comment(command):
+    """The command without a trailing '# comment' (outside quotes)."""
+    quote = None
+    for k, ch in enumerate(command):
+        if quote:
+            if ch == quote:
+                quote = None
+        elif ch in "'\"":
+            quote = ch
+        elif ch == "#" and (k == 0 or command[k - 1] in " \t"):
+            return command[:k].rstrip()
+    return command
+
+
+def with_options(command, args):
+    """command plus each option of args ('--runs 3 --x=1') that it lacks."""
+    options, current = [], []
+    for token in args.split():
+        if token.startswith("--") and current:
+            options.append(current)
+            current = []
+        current.append(token)
+    if current:
+        options.append(current)
+    added = []
+    for option in options:
+        name = option[0].split("=")[0]
+        if not re.search(r"(^|\s)" + re.escape(name) + r"(=|\s|$)", command):
+            added += option
+    return (command + " " + " ".join(added)).rstrip(), " ".join(added)
+
+
+def main():
+    source, build = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+    listing = "--list" in sys.argv[3:]
+    files = [os.path.join(source, "README.md")] + sorted(
+        os.path.join(source, "docs", f) for f in os.listdir(os.path.join(source, "docs"))
+        if f.endswith(".md"))
+    failures, ran, skipped = [], 0, 0
+    scratch_root = tempfile.mkdtemp(prefix="doc-commands-", dir=build)
+    for path in files:
+        rel = os.path.relpath(path, source)
+        for n, (line, directives, commands) in enumerate(blocks(path)):
+            where = f"{rel}:{line}"
+            if not commands:
+                continue
+            skip = [r for w, r in directives if w == "skip"]
+            if skip:
+                skipped += len(commands)
+                print(f"skip {where}: {len(commands)} command(s): {skip[0]}")
+                continue
+            append = " ".join(r for w, r in directives if w == "append")
+            setup = [r for w, r in directives if w == "setup"]
+            expect = int(next((r for w, r in directives if w == "expect"), "0"))
+            if listing:
+                for c in commands:
+                    print(f"{where}: {strip_comment(c)} {append}")
+                continue
+            cwd = os.path.join(scratch_root, f"{os.path.basename(path)}-{n}")
+            os.makedirs(cwd)
+            os.symlink(build, os.path.join(cwd, "build"))
+            for d in ("data", "docs", "examples", "tools", "lib", "tests"):
+                os.symlink(os.path.join(source, d), os.path.join(cwd, d))
+            for s in setup:
+                print(f"setup {where}: {s}")
+                subprocess.run(["bash", "-c", s], cwd=cwd, check=True)
+            for c in commands:
+                command, added = with_options(strip_comment(c), append)
+                t0 = time.time()
+                # No __pycache__ in the source tree from a documented python run.
+                # Open MPI refuses to start as root (CI runs as root) unless told.
+                env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1", OMPI_ALLOW_RUN_AS_ROOT="1",
+                           OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+                proc = subprocess.run(["bash", "-c", command], cwd=cwd, stdout=subprocess.PIPE,
+                                      stderr=subprocess.STDOUT, text=True, env=env)
+                ran += 1
+                ok = proc.returncode == expect
+                note = f" (appended: {added})" if added else ""
+                print(f"{'ok  ' if ok else 'FAIL'} {where}: {command} -> exit {proc.returncode}"
+                      f" in {time.time() - t0:.1f} s{note}")
+                if not ok:
+                    failures.append(where)
+                    print("\n".join("    " + l for l in proc.stdout.splitlines()[-30:]))
+    print(f"doc_commands: {ran} run, {skipped} skipped with a reason, {len(failures)} failed")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,252 @@
+// Copyright 2026 The spherecover Authors.
+// The dimension / overhead study (spherecover/mpc/study.h): the formulas
+// against independent oracles (TubeRadius of Theorem 1, the algebra of (S2)
+// by direct substitution), the rows against the covering table and its
+// rigorous bound, and the budget search against direct counts. Measured
+// times are never asserted as values.
+#include "spherecover/mpc/study.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/SVD>
+
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "spherecover/core/error.h"
+#include "spherecover/cover/ball_cover.h"
+#include "spherecover/cover/lattice_cover.h"
+#include "spherecover/lattice/catalog.h"
+#include "spherecover/mpc/tube.h"
+
+namespace spherecover::mpc {
+namespace {
+
+// Small budgets: every test here runs in well under a second per row.
+StudyOptions Small() {
+  StudyOptions o;
+  o.table.work_budget = 2e6;
+  o.table.optimization_starts = 2;
+  o.table.refine_max_dim = 0;
+  o.budget_max_points = 5000;
+  o.budget_tolerance = 1e-3;
+  o.timing_samples = 1;
+  return o;
+}
+
+TEST(StudyTest, RatioIsTheTubeRadiusOfTheoremOneInUnitsOfEps) {
+  // R*/eps = e^a + m (e^a - 1) for every (eps, L) with a = L delta and
+  // m = mu / (L eps): the oracle is TubeRadius at t = delta.
+  for (double eps : {0.0117, 0.5, 3.0}) {
+    for (double L : {0.3, 1.0, 3.0}) {
+      for (double a : {0.05, 0.3, 1.0}) {
+        for (double m : {0.0, 0.5, 2.0}) {
+          const double delta = a / L, mu = m * L * eps;
+          EXPECT_NEAR(StudyRatio(a, m), TubeRadius(eps, mu, L, delta) / eps,
+                      1e-13 * StudyRatio(a, m))
+              << "eps " << eps << " L " << L << " a " << a << " m " << m;
+        }
+      }
+    }
+  }
+  // The paper's example (Sec. V): eps = R1 = 0.011662, mu = 0.1, L = 3,
+  // delta = 0.1 give R2 = 0.027404, R2/eps ~ 2.35.
+  const double eps = 0.1 / 3.0 * std::expm1(0.3);
+  EXPECT_NEAR(StudyRatio(0.3, 0.1 / (3.0 * eps)) * eps, 0.027404, 1e-6);
+}
+
+TEST(StudyTest, SteadyBoundOverMuLIsTheEliminationOfEps) {
+  // Substitute eps = EpsOverMuL (mu = L = 1) into (8) directly.
+  for (double a : {0.05, 0.3, 1.0}) {
+    for (double r : {1.5, 2.35, 4.0, 10.0}) {
+      const double bound = SteadyBoundOverMuL(a, r);
+      if (r <= std::exp(a)) {
+        EXPECT_TRUE(std::isinf(bound));
+        continue;
+      }
+      const double eps = EpsOverMuL(a, r);
+      EXPECT_NEAR(SteadyStateBound(eps, 1.0, 1.0, a), bound, 1e-12 * bound);
+      EXPECT_NEAR(SteadyStateBound(eps, 1.0, 1.0, a) / eps, r, 1e-12 * r);  // R*/eps = r
+      // Decreasing in r towards the floor e^a - 1.
+      EXPECT_GT(bound, SteadyBoundOverMuL(a, 2 * r));
+      EXPECT_GT(SteadyBoundOverMuL(a, 2 * r), std::expm1(a));
+    }
+  }
+  EXPECT_THROW(SteadyBoundOverMuL(0.0, 2.0), InvalidArgumentError);
+  EXPECT_THROW(EpsOverMuL(0.1, -1.0), InvalidArgumentError);
+}
+
+TEST(StudyTest, RowsAgreeWithTheTableAndTheBounds) {
+  const StudyOptions o = Small();
+  // The paper's Fig. 4 again: n = 2, R/eps just below 2.35 -- 13 centred.
+  const double eps = 0.1 / 3.0 * std::expm1(0.3);
+  const StudyRow paper = ComputeStudyRow({2, 0.3, 0.1 / (3.0 * eps)}, o);
+  EXPECT_EQ(paper.lattice, "A2*");
+  EXPECT_EQ(paper.centered.value, 13);
+  EXPECT_EQ(paper.centered.kind, TableCount::Kind::kExact);
+  EXPECT_LE(paper.n_centers, 13);
+
+  std::int64_t previous = 0;
+  for (double m : {0.25, 0.5, 1.0, 2.0}) {
+    const StudyRow row = ComputeStudyRow({3, 0.3, m}, o);
+    EXPECT_DOUBLE_EQ(row.steady_bound, row.ratio);
+    EXPECT_DOUBLE_EQ(row.ratio, StudyRatio(0.3, m));
+    // The tube without covering: Theorem 1 over k horizons.
+    EXPECT_NEAR(row.uncovered_bound_after_k, TubeRadius(1.0, m, 1.0, 0.3 * o.horizons),
+                1e-12 * row.uncovered_bound_after_k);
+    EXPECT_GT(row.uncovered_bound_after_k, row.steady_bound);
+    // The rigorous volume bound, and the centred count is monotone in r.
+    ASSERT_EQ(row.n_centers_kind, TableCount::Kind::kExact) << row.BriefReport();
+    EXPECT_GE(row.n_centers, static_cast<std::int64_t>(std::ceil(std::pow(row.ratio, 3))));
+    EXPECT_GE(row.n_centers, row.lower_bound);
+    EXPECT_GE(row.centered.value, previous);
+    previous = row.centered.value;
+    // n_centers is the fewest of the computed counts.
+    EXPECT_LE(row.n_centers, row.centered.value);
+    if (row.optimized.computed()) {
+      EXPECT_LE(row.n_centers, row.optimized.value);
+    }
+    EXPECT_NEAR(row.cfr_excess, row.n_centers / row.cfr_bound, 1e-12);
+  }
+  // High dimensions: an estimate, and said so.
+  const StudyRow high = ComputeStudyRow({24, 1.0, 2.0}, o);
+  EXPECT_EQ(high.n_centers_kind, TableCount::Kind::kEstimate);
+  EXPECT_NE(high.centered.method.find("estimate"), std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(StudyRowJson(high));
+  EXPECT_EQ(j["exact"], false);
+  for (const char* f : {"dim", "lattice", "ratio", "n_centers", "exact", "steady_bound",
+                        "uncovered_bound_after_k", "lower_bound", "cfr_bound", "options"}) {
+    EXPECT_TRUE(j.contains(f)) << f;
+  }
+}
+
+TEST(StudyTest, RowsAreDeterministicApartFromSeconds) {
+  auto strip = [](const std::string& s) {
+    nlohmann::json j = nlohmann::json::parse(s);
+    for (auto it = j.begin(); it != j.end();) {
+      const std::string key = it.key();
+      if (key.size() >= 8 && key.compare(key.size() - 8, 8, "_seconds") == 0)
+        it = j.erase(it);
+      else
+        ++it;
+    }
+    return j.dump();
+  };
+  const StudyRow a = ComputeStudyRow({5, 0.3, 0.5}, Small());
+  const StudyRow b = ComputeStudyRow({5, 0.3, 0.5}, Small());
+  EXPECT_EQ(strip(StudyRowJson(a)), strip(StudyRowJson(b)));
+  EXPECT_EQ(strip(BudgetResultJson(LargestRatioWithinBudget(4, 50, Small()))),
+            strip(BudgetResultJson(LargestRatioWithinBudget(4, 50, Small()))));
+}
+
+TEST(StudyTest, BudgetSearchBracketsTheLargestAdmissibleRatio) {
+  const StudyOptions o = Small();
+  for (int n : {2, 3, 4}) {
+    for (std::int64_t B : {10, 100}) {
+      const BudgetResult r = LargestRatioWithinBudget(n, B, o);
+      ASSERT_TRUE(r.exact) << r.BriefReport();
+      // r_B = 1 (one ball) when the lattice cover just above R = eps already
+      // exceeds B (n = 3, B = 10: 15 centres); else the bracket is inside.
+      if (r.max_ratio == 1.0) {
+        EXPECT_EQ(r.count_at_max_ratio, 1);
+      }
+      EXPECT_LE(r.count_at_max_ratio, B);
+      EXPECT_GT(r.count_above, B);
+      EXPECT_LE(r.ratio_above - r.max_ratio, o.budget_tolerance * r.ratio_above);
+      // Independent recount with CountLatticeCover at both ends.
+      Ball ball;
+      ball.center = Eigen::VectorXd::Zero(n);
+      LatticeCoverOptions lo;
+      ball.radius = r.max_ratio;
+      if (r.max_ratio > 1.0) {
+        EXPECT_LE(CountLatticeCover(ball, 1.0, best_covering(n), lo).count, B);
+      }
+      ball.radius = r.max_ratio * (1 + 2 * o.budget_tolerance);
+      EXPECT_GT(CountLatticeCover(ball, 1.0, best_covering(n), lo).count, B);
+      // The rigorous bound: r_B^n <= N(r_B) <= B.
+      EXPECT_LE(std::pow(r.max_ratio, n), static_cast<double>(B));
+    }
+  }
+  // More budget, larger ratio.
+  EXPECT_LT(LargestRatioWithinBudget(3, 10, o).max_ratio,
+            LargestRatioWithinBudget(3, 100, o).max_ratio);
+  // High dimensions: estimated, and marked.
+  const BudgetResult high = LargestRatioWithinBudget(20, 1000, o);
+  EXPECT_FALSE(high.exact);
+  // The estimate Theta (R + t)^n is >= R^n (thickness >= 1, t > 0).
+  EXPECT_LE(std::pow(high.max_ratio, 20), 1000.0);
+}
+
+TEST(StudyTest, TimedBoundIsTheSteadyBoundAtTheShortestHorizon) {
+  // t = 1 ms, B = 100 on 10 cores: delta >= 10 ms, a = L delta.
+  double a = 0.0;
+  const double s = TimedMinSteadyBound(3.0, 100, 1e-3, 10, 2.0, &a);
+  EXPECT_NEAR(a, 2.0 * 10 * 1e-3, 1e-15);
+  EXPECT_DOUBLE_EQ(s, SteadyBoundOverMuL(a, 3.0));
+  // Too slow: the horizon is so long that r_B <= e^a.
+  EXPECT_TRUE(std::isinf(TimedMinSteadyBound(1.5, 100, 1.0, 1, 1.0)));
+  EXPECT_DOUBLE_EQ(HorizonSeconds(130, 0.5, 64), 3 * 0.5);
+  EXPECT_DOUBLE_EQ(HorizonSeconds(0, 0.5, 64), 0.0);
+  EXPECT_THROW(HorizonSeconds(10, 0.5, 0), InvalidArgumentError);
+  EXPECT_THROW(HorizonSeconds(10, -1.0, 2), InvalidArgumentError);
+}
+
+TEST(StudyTest, RepresentativeSystemHasLipschitzOneAndTimesRun) {
+  for (int n : {1, 2, 5, 24}) {
+    const System s = MakeStudySystem(n);
+    EXPECT_EQ(s.state_dim(), n);
+    EXPECT_EQ(s.input_dim(), (n + 1) / 2);
+    Eigen::MatrixXd A, B;
+    s.Linearize(Eigen::VectorXd::Constant(n, 0.3), Eigen::VectorXd::Constant(s.input_dim(), 0.2),
+                &A, &B);
+    EXPECT_NEAR(A.norm() > 0 ? A.jacobiSvd().singularValues()[0] : 0.0, n > 1 ? 1.0 : 0.0, 1e-12);
+  }
+  StudyOptions o = Small();
+  o.timing_samples = 2;
+  const PolicyTiming t = TimeRepresentativePolicy(6, o);
+  EXPECT_EQ(t.dim, 6);
+  EXPECT_EQ(t.samples, 2);
+  EXPECT_EQ(t.ocp_converged, 2) << t.ocp_report;
+  EXPECT_GT(t.ocp_seconds, 0.0);  // a measurement: only its sign is asserted
+  EXPECT_GE(t.ocp_max_seconds, t.ocp_min_seconds);
+  EXPECT_EQ(t.ocp_variables, 10 * (6 + 3));
+}
+
+TEST(StudyTest, ArgumentsAreValidatedNamingTheField) {
+  auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const InvalidArgumentError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no throw");
+  };
+  EXPECT_NE(message([] { ComputeStudyRow({25, 0.1, 0.5}); }).find("dim = 25"), std::string::npos);
+  EXPECT_NE(message([] { ComputeStudyRow({2, 0.0, 0.5}); }).find("l_delta = 0"),
+            std::string::npos);
+  EXPECT_NE(message([] { ComputeStudyRow({2, 0.1, -1.0}); }).find("mu_ratio = -1"),
+            std::string::npos);
+  EXPECT_NE(message([] {
+              ComputeStudyRow({2, 0.1, std::numeric_limits<double>::quiet_NaN()});
+            }).find("mu_ratio = nan"),
+            std::string::npos);
+  EXPECT_NE(message([] { LargestRatioWithinBudget(2, 0); }).find("budget = 0"), std::string::npos);
+  StudyOptions bad;
+  bad.horizons = 0;
+  EXPECT_NE(message([&] { ComputeStudyRow({2, 0.1, 0.5}, bad); }).find("horizons = 0"),
+            std::string::npos);
+  bad = StudyOptions{};
+  bad.table.work_budget = -1;
+  EXPECT_NE(message([&] { ComputeStudyRow({2, 0.1, 0.5}, bad); }).find("table.work_budget"),
+            std::string::npos);
+  bad = StudyOptions{};
+  bad.budget_tolerance = 0.5;
+  std::string why;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("budget_tolerance = 0.5"), std::string::npos);
+  EXPECT_THROW(MakeStudySystem(0), InvalidArgumentError);
+}
+
+}  // namespace
+}  // namespace spherecover::mpc

@@ -1,0 +1,124 @@
+# Copyright 2026 The spherecover Authors.
+"""Covers, certificates, refinement and cover files from Python (issue 5).
+
+The paper's example (Sec. V): eps = R1 = 0.011662 and R2 = 0.027404; the
+centred hexagonal cover of B(0, R2) has N = 13 (the paper's Fig. 4). Every
+cover is also checked here by an independent numpy sampler.
+"""
+import math
+import os
+import tempfile
+import unittest
+
+import numpy as np
+
+import spherecover as sc
+
+EPS = 0.011662
+R2 = 0.027404
+
+
+def sampled_gap(cover, samples=20000, seed=3):
+    """Largest sampled distance from a point of the ball to its nearest centre."""
+    rng = np.random.default_rng(seed)
+    n = cover.dim
+    d = rng.normal(size=(samples, n))
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    r = cover.ball.radius * rng.random(samples) ** (1.0 / n)
+    x = cover.ball.center + d * r[:, None]
+    # The sphere itself, where the gaps are largest.
+    x = np.vstack([x, cover.ball.center + d * cover.ball.radius])
+    c = cover.centers
+    dist = np.sqrt(((x[:, None, :] - c[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
+    return dist.max()
+
+
+class LatticeCoverTest(unittest.TestCase):
+    def test_paper_centred_cover(self):
+        cover = sc.lattice_cover(radius=R2, eps=EPS, dim=2, lattice="A2*", placement="centered")
+        self.assertEqual(cover.count, 13)
+        self.assertEqual(cover.centers.shape, (13, 2))
+        self.assertTrue(cover.centers.flags["C_CONTIGUOUS"])
+        self.assertEqual(cover.certificate.kind, "lattice")
+        self.assertTrue(cover.certificate.covered)
+        self.assertTrue(cover.is_lattice_cover)
+        self.assertEqual(cover.method, "lattice:A2*:centered")
+        # A lattice point at the centre (Fig. 2).
+        self.assertAlmostEqual(np.linalg.norm(cover.centers, axis=1).min(), 0.0, places=15)
+        self.assertLessEqual(sampled_gap(cover), EPS * (1 + 1e-9))
+        count, exact, _ = sc.count_lattice_cover(radius=R2, eps=EPS, dim=2, lattice="A2*")
+        self.assertEqual((count, exact), (13, True))
+
+    def test_optimized_has_fewer_and_verifies(self):
+        cover = sc.lattice_cover(radius=R2, eps=EPS, dim=2, lattice="hexagonal", placement="optimized", seed=1)
+        self.assertLess(cover.count, 13)
+        cert = sc.verify_cover(cover)
+        self.assertEqual(cert.kind, "exact")
+        self.assertTrue(cert.covered)
+        self.assertLessEqual(cert.max_gap, EPS * (1 + 1e-12))
+        self.assertLessEqual(sampled_gap(cover), cert.max_gap + 1e-12)
+
+    def test_removing_a_centre_uncovers(self):
+        cover = sc.lattice_cover(radius=R2, eps=EPS, dim=2, lattice="A2*")
+        ball = sc.Ball([0.0, 0.0], R2)
+        partial = sc.BallCover(ball, EPS, cover.centers[1:])
+        cert = sc.certify_exact(partial)
+        self.assertFalse(cert.covered)
+        self.assertGreater(cert.max_gap, EPS)
+        # The witness is a point of the ball at that gap from every centre.
+        w = cert.witness
+        self.assertLessEqual(np.linalg.norm(w), R2 * (1 + 1e-12))
+        self.assertAlmostEqual(np.linalg.norm(partial.centers - w, axis=1).min(), cert.max_gap, places=12)
+
+    def test_higher_dimension_empirical(self):
+        cover = sc.lattice_cover(radius=1.0, eps=0.5, dim=4, center=[1.0, 2.0, 3.0, 4.0])
+        self.assertTrue(cover.certificate.covered)
+        cert = sc.verify_cover(cover, samples=4000, ascent_starts=20)
+        self.assertEqual(cert.kind, "empirical")
+        self.assertTrue(cert.covered)
+        self.assertEqual(cert.samples, 4000)
+        self.assertLessEqual(sampled_gap(cover, samples=4000), 0.5 * (1 + 1e-9))
+
+    def test_nearest_center_index(self):
+        cover = sc.lattice_cover(radius=R2, eps=EPS, dim=2, lattice="A2*")
+        index = sc.NearestCenterIndex(cover)
+        self.assertTrue(index.uses_decoder)
+        rng = np.random.default_rng(2)
+        x = rng.uniform(-R2 / 1.5, R2 / 1.5, size=(100, 2))
+        idx, dist = index.nearest(x)
+        d = np.linalg.norm(x[:, None, :] - cover.centers[None, :, :], axis=2)
+        np.testing.assert_allclose(dist, d.min(axis=1), atol=1e-15)
+        np.testing.assert_allclose(d[np.arange(100), idx], d.min(axis=1), atol=1e-15)
+
+
+class RefineTest(unittest.TestCase):
+    def test_three_disks(self):
+        # Three equal disks cover the unit disk at r = sqrt(3)/2 (classical).
+        s = sc.minimal_covering_radius(2, 3, starts=8, seed=1)
+        self.assertAlmostEqual(s.radius, math.sqrt(3) / 2, places=5)
+        self.assertEqual(s.cover.certificate.kind, "exact")
+        self.assertEqual(s.cover.count, 3)
+
+    def test_fewer_balls_paper(self):
+        s = sc.fewer_balls(radius=R2, eps=EPS, dim=2, lattice="A2*", starts=20, seed=1)
+        self.assertLess(s.cover.count, 12)
+        self.assertTrue(s.cover.certificate.covered)
+        self.assertLessEqual(s.radius, EPS)
+        self.assertLessEqual(sampled_gap(s.cover), EPS * (1 + 1e-9))
+
+
+class CoverFileTest(unittest.TestCase):
+    def test_round_trip(self):
+        cover = sc.lattice_cover(radius=R2, eps=EPS, dim=2, lattice="A2*", placement="optimized")
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "c.json")
+            sc.write_cover(path, cover, command="test_cover.py", seed=1)
+            back = sc.read_cover(path)
+        np.testing.assert_array_equal(back.centers, cover.centers)
+        self.assertEqual(back.eps, cover.eps)
+        self.assertEqual(back.certificate.kind, "lattice")
+        self.assertEqual(sc.cover_from_json(cover.to_json()).count, cover.count)
+
+
+if __name__ == "__main__":
+    unittest.main()

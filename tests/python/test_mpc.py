@@ -1,0 +1,120 @@
+# Copyright 2026 The spherecover Authors.
+"""The robust cover MPC with a system and a feedback law defined in Python.
+
+The paper's Sec. V: xdot = u + Delta, u = -K grad phi (K = 0.01, kappa = 2.3),
+Delta = 0.1 sin(x0 - x), mu = 0.1, L = 3, delta = 0.1, eps = R1. The same run
+with the C++ system and law is the oracle for the Python one.
+"""
+import unittest
+
+import numpy as np
+
+import spherecover as sc
+
+KAPPA, K, MU, L, DELTA = 2.3, 0.01, 0.1, 3.0, 0.1
+X0 = np.array([0.4, 0.6])
+
+
+def nav_gradient(world, kappa, x):
+    """grad phi of Rimon & Koditschek (1992) in numpy (the paper's phi)."""
+    x = np.asarray(x, dtype=float)
+    gamma = np.sum((x - world.goal) ** 2)
+    grads = [-2.0 * (x - world.workspace_center)]
+    betas = [world.workspace_radius ** 2 - np.sum((x - world.workspace_center) ** 2)]
+    for c, r in world.obstacles:
+        betas.append(np.sum((x - c) ** 2) - r * r)
+        grads.append(2.0 * (x - c))
+    beta = np.prod(betas)
+    grad_beta = sum(g * np.prod(betas[:j] + betas[j + 1:]) for j, g in enumerate(grads))
+    s = gamma ** kappa + beta
+    return s ** (-1.0 / kappa - 1.0) * (beta * 2.0 * (x - world.goal) - gamma / kappa * grad_beta)
+
+
+def python_system():
+    return sc.System("single integrator (Python)", 2, 2, lambda x, u: u, mu=MU,
+                     jacobian=lambda x, u: (np.zeros((2, 2)), np.eye(2)))
+
+
+def run(policy, horizons, threads=2, cache=None):
+    eps = sc.tube_radius(0.0, MU, L, DELTA)
+    mpc = sc.RobustCoverMpc(policy, delta=DELTA, eps=eps, lipschitz=L, cover="optimized", lattice="A2*",
+                            threads=threads, cover_cache=cache)
+    world = sc.SphereWorld.paper_example()
+    return mpc, sc.run_closed_loop(mpc, sc.paper_perturbation(X0, 0.1), X0, horizons=horizons, world=world)
+
+
+class MpcTest(unittest.TestCase):
+    def setUp(self):
+        self.world = sc.SphereWorld.paper_example()
+
+    def test_numpy_gradient_matches_library(self):
+        pts = self.world.sample_admissible(20, margin=0.01, seed=3)
+        lib = sc.navigation_gradient(self.world, KAPPA, pts)
+        ours = np.array([nav_gradient(self.world, KAPPA, p) for p in pts])
+        np.testing.assert_allclose(ours, lib, rtol=1e-10, atol=1e-13)
+
+    def test_python_system_runs_without_violations(self):
+        world = self.world
+        policy = sc.FeedbackPolicy(python_system(), lambda x: -K * nav_gradient(world, KAPPA, x), DELTA / 20,
+                                   name="u = -K grad phi (Python)")
+        cache = sc.CoverCache()
+        mpc, res = run(policy, horizons=4, cache=cache)
+        self.assertEqual(len(res.boundaries), 4)
+        self.assertEqual(res.violations, 0)
+        self.assertLessEqual(res.max_boundary_deviation, res.steady_bound)
+        self.assertAlmostEqual(res.steady_bound, 0.027404, delta=1e-6)
+        self.assertEqual(res.boundaries[0].n_centers, 1)  # the first mouth, R1 = eps, is its own cover
+        self.assertEqual(res.boundaries[1].n_centers, 12)  # optimised hexagonal placement
+        self.assertLessEqual(max(b.chosen_distance for b in res.boundaries), mpc.steady_bound)
+        self.assertEqual(res.collisions, 0)
+        # The same loop with the C++ system and law: the same trajectory.
+        cpp = sc.FeedbackPolicy(sc.single_integrator(2, MU), sc.navigation_feedback_law(world, KAPPA, K), DELTA / 20)
+        _, ref = run(cpp, horizons=4, cache=cache)
+        np.testing.assert_allclose(res.final_state, ref.final_state, atol=1e-9)
+        t, x = res.trajectory
+        self.assertEqual(x.shape[1], 2)
+        self.assertEqual(len(t), len(x))
+
+    def test_exception_from_worker_threads(self):
+        # The law raises on some calls: the controller plans on its pool
+        # threads (which take the GIL to call it), and the exception must
+        # come back here unchanged, without a deadlock.
+        calls = []
+
+        class LawError(RuntimeError):
+            pass
+
+        def law(x):
+            calls.append(1)
+            if len(calls) > 30:
+                raise LawError("law failed")
+            return -K * nav_gradient(self.world, KAPPA, x)
+
+        policy = sc.FeedbackPolicy(python_system(), law, DELTA / 20)
+        eps = sc.tube_radius(0.0, MU, L, DELTA)
+        mpc = sc.RobustCoverMpc(policy, delta=DELTA, eps=eps, lipschitz=L, cover="optimized", lattice="A2*",
+                                threads=2)
+        with self.assertRaises(LawError):
+            mpc.reset(X0)
+            for _ in range(3):
+                mpc.boundary(mpc.predicted)
+
+    def test_finite_difference_jacobian(self):
+        system = sc.System("fd", 2, 1, lambda x, u: np.array([x[1], -np.sin(x[0]) + u[0]]), mu=0.0)
+        f, A, B = system.linearize([0.3, -0.2], [0.5])
+        np.testing.assert_allclose(f, [-0.2, -np.sin(0.3) + 0.5], rtol=1e-15)
+        np.testing.assert_allclose(A, [[0.0, 1.0], [-np.cos(0.3), 0.0]], atol=1e-9)
+        np.testing.assert_allclose(B, [[0.0], [1.0]], atol=1e-9)
+
+    def test_lipschitz_of_python_field(self):
+        world = self.world
+        est = sc.estimate_lipschitz(lambda x: -K * nav_gradient(world, KAPPA, x), world, margin=0.05, samples=200,
+                                    seed=1, ascent_starts=2, ascent_iterations=20)
+        ref = sc.estimate_lipschitz(sc.navigation_feedback_law(world, KAPPA, K), world, margin=0.05, samples=200,
+                                    seed=1, ascent_starts=2, ascent_iterations=20)
+        self.assertEqual(est.kind, "estimated")
+        self.assertAlmostEqual(est.value, ref.value, delta=1e-4 * ref.value)
+
+
+if __name__ == "__main__":
+    unittest.main()
