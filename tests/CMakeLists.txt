@@ -50,8 +50,15 @@ endif()
 # The installed package: cmake --install into a fresh prefix, then build and
 # run examples/consumer against it (find_package(spherecover COMPONENTS ...)).
 if(TARGET spherecover)
+  # With the bindings built, it also imports the installed Python package
+  # from the prefix and runs tests/python against it.
+  set(_install_py_args "")
+  if(TARGET spherecover_python)
+    set(_install_py_args ${SPHERECOVER_PYTHON_EXECUTABLE} ${SPHERECOVER_PYTHON_INSTALL_DIR})
+  endif()
   add_test(NAME install_and_consume
-           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${_install_py_args})
   set_tests_properties(install_and_consume PROPERTIES TIMEOUT 900)
 endif()
 

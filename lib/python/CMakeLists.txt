@@ -47,3 +47,25 @@ set_target_properties(spherecover_python PROPERTIES
 configure_file(spherecover/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/spherecover/__init__.py COPYONLY)
 set(SPHERECOVER_PYTHONPATH ${CMAKE_CURRENT_BINARY_DIR} CACHE INTERNAL "PYTHONPATH of the built spherecover package")
 set(SPHERECOVER_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "Interpreter of the spherecover bindings")
+
+# Install: the package goes where the interpreter it was built for looks for
+# packages under the install prefix. Debian's python3 reads
+# <prefix>/lib/python3.X/dist-packages (its default scheme, posix_local, for
+# /usr/local), other builds <prefix>/lib/python3.X/site-packages. Override with
+# -DSPHERECOVER_PYTHON_INSTALL_DIR=<dir relative to the prefix>, then put
+# <prefix>/<dir> on PYTHONPATH if it is not one of the interpreter's own.
+if(Python3_SITEARCH MATCHES "dist-packages")
+  set(_sc_py_leaf dist-packages)
+else()
+  set(_sc_py_leaf site-packages)
+endif()
+set(SPHERECOVER_PYTHON_INSTALL_DIR
+    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${_sc_py_leaf}"
+    CACHE STRING "Where (relative to the install prefix) the spherecover Python package is installed")
+# The extension finds the installed libraries relative to itself, so the
+# prefix stays relocatable (as for the programs, CMAKE_INSTALL_RPATH).
+file(RELATIVE_PATH _sc_py_to_lib
+     "/prefix/${SPHERECOVER_PYTHON_INSTALL_DIR}/spherecover" "/prefix/${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(spherecover_python PROPERTIES INSTALL_RPATH "$ORIGIN/${_sc_py_to_lib}")
+install(TARGETS spherecover_python LIBRARY DESTINATION ${SPHERECOVER_PYTHON_INSTALL_DIR}/spherecover)
+install(FILES spherecover/__init__.py DESTINATION ${SPHERECOVER_PYTHON_INSTALL_DIR}/spherecover)

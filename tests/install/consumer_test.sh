@@ -1,11 +1,16 @@
 #!/usr/bin/env bash
 # Installs the build into a fresh prefix, builds examples/consumer against the
 # installed CMake package, runs it, and checks that the installed program
-# finds the installed data through the relocated prefix.
-#   consumer_test.sh BUILD_DIR SOURCE_DIR
+# finds the installed data through the relocated prefix. Given a Python
+# interpreter and the package's install directory (relative to the prefix),
+# it also imports the installed Python package, from outside the source and
+# build trees, and runs tests/python against it.
+#   consumer_test.sh BUILD_DIR SOURCE_DIR [PYTHON PYTHON_INSTALL_DIR]
 set -euo pipefail
 build=$(cd "$1" && pwd)
 src=$(cd "$2" && pwd)
+python=${3:-}
+pydir=${4:-}
 work="$build/install-test"
 rm -rf "$work"
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
@@ -19,4 +24,29 @@ version=$("$work/prefix/bin/spherecover" --version)
 echo "$version"
 echo "$version" | grep -q "data: $work/prefix/share/spherecover" || { echo "spherecover: data not from the prefix"; exit 1; }
 "$work/prefix/bin/spherecover" lattices --dim 3 >/dev/null
+
+if [ -n "$python" ]; then
+  site="$work/prefix/$pydir"
+  [ -f "$site/spherecover/__init__.py" ] || { echo "python: no package in $site"; exit 1; }
+  # Run from an empty directory with only the prefix on the path, so the
+  # build tree's package cannot be the one imported.
+  mkdir -p "$work/py-cwd"
+  (cd "$work/py-cwd" && env -u SPHERECOVER_DATA_DIR PYTHONPATH="$site" PYTHONDONTWRITEBYTECODE=1 \
+     "$python" - "$work/prefix" <<'PY'
+import os, sys
+import spherecover as sc
+prefix = os.path.realpath(sys.argv[1])
+where = os.path.realpath(sc.__file__)
+assert where.startswith(prefix + os.sep), f"imported {where}, not from {prefix}"
+data = os.path.realpath(sc.data_directory())
+assert data == os.path.join(prefix, "share", "spherecover"), f"data from {data}"
+cover = sc.lattice_cover(radius=2.0, eps=1.0, dim=4, lattice=sc.best_covering(4).name, placement="centered")
+assert cover.count == len(cover.centers) > 0
+print(f"python: spherecover {sc.__version__} from {where}; data {data}; "
+      f"{sc.best_covering(4).name} covers B(2) in 4-D with {cover.count} balls of radius 1")
+PY
+  ) || { echo "python: the installed package failed"; exit 1; }
+  (cd "$src/tests/python" && env -u SPHERECOVER_DATA_DIR PYTHONPATH="$site" PYTHONDONTWRITEBYTECODE=1 \
+     "$python" -m unittest discover -q -s . -p "test_*.py") || { echo "python: tests/python failed against the installed package"; exit 1; }
+fi
 echo "consumer_test: ok"
