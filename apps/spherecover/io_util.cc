@@ -1,9 +1,5 @@
 // Copyright 2026 The spherecover Authors.
 // Atomic output files and argument validators shared by the subcommands.
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
@@ -11,10 +7,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
+#include <system_error>
 
 #include "commands.h"
+#include "spherecover/core/atomic_file.h"
 #include "spherecover/core/error.h"
 
 namespace spherecover::app {
@@ -39,33 +36,6 @@ void CheckWritablePath(const std::string& path, const std::string& flag) {
     throw InvalidArgumentError(flag + ": the directory " + Quote(DirectoryOf(path).string()) + " of " +
                                Quote(path) + " does not exist");
   }
-}
-
-// Removes ".<name>.tmp.<pid>.<random>" files of processes that are gone.
-void RemoveStaleTemporaries(const fs::path& dir, const std::string& name) {
-  const std::string prefix = "." + name + ".tmp.";
-  std::error_code ec;
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string f = it->path().filename().string();
-    if (f.rfind(prefix, 0) != 0) continue;
-    const std::string rest = f.substr(prefix.size());
-    const auto dot = rest.find('.');
-    if (dot == std::string::npos || dot == 0) continue;
-    const std::string pid_text = rest.substr(0, dot);
-    if (pid_text.find_first_not_of("0123456789") != std::string::npos || pid_text.size() > 9) continue;
-    const pid_t pid = static_cast<pid_t>(std::atol(pid_text.c_str()));
-    if (pid > 0 && kill(pid, 0) != 0 && errno == ESRCH) {
-      std::error_code ignored;
-      fs::remove(it->path(), ignored);
-    }
-  }
-}
-
-std::string TemporaryName(const fs::path& dir, const std::string& name) {
-  std::random_device rd;
-  std::ostringstream os;
-  os << "." << name << ".tmp." << getpid() << "." << std::hex << rd() << rd();
-  return (dir / os.str()).string();
 }
 
 [[noreturn]] void CannotWrite(const std::string& flag, const std::string& path, int err) {
@@ -111,55 +81,16 @@ bool WriteFileSafely(const std::string& path, const std::string& text, bool forc
       throw InvalidArgumentError(flag + ": " + Quote(path) + " exists and differs; pass --force to replace it");
     }
   }
-  const fs::path dir = DirectoryOf(path);
-  const std::string name = fs::path(path).filename().string();
-  RemoveStaleTemporaries(dir, name);
-  const std::string tmp = TemporaryName(dir, name);
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) CannotWrite(flag, path, errno);
-  auto fail = [&](int err) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    CannotWrite(flag, path, err);
-  };
-  for (std::size_t done = 0; done < text.size();) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail(errno);
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) fail(errno);
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    CannotWrite(flag, path, err);
-  }
-  bool placed = false;
-  if (!existed) {
-    // No replacement intended: link fails with EEXIST if another process
-    // created the file since the check above.
-    if (::link(tmp.c_str(), path.c_str()) == 0) {
-      ::unlink(tmp.c_str());
-      placed = true;
-    } else if (errno == EEXIST && !force) {
-      ::unlink(tmp.c_str());
+  // Replacing needs force (an existing file that differs was refused above);
+  // without it the write fails, leaving the file alone, if another process
+  // created `path` since the check.
+  try {
+    if (WriteFileAtomically(path, text, /*replace=*/force) == AtomicWriteResult::kExists) {
       throw InvalidArgumentError(flag + ": " + Quote(path) +
                                  " was created by another process meanwhile; pass --force to replace it");
     }
-    // Other errors (a file system without hard links): rename below.
-  }
-  if (!placed && ::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    CannotWrite(flag, path, err);
-  }
-  // The rename is durable once the directory is flushed too.
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
+  } catch (const std::system_error& e) {
+    CannotWrite(flag, path, e.code().value());
   }
   return true;
 }

@@ -171,9 +171,9 @@ struct Args {
   bool full = false;
   std::string out;
   bool json = false, force = false, no_plots = false;
-  int threads = 0;
-  double work_budget = 0.0;  // 0: the grid's
-  int timing_samples = 0;    // 0: the grid's
+  int threads = 0;           // not given: all cores
+  double work_budget = 0.0;  // used only when --work-budget is given
+  int timing_samples = 0;    // used only when --timing-samples is given
 };
 
 // The two grids (docs/study.md says why each value).
@@ -422,17 +422,16 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
                 "Recompute requested results even if the file has them (and replace an "
                 "unreadable file)");
   sub->add_flag("--no-plots", a->no_plots, "Do not draw the figures");
-  sub->add_option("--threads", a->threads, "Worker threads (default: the hardware's cores)");
-  sub->add_option("--work-budget", a->work_budget,
-                  "Work allowed per count (table.h; default: the grid's)");
-  sub->add_option("--timing-samples", a->timing_samples,
-                  "Solves per policy timing (default: the grid's)");
-  runners->emplace_back(sub, [a]() {
+  // Whether --work-budget and --timing-samples were given is CLI11's count,
+  // not a sentinel value: an explicit 0 is refused, never read as "default".
+  sub->add_option("--threads", a->threads, "Worker threads (default: the hardware's cores)")
+      ->check(CLI::Range(1, 1024));
+  CLI::Option* work_budget = sub->add_option("--work-budget", a->work_budget,
+                                             "Work allowed per count (table.h; default: the grid's)");
+  CLI::Option* timing_samples = sub->add_option("--timing-samples", a->timing_samples,
+                                                "Solves per policy timing (1-1000; default: the grid's)");
+  runners->emplace_back(sub, [a, work_budget, timing_samples]() {
     // Parsed identically on every rank.
-    if (a->threads < 0 || a->threads > 1024) {
-      throw InvalidArgumentError("--threads: " + std::to_string(a->threads) +
-                                 " must be in 0..1024 (0: all cores)");
-    }
     if (a->cores < 1 || a->cores > 1'000'000) {
       throw InvalidArgumentError("--cores: " + std::to_string(a->cores) +
                                  " must be in 1..1000000");
@@ -450,14 +449,14 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         ParseBudgets(a->budgets.empty() ? grid.budgets : a->budgets);
     StudyOptions options = grid.options;
     options.horizons = a->k;
-    if (a->work_budget != 0.0) {
+    if (work_budget->count() > 0) {
       if (!std::isfinite(a->work_budget) || !(a->work_budget > 0)) {
         throw InvalidArgumentError("--work-budget: " + Fixed(a->work_budget, 6) +
                                    " must be finite and > 0");
       }
       options.table.work_budget = a->work_budget;
     }
-    if (a->timing_samples != 0) {
+    if (timing_samples->count() > 0) {
       if (a->timing_samples < 1 || a->timing_samples > 1000) {
         throw InvalidArgumentError("--timing-samples: " + std::to_string(a->timing_samples) +
                                    " must be in 1..1000");

@@ -231,6 +231,11 @@ void MalformedFiles(const std::string& dir) {
     j["dim"] = 3;
     Write(dir + "/cover_dim.json", j.dump());
   }
+  // Study output directories holding a file that is not a study.
+  fs::create_directories(dir + "/study_truncated");
+  Write(dir + "/study_truncated/study.json", "{\"format\": \"spherecover-stu");
+  fs::create_directories(dir + "/study_format");
+  Write(dir + "/study_format/study.json", "{\"format\": \"spherecover-table/1\"}");
   // Destinations that cannot be written.
   Write(dir + "/a_file", "not a directory\n");
   fs::create_directories(dir + "/a_dir");
@@ -409,6 +414,41 @@ const Row kTable[] = {
     {"table --out @DIR@/t --frobnicate", kUsage, R"(--frobnicate)"},
 };
 
+// Each study row also names --dims 2 and --no-plots so that a row the
+// program wrongly accepted would end quickly instead of running the grid.
+const Row kStudy[] = {
+    {"study --no-plots --dims 0", kUsage, R"(--dims.*0)"},
+    {"study --no-plots --dims 1-25", kUsage, R"(--dims.*25)"},
+    {"study --no-plots --dims 3-2", kUsage, R"(--dims.*3-2)"},
+    {"study --no-plots --dims x", kUsage, R"(--dims.*'x')"},
+    {"study --no-plots --dims 2 --l-delta 0", kUsage, R"(--l-delta.*0)"},
+    {"study --no-plots --dims 2 --l-delta nan", kUsage, R"(--l-delta.*nan)"},
+    {"study --no-plots --dims 2 --l-delta inf", kUsage, R"(--l-delta.*inf)"},
+    {"study --no-plots --dims 2 --l-delta 11", kUsage, R"(--l-delta.*11)"},
+    {"study --no-plots --dims 2 --l-delta 1,,2", kUsage, R"(--l-delta.*'')"},
+    {"study --no-plots --dims 2 --mu-ratio -1", kUsage, R"(--mu-ratio.*-1)"},
+    {"study --no-plots --dims 2 --mu-ratio nan", kUsage, R"(--mu-ratio.*nan)"},
+    {"study --no-plots --dims 2 --mu-ratio 1001", kUsage, R"(--mu-ratio.*1001)"},
+    {"study --no-plots --dims 2 --k 0", kUsage, R"(--k.*0)"},
+    {"study --no-plots --dims 2 --k 1001", kUsage, R"(--k.*1001)"},
+    {"study --no-plots --dims 2 --budgets 0", kUsage, R"(--budgets.*'0')"},
+    {"study --no-plots --dims 2 --budgets -5", kUsage, R"(--budgets.*'-5')"},
+    {"study --no-plots --dims 2 --budgets 1.5", kUsage, R"(--budgets.*'1.5')"},
+    {"study --no-plots --dims 2 --budgets 1e16", kUsage, R"(--budgets.*'1e16')"},
+    {"study --no-plots --dims 2 --cores 0", kUsage, R"(--cores.*0)"},
+    {"study --no-plots --dims 2 --threads 0", kUsage, R"(--threads.*0)"},
+    {"study --no-plots --dims 2 --work-budget -1", kUsage, R"(--work-budget.*-1)"},
+    {"study --no-plots --dims 2 --work-budget 0", kUsage, R"(--work-budget.*0)"},
+    {"study --no-plots --dims 2 --work-budget nan", kUsage, R"(--work-budget.*nan)"},
+    {"study --no-plots --dims 2 --timing-samples 0", kUsage, R"(--timing-samples.*0)"},
+    {"study --no-plots --dims 2 --out @DIR@/a_file", kUsage, R"(--out.*a_file)"},
+    {"study --no-plots --dims 2 --frobnicate", kUsage, R"(--frobnicate)"},
+    // An existing study.json that is not one: refused (3), never replaced
+    // without --force. (study_truncated/, study_format/: MalformedFiles.)
+    {"study --no-plots --dims 2 --out @DIR@/study_truncated", kData, R"(study_truncated/study.json.*not valid JSON)"},
+    {"study --no-plots --dims 2 --out @DIR@/study_format", kData, R"(study_format/study.json.*'format')"},
+};
+
 const Row kPaperExample[] = {
     {"paper-example --start nan,0.5", kUsage, R"(--start.*nan)"},
     {"paper-example --start 0.4", kUsage, R"(--start.*1)"},
@@ -446,6 +486,7 @@ const Table kTables[] = {
     SPHERECOVER_TABLE("refine", kRefine),
     SPHERECOVER_TABLE("table", kTable),
     SPHERECOVER_TABLE("paper-example", kPaperExample),
+    SPHERECOVER_TABLE("study", kStudy),
 };
 
 // Words that mean the program crashed or leaked an internal error.
@@ -486,6 +527,12 @@ TEST_P(BadInputTable, OneLineErrorWithADocumentedExitCode) {
   const std::string dir = ScratchDir(TableTestName(::testing::TestParamInfo<std::size_t>(GetParam(), 0)));
   MalformedFiles(dir);
   if (HasFatalFailure()) return;
+  // Every file there before the rows, with its content: a failed run may
+  // neither change nor remove one (nothing a user wrote is overwritten).
+  std::vector<std::pair<std::string, std::string>> before;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) before.emplace_back(e.path().string(), Slurp(e.path().string()));
+  }
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < t.size; ++i) CheckRow(t.rows[i], dir, t.name);
   std::printf("[bad input] %s: %zu rows in %.1f s\n", t.name, t.size,
@@ -497,14 +544,17 @@ TEST_P(BadInputTable, OneLineErrorWithADocumentedExitCode) {
     const std::string name = e.path().filename().string();
     EXPECT_EQ(name.find(".tmp"), std::string::npos) << "left behind: " << e.path();
   }
+  for (const auto& [path, content] : before) {
+    EXPECT_TRUE(fs::exists(path)) << "removed: " << path;
+    EXPECT_EQ(Slurp(path), content) << "changed: " << path;
+  }
   fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(BadInput, BadInputTable, ::testing::Range<std::size_t>(0, std::size(kTables)),
                          TableTestName);
 
-// Every subcommand main.cc registers has a table (the study subcommand,
-// written separately, will get its rows; it is skipped until then).
+// Every subcommand main.cc registers has a table.
 TEST(BadInput, EveryRegisteredSubcommandHasRows) {
   const Result help = Spherecover({"--help"}, 60);
   ASSERT_EQ(help.code, 0) << help.err;
@@ -518,7 +568,6 @@ TEST(BadInput, EveryRegisteredSubcommandHasRows) {
     std::istringstream words(line);
     std::string name;
     if (!(words >> name)) continue;
-    if (name == "study") continue;
     bool found = false;
     for (const Table& t : kTables) found = found || name == t.name;
     EXPECT_TRUE(found) << "no bad-input rows for the subcommand '" << name << "'";

@@ -83,6 +83,28 @@ TEST(CoverIo, FileRoundTripAndVerify) {
   EXPECT_THROW(ReadCoverFile(path), DataFileError);
 }
 
+// WriteCoverFile replaces a file whole (it writes atomically) and reports
+// an unwritable path as a DataFileError naming it.
+TEST(CoverIo, WriteCoverFileIsAtomicAndNamesTheFile) {
+  const std::string path = ::testing::TempDir() + "/spherecover_cover_io_replace.json";
+  {
+    std::ofstream(path) << "not a cover, written by the user";
+  }
+  const BallCover a = SampleCover(false);
+  WriteCoverFile(path, a, Provenance{"test", "", 1});
+  EXPECT_EQ(ReadCoverFile(path).centers, a.centers);
+  std::remove(path.c_str());
+  const std::string bad = ::testing::TempDir() + "/no-such-dir-spherecover/c.json";
+  try {
+    WriteCoverFile(bad, a, Provenance{"test", "", 1});
+    ADD_FAILURE() << "no error";
+  } catch (const DataFileError& e) {
+    EXPECT_EQ(e.file(), bad);
+    EXPECT_NE(std::string(e.what()).find("cannot write"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(WriteCoverFile(::testing::TempDir(), a, Provenance{"test", "", 1}), DataFileError);
+}
+
 TEST(CoverIo, HandWrittenMinimalFileIsAccepted) {
   const std::string text = R"({
     "format": "spherecover-cover/1",

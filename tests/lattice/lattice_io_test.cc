@@ -142,6 +142,25 @@ TEST(LatticeIoTest, NebeSloaneErrorsNameTheField) {
   }
 }
 
+// A bad header names the line and echoes what was read, so the user can see
+// the value at fault (issue 6: errors name the field and the value).
+TEST(LatticeIoTest, NebeSloaneBadHeaderEchoesTheValue) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"%GRAM 2 5\n1 0 0 1\n", "line 1: got '%GRAM 2 5'"},
+      {"%NAME q\n%GRAM 99 99\n", "line 2: got '%GRAM 99 99'"},
+      {"%GRAM\n1\n", "line 1: got '%GRAM',"},
+      {"%GRAM two 2\n", "got '%GRAM two 2'"},
+  };
+  for (const auto& [text, expected] : cases) {
+    try {
+      LatticeFromNebeSloane(text, "x", "x.gram");
+      ADD_FAILURE() << "no error for: " << text;
+    } catch (const DataFileError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
+}
+
 // Found with the fuzzing work (tests/fuzz, tools/run.sh fuzz): each used to
 // escape as a json::exception or abort inside GMP instead of being rejected
 // with a DataFileError. The same inputs are in tests/fuzz/corpus.

@@ -2,11 +2,14 @@
 #include "spherecover/cover/cover_io.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <system_error>
 #include <vector>
 
+#include "spherecover/core/atomic_file.h"
 #include "spherecover/core/data_dir.h"
 #include "spherecover/core/error.h"
 
@@ -265,10 +268,14 @@ BallCover ReadCoverFile(const std::string& path, Provenance* provenance) {
 void WriteCoverFile(const std::string& path, const BallCover& cover,
                     const Provenance& provenance) {
   const std::string text = CoverToJson(cover, provenance);
-  std::ofstream out(path);
-  if (!out) throw DataFileError(path, "", "cannot open file for writing");
-  out << text;
-  if (!out) throw DataFileError(path, "", "write failed");
+  if (path.empty()) throw DataFileError(path, "", "cannot write: the file name is empty");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw DataFileError(path, "", "cannot write: it is a directory");
+  try {
+    WriteFileAtomically(path, text, /*replace=*/true);
+  } catch (const std::system_error& e) {
+    throw DataFileError(path, "", std::string("cannot write: ") + e.what());
+  }
 }
 
 }  // namespace spherecover

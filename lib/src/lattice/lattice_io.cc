@@ -433,10 +433,19 @@ Lattice LatticeFromNebeSloane(const std::string& text, const std::string& name,
     if (tok[0] == '%') {
       in_gram = false;
       if (tok == "%GRAM") {
+        // The rest of the header line, echoed in the error so the user sees
+        // what was read (trimmed and cut to keep the message one line).
+        std::string rest;
+        std::getline(ls, rest);
+        const auto first = rest.find_first_not_of(" \t\r");
+        rest = first == std::string::npos ? "" : rest.substr(first, rest.find_last_not_of(" \t\r") - first + 1);
+        if (rest.size() > 40) rest = rest.substr(0, 40) + "...";
+        std::istringstream header(rest);
         long long a = -1, b = -1;
-        if (!(ls >> a >> b) || a < 1 || a > 64 || (b != 0 && b != a)) {
-          throw DataFileError(file, "%GRAM", "line " + std::to_string(line_no) +
-                                                 ": expected '%GRAM n n' or '%GRAM n 0' with 1 <= n <= 64");
+        if (!(header >> a >> b) || a < 1 || a > 64 || (b != 0 && b != a)) {
+          throw DataFileError(file, "%GRAM",
+                              "line " + std::to_string(line_no) + ": got '%GRAM" + (rest.empty() ? "" : " ") +
+                                  rest + "', expected '%GRAM n n' or '%GRAM n 0' with 1 <= n <= 64");
         }
         if (n != -1) throw DataFileError(file, "%GRAM", "more than one %GRAM block");
         n = static_cast<int>(a);

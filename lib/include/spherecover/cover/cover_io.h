@@ -68,7 +68,10 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
 /// cannot be opened or is not JSON.
 BallCover ReadCoverFile(const std::string& path, Provenance* provenance = nullptr);
 
-/// Writes CoverToJson to path; DataFileError when the file cannot be written.
+/// Writes CoverToJson to path, replacing the file if it exists. The write is
+/// atomic (WriteFileAtomically): an interrupted or failed call leaves the
+/// old file or the whole new one, never a truncated file. DataFileError
+/// (field "", with the system's reason) when the file cannot be written.
 void WriteCoverFile(const std::string& path, const BallCover& cover,
                     const Provenance& provenance);
 

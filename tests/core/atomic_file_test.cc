@@ -1,0 +1,110 @@
+// Copyright 2026 The spherecover Authors.
+// WriteFileAtomically (core/atomic_file.h): the file holds the old or the
+// whole new text, never part of one, and no temporary file is left behind.
+#include "spherecover/core/atomic_file.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <thread>
+#include <vector>
+
+namespace spherecover {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+// A fresh directory per test, so leftover temporaries can be counted.
+fs::path FreshDir(const std::string& name) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("spherecover_atomic_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::size_t Entries(const fs::path& d) {
+  std::size_t k = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++k;
+  return k;
+}
+
+TEST(AtomicFile, WritesReplacesAndRefuses) {
+  const fs::path d = FreshDir("basic");
+  const std::string p = (d / "out.json").string();
+  EXPECT_EQ(WriteFileAtomically(p, "first", /*replace=*/false), AtomicWriteResult::kWritten);
+  EXPECT_EQ(Read(p), "first");
+  // Without replace an existing file stays as it was.
+  EXPECT_EQ(WriteFileAtomically(p, "second", /*replace=*/false), AtomicWriteResult::kExists);
+  EXPECT_EQ(Read(p), "first");
+  EXPECT_EQ(WriteFileAtomically(p, "third", /*replace=*/true), AtomicWriteResult::kWritten);
+  EXPECT_EQ(Read(p), "third");
+  EXPECT_EQ(WriteFileAtomically(p, "", /*replace=*/true), AtomicWriteResult::kWritten);
+  EXPECT_EQ(Read(p), "");
+  EXPECT_EQ(Entries(d), 1u) << "a temporary file was left behind";
+  fs::remove_all(d);
+}
+
+TEST(AtomicFile, FailuresThrowWithErrnoAndLeaveNothing) {
+  const fs::path d = FreshDir("fail");
+  try {
+    WriteFileAtomically((d / "missing" / "out.json").string(), "x", true);
+    ADD_FAILURE() << "no error for a missing directory";
+  } catch (const std::system_error& e) {
+    EXPECT_EQ(e.code().value(), ENOENT) << e.what();
+  }
+  // A directory cannot be replaced by a file.
+  fs::create_directories(d / "sub");
+  EXPECT_THROW(WriteFileAtomically((d / "sub").string(), "x", true), std::system_error);
+  EXPECT_EQ(Entries(d), 1u);  // just "sub"
+  fs::remove_all(d);
+}
+
+TEST(AtomicFile, StaleTemporariesOfDeadWritersAreRemoved) {
+  const fs::path d = FreshDir("stale");
+  // pid 999999999 does not exist (above any pid_max).
+  const fs::path stale = d / ".out.json.tmp.999999999.abc";
+  std::ofstream(stale) << "partial";
+  // One of a live process (this one) is left alone.
+  const fs::path live = d / (".out.json.tmp." + std::to_string(getpid()) + ".def");
+  std::ofstream(live) << "in progress";
+  WriteFileAtomically((d / "out.json").string(), "done", true);
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(live));
+  fs::remove_all(d);
+}
+
+// Many writers at once: the file always ends up as one writer's whole text.
+TEST(AtomicFile, ConcurrentWritersNeverInterleave) {
+  const fs::path d = FreshDir("race");
+  const std::string p = (d / "out.txt").string();
+  std::vector<std::string> texts;
+  for (int t = 0; t < 8; ++t) texts.push_back(std::string(200000 + t, static_cast<char>('a' + t)));
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 8; ++t) {
+    threads.emplace_back([&, t] {
+      for (int k = 0; k < 5; ++k) WriteFileAtomically(p, texts[static_cast<std::size_t>(t)], true);
+    });
+  }
+  for (auto& th : threads) th.join();
+  const std::string got = Read(p);
+  bool whole = false;
+  for (const auto& t : texts) whole = whole || got == t;
+  EXPECT_TRUE(whole) << "the file holds " << got.size() << " bytes that are no writer's text";
+  EXPECT_EQ(Entries(d), 1u);
+  fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace spherecover
