@@ -21,6 +21,20 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
 void RegisterTableCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>>* runners);
 void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>>* runners);
 
+// The list arguments of the grid commands (table, study), in one place so
+// that both accept and refuse the same things:
+// - SplitCommas: items between commas, trimmed; "" and a trailing comma
+//   give an empty item (which the parsers below refuse by name);
+// - ParseDims: "1-24", "2,3,8", "1-4,8,10-12", sorted and without repeats,
+//   each dimension in 1-24;
+// - ParseNumberList: finite numbers in (lo, hi] ([lo, hi] if lo_included),
+//   sorted and without repeats.
+// Errors are InvalidArgumentError naming `flag` and the item at fault.
+std::vector<std::string> SplitCommas(const std::string& s);
+std::vector<int> ParseDims(const std::string& text, const std::string& flag = "--dims");
+std::vector<double> ParseNumberList(const std::string& flag, const std::string& text, double lo,
+                                    bool lo_included, double hi);
+
 // Writes `text` to `path` atomically: into a temporary file in the same
 // directory (".<name>.tmp.<pid>.<random>", created exclusively, so two
 // concurrent runs never share one), flushed to disk, then renamed over

@@ -41,21 +41,6 @@ using namespace spherecover::mpc;
 
 json Vec(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
-// The single integrator xdot = u of Sec. V (f does not depend on x).
-System SingleIntegrator(int n, double mu) {
-  DifferentiableMap f;
-  f.in_dim = 2 * n;
-  f.out_dim = n;
-  f.eval = [n](const double* xu, double* out, double* jac) {
-    for (int i = 0; i < n; ++i) out[i] = xu[n + i];
-    if (jac == nullptr) return;
-    Eigen::Map<Eigen::MatrixXd> J(jac, n, 2 * n);
-    J.setZero();
-    J.rightCols(n).setIdentity();
-  };
-  return System("single integrator", n, n, f, mu);
-}
-
 struct Config {
   std::string label;
   double K = 0.01;
@@ -276,12 +261,10 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
     using Kind = RobustCoverMpcOptions::CoverKind;
     const BallCover c_centered = paper.cache->Get(2, R2 / eps, Kind::kCentered, "A2*", 1)->cover;
     const BallCover c_optimized = paper.cache->Get(2, R2 / eps, Kind::kOptimized, "A2*", 1)->cover;
-    struct {
-      BallCover cover;
-    } refined{paper.cache->Get(2, R2 / eps, Kind::kRefined, "A2*", 1)->cover};
+    const BallCover c_refined = paper.cache->Get(2, R2 / eps, Kind::kRefined, "A2*", 1)->cover;
     out["N_paper_placement"] = c_centered.count();
     out["N_optimized"] = c_optimized.count();
-    out["N_refined"] = refined.cover.count();
+    out["N_refined"] = c_refined.count();
     // The cached covers are of B(0, R2 / eps) at 1; the gap scales by eps.
     auto cert = [eps](const BallCover& c) {
       return json{{"kind", ToString(c.certificate.kind)},
@@ -291,7 +274,7 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
     };
     out["covers"] = {{"paper_placement", cert(c_centered)},
                      {"optimized", cert(c_optimized)},
-                     {"refined", cert(refined.cover)}};
+                     {"refined", cert(c_refined)}};
 
     // Our own Lipschitz estimate of u = -K grad phi, at several margins
     // from the obstacles: grad phi's Hessian blows up at the boundary, so L
@@ -443,8 +426,8 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
                 << ToString(c_centered.certificate.kind) << "\n"
                 << "    optimised hexagonal placement:      " << c_optimized.count() << ", "
                 << ToString(c_optimized.certificate.kind) << "\n"
-                << "    refined (Ceres):                    " << refined.cover.count() << ", "
-                << ToString(refined.cover.certificate.kind) << ", gap " << refined.cover.certificate.max_gap * eps
+                << "    refined (Ceres):                    " << c_refined.count() << ", "
+                << ToString(c_refined.certificate.kind) << ", gap " << c_refined.certificate.max_gap * eps
                 << " <= eps\n";
       for (const auto& l : lips)
         std::cout << "  L estimated at margin " << l["margin"].get<double>() << ": " << l["value"].get<double>()

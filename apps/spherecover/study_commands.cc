@@ -49,71 +49,6 @@ using namespace spherecover::mpc;
 
 constexpr const char* kStudyFile = "study.json";
 
-std::string Trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> SplitCommas(const std::string& s) {
-  std::vector<std::string> out;
-  std::string item;
-  std::istringstream in(s);
-  while (std::getline(in, item, ',')) out.push_back(Trim(item));
-  if (s.empty() || s.back() == ',') out.push_back("");
-  return out;
-}
-
-int ParseDim(const std::string& s, const std::string& item) {
-  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 3) {
-    throw InvalidArgumentError("--dims: '" + item + "' is not a dimension or a range a-b");
-  }
-  const int n = std::stoi(s);
-  if (n < 1 || n > 24) {
-    throw InvalidArgumentError("--dims: " + s + " is outside 1-24 (in '" + item + "')");
-  }
-  return n;
-}
-
-std::vector<int> ParseDims(const std::string& text) {
-  std::set<int> dims;
-  for (const std::string& item : SplitCommas(text)) {
-    const auto dash = item.find('-');
-    if (dash == std::string::npos) {
-      dims.insert(ParseDim(item, item));
-    } else {
-      const int a = ParseDim(Trim(item.substr(0, dash)), item);
-      const int b = ParseDim(Trim(item.substr(dash + 1)), item);
-      if (a > b) throw InvalidArgumentError("--dims: '" + item + "' is an empty range");
-      for (int n = a; n <= b; ++n) dims.insert(n);
-    }
-  }
-  return {dims.begin(), dims.end()};
-}
-
-// A list of numbers in [lo, hi] (lo excluded unless lo_included).
-std::vector<double> ParseList(const std::string& flag, const std::string& text, double lo,
-                              bool lo_included, double hi) {
-  std::set<double> values;
-  for (const std::string& item : SplitCommas(text)) {
-    char* end = nullptr;
-    errno = 0;
-    const double v = item.empty() ? 0.0 : std::strtod(item.c_str(), &end);
-    if (item.empty() || end != item.c_str() + item.size()) {
-      throw InvalidArgumentError(flag + ": '" + item + "' is not a number");
-    }
-    if (!std::isfinite(v) || (lo_included ? v < lo : !(v > lo)) || v > hi) {
-      std::ostringstream os;
-      os << flag << ": " << item << " must be finite, " << (lo_included ? ">= " : "> ") << lo
-         << " and <= " << hi;
-      throw InvalidArgumentError(os.str());
-    }
-    values.insert(v);
-  }
-  return {values.begin(), values.end()};
-}
-
 std::vector<std::int64_t> ParseBudgets(const std::string& text) {
   std::set<std::int64_t> values;
   for (const std::string& item : SplitCommas(text)) {
@@ -442,8 +377,8 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     Grid grid = a->full ? FullGrid() : QuickGrid();
     const std::vector<int> dims = ParseDims(a->dims);
     const std::vector<double> l_deltas =
-        ParseList("--l-delta", a->l_delta.empty() ? grid.l_delta : a->l_delta, 0.0, false, 10.0);
-    const std::vector<double> mu_ratios = ParseList(
+        ParseNumberList("--l-delta", a->l_delta.empty() ? grid.l_delta : a->l_delta, 0.0, false, 10.0);
+    const std::vector<double> mu_ratios = ParseNumberList(
         "--mu-ratio", a->mu_ratio.empty() ? grid.mu_ratio : a->mu_ratio, 0.0, true, 1000.0);
     const std::vector<std::int64_t> budgets =
         ParseBudgets(a->budgets.empty() ? grid.budgets : a->budgets);

@@ -42,67 +42,8 @@ namespace {
 
 constexpr const char* kTableFile = "covering_table.json";
 
-std::string Trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> SplitCommas(const std::string& s) {
-  std::vector<std::string> out;
-  std::string item;
-  std::istringstream in(s);
-  while (std::getline(in, item, ',')) out.push_back(Trim(item));
-  if (!s.empty() && s.back() == ',') out.push_back("");
-  return out;
-}
-
-int ParseDim(const std::string& s, const std::string& item) {
-  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 3) {
-    throw InvalidArgumentError("--dims: '" + item + "' is not a dimension or a range a-b");
-  }
-  const int n = std::stoi(s);
-  if (n < 1 || n > 24) {
-    throw InvalidArgumentError("--dims: " + s + " is outside 1-24 (in '" + item + "')");
-  }
-  return n;
-}
-
-// "1-24", "2,3,8", "1-4,8,10-12".
-std::vector<int> ParseDims(const std::string& text) {
-  std::set<int> dims;
-  for (const std::string& item : SplitCommas(text)) {
-    const auto dash = item.find('-');
-    if (dash == std::string::npos) {
-      dims.insert(ParseDim(item, item));
-    } else {
-      const int a = ParseDim(Trim(item.substr(0, dash)), item);
-      const int b = ParseDim(Trim(item.substr(dash + 1)), item);
-      if (a > b) throw InvalidArgumentError("--dims: '" + item + "' is an empty range");
-      for (int n = a; n <= b; ++n) dims.insert(n);
-    }
-  }
-  if (dims.empty()) throw InvalidArgumentError("--dims: '" + text + "' names no dimension");
-  return {dims.begin(), dims.end()};
-}
-
 std::vector<double> ParseRatios(const std::string& text) {
-  std::set<double> ratios;
-  for (const std::string& item : SplitCommas(text)) {
-    char* end = nullptr;
-    errno = 0;
-    const double r = item.empty() ? 0.0 : std::strtod(item.c_str(), &end);
-    if (item.empty() || end != item.c_str() + item.size()) {
-      throw InvalidArgumentError("--ratios: '" + item + "' is not a number");
-    }
-    if (!std::isfinite(r) || !(r > 0) || r > 1e6) {
-      throw InvalidArgumentError("--ratios: " + item + " must be finite, > 0 and <= 1e6");
-    }
-    ratios.insert(r);
-  }
-  if (ratios.empty()) throw InvalidArgumentError("--ratios: '" + text + "' names no ratio");
-  return {ratios.begin(), ratios.end()};
+  return ParseNumberList("--ratios", text, 0.0, /*lo_included=*/false, 1e6);
 }
 
 std::string CountText(const TableCount& c) {

@@ -150,23 +150,6 @@ DifferentiableMap MapArg(const py::object& obj, const py::object& jacobian, int 
   return PythonMap(obj, jacobian, in_dim, out_dim, -1, what);
 }
 
-// The C++ single integrator xdot = u of the paper's Sec. V (for comparing a
-// Python-defined system with the same one compiled).
-System SingleIntegrator(int n, double mu) {
-  if (n < 1) throw InvalidArgumentError("n: must be >= 1, got " + std::to_string(n));
-  DifferentiableMap f;
-  f.in_dim = 2 * n;
-  f.out_dim = n;
-  f.eval = [n](const double* xu, double* out, double* jac) {
-    for (int i = 0; i < n; ++i) out[i] = xu[n + i];
-    if (jac == nullptr) return;
-    Eigen::Map<Eigen::MatrixXd> J(jac, n, 2 * n);
-    J.setZero();
-    J.rightCols(n).setIdentity();
-  };
-  return System("single integrator (C++)", n, n, f, mu);
-}
-
 InputBounds Bounds(const py::object& lower, const py::object& upper, int m) {
   InputBounds b;
   if (lower.is_none() != upper.is_none()) throw InvalidArgumentError("lower, upper: give both or neither");
@@ -411,7 +394,8 @@ called under the GIL, one at a time, from the controller's threads.)doc")
             return py::make_tuple(ToNumpy(v), ToNumpy(RowMatrix(A)), ToNumpy(RowMatrix(B)));
           },
           py::arg("x"), py::arg("u"), "(f, A, B).");
-  m.def("single_integrator", &SingleIntegrator, py::arg("n"), py::arg("mu"),
+  m.def("single_integrator", [](int n, double mu) { return SingleIntegrator(n, mu, "single integrator (C++)"); },
+        py::arg("n"), py::arg("mu"),
         "The paper's xdot = u in R^n, compiled in C++ (for comparison with a Python-defined system).");
 
   py::class_<NominalPlan>(m, "NominalPlan", "A nominal trajectory xhat over [0, horizon] and its inputs.")

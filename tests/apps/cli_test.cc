@@ -3,6 +3,8 @@
 // Drives the spherecover program as a user would: output fields, exit codes
 // and one-line errors that name the argument and the value.
 #include <gtest/gtest.h>
+
+#include "apps/cli_run.h"
 #include <sys/wait.h>
 
 #include <array>
@@ -15,22 +17,11 @@
 
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string out;  // stdout and stderr together
-};
+using spherecover::testing::CliRun;
 
+// stdout and stderr together.
 CliRun Spherecover(const std::string& args) {
-  const std::string cmd = std::string(SPHERECOVER_BINARY) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return spherecover::testing::Spherecover(args, spherecover::testing::Stderr::kMerged);
 }
 
 TEST(CliTest, LatticesJsonHasEveryDimensionWithTheDesignFields) {

@@ -8,6 +8,8 @@
 // checks can fail.
 #include <gtest/gtest.h>
 
+#include "apps/cli_run.h"
+
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -15,22 +17,12 @@
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;
-};
+using Result = spherecover::testing::CliRun;
 
+// stdout only, or with stderr merged in.
 Result RunExample(const std::string& binary, const std::string& args, bool merge = false) {
-  const std::string cmd = binary + " " + args + (merge ? " 2>&1" : " 2>/dev/null");
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return spherecover::testing::RunProgram(
+      binary, args, merge ? spherecover::testing::Stderr::kMerged : spherecover::testing::Stderr::kDiscarded);
 }
 
 #if defined(SPHERECOVER_EXAMPLE_UNICYCLE) && defined(SPHERECOVER_EXAMPLE_DOUBLE_INTEGRATOR)

@@ -5,6 +5,8 @@
 // safely, and bad input.
 #include <gtest/gtest.h>
 
+#include "apps/cli_run.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -12,22 +14,12 @@
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;
-};
+using Result = spherecover::testing::CliRun;
 
 // Runs the program; stdout only (stderr is merged when merge is true).
 Result RunCli(const std::string& args, bool merge = false) {
-  const std::string cmd = std::string(SPHERECOVER_BINARY) + " " + args + (merge ? " 2>&1" : " 2>/dev/null");
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return spherecover::testing::Spherecover(
+      args, merge ? spherecover::testing::Stderr::kMerged : spherecover::testing::Stderr::kDiscarded);
 }
 
 const char* kQuick = "--horizons 20 --variant-horizons 400 --lipschitz-samples 400";

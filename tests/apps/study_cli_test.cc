@@ -6,6 +6,8 @@
 // not depend on the thread count apart from the *_seconds fields, and
 // one-line errors with exit code 2 naming the flag and the value.
 #include <gtest/gtest.h>
+
+#include "apps/cli_run.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,31 +24,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
+using spherecover::testing::CliRun;
 
-CliRun Spherecover(const std::string& args) {
-  const std::string err_file =
-      ::testing::TempDir() + "/study_cli_stderr_" + std::to_string(getpid()) + ".txt";
-  const std::string cmd = std::string(SPHERECOVER_BINARY) + " " + args + " 2>" + err_file;
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  std::ostringstream e;
-  e << in.rdbuf();
-  r.err = e.str();
-  std::remove(err_file.c_str());
-  return r;
-}
+CliRun Spherecover(const std::string& args) { return spherecover::testing::Spherecover(args); }
 
 int ResultsComputed(const CliRun& r) {
   int count = 0;

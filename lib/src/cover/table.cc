@@ -641,6 +641,10 @@ CoveringTableRow RowFromJson(const json& j, const std::string& prefix, const std
 
 }  // namespace
 
+std::string CoveringTableOptionsJson(const CoveringTableOptions& options) {
+  return OptionsJson(options).dump();
+}
+
 std::string CoveringTableRowJson(const CoveringTableRow& row) {
   return RowJson(row).dump(2) + "\n";
 }

@@ -138,16 +138,6 @@ void PutCount(json* j, const std::string& name, const TableCount& c) {
   (*j)[name + "_seconds"] = c.seconds;
 }
 
-json TableOptionsJson(const CoveringTableOptions& o) {
-  return json{{"work_budget", o.work_budget},
-              {"max_points", o.max_points},
-              {"optimization_starts", o.optimization_starts},
-              {"seed", o.seed},
-              {"refine_max_dim", o.refine_max_dim},
-              {"refine_max_count", o.refine_max_count},
-              {"refine_starts", o.refine_starts}};
-}
-
 }  // namespace
 
 bool StudyOptions::IsValid(std::string* why) const {
@@ -453,7 +443,7 @@ double TimedMinSteadyBound(double max_ratio, std::int64_t budget, double policy_
 // --- JSON ----------------------------------------------------------------------
 
 std::string StudyRowOptionsJson(const StudyOptions& o) {
-  return json{{"table", TableOptionsJson(o.table)}, {"horizons", o.horizons}}.dump();
+  return json{{"table", json::parse(CoveringTableOptionsJson(o.table))}, {"horizons", o.horizons}}.dump();
 }
 
 std::string BudgetOptionsJson(const StudyOptions& o) {

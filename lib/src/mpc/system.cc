@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
 #include <utility>
 
 #include "spherecover/core/error.h"
@@ -104,6 +105,22 @@ Eigen::VectorXd System::Linearize(const Eigen::VectorXd& x, const Eigen::VectorX
 Eigen::VectorXd System::ClampInput(const Eigen::VectorXd& u) const {
   if (!bounds_.bounded()) return u;
   return u.cwiseMax(bounds_.lower).cwiseMin(bounds_.upper);
+}
+
+System SingleIntegrator(int n, double mu, std::string name) {
+  if (n < 1) throw InvalidArgumentError("SingleIntegrator: n = " + std::to_string(n) + " must be >= 1");
+  DifferentiableMap f;
+  f.in_dim = 2 * n;
+  f.out_dim = n;
+  f.eval = [n](const double* xu, double* out, double* jac) {
+    for (int i = 0; i < n; ++i) out[i] = xu[n + i];
+    if (jac == nullptr) return;
+    // Column-major out_dim x in_dim: zero df/dx, identity df/du.
+    for (int k = 0; k < n * 2 * n; ++k) jac[k] = 0.0;
+    for (int i = 0; i < n; ++i) jac[(n + i) * n + i] = 1.0;
+  };
+  // The constructor checks mu (finite, >= 0) and names it.
+  return System(std::move(name), n, n, std::move(f), mu);
 }
 
 }  // namespace spherecover::mpc

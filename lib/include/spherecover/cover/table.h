@@ -213,6 +213,10 @@ std::string CoveringTableRowJson(const CoveringTableRow& row);  ///< one object
 std::string CoveringTableToJson(const std::vector<CoveringTableRow>& rows,
                                 const TableProvenance& provenance);
 ///@}
+/// The options as the JSON object every row stores under "options" (work
+/// budget, point cap, starts, seed, refinement limits); other files that
+/// record the table options they were computed with (the study) use it too.
+std::string CoveringTableOptionsJson(const CoveringTableOptions& options);
 /// The rows only, as a JSON array (what `spherecover table --json` prints).
 std::string CoveringTableRowsJson(const std::vector<CoveringTableRow>& rows);
 

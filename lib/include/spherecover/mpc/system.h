@@ -91,6 +91,14 @@ class System {
   InputBounds bounds_;
 };
 
+/// The plant of the paper's Sec. V in n dimensions: the single integrator
+/// xdot = u, state and input in R^n, unbounded input, with the uncertainty
+/// bound mu of (6). f does not depend on x (df/dx = 0, df/du = I), so its
+/// Lipschitz constant in x is 0; a controller's constant comes from the
+/// closed loop (e.g. u = -K grad phi). Throws InvalidArgumentError unless
+/// n >= 1 and mu is finite and >= 0.
+System SingleIntegrator(int n, double mu, std::string name = "single integrator");
+
 }  // namespace spherecover::mpc
 
 #endif  // SPHERECOVER_MPC_SYSTEM_H_
