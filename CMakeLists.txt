@@ -51,6 +51,12 @@ elseif(SPHERECOVER_SANITIZE)
   add_compile_options(-fsanitize=${SPHERECOVER_SANITIZE} -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${SPHERECOVER_SANITIZE})
+  # g++ 12's -Wmaybe-uninitialized gives false positives inside libstdc++
+  # (<regex>, std::function moves) when the sanitizers' instrumentation is
+  # inlined at -O1; the plain builds keep the warning as an error.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    list(APPEND SPHERECOVER_WARNINGS -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -60,8 +60,12 @@ check_sanitizer_logs() {
     return 1
   fi
 }
-# Sanitizer builds: optimised enough to be quick, with line numbers in reports.
-sanitizer_build_type=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g -DNDEBUG")
+# Sanitizer builds: optimised enough to be quick, with line numbers in
+# reports. -g1 (line tables and function names, all a sanitizer's stack trace
+# needs) instead of -g: full debug information of the CGAL and Eigen
+# templates made the instrumented compile 3.3x slower (293 s against 90 s for
+# lib/src/cover/certify_exact.cc, docs/reliability.md).
+sanitizer_build_type=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG")
 
 case "$mode" in
 main|test|build)
