@@ -97,6 +97,12 @@ std::string FileName(const std::string& lattice_name) {
   return f + ".json";
 }
 
+// --exact, already checked by CLI11's IsMember.
+ExactRadiusMethod ParseExact(const std::string& s) {
+  return s == "voronoi" ? ExactRadiusMethod::kVoronoi
+                        : s == "delaunay" ? ExactRadiusMethod::kDelaunay : ExactRadiusMethod::kAuto;
+}
+
 }  // namespace
 
 void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>>* runners) {
@@ -169,11 +175,16 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
     auto as_json = std::make_shared<bool>(false);
     auto starts = std::make_shared<long long>(2000);
     auto seed = std::make_shared<unsigned long long>(1);
+    auto exact = std::make_shared<std::string>("auto");
     sub->add_option("lattice", *target, "Catalog name, or a lattice file (JSON or Nebe-Sloane)")->required();
+    sub->add_option("--exact", *exact,
+                    "Exact method for n <= 8: voronoi (the cell), delaunay (a Delaunay certificate), or auto "
+                    "(the cell by fast pivoting; a Delaunay certificate when the entries are too large for it)")
+        ->check(CLI::IsMember({"auto", "voronoi", "delaunay"}));
     sub->add_flag("--json", *as_json, "Print a JSON object");
     sub->add_option("--starts", *starts, "Random starts of the adversarial search")->check(CLI::Range(1LL, 100000000LL));
     sub->add_option("--seed", *seed, "Seed of the adversarial search")->check(UnsignedInteger());
-    runners->emplace_back(sub, [target, as_json, starts, seed]() {
+    runners->emplace_back(sub, [target, as_json, starts, seed, exact]() {
       std::optional<Lattice> owned;
       const Lattice* l = nullptr;
       if (std::filesystem::is_directory(*target)) {
@@ -200,6 +211,7 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       CertifyOptions options;
       options.adversarial.random_starts = *starts;
       options.adversarial.seed = *seed;
+      options.exact = ParseExact(*exact);
       const LatticeCheckReport r = CheckLattice(*l, options);
       if (*as_json) {
         json j = {{"name", r.name},
@@ -212,6 +224,7 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
                   {"seed", *seed},
                   {"voronoi_vertices", r.voronoi_vertices},
                   {"relevant_vectors", r.relevant_vectors},
+                  {"delaunay_simplices", r.delaunay_simplices},
                   {"consistent", r.consistent},
                   {"message", r.message}};
         std::cout << j.dump(1) << "\n";
@@ -266,7 +279,7 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
         "optimize-lattice",
         "Locally minimise the covering density from a lattice, then certify the result exactly");
     struct Args {
-      std::string start, name, out, format = "json";
+      std::string start, name, out, format = "json", exact = "auto";
       int starts = 4, max_outer = 60;
       unsigned long long seed = 1;
       double perturbation = 1e-3, scale = 1e5;
@@ -290,6 +303,10 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
     CLI::Option* out_opt = sub->add_option("--out", a->out, "Write the certified result to this lattice file");
     sub->add_option("--format", a->format, "File format of --out: json or nebe-sloane")
         ->check(CLI::IsMember({"json", "nebe-sloane"}));
+    sub->add_option("--exact", a->exact,
+                    "How the result is certified: voronoi (its cell), delaunay (a Delaunay certificate), or auto "
+                    "(the cell by fast pivoting; a Delaunay certificate when the entries are too large for it)")
+        ->check(CLI::IsMember({"auto", "voronoi", "delaunay"}));
     sub->add_flag("--force", a->force, "Replace an existing --out file that differs");
     sub->add_flag("--json", a->json, "Print a JSON object");
     runners->emplace_back(sub, [a, out_opt]() {
@@ -306,13 +323,13 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       const Lattice start = std::filesystem::exists(a->start) ? ReadLatticeFile(a->start)
                                                               : Catalog::Default().Get(a->start);
       const int n = start.dim();
-      // The result is certified from its exact Voronoi cell (VoronoiOptions'
-      // default limit), as the catalog's computed entries are.
+      // The result is certified exactly (VoronoiOptions' default limit), as
+      // the catalog's computed entries are.
       constexpr int kMaxCertifiedDim = 8;
       if (n > kMaxCertifiedDim) {
         throw InvalidArgumentError("optimize-lattice: '" + a->start + "' has dimension " + std::to_string(n) +
-                                   "; the result is certified from its exact Voronoi cell, which is computed "
-                                   "for dimensions up to " + std::to_string(kMaxCertifiedDim));
+                                   "; the result is certified exactly (Voronoi cell or Delaunay certificate), "
+                                   "which is done for dimensions up to " + std::to_string(kMaxCertifiedDim));
       }
       CoveringOptimizationOptions o;
       o.starts = a->starts;
@@ -356,8 +373,15 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       result.set_construction(construction.str());
       const ShortestVector sv = FindShortestVector(result);
       result.set_min_norm(sv.norm, sv.exact_norm);
-      const VoronoiCellSummary cell = ComputeVoronoiCell(result);
-      const CoveringRadius rho = CoveringRadiusFromCell(cell);
+      const ExactRadiusResult exact = ComputeCoveringRadiusExactly(result, ParseExact(a->exact));
+      if (!exact.certified) {
+        throw InvalidArgumentError("optimize-lattice: the Delaunay certificate of the result failed (" +
+                                   exact.delaunay->failure + "); use --exact voronoi or auto");
+      }
+      const std::optional<VoronoiCellSummary>& cell = exact.cell;
+      const std::optional<DelaunayCertificate> cert =
+          cell ? std::optional<DelaunayCertificate>() : exact.delaunay;
+      const CoveringRadius& rho = exact.radius;
       result.set_covering_radius(rho);
       const double thickness = *result.thickness();
       const Lattice& best = best_covering(n);
@@ -390,8 +414,14 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
                   {"gram", gram},
                   {"thickness", thickness},
                   {"covering_radius_squared", rho.squared},
-                  {"voronoi_vertices", cell.num_vertices},
-                  {"relevant_vectors", cell.num_relevant_vectors},
+                  {"certificate", cert ? "delaunay" : "voronoi"},
+                  {"covering_radius_squared_exact",
+                   cert ? cert->covering_radius_squared_text
+                        : (cell->covering_radius_squared_exact ? cell->covering_radius_squared_exact->ToString()
+                                                               : std::string())},
+                  {"voronoi_vertices", cell ? cell->num_vertices : 0},
+                  {"relevant_vectors", cell ? cell->num_relevant_vectors : 0},
+                  {"delaunay_simplices", cert ? cert->num_simplex_classes : 0},
                   {"catalog_best", best.name()},
                   {"catalog_best_thickness", best_thickness},
                   {"beats_catalog", thickness < best_thickness * (1 - 1e-9)},
@@ -401,9 +431,16 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
         std::cout << j.dump(1) << "\n";
       } else {
         std::cout << std::setprecision(7) << s.BriefReport() << "\n"
-                  << name << ": thickness " << thickness << ", exact from the Voronoi cell of the integer Gram "
-                  << "matrix (scale " << a->scale << "; " << cell.num_vertices << " vertices, "
-                  << cell.num_relevant_vectors << " relevant vector pairs)\n"
+                  << name << ": thickness " << thickness << ", exact ";
+        if (cert) {
+          std::cout << "from a Delaunay certificate of the integer Gram matrix (scale " << a->scale << "; "
+                    << cert->num_simplex_classes << " simplex classes, rho^2 = " << cert->covering_radius_squared_text
+                    << ")\n";
+        } else {
+          std::cout << "from the Voronoi cell of the integer Gram matrix (scale " << a->scale << "; "
+                    << cell->num_vertices << " vertices, " << cell->num_relevant_vectors << " relevant vector pairs)\n";
+        }
+        std::cout
                   << "start " << start.name() << ": "
                   << (start.thickness() ? std::to_string(*start.thickness()) : std::string("uncertified"))
                   << "; best_covering(" << n << ") = " << best.name() << ": " << best_thickness;

@@ -317,6 +317,36 @@ Unknown names raise InvalidArgumentError listing close names.)doc");
       py::arg("lattice"), py::arg("max_dim") = 8,
       "The exact Voronoi cell (n <= max_dim): dict with the covering radius, deep hole, vertex count.");
   m.def(
+      "delaunay_certificate",
+      [](const Lattice& l, bool check_every_simplex, int max_dim) {
+        DelaunayCertificateOptions o;
+        o.max_dim = max_dim;
+        o.check_every_simplex = check_every_simplex;
+        DelaunayCertificate c;
+        {
+          py::gil_scoped_release release;
+          c = CertifyCoveringRadiusByDelaunay(l, o);
+        }
+        py::dict d;
+        d["certified"] = c.certified;
+        d["failure"] = c.failure;
+        d["dim"] = c.dim;
+        d["simplex_classes"] = c.num_simplex_classes;
+        d["facet_classes"] = c.num_facet_classes;
+        d["deep_hole_classes"] = c.num_deep_hole_classes;
+        d["points_decided"] = c.num_points_decided;
+        d["covering_radius"] = std::sqrt(c.covering_radius_squared);
+        d["covering_radius_squared"] = c.covering_radius_squared;
+        d["covering_radius_squared_exact"] = c.covering_radius_squared_text;
+        d["deep_hole"] = ToNumpy(c.deep_hole);
+        d["seconds"] = c.seconds;
+        d["method"] = c.method;
+        return d;
+      },
+      py::arg("lattice"), py::arg("check_every_simplex") = false, py::arg("max_dim") = 10,
+      "The covering radius proved from a Delaunay triangulation (exact): dict; 'certified' is False, "
+      "with 'failure', when the floating witness does not prove it (use voronoi_cell then).");
+  m.def(
       "adversarial_covering_search",
       [](const Lattice& l, std::int64_t random_starts, int ascent_iterations, std::uint64_t seed) {
         AdversarialOptions o{random_starts, ascent_iterations, seed};

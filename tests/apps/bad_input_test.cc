@@ -272,6 +272,7 @@ const Row kLatticeCheck[] = {
     {"lattice-check E8 --starts 1e12", kUsage, R"(--starts.*1e12)"},
     {"lattice-check E8 --seed -1", kUsage, R"(--seed.*-1)"},
     {"lattice-check E8 --seed abc", kUsage, R"(--seed.*abc)"},
+    {"lattice-check E8 --exact fast", kUsage, R"(--exact.*fast)"},
     {"lattice-check @DIR@/empty.json", kData, R"(empty\.json.*(empty|no data|end of input|syntax))"},
     {"lattice-check @DIR@/truncated.json", kData, R"(truncated\.json)"},
     {"lattice-check @DIR@/binary.json", kData, R"(binary\.json)"},
@@ -377,6 +378,7 @@ const Row kOptimizeLattice[] = {
     {"optimize-lattice Z3 --format xml", kUsage, R"(--format.*xml)"},
     {"optimize-lattice Z3 --out @DIR@/no/such/dir/l.json", kUsage, R"(--out.*no/such/dir)"},
     {"optimize-lattice @DIR@", kData, R"(is a directory)"},
+    {"optimize-lattice Z3 --exact fast", kUsage, R"(--exact.*fast)"},
 };
 
 const Row kVerify[] = {

@@ -43,7 +43,7 @@ TEST(CliTest, LatticesJsonHasEveryDimensionWithTheDesignFields) {
 }
 
 TEST(CliTest, LatticeCheckCertifiesE8FromItsVoronoiCell) {
-  const CliRun r = Spherecover("lattice-check E8 --json --starts 50");
+  const CliRun r = Spherecover("lattice-check E8 --json --starts 50 --exact voronoi");
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["method"], "voronoi");
@@ -171,11 +171,12 @@ double AnStarThickness(int n) {
 }
 
 TEST(CliTest, OptimizeLatticeFindsTheOptimaOfDimensionsThreeAndFour) {
-  const CliRun z3 = Spherecover("optimize-lattice Z3 --starts 2 --json");
+  const CliRun z3 = Spherecover("optimize-lattice Z3 --starts 2 --json --exact voronoi");
   ASSERT_EQ(z3.code, 0) << z3.out << z3.err;
   const auto j = nlohmann::json::parse(z3.out);
   EXPECT_NEAR(j["thickness"].get<double>(), AnStarThickness(3), 1e-6 * AnStarThickness(3));
   EXPECT_EQ(j["voronoi_vertices"], 24);  // the truncated octahedron of A3*
+  EXPECT_EQ(j["certificate"], "voronoi");
   EXPECT_LT(j["thickness"].get<double>(), j["start_thickness"].get<double>());
   EXPECT_FALSE(j["beats_catalog"].get<bool>());
   EXPECT_EQ(j["gram"].size(), 3u);
@@ -188,11 +189,19 @@ TEST(CliTest, OptimizeLatticeFindsTheOptimaOfDimensionsThreeAndFour) {
   EXPECT_NE(z4.out.find("Z4-opt: thickness 1.765529"), std::string::npos) << z4.out;
   // The file is a certified lattice: the loader validates its determinant,
   // radius and thickness, and lattice-check recomputes them.
-  const CliRun check = Spherecover("lattice-check --json " + out);
+  const CliRun check = Spherecover("lattice-check --json --exact voronoi " + out);
   ASSERT_EQ(check.code, 0) << check.out << check.err;
   const auto c = nlohmann::json::parse(check.out);
   EXPECT_TRUE(c["consistent"].get<bool>());
   EXPECT_EQ(c["voronoi_vertices"], 120);  // A4*'s cell, the permutohedron
+  // Its integers (about 1e5) are beyond the fast pivoting, so by default the
+  // radius comes from a Delaunay certificate, which must agree.
+  const CliRun by_default = Spherecover("lattice-check --json " + out);
+  ASSERT_EQ(by_default.code, 0) << by_default.out << by_default.err;
+  const auto d = nlohmann::json::parse(by_default.out);
+  EXPECT_EQ(d["method"], "delaunay");
+  EXPECT_GT(d["delaunay_simplices"].get<int>(), 0);
+  EXPECT_EQ(d["covering_radius"].get<double>(), c["covering_radius"].get<double>());
   // Rerunning writes the same bytes (accepted); another seed differs (refused).
   EXPECT_EQ(Spherecover(command).code, 0);
   const CliRun other = Spherecover(command + " --seed 2");

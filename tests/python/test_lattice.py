@@ -79,6 +79,18 @@ class CatalogTest(unittest.TestCase):
         cover = sc.lattice_cover(radius=2.0, eps=1.0, dim=2, lattice=lat)
         self.assertTrue(cover.certificate.covered)
 
+    def test_delaunay_certificate_matches_the_voronoi_cell(self):
+        # Two exact methods, and the closed form for A3*: rho^2 / min =
+        # (n + 2) / 12 = 5/12 (SPLAG ch. 4 sec. 6.6).
+        lat = sc.lattice("A3*")
+        d = sc.delaunay_certificate(lat, check_every_simplex=True)
+        self.assertTrue(d["certified"], d["failure"])
+        v = sc.voronoi_cell(lat)
+        self.assertEqual(d["covering_radius_squared_exact"], v["covering_radius_squared_exact"])
+        self.assertAlmostEqual(d["covering_radius_squared"] / lat.min_norm, 5.0 / 12.0, places=12)
+        self.assertAlmostEqual(np.linalg.norm(d["deep_hole"]), d["covering_radius"], places=12)
+        self.assertGreater(d["simplex_classes"], 0)
+
     def test_user_lattice_rejected(self):
         with self.assertRaises(ValueError):
             sc.Lattice([[1.0, 2.0], [2.0, 1.0]])  # not positive definite

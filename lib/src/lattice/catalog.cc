@@ -231,21 +231,34 @@ LatticeCheckReport CheckLattice(const Lattice& lattice, const CertifyOptions& op
   std::ostringstream msg;
   std::optional<double> rho2;
   Eigen::VectorXd hole;
-  if (lattice.dim() <= options.voronoi_max_dim) {
-    VoronoiOptions vo;
-    vo.max_dim = options.voronoi_max_dim;
-    const VoronoiCellSummary cell = ComputeVoronoiCell(lattice, vo);
-    rho2 = cell.covering_radius_squared;
-    hole = cell.deep_hole;
-    r.method = "voronoi";
-    r.voronoi_vertices = cell.num_vertices;
-    r.relevant_vectors = cell.num_relevant_vectors;
+  const bool exact = lattice.dim() <= options.voronoi_max_dim;
+  bool by_delaunay = false;
+  if (exact) {
+    const ExactRadiusResult e = ComputeCoveringRadiusExactly(lattice, options.exact, options.voronoi_max_dim);
+    if (!e.certified) {
+      r.method = "delaunay";
+      r.consistent = false;
+      r.message = "the Delaunay certificate failed: " + e.delaunay->failure;
+      return r;
+    }
+    rho2 = e.radius.squared;
+    hole = e.radius.deep_hole;
+    by_delaunay = !e.cell.has_value();
+    r.method = by_delaunay ? "delaunay" : "voronoi";
+    if (e.cell) {
+      r.voronoi_vertices = e.cell->num_vertices;
+      r.relevant_vectors = e.cell->num_relevant_vectors;
+    } else {
+      r.delaunay_simplices = e.delaunay->num_simplex_classes;
+    }
+  }
+  if (exact) {
     if (const auto& stored = lattice.covering_radius();
         stored && stored->certificate != RadiusCertificate::kUnknown) {
       if (std::abs(stored->squared - *rho2) > 1e-9 * std::max(1.0, *rho2) &&
           stored->certificate != RadiusCertificate::kLowerBound) {
-        msg << "stored squared covering radius " << stored->squared
-            << " disagrees with the Voronoi cell's " << *rho2 << "; ";
+        msg << "stored squared covering radius " << stored->squared << " disagrees with the "
+            << (by_delaunay ? "Delaunay certificate's " : "Voronoi cell's ") << *rho2 << "; ";
       }
     }
   } else if (const auto& stored = lattice.covering_radius();
@@ -266,7 +279,7 @@ LatticeCheckReport CheckLattice(const Lattice& lattice, const CertifyOptions& op
     const double tol = 1e-9 * std::max(1.0, r.covering_radius);
     const bool is_bound = lattice.covering_radius() &&
                           lattice.covering_radius()->certificate == RadiusCertificate::kLowerBound &&
-                          r.method != "voronoi";
+                          r.method != "voronoi" && r.method != "delaunay";
     if (hole.size() == lattice.dim() && std::abs(r.deep_hole_distance - r.covering_radius) > tol) {
       msg << "the deep hole is at distance " << r.deep_hole_distance << ", not "
           << r.covering_radius << "; ";
@@ -299,6 +312,14 @@ Lattice BuildCatalogLattice(const CatalogEntry& entry, const CertifyOptions& opt
       VoronoiOptions vo;
       vo.max_dim = options.voronoi_max_dim;
       rho = CoveringRadiusFromCell(ComputeVoronoiCell(l, vo));
+      break;
+    }
+    case RadiusMethod::kDelaunay: {
+      const ExactRadiusResult e = ComputeCoveringRadiusExactly(l, ExactRadiusMethod::kDelaunay, options.voronoi_max_dim);
+      if (!e.certified) {
+        throw std::runtime_error(entry.name + ": the Delaunay certificate failed: " + e.delaunay->failure);
+      }
+      rho = e.radius;
       break;
     }
     case RadiusMethod::kLiterature: {

@@ -917,6 +917,10 @@ VoronoiCellSummary ComputeVoronoiCell(const Lattice& lattice, const VoronoiOptio
   }
   std::optional<internal::IntegerPoints> pivoted = internal::PolytopeVerticesByPivoting(a, b);
   const bool used_cdd = !pivoted.has_value();
+  if (used_cdd && !options.allow_cddlib) {
+    throw OverflowError("ComputeVoronoiCell: the entries of lattice '" + lattice.name() +
+                        "' are too large for the exact pivoting, and options.allow_cddlib is false");
+  }
   std::vector<std::vector<mpq_class>> cdd_vertices;
   if (used_cdd) cdd_vertices = internal::PolytopeVertices(a, b);
   const std::size_t num_vertices = used_cdd ? cdd_vertices.size() : pivoted->size();

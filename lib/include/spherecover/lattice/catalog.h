@@ -41,6 +41,7 @@ CoveringRecord BestKnownCoveringRecord(int n);
 /// How a catalog entry's covering radius is established.
 enum class RadiusMethod {
   kVoronoi,     ///< exact, from the Voronoi cell (n <= 8)
+  kDelaunay,    ///< exact, from a Delaunay certificate (CertifyCoveringRadiusByDelaunay)
   kLiterature,  ///< closed form with citation, checked both ways
   kLowerBound,  ///< unknown: the best lower bound the adversarial search finds
   kUpperBound,  ///< a proven upper bound (literature_radius_squared, the proof
@@ -67,8 +68,11 @@ const std::vector<CatalogEntry>& CatalogDefinition();
 
 /// How BuildCatalogLattice and CheckLattice establish a covering radius.
 struct CertifyOptions {
-  /// The exact Voronoi computation is run up to this dimension.
+  /// The exact computation (Voronoi cell or Delaunay certificate) is run up
+  /// to this dimension.
   int voronoi_max_dim = 8;
+  /// How CheckLattice computes the radius exactly (ComputeCoveringRadiusExactly).
+  ExactRadiusMethod exact = ExactRadiusMethod::kAuto;
   /// The adversarial search that checks literature values and finds lower
   /// bounds; fixed seed so that generated files are reproducible. 256 starts
   /// keep regenerating the whole catalog within a few minutes on two cores;
@@ -87,18 +91,19 @@ struct LatticeCheckReport {
   std::string name;  ///< the lattice's name
   int dim = 0;       ///< its dimension
   double covering_radius = 0.0;  ///< at the lattice's scale
-  std::string method;            ///< "voronoi", "literature", "lower_bound", ...
+  std::string method;            ///< "voronoi", "delaunay", "literature", "lower_bound", ...
   double deep_hole_distance = 0.0;  ///< decoder distance of the stored deep hole
   double adversarial_max = 0.0;     ///< largest distance the search found
   std::int64_t samples = 0;           ///< decoder calls of the adversarial search
   std::int64_t voronoi_vertices = 0;  ///< Voronoi cell vertices (0 if not computed)
   std::int64_t relevant_vectors = 0;  ///< Voronoi-relevant vectors (0 if not computed)
+  std::int64_t delaunay_simplices = 0;  ///< simplex classes of the Delaunay certificate (0 if not used)
   bool consistent = false;  ///< every check passed
   std::string message;      ///< "consistent", or which check failed and by how much
 };
-/// Recomputes and certifies a lattice's covering radius: exactly from the
-/// Voronoi cell when dim <= voronoi_max_dim; otherwise checks the stored
-/// value both ways.
+/// Recomputes and certifies a lattice's covering radius: exactly (Voronoi cell
+/// or Delaunay certificate, as options.exact says) when dim <=
+/// voronoi_max_dim; otherwise checks the stored value both ways.
 LatticeCheckReport CheckLattice(const Lattice& lattice, const CertifyOptions& options = {});
 
 /// The stored lattices (data/lattices), validated on load.

@@ -39,6 +39,10 @@ struct VoronoiOptions {
   /// dimension (A8* has 9! = 362880 vertices, a few seconds; a generic
   /// 9-dimensional cell can have 10! = 3.6 million); refuse beyond this.
   int max_dim = 8;
+  /// When the entries are too large for the fast exact pivoting, fall back
+  /// to cddlib's GMP double description (exact, but minutes to hours on a
+  /// generic 8-dimensional cell); if false, throw OverflowError instead.
+  bool allow_cddlib = true;
 };
 
 /// The result of ComputeVoronoiCell: the cell's size, the covering radius and
@@ -77,7 +81,8 @@ struct VoronoiCellSummary {
 /// not the lattice's intended entries); for an exact one it is empty only if
 /// the value does not fit a 64-bit Rational (method then says so).
 /// Throws InvalidArgumentError if options.max_dim < 1 or lattice.dim() >
-/// options.max_dim. Safe to call concurrently (the cddlib fallback is
+/// options.max_dim, OverflowError if the fast path does not apply and
+/// options.allow_cddlib is false. Safe to call concurrently (the cddlib fallback is
 /// serialised internally).
 VoronoiCellSummary ComputeVoronoiCell(const Lattice& lattice, const VoronoiOptions& options = {});
 
@@ -85,6 +90,114 @@ VoronoiCellSummary ComputeVoronoiCell(const Lattice& lattice, const VoronoiOptio
 /// kComputed, the cell's squared radius, exact value and deep hole, and a
 /// source naming the method and the cell's size), as the catalog stores it.
 CoveringRadius CoveringRadiusFromCell(const VoronoiCellSummary& cell);
+
+/// Settings of CertifyCoveringRadius and CertifyCoveringRadiusByDelaunay.
+struct DelaunayCertificateOptions {
+  /// Refuse lattices of higher dimension (the triangulation has up to
+  /// (n+1)!/2 simplex classes, 20160 for A8*, 1.8 million for A10*).
+  int max_dim = 10;
+  /// Also check that every simplex's circumball is empty, which proves the
+  /// witness a Delaunay triangulation; the radius needs only the largest.
+  bool check_every_simplex = false;
+};
+
+/// The result of a Delaunay certificate. Only when `certified` are the
+/// radius fields meaningful; `failure` then is empty, otherwise it says
+/// which condition failed.
+struct DelaunayCertificate {
+  bool certified = false;  ///< both conditions of the proof hold
+  std::string failure;     ///< which condition failed, and where (empty if certified)
+  int dim = 0;                              ///< the lattice's dimension
+  std::int64_t num_simplex_classes = 0;     ///< witness simplices (mod translations, x -> -x)
+  std::int64_t num_facet_classes = 0;       ///< their facets, likewise
+  std::int64_t num_deep_hole_classes = 0;   ///< simplex classes of largest circumradius
+  std::int64_t num_checked_empty = 0;       ///< simplex classes whose circumball was checked
+  std::int64_t num_points_decided = 0;      ///< lattice points compared exactly with a circumsphere
+  /// Squared covering radius: the largest squared circumradius, the nearest
+  /// double to it, its exact value when it fits a 64-bit Rational (and the
+  /// Gram matrix is exact), and always its exact value as text "p/q".
+  ///@{
+  double covering_radius_squared = 0.0;
+  std::optional<Rational> covering_radius_squared_exact;
+  std::string covering_radius_squared_text;
+  ///@}
+  /// The circumcentre of a largest simplex minus one of its vertices, in the
+  /// Cholesky frame (so its norm is the covering radius).
+  Eigen::VectorXd deep_hole;
+  double seconds = 0.0;  ///< wall-clock time
+  std::string method;    ///< what was proved, and the witness's origin
+};
+
+/// The exact covering radius from a witness set of lattice simplices, each an
+/// (n + 1) x n matrix whose rows are the coefficient vectors of its vertices,
+/// standing for all its images under lattice translations and x -> -x.
+/// Certified when, in exact (GMP rational) arithmetic,
+///  (a) every simplex is non-degenerate, and every facet class has a simplex
+///      on each side of it: the simplices then cover R^n (a generic segment
+///      could leave their union only through a facet, where the simplex on
+///      the other side continues it), and a point x of a simplex with
+///      circumcentre c and radius r has a vertex within r, since
+///      sum_i lambda_i |x - v_i|^2 = r^2 - |x - c|^2 for its barycentric
+///      coordinates lambda; so rho <= max r;
+///  (b) the circumballs of the simplices attaining max r contain no lattice
+///      point in their interior: their centres are then at distance max r
+///      from the lattice, so rho >= max r.
+/// Then rho^2 = max r^2 exactly. Neither step assumes the witness is a
+/// Delaunay triangulation (overlaps are harmless), so any source of
+/// simplices may be used; (b) is the empty-sphere test of Delaunay (1934) at
+/// the largest circumradius, the quantity that Schurmann & Vallentin (2006)
+/// maximise over a triangulation. Lattice points near each circumsphere are
+/// enumerated in floating point within a margin (Fincke-Pohst) and every
+/// candidate is decided exactly. A floating Gram matrix is taken as the
+/// exact rationals of its doubles. Throws InvalidArgumentError if the
+/// dimension exceeds options.max_dim, or a witness matrix has the wrong shape
+/// or an entry beyond 2^20 in magnitude; a witness that fails (a) or (b)
+/// returns certified == false with the reason.
+DelaunayCertificate CertifyCoveringRadius(const Lattice& lattice, const std::vector<IntMatrix>& simplices,
+                                          const DelaunayCertificateOptions& options = {});
+
+/// CertifyCoveringRadius with the witness computed by gift wrapping in
+/// floating point (ComputeDelaunayTriangulation, covering_optimization.h).
+/// For a lattice whose Delaunay cells are not all simplices (E8, Z^n, D_n)
+/// the floating tie breaking can give a witness that fails (a); the result
+/// then says so, and ComputeVoronoiCell is the way to certify it. Much
+/// faster than ComputeVoronoiCell on a generic 7- or 8-dimensional lattice
+/// with large integer entries, where the cell's vertex enumeration leaves the
+/// fast integer pivoting.
+DelaunayCertificate CertifyCoveringRadiusByDelaunay(const Lattice& lattice,
+                                                    const DelaunayCertificateOptions& options = {});
+
+/// The certified covering radius of a Delaunay certificate (kComputed, with a
+/// source naming the method and the sizes), as the catalog stores it. Throws
+/// InvalidArgumentError, with the reason, if the certificate failed.
+CoveringRadius CoveringRadiusFromDelaunay(const DelaunayCertificate& certificate);
+
+/// How ComputeCoveringRadiusExactly proceeds.
+enum class ExactRadiusMethod {
+  /// The Voronoi cell by the fast exact pivoting; when the entries are too
+  /// large for it, the Delaunay certificate; if its witness fails, the cell
+  /// by cddlib.
+  kAuto,
+  kVoronoi,   ///< the Voronoi cell only (ComputeVoronoiCell)
+  kDelaunay,  ///< the Delaunay certificate only (CertifyCoveringRadiusByDelaunay)
+};
+
+/// The result of ComputeCoveringRadiusExactly: the certified radius when
+/// `certified`, with the computation that gave it.
+struct ExactRadiusResult {
+  bool certified = false;                       ///< `radius` is proved
+  CoveringRadius radius;                        ///< kComputed, when certified
+  std::optional<VoronoiCellSummary> cell;       ///< when the cell gave the radius
+  std::optional<DelaunayCertificate> delaunay;  ///< when a certificate was tried last
+};
+
+/// The covering radius, exactly, for n <= max_dim (8 by default, the limit of
+/// ComputeVoronoiCell). Not certified only when kDelaunay was asked for and
+/// its witness failed (`delaunay->failure` says why). Throws
+/// InvalidArgumentError if n > max_dim or max_dim < 1.
+ExactRadiusResult ComputeCoveringRadiusExactly(const Lattice& lattice,
+                                               ExactRadiusMethod method = ExactRadiusMethod::kAuto,
+                                               int max_dim = 8);
 
 /// Effort and seed of AdversarialCoveringSearch.
 struct AdversarialOptions {

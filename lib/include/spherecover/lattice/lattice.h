@@ -50,7 +50,7 @@ const char* ToString(LatticeFamily family);
 /// How the covering radius stored with a lattice is known.
 enum class RadiusCertificate {
   kUnknown,     ///< not determined; only a lower bound may be present
-  kComputed,    ///< exactly, from the vertices of the Voronoi cell
+  kComputed,    ///< exactly: the Voronoi cell's vertices, or a Delaunay certificate
   kLiterature,  ///< a published value (source() cites it), checked both ways
   kLowerBound,  ///< neither computable here nor published: the stored value is
                 ///< the largest distance the adversarial search found
