@@ -282,7 +282,7 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       std::string start, name, out, format = "json", exact = "auto";
       int starts = 4, max_outer = 60;
       unsigned long long seed = 1;
-      double perturbation = 1e-3, scale = 1e5;
+      double perturbation = 1e-3, scale = 1e5, barrier_final = 1e-7;
       bool json = false, force = false;
     };
     auto a = std::make_shared<Args>();
@@ -296,6 +296,10 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
         ->check(CLI::Range(0.0, 1.0));
     sub->add_option("--max-outer", a->max_outer, "L-type moves (wall crossings) per start")
         ->check(CLI::Range(0, 100000));
+    sub->add_option("--barrier-final", a->barrier_final,
+                    "Final barrier parameter, in (0, 1e-3]; lower it in 8-D, where the active set is too large "
+                    "for the exact KKT polish")
+        ->check(CLI::Range(1e-15, 1e-3));
     sub->add_option("--scale", a->scale,
                     "The Gram matrix at covering radius 1 is scaled by this and rounded to integers (1e2..1e12)")
         ->check(CLI::Range(1e2, 1e12));
@@ -336,6 +340,7 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       o.seed = a->seed;
       o.perturbation = a->perturbation;
       o.max_outer_iterations = a->max_outer;
+      o.barrier_final = a->barrier_final;
       const CoveringOptimizationSummary s = MinimizeCoveringDensity(start, o);
       if (!std::isfinite(s.thickness)) {
         throw InvalidArgumentError("optimize-lattice: no start of '" + a->start +
@@ -368,7 +373,7 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       std::ostringstream construction;
       construction << "spherecover optimize-lattice " << a->start << " --starts " << a->starts << " --seed "
                    << a->seed << " --perturbation " << a->perturbation << " --max-outer " << a->max_outer
-                   << " --scale " << a->scale << ": the local optimum's Gram matrix at covering radius 1, "
+                   << " --barrier-final " << a->barrier_final << " --scale " << a->scale << ": the local optimum's Gram matrix at covering radius 1, "
                    << "scaled and rounded to integers";
       result.set_construction(construction.str());
       const ShortestVector sv = FindShortestVector(result);

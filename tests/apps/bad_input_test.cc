@@ -379,6 +379,7 @@ const Row kOptimizeLattice[] = {
     {"optimize-lattice Z3 --out @DIR@/no/such/dir/l.json", kUsage, R"(--out.*no/such/dir)"},
     {"optimize-lattice @DIR@", kData, R"(is a directory)"},
     {"optimize-lattice Z3 --exact fast", kUsage, R"(--exact.*fast)"},
+    {"optimize-lattice Z3 --barrier-final 0", kUsage, R"(--barrier-final.*0)"},
 };
 
 const Row kVerify[] = {

@@ -523,7 +523,14 @@ LTypeResult SolveLType(const Mat& g0, const std::vector<SimplexData>& simplices,
     for (std::size_t i = 0; i < act_s.size(); ++i) mult[i] = lam[static_cast<std::size_t>(act_s[i])];
     for (std::size_t i = 0; i < act_w.size(); ++i) mult[act_s.size() + i] = nuw[static_cast<std::size_t>(act_w[i])];
     Vec xp = x;
-    if (na == 0) {
+    // The polish's dense QR costs (na + n(n+1)/2)^3 per Levenberg-Marquardt
+    // iteration: seconds at a thousand active constraints, hours at the
+    // several thousand of an 8-dimensional L-type (E8's neighbours). Beyond
+    // the limit the barrier solution stands; its log det is within (number
+    // of constraints) x mu_final of the optimum, so a smaller barrier_final
+    // buys the accuracy instead.
+    constexpr int kMaxPolishConstraints = 1000;
+    if (na == 0 || na > kMaxPolishConstraints) {
       delete functor;
       break;
     }

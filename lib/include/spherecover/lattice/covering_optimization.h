@@ -85,7 +85,10 @@ struct CoveringOptimizationOptions {
   int max_wall_trials = 8;
   /// Final barrier parameter (duality gap per constraint), in (0, 1e-3]; the
   /// active set it identifies is then solved exactly (KKT system, Ceres
-  /// Levenberg-Marquardt).
+  /// Levenberg-Marquardt) when it has at most 1000 constraints. A larger
+  /// active set (8-D L-types have thousands) keeps the barrier solution,
+  /// whose log det is within (number of constraints) x barrier_final of the
+  /// L-type's optimum: lower barrier_final there for accuracy.
   double barrier_final = 1e-7;
   /// Print progress to stderr.
   bool verbose = false;
