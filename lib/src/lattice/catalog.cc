@@ -132,6 +132,34 @@ Lattice MakeSc6() {
   return l;
 }
 
+// An eight-dimensional lattice found by `spherecover optimize-lattice E8
+// --starts 1 --seed 1 --perturbation 0.01 --max-outer 20` (a perturbed E8's
+// first L-type, then one wall crossing to a local optimum; without the
+// exact KKT polish, whose active set is too large here), its Gram matrix at
+// covering radius 1 scaled by 10^5 and rounded to integers. Not L8c
+// (3.142202): its thickness, exact from a Delaunay certificate (9604
+// simplex classes), is about 3.393935, thinner than A8* (3.665848), so it is
+// the best lattice covering of dimension 8 that the catalog can certify.
+Lattice MakeSc8() {
+  static const std::int64_t kGram[8][8] = {
+      {174654, 79818, -79809, 77039, -75589, 74593, 84481, 71046},
+      {79818, 184489, -88198, -15279, -84067, -18712, 88980, -22132},
+      {-79809, -88198, 191197, -82276, 81345, 21433, 9807, 22112},
+      {77039, -15279, -82276, 189964, -80292, 85108, -11221, 82519},
+      {-75589, -84067, 81345, -80292, 183869, -78328, -87980, -77282},
+      {74593, -18712, 21433, 85108, -78328, 192613, 88007, 78047},
+      {84481, 88980, 9807, -11221, -87980, 88007, 197756, 83398},
+      {71046, -22132, 22112, 82519, -77282, 78047, 83398, 187359}};
+  RationalMatrix g(8, 8);
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j) g(i, j) = kGram[i][j];
+  Lattice l("SC8", g);
+  l.set_construction(
+      "found by spherecover optimize-lattice E8 --starts 1 --seed 1 --perturbation 0.01 --max-outer 20; "
+      "Gram at covering radius 1 scaled by 1e5 and rounded to integers (docs/lattices.md)");
+  return l;
+}
+
 std::vector<CatalogEntry> Define() {
   std::vector<CatalogEntry> e;
   auto voronoi_or = [](int n) { return n <= 8 ? RadiusMethod::kVoronoi : RadiusMethod::kLiterature; };
@@ -187,6 +215,9 @@ std::vector<CatalogEntry> Define() {
     }
   }
   e.push_back({"SC6", MakeSc6, RadiusMethod::kVoronoi, std::nullopt, nullptr, ""});
+  // Its cell is beyond the fast pivoting, and cddlib did not finish a
+  // similar 8-D cell in 12 CPU minutes: a Delaunay certificate instead.
+  e.push_back({"SC8", MakeSc8, RadiusMethod::kDelaunay, std::nullopt, nullptr, ""});
   e.push_back({"Lambda22", MakeLambda22, RadiusMethod::kLowerBound, std::nullopt, nullptr, ""});
   // The duals of the sections of Leech are the projections of Leech (Leech
   // is unimodular, and (L cap V)* = pi_V(L*) for a subspace V spanned by
