@@ -8,6 +8,8 @@
 #include <iomanip>
 #include <mutex>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include "spherecover/core/data_dir.h"
 #include "spherecover/core/error.h"
@@ -106,6 +108,16 @@ const char* kSplagDn = "Conway & Sloane, SPLAG 3rd ed., ch. 4 sec. 7.1: deep hol
 const char* kSplagDnStar =
     "Conway & Sloane, SPLAG 3rd ed., ch. 4 sec. 7.4: rho = sqrt(2n)/4 (n even), sqrt(2n-1)/4 (n odd)";
 
+// A lattice from an n x n integer Gram matrix (row-major), with its provenance.
+Lattice IntegerGramLattice(std::string name, const std::int64_t* gram, int n, std::string construction) {
+  RationalMatrix g(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) g(i, j) = gram[i * n + j];
+  Lattice l(std::move(name), g);
+  l.set_construction(std::move(construction));
+  return l;
+}
+
 // A six-dimensional lattice found by this project's local search over Gram
 // matrices (an iso-Delaunay determinant-maximisation started from a
 // perturbation of E6*, /work/research prototype, seed 1, hop 37), scaled by
@@ -122,14 +134,9 @@ Lattice MakeSc6() {
       {44415, 98507, 100128, 205838, 40621, -93567},
       {38771, 94324, 96174, 40621, 198561, -93181},
       {-78661, -37018, -51923, -93567, -93181, 192887}};
-  RationalMatrix g(6, 6);
-  for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j) g(i, j) = kGram[i][j];
-  Lattice l("SC6", g);
-  l.set_construction(
-      "found by spherecover's local minimisation of covering density from a perturbed E6*; "
-      "Gram scaled by 1e5 and rounded to integers (docs/lattices.md)");
-  return l;
+  return IntegerGramLattice("SC6", &kGram[0][0], 6,
+                            "found by spherecover's local minimisation of covering density from a "
+                            "perturbed E6*; Gram scaled by 1e5 and rounded to integers (docs/lattices.md)");
 }
 
 // An eight-dimensional lattice found by `spherecover optimize-lattice E8
@@ -150,14 +157,10 @@ Lattice MakeSc8() {
       {74593, -18712, 21433, 85108, -78328, 192613, 88007, 78047},
       {84481, 88980, 9807, -11221, -87980, 88007, 197756, 83398},
       {71046, -22132, 22112, 82519, -77282, 78047, 83398, 187359}};
-  RationalMatrix g(8, 8);
-  for (int i = 0; i < 8; ++i)
-    for (int j = 0; j < 8; ++j) g(i, j) = kGram[i][j];
-  Lattice l("SC8", g);
-  l.set_construction(
-      "found by spherecover optimize-lattice E8 --starts 1 --seed 1 --perturbation 0.01 --max-outer 20; "
-      "Gram at covering radius 1 scaled by 1e5 and rounded to integers (docs/lattices.md)");
-  return l;
+  return IntegerGramLattice("SC8", &kGram[0][0], 8,
+                            "found by spherecover optimize-lattice E8 --starts 1 --seed 1 --perturbation 0.01 "
+                            "--max-outer 20; Gram at covering radius 1 scaled by 1e5 and rounded to integers "
+                            "(docs/lattices.md)");
 }
 
 std::vector<CatalogEntry> Define() {
