@@ -97,6 +97,14 @@ std::string FileName(const std::string& lattice_name) {
   return f + ".json";
 }
 
+// --exact of lattice-check and optimize-lattice (ComputeCoveringRadiusExactly).
+void AddExactOption(CLI::App* sub, std::string* exact, const std::string& what) {
+  sub->add_option("--exact", *exact,
+                  what + ": voronoi (the cell), delaunay (a Delaunay certificate), or auto (the cell by fast "
+                         "pivoting; a Delaunay certificate when the entries are too large for it)")
+      ->check(CLI::IsMember({"auto", "voronoi", "delaunay"}));
+}
+
 // --exact, already checked by CLI11's IsMember.
 ExactRadiusMethod ParseExact(const std::string& s) {
   return s == "voronoi" ? ExactRadiusMethod::kVoronoi
@@ -177,10 +185,7 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
     auto seed = std::make_shared<unsigned long long>(1);
     auto exact = std::make_shared<std::string>("auto");
     sub->add_option("lattice", *target, "Catalog name, or a lattice file (JSON or Nebe-Sloane)")->required();
-    sub->add_option("--exact", *exact,
-                    "Exact method for n <= 8: voronoi (the cell), delaunay (a Delaunay certificate), or auto "
-                    "(the cell by fast pivoting; a Delaunay certificate when the entries are too large for it)")
-        ->check(CLI::IsMember({"auto", "voronoi", "delaunay"}));
+    AddExactOption(sub, exact.get(), "Exact method for n <= 8");
     sub->add_flag("--json", *as_json, "Print a JSON object");
     sub->add_option("--starts", *starts, "Random starts of the adversarial search")->check(CLI::Range(1LL, 100000000LL));
     sub->add_option("--seed", *seed, "Seed of the adversarial search")->check(UnsignedInteger());
@@ -307,10 +312,7 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
     CLI::Option* out_opt = sub->add_option("--out", a->out, "Write the certified result to this lattice file");
     sub->add_option("--format", a->format, "File format of --out: json or nebe-sloane")
         ->check(CLI::IsMember({"json", "nebe-sloane"}));
-    sub->add_option("--exact", a->exact,
-                    "How the result is certified: voronoi (its cell), delaunay (a Delaunay certificate), or auto "
-                    "(the cell by fast pivoting; a Delaunay certificate when the entries are too large for it)")
-        ->check(CLI::IsMember({"auto", "voronoi", "delaunay"}));
+    AddExactOption(sub, &a->exact, "How the result is certified");
     sub->add_flag("--force", a->force, "Replace an existing --out file that differs");
     sub->add_flag("--json", a->json, "Print a JSON object");
     runners->emplace_back(sub, [a, out_opt]() {

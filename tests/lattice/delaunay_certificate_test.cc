@@ -116,8 +116,10 @@ TEST(DelaunayCertificateTest, DegenerateLatticesAreCertifiedCorrectlyOrRefused) 
     Rational rho2;
   };
   const Case cases[] = {{MakeZn(3), Rational(3, 4)}, {MakeZn(4), Rational(1)}, {MakeDn(4), Rational(1)}};
+  int certified = 0;
   for (const Case& c : cases) {
     const DelaunayCertificate d = CertifyCoveringRadiusByDelaunay(c.lattice);
+    certified += d.certified ? 1 : 0;
     const ShortestVector sv = FindShortestVector(c.lattice);
     if (d.certified) {
       ASSERT_TRUE(d.covering_radius_squared_exact.has_value());
@@ -130,6 +132,10 @@ TEST(DelaunayCertificateTest, DegenerateLatticesAreCertifiedCorrectlyOrRefused) 
     std::printf("[ delaunay ] %s: %s\n", c.lattice.name().c_str(),
                 d.certified ? d.covering_radius_squared_text.c_str() : d.failure.c_str());
   }
+  // The seeded gift wrapping is deterministic, and today every one of these
+  // witnesses passes; a change that made them all fail would leave the
+  // value checks above unexercised.
+  EXPECT_EQ(certified, 3);
 }
 
 TEST(DelaunayCertificateTest, FloatingGramIsTakenAsItsDoubles) {

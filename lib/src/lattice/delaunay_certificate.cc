@@ -24,10 +24,10 @@ namespace {
 using internal::Wide;
 using MpqMatrix = std::vector<std::vector<mpq_class>>;
 
-// Witness entries beyond this are refused: they cannot come from a
-// triangulation of a reduced basis, and the bound keeps the orientation
-// determinants in 128-bit integers for n <= 10 (Hadamard: |det| <=
-// (sqrt(n) 2^21)^n < 2^230 would not, so those use GMP; see OrientationSign).
+// Witness entries beyond this are refused: no triangulation of a reduced
+// basis has them, and the bound keeps the coordinates in 64 bits. Orientation
+// determinants use 128-bit integers when Hadamard's bound allows, else GMP
+// (OrientationSign).
 constexpr std::int64_t kMaxEntry = std::int64_t{1} << 20;
 
 // Sign of det(a) (a is n x n, row-major) by fraction-free Gaussian
