@@ -27,6 +27,13 @@ function(spherecover_test_module module)
     SPHERECOVER_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     SPHERECOVER_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}/tests"
     SPHERECOVER_BINARY="$<$<TARGET_EXISTS:spherecover>:$<TARGET_FILE:spherecover>>")
+  # The sanitizer builds look for memory and UB errors, which the same code
+  # paths show at smaller sizes: the slowest searches (the disk records of
+  # refine_test and table_test) run a prefix of their cases there, and the
+  # Release suite runs them all.
+  if(SPHERECOVER_SANITIZE)
+    target_compile_definitions(${module}_tests PRIVATE SPHERECOVER_INSTRUMENTED=1)
+  endif()
   gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${SPHERECOVER_TEST_TIMEOUT})
 endfunction()
 

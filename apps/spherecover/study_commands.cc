@@ -120,6 +120,7 @@ struct Args {
   int threads = 0;           // not given: all cores
   double work_budget = 0.0;  // used only when --work-budget is given
   int timing_samples = 0;    // used only when --timing-samples is given
+  std::int64_t estimate_paths = 0;  // used only when --estimate-paths is given
 };
 
 // The two grids (docs/study.md says why each value).
@@ -371,7 +372,11 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
                                              "Work allowed per count (table.h; default: the grid's)");
   CLI::Option* timing_samples = sub->add_option("--timing-samples", a->timing_samples,
                                                 "Solves per policy timing (1-1000; default: the grid's)");
-  runners->emplace_back(sub, [a, work_budget, timing_samples]() {
+  CLI::Option* estimate_paths = sub->add_option(
+      "--estimate-paths", a->estimate_paths,
+      "Random descents of the sampled estimate beyond the budget (0: the volume formula; "
+      "default: the grid's, 4000)");
+  runners->emplace_back(sub, [a, work_budget, timing_samples, estimate_paths]() {
     // Parsed identically on every rank.
     if (a->cores < 1 || a->cores > 1'000'000) {
       throw InvalidArgumentError("--cores: " + std::to_string(a->cores) +
@@ -396,6 +401,13 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
                                    " must be finite and > 0");
       }
       options.table.work_budget = a->work_budget;
+    }
+    if (estimate_paths->count() > 0) {
+      if (a->estimate_paths < 0) {
+        throw InvalidArgumentError("--estimate-paths: " + std::to_string(a->estimate_paths) +
+                                   " must be >= 0");
+      }
+      options.table.estimate_paths = a->estimate_paths;
     }
     if (timing_samples->count() > 0) {
       if (a->timing_samples < 1 || a->timing_samples > 1000) {
@@ -496,6 +508,7 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
             << a->cores << (a->full ? " --full" : "");
     if (a->work_budget != 0.0) command << " --work-budget " << a->work_budget;
     if (a->timing_samples != 0) command << " --timing-samples " << a->timing_samples;
+    if (estimate_paths->count() > 0) command << " --estimate-paths " << a->estimate_paths;
 
     auto assemble = [&](bool requested_only) {
       json out;

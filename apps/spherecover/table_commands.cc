@@ -126,6 +126,10 @@ void RegisterTableCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       ->capture_default_str();
   sub->add_flag("!--no-rank-lattices", a->options.rank_lattices,
                 "Skip n_fewest, the centred count of every certified lattice of the dimension");
+  sub->add_option("--estimate-paths", a->options.estimate_paths,
+                  "Random descents of the sampled estimate beyond the budget (0: the volume "
+                  "formula)")
+      ->capture_default_str();
   sub->add_flag("--json", a->json, "Print the requested rows as a JSON array");
   sub->add_flag("--force", a->force,
                 "Recompute the requested rows even if the file has them (and replace an "
@@ -144,7 +148,8 @@ void RegisterTableCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
           {"refine_max_dim", "--refine-max-dim"},
           {"refine_max_count", "--refine-max-count"},
           {"refine_starts", "--refine-starts"},
-          {"refine_hops", "--refine-hops"}};
+          {"refine_hops", "--refine-hops"},
+          {"estimate_paths", "--estimate-paths"}};
       for (const auto& [field, flag] : kFlags) {
         if (why.rfind(field, 0) == 0) {
           throw InvalidArgumentError(std::string(flag) + ": " + why.substr(why.find('=') + 2));
@@ -214,7 +219,8 @@ void RegisterTableCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
             << options.optimization_starts << " --seed " << options.seed << " --refine-max-dim "
             << options.refine_max_dim << " --refine-max-count " << options.refine_max_count
             << " --refine-starts " << options.refine_starts << " --refine-hops "
-            << options.refine_hops << (options.rank_lattices ? "" : " --no-rank-lattices");
+            << options.refine_hops << " --estimate-paths " << options.estimate_paths
+            << (options.rank_lattices ? "" : " --no-rank-lattices");
     const TableProvenance provenance{command.str(), Version()};
 
     // The rows go through the grid runner (grid_runner.h): the threads of

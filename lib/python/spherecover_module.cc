@@ -599,23 +599,28 @@ eps <= 0 or non-finite, an invalid ball, or more than max_points candidates.)doc
       "count_lattice_cover",
       [](double radius, double eps, const py::object& dim, const py::object& center, const py::object& lattice,
          const std::string& placement, std::uint64_t seed, const py::object& P, std::int64_t max_points,
-         const py::object& anchor) {
+         const py::object& anchor, std::int64_t estimate_paths) {
         const Ball ball = BallArgs(dim, center, radius, P);
-        const LatticeCoverOptions o = CoverOptions(placement, seed, 24, max_points, anchor);
+        LatticeCoverOptions o = CoverOptions(placement, seed, 24, max_points, anchor);
+        o.estimate_paths = estimate_paths;
+        std::string why;
+        if (!o.IsValid(&why)) throw InvalidArgumentError(why);
         const Lattice& l = ResolveLattice(lattice, ball.dim());
         LatticeCoverCount c;
         {
           py::gil_scoped_release release;
           c = CountLatticeCover(ball, eps, l, o);
         }
-        return py::make_tuple(c.count, c.exact, c.method);
+        return py::make_tuple(c.count, c.exact, c.method, c.standard_error);
       },
       py::arg("radius"), py::arg("eps"), py::arg("dim") = py::none(), py::arg("center") = py::none(),
       py::arg("lattice") = "best", py::arg("placement") = "centered", py::arg("seed") = 1, py::arg("P") = py::none(),
-      py::arg("max_points") = 5000000, py::arg("anchor") = py::none(), R"doc(
+      py::arg("max_points") = 5000000, py::arg("anchor") = py::none(), py::arg("estimate_paths") = 4000, R"doc(
 The number of centres lattice_cover would give, without listing them:
-``(count, exact, method)``; exact is False for the volume estimate used when
-the candidates exceed max_points.)doc");
+``(count, exact, method, standard_error)``. exact is False for the estimate
+used when the candidates exceed max_points: estimate_paths random descents of
+the enumeration tree (standard error given; 0 selects the volume formula,
+which has none).)doc");
 
   m.def("certify_exact", &CertifyExact, py::arg("cover"), py::call_guard<py::gil_scoped_release>(), R"doc(
 The exact largest gap of a cover in dimension 1, 2 or 3 (Voronoi diagram of

@@ -183,5 +183,57 @@ TEST(ClipTest, CentredCountsFromTheShellsOfLeechAndAnStar) {
   }
 }
 
+// The sampled descent of the enumeration tree against the enumeration itself,
+// at the centre and at a random offset: both the kept count and the
+// candidates lie within 4 standard errors, and the errors are a few percent.
+TEST(SampleClipTest, AgreesWithTheEnumerationWithinItsStandardError) {
+  struct Case {
+    const char* name;
+    double ratio;
+  };
+  std::mt19937_64 rng(11);
+  for (const Case& c : {Case{"A7*", 3.0}, Case{"SC8", 1.5}, Case{"A9*", 2.0}, Case{"Z5", 4.0},
+                        Case{"E7*", 1.5}}) {
+    const Lattice& l = Get(c.name);
+    const CellGeometry cell = internal::MakeCellGeometry(l);
+    for (bool centred : {true, false}) {
+      SCOPED_TRACE(std::string(c.name) + (centred ? " centred" : " offset"));
+      const Eigen::VectorXd t = centred ? Eigen::VectorXd::Zero(l.dim()) : RandomOffset(l.dim(), rng);
+      const ClipProblem p = Problem(cell, c.ratio, t);
+      std::int64_t kept = 0;
+      const ClipStats stats = internal::Clip(p, 50'000'000, [&](const IntVector&) { ++kept; });
+      ASSERT_FALSE(stats.over_budget);
+      const internal::SampledClip s = internal::SampleClip(p, 10000, 1);
+      EXPECT_EQ(s.paths, 10000);
+      EXPECT_LT(s.kept_se, 0.03 * static_cast<double>(kept));
+      EXPECT_LE(std::abs(s.kept - static_cast<double>(kept)), 4 * s.kept_se) << s.kept << " vs " << kept;
+      EXPECT_LE(std::abs(s.candidates - static_cast<double>(stats.candidates)), 4 * s.candidates_se)
+          << s.candidates << " vs " << stats.candidates;
+      // Deterministic for the seed.
+      EXPECT_EQ(internal::SampleClip(p, 10000, 1).kept, s.kept);
+    }
+  }
+}
+
+// In 24 dimensions, where nothing can be enumerated, the candidates of a
+// centred clip are the Leech vectors of norm <= (R + rho)^2, whose numbers
+// are the coefficients of its theta series (SPLAG ch. 4 sec. 11; OEIS
+// A008408): 1, 196560, 16773120, 398034000, 4629381120, 34417656000 of
+// norms 0, 4, ..., 12 (minimal norm 4, rho^2 = 2). At R/eps = 1.5,
+// (R + rho)^2 = 12.5: 39,461,040,801 candidates.
+TEST(SampleClipTest, LeechCandidatesMatchTheThetaSeries) {
+  const Lattice& l = Get("Leech");
+  ASSERT_DOUBLE_EQ(l.covering_radius()->squared, 2.0);
+  const CellGeometry cell = internal::MakeCellGeometry(l);
+  const ClipProblem p = Problem(cell, 1.5, Eigen::VectorXd::Zero(24));
+  const internal::SampledClip s = internal::SampleClip(p, 500, 1);
+  const double theta = 1.0 + 196560.0 + 16773120.0 + 398034000.0 + 4629381120.0 + 34417656000.0;
+  EXPECT_LT(s.candidates_se, 0.04 * theta);
+  EXPECT_LE(std::abs(s.candidates - theta), 4 * s.candidates_se) << s.candidates << " vs " << theta;
+  // Every kept cell is a candidate's.
+  EXPECT_LE(s.kept, s.candidates);
+  EXPECT_GT(s.kept, 0.5 * theta);
+}
+
 }  // namespace
 }  // namespace spherecover

@@ -337,9 +337,145 @@ TEST(LatticeCoverTest, CountingExactAndEstimate) {
   }
   // A huge cover is estimated without enumeration.
   const Lattice& leech = Get("Leech");
-  const LatticeCoverCount big = CountLatticeCover(MakeBall(Eigen::VectorXd::Zero(24), 10.0), 1.0, leech);
+  LatticeCoverOptions few_paths;
+  few_paths.estimate_paths = 200;  // the error bar is not what this checks
+  const LatticeCoverCount big =
+      CountLatticeCover(MakeBall(Eigen::VectorXd::Zero(24), 10.0), 1.0, leech, few_paths);
   EXPECT_FALSE(big.exact);
   EXPECT_GT(big.count, 1000000);
+  EXPECT_GT(big.standard_error, 0.0);
+}
+
+// The sampled estimate beyond the budget against the enumeration of the same
+// cover (an independent count: every candidate, not a sample of paths), for
+// each placement, and the volume formula with estimate_paths = 0.
+TEST(LatticeCoverTest, EstimateBeyondTheBudgetIsWithinItsStandardError) {
+  struct Case {
+    const char* name;
+    double ratio;
+    Placement placement;
+  };
+  for (const Case& c : {Case{"SC8", 2.0, Placement::kCentered}, Case{"A7*", 2.0, Placement::kCentered},
+                        Case{"D5*", 3.0, Placement::kAnchored}, Case{"E6*", 2.0, Placement::kOptimized}}) {
+    SCOPED_TRACE(c.name);
+    const Lattice& l = Get(c.name);
+    const int n = l.dim();
+    const Ball ball = MakeBall(Eigen::VectorXd::Zero(n), c.ratio);
+    LatticeCoverOptions exact_options;
+    exact_options.placement = c.placement == Placement::kOptimized ? Placement::kCentered : c.placement;
+    if (c.placement == Placement::kAnchored) exact_options.anchor = Eigen::VectorXd::Constant(n, 0.3);
+    const LatticeCoverCount exact = CountLatticeCover(ball, 1.0, l, exact_options);
+    ASSERT_TRUE(exact.exact);
+    LatticeCoverOptions small = exact_options;
+    small.placement = c.placement;
+    small.max_points = 100;
+    small.estimate_paths = 10000;
+    const LatticeCoverCount est = CountLatticeCover(ball, 1.0, l, small);
+    EXPECT_FALSE(est.exact);
+    EXPECT_NE(est.method.find("random descents of the enumeration tree"), std::string::npos) << est.method;
+    EXPECT_GT(est.standard_error, 0.0);
+    // The error bar is small enough to mean something ...
+    EXPECT_LT(est.standard_error, 0.03 * static_cast<double>(exact.count));
+    // ... and the estimate lies within it (4 sigma: a false alarm 1 in 15000).
+    EXPECT_LE(std::abs(static_cast<double>(est.count - exact.count)), 4 * est.standard_error)
+        << est.count << " vs " << exact.count;
+    if (c.placement == Placement::kOptimized) {
+      EXPECT_NE(est.method.find("centred placement (the offset search needs exact clips)"),
+                std::string::npos) << est.method;
+    }
+    // Deterministic for the seed; another seed gives another sample.
+    EXPECT_EQ(CountLatticeCover(ball, 1.0, l, small).count, est.count);
+    small.seed = 2;
+    EXPECT_NE(CountLatticeCover(ball, 1.0, l, small).standard_error, est.standard_error);
+    small.estimate_paths = 0;
+    const LatticeCoverCount volume = CountLatticeCover(ball, 1.0, l, small);
+    EXPECT_FALSE(volume.exact);
+    EXPECT_EQ(volume.standard_error, 0.0);
+    EXPECT_NE(volume.method.find("vol(B(R + t)) / vol(cell)"), std::string::npos) << volume.method;
+  }
+  LatticeCoverOptions bad;
+  bad.estimate_paths = -1;
+  try {
+    CountLatticeCover(MakeBall(Eigen::Vector2d(0, 0), 2.0), 1.0, Get("hexagonal"), bad);
+    ADD_FAILURE() << "expected InvalidArgumentError";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("estimate_paths = -1"), std::string::npos) << e.what();
+  }
+}
+
+// Steiner's formula: the cell of Z^n is the unit cube C, so the offset mean
+// is vol(C + B(0, r)) = sum_k C(n, k) V_k r^k; the hexagonal cell of
+// circumradius rho has area (3 sqrt 3 / 2) rho^2 and perimeter 6 rho, so
+// vol(H + B(0, r)) / vol(H) = 1 + (6 rho r + pi r^2) / area. r = (R / eps) rho
+// at the lattice's own scale.
+TEST(MeanLatticeCoverCountTest, MatchesSteinersFormula) {
+  for (int n : {2, 3, 5}) {
+    SCOPED_TRACE(n);
+    const Lattice& z = Get("Z" + std::to_string(n));
+    for (double ratio : {1.25, 3.0}) {
+      const double r = ratio * std::sqrt(n) / 2;
+      double oracle = 0;
+      for (int k = 0; k <= n; ++k) {
+        oracle += std::tgamma(n + 1.0) / (std::tgamma(k + 1.0) * std::tgamma(n - k + 1.0)) *
+                  std::pow(M_PI, k / 2.0) / std::tgamma(k / 2.0 + 1) * std::pow(r, k);
+      }
+      const MeanLatticeCoverCount m =
+          EstimateMeanLatticeCoverCount(MakeBall(Eigen::VectorXd::Zero(n), ratio), 1.0, z, 20000, 1);
+      EXPECT_LT(m.standard_error, 0.01 * oracle);
+      EXPECT_LE(std::abs(m.mean - oracle), 4 * m.standard_error) << m.mean << " vs " << oracle;
+      EXPECT_EQ(m.samples, 20000);
+    }
+  }
+  const double ratio = 2.0;
+  const double area = 1.5 * std::sqrt(3.0);  // rho = 1
+  const double oracle = 1 + (6 * ratio + M_PI * ratio * ratio) / area;
+  const MeanLatticeCoverCount m = EstimateMeanLatticeCoverCount(
+      MakeBall(Eigen::Vector2d(0.4, -1.0), 2.0 * 0.7), 0.7, Get("hexagonal"), 20000, 3);
+  EXPECT_LE(std::abs(m.mean - oracle), 4 * m.standard_error) << m.mean << " vs " << oracle;
+  EXPECT_NE(m.method.find("some offset has N <= E N"), std::string::npos) << m.method;
+}
+
+// The mean over offsets, against exact clips at random offsets (anchored
+// placement); no offset can be worse than every other, so the optimised
+// count is at most the mean.
+TEST(MeanLatticeCoverCountTest, IsTheAverageOfExactCountsAtRandomOffsets) {
+  const Lattice& l = Get("D5*");
+  const Ball ball = MakeBall(Eigen::VectorXd::Zero(5), 2.0);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double sum = 0, sum2 = 0;
+  const int trials = 300;
+  for (int i = 0; i < trials; ++i) {
+    LatticeCoverOptions o;
+    o.placement = Placement::kAnchored;
+    o.anchor = Eigen::VectorXd(5);
+    for (int j = 0; j < 5; ++j) o.anchor[j] = u(rng);
+    const double c = static_cast<double>(CountLatticeCover(ball, 1.0, l, o).count);
+    sum += c;
+    sum2 += c * c;
+  }
+  const double avg = sum / trials;
+  const double avg_se = std::sqrt((sum2 / trials - avg * avg) / trials);
+  const MeanLatticeCoverCount m = EstimateMeanLatticeCoverCount(ball, 1.0, l, 20000, 1);
+  EXPECT_LE(std::abs(m.mean - avg), 4 * std::hypot(m.standard_error, avg_se))
+      << m.mean << " +- " << m.standard_error << " vs " << avg << " +- " << avg_se;
+  LatticeCoverOptions opt;
+  opt.placement = Placement::kOptimized;
+  EXPECT_LE(static_cast<double>(CountLatticeCover(ball, 1.0, l, opt).count), m.mean + 4 * m.standard_error);
+}
+
+TEST(MeanLatticeCoverCountTest, RejectsBadArguments) {
+  const Lattice& hex = Get("hexagonal");
+  EXPECT_THROW(EstimateMeanLatticeCoverCount(MakeBall(Eigen::Vector2d(0, 0), 1.0), 0.0, hex, 10, 1),
+               InvalidArgumentError);
+  EXPECT_THROW(EstimateMeanLatticeCoverCount(MakeBall(Eigen::Vector3d(0, 0, 0), 1.0), 1.0, hex, 10, 1),
+               InvalidArgumentError);
+  try {
+    EstimateMeanLatticeCoverCount(MakeBall(Eigen::Vector2d(0, 0), 1.0), 1.0, hex, 0, 1);
+    ADD_FAILURE() << "expected InvalidArgumentError";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("samples = 0"), std::string::npos) << e.what();
+  }
 }
 
 // The lattice coefficients of (x - anchor) / scale, in the reduced
@@ -359,6 +495,46 @@ double MaxFractionalCoefficient(const BallCover& cover, const Lattice& lattice,
     for (int i = 0; i < n; ++i) worst = std::max(worst, std::abs(k[i] - std::round(k[i])));
   }
   return worst;
+}
+
+// A capped offset search evaluates the starts first: with 2 clips it is the
+// better of the centred offset and a deep hole at the centre (the anchored
+// cover through c - eps/rho * hole, an independent placement of the same
+// offset), and more clips never make it worse.
+TEST(LatticeCoverTest, CappedOffsetSearchComparesTheStartsFirst) {
+  for (const char* name : {"A5*", "E6*", "A3*"}) {
+    SCOPED_TRACE(name);
+    const Lattice& l = Get(name);
+    const int n = l.dim();
+    const Ball ball = MakeBall(Eigen::VectorXd::Zero(n), 2.0);
+    const double scale = 1.0 / std::sqrt(l.covering_radius()->squared);
+    LatticeCoverOptions hole;
+    hole.placement = Placement::kAnchored;
+    hole.anchor = -scale * l.covering_radius()->deep_hole;
+    const std::int64_t centred = CountLatticeCover(ball, 1.0, l).count;
+    const std::int64_t at_hole = CountLatticeCover(ball, 1.0, l, hole).count;
+    LatticeCoverOptions capped;
+    capped.placement = Placement::kOptimized;
+    capped.max_clips = 2;
+    const LatticeCoverCount two = CountLatticeCover(ball, 1.0, l, capped);
+    ASSERT_TRUE(two.exact);
+    EXPECT_EQ(two.count, std::min(centred, at_hole)) << centred << " " << at_hole;
+    capped.max_clips = 60;
+    const std::int64_t sixty = CountLatticeCover(ball, 1.0, l, capped).count;
+    EXPECT_LE(sixty, two.count);
+    const BallCover cover = MakeLatticeCover(ball, 1.0, l, capped);
+    EXPECT_EQ(cover.count(), sixty);
+    EXPECT_NE(cover.certificate.method.find("clips of at most 60"), std::string::npos)
+        << cover.certificate.method;
+  }
+  LatticeCoverOptions bad;
+  bad.max_clips = -1;
+  try {
+    CountLatticeCover(MakeBall(Eigen::Vector2d(0, 0), 2.0), 1.0, Get("hexagonal"), bad);
+    ADD_FAILURE() << "expected InvalidArgumentError";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("max_clips = -1"), std::string::npos) << e.what();
+  }
 }
 
 TEST(LatticeCoverTest, AnchoredPlacementUsesOneFixedLattice) {

@@ -143,6 +143,10 @@ TEST(RefineDisk, ReachesPublishedRadiiUpTo12) {
   options.seed = 1;
   if (const char* e = std::getenv("REFINE_STARTS")) options.starts = std::atoi(e);
   for (const Published& p : kPublished) {
+#ifdef SPHERECOVER_INSTRUMENTED
+    // Under the sanitizers N <= 9 (a third of the time; tests/CMakeLists.txt).
+    if (p.n > 9) break;
+#endif
     const auto t0 = std::chrono::steady_clock::now();
     const RefineSummary s = MinimalCoveringRadius(2, p.n, options);
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

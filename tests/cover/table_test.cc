@@ -161,6 +161,10 @@ TEST(CoveringTableTest, RefinedDiskCountsAreTheDiskCoveringOptimum) {
 TEST(CoveringTableTest, RefinedDiskCountsReachTansRecordsAtRatios3And4) {
   const std::pair<double, int> cases[] = {{3.0, 14}, {4.0, 23}};
   for (const auto& [ratio, n] : cases) {
+#ifdef SPHERECOVER_INSTRUMENTED
+    // Under the sanitizers the 14-disk row only (tests/CMakeLists.txt).
+    if (ratio > 3.0) break;
+#endif
     const CoveringTableRow r = ComputeCoveringTableRow(2, ratio, CoveringTableOptions{});
     ASSERT_EQ(r.refined.kind, TableCount::Kind::kExact) << ratio << ": " << r.refined.method;
     EXPECT_EQ(r.refined.value, n) << "R/eps = " << ratio << ": " << r.refined.method;
@@ -233,12 +237,19 @@ TEST(CoveringTableTest, BeyondTheBudgetCountsAreEstimatesOrMissingAndSaySo) {
   EXPECT_NE(r.optimized.method.find("budget"), std::string::npos) << r.optimized.method;
   EXPECT_EQ(r.refined.kind, TableCount::Kind::kNotComputed);
   EXPECT_FALSE(r.refined.method.empty());
-  // Enough for the centred clip but not for the offset search.
-  o.work_budget = 5e5;
+  // Enough for the centred clip but not for the 3 clips of a capped search.
+  o.work_budget = 2e4;
   const CoveringTableRow s = ComputeCoveringTableRow(4, 2.0, o);
-  EXPECT_EQ(s.centered.kind, TableCount::Kind::kExact);
+  EXPECT_EQ(s.centered.kind, TableCount::Kind::kExact) << s.centered.method;
   EXPECT_EQ(s.optimized.kind, TableCount::Kind::kNotComputed);
-  EXPECT_NE(s.optimized.method.find("offset search"), std::string::npos) << s.optimized.method;
+  EXPECT_NE(s.optimized.method.find("allows fewer than 3"), std::string::npos) << s.optimized.method;
+  // Enough for a capped search only: still exact, and no worse than centred.
+  o.work_budget = 5e5;
+  const CoveringTableRow u = ComputeCoveringTableRow(4, 2.0, o);
+  ASSERT_EQ(u.optimized.kind, TableCount::Kind::kExact) << u.optimized.method;
+  EXPECT_NE(u.optimized.method.find("offset search capped at"), std::string::npos) << u.optimized.method;
+  EXPECT_LE(u.optimized.value, u.centered.value);
+  EXPECT_GE(u.optimized.value, u.lower_bound);
   // The budget buys fewer random starts, and the method says how many.
   o.work_budget = 2e7;
   const CoveringTableRow t = ComputeCoveringTableRow(4, 2.0, o);
@@ -249,11 +260,14 @@ TEST(CoveringTableTest, BeyondTheBudgetCountsAreEstimatesOrMissingAndSaySo) {
 
 TEST(CoveringTableTest, AboveTwelveDimensionsTheCountSaysHowTheClipDecided) {
   CoveringTableOptions o = Faster();
-  o.work_budget = 2e8;  // the centred clip only
+  o.work_budget = 2e8;  // the centred clip and a capped offset search
   const CoveringTableRow r = ComputeCoveringTableRow(13, 0.5, o);
   ASSERT_EQ(r.centered.kind, TableCount::Kind::kExact) << r.centered.method;
   EXPECT_NE(r.centered.method.find("superset cell"), std::string::npos) << r.centered.method;
-  EXPECT_EQ(r.optimized.kind, TableCount::Kind::kNotComputed);
+  ASSERT_EQ(r.optimized.kind, TableCount::Kind::kExact) << r.optimized.method;
+  EXPECT_NE(r.optimized.method.find("superset cell"), std::string::npos) << r.optimized.method;
+  EXPECT_NE(r.optimized.method.find("capped at"), std::string::npos) << r.optimized.method;
+  EXPECT_LE(r.optimized.value, r.centered.value);
   const CoveringTableRow s = ComputeCoveringTableRow(7, 0.5, o);
   ASSERT_EQ(s.centered.kind, TableCount::Kind::kExact) << s.centered.method;
   EXPECT_EQ(s.centered.method.find("superset cell"), std::string::npos) << s.centered.method;
@@ -416,11 +430,12 @@ TEST(CoveringTableTest, FewestIsTheSmallestCentredCoverOfAnyCertifiedLattice) {
   o.optimization_starts = 0;
   o.refine_max_dim = 0;
   // Enough for every centred clip (about 2e3 candidates), too little for
-  // the offset search (640 clips of SC8), which this test does not need
-  // and which took most of its time under the sanitizers.
+  // the whole offset search (640 clips of SC8), which this test does not
+  // need and which took most of its time under the sanitizers: the search is
+  // capped at 24 clips.
   o.work_budget = 2e7;
   const CoveringTableRow r = ComputeCoveringTableRow(8, 1.25, o);
-  EXPECT_FALSE(r.optimized.computed()) << r.optimized.method;
+  EXPECT_NE(r.optimized.method.find("capped at"), std::string::npos) << r.optimized.method;
   ASSERT_EQ(r.fewest.kind, TableCount::Kind::kExact) << r.fewest.method;
   ASSERT_EQ(r.centered.kind, TableCount::Kind::kExact) << r.centered.method;
   Ball ball;

@@ -46,8 +46,16 @@ class LatticeCoverTest(unittest.TestCase):
         # A lattice point at the centre (Fig. 2).
         self.assertAlmostEqual(np.linalg.norm(cover.centers, axis=1).min(), 0.0, places=15)
         self.assertLessEqual(sampled_gap(cover), EPS * (1 + 1e-9))
-        count, exact, _ = sc.count_lattice_cover(radius=R2, eps=EPS, dim=2, lattice="A2*")
-        self.assertEqual((count, exact), (13, True))
+        count, exact, _, se = sc.count_lattice_cover(radius=R2, eps=EPS, dim=2, lattice="A2*")
+        self.assertEqual((count, exact, se), (13, True, 0.0))
+        # Beyond max_points: the sampled estimate and its standard error.
+        count, exact, method, se = sc.count_lattice_cover(radius=2.0, eps=1.0, dim=8, lattice="SC8", max_points=100)
+        self.assertFalse(exact)
+        self.assertIn("random descents", method)
+        self.assertGreater(se, 0.0)
+        self.assertLess(abs(count - 21657), 4 * se)  # the exact count (lattice_cover_test.cc)
+        with self.assertRaises(ValueError):
+            sc.count_lattice_cover(radius=2.0, eps=1.0, dim=8, lattice="SC8", estimate_paths=-1)
 
     def test_optimized_has_fewer_and_verifies(self):
         cover = sc.lattice_cover(radius=R2, eps=EPS, dim=2, lattice="hexagonal", placement="optimized", seed=1)

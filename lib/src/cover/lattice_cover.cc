@@ -25,7 +25,6 @@ namespace {
 // Relative margins of the clip test (see the header of lattice_cover.h).
 constexpr double kDropMargin = 1e-11;   // drop only if lower bound > R (1 + this)
 constexpr double kTieBand = 1e-9;       // exact check if the estimate is within this of R
-constexpr double kEnumWidening = 1e-9;  // candidates: |p - c| <= (R + rho)(1 + this)
 constexpr int kMaxExactCellDim = 12;    // VoronoiRelevantVectors' limit
 constexpr std::int64_t kMaxShortPairs = 4096;
 // The near-point bound (see DecideWith): at most this many lattice points
@@ -698,7 +697,7 @@ void FindNearPoints(const ClipProblem& problem, Workspace* ws) {
   std::vector<Eigen::VectorXd> near;
   auto collect = [&](double radius) {
     near.clear();
-    Enumerate(cell, problem.offset, radius * (1 + kEnumWidening), [&](const IntVector& k) {
+    Enumerate(cell, problem.offset, radius * (1 + kCandidateWidening), [&](const IntVector& k) {
       near.push_back(-(cell.basis * (k.cast<double>() - problem.offset)));
       return near.size() < cap;
     });
@@ -747,7 +746,7 @@ ClipStats Clip(const ClipProblem& problem, std::int64_t max_candidates,
   Workspace ws(cell);
   FindNearPoints(problem, &ws);
   ClipStats stats;
-  Enumerate(cell, problem.offset, (problem.radius + cell.rho) * (1 + kEnumWidening),
+  Enumerate(cell, problem.offset, (problem.radius + cell.rho) * (1 + kCandidateWidening),
             [&](const IntVector& k) {
               if (++stats.candidates > max_candidates) {
                 stats.over_budget = true;
@@ -757,6 +756,86 @@ ClipStats Clip(const ClipProblem& problem, std::int64_t max_candidates,
               return true;
             });
   return stats;
+}
+
+SampledClip SampleClip(const ClipProblem& problem, std::int64_t paths, std::uint64_t seed) {
+  const CellGeometry& cell = *problem.cell;
+  const int n = cell.n;
+  const Eigen::MatrixXd& b = cell.basis;
+  const Eigen::VectorXd& t = problem.offset;
+  Workspace ws(cell);
+  FindNearPoints(problem, &ws);
+  const double bound = (problem.radius + cell.rho) * (1 + kCandidateWidening);
+  const double bound2 = bound * bound;
+  const double inside2 = problem.radius * problem.radius;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unif(0.0, 1.0);
+  IntVector k(n);
+  Eigen::VectorXd q(n);
+  std::vector<double> weight;
+  std::vector<double> used_of;
+  double sum_kept = 0, sum_kept2 = 0, sum_cand = 0, sum_cand2 = 0;
+  for (std::int64_t path = 0; path < paths; ++path) {
+    double used = 0.0;
+    double inv_prob = 1.0;
+    bool dead = false;
+    for (int i = n - 1; i >= 0 && !dead; --i) {
+      double partial = 0.0;
+      for (int j = i + 1; j < n; ++j) partial += b(i, j) * q[j];
+      const double rem = bound2 - used;
+      const double half = std::sqrt(std::max(0.0, rem)) / b(i, i);
+      const double center = t[i] - partial / b(i, i);
+      const auto lo = static_cast<std::int64_t>(std::ceil(center - half));
+      const auto hi = static_cast<std::int64_t>(std::floor(center + half));
+      weight.clear();
+      used_of.clear();
+      double total = 0.0;
+      for (std::int64_t ki = lo; ki <= hi; ++ki) {
+        const double comp = b(i, i) * (static_cast<double>(ki) - t[i]) + partial;
+        const double used2 = used + comp * comp;
+        // The Gaussian heuristic: the subtree's leaves fill an i-ball of
+        // squared radius bound2 - used2 (the same lattice for every child).
+        const double w = used2 > bound2 ? 0.0
+                         : i == 0       ? 1.0
+                                        : std::pow((bound2 - used2) / bound2, 0.5 * i);
+        weight.push_back(w);
+        used_of.push_back(used2);
+        total += w;
+      }
+      if (!(total > 0)) {
+        dead = true;
+        break;
+      }
+      double pick = unif(rng) * total;
+      std::size_t c = 0;
+      for (; c + 1 < weight.size(); ++c) {
+        if (weight[c] > 0 && pick < weight[c]) break;
+        pick -= weight[c];
+      }
+      while (weight[c] == 0) --c;  // rounding ran past the last positive weight
+      inv_prob *= total / weight[c];
+      k[i] = lo + static_cast<std::int64_t>(c);
+      q[i] = static_cast<double>(k[i]) - t[i];
+      used = used_of[c];
+    }
+    if (dead) continue;
+    sum_cand += inv_prob;
+    sum_cand2 += inv_prob * inv_prob;
+    const bool keep =
+        used <= inside2 || DecideWith(problem, k, nullptr, &ws) == ClipDecision::kKeep;
+    if (keep) {
+      sum_kept += inv_prob;
+      sum_kept2 += inv_prob * inv_prob;
+    }
+  }
+  SampledClip out;
+  out.paths = paths;
+  const double m = static_cast<double>(paths);
+  out.kept = sum_kept / m;
+  out.kept_se = std::sqrt(std::max(0.0, sum_kept2 / m - out.kept * out.kept) / m);
+  out.candidates = sum_cand / m;
+  out.candidates_se = std::sqrt(std::max(0.0, sum_cand2 / m - out.candidates * out.candidates) / m);
+  return out;
 }
 
 }  // namespace internal
@@ -889,18 +968,49 @@ Eigen::VectorXd OptimizeOffset(const Setup& s, const Lattice& lattice,
     for (int j = 0; j < n; ++j) t[j] = unif(rng);
     starts.push_back(t);
   }
+  const bool capped = options.max_clips > 0;
+  auto spent = [&]() { return capped && *evaluations >= options.max_clips; };
   Eigen::VectorXd best_t = Eigen::VectorXd::Zero(n);
-  Eval best = Evaluate(s.problem, best_t, options.max_points);
-  *evaluations = 1;
-  for (const Eigen::VectorXd& start : starts) {
-    Eigen::VectorXd t = start;
-    Eval cur = Evaluate(s.problem, t, options.max_points);
-    ++*evaluations;
-    for (double step = 0.25; step >= 1.0 / 256; step /= 2) {
+  *evaluations = 0;
+  Eval best;
+  // Uncapped, every start is searched in turn. Capped, the starts are
+  // evaluated first and searched best first, so that the clips go where they
+  // help most (lattice_cover.h).
+  std::vector<Eval> first(starts.size());
+  std::vector<std::size_t> order(starts.size());
+  for (std::size_t i = 0; i < starts.size(); ++i) order[i] = i;
+  if (capped) {
+    std::size_t evaluated = 0;
+    for (; evaluated < starts.size() && !spent(); ++evaluated) {
+      first[evaluated] = Evaluate(s.problem, starts[evaluated], options.max_points);
+      ++*evaluations;
+      if (Better(first[evaluated], best)) {
+        best = first[evaluated];
+        best_t = starts[evaluated];
+      }
+    }
+    order.resize(evaluated);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return Better(first[a], first[b]); });
+  } else {
+    best = Evaluate(s.problem, best_t, options.max_points);
+    *evaluations = 1;
+  }
+  for (const std::size_t i : order) {
+    if (spent()) break;
+    Eigen::VectorXd t = starts[i];
+    Eval cur;
+    if (capped) {
+      cur = first[i];
+    } else {
+      cur = Evaluate(s.problem, t, options.max_points);
+      ++*evaluations;
+    }
+    for (double step = 0.25; step >= 1.0 / 256 && !spent(); step /= 2) {
       bool improved = true;
-      for (int sweep = 0; improved && sweep < 8; ++sweep) {
+      for (int sweep = 0; improved && sweep < 8 && !spent(); ++sweep) {
         improved = false;
-        for (int dir = 0; dir < 2 * n; ++dir) {
+        for (int dir = 0; dir < 2 * n && !spent(); ++dir) {
           Eigen::VectorXd trial = t;
           trial[dir / 2] += (dir % 2 == 0 ? step : -step);
           const Eval e = Evaluate(s.problem, trial, options.max_points);
@@ -930,6 +1040,10 @@ bool LatticeCoverOptions::IsValid(std::string* why) const {
     os << "max_points = " << max_points << " must be >= 1";
   } else if (optimization_starts < 0) {
     os << "optimization_starts = " << optimization_starts << " must be >= 0";
+  } else if (estimate_paths < 0) {
+    os << "estimate_paths = " << estimate_paths << " must be >= 0";
+  } else if (max_clips < 0) {
+    os << "max_clips = " << max_clips << " must be >= 0";
   } else if (placement != Placement::kCentered && placement != Placement::kOptimized &&
              placement != Placement::kAnchored) {
     os << "placement = " << static_cast<int>(placement) << " is not a Placement";
@@ -1001,7 +1115,9 @@ void Place(Placed* placed, const Ball& ball, const Lattice& lattice,
 std::string PlacementNote(const Placed& placed, const LatticeCoverOptions& options) {
   std::ostringstream m;
   if (options.placement == LatticeCoverOptions::Placement::kOptimized) {
-    m << " (offset search, " << placed.evaluations << " clips, seed " << options.seed << ")";
+    m << " (offset search, " << placed.evaluations << " clips";
+    if (options.max_clips > 0) m << " of at most " << options.max_clips;
+    m << ", seed " << options.seed << ")";
   } else if (options.placement == LatticeCoverOptions::Placement::kAnchored) {
     m << " (a lattice point at the anchor ";
     if (options.anchor.size() == 0) {
@@ -1112,13 +1228,38 @@ LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice&
   Setup& s = placed.setup;
   s.problem.cell = &s.cell;
   LatticeCoverCount result;
+  // Beyond the budget (lattice_cover.h): a sampled estimate of the clip at
+  // the placement's offset (the centred one for kOptimized, whose search
+  // needs exact clips), or the volume formula.
   auto estimate = [&]() {
-    result.count = SaturatingRound(CountEstimate(s, lattice));
     result.exact = false;
     std::ostringstream os;
-    os << "estimate: vol(B(R + t)) / vol(cell) with t = (r_in + eps) / 2 (candidates beyond "
-          "max_points = "
-       << options.max_points << ")";
+    os.precision(3);
+    if (options.estimate_paths == 0) {
+      result.count = SaturatingRound(CountEstimate(s, lattice));
+      result.standard_error = 0.0;
+      os << "estimate: vol(B(R + t)) / vol(cell) with t = (r_in + eps) / 2";
+    } else {
+      ClipProblem problem = s.problem;
+      if (options.placement == LatticeCoverOptions::Placement::kAnchored) {
+        problem.offset = AnchorOffset(s, ball, options.anchor);
+      } else {
+        problem.offset.setZero();
+      }
+      problem.want_slack = false;
+      const internal::SampledClip sc =
+          internal::SampleClip(problem, options.estimate_paths, options.seed);
+      result.count = SaturatingRound(sc.kept);
+      result.standard_error = sc.kept_se;
+      os << "estimate: " << sc.paths
+         << " random descents of the enumeration tree (Knuth 1975), standard error "
+         << sc.kept_se << " (" << (sc.kept > 0 ? 100.0 * sc.kept_se / sc.kept : 0.0)
+         << " %), about " << sc.candidates << " candidates, seed " << options.seed << ", "
+         << (options.placement == LatticeCoverOptions::Placement::kOptimized
+                 ? "centred placement (the offset search needs exact clips)"
+                 : std::string(ToString(options.placement)) + " placement");
+    }
+    os << " (candidates beyond max_points = " << options.max_points << ")";
     result.method = os.str();
     return result;
   };
@@ -1136,6 +1277,67 @@ LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice&
   std::ostringstream os;
   os << "enumeration: " << stats.candidates << " candidates, " << ToString(options.placement)
      << " placement" << internal::SupersetNote(s.cell, stats);
+  result.method = os.str();
+  return result;
+}
+
+MeanLatticeCoverCount EstimateMeanLatticeCoverCount(const Ball& ball, double eps,
+                                                    const Lattice& lattice,
+                                                    std::int64_t samples, std::uint64_t seed) {
+  ValidateInputs(ball, eps, lattice, LatticeCoverOptions{});
+  if (samples < 1) {
+    throw InvalidArgumentError("EstimateMeanLatticeCoverCount: samples = " +
+                               std::to_string(samples) + " must be >= 1");
+  }
+  Setup s = MakeSetup(ball, eps, lattice);
+  s.problem.cell = &s.cell;
+  s.problem.want_slack = false;
+  const int n = lattice.dim();
+  const double r = s.problem.radius;
+  // The clip's own candidate radius, so that no kept point lies outside the
+  // sampled shell.
+  const double outer = (r + s.cell.rho) * (1 + internal::kCandidateWidening);
+  // (outer / r)^n - 1, the shell's volume relative to the ball's.
+  const double shell = std::expm1(n * std::log1p((outer - r) / r));
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> unif(0.0, 1.0);
+  const auto upper = s.cell.basis.triangularView<Eigen::Upper>();
+  std::int64_t kept = 0;
+  Eigen::VectorXd y(n);
+  IntVector k(n);
+  for (std::int64_t i = 0; i < samples; ++i) {
+    double norm = 0.0;
+    do {
+      for (int j = 0; j < n; ++j) y[j] = gauss(rng);
+      norm = y.norm();
+    } while (!(norm > 0));
+    // |y| with density proportional to |y|^(n-1) on (r, outer].
+    const double radius = r * std::pow(1.0 + unif(rng) * shell, 1.0 / n);
+    y *= radius / norm;
+    // The lattice point B (k - t) = y: k = ceil(u), t = k - u in [0, 1).
+    const Eigen::VectorXd u = upper.solve(y);
+    for (int j = 0; j < n; ++j) {
+      k[j] = static_cast<std::int64_t>(std::ceil(u[j]));
+      s.problem.offset[j] = static_cast<double>(k[j]) - u[j];
+    }
+    if (internal::Decide(s.problem, k, nullptr) == internal::ClipDecision::kKeep) ++kept;
+  }
+  const double p = static_cast<double>(kept) / static_cast<double>(samples);
+  const double scale =
+      UnitBallVolume(n) * std::pow(r, n) / std::sqrt(lattice.det());
+  MeanLatticeCoverCount result;
+  result.samples = samples;
+  result.kept = kept;
+  result.mean = scale * (1.0 + shell * p);
+  result.standard_error =
+      scale * shell * std::sqrt(p * (1.0 - p) / static_cast<double>(samples));
+  std::ostringstream os;
+  os.precision(6);
+  os << "estimate: mean over uniform offsets, E N = (V_n / vol(cell)) (R^n + ((R + rho)^n - R^n) "
+        "p), p from "
+     << samples << " points in the shell (" << kept << " kept by the clip), standard error "
+     << result.standard_error << ", seed " << seed << "; some offset has N <= E N";
   result.method = os.str();
   return result;
 }

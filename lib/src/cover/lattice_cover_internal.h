@@ -56,6 +56,10 @@ struct CellDistance {
 };
 CellDistance DistanceToCell(const CellGeometry& cell, const Eigen::VectorXd& z);
 
+// The candidates' widening: |p - c| <= (R + rho)(1 + this). Named here for
+// EstimateMeanLatticeCoverCount, whose shell must contain every candidate.
+inline constexpr double kCandidateWidening = 1e-9;
+
 enum class ClipDecision { kKeep, kDrop };
 
 struct ClipProblem {
@@ -93,6 +97,18 @@ ClipDecision Decide(const ClipProblem& problem, const IntVector& k, ClipStats* s
 // max_candidates have been seen.
 ClipStats Clip(const ClipProblem& problem, std::int64_t max_candidates,
                const std::function<void(const IntVector&)>& keep);
+
+// An unbiased estimate of what Clip(problem, ...) would count, without the
+// enumeration: `paths` random descents of its enumeration tree (Knuth,
+// Math. Comp. 29 (1975) 121-136), each child drawn with probability
+// proportional to the Gaussian-heuristic size of its subtree, the leaf
+// weighted by the inverse of its path's probability. Deterministic for a seed.
+struct SampledClip {
+  double kept = 0.0, kept_se = 0.0;              // estimate of the kept count, standard error
+  double candidates = 0.0, candidates_se = 0.0;  // the same for the candidates
+  std::int64_t paths = 0;
+};
+SampledClip SampleClip(const ClipProblem& problem, std::int64_t paths, std::uint64_t seed);
 
 }  // namespace spherecover::internal
 

@@ -289,6 +289,8 @@ bool CoveringTableOptions::IsValid(std::string* why) const {
     os << "refine_starts = " << refine_starts << " must be >= 1";
   } else if (refine_hops < 0) {
     os << "refine_hops = " << refine_hops << " must be >= 0";
+  } else if (estimate_paths < 0) {
+    os << "estimate_paths = " << estimate_paths << " must be >= 0";
   } else {
     return true;
   }
@@ -384,11 +386,13 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
                         ? w.max_points
                         : std::max<std::int64_t>(1, static_cast<std::int64_t>(w.candidates / 8.0));
     lo.seed = options.seed;
+    lo.estimate_paths = options.estimate_paths;
     const LatticeCoverCount c = CountLatticeCover(ball, eps, l, lo);
     TableCount count = FromLatticeCount(c, Seconds(t));
     if (!c.exact) {
+      // CountLatticeCover's own line up to its budget note, then the table's.
       std::ostringstream os;
-      os << "estimate: vol(B(R + t)) / vol(cell) with t = (r_in + eps) / 2 (CountLatticeCover); "
+      os << c.method.substr(0, c.method.find(" (candidates beyond")) << "; "
          << (enumerate ? "the clip ran out of"
                        : "not enumerated: about " + Num(w.candidates) + " candidates exceed")
          << " the allowance of " << w.max_points
@@ -450,11 +454,16 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
   } else {
     const double per_start = kClipsPerStartPerDim * dim * candidates * unit;
     const double affordable = std::floor(options.work_budget / per_start) - 2.0;
-    if (affordable < 0) {
+    // Short of two whole searches, the budget's clips still compare offsets
+    // (LatticeCoverOptions::max_clips): the centred and deep-hole ones, then
+    // random ones, then pattern searches from the best while clips remain.
+    const double clips = std::floor(options.work_budget / (candidates * unit));
+    if (affordable < 0 && clips < 3) {
       std::ostringstream os;
-      os << "not computed: the offset search (2 fixed starts, about " << kClipsPerStartPerDim * dim
-         << " clips of " << Num(candidates) << " candidates each) needs about "
-         << Num(2 * per_start) << " work, over work_budget = " << Num(options.work_budget);
+      os << "not computed: one clip of about " << Num(candidates) << " candidates needs about "
+         << Num(candidates * unit) << " work, and the budget (work_budget = "
+         << Num(options.work_budget) << ") allows fewer than 3: the centred and deep-hole "
+         << "offsets and the final count";
       row.optimized = NotComputed(os.str());
     } else {
       const auto t = std::chrono::steady_clock::now();
@@ -462,8 +471,14 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
       lo.placement = LatticeCoverOptions::Placement::kOptimized;
       lo.max_points = max_points;
       lo.seed = options.seed;
-      lo.optimization_starts =
-          static_cast<int>(std::min<double>(options.optimization_starts, affordable));
+      lo.estimate_paths = options.estimate_paths;
+      if (affordable >= 0) {
+        lo.optimization_starts =
+            static_cast<int>(std::min<double>(options.optimization_starts, affordable));
+      } else {
+        lo.optimization_starts = options.optimization_starts;
+        lo.max_clips = static_cast<std::int64_t>(clips) - 1;  // the final count is a clip too
+      }
       const LatticeCoverCount c = CountLatticeCover(ball, eps, lattice, lo);
       if (!c.exact) {
         row.optimized = NotComputed(
@@ -472,9 +487,19 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
             std::to_string(max_points));
       } else {
         row.optimized = FromLatticeCount(c, Seconds(t));
-        row.optimized.method += "; offset search with the centred and deep-hole starts and " +
-                                std::to_string(lo.optimization_starts) + " random starts, seed " +
-                                std::to_string(options.seed);
+        if (lo.max_clips == 0) {
+          row.optimized.method += "; offset search with the centred and deep-hole starts and " +
+                                  std::to_string(lo.optimization_starts) +
+                                  " random starts, seed " + std::to_string(options.seed);
+        } else {
+          row.optimized.method +=
+              "; offset search capped at " + std::to_string(lo.max_clips) +
+              " clips by the budget: the centred and deep-hole offsets and up to " +
+              std::to_string(lo.optimization_starts) +
+              " random ones first, then pattern searches from the best, seed " +
+              std::to_string(options.seed) + " (two whole searches need about " +
+              Num(2 * kClipsPerStartPerDim * dim) + " clips)";
+        }
       }
     }
   }
@@ -543,7 +568,8 @@ json OptionsJson(const CoveringTableOptions& o) {
               {"refine_max_count", o.refine_max_count},
               {"refine_starts", o.refine_starts},
               {"refine_hops", o.refine_hops},
-              {"rank_lattices", o.rank_lattices}};
+              {"rank_lattices", o.rank_lattices},
+              {"estimate_paths", o.estimate_paths}};
 }
 
 json RowJson(const CoveringTableRow& r) {
@@ -612,6 +638,11 @@ CoveringTableOptions OptionsFromJson(const json& j, const std::string& field,
   } else {
     o.rank_lattices = false;
   }
+  // Absent from files written before the sampled estimate existed: their
+  // estimates are the volume formula's.
+  o.estimate_paths = j.contains("estimate_paths")
+                         ? Integer(f("estimate_paths"), field + ".estimate_paths", file)
+                         : 0;
   std::string why;
   if (!o.IsValid(&why)) throw DataFileError(file, field, why);
   return o;
@@ -801,6 +832,8 @@ bool SameTableOptions(const CoveringTableOptions& a, const CoveringTableOptions&
     os << "refine_hops " << a.refine_hops << " != " << b.refine_hops;
   } else if (a.rank_lattices != b.rank_lattices) {
     os << "rank_lattices " << std::boolalpha << a.rank_lattices << " != " << b.rank_lattices;
+  } else if (a.estimate_paths != b.estimate_paths) {
+    os << "estimate_paths " << a.estimate_paths << " != " << b.estimate_paths;
   } else {
     return true;
   }

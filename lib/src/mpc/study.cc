@@ -137,7 +137,8 @@ json BudgetOptions(const StudyOptions& o) {
   return json{{"budget_max_points", o.budget_max_points},
               {"budget_tolerance", o.budget_tolerance},
               {"seed", o.table.seed},
-              {"rank_lattices", o.table.rank_lattices}};
+              {"rank_lattices", o.table.rank_lattices},
+              {"estimate_paths", o.table.estimate_paths}};
 }
 
 json TimingOptions(const StudyOptions& o) {
@@ -261,8 +262,8 @@ StudyRow ComputeStudyRow(const StudyPoint& point, const StudyOptions& options) {
                            {"fewest", &row.fewest, &row.fewest_lattice}};
   for (const Source& c : counts) {
     if (!c.count->computed()) continue;
-    // An estimate never displaces an exact count (estimates are 0.45-1.43
-    // times the truth, table.h).
+    // An estimate never displaces an exact count (an exact count is that of a
+    // cover built within the budget; see table.h).
     const bool exact = c.count->kind == TableCount::Kind::kExact;
     const bool have_exact = row.n_centers_kind == TableCount::Kind::kExact;
     const bool better = row.n_centers_kind == TableCount::Kind::kNotComputed ||
@@ -306,6 +307,7 @@ BudgetResult BudgetForLattice(const Lattice& lattice, int dim, std::int64_t budg
   lo.placement = LatticeCoverOptions::Placement::kCentered;
   lo.max_points = options.budget_max_points;
   lo.seed = options.table.seed;
+  lo.estimate_paths = options.table.estimate_paths;
   Ball ball;
   ball.center = Eigen::VectorXd::Zero(dim);
   auto count = [&](double r) {

@@ -74,7 +74,11 @@
 /// searches the offset of the lattice (in coefficient space, over the
 /// fundamental cell [0,1)^n) for the smallest N: the centred and deep-hole
 /// offsets plus random starts (std::mt19937_64 seeded with options.seed),
-/// each followed by a pattern search with halving steps. Rotations are not
+/// each followed by a pattern search with halving steps. With
+/// options.max_clips > 0 the search stops at that many clips: every start is
+/// evaluated first, then the pattern searches run from the best starts down
+/// while clips remain (so a cap too small for one search still compares the
+/// centred and deep-hole offsets). Rotations are not
 /// searched: the ball is invariant under rotations about c, and every rigid
 /// motion is a rotation about c followed by a translation, so the count N
 /// depends on the offset alone (in every dimension). For an ellipsoid the
@@ -130,7 +134,21 @@ struct LatticeCoverOptions {
   /// paper's example in a few milliseconds; each start costs about
   /// 4 n log2(64) clips. Must be >= 0.
   int optimization_starts = 24;
-  /// Seed of the offset search; results are identical for a seed.
+  /// Cap on the clips of the offset search (kOptimized; the file comment says
+  /// what is searched first); 0 means no cap. A cap below the 2 +
+  /// optimization_starts evaluations of the starts evaluates the first
+  /// max_clips of them (centred, deep hole, random) and stops. Must be >= 0.
+  std::int64_t max_clips = 0;
+  /// Random descents of the enumeration tree behind an estimate of
+  /// CountLatticeCover (beyond max_points): the estimate's standard error
+  /// falls as 1/sqrt(estimate_paths); 4000 give 0.5-4 % in dimensions 7 to 24
+  /// and cost one clip decision each (well under a second below 20
+  /// dimensions, about 1-2 s for Leech). 0 selects the volume formula
+  /// vol(B(R + t)) / vol(cell) instead (free, but 0.26-1.43 times the count
+  /// and without an error bar). Must be >= 0.
+  std::int64_t estimate_paths = 4000;
+  /// Seed of the offset search and of the estimate; results are identical
+  /// for a seed.
   std::uint64_t seed = 1;
   /// kAnchored only: a point of the lattice's translate, in the ball's
   /// coordinates x (size n, finite); empty means the origin. Must be empty
@@ -170,16 +188,66 @@ struct LatticeCoverCount {
   bool exact = false;
   /// "enumeration: <candidates> candidates" or "estimate: ..." with the rule.
   std::string method;
+  /// The standard error of an estimate by sampling (0 when exact, and for
+  /// the volume formula, which has none).
+  double standard_error = 0.0;
 };
 
 /// The number of centres of MakeLatticeCover without listing them: exact by
 /// enumeration when the candidates fit options.max_points, otherwise an
-/// estimate vol(B(R + t)) / vol(cell) with t = (r_in + eps) / 2 the mean of
-/// the cell's in- and circumradius (exact = false; for kOptimized the
-/// estimate ignores the placement). Same argument checks as MakeLatticeCover
-/// except the budget.
+/// estimate (exact = false). The estimate is unbiased: options.estimate_paths
+/// random descents of the clip's enumeration tree (D. E. Knuth, "Estimating
+/// the efficiency of backtrack programs", Math. Comp. 29 (1975) 121-136),
+/// each child drawn with probability proportional to the Gaussian-heuristic
+/// size of its subtree and each leaf decided by the clip test itself,
+/// weighted by the inverse of its path's probability; standard_error is the
+/// sample's. Where both are known (n <= 12) it lies within 2.5 standard
+/// errors of the exact count (tests/cover/lattice_cover_test.cc). With
+/// estimate_paths = 0 it is the volume formula vol(B(R + t)) / vol(cell),
+/// t = (r_in + eps) / 2 the mean of the cell's in- and circumradius. For
+/// kOptimized the offset search needs exact clips, so the estimate is of the
+/// centred placement, and the method says so. Same argument checks as
+/// MakeLatticeCover except the budget.
 LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice& lattice,
                                     const LatticeCoverOptions& options = {});
+
+/// The result of EstimateMeanLatticeCoverCount.
+struct MeanLatticeCoverCount {
+  double mean = 0.0;            ///< the estimate of E_s N(s)
+  double standard_error = 0.0;  ///< its standard error (one sigma)
+  std::int64_t samples = 0;     ///< points drawn in the shell
+  std::int64_t kept = 0;        ///< of which the clip test kept
+  /// The estimator, the sample counts, the standard error and the seed.
+  std::string method;
+};
+
+/// The mean, over a uniformly random offset s of the lattice, of the number
+/// N(s) of centres of MakeLatticeCover at that offset (the clip's count, so
+/// conservative above 12 dimensions like the clip), by Monte Carlo.
+///
+/// Why it is worth having: N is integer valued, so some offset has
+/// N(s) <= E_s N(s). The mean is therefore an upper bound on what the offset
+/// search (kOptimized) looks for, and its estimate is available where the
+/// search, or even one clip, is beyond any budget (dimension 24 needs 1e8 to
+/// 1e17 centres).
+///
+/// The estimator. By Fubini, E_s N(s) = vol{y : the clip keeps a lattice
+/// point at y} / vol(cell), in the reduced coordinates of lattice_cover.h
+/// (ball B(0, R), cells y + V). A point at |y| <= R is always kept and one
+/// beyond R + rho never, so E_s N(s) = (V_n / vol(cell)) (R^n + ((R + rho)^n
+/// - R^n) p), with p the probability that the clip test keeps a lattice point
+/// placed uniformly at random in the shell R < |y| <= R + rho. p is
+/// estimated from `samples` such points (each costs one clip decision); the
+/// standard error is that of a binomial proportion. For an exact Voronoi cell
+/// the set is the Minkowski sum B + V, so by Steiner's formula the mean is
+/// sum_k W_k R^k / vol(cell) (for Z^n, sum_k C(n, k) V_k R^k): the tests' oracle.
+///
+/// Deterministic for a seed. Same argument checks as CountLatticeCover (an
+/// ellipsoid is reduced to B(0, R) the same way); throws InvalidArgumentError
+/// unless samples >= 1.
+MeanLatticeCoverCount EstimateMeanLatticeCoverCount(const Ball& ball, double eps,
+                                                    const Lattice& lattice,
+                                                    std::int64_t samples, std::uint64_t seed);
 
 /// The lattices of `catalog` with dimension `dim` whose covering radius is
 /// certified (kComputed, kLiterature or kUpperBound: the ones
@@ -208,7 +276,7 @@ struct LatticeCandidate {
 /// the thinnest lattice, is not at every ratio (docs/covers.md: in 8-D
 /// A8* beats SC8 at R/eps = 1.25 and 3). Where a count is an estimate
 /// (beyond options.max_points) the order rests on it, and the estimate's
-/// error (docs/covers.md, 0.45 to 1.43 times) can exceed the margin;
+/// standard error can exceed the margin;
 /// whatever is chosen, the cover MakeLatticeCover builds from it is
 /// certified by construction. Costs one CountLatticeCover per candidate
 /// (the offset search for each, with kOptimized). Same argument checks as

@@ -72,12 +72,17 @@
 /// about Theta (R/eps + 1)^n candidates (Theta the lattice thickness), each
 /// tested against the cell's facets, and the offset search repeats the clip
 /// some 40 n times per start. Beyond the budget a centred count is the
-/// volume estimate of CountLatticeCover (exact = false, says so) and an
-/// optimised or refined count is not computed (kNotComputed, with the
-/// reason). Above 12 dimensions the clip is conservative (lattice_cover.h):
-/// exact counts there are those of valid but larger covers, and say so.
-/// Where both are known the estimate is 0.45-1.43 times the exact count
-/// (mostly low from n = 7 on): an order of magnitude, not a count.
+/// sampled estimate of CountLatticeCover (exact = false; the method gives
+/// its standard error, 0.3-4 % with the default estimate_paths) and a
+/// refined count is not computed (kNotComputed, with the reason). Where the
+/// centred count is exact but two whole offset searches do not fit, the
+/// search is capped at the clips the budget allows
+/// (LatticeCoverOptions::max_clips: the starts first, then pattern searches
+/// from the best), provided that is at least 3 (the centred and deep-hole
+/// offsets and the final count); below that, or when the centred count is an
+/// estimate, the optimised count is not computed either. Above 12 dimensions the clip is conservative (lattice_cover.h):
+/// exact counts there are those of valid but larger covers, and say so,
+/// and the estimates are of the same conservative clip.
 ///
 /// Determinism: a row depends only on (dim, ratio, options) -- never on
 /// timing or threads -- except the `seconds` fields.
@@ -125,8 +130,8 @@ struct CoveringTableOptions {
   std::int64_t max_points = 2'000'000;
   /// Random starts of the offset search (LatticeCoverOptions). Fewer are
   /// used when the budget allows only fewer: (starts + 2) 40 n C (P + 100)
-  /// must fit work_budget; below zero starts the optimised count is not
-  /// computed. Must be >= 0.
+  /// must fit work_budget; below zero starts the search is capped instead
+  /// (the file comment). Must be >= 0.
   int optimization_starts = 24;
   /// Seed of the offset search and the refinement.
   std::uint64_t seed = 1;
@@ -151,6 +156,12 @@ struct CoveringTableOptions {
   /// of them). A table file written before this option existed has none,
   /// and reads as false, which is what it ran.
   bool rank_lattices = true;
+  /// LatticeCoverOptions::estimate_paths of every count beyond the budget:
+  /// the random descents of the sampled estimate (standard error 0.3-4 %
+  /// with 4000), or 0 for the volume formula. A table file written before
+  /// this option existed has none, and reads as 0, which is what it ran.
+  /// Must be >= 0.
+  std::int64_t estimate_paths = 4000;
   /// False, with *why naming the field, value and rule, if a field is out of
   /// range.
   bool IsValid(std::string* why) const;
@@ -188,8 +199,8 @@ struct CoveringTableRow {
   /// The fewest centres of a centred cover over every certified catalog
   /// lattice of dimension n, each counted like `centered` (same budget
   /// rule). The smallest EXACT count wins; only when no count is exact the
-  /// smallest estimate (estimates are 0.45-1.43 times the truth, so an
-  /// estimate never beats an exact count). Ties go to best_covering(n),
+  /// smallest estimate (an exact count is that of a cover one can build
+  /// within the budget; an estimate, however close, is not). Ties go to best_covering(n),
   /// then the smaller thickness, then the name. Its method lists every
   /// candidate's count. Not computed when options.rank_lattices is false.
   TableCount fewest;
