@@ -38,16 +38,18 @@ find_package(Ceres REQUIRED)
 target_link_libraries(spherecover_lattice PRIVATE Ceres::ceres)
 
 # cover: CGAL (exact 2-D/3-D certificates) stays in private translation units.
+# Boost.Math (header-only, from CGAL's Boost) gives the incomplete beta
+# function of the sampled count estimate (lattice_cover.cc).
 find_package(CGAL REQUIRED)
+find_package(Boost 1.74 REQUIRED)
 spherecover_module(cover)
 target_link_libraries(spherecover_cover PUBLIC spherecover::lattice
-  PRIVATE CGAL::CGAL Ceres::ceres nlohmann_json::nlohmann_json)
+  PRIVATE CGAL::CGAL Ceres::ceres nlohmann_json::nlohmann_json Boost::headers)
 
 # mpc: the controller. Ceres (the OCP) stays in private translation units;
 # the public headers need Eigen only, except the opt-in autodiff.h, which
 # includes the header-only ceres/jet.h for the user's own dynamics.
 # Boost.Odeint (header-only) integrates the true plant in simulation.cc.
-find_package(Boost 1.74 REQUIRED)
 spherecover_module(mpc)
 target_link_libraries(spherecover_mpc PUBLIC spherecover::cover
   PRIVATE Ceres::ceres nlohmann_json::nlohmann_json Threads::Threads Boost::headers)

@@ -231,6 +231,7 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         probe.placement = LatticeCoverOptions::Placement::kCentered;
         const std::int64_t limit = MaxRefineCentres(a->dim);
         probe.max_points = limit;
+        probe.estimate_paths = 200;  // an order of magnitude decides the probe
         const LatticeCoverCount c = CountLatticeCover(ball, a->eps, lattice, probe);
         if (c.count > limit) {
           const bool saturated = c.count == std::numeric_limits<std::int64_t>::max();

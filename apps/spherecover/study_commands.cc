@@ -300,8 +300,9 @@ void PrintReport(const std::vector<json>& rows, const std::vector<json>& budgets
        << (r["horizon_at_cores_seconds"].is_null() ? "-" : Fixed(r["horizon_at_cores_seconds"], 3))
        << std::setw(5) << fits(r, "horizon_at_cores_seconds") << "\n";
   }
-  os << "~ an estimate (volume estimate of CountLatticeCover: high dimensions, or beyond the work "
-        "budget; the row's n_*_method says why); uncov(k) = the tube without covering after k "
+  os << "~ an estimate (CountLatticeCover beyond the work budget: sampled, or the volume formula "
+        "where the options say estimate_paths = 0; the row's n_*_method says which and why); "
+        "uncov(k) = the tube without covering after k "
         "horizons; t_pol = measured OCP time of one policy (median); hor@c = ceil(N/c) t_pol; "
         "fit = hor <= delta.\n\n";
   os << "Budgets: r_B = the largest R*/eps whose centred cover has <= B centres; smallest R* in "

@@ -68,8 +68,9 @@ void PrintTable(const std::vector<CoveringTableRow>& rows, std::ostream& os) {
        << CountText(r.optimized) << std::setw(10) << CountText(r.refined) << std::setw(16)
        << r.lower_bound << std::setw(14) << Fixed(r.cfr_bound, 6) << "\n";
   }
-  os << "~ an estimate (volume of the ball grown by the cell's mean radius over the cell volume); "
-        "- not computed (the file's n_*_method says why).\n"
+  os << "~ an estimate (sampled beyond the budget, its standard error in the file's n_*_method; "
+        "the volume formula in rows with estimate_paths = 0); - not computed (the method says "
+        "why).\n"
         "lower bound = ceil((R/eps)^n), rigorous; CFR = tau_n (R/eps)^n, the paper's (9) "
         "generalised: a heuristic, not a bound for finite R/eps.\n";
 }

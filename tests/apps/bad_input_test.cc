@@ -432,6 +432,7 @@ const Row kTable[] = {
     {"table --out @DIR@/t --budget inf", kUsage, R"(--budget.*inf)"},
     {"table --out @DIR@/t --max-points 0", kUsage, R"(--max-points.*0)"},
     {"table --out @DIR@/t --refine-hops -1", kUsage, R"(--refine-hops.*-1)"},
+    {"table --out @DIR@/t --estimate-paths -1", kUsage, R"(--estimate-paths.*-1)"},
     {"table --out @DIR@/a_file", kUsage, R"(--out.*a_file)"},
     {"table --out @DIR@/t --frobnicate", kUsage, R"(--frobnicate)"},
 };
@@ -444,6 +445,7 @@ const Row kStudy[] = {
     {"study --no-plots --dims 3-2", kUsage, R"(--dims.*3-2)"},
     {"study --no-plots --dims x", kUsage, R"(--dims.*'x')"},
     {"study --no-plots --dims 2 --l-delta 0", kUsage, R"(--l-delta.*0)"},
+    {"study --no-plots --dims 2 --estimate-paths -3", kUsage, R"(--estimate-paths.*-3)"},
     {"study --no-plots --dims 2 --l-delta nan", kUsage, R"(--l-delta.*nan)"},
     {"study --no-plots --dims 2 --l-delta inf", kUsage, R"(--l-delta.*inf)"},
     {"study --no-plots --dims 2 --l-delta 11", kUsage, R"(--l-delta.*11)"},

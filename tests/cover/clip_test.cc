@@ -186,6 +186,8 @@ TEST(ClipTest, CentredCountsFromTheShellsOfLeechAndAnStar) {
 // The sampled descent of the enumeration tree against the enumeration itself,
 // at the centre and at a random offset: both the kept count and the
 // candidates lie within 4 standard errors, and the errors are a few percent.
+// The large ratios have levels of many children, which are drawn from the
+// continuous heuristic (lattice_cover.cc).
 TEST(SampleClipTest, AgreesWithTheEnumerationWithinItsStandardError) {
   struct Case {
     const char* name;
@@ -193,7 +195,9 @@ TEST(SampleClipTest, AgreesWithTheEnumerationWithinItsStandardError) {
   };
   std::mt19937_64 rng(11);
   for (const Case& c : {Case{"A7*", 3.0}, Case{"SC8", 1.5}, Case{"A9*", 2.0}, Case{"Z5", 4.0},
-                        Case{"E7*", 1.5}}) {
+                        Case{"E7*", 1.5},
+                        // Levels of more than 32 children: the continuous draw.
+                        Case{"Z3", 60.0}, Case{"D4", 16.0}, Case{"hexagonal", 300.0}}) {
     const Lattice& l = Get(c.name);
     const CellGeometry cell = internal::MakeCellGeometry(l);
     for (bool centred : {true, false}) {

@@ -391,6 +391,10 @@ TEST(CoveringTableTest, InvalidFilesNameTheField) {
   expect_error(edit([](auto& j) { j["rows"].push_back(j["rows"][0]); }), "rows[1].ratio");
   expect_error(edit([](auto& j) { j["rows"][0]["options"]["rank_lattices"] = 1; }),
                "rows[0].options.rank_lattices");
+  expect_error(edit([](auto& j) { j["rows"][0]["options"]["estimate_paths"] = "many"; }),
+               "rows[0].options.estimate_paths");
+  expect_error(edit([](auto& j) { j["rows"][0]["options"]["estimate_paths"] = -5; }),
+               "rows[0].options");
   expect_error(edit([](auto& j) { j["rows"][0]["fewest_lattice"] = ""; }),
                "rows[0].fewest_lattice");
   expect_error(edit([](auto& j) { j["rows"][0].erase("n_fewest"); }), "rows[0].n_fewest");
@@ -417,6 +421,13 @@ TEST(CoveringTableTest, SameOptionsNamesTheDifference) {
   c.rank_lattices = false;
   EXPECT_FALSE(SameTableOptions(a, c, &why, 3));
   EXPECT_NE(why.find("rank_lattices true != false"), std::string::npos) << why;
+  CoveringTableOptions d;
+  d.estimate_paths = 0;
+  EXPECT_FALSE(SameTableOptions(a, d, &why, 3));
+  EXPECT_NE(why.find("estimate_paths 4000 != 0"), std::string::npos) << why;
+  d.estimate_paths = -1;
+  EXPECT_FALSE(d.IsValid(&why));
+  EXPECT_NE(why.find("estimate_paths = -1"), std::string::npos) << why;
 }
 
 // The fewest centres over the certified lattices of the dimension: in 8-D
@@ -491,9 +502,13 @@ TEST(CoveringTableTest, FilesFromBeforeTheRankingStillRead) {
     j["rows"][0].erase(f);
   }
   j["rows"][0]["options"].erase("rank_lattices");
+  j["rows"][0]["options"].erase("estimate_paths");
   const std::vector<CoveringTableRow> rows = CoveringTableFromJson(j.dump(), "old.json");
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_FALSE(rows[0].options.rank_lattices);
+  // Written before the sampled estimate: the volume formula, estimate_paths 0.
+  EXPECT_EQ(rows[0].options.estimate_paths, 0);
+  EXPECT_EQ(nlohmann::json::parse(good)["rows"][0]["options"]["estimate_paths"], 4000);
   EXPECT_FALSE(rows[0].fewest.computed());
   EXPECT_NE(rows[0].fewest.method.find("before the lattice ranking"), std::string::npos);
   std::string why;

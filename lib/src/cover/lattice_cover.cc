@@ -6,6 +6,7 @@
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <algorithm>
+#include <boost/math/special_functions/beta.hpp>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -36,6 +37,9 @@ constexpr double kNearRounding = 1e-13;
 // Cutting planes per candidate (superset cells only; see CutsProveDrop);
 // a candidate still undecided after this many is kept.
 constexpr int kMaxCuts = 64;
+// SampleClip lists the children of a level and weighs each up to this many;
+// beyond, it draws one from the continuous form of the same weights.
+constexpr std::int64_t kMaxListedChildren = 32;
 
 mpq_class ToMpq(const Rational& r) {
   mpq_class q(mpz_class(static_cast<long>(r.num())), mpz_class(static_cast<long>(r.den())));
@@ -787,6 +791,65 @@ SampledClip SampleClip(const ClipProblem& problem, std::int64_t paths, std::uint
       const double center = t[i] - partial / b(i, i);
       const auto lo = static_cast<std::int64_t>(std::ceil(center - half));
       const auto hi = static_cast<std::int64_t>(std::floor(center + half));
+      if (hi < lo) {
+        dead = true;
+        break;
+      }
+      if (i > 0 && hi - lo + 1 > kMaxListedChildren) {
+        // Many children (a large R / eps): the same heuristic, continuous.
+        // x = center + half (2u - 1) with u ~ Beta(i/2 + 1, i/2 + 1) has
+        // density proportional to (1 - ((x - center) / half)^2)^(i/2); the
+        // child is round(x), drawn with the probability of its unit interval
+        // (the incomplete beta function), and a draw outside lo..hi ends the
+        // path with weight 0. Every child keeps a positive probability, so
+        // the estimate stays unbiased, at O(1) cost per level.
+        const double a = 0.5 * i + 1.0;
+        const double gx = std::gamma_distribution<double>(a)(rng);
+        const double gy = std::gamma_distribution<double>(a)(rng);
+        const double u = gx / (gx + gy);
+        const auto ki = static_cast<std::int64_t>(std::floor(center + half * (2 * u - 1) + 0.5));
+        if (ki < lo || ki > hi) {
+          dead = true;
+          break;
+        }
+        auto to_u = [&](double x) {
+          return std::clamp(0.5 * ((x - center) / half + 1.0), 0.0, 1.0);
+        };
+        const double u0 = to_u(static_cast<double>(ki) - 0.5);
+        const double u1 = to_u(static_cast<double>(ki) + 0.5);
+        // The upper tail from its complement, so that no probability is lost
+        // to cancellation.
+        const double p = u0 >= 0.5 ? boost::math::ibetac(a, a, u0) - boost::math::ibetac(a, a, u1)
+                                   : boost::math::ibeta(a, a, u1) - boost::math::ibeta(a, a, u0);
+        const double comp = b(i, i) * (static_cast<double>(ki) - t[i]) + partial;
+        const double used2 = used + comp * comp;
+        if (!(p > 0) || used2 > bound2) {
+          dead = true;
+          break;
+        }
+        inv_prob /= p;
+        k[i] = ki;
+        q[i] = static_cast<double>(ki) - t[i];
+        used = used2;
+        continue;
+      }
+      if (i == 0 && hi - lo + 1 > kMaxListedChildren) {
+        // Leaves weigh the same: a uniform draw, also at O(1) cost.
+        const std::int64_t count = hi - lo + 1;
+        const std::int64_t ki =
+            lo + std::min<std::int64_t>(count - 1, static_cast<std::int64_t>(unif(rng) * count));
+        const double comp = b(i, i) * (static_cast<double>(ki) - t[i]) + partial;
+        const double used2 = used + comp * comp;
+        if (used2 > bound2) {
+          dead = true;
+          break;
+        }
+        inv_prob *= static_cast<double>(count);
+        k[i] = ki;
+        q[i] = static_cast<double>(ki) - t[i];
+        used = used2;
+        continue;
+      }
       weight.clear();
       used_of.clear();
       double total = 0.0;

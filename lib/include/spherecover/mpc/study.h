@@ -186,7 +186,7 @@ struct BudgetResult {
   double ratio_above = 0.0;             ///< the bracket's upper end
   std::int64_t count_above = 0;         ///< N(ratio_above) > budget
   /// True when both counts are exact enumerations: then r_B is exact to
-  /// budget_tolerance. False when either is a volume estimate.
+  /// budget_tolerance. False when either is an estimate.
   bool exact = false;
   std::string method;    ///< how both counts were obtained
   int evaluations = 0;   ///< counts computed
