@@ -144,8 +144,9 @@ struct LatticeCoverOptions {
   /// falls as 1/sqrt(estimate_paths); 4000 give 0.5-4 % in dimensions 7 to 24
   /// and cost one clip decision each (well under a second below 20
   /// dimensions, about 1-2 s for Leech). 0 selects the volume formula
-  /// vol(B(R + t)) / vol(cell) instead (free, but 0.26-1.43 times the count
-  /// and without an error bar). Must be >= 0.
+  /// vol(B(R + t)) / vol(cell) instead (free, but 0.45-1.43 times the count
+  /// where that is known, as little as 0.14 times the sampled estimate in 22
+  /// dimensions, and without an error bar). Must be >= 0.
   std::int64_t estimate_paths = 4000;
   /// Seed of the offset search and of the estimate; results are identical
   /// for a seed.
