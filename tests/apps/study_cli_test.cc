@@ -64,10 +64,12 @@ std::string FreshDir(const std::string& name) {
   return dir;
 }
 
-// Small: one grid point and one budget per dimension, one timing sample.
+// Small: one grid point and one budget per dimension, one timing sample, and
+// estimates from 100 paths (what these tests check does not depend on their
+// precision, and 4000 cost minutes under the sanitizers).
 const char* kGrid =
     "study --l-delta 0.3 --mu-ratio 0.5 --budgets 10 --timing-samples 1 --work-budget 1e6 "
-    "--no-plots";
+    "--estimate-paths 100 --no-plots";
 
 TEST(StudyCliTest, EveryDimensionHasARowAndTheRunResumes) {
   const std::string dir = FreshDir("study_cli");
@@ -119,7 +121,7 @@ TEST(StudyCliTest, EveryDimensionHasARowAndTheRunResumes) {
   // Other options for stored results: refused unless --force.
   const CliRun other = Spherecover(
       "study --dims 2 --l-delta 0.3 --mu-ratio 0.5 --budgets 10 --timing-samples 1 "
-      "--work-budget 2e6 --no-plots --out " + dir);
+      "--work-budget 2e6 --estimate-paths 100 --no-plots --out " + dir);
   EXPECT_EQ(other.code, 2) << other.err;
   EXPECT_NE(other.err.find("--force"), std::string::npos) << other.err;
   fs::remove_all(dir);
@@ -129,7 +131,7 @@ TEST(StudyCliTest, RowsDoNotDependOnTheThreadCount) {
   const std::string one = FreshDir("study_cli_one"), two = FreshDir("study_cli_two");
   const std::string grid =
       "study --dims 2-4,23 --l-delta 0.1,1 --mu-ratio 2 --budgets 10,100 --timing-samples 1 "
-      "--work-budget 1e6 --no-plots";
+      "--work-budget 1e6 --estimate-paths 100 --no-plots";
   const CliRun a = Spherecover(grid + " --threads 1 --out " + one);
   const CliRun b = Spherecover(grid + " --threads 2 --out " + two);
   ASSERT_EQ(a.code, 0) << a.err;

@@ -57,7 +57,9 @@ compare table-resumed "$work/one/covering_table.json" "$work/resume/covering_tab
 
 # study: counts, bounds and budget searches over a small grid (its policy
 # timings are measurements, so they are left out of the comparison).
-sargs=(study --dims 2,3,5,24 --l-delta 0.1,0.3 --mu-ratio 0.5 --budgets 10,100 --timing-samples 1 --no-plots)
+# 100 estimate paths: the comparison does not need precise estimates, and the
+# default 4000 take minutes in 24-D under the sanitizers.
+sargs=(study --dims 2,3,5,24 --l-delta 0.1,0.3 --mu-ratio 0.5 --budgets 10,100 --timing-samples 1 --estimate-paths 100 --no-plots)
 "$sc" "${sargs[@]}" --out "$work/study-one" > /dev/null 2> "$work/study-one.err"
 "${mpi[@]}" "$scmpi" "${sargs[@]}" --out "$work/study-mpi" > /dev/null 2> "$work/study-mpi.err"
 compare study-file "$work/study-one/study.json" "$work/study-mpi/study.json"
