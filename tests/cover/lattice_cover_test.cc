@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -32,6 +33,18 @@ Ball MakeBall(Eigen::VectorXd c, double r) {
 }
 
 const Lattice& Get(const std::string& name) { return Catalog::Default().Get(name); }
+
+// call() must throw InvalidArgumentError whose message contains every needle.
+void ExpectInvalidArgument(const std::function<void()>& call, const std::vector<std::string>& needles) {
+  try {
+    call();
+    ADD_FAILURE() << "expected InvalidArgumentError";
+  } catch (const InvalidArgumentError& e) {
+    for (const std::string& needle : needles) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  }
+}
 
 // Uniform point of the unit ball (or its sphere when surface).
 Eigen::VectorXd RandomInBall(int n, std::mt19937_64& rng, bool surface) {
@@ -328,13 +341,7 @@ TEST(LatticeCoverTest, CountingExactAndEstimate) {
   EXPECT_FALSE(est.exact);
   EXPECT_NE(est.method.find("estimate"), std::string::npos) << est.method;
   EXPECT_NEAR(static_cast<double>(est.count), static_cast<double>(cover.count()), 0.1 * cover.count());
-  try {
-    MakeLatticeCover(ball, 1.0, hex, small);
-    ADD_FAILURE() << "expected InvalidArgumentError";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find("max_points"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("estimated"), std::string::npos) << e.what();
-  }
+  ExpectInvalidArgument([&] { MakeLatticeCover(ball, 1.0, hex, small); }, {"max_points", "estimated"});
   // A huge cover is estimated without enumeration.
   const Lattice& leech = Get("Leech");
   LatticeCoverOptions few_paths;
@@ -395,12 +402,9 @@ TEST(LatticeCoverTest, EstimateBeyondTheBudgetIsWithinItsStandardError) {
   }
   LatticeCoverOptions bad;
   bad.estimate_paths = -1;
-  try {
-    CountLatticeCover(MakeBall(Eigen::Vector2d(0, 0), 2.0), 1.0, Get("hexagonal"), bad);
-    ADD_FAILURE() << "expected InvalidArgumentError";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find("estimate_paths = -1"), std::string::npos) << e.what();
-  }
+  ExpectInvalidArgument(
+      [&] { CountLatticeCover(MakeBall(Eigen::Vector2d(0, 0), 2.0), 1.0, Get("hexagonal"), bad); },
+      {"estimate_paths = -1"});
 }
 
 // Steiner's formula: the cell of Z^n is the unit cube C, so the offset mean
@@ -470,12 +474,9 @@ TEST(MeanLatticeCoverCountTest, RejectsBadArguments) {
                InvalidArgumentError);
   EXPECT_THROW(EstimateMeanLatticeCoverCount(MakeBall(Eigen::Vector3d(0, 0, 0), 1.0), 1.0, hex, 10, 1),
                InvalidArgumentError);
-  try {
-    EstimateMeanLatticeCoverCount(MakeBall(Eigen::Vector2d(0, 0), 1.0), 1.0, hex, 0, 1);
-    ADD_FAILURE() << "expected InvalidArgumentError";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find("samples = 0"), std::string::npos) << e.what();
-  }
+  ExpectInvalidArgument(
+      [&] { EstimateMeanLatticeCoverCount(MakeBall(Eigen::Vector2d(0, 0), 1.0), 1.0, hex, 0, 1); },
+      {"samples = 0"});
 }
 
 // The lattice coefficients of (x - anchor) / scale, in the reduced
@@ -529,12 +530,9 @@ TEST(LatticeCoverTest, CappedOffsetSearchComparesTheStartsFirst) {
   }
   LatticeCoverOptions bad;
   bad.max_clips = -1;
-  try {
-    CountLatticeCover(MakeBall(Eigen::Vector2d(0, 0), 2.0), 1.0, Get("hexagonal"), bad);
-    ADD_FAILURE() << "expected InvalidArgumentError";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find("max_clips = -1"), std::string::npos) << e.what();
-  }
+  ExpectInvalidArgument(
+      [&] { CountLatticeCover(MakeBall(Eigen::Vector2d(0, 0), 2.0), 1.0, Get("hexagonal"), bad); },
+      {"max_clips = -1"});
 }
 
 TEST(LatticeCoverTest, AnchoredPlacementUsesOneFixedLattice) {

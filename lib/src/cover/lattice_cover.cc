@@ -777,12 +777,23 @@ SampledClip SampleClip(const ClipProblem& problem, std::int64_t paths, std::uint
   IntVector k(n);
   Eigen::VectorXd q(n);
   std::vector<double> weight;
-  std::vector<double> used_of;
   double sum_kept = 0, sum_kept2 = 0, sum_cand = 0, sum_cand2 = 0;
   for (std::int64_t path = 0; path < paths; ++path) {
     double used = 0.0;
     double inv_prob = 1.0;
     bool dead = false;
+    // Takes child ki of level i, drawn with probability 1 / inverse; false
+    // (the path is dead) if it lies outside the candidates' ball.
+    auto step = [&](int i, std::int64_t ki, double partial, double inverse) {
+      const double comp = b(i, i) * (static_cast<double>(ki) - t[i]) + partial;
+      const double used2 = used + comp * comp;
+      if (used2 > bound2) return false;
+      inv_prob *= inverse;
+      k[i] = ki;
+      q[i] = static_cast<double>(ki) - t[i];
+      used = used2;
+      return true;
+    };
     for (int i = n - 1; i >= 0 && !dead; --i) {
       double partial = 0.0;
       for (int j = i + 1; j < n; ++j) partial += b(i, j) * q[j];
@@ -821,16 +832,10 @@ SampledClip SampleClip(const ClipProblem& problem, std::int64_t paths, std::uint
         // to cancellation.
         const double p = u0 >= 0.5 ? boost::math::ibetac(a, a, u0) - boost::math::ibetac(a, a, u1)
                                    : boost::math::ibeta(a, a, u1) - boost::math::ibeta(a, a, u0);
-        const double comp = b(i, i) * (static_cast<double>(ki) - t[i]) + partial;
-        const double used2 = used + comp * comp;
-        if (!(p > 0) || used2 > bound2) {
+        if (!(p > 0) || !step(i, ki, partial, 1.0 / p)) {
           dead = true;
           break;
         }
-        inv_prob /= p;
-        k[i] = ki;
-        q[i] = static_cast<double>(ki) - t[i];
-        used = used2;
         continue;
       }
       if (i == 0 && hi - lo + 1 > kMaxListedChildren) {
@@ -838,20 +843,13 @@ SampledClip SampleClip(const ClipProblem& problem, std::int64_t paths, std::uint
         const std::int64_t count = hi - lo + 1;
         const std::int64_t ki =
             lo + std::min<std::int64_t>(count - 1, static_cast<std::int64_t>(unif(rng) * count));
-        const double comp = b(i, i) * (static_cast<double>(ki) - t[i]) + partial;
-        const double used2 = used + comp * comp;
-        if (used2 > bound2) {
+        if (!step(i, ki, partial, static_cast<double>(count))) {
           dead = true;
           break;
         }
-        inv_prob *= static_cast<double>(count);
-        k[i] = ki;
-        q[i] = static_cast<double>(ki) - t[i];
-        used = used2;
         continue;
       }
       weight.clear();
-      used_of.clear();
       double total = 0.0;
       for (std::int64_t ki = lo; ki <= hi; ++ki) {
         const double comp = b(i, i) * (static_cast<double>(ki) - t[i]) + partial;
@@ -862,7 +860,6 @@ SampledClip SampleClip(const ClipProblem& problem, std::int64_t paths, std::uint
                          : i == 0       ? 1.0
                                         : std::pow((bound2 - used2) / bound2, 0.5 * i);
         weight.push_back(w);
-        used_of.push_back(used2);
         total += w;
       }
       if (!(total > 0)) {
@@ -876,10 +873,7 @@ SampledClip SampleClip(const ClipProblem& problem, std::int64_t paths, std::uint
         pick -= weight[c];
       }
       while (weight[c] == 0) --c;  // rounding ran past the last positive weight
-      inv_prob *= total / weight[c];
-      k[i] = lo + static_cast<std::int64_t>(c);
-      q[i] = static_cast<double>(k[i]) - t[i];
-      used = used_of[c];
+      step(i, lo + static_cast<std::int64_t>(c), partial, total / weight[c]);  // weight > 0: inside
     }
     if (dead) continue;
     sum_cand += inv_prob;

@@ -202,8 +202,8 @@ struct LatticeCoverCount {
 /// each child drawn with probability proportional to the Gaussian-heuristic
 /// size of its subtree and each leaf decided by the clip test itself,
 /// weighted by the inverse of its path's probability; standard_error is the
-/// sample's. Where both are known (n <= 12) it lies within 2.5 standard
-/// errors of the exact count (tests/cover/lattice_cover_test.cc). With
+/// sample's. Where both are known the tests require it within 4 standard
+/// errors of the exact count (tests/cover/clip_test.cc, lattice_cover_test.cc). With
 /// estimate_paths = 0 it is the volume formula vol(B(R + t)) / vol(cell),
 /// t = (r_in + eps) / 2 the mean of the cell's in- and circumradius. For
 /// kOptimized the offset search needs exact clips, so the estimate is of the
