@@ -122,8 +122,10 @@ struct CoveringTableOptions {
   /// C (P + 100) (the 100 is the enumeration and the quick accept of a
   /// candidate, measured against the facet tests). One unit takes about
   /// 0.05-0.3 microseconds on the project's machine, so the default allows a
-  /// few minutes per count at most; with it the full table (n = 1..24, six
-  /// ratios) took 15.5 min of CPU time (data/tables/README.md). Must be > 0.
+  /// few minutes per count at most. With it the full table (n = 1..24, six
+  /// ratios) took 17.9 min of CPU time, and the capped offset searches of
+  /// n = 6..14 then 31.6 min more (session 12, data/tables/README.md).
+  /// Must be > 0.
   double work_budget = 1e9;
   /// Hard cap on the candidates of one clip (memory: every candidate of a
   /// centred count is visited once, but none is stored). Must be >= 1.
