@@ -266,13 +266,24 @@ std::string FreshDir(const std::string& name) {
   return dir;
 }
 
+// Under the sanitizers the two Monte Carlo tests below take fewer runs: the
+// runs differ only in their seeds, so memory and UB errors show in the first
+// few, and 50 and 200 runs took 129 s and 177 s under ASan
+// (tests/CMakeLists.txt). The Release suite runs them all.
+#ifdef SPHERECOVER_INSTRUMENTED
+constexpr int kUnicycleRuns = 10, kDoubleIntegratorRuns = 20;
+#else
+constexpr int kUnicycleRuns = 50, kDoubleIntegratorRuns = 200;  // the latter: the default
+#endif
+
 TEST(ExamplesCli, UnicycleMonteCarloSectionIvAndFiles) {
   SKIP_WITHOUT_EXAMPLES();
   const std::string dir = FreshDir("unicycle");
-  const Result r = RunExample(kUnicycle, "--json --runs 50 --out " + dir);
+  const Result r =
+      RunExample(kUnicycle, "--json --runs " + std::to_string(kUnicycleRuns) + " --out " + dir);
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  ExpectDefaultsHold(j, 3, "A3*", 50);
+  ExpectDefaultsHold(j, 3, "A3*", kUnicycleRuns);
   // L = v_max exactly (|df/dx|_2 = |v|).
   EXPECT_EQ(j["L"].get<double>(), j["v_max"].get<double>());
   EXPECT_EQ(j["position_dim"], 2);
@@ -327,10 +338,15 @@ TEST(ExamplesCli, UnicycleDefaultIs200Runs) {
 TEST(ExamplesCli, DoubleIntegratorMonteCarloSectionIvAndFiles) {
   SKIP_WITHOUT_EXAMPLES();
   const std::string dir = FreshDir("double_integrator");
-  const Result r = RunExample(kDoubleIntegrator, "--json --out " + dir);
+#ifdef SPHERECOVER_INSTRUMENTED
+  const std::string runs = " --runs " + std::to_string(kDoubleIntegratorRuns);
+#else
+  const std::string runs;  // the default, 200
+#endif
+  const Result r = RunExample(kDoubleIntegrator, "--json" + runs + " --out " + dir);
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  ExpectDefaultsHold(j, 6, "best", 200);
+  ExpectDefaultsHold(j, 6, "best", kDoubleIntegratorRuns);
   EXPECT_EQ(j["position_dim"], 3);
   // The saturated PD closed loop: L = sigma_max([0 1; -k1 -k2]), here from
   // the closed form sigma^2 = (s + sqrt(s^2 - 4 k1^2)) / 2, s = 1 + k1^2 +

@@ -187,7 +187,13 @@ TEST_P(RefineDiskTan, ReachesTansRecord) {
   ExpectMatchesTan(*t, s);
 }
 
+#ifdef SPHERECOVER_INSTRUMENTED
+// Under the sanitizers N = 18 alone: 22 and 25 took 185 s and 259 s under
+// ASan, and run the same code (tests/CMakeLists.txt).
+INSTANTIATE_TEST_SUITE_P(Hard, RefineDiskTan, ::testing::Values(18));
+#else
 INSTANTIATE_TEST_SUITE_P(Hard, RefineDiskTan, ::testing::Values(18, 22, 25));
+#endif
 
 // The hops, not luck of the starts: from the same 20 starts (seed 1), N = 18
 // stays 0.34 % above Tan's record without them and reaches it with them.

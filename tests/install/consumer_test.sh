@@ -55,7 +55,15 @@ print(f"python: spherecover {sc.__version__} from {where}; data {data}; "
       f"{sc.best_covering(4).name} covers B(2) in 4-D with {cover.count} balls of radius 1")
 PY
   ) || { echo "python: the installed package failed"; exit 1; }
-  (cd "$src/tests/python" && env -u SPHERECOVER_DATA_DIR PYTHONPATH="$site" PYTHONDONTWRITEBYTECODE=1 \
-     "$python" -m unittest discover -q -s . -p "test_*.py") || { echo "python: tests/python failed against the installed package"; exit 1; }
+  if [ -n "$flags" ]; then
+    # A sanitizer build: the python_* tests already run tests/python on the
+    # same instrumented extension (from the build tree); again from the
+    # prefix it took some 100 s under ASan for no new code. The Release
+    # suite runs it against the installed package.
+    echo "python: tests/python against the installed package: not rerun in a sanitizer build"
+  else
+    (cd "$src/tests/python" && env -u SPHERECOVER_DATA_DIR PYTHONPATH="$site" PYTHONDONTWRITEBYTECODE=1 \
+       "$python" -m unittest discover -q -s . -p "test_*.py") || { echo "python: tests/python failed against the installed package"; exit 1; }
+  fi
 fi
 echo "consumer_test: ok"
