@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <set>
 #include <string>
@@ -224,7 +225,7 @@ TEST(SampleClipTest, AgreesWithTheEnumerationWithinItsStandardError) {
 // are the coefficients of its theta series (SPLAG ch. 4 sec. 11; OEIS
 // A008408): 1, 196560, 16773120, 398034000, 4629381120, 34417656000 of
 // norms 0, 4, ..., 12 (minimal norm 4, rho^2 = 2). At R/eps = 1.5,
-// (R + rho)^2 = 12.5: 39,461,040,801 candidates.
+// (R + rho)^2 = 12.5: 39,462,040,801 candidates.
 TEST(SampleClipTest, LeechCandidatesMatchTheThetaSeries) {
   const Lattice& l = Get("Leech");
   ASSERT_DOUBLE_EQ(l.covering_radius()->squared, 2.0);
@@ -237,6 +238,31 @@ TEST(SampleClipTest, LeechCandidatesMatchTheThetaSeries) {
   // Every kept cell is a candidate's.
   EXPECT_LE(s.kept, s.candidates);
   EXPECT_GT(s.kept, 0.5 * theta);
+}
+
+// The kept cells themselves, where the theta series gives their number
+// exactly: scaled so that rho = eps = sqrt 2, the cell of a vector v of norm
+// 8 contains v/2 (|v/2|^2 = 2, and no lattice point is nearer: |w|^2 >= v.w
+// for w != 0, since |v - w|^2 >= 4), which is at distance eps from the
+// centre, so it meets every ball of radius R > eps; the cell of a vector of
+// norm >= 10 stays at least sqrt 10 - sqrt 2 = (sqrt 5 - 1) eps away. For
+// 1 < R/eps < sqrt 5 - 1 = 1.236 the centred cover therefore has exactly
+// 1 + 196560 + 16773120 + 398034000 = 415,003,681 cells, and an estimate of
+// the clip's count must find them (a conservative clip could only add to
+// them, an exact one cannot).
+TEST(SampleClipTest, LeechKeptCellsMatchTheThetaSeriesBelowSqrt5Minus1) {
+  const Lattice& l = Get("Leech");
+  const CellGeometry cell = internal::MakeCellGeometry(l);
+  const double exact = 1.0 + 196560.0 + 16773120.0 + 398034000.0;
+  for (double ratio : {1.05, 1.2}) {
+    const ClipProblem p = Problem(cell, ratio, Eigen::VectorXd::Zero(24));
+    const internal::SampledClip s = internal::SampleClip(p, 1000, 2);
+    std::printf("R/eps = %.2f: %.6g +- %.3g (%.2f standard errors from %.0f)\n", ratio, s.kept,
+                s.kept_se, (s.kept - exact) / s.kept_se, exact);
+    EXPECT_LT(s.kept_se, 0.04 * exact) << ratio;
+    EXPECT_LE(std::abs(s.kept - exact), 4 * s.kept_se)
+        << "R/eps = " << ratio << ": " << s.kept << " +- " << s.kept_se << " vs " << exact;
+  }
 }
 
 }  // namespace
