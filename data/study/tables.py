@@ -4,8 +4,8 @@
 Usage: tables.py DIR/study.json [a:m,a:m,...]
 The optional list restricts the grid columns to those (L delta, mu/(L eps))
 points (docs/study.md shows four of them; the CSV files have all).
-Prints: the counts N per (n, R*/eps) with the CFR excess, the budget table
-(r_B and the smallest R*/(mu/L) per L delta), and the measured timings with
+Prints: the counts N per (n, R*/eps) with the CFR excess, the budget tables
+(r_B and the smallest R*/(mu/L) per L delta, and one line per n at a = 0.1), and the measured timings with
 the horizon fits. Computes nothing that is not in the file, except the
 "fits" comparisons horizon_seconds <= delta_seconds.
 """
@@ -87,6 +87,30 @@ def main(path, only=None):
                  ("" if b["exact"] else "~") + "%.4g" % b["max_ratio"],
                  count(b["count_at_max_ratio"], b["exact"])]
             c += [num(p["min_steady_bound_over_mu_L"]) for p in b["by_l_delta"]]
+            print("| " + " | ".join(c) + " |")
+
+        # The same, one line per n, at a = 0.1 (docs/study.md's table); the
+        # lattice in parentheses when it is not best_covering(n).
+        a = 0.1 if 0.1 in ls else ls[0]
+        bs = sorted({b["budget"] for b in budgets})
+        print("\n### Budgets at a = L delta = %g: r_B and the smallest R*/(mu/L) (floor e^a - 1 = %.3g)\n"
+              % (a, __import__("math").expm1(a)))
+        h = ["n", "lattice"] + ["B = %d: r_B, R*/(mu/L)" % b for b in bs]
+        print("| " + " | ".join(h) + " |")
+        print("|" + "---|" * len(h))
+        bb = {(b["dim"], b["budget"]): b for b in budgets}
+        for n in dims:
+            best = by[(n,) + points[0]]["lattice"]
+            c = [str(n), best]
+            for B in bs:
+                b = bb.get((n, B))
+                if b is None:
+                    c.append("-")
+                    continue
+                at = next(p for p in b["by_l_delta"] if p["l_delta"] == a)
+                c.append("%s%.4g, %s%s" % ("" if b["exact"] else "~", b["max_ratio"],
+                                           num(at["min_steady_bound_over_mu_L"], 3),
+                                           "" if b["lattice"] == best else " (%s)" % b["lattice"]))
             print("| " + " | ".join(c) + " |")
 
     tim = meta["timings"]

@@ -198,6 +198,32 @@ TEST(StudyTest, BudgetSearchBracketsTheLargestAdmissibleRatio) {
   EXPECT_LE(std::pow(high.max_ratio, 20), 1000.0);
 }
 
+// The screening estimate (budget_screen_paths) only saves time: with it the
+// bisection takes the same steps and ends in the same bracket, with the same
+// full estimates at its ends, as with every count at full precision.
+TEST(StudyTest, ScreeningDecidesOnlyClearStepsAndKeepsTheBracket) {
+  StudyOptions o = Small();
+  o.budget_max_points = 300;  // estimates from a few hundred candidates on
+  o.table.rank_lattices = false;
+  for (const auto& [n, B] : {std::pair<int, std::int64_t>{7, 1000}, {9, 100000}}) {
+    StudyOptions plain = o;
+    plain.budget_screen_paths = 0;
+    const BudgetResult a = LargestRatioWithinBudget(n, B, o);
+    const BudgetResult b = LargestRatioWithinBudget(n, B, plain);
+    ASSERT_FALSE(a.exact) << a.BriefReport();
+    EXPECT_EQ(a.max_ratio, b.max_ratio) << a.BriefReport() << " vs " << b.BriefReport();
+    EXPECT_EQ(a.ratio_above, b.ratio_above);
+    EXPECT_EQ(a.count_at_max_ratio, b.count_at_max_ratio);
+    EXPECT_EQ(a.count_above, b.count_above);
+    EXPECT_LE(a.count_at_max_ratio, B);
+    EXPECT_GT(a.count_above, B);
+    EXPECT_NE(a.method.find("decided by a 200-descent screening estimate"), std::string::npos)
+        << a.method;
+    EXPECT_EQ(b.method.find("screening"), std::string::npos) << b.method;
+    EXPECT_EQ(a.method.find("disagree"), std::string::npos) << a.method;
+  }
+}
+
 TEST(StudyTest, TimedBoundIsTheSteadyBoundAtTheShortestHorizon) {
   // t = 1 ms, B = 100 on 10 cores: delta >= 10 ms, a = L delta.
   double a = 0.0;
@@ -265,6 +291,10 @@ TEST(StudyTest, ArgumentsAreValidatedNamingTheField) {
   std::string why;
   EXPECT_FALSE(bad.IsValid(&why));
   EXPECT_NE(why.find("budget_tolerance = 0.5"), std::string::npos);
+  bad = StudyOptions{};
+  bad.budget_screen_paths = -1;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("budget_screen_paths = -1"), std::string::npos);
   EXPECT_THROW(MakeStudySystem(0), InvalidArgumentError);
 }
 

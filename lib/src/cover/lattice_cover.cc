@@ -9,8 +9,12 @@
 #include <boost/math/special_functions/beta.hpp>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <random>
 #include <sstream>
+#include <string>
 
 #include "core/mpq_matrix_internal.h"
 #include "cover/lattice_cover_internal.h"
@@ -28,6 +32,7 @@ constexpr double kDropMargin = 1e-11;   // drop only if lower bound > R (1 + thi
 constexpr double kTieBand = 1e-9;       // exact check if the estimate is within this of R
 constexpr int kMaxExactCellDim = 12;    // VoronoiRelevantVectors' limit
 constexpr std::int64_t kMaxShortPairs = 4096;
+constexpr std::size_t kMaxCachedCells = 64;  // CachedCellGeometry's entries (a few MB each at most)
 // The near-point bound (see DecideWith): at most this many lattice points
 // near the ball centre (FindNearPoints), and the rounding allowance of its
 // test, relative to |c - p|^2 + |c - q|^2 (many times the error of the
@@ -334,6 +339,43 @@ CellGeometry MakeCellGeometry(const Lattice& lattice, int max_exact_dim) {
   return cell;
 }
 
+std::shared_ptr<const CellGeometry> CachedCellGeometry(const Lattice& lattice) {
+  // The key is what MakeCellGeometry reads: the name (it picks the
+  // decoder), the basis, the covering radius, the minimal norm and whether
+  // the exact data exist, so a user's lattice that reuses a name with other
+  // data gets its own entry. Exact values enter as their doubles' bytes and
+  // the exact Gram matrix's and radius's mpq strings.
+  std::string key = lattice.name() + '\0' + std::to_string(lattice.dim()) + '\0';
+  auto bytes = [&key](const double* d, std::size_t count) {
+    key.append(reinterpret_cast<const char*>(d), count * sizeof(double));
+  };
+  bytes(lattice.basis().data(), static_cast<std::size_t>(lattice.basis().size()));
+  const auto& cr = *lattice.covering_radius();
+  bytes(&cr.squared, 1);
+  if (lattice.min_norm()) bytes(&*lattice.min_norm(), 1);
+  key += lattice.min_norm() ? 'm' : '-';
+  if (cr.squared_exact) key += ToMpq(*cr.squared_exact).get_str();
+  if (const auto& g = lattice.exact_gram()) {
+    for (Eigen::Index i = 0; i < g->rows(); ++i) {
+      for (Eigen::Index j = 0; j < g->cols(); ++j) key += ToMpq((*g)(i, j)).get_str() + ',';
+    }
+  }
+  static std::mutex mutex;
+  static std::map<std::string, std::shared_ptr<const CellGeometry>> cache;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto it = cache.find(key);
+    if (it != cache.end()) return it->second;
+  }
+  // Computed outside the lock: two threads may build the same cell, and the
+  // first one stored is kept (both are the same).
+  auto cell = std::make_shared<const CellGeometry>(MakeCellGeometry(lattice));
+  std::lock_guard<std::mutex> lock(mutex);
+  // A bound on the memory: a cell holds at most 2 x 8191 rows (A12*'s
+  // relevant vectors; superset cells keep kMaxShortPairs pairs), some 2 MB.
+  if (cache.size() >= kMaxCachedCells) cache.clear();
+  return cache.emplace(key, std::move(cell)).first->second;
+}
 
 CellDistance DistanceToCell(const CellGeometry& cell, const Eigen::VectorXd& z) {
   CellDistance out;
@@ -943,7 +985,10 @@ void ValidateInputs(const Ball& ball, double eps, const Lattice& lattice,
 
 // The reduced problem in y = L'(x - c) coordinates, at the lattice's scale.
 struct Setup {
-  CellGeometry cell;
+  // Shared with the cache (CachedCellGeometry): the Voronoi-relevant vectors
+  // of a 12-D lattice take up to a second to find, and the budget search and
+  // the table's ranking count the same lattices dozens of times.
+  std::shared_ptr<const CellGeometry> cell;
   double scale = 0.0;  // eps / rho: y = scale * B (k - t)
   ClipProblem problem;
   Eigen::MatrixXd back;  // x = c + back * y (identity or L'^{-1})
@@ -951,13 +996,13 @@ struct Setup {
 
 Setup MakeSetup(const Ball& ball, double eps, const Lattice& lattice) {
   Setup s;
-  s.cell = internal::MakeCellGeometry(lattice);
-  s.scale = eps / s.cell.rho;
-  s.problem.cell = &s.cell;
-  s.problem.radius = ball.radius / eps * s.cell.rho;
-  if (s.cell.has_exact) {
+  s.cell = internal::CachedCellGeometry(lattice);
+  s.scale = eps / s.cell->rho;
+  s.problem.cell = s.cell.get();
+  s.problem.radius = ball.radius / eps * s.cell->rho;
+  if (s.cell->has_exact) {
     const mpq_class ratio = mpq_class(ball.radius) / mpq_class(eps);
-    s.problem.radius_squared_exact = ratio * ratio * s.cell.rho_squared;
+    s.problem.radius_squared_exact = ratio * ratio * s.cell->rho_squared;
     s.problem.radius_exact = true;
   }
   s.problem.offset = Eigen::VectorXd::Zero(lattice.dim());
@@ -978,7 +1023,7 @@ double CandidateEstimate(const Setup& s, const Lattice& lattice, double t) {
 }
 
 double CountEstimate(const Setup& s, const Lattice& lattice) {
-  return CandidateEstimate(s, lattice, (s.cell.r_in + s.cell.rho) / 2);
+  return CandidateEstimate(s, lattice, (s.cell->r_in + s.cell->rho) / 2);
 }
 
 // Rounds a count to int64, saturating (an estimate may exceed 2^63).
@@ -1140,14 +1185,14 @@ struct Placed {
 Eigen::VectorXd AnchorOffset(const Setup& s, const Ball& ball, const Eigen::VectorXd& anchor) {
   const Eigen::VectorXd a = anchor.size() == 0 ? Eigen::VectorXd::Zero(ball.dim()) : anchor;
   const Eigen::VectorXd ya = s.back.partialPivLu().solve(a - ball.center);
-  Eigen::VectorXd t = -s.cell.basis.partialPivLu().solve(ya) / s.scale;
+  Eigen::VectorXd t = -s.cell->basis.partialPivLu().solve(ya) / s.scale;
   // Beyond 2^32 cells, the fractional part keeps fewer than 20 bits: the
   // centres would drift from the anchor's lattice by 1e-6 of a cell or more.
   constexpr double kMaxCells = 4294967296.0;
   for (Eigen::Index i = 0; i < t.size(); ++i) {
     if (!(std::abs(t[i]) <= kMaxCells)) {
       std::ostringstream os;
-      os << "lattice cover: options.anchor is too far from the ball's centre at eps = " << Num(s.scale * s.cell.rho)
+      os << "lattice cover: options.anchor is too far from the ball's centre at eps = " << Num(s.scale * s.cell->rho)
          << ": its lattice coordinate " << i << " is " << Num(-t[i])
          << " cells away (at most 2^32, beyond which the offset loses its precision)";
       throw InvalidArgumentError(os.str());
@@ -1208,8 +1253,8 @@ BallCover MakeLatticeCover(const Ball& ball, double eps, const Lattice& lattice,
   ValidateInputs(ball, eps, lattice, options);
   Placed placed{MakeSetup(ball, eps, lattice), 0};
   Setup& s = placed.setup;
-  s.problem.cell = &s.cell;
-  const double candidates = CandidateEstimate(s, lattice, s.cell.rho);
+  s.problem.cell = s.cell.get();
+  const double candidates = CandidateEstimate(s, lattice, s.cell->rho);
   auto over = [&]() {
     std::ostringstream os;
     os << "lattice cover: about " << CountEstimate(s, lattice)
@@ -1220,7 +1265,7 @@ BallCover MakeLatticeCover(const Ball& ball, double eps, const Lattice& lattice,
   };
   if (candidates > 4.0 * static_cast<double>(options.max_points)) throw over();
   Place(&placed, ball, lattice, options);
-  s.problem.cell = &s.cell;
+  s.problem.cell = s.cell.get();
   std::vector<IntVector> kept;
   s.problem.want_slack = false;  // the placement is fixed: no tie-break needed
   const ClipStats stats =
@@ -1238,7 +1283,7 @@ BallCover MakeLatticeCover(const Ball& ball, double eps, const Lattice& lattice,
   cover.centers.resize(n, static_cast<Eigen::Index>(kept.size()));
   std::vector<Eigen::VectorXd> ys;
   for (std::size_t i = 0; i < kept.size(); ++i) {
-    const Eigen::VectorXd y = s.scale * (s.cell.basis * (kept[i].cast<double>() - s.problem.offset));
+    const Eigen::VectorXd y = s.scale * (s.cell->basis * (kept[i].cast<double>() - s.problem.offset));
     ys.push_back(y);
     cover.centers.col(static_cast<Eigen::Index>(i)) = ball.center + s.back * y;
   }
@@ -1270,8 +1315,8 @@ BallCover MakeLatticeCover(const Ball& ball, double eps, const Lattice& lattice,
     << Num(eps) << ", " << ToString(options.placement) << " placement";
   m << PlacementNote(placed, options);
   m << (ball.euclidean() ? "" : ", ellipsoid via y = L'(x - c), P = L L'") << "; "
-    << ClipRule(s.cell) << "; " << stats.candidates << " candidates, " << kept.size()
-    << " kept" << internal::SupersetNote(s.cell, stats) << "; witness "
+    << ClipRule(*s.cell) << "; " << stats.candidates << " candidates, " << kept.size()
+    << " kept" << internal::SupersetNote(*s.cell, stats) << "; witness "
     << (found ? "a deep hole in the ball" : "the centre");
   cert.method = m.str();
   cert.seed = options.seed;
@@ -1283,7 +1328,7 @@ LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice&
   ValidateInputs(ball, eps, lattice, options);
   Placed placed{MakeSetup(ball, eps, lattice), 0};
   Setup& s = placed.setup;
-  s.problem.cell = &s.cell;
+  s.problem.cell = s.cell.get();
   LatticeCoverCount result;
   // Beyond the budget (lattice_cover.h): a sampled estimate of the clip at
   // the placement's offset (the centred one for kOptimized, whose search
@@ -1320,10 +1365,10 @@ LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice&
     result.method = os.str();
     return result;
   };
-  const double candidates = CandidateEstimate(s, lattice, s.cell.rho);
+  const double candidates = CandidateEstimate(s, lattice, s.cell->rho);
   if (candidates > 4.0 * static_cast<double>(options.max_points)) return estimate();
   Place(&placed, ball, lattice, options);
-  s.problem.cell = &s.cell;
+  s.problem.cell = s.cell.get();
   std::int64_t count = 0;
   s.problem.want_slack = false;  // the placement is fixed: no tie-break needed
   const ClipStats stats = internal::Clip(s.problem, options.max_points,
@@ -1333,7 +1378,7 @@ LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice&
   result.exact = true;
   std::ostringstream os;
   os << "enumeration: " << stats.candidates << " candidates, " << ToString(options.placement)
-     << " placement" << internal::SupersetNote(s.cell, stats);
+     << " placement" << internal::SupersetNote(*s.cell, stats);
   result.method = os.str();
   return result;
 }
@@ -1347,19 +1392,19 @@ MeanLatticeCoverCount EstimateMeanLatticeCoverCount(const Ball& ball, double eps
                                std::to_string(samples) + " must be >= 1");
   }
   Setup s = MakeSetup(ball, eps, lattice);
-  s.problem.cell = &s.cell;
+  s.problem.cell = s.cell.get();
   s.problem.want_slack = false;
   const int n = lattice.dim();
   const double r = s.problem.radius;
   // The clip's own candidate radius, so that no kept point lies outside the
   // sampled shell.
-  const double outer = (r + s.cell.rho) * (1 + internal::kCandidateWidening);
+  const double outer = (r + s.cell->rho) * (1 + internal::kCandidateWidening);
   // (outer / r)^n - 1, the shell's volume relative to the ball's.
   const double shell = std::expm1(n * std::log1p((outer - r) / r));
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> unif(0.0, 1.0);
-  const auto upper = s.cell.basis.triangularView<Eigen::Upper>();
+  const auto upper = s.cell->basis.triangularView<Eigen::Upper>();
   std::int64_t kept = 0;
   Eigen::VectorXd y(n);
   IntVector k(n);

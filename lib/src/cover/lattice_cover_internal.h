@@ -46,6 +46,11 @@ struct CellGeometry {
 // the shortest vectors with the decoder's cutting planes. Tests pass a
 // smaller max_exact_dim to compare the two in the same dimension.
 CellGeometry MakeCellGeometry(const Lattice& lattice, int max_exact_dim = 12);
+// MakeCellGeometry(lattice) once per process for each lattice (keyed by its
+// name and data, so a user's lattice that reuses a name is its own entry);
+// thread-safe. The counts and covers of lattice_cover.h take their cells
+// from it.
+std::shared_ptr<const CellGeometry> CachedCellGeometry(const Lattice& lattice);
 
 // Distance-to-cell evaluation of z (the ball centre relative to the lattice
 // point) against V(0): a rigorous lower bound and the solver's estimate.

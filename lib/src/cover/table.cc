@@ -12,8 +12,6 @@
 #include <fstream>
 #include <functional>
 #include <limits>
-#include <map>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -197,25 +195,13 @@ double SimplexBound(int n, double r) {
 
 // --- Rows ----------------------------------------------------------------------
 
-// The cell the clip tests against (MakeCellGeometry): its facet pairs (the
-// work model's unit). Cached per lattice: for n <= 12 the Voronoi-relevant
-// vectors take seconds.
+// The cell the clip tests against: its facet pairs (the work model's unit).
 struct CellInfo {
   int pairs = 0;
 };
 CellInfo ClipCell(const Lattice& lattice) {
-  static std::mutex mutex;
-  static std::map<std::string, CellInfo> cache;
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    const auto it = cache.find(lattice.name());
-    if (it != cache.end()) return it->second;
-  }
-  const internal::CellGeometry cell = internal::MakeCellGeometry(lattice);
-  const CellInfo info{static_cast<int>(cell.normals.rows() / 2)};
-  std::lock_guard<std::mutex> lock(mutex);
-  cache[lattice.name()] = info;
-  return info;
+  // The same cell the counts use (CachedCellGeometry), so it is built once.
+  return CellInfo{static_cast<int>(internal::CachedCellGeometry(lattice)->normals.rows() / 2)};
 }
 
 double Seconds(std::chrono::steady_clock::time_point t0) {

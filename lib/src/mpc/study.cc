@@ -138,7 +138,8 @@ json BudgetOptions(const StudyOptions& o) {
               {"budget_tolerance", o.budget_tolerance},
               {"seed", o.table.seed},
               {"rank_lattices", o.table.rank_lattices},
-              {"estimate_paths", o.table.estimate_paths}};
+              {"estimate_paths", o.table.estimate_paths},
+              {"budget_screen_paths", o.budget_screen_paths}};
 }
 
 json TimingOptions(const StudyOptions& o) {
@@ -159,6 +160,8 @@ bool StudyOptions::IsValid(std::string* why) const {
     os << "horizons = " << horizons << " must be in 1..1000";
   } else if (budget_max_points < 1) {
     os << "budget_max_points = " << budget_max_points << " must be >= 1";
+  } else if (budget_screen_paths < 0) {
+    os << "budget_screen_paths = " << budget_screen_paths << " must be >= 0";
   } else if (!std::isfinite(budget_tolerance) || budget_tolerance < 1e-12 ||
              budget_tolerance > 0.1) {
     os << "budget_tolerance = " << budget_tolerance << " must be in [1e-12, 0.1]";
@@ -310,16 +313,43 @@ BudgetResult BudgetForLattice(const Lattice& lattice, int dim, std::int64_t budg
   lo.estimate_paths = options.table.estimate_paths;
   Ball ball;
   ball.center = Eigen::VectorXd::Zero(dim);
-  auto count = [&](double r) {
+  auto full = [&](double r) {
     ball.radius = r;
     ++result.evaluations;
     return CountLatticeCover(ball, 1.0, lattice, lo);
   };
+  // The screening (StudyOptions::budget_screen_paths): an estimate far from
+  // the budget decides its comparison without the full precision. Whether a
+  // count is enumerated does not depend on the paths, so an exact screening
+  // count is the full one.
+  const bool screening = options.budget_screen_paths > 0 && lo.estimate_paths > 0 &&
+                         options.budget_screen_paths < lo.estimate_paths;
+  LatticeCoverOptions screen = lo;
+  screen.estimate_paths = options.budget_screen_paths;
+  int screened = 0;
+  struct Step {
+    LatticeCoverCount count;
+    bool screened = false;  // decided by the screening estimate
+  };
+  auto count = [&](double r) {
+    if (screening) {
+      ball.radius = r;
+      ++result.evaluations;
+      const LatticeCoverCount c = CountLatticeCover(ball, 1.0, lattice, screen);
+      const double x = static_cast<double>(c.count), b = static_cast<double>(budget);
+      if (c.exact) return Step{c, false};
+      if ((x > 2.0 * b || x < 0.5 * b) && std::abs(x - b) > 4.0 * c.standard_error) {
+        ++screened;
+        return Step{c, true};
+      }
+    }
+    return Step{full(r), false};
+  };
   // N(r) = 1 for r <= 1: one ball at the centre (header).
   double lo_r = 1.0, hi_r = 2.0;
-  LatticeCoverCount lo_c{1, true, "one ball at the centre covers B(0, r) for r <= 1"};
-  LatticeCoverCount hi_c = count(hi_r);
-  while (hi_c.count <= budget) {
+  Step lo_c{LatticeCoverCount{1, true, "one ball at the centre covers B(0, r) for r <= 1"}, false};
+  Step hi_c = count(hi_r);
+  while (hi_c.count.count <= budget) {
     lo_r = hi_r;
     lo_c = hi_c;
     hi_r *= 2.0;
@@ -332,8 +362,8 @@ BudgetResult BudgetForLattice(const Lattice& lattice, int dim, std::int64_t budg
   while (hi_r - lo_r > options.budget_tolerance * hi_r) {
     const double mid = 0.5 * (lo_r + hi_r);
     if (!(mid > lo_r && mid < hi_r)) break;
-    const LatticeCoverCount c = count(mid);
-    if (c.count <= budget) {
+    const Step c = count(mid);
+    if (c.count.count <= budget) {
       lo_r = mid;
       lo_c = c;
     } else {
@@ -341,15 +371,28 @@ BudgetResult BudgetForLattice(const Lattice& lattice, int dim, std::int64_t budg
       hi_c = c;
     }
   }
+  // The reported counts are the full estimates, even where the screening
+  // decided; the bracket stays what the decisions made it.
+  if (lo_c.screened) lo_c.count = full(lo_r);
+  if (hi_c.screened) hi_c.count = full(hi_r);
   result.max_ratio = lo_r;
-  result.count_at_max_ratio = lo_c.count;
+  result.count_at_max_ratio = lo_c.count.count;
   result.ratio_above = hi_r;
-  result.count_above = hi_c.count;
-  result.exact = lo_c.exact && hi_c.exact;
+  result.count_above = hi_c.count.count;
+  result.exact = lo_c.count.exact && hi_c.count.exact;
   std::ostringstream os;
   os << "bisection on R/eps of the centred lattice count (CountLatticeCover, max_points = "
-     << options.budget_max_points << ", relative bracket " << Num(options.budget_tolerance)
-     << "); at r_B: " << lo_c.method << "; above: " << hi_c.method;
+     << options.budget_max_points << ", relative bracket " << Num(options.budget_tolerance) << ")";
+  if (screening) {
+    os << ", " << screened << " of its steps decided by a " << options.budget_screen_paths
+       << "-descent screening estimate outside [B/2, 2B] and 4 standard errors from B";
+  }
+  os << "; at r_B: " << lo_c.count.method << "; above: " << hi_c.count.method;
+  // Possible only if a screening estimate was off by more than 4 of its
+  // standard errors and a factor of 2: said, not hidden.
+  if (lo_c.count.count > budget || hi_c.count.count <= budget) {
+    os << " (the full estimates at the bracket's ends disagree with the screening that placed it)";
+  }
   result.method = os.str();
   return result;
 }

@@ -88,11 +88,22 @@ struct StudyOptions {
   /// of the paper's example. Must be in 1..1000.
   int horizons = 10;
   /// Cap on the candidates of each centred clip of the budget search
-  /// (LatticeCoverOptions::max_points); beyond it the count is the volume
+  /// (LatticeCoverOptions::max_points); beyond it the count is the sampled
   /// estimate of CountLatticeCover and the result is marked estimated. A
   /// candidate costs about (facet pairs + 100) x 0.1 us, so 2e5 candidates
   /// take up to a second in 24 dimensions. Must be >= 1.
   std::int64_t budget_max_points = 200'000;
+  /// Random descents of the budget search's screening estimate. Beyond the
+  /// budget each count of the bisection is first estimated with this many
+  /// descents; where that estimate is outside [B/2, 2B] and more than 4 of
+  /// its standard errors from B, it decides the step alone, and otherwise
+  /// the count is estimated again with table.estimate_paths. The counts
+  /// reported at r_B and above it are always the full estimates. Far from B
+  /// the comparison needs no precision: in 11-12 dimensions the full
+  /// estimates of counts that were 10-1000 times the budget made the quick
+  /// grid 20 times slower. 0 (or >= table.estimate_paths): no screening.
+  /// Must be >= 0.
+  std::int64_t budget_screen_paths = 200;
   /// The budget search stops when its bracket [r_lo, r_hi] has
   /// r_hi - r_lo <= budget_tolerance r_lo. 1e-4 resolves the steps of N(r)
   /// for the budgets of interest (10..1e4); finite and in [1e-12, 0.1].
