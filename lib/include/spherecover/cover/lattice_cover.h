@@ -101,6 +101,11 @@
 /// its centres are mapped back by x = c + L'^{-1} y.
 ///
 /// Thread safety: the functions are reentrant; they read the lattice only.
+/// Each lattice's Voronoi cell (or superset cell above 12 dimensions) is
+/// built on its first use and kept for the process, shared between threads
+/// under a lock (at most 64 cells of a few MB; keyed by the lattice's name
+/// and data): the relevant vectors of a 12-D lattice take up to a second,
+/// and a budget search counts the same lattice dozens of times.
 #ifndef SPHERECOVER_COVER_LATTICE_COVER_H_
 #define SPHERECOVER_COVER_LATTICE_COVER_H_
 
