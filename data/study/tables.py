@@ -10,6 +10,7 @@ the horizon fits. Computes nothing that is not in the file, except the
 "fits" comparisons horizon_seconds <= delta_seconds.
 """
 import json
+import math
 import sys
 
 
@@ -94,7 +95,7 @@ def main(path, only=None):
         a = 0.1 if 0.1 in ls else ls[0]
         bs = sorted({b["budget"] for b in budgets})
         print("\n### Budgets at a = L delta = %g: r_B and the smallest R*/(mu/L) (floor e^a - 1 = %.3g)\n"
-              % (a, __import__("math").expm1(a)))
+              % (a, math.expm1(a)))
         h = ["n", "lattice"] + ["B = %d: r_B, R*/(mu/L)" % b for b in bs]
         print("| " + " | ".join(h) + " |")
         print("|" + "---|" * len(h))
