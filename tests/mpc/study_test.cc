@@ -219,6 +219,8 @@ TEST(StudyTest, ScreeningDecidesOnlyClearStepsAndKeepsTheBracket) {
     EXPECT_GT(a.count_above, B);
     EXPECT_NE(a.method.find("decided by a 200-descent screening estimate"), std::string::npos)
         << a.method;
+    // ... and it did decide some steps.
+    EXPECT_EQ(a.method.find(", 0 of its steps"), std::string::npos) << a.method;
     EXPECT_EQ(b.method.find("screening"), std::string::npos) << b.method;
     EXPECT_EQ(a.method.find("disagree"), std::string::npos) << a.method;
   }

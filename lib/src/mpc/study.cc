@@ -313,11 +313,12 @@ BudgetResult BudgetForLattice(const Lattice& lattice, int dim, std::int64_t budg
   lo.estimate_paths = options.table.estimate_paths;
   Ball ball;
   ball.center = Eigen::VectorXd::Zero(dim);
-  auto full = [&](double r) {
+  auto at = [&](double r, const LatticeCoverOptions& with) {
     ball.radius = r;
     ++result.evaluations;
-    return CountLatticeCover(ball, 1.0, lattice, lo);
+    return CountLatticeCover(ball, 1.0, lattice, with);
   };
+  auto full = [&](double r) { return at(r, lo); };
   // The screening (StudyOptions::budget_screen_paths): an estimate far from
   // the budget decides its comparison without the full precision. Whether a
   // count is enumerated does not depend on the paths, so an exact screening
@@ -333,9 +334,7 @@ BudgetResult BudgetForLattice(const Lattice& lattice, int dim, std::int64_t budg
   };
   auto count = [&](double r) {
     if (screening) {
-      ball.radius = r;
-      ++result.evaluations;
-      const LatticeCoverCount c = CountLatticeCover(ball, 1.0, lattice, screen);
+      const LatticeCoverCount c = at(r, screen);
       const double x = static_cast<double>(c.count), b = static_cast<double>(budget);
       if (c.exact) return Step{c, false};
       if ((x > 2.0 * b || x < 0.5 * b) && std::abs(x - b) > 4.0 * c.standard_error) {
