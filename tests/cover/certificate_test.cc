@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <gmpxx.h>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Dense>
 #include <chrono>
@@ -15,6 +17,7 @@
 #include <random>
 
 #include "cover/certify_internal.h"
+#include "property_seed.h"
 #include "spherecover/core/error.h"
 #include "spherecover/lattice/constructions.h"
 
@@ -467,6 +470,55 @@ TEST_P(BrokenCover, VerifierCatchesIt) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Dims, BrokenCover, ::testing::Values(2, 3, 5));
+
+// A certificate does not depend on where the ball is: a cover translated far
+// from the origin (|c| / R up to 1e15, R from 1e-12 to 1e12) gets the
+// certificate of the same stored centres taken relative to c. The oracle
+// forms x_i - c in exact rational arithmetic (GMP: no rounding of |c|) and
+// checks that cover at the origin; it shares none of the checker's
+// floating subtraction. The translated centres are rounded to doubles near
+// c, so the oracle's cover is the stored one, not the one before rounding.
+TEST(VerifyCover, AnyOffsetAndScaleGivesTheCertificateOfTheCentresRelativeToTheBall) {
+  const std::uint64_t seed = testing_support::PropertySeed("VerifyCover.AnyOffset");
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 1.0);
+  int far = 0;
+  for (int trial = 0; trial < 48; ++trial) {
+    const int dim = 2 + trial % 3;  // exact in 2-D and 3-D, sampled in 4-D
+    const double R = std::pow(10.0, -12.0 + 24.0 * u(rng));
+    const double offset = R * std::pow(10.0, 15.0 * u(rng));
+    const BallCover local = RandomCover(dim, 6 + static_cast<int>(20 * u(rng)), R, seed + trial);
+    Eigen::VectorXd c(dim);
+    for (int k = 0; k < dim; ++k) c[k] = g(rng);
+    c *= offset / c.norm();
+    BallCover moved = local;
+    moved.ball.center = c;
+    for (int i = 0; i < local.count(); ++i) {
+      moved.centers.col(i) = c + (local.centers.col(i) - local.ball.center);
+    }
+    BallCover oracle = moved;
+    oracle.ball.center = Eigen::VectorXd::Zero(dim);
+    for (int i = 0; i < moved.count(); ++i) {
+      for (int k = 0; k < dim; ++k) {
+        const mpq_class exact = mpq_class(moved.centers(k, i)) - mpq_class(c[k]);
+        oracle.centers(k, i) = exact.get_d();
+      }
+    }
+    if (offset > 1e6 * R) ++far;
+    SCOPED_TRACE("trial " + std::to_string(trial) + ", dim " + std::to_string(dim) + ", R " +
+                 std::to_string(R) + ", |c|/R " + std::to_string(offset / R) + ", seed " +
+                 std::to_string(seed));
+    const Certificate got = VerifyCover(moved);
+    const Certificate want = VerifyCover(oracle);
+    EXPECT_EQ(got.kind, want.kind);
+    EXPECT_NEAR(got.max_gap, want.max_gap, 1e-9 * want.max_gap);
+    EXPECT_EQ(got.covered, want.covered);
+    // Gaps only: the oracle's largest gap is attained at its witness.
+    EXPECT_NEAR(GapAt(oracle, want.witness), want.max_gap, 1e-9 * want.max_gap);
+  }
+  EXPECT_GE(far, 10);  // most trials are far from the origin relative to R
+}
 
 TEST(VerifyCover, LatticeKindIsReplacedByTheCheck) {
   BallCover cover = BuildCover(2);

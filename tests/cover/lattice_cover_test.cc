@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <gmpxx.h>
+
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <iostream>
@@ -18,6 +20,7 @@
 #include <vector>
 
 #include "spherecover/core/error.h"
+#include "spherecover/cover/certificate.h"
 #include "spherecover/lattice/catalog.h"
 
 namespace spherecover {
@@ -787,6 +790,51 @@ TEST(RankLatticesByCountTest, RejectsBadArguments) {
                InvalidArgumentError);
   EXPECT_THROW(RankLatticesByCount(MakeBall(Eigen::Vector2d(0.0, 0.0), -1.0), 1.0, Catalog::Default()),
                InvalidArgumentError);
+}
+
+// A cover of a ball far from the origin holds as stored: the centres, rounded
+// to doubles near c, cover the ball at eps (the lattice is placed at eps
+// less that rounding), checked on the centres taken relative to c exactly
+// (GMP) and certified at the origin; or, where doubles near c cannot resolve
+// eps, the request is refused with the reason.
+TEST(LatticeCoverTest, FarFromTheOriginTheStoredCentresCoverOrTheRequestIsRefused) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int covered = 0, refused = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int dim = 2 + trial % 2;
+    const double R = std::pow(10.0, -12.0 + 24.0 * u(rng));
+    const double eps = R / (1.2 + 1.5 * u(rng));
+    Ball ball;
+    ball.center = Eigen::VectorXd::Zero(dim);
+    for (int k = 0; k < dim; ++k) ball.center[k] = (u(rng) < 0.5 ? -1 : 1) * R * std::pow(10.0, 15.0 * u(rng));
+    ball.radius = R;
+    SCOPED_TRACE("trial " + std::to_string(trial) + ": R = " + std::to_string(R) +
+                 ", max |c_k| / R = " + std::to_string(ball.center.cwiseAbs().maxCoeff() / R));
+    BallCover cover;
+    try {
+      cover = MakeLatticeCover(ball, eps, Get(dim == 2 ? "A2" : "A3*"));
+    } catch (const InvalidArgumentError& e) {
+      EXPECT_NE(std::string(e.what()).find("too far from the origin"), std::string::npos) << e.what();
+      // Refused only where a double near c is coarser than 1e-6 eps / sqrt(n).
+      const double M = ball.center.cwiseAbs().maxCoeff();
+      EXPECT_GT(std::nextafter(M, 2 * M) - M, 1e-6 * eps / std::sqrt(dim)) << e.what();
+      ++refused;
+      continue;
+    }
+    BallCover relative = cover;
+    relative.ball.center.setZero();
+    for (int i = 0; i < cover.count(); ++i) {
+      for (int k = 0; k < dim; ++k) {
+        relative.centers(k, i) = mpq_class(mpq_class(cover.centers(k, i)) - mpq_class(ball.center[k])).get_d();
+      }
+    }
+    const Certificate c = CertifyExact(relative);
+    EXPECT_TRUE(c.covered) << BriefReport(c, eps);
+    covered += c.covered;
+  }
+  EXPECT_GE(covered, 10);
+  EXPECT_GE(refused, 5);
 }
 
 }  // namespace

@@ -309,13 +309,37 @@ TEST(RefineOtherDims, ThreeDimensionsIsExactlyCertified) {
   EXPECT_NEAR(again.max_gap, s.radius, 1e-12);
 }
 
-TEST(RefineOtherDims, FourDimensionsIsEmpirical) {
+TEST(RefineOtherDims, FourDimensionsIsASampledLowerBoundNeverCalledCovered) {
   RefineOptions options;
   options.starts = 2;
   const RefineSummary s = MinimalCoveringRadius(4, 10, options);
-  std::printf("%s\n", s.BriefReport().c_str());
   EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kEmpirical);
+  EXPECT_FALSE(s.cover.certificate.covered);  // a sampled gap proves nothing
+  EXPECT_GT(s.cover.certificate.samples, 20000);  // the final check is the larger one
+  EXPECT_NE(s.BriefReport().find("not certified"), std::string::npos) << s.BriefReport();
   EXPECT_LT(s.radius, 1.0);
+}
+
+// In 24-D two balls cannot do better than one (any two centres leave a
+// point of the sphere at distance >= 1 from both), and the search's own
+// configurations sample above 1: the trivial cover is returned, exactly 1.
+TEST(RefineOtherDims, NeverWorseThanOneBall) {
+  RefineOptions options;
+  options.starts = 2;
+  const RefineSummary s = MinimalCoveringRadius(24, 2, options);
+  EXPECT_LE(s.radius, 1.0);
+  EXPECT_EQ(s.cover.count(), 2);
+  if (s.radius == 1.0) {
+    EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
+    EXPECT_TRUE(s.cover.certificate.covered);
+    EXPECT_EQ(s.termination, RefineSummary::Termination::kReachedBudget);
+  }
+  // Independently: no sampled point of the ball is farther than the radius.
+  BallCover check = s.cover;
+  check.eps = s.radius;
+  EmpiricalOptions eo;
+  eo.seed = 99;
+  EXPECT_LE(CertifyEmpirical(check, eo).max_gap, s.radius * (1 + 1e-12));
 }
 
 TEST(RefineOneDim, ClosedForm) {

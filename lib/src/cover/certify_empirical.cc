@@ -40,22 +40,29 @@ void ValidateCoverForCheck(const BallCover& cover) {
 EuclideanCover ToEuclidean(const BallCover& cover) {
   EuclideanCover e;
   e.radius = cover.ball.radius;
-  if (cover.ball.euclidean()) {
-    e.center = cover.ball.center;
-    e.centers = cover.centers;
-    return e;
+  e.origin = cover.ball.center;
+  // Relative to the ball's centre first: a centre x_i near c has
+  // fl(x_i - c) = x_i - c exactly in every coordinate where x_i and c are
+  // within a factor of 2 (Sterbenz), and to a relative 2^-53 of |x_i - c|
+  // elsewhere, so the gap is computed to the rounding of R and eps and not
+  // of |c| (which may be 1e15 times larger).
+  e.centers = cover.centers.colwise() - cover.ball.center;
+  e.center = Eigen::VectorXd::Zero(cover.ball.dim());
+  if (!e.centers.allFinite()) {
+    throw InvalidArgumentError("cover: a centre's offset from the ball's centre overflows a double");
   }
+  if (cover.ball.euclidean()) return e;
   // |x|_P^2 = x' L L' x = |L' x|^2.
   Eigen::LLT<Eigen::MatrixXd> llt(cover.ball.P);
   e.Lt = llt.matrixU();
-  e.center = e.Lt * cover.ball.center;
-  e.centers = e.Lt * cover.centers;
+  e.centers = e.Lt * e.centers;
   return e;
 }
 
 Eigen::VectorXd EuclideanCover::ToOriginal(const Eigen::VectorXd& y) const {
-  if (Lt.size() == 0 || y.size() == 0) return y;
-  return Lt.triangularView<Eigen::Upper>().solve(y);
+  if (y.size() == 0) return y;
+  if (Lt.size() == 0) return origin + y;
+  return origin + Lt.triangularView<Eigen::Upper>().solve(y);
 }
 
 double NearestDistanceBruteForce(const Eigen::MatrixXd& centers, const Eigen::VectorXd& x) {
@@ -342,9 +349,23 @@ Certificate VerifyCover(const BallCover& cover, const VerifyOptions& options) {
 
 std::string BriefReport(const Certificate& certificate, double eps) {
   std::ostringstream os;
+  // Six digits, unless they would print a gap just above eps as eps itself.
+  auto six = [](double v) {
+    std::ostringstream o;
+    o << std::setprecision(6) << v;
+    return o.str();
+  };
+  const bool hidden = certificate.max_gap > eps && six(certificate.max_gap) == six(eps);
+  std::ostringstream gap_eps;
+  gap_eps << std::setprecision(hidden ? 17 : 6);
+  gap_eps << "max_gap = " << certificate.max_gap << " (eps = " << eps;
+  if (!certificate.covered && certificate.max_gap > eps) {
+    gap_eps << std::setprecision(3) << ", exceeded by " << (certificate.max_gap - eps) / eps
+            << " eps";
+  }
+  gap_eps << ")";
   os << std::setprecision(6) << ToString(certificate.kind) << ": "
-     << (certificate.covered ? "covered" : "NOT covered") << ", max_gap = " << certificate.max_gap
-     << " (eps = " << eps << ")";
+     << (certificate.covered ? "covered" : "NOT covered") << ", " << gap_eps.str();
   if (certificate.witness.size() > 0) {
     os << " at (";
     for (int k = 0; k < certificate.witness.size(); ++k) {

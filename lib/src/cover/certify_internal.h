@@ -16,10 +16,13 @@ namespace internal {
 // centres, centres of the wrong dimension or non-finite.
 void ValidateCoverForCheck(const BallCover& cover);
 
-// The cover in Euclidean coordinates y = L' x (P = L L'), or unchanged when
-// the ball is Euclidean. ToOriginal maps a point back.
+// The cover in coordinates relative to the ball's centre c, made Euclidean:
+// y = L' (x - c) (P = L L'), or y = x - c when the ball is Euclidean. So
+// `center` is always 0, and a certificate holds at any offset of the ball
+// (no rounding of |c| enters the distances). ToOriginal maps a point back.
 struct EuclideanCover {
-  Eigen::VectorXd center;
+  Eigen::VectorXd center;   // 0: the ball's centre in these coordinates
+  Eigen::VectorXd origin;   // the ball's centre c in the original coordinates
   double radius = 0.0;
   Eigen::MatrixXd centers;  // dim x N
   Eigen::MatrixXd Lt;       // L' (upper triangular); empty when Euclidean

@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <Eigen/QR>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <boost/math/special_functions/beta.hpp>
 #include <cmath>
@@ -990,12 +991,54 @@ struct Setup {
   // the table's ranking count the same lattices dozens of times.
   std::shared_ptr<const CellGeometry> cell;
   double scale = 0.0;  // eps / rho: y = scale * B (k - t)
+  double eps = 0.0;    // the placement's covering radius (PlacementEps)
   ClipProblem problem;
   Eigen::MatrixXd back;  // x = c + back * y (identity or L'^{-1})
 };
 
-Setup MakeSetup(const Ball& ball, double eps, const Lattice& lattice) {
+// The covering radius at which the lattice is placed, so that the centres
+// as stored (doubles near the ball's centre c) still cover the ball at eps.
+// Storing x = c + back y rounds each coordinate by up to half an ulp of its
+// magnitude, which moves a centre by at most
+//   delta = |L'|_2 sqrt(n) ulp(M) / 2,  M = max_k |c_k| + |back|_2 (R + 2 eps)
+// in the ball's norm (the kept centres lie within R + eps of c); a point
+// within eps - delta of the intended centre is within eps of the stored one.
+// Below 1e-13 eps the shift is left to the certificates' relative tolerance
+// (kCoverTolerance = 1e-12), which already absorbs the rounding of y itself:
+// so a ball at the origin, and every table and study row, is unchanged.
+// Above 1e-6 eps the coordinates cannot resolve eps (a centre near 1e7 with
+// eps = 1e-8): refused rather than certified.
+double PlacementEps(const Ball& ball, double eps) {
+  const double offset = ball.center.size() == 0 ? 0.0 : ball.center.cwiseAbs().maxCoeff();
+  if (offset == 0.0) return eps;
+  const int n = ball.dim();
+  double lt_norm = 1.0, back_norm = 1.0;
+  if (!ball.euclidean()) {
+    const Eigen::MatrixXd lt = Eigen::LLT<Eigen::MatrixXd>(ball.P).matrixL().transpose();
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(lt);
+    lt_norm = svd.singularValues()(0);
+    back_norm = 1.0 / svd.singularValues()(n - 1);
+  }
+  const double M = offset + back_norm * (ball.radius + 2.0 * eps);
+  const double ulp = std::nextafter(M, std::numeric_limits<double>::infinity()) - M;
+  const double delta = lt_norm * std::sqrt(static_cast<double>(n)) * 0.5 * ulp;
+  constexpr double kAbsorbed = 1e-13, kUnresolved = 1e-6;
+  if (!(delta > kAbsorbed * eps)) return eps;
+  if (!(delta <= kUnresolved * eps)) {
+    std::ostringstream os;
+    os << "lattice cover: ball.center (largest |coordinate| " << Num(offset)
+       << ") is too far from the origin for eps = " << Num(eps) << ": doubles there are "
+       << Num(ulp) << " apart, so storing a centre moves it by up to " << Num(delta)
+       << " (more than " << kUnresolved << " eps); translate the problem nearer the origin";
+    throw InvalidArgumentError(os.str());
+  }
+  return eps - delta;
+}
+
+Setup MakeSetup(const Ball& ball, double eps_in, const Lattice& lattice) {
   Setup s;
+  const double eps = PlacementEps(ball, eps_in);
+  s.eps = eps;
   s.cell = internal::CachedCellGeometry(lattice);
   s.scale = eps / s.cell->rho;
   s.problem.cell = s.cell.get();
@@ -1311,8 +1354,13 @@ BallCover MakeLatticeCover(const Ball& ball, double eps, const Lattice& lattice,
   }
   std::ostringstream m;
   m << "lattice " << lattice.name() << " (covering radius "
-    << ToString(lattice.covering_radius()->certificate) << ") scaled to covering radius eps = "
-    << Num(eps) << ", " << ToString(options.placement) << " placement";
+    << ToString(lattice.covering_radius()->certificate) << ") scaled to covering radius ";
+  if (s.eps == eps) {
+    m << "eps = " << Num(eps);
+  } else {
+    m << Num(s.eps) << " (eps = " << Num(eps) << " less the rounding of the stored centres)";
+  }
+  m << ", " << ToString(options.placement) << " placement";
   m << PlacementNote(placed, options);
   m << (ball.euclidean() ? "" : ", ellipsoid via y = L'(x - c), P = L L'") << "; "
     << ClipRule(*s.cell) << "; " << stats.candidates << " candidates, " << kept.size()

@@ -523,13 +523,57 @@ BallCover UnitCover(const Eigen::MatrixXd& centers) {
   return cover;
 }
 
-// Certifies cover at its own largest gap: eps = max_gap, covered = true.
-Certificate CertifyAtGap(BallCover* cover, double estimate) {
+// The final check of a refined cover above 3-D, where only the sampled
+// check exists. The search is steered by 20,000-sample gaps, which
+// 1,000,000 samples find exceeded by up to 1.7 % on audited refined covers,
+// so the returned cover is checked once more with up to kFinalSamples
+// samples, fewer when count * dim makes that cost more than kFinalWork
+// distance terms (about a second, Release, one core).
+EmpiricalOptions FinalEmpiricalCheck(int dim, Eigen::Index count, std::uint64_t seed) {
+  constexpr double kFinalSamples = 1e6, kFinalWork = 4e8;
+  const double affordable = kFinalWork / (static_cast<double>(count) * dim);
+  EmpiricalOptions eo;
+  eo.samples = static_cast<std::int64_t>(std::clamp(affordable, 20000.0, kFinalSamples));
+  eo.ascent_starts = 2000;
+  eo.seed = seed;
+  return eo;
+}
+
+// The cover at its own largest gap: eps = max_gap. In 1-3 D the gap is
+// exact and the cover holds at it (covered = true). Above, the gap is a
+// sampled LOWER bound of the configuration's true largest gap, so the cover
+// is not claimed to hold at it (covered = false; kEmpirical never proves a
+// cover, certificate.h).
+Certificate CertifyAtGap(BallCover* cover, double estimate, std::uint64_t seed) {
+  const int dim = static_cast<int>(cover->centers.rows());
   cover->eps = std::max(estimate, 1e-300) * (1.0 + 1e-9);
   VerifyOptions vo;
+  if (dim >= 4) vo.empirical = FinalEmpiricalCheck(dim, cover->centers.cols(), seed);
   Certificate cert = VerifyCover(*cover, vo);
   cover->eps = cert.max_gap;
+  cert.covered = cert.kind != CertificateKind::kEmpirical;
+  if (!cert.covered) {
+    cert.method += "; the radius is this sampled lower bound of the configuration's largest gap,"
+                   " not a certificate";
+  }
+  cover->certificate = cert;
+  return cert;
+}
+
+// N balls at the origin: the largest gap is the unit ball's radius, 1,
+// exactly (every point of B(0, 1) is within 1 of the origin, and its sphere
+// is at 1). A configuration whose gap is not below 1 is no better than this.
+Certificate TrivialCover(BallCover* cover) {
+  cover->centers.setZero();
+  cover->eps = 1.0;
+  Certificate cert;
+  cert.kind = CertificateKind::kExact;
   cert.covered = true;
+  cert.max_gap = 1.0;
+  cert.witness = Eigen::VectorXd::Zero(cover->centers.rows());
+  cert.witness[0] = 1.0;
+  cert.method = "trivial: every centre at the origin, whose largest gap is the radius 1 exactly"
+                " (the search found no configuration below 1)";
   cover->certificate = cert;
   return cert;
 }
@@ -741,7 +785,8 @@ const char* ToString(RefineSummary::Termination termination) {
 std::string RefineSummary::BriefReport() const {
   std::ostringstream os;
   os << "refine: N = " << cover.count() << ", radius = " << radius << " ("
-     << ToString(cover.certificate.kind) << ")";
+     << ToString(cover.certificate.kind)
+     << (cover.certificate.covered ? "" : " lower bound, not certified") << ")";
   if (initial_count > 0) os << ", from " << initial_count << " lattice centres";
   os << ", " << starts_run << " starts";
   if (hops_run > 0) os << ", " << hops_run << " hops";
@@ -771,9 +816,13 @@ RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& opt
                           &summary.starts_run, dim == 2 ? options.hops : 0, &summary.hops_run);
   }
   summary.cover = UnitCover(x);
-  const Certificate cert = CertifyAtGap(&summary.cover, gap);
-  summary.radius = cert.max_gap;
+  Certificate cert = CertifyAtGap(&summary.cover, gap, options.seed);
   summary.termination = RefineSummary::Termination::kConverged;
+  if (!(cert.max_gap < 1.0)) {
+    cert = TrivialCover(&summary.cover);
+    if (count > 1) summary.termination = RefineSummary::Termination::kReachedBudget;
+  }
+  summary.radius = cert.max_gap;
   summary.seconds = Seconds(t0);
   summary.message = BriefReport(cert, summary.cover.eps);
   return summary;
@@ -810,6 +859,7 @@ RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
 
   // Try a candidate in unit coordinates; on success (certified in the
   // original coordinates and norm) it becomes the summary's cover.
+  std::vector<BallCover> accepted;  // every cover accepted, fewest last
   auto accept = [&](const Eigen::MatrixXd& y, double unit_gap) {
     if (!(unit_gap <= target)) return false;
     BallCover cover;
@@ -821,6 +871,7 @@ RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
     vo.empirical.seed = options.seed;
     cover.certificate = VerifyCover(cover, vo);
     if (!cover.certificate.covered) return false;
+    accepted.push_back(cover);
     summary.cover = cover;
     summary.radius = cover.certificate.max_gap;
     summary.termination = RefineSummary::Termination::kConverged;
@@ -858,6 +909,27 @@ RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
       }
     }
     if (!removed) break;
+  }
+  // Above 3-D each acceptance rested on a 20,000-sample check: the fewest
+  // cover that also passes the final, larger check is returned, else the
+  // lattice cover (certified by construction).
+  if (dim >= 4 && !accepted.empty()) {
+    summary.cover = lat;
+    summary.radius = lat.certificate.max_gap;
+    summary.termination = RefineSummary::Termination::kNoImprovement;
+    while (!accepted.empty()) {
+      BallCover& cover = accepted.back();
+      VerifyOptions vo;
+      vo.empirical = FinalEmpiricalCheck(dim, cover.centers.cols(), options.seed);
+      cover.certificate = VerifyCover(cover, vo);
+      if (cover.certificate.covered) {
+        summary.cover = cover;
+        summary.radius = cover.certificate.max_gap;
+        summary.termination = RefineSummary::Termination::kConverged;
+        break;
+      }
+      accepted.pop_back();
+    }
   }
   summary.seconds = Seconds(t0);
   summary.message = BriefReport(summary.cover.certificate, eps);

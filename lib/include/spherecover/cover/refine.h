@@ -105,8 +105,9 @@ struct RefineSummary {
   /// The best cover. For MinimalCoveringRadius the ball is B(0, 1) and eps is
   /// `radius`; for FewerBalls the ball and eps of the call.
   BallCover cover;
-  /// The certified largest gap of cover.centers over cover.ball
-  /// (cover.certificate.max_gap).
+  /// The largest gap of cover.centers over cover.ball
+  /// (cover.certificate.max_gap): exact in 1-3 D; above 3-D a sampled lower
+  /// bound (kEmpirical), which certifies nothing.
   double radius = 0.0;
   int starts_run = 0;  ///< starts actually run, over all removal attempts
   int hops_run = 0;    ///< moves of the iterated local search made (all attempts)
@@ -123,6 +124,13 @@ const char* ToString(RefineSummary::Termination termination);
 /// Smallest radius found for `count` equal balls covering the unit ball of
 /// dimension `dim`. Throws InvalidArgumentError if dim < 1, count < 1 or the
 /// options are invalid. dim = 1 is solved in closed form (r = 1 / count).
+/// In 1-3 D the radius is the exact largest gap of the returned centres
+/// (certificate kExact, covered = true). Above 3-D it is the largest gap
+/// found by a final sampled check of up to 1,000,000 samples and 2,000
+/// ascents (kEmpirical, samples recorded): a lower bound of the true gap, so
+/// certificate.covered is false. The radius is never above 1: a search that
+/// finds nothing below 1 returns the trivial cover (every centre at the
+/// origin, gap exactly 1, kExact) with termination kReachedBudget.
 RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& options = {});
 
 /// A cover of `ball` (a Euclidean ball or an ellipsoid) at radius eps with
@@ -133,8 +141,12 @@ RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& opt
 /// with gaps in the norm |.|_P, is refined in y = L'(x - c) (P = L L'),
 /// where it is the Euclidean ball B(0, R); the centres are mapped back and
 /// certified in x with |.|_P. The returned cover has certificate.covered =
-/// true and certificate.max_gap = radius <= eps (kExact in 2-D/3-D,
-/// kEmpirical above). Throws InvalidArgumentError for an invalid ball, eps
+/// true and certificate.max_gap = radius <= eps: kExact in 2-D/3-D (or
+/// kLattice when no centre could be removed). Above 3-D every removal is
+/// decided by a 20,000-sample check, and the cover returned is the fewest
+/// one that also passes a final check of up to 1,000,000 samples (kEmpirical:
+/// no gap above eps was found, which is evidence, not a proof), else the
+/// lattice cover. Throws InvalidArgumentError for an invalid ball, eps
 /// not finite and > 0, a lattice of another dimension, or invalid options.
 RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
                          const RefineOptions& options = {});
