@@ -66,7 +66,10 @@ endif()
 
 # The installed package: cmake --install into a fresh prefix, then build and
 # run examples/consumer against it (find_package(spherecover COMPONENTS ...)).
-if(TARGET spherecover)
+# Not in the sanitizer build: it tests the install rules and the CMake
+# package, not memory or UB (the library functions its consumer calls are
+# the C++ tests' own), and instrumented it took 139 s of CI's time.
+if(TARGET spherecover AND NOT SPHERECOVER_SANITIZE)
   # With the bindings built, it also imports the installed Python package
   # from the prefix and runs tests/python against it.
   set(_install_py_args "")
@@ -77,13 +80,6 @@ if(TARGET spherecover)
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                    ${_install_py_args})
   set_tests_properties(install_and_consume PROPERTIES TIMEOUT 900)
-  if(SPHERECOVER_SANITIZE)
-    # The installed libraries are instrumented: the consumer is built with
-    # the same -fsanitize flags, and python3 gets the runtime preloaded.
-    set_property(TEST install_and_consume APPEND PROPERTY ENVIRONMENT
-                 "SPHERECOVER_CONSUMER_FLAGS=-fsanitize=${SPHERECOVER_SANITIZE}"
-                 "SPHERECOVER_PYTHON_PRELOAD=${SPHERECOVER_PYTHON_PRELOAD}")
-  endif()
 endif()
 
 # The grid commands under MPI give the rows of a single process

@@ -91,8 +91,12 @@ sanitize)
   sanitizer_env "$logs"
   echo "run.sh sanitize: doc_commands runs the documented commands instrumented, some with smaller" \
        "workloads (doc-test 'instrumented-*' directives, each printed with its reason)"
+  # The long workloads listed in tools/sanitize-skip.txt run in the test
+  # stage only (each line says which instrumented tests run their code).
+  skip=$(sed -e 's/#.*//' -e 's/[[:space:]]*$//' -e '/^$/d' tools/sanitize-skip.txt | paste -sd'|')
+  echo "run.sh sanitize: not run here (tools/sanitize-skip.txt; the test stage runs them): ${skip//|/, }"
   status=0
-  ctest --test-dir "$build" --output-on-failure -j"$(nproc)" || status=$?
+  ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -E "^($skip)( +# GetParam.*)?\$" || status=$?
   check_sanitizer_logs "$logs" || status=1
   exit $status
   ;;

@@ -4,6 +4,7 @@
 // paper Sec. III-B) and the independent verifier of any cover file.
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <filesystem>
 #include <iostream>
@@ -247,9 +248,11 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       if (a->count_only) {
         const LatticeCoverCount c = CountLatticeCover(ball, a->eps, lattice, options);
         if (a->json) {
+          // Beyond 2^63 - 1 the count is the estimate as a number, flagged.
           json out{{"dim", a->dim}, {"radius", a->radius}, {"eps", a->eps},
-                   {"lattice", lattice.name()}, {"count", c.count}, {"exact", c.exact},
-                   {"method", c.method}};
+                   {"lattice", lattice.name()}, {"count", c.saturated ? json(c.value) : json(c.count)},
+                   {"exact", c.exact}, {"method", c.method}};
+          if (c.saturated) out["count_exceeds_int64"] = true;
           if (!ranked.empty()) {
             json candidates = json::array();
             for (const LatticeCandidate& r : ranked) {
@@ -260,8 +263,13 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
           }
           std::cout << out.dump(1) << "\n";
         } else {
-          std::cout << lattice.name() << ": " << (c.exact ? "" : "about ") << c.count << " balls ("
-                    << c.method << ")\n";
+          std::cout << lattice.name() << ": " << (c.exact ? "" : "about ");
+          if (c.saturated) {
+            std::cout << std::setprecision(3) << c.value;
+          } else {
+            std::cout << c.count;
+          }
+          std::cout << " balls (" << c.method << ")\n";
         }
         return 0;
       }

@@ -53,7 +53,12 @@ using Eigen::VectorXd;
 using testing_support::PropertySeed;
 using testing_support::SubSeed;
 
+#ifdef SPHERECOVER_INSTRUMENTED
+// The sanitizer build runs the first 300 of the same draws (93 s for 1000).
+constexpr int kLatticeCases = 300;  // random (n, R, eps, lattice, placement)
+#else
 constexpr int kLatticeCases = 1000;  // random (n, R, eps, lattice, placement)
+#endif
 constexpr int kHighDimCases = 12;    // n in {12, 16, 24}, small R/eps
 constexpr int kRefinedCases = 3;     // FewerBalls in 2-D (Ceres: seconds each)
 constexpr int kInteriorSamples = 48;

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -835,6 +836,30 @@ TEST(LatticeCoverTest, FarFromTheOriginTheStoredCentresCoverOrTheRequestIsRefuse
   }
   EXPECT_GE(covered, 10);
   EXPECT_GE(refused, 5);
+}
+
+// A count beyond 2^63 - 1 says so instead of passing int64's maximum off as
+// the count: 24-D at R/eps = 1e4 is about vol(B(1e4)) / vol(Leech cell), some
+// 1e96 (the unit 24-ball's volume, pi^12 / 12!, is 1.93e-3; the Leech cell's
+// is 1 at covering radius sqrt 2, so at eps = 1 it is 2^-12).
+TEST(LatticeCoverTest, CountBeyondInt64IsFlaggedWithTheEstimate) {
+  Ball ball;
+  ball.center = Eigen::VectorXd::Zero(24);
+  ball.radius = 1e4;
+  LatticeCoverOptions options;
+  options.estimate_paths = 50;
+  const LatticeCoverCount c = CountLatticeCover(ball, 1.0, Get("Leech"), options);
+  EXPECT_FALSE(c.exact);
+  EXPECT_TRUE(c.saturated);
+  EXPECT_EQ(c.count, std::numeric_limits<std::int64_t>::max());
+  const double volume = std::pow(3.14159265358979323846, 12) / 479001600.0 * 1e96 * 4096.0;
+  EXPECT_GT(c.value, 0.5 * volume);
+  EXPECT_LT(c.value, 2.0 * volume);
+  EXPECT_NE(c.method.find("exceeds 2^63 - 1"), std::string::npos) << c.method;
+  ball.radius = 3.0;  // a small count is not flagged, and value is the count
+  const LatticeCoverCount small = CountLatticeCover(ball, 1.0, Get("Leech"), options);
+  EXPECT_FALSE(small.saturated);
+  EXPECT_NEAR(small.value / static_cast<double>(small.count), 1.0, 1e-12);
 }
 
 }  // namespace

@@ -198,6 +198,11 @@ INSTANTIATE_TEST_SUITE_P(Hard, RefineDiskTan, ::testing::Values(18, 22, 25));
 // The hops, not luck of the starts: from the same 20 starts (seed 1), N = 18
 // stays 0.34 % above Tan's record without them and reaches it with them.
 TEST(RefineDisk, HopsReachWhatTwentyStartsMiss) {
+#ifdef SPHERECOVER_INSTRUMENTED
+  // 68 s under the sanitizers; the hops run instrumented in
+  // Hard/RefineDiskTan/18 (default options: 120 starts, 200 hops).
+  GTEST_SKIP() << "sanitizer build; the Release suite runs it";
+#endif
   RefineOptions options;
   options.seed = 1;
   options.starts = 20;

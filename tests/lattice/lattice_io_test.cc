@@ -88,6 +88,16 @@ TEST(LatticeIoTest, EveryMalformedFieldIsNamed) {
     ExpectFieldError(j, "thickness");
   }
   {
+    // A consistent but false radius: 3/4 of A2*'s 2/9 gives thickness
+    // pi sqrt(3) / 6 = 0.907 < 1, which no covering has.
+    json j = A2File();
+    j["covering_radius_squared"] = "1/6";
+    j.erase("deep_hole_coefficients");
+    j.erase("thickness");
+    j.erase("normalized_thickness");
+    ExpectFieldError(j, "covering_radius_squared");
+  }
+  {
     json j = A2File();
     j["dim"] = 0;
     ExpectFieldError(j, "dim");

@@ -1386,7 +1386,8 @@ LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice&
     std::ostringstream os;
     os.precision(3);
     if (options.estimate_paths == 0) {
-      result.count = SaturatingRound(CountEstimate(s, lattice));
+      result.value = CountEstimate(s, lattice);
+      result.count = SaturatingRound(result.value);
       result.standard_error = 0.0;
       os << "estimate: vol(B(R + t)) / vol(cell) with t = (r_in + eps) / 2";
     } else {
@@ -1399,6 +1400,7 @@ LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice&
       problem.want_slack = false;
       const internal::SampledClip sc =
           internal::SampleClip(problem, options.estimate_paths, options.seed);
+      result.value = sc.kept;
       result.count = SaturatingRound(sc.kept);
       result.standard_error = sc.kept_se;
       os << "estimate: " << sc.paths
@@ -1410,6 +1412,8 @@ LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice&
                  : std::string(ToString(options.placement)) + " placement");
     }
     os << " (candidates beyond max_points = " << options.max_points << ")";
+    result.saturated = result.count == std::numeric_limits<std::int64_t>::max();
+    if (result.saturated) os << "; the estimate exceeds 2^63 - 1, which count holds";
     result.method = os.str();
     return result;
   };
@@ -1423,6 +1427,7 @@ LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice&
                                          [&](const IntVector&) { ++count; });
   if (stats.over_budget) return estimate();
   result.count = count;
+  result.value = static_cast<double>(count);
   result.exact = true;
   std::ostringstream os;
   os << "enumeration: " << stats.candidates << " candidates, " << ToString(options.placement)

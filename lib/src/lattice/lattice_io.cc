@@ -354,6 +354,16 @@ Lattice LatticeFromJson(const std::string& text, const std::string& file) {
       CheckClose(rho.deep_hole.squaredNorm(), rho.squared, 1e-9, file, "deep_hole_coefficients");
     }
     l.set_covering_radius(rho);
+    // No lattice covers thinner than 1 (its balls' volume per cell is at
+    // least the cell's), so a certified radius (exact or an upper bound)
+    // whose thickness is below 1 is false, whatever the file says.
+    if (const auto implied = l.thickness(); implied && *implied < 1.0 - 1e-9) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "covering_radius_squared = " << rho.squared << " gives thickness " << *implied
+         << " < 1, which no covering can have: the radius is wrong";
+      throw DataFileError(file, "covering_radius_squared", os.str());
+    }
   }
   if (j.contains("thickness")) {
     const double t = NumberField(j.at("thickness"), "thickness", file);

@@ -188,7 +188,9 @@ BallCover MakeLatticeCover(const Ball& ball, double eps, const Lattice& lattice,
 
 /// The result of CountLatticeCover.
 struct LatticeCoverCount {
-  std::int64_t count = 0;  ///< number of centres N (exact or estimated)
+  /// Number of centres N (exact or estimated); an estimate beyond 2^63 - 1
+  /// saturates there, with `saturated` set and the estimate in `value`.
+  std::int64_t count = 0;
   /// True when count is the exact number of centres MakeLatticeCover gives
   /// (same placement and seed); false for an estimate.
   bool exact = false;
@@ -197,6 +199,11 @@ struct LatticeCoverCount {
   /// The standard error of an estimate by sampling (0 when exact, and for
   /// the volume formula, which has none).
   double standard_error = 0.0;
+  /// N as a double: the estimate itself (unrounded), or the exact count.
+  double value = 0.0;
+  /// True when the estimate exceeds what std::int64_t holds (count is then
+  /// std::numeric_limits<std::int64_t>::max(), not the estimate).
+  bool saturated = false;
 };
 
 /// The number of centres of MakeLatticeCover without listing them: exact by
