@@ -1,6 +1,7 @@
 // Copyright 2026 The spherecover Authors.
 // Atomic output files and argument validators shared by the subcommands.
 
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -36,6 +37,33 @@ void CheckWritablePath(const std::string& path, const std::string& flag) {
     throw InvalidArgumentError(flag + ": the directory " + Quote(DirectoryOf(path).string()) + " of " +
                                Quote(path) + " does not exist");
   }
+  // Only regular files are written (by rename, which would put a file where
+  // a FIFO or device node was: as root, --out /dev/null --force would
+  // replace /dev/null) or compared (opening a FIFO to read it blocks).
+  const fs::file_status st = fs::status(path, ec);
+  if (fs::exists(st) && !fs::is_regular_file(st)) {
+    throw InvalidArgumentError(flag + ": " + Quote(path) +
+                               " exists and is not a regular file (a FIFO, device or socket); "
+                               "spherecover writes only regular files");
+  }
+}
+
+// Whether the regular file at `path` holds exactly `text`: sizes first, then
+// block by block, so that a large file that differs is not read whole.
+bool SameContents(const std::string& path, const std::string& text) {
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec || size != text.size()) return false;
+  std::ifstream in(path, std::ios::binary);
+  std::array<char, 1 << 16> block;
+  std::size_t pos = 0;
+  while (in && pos < text.size()) {
+    in.read(block.data(), static_cast<std::streamsize>(block.size()));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (got == 0 || text.compare(pos, got, block.data(), got) != 0) return false;
+    pos += got;
+  }
+  return pos == text.size();
 }
 
 [[noreturn]] void CannotWrite(const std::string& flag, const std::string& path, int err) {
@@ -73,10 +101,7 @@ bool WriteFileSafely(const std::string& path, const std::string& text, bool forc
   std::error_code ec;
   const bool existed = fs::exists(path, ec);
   if (existed) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream old;
-    old << in.rdbuf();
-    if (in && old.str() == text) return false;
+    if (SameContents(path, text)) return false;
     if (!force) {
       throw InvalidArgumentError(flag + ": " + Quote(path) + " exists and differs; pass --force to replace it");
     }

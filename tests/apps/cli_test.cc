@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "apps/cli_run.h"
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -276,6 +277,30 @@ TEST(CliTest, RefineReachesTheDiskCoveringRecordsAndFewerBallsForThePaper) {
   ASSERT_EQ(ok.code, 0) << ok.out;
   EXPECT_LE(nlohmann::json::parse(ok.out)["max_gap"].get<double>(), 0.011662);
   EXPECT_EQ(Spherecover("cover --dim 2 --radius 1 --eps 0.5 --refine --count-only").code, 2);
+}
+
+// --out never opens a FIFO (reading it to compare would block for ever) and
+// never replaces a device node or a FIFO, with or without --force: refused
+// at once, exit 2. Each run gets 20 s (timeout(1)): a hang fails with 124.
+TEST(CliTest, OutRefusesFifosAndDevicesBeforeAnyWork) {
+  const std::string fifo = ::testing::TempDir() + "/spherecover_out_fifo";
+  std::remove(fifo.c_str());
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& target : {fifo, std::string("/dev/null")}) {
+    for (const char* force : {"", " --force"}) {
+      const CliRun r = spherecover::testing::RunProgram(
+          std::string("timeout 20 ") + SPHERECOVER_BINARY,
+          "cover --dim 2 --radius 1 --eps 0.5 --out " + target + force);
+      EXPECT_EQ(r.code, 2) << target << force << ": " << r.err;
+      EXPECT_NE(r.err.find("is not a regular file"), std::string::npos) << r.err;
+    }
+  }
+  struct stat st {};
+  ASSERT_EQ(stat(fifo.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));  // still the FIFO
+  ASSERT_EQ(stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));  // still the device
+  std::remove(fifo.c_str());
 }
 
 }  // namespace
