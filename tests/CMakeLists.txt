@@ -68,7 +68,7 @@ endif()
 # run examples/consumer against it (find_package(spherecover COMPONENTS ...)).
 # Not in the sanitizer build: it tests the install rules and the CMake
 # package, not memory or UB (the library functions its consumer calls are
-# the C++ tests' own), and instrumented it took 139 s of CI's time.
+# the C++ tests' own), and instrumented it took 72 s at commit 11c7d71.
 if(TARGET spherecover AND NOT SPHERECOVER_SANITIZE)
   # With the bindings built, it also imports the installed Python package
   # from the prefix and runs tests/python against it.

@@ -250,9 +250,9 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         if (a->json) {
           // Beyond 2^63 - 1 the count is the estimate as a number, flagged.
           json out{{"dim", a->dim}, {"radius", a->radius}, {"eps", a->eps},
-                   {"lattice", lattice.name()}, {"count", c.saturated ? json(c.value) : json(c.count)},
+                   {"lattice", lattice.name()}, {"count", c.saturated() ? json(c.value) : json(c.count)},
                    {"exact", c.exact}, {"method", c.method}};
-          if (c.saturated) out["count_exceeds_int64"] = true;
+          if (c.saturated()) out["count_exceeds_int64"] = true;
           if (!ranked.empty()) {
             json candidates = json::array();
             for (const LatticeCandidate& r : ranked) {
@@ -264,7 +264,7 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
           std::cout << out.dump(1) << "\n";
         } else {
           std::cout << lattice.name() << ": " << (c.exact ? "" : "about ");
-          if (c.saturated) {
+          if (c.saturated()) {
             std::cout << std::setprecision(3) << c.value;
           } else {
             std::cout << c.count;

@@ -850,7 +850,7 @@ TEST(LatticeCoverTest, CountBeyondInt64IsFlaggedWithTheEstimate) {
   options.estimate_paths = 50;
   const LatticeCoverCount c = CountLatticeCover(ball, 1.0, Get("Leech"), options);
   EXPECT_FALSE(c.exact);
-  EXPECT_TRUE(c.saturated);
+  EXPECT_TRUE(c.saturated());
   EXPECT_EQ(c.count, std::numeric_limits<std::int64_t>::max());
   const double volume = std::pow(3.14159265358979323846, 12) / 479001600.0 * 1e96 * 4096.0;
   EXPECT_GT(c.value, 0.5 * volume);
@@ -858,7 +858,7 @@ TEST(LatticeCoverTest, CountBeyondInt64IsFlaggedWithTheEstimate) {
   EXPECT_NE(c.method.find("exceeds 2^63 - 1"), std::string::npos) << c.method;
   ball.radius = 3.0;  // a small count is not flagged, and value is the count
   const LatticeCoverCount small = CountLatticeCover(ball, 1.0, Get("Leech"), options);
-  EXPECT_FALSE(small.saturated);
+  EXPECT_FALSE(small.saturated());
   EXPECT_NEAR(small.value / static_cast<double>(small.count), 1.0, 1e-12);
 }
 

@@ -199,7 +199,7 @@ INSTANTIATE_TEST_SUITE_P(Hard, RefineDiskTan, ::testing::Values(18, 22, 25));
 // stays 0.34 % above Tan's record without them and reaches it with them.
 TEST(RefineDisk, HopsReachWhatTwentyStartsMiss) {
 #ifdef SPHERECOVER_INSTRUMENTED
-  // 68 s under the sanitizers; the hops run instrumented in
+  // 68 s under the sanitizers at commit 11c7d71; the hops run instrumented in
   // Hard/RefineDiskTan/18 (default options: 120 starts, 200 hops).
   GTEST_SKIP() << "sanitizer build; the Release suite runs it";
 #endif
@@ -334,11 +334,10 @@ TEST(RefineOtherDims, NeverWorseThanOneBall) {
   const RefineSummary s = MinimalCoveringRadius(24, 2, options);
   EXPECT_LE(s.radius, 1.0);
   EXPECT_EQ(s.cover.count(), 2);
-  if (s.radius == 1.0) {
-    EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
-    EXPECT_TRUE(s.cover.certificate.covered);
-    EXPECT_EQ(s.termination, RefineSummary::Termination::kReachedBudget);
-  }
+  ASSERT_EQ(s.radius, 1.0) << s.BriefReport();  // the trivial cover, as the comment says
+  EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
+  EXPECT_TRUE(s.cover.certificate.covered);
+  EXPECT_EQ(s.termination, RefineSummary::Termination::kReachedBudget);
   // Independently: no sampled point of the ball is farther than the radius.
   BallCover check = s.cover;
   check.eps = s.radius;

@@ -6,11 +6,7 @@
 # it also imports the installed Python package, from outside the source and
 # build trees, and runs tests/python against it.
 #   consumer_test.sh BUILD_DIR SOURCE_DIR [PYTHON PYTHON_INSTALL_DIR]
-# In a sanitizer build (tests/CMakeLists.txt sets these), the consumer is
-# compiled and linked with SPHERECOVER_CONSUMER_FLAGS (-fsanitize=..., so that
-# the runtime comes first, as the installed libraries need), and the Python
-# checks preload SPHERECOVER_PYTHON_PRELOAD without leak checking, as the
-# python_* tests do.
+# Registered in uninstrumented builds only (tests/CMakeLists.txt).
 set -euo pipefail
 build=$(cd "$1" && pwd)
 src=$(cd "$2" && pwd)
@@ -19,9 +15,8 @@ pydir=${4:-}
 work="$build/install-test"
 rm -rf "$work"
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
-flags=${SPHERECOVER_CONSUMER_FLAGS:-}
 cmake -S "$src/examples/consumer" -B "$work/consumer" -DCMAKE_BUILD_TYPE=Release \
-      -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" >/dev/null
+      -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
 cmake --build "$work/consumer" -j2 >/dev/null
 out=$("$work/consumer/controller4d")
 echo "$out"
@@ -32,9 +27,6 @@ echo "$version" | grep -q "data: $work/prefix/share/spherecover" || { echo "sphe
 "$work/prefix/bin/spherecover" lattices --dim 3 >/dev/null
 
 if [ -n "$python" ]; then
-  if [ -n "${SPHERECOVER_PYTHON_PRELOAD:-}" ]; then
-    export LD_PRELOAD="$SPHERECOVER_PYTHON_PRELOAD" ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0"
-  fi
   site="$work/prefix/$pydir"
   [ -f "$site/spherecover/__init__.py" ] || { echo "python: no package in $site"; exit 1; }
   # Run from an empty directory with only the prefix on the path, so the
@@ -55,15 +47,7 @@ print(f"python: spherecover {sc.__version__} from {where}; data {data}; "
       f"{sc.best_covering(4).name} covers B(2) in 4-D with {cover.count} balls of radius 1")
 PY
   ) || { echo "python: the installed package failed"; exit 1; }
-  if [ -n "$flags" ]; then
-    # A sanitizer build: the python_* tests already run tests/python on the
-    # same instrumented extension (from the build tree); again from the
-    # prefix it took some 100 s under ASan for no new code. The Release
-    # suite runs it against the installed package.
-    echo "python: tests/python against the installed package: not rerun in a sanitizer build"
-  else
-    (cd "$src/tests/python" && env -u SPHERECOVER_DATA_DIR PYTHONPATH="$site" PYTHONDONTWRITEBYTECODE=1 \
-       "$python" -m unittest discover -q -s . -p "test_*.py") || { echo "python: tests/python failed against the installed package"; exit 1; }
-  fi
+  (cd "$src/tests/python" && env -u SPHERECOVER_DATA_DIR PYTHONPATH="$site" PYTHONDONTWRITEBYTECODE=1 \
+     "$python" -m unittest discover -q -s . -p "test_*.py") || { echo "python: tests/python failed against the installed package"; exit 1; }
 fi
 echo "consumer_test: ok"

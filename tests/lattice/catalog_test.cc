@@ -61,8 +61,9 @@ TEST_P(RegenerateTest, FileMatchesConstruction) {
   const CatalogEntry& e = CatalogDefinition()[GetParam()];
   SCOPED_TRACE(e.name);
 #ifdef SPHERECOVER_INSTRUMENTED
-  // Lambda23 and Lambda22 took 178 s and 46 s under the sanitizers (58 s and
-  // 20 s in Release, which runs them): their adversarial lower-bound search
+  // Lambda23 and Lambda22 took 128 s and 38 s under the sanitizers at commit
+  // 11c7d71 (58 s and 20 s in Release, which runs them): their adversarial
+  // lower-bound search
   // is the code that the Coxeter entries A_n^r of 9-21 dimensions run here.
   if (e.name == "Lambda22" || e.name == "Lambda23") {
     GTEST_SKIP() << e.name << ": sanitizer build; the Release suite regenerates it";

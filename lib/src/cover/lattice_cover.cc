@@ -1008,13 +1008,13 @@ struct Setup {
 // so a ball at the origin, and every table and study row, is unchanged.
 // Above 1e-6 eps the coordinates cannot resolve eps (a centre near 1e7 with
 // eps = 1e-8): refused rather than certified.
-double PlacementEps(const Ball& ball, double eps) {
+// `lt` is L' (the identity for a Euclidean ball).
+double PlacementEps(const Ball& ball, double eps, const Eigen::MatrixXd& lt) {
   const double offset = ball.center.size() == 0 ? 0.0 : ball.center.cwiseAbs().maxCoeff();
   if (offset == 0.0) return eps;
   const int n = ball.dim();
   double lt_norm = 1.0, back_norm = 1.0;
   if (!ball.euclidean()) {
-    const Eigen::MatrixXd lt = Eigen::LLT<Eigen::MatrixXd>(ball.P).matrixL().transpose();
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(lt);
     lt_norm = svd.singularValues()(0);
     back_norm = 1.0 / svd.singularValues()(n - 1);
@@ -1037,7 +1037,12 @@ double PlacementEps(const Ball& ball, double eps) {
 
 Setup MakeSetup(const Ball& ball, double eps_in, const Lattice& lattice) {
   Setup s;
-  const double eps = PlacementEps(ball, eps_in);
+  const int n = lattice.dim();
+  const Eigen::MatrixXd lt = ball.euclidean()
+                                 ? Eigen::MatrixXd::Identity(n, n)
+                                 : Eigen::MatrixXd(Eigen::LLT<Eigen::MatrixXd>(ball.P).matrixL().transpose());
+  s.back = ball.euclidean() ? lt : Eigen::MatrixXd(lt.inverse());
+  const double eps = PlacementEps(ball, eps_in, lt);
   s.eps = eps;
   s.cell = internal::CachedCellGeometry(lattice);
   s.scale = eps / s.cell->rho;
@@ -1048,15 +1053,7 @@ Setup MakeSetup(const Ball& ball, double eps_in, const Lattice& lattice) {
     s.problem.radius_squared_exact = ratio * ratio * s.cell->rho_squared;
     s.problem.radius_exact = true;
   }
-  s.problem.offset = Eigen::VectorXd::Zero(lattice.dim());
-  const int n = lattice.dim();
-  if (ball.euclidean()) {
-    s.back = Eigen::MatrixXd::Identity(n, n);
-  } else {
-    Eigen::LLT<Eigen::MatrixXd> llt(ball.P);
-    const Eigen::MatrixXd lt = llt.matrixL().transpose();
-    s.back = lt.inverse();
-  }
+  s.problem.offset = Eigen::VectorXd::Zero(n);
   return s;
 }
 
@@ -1412,8 +1409,7 @@ LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice&
                  : std::string(ToString(options.placement)) + " placement");
     }
     os << " (candidates beyond max_points = " << options.max_points << ")";
-    result.saturated = result.count == std::numeric_limits<std::int64_t>::max();
-    if (result.saturated) os << "; the estimate exceeds 2^63 - 1, which count holds";
+    if (result.saturated()) os << "; the estimate exceeds 2^63 - 1, which count holds";
     result.method = os.str();
     return result;
   };

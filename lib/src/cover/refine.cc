@@ -524,11 +524,10 @@ BallCover UnitCover(const Eigen::MatrixXd& centers) {
 }
 
 // The final check of a refined cover above 3-D, where only the sampled
-// check exists. The search is steered by 20,000-sample gaps, which
-// 1,000,000 samples find exceeded by up to 1.7 % on audited refined covers,
-// so the returned cover is checked once more with up to kFinalSamples
-// samples, fewer when count * dim makes that cost more than kFinalWork
-// distance terms (about a second, Release, one core).
+// check exists. The search is steered by 20,000-sample gaps, which a larger
+// sample can find exceeded, so the returned cover is checked once more with
+// up to kFinalSamples samples, fewer when count * dim makes that cost more
+// than kFinalWork nearest-centre distance terms.
 EmpiricalOptions FinalEmpiricalCheck(int dim, Eigen::Index count, std::uint64_t seed) {
   constexpr double kFinalSamples = 1e6, kFinalWork = 4e8;
   const double affordable = kFinalWork / (static_cast<double>(count) * dim);

@@ -346,8 +346,7 @@ BudgetResult BudgetForLattice(const Lattice& lattice, int dim, std::int64_t budg
   };
   // N(r) = 1 for r <= 1: one ball at the centre (header).
   double lo_r = 1.0, hi_r = 2.0;
-  Step lo_c{LatticeCoverCount{1, true, "one ball at the centre covers B(0, r) for r <= 1", 0.0, 1.0,
-                              false},
+  Step lo_c{LatticeCoverCount{1, true, "one ball at the centre covers B(0, r) for r <= 1", 0.0, 1.0},
             false};
   Step hi_c = count(hi_r);
   while (hi_c.count.count <= budget) {

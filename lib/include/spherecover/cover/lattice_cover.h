@@ -111,6 +111,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -201,9 +202,9 @@ struct LatticeCoverCount {
   double standard_error = 0.0;
   /// N as a double: the estimate itself (unrounded), or the exact count.
   double value = 0.0;
-  /// True when the estimate exceeds what std::int64_t holds (count is then
-  /// std::numeric_limits<std::int64_t>::max(), not the estimate).
-  bool saturated = false;
+  /// True when the estimate exceeds what std::int64_t holds: count is then
+  /// std::numeric_limits<std::int64_t>::max(), not the estimate.
+  bool saturated() const { return count == std::numeric_limits<std::int64_t>::max(); }
 };
 
 /// The number of centres of MakeLatticeCover without listing them: exact by
