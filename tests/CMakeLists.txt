@@ -88,10 +88,15 @@ endif()
 if(TARGET spherecover AND TARGET spherecover-mpi)
   find_program(SPHERECOVER_MPIRUN NAMES mpirun mpiexec)
   if(SPHERECOVER_MPIRUN)
+    # Instrumented, the grids are smaller (the script says which).
+    set(_mpi_grid full)
+    if(SPHERECOVER_SANITIZE)
+      set(_mpi_grid instrumented)
+    endif()
     add_test(NAME mpi_grid_identical
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mpi/grid_identical_test.sh
                      $<TARGET_FILE:spherecover> $<TARGET_FILE:spherecover-mpi>
-                     ${SPHERECOVER_MPIRUN} ${PROJECT_BINARY_DIR}/mpi-test)
+                     ${SPHERECOVER_MPIRUN} ${PROJECT_BINARY_DIR}/mpi-test ${_mpi_grid})
     set_tests_properties(mpi_grid_identical PROPERTIES TIMEOUT 600 LABELS mpi)
     if(SPHERECOVER_SANITIZE MATCHES "address")
       # Open MPI (Debian's, uninstrumented) does not free what MPI_Init

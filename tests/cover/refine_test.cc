@@ -144,8 +144,10 @@ TEST(RefineDisk, ReachesPublishedRadiiUpTo12) {
   if (const char* e = std::getenv("REFINE_STARTS")) options.starts = std::atoi(e);
   for (const Published& p : kPublished) {
 #ifdef SPHERECOVER_INSTRUMENTED
-    // Under the sanitizers N <= 9 (a third of the time; tests/CMakeLists.txt).
-    if (p.n > 9) break;
+    // Under the sanitizers N <= 7: the multi-start, the Chebyshev iteration,
+    // the polish and the hops all run (95 s instrumented for N <= 9 at
+    // 11c7d71; N = 8 and 9 took half of it). The Release suite runs all.
+    if (p.n > 7) break;
 #endif
     const auto t0 = std::chrono::steady_clock::now();
     const RefineSummary s = MinimalCoveringRadius(2, p.n, options);

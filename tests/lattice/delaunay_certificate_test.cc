@@ -83,7 +83,14 @@ TEST(DelaunayCertificateTest, AgreesWithTheVoronoiCellOnGenericLattices) {
   // Random integer Gram matrices B'B: generic, so the Delaunay cells are
   // simplices and the gift-wrapping witness is the Delaunay triangulation.
   std::mt19937_64 rng(7);
-  for (int n = 2; n <= 6; ++n) {
+#ifdef SPHERECOVER_INSTRUMENTED
+  // Under the sanitizers n <= 5: the 6-D lattices take most of the 72 s
+  // this test took instrumented (11c7d71); the Release suite runs all.
+  const int max_dim = 5;
+#else
+  const int max_dim = 6;
+#endif
+  for (int n = 2; n <= max_dim; ++n) {
     for (int trial = 0; trial < 3; ++trial) {
       Eigen::MatrixXd b(n, n);
       do {

@@ -4,9 +4,19 @@
 # strips the fields that are timings (named *seconds*), and compares. Also
 # resumes an MPI run from a partial table written by the single process, and
 # checks that a usage error is reported once with exit code 2.
-#   grid_identical_test.sh SPHERECOVER SPHERECOVER_MPI MPIRUN WORK_DIR
+#   grid_identical_test.sh SPHERECOVER SPHERECOVER_MPI MPIRUN WORK_DIR [full|instrumented]
+# "instrumented" (the sanitizer build) runs smaller grids: the table to 5-D
+# with a work budget of 3e3 (so 4-D and 5-D are estimated, as 7-D is at
+# 2e6) and the study without 24-D: the same code paths (exact, estimated and
+# not-computed counts; budget searches) in a fraction of the 98 s this test
+# took under AddressSanitizer at 11c7d71.
 set -euo pipefail
-sc=$1 scmpi=$2 mpirun=$3 work=$4
+sc=$1 scmpi=$2 mpirun=$3 work=$4 grid=${5:-full}
+table_dims=1-7 budget=2e6 study_dims=2,3,5,24
+if [ "$grid" = instrumented ]; then
+  table_dims=1-5 budget=3e3 study_dims=2,3,5
+  echo "grid_identical_test: instrumented build: table --dims $table_dims --budget $budget, study --dims $study_dims"
+fi
 rm -rf "$work" && mkdir -p "$work"
 # Open MPI refuses root without --allow-run-as-root; --oversubscribe lets
 # two ranks run where fewer slots are detected (a container, a 1-core CI).
@@ -41,7 +51,7 @@ compare() {  # name file_a file_b
 }
 
 # table: a grid with exact, estimated and not-computed counts (n = 1..7).
-args=(table --dims 1-7 --ratios 1.25,2 --budget 2e6 --refine-max-dim 2 --refine-max-count 12)
+args=(table --dims "$table_dims" --ratios 1.25,2 --budget "$budget" --refine-max-dim 2 --refine-max-count 12)
 "$sc" "${args[@]}" --out "$work/one" --json > "$work/one.json" 2> "$work/one.err"
 "${mpi[@]}" "$scmpi" "${args[@]}" --out "$work/mpi" --json > "$work/mpi.json" 2> "$work/mpi.err"
 compare table-file "$work/one/covering_table.json" "$work/mpi/covering_table.json"
@@ -49,7 +59,7 @@ compare table-stdout "$work/one.json" "$work/mpi.json"
 grep -q "on 2 MPI ranks" "$work/mpi.err" || { echo "FAIL: the MPI run did not use 2 ranks"; cat "$work/mpi.err"; exit 1; }
 
 # Resume: MPI completes a table that a single process started.
-"$sc" table --dims 1-3 --ratios 1.25,2 --budget 2e6 --refine-max-dim 2 --refine-max-count 12 \
+"$sc" table --dims 1-3 --ratios 1.25,2 --budget "$budget" --refine-max-dim 2 --refine-max-count 12 \
   --out "$work/resume" > /dev/null 2>&1
 "${mpi[@]}" "$scmpi" "${args[@]}" --out "$work/resume" --json > "$work/resume.json" 2> "$work/resume.err"
 grep -q "6 already in" "$work/resume.err" || { echo "FAIL: resume did not reuse the 6 rows"; cat "$work/resume.err"; exit 1; }
@@ -59,7 +69,7 @@ compare table-resumed "$work/one/covering_table.json" "$work/resume/covering_tab
 # timings are measurements, so they are left out of the comparison).
 # 100 estimate paths: the comparison does not need precise estimates, and the
 # default 4000 take minutes in 24-D under the sanitizers.
-sargs=(study --dims 2,3,5,24 --l-delta 0.1,0.3 --mu-ratio 0.5 --budgets 10,100 --timing-samples 1 --estimate-paths 100 --no-plots)
+sargs=(study --dims "$study_dims" --l-delta 0.1,0.3 --mu-ratio 0.5 --budgets 10,100 --timing-samples 1 --estimate-paths 100 --no-plots)
 "$sc" "${sargs[@]}" --out "$work/study-one" > /dev/null 2> "$work/study-one.err"
 "${mpi[@]}" "$scmpi" "${sargs[@]}" --out "$work/study-mpi" > /dev/null 2> "$work/study-mpi.err"
 compare study-file "$work/study-one/study.json" "$work/study-mpi/study.json"
