@@ -1,0 +1,101 @@
+// Copyright 2026 The spherecover Authors.
+/// \file
+/// Spherical codes with a certified covering angle: the shells of a shell
+/// cover (cover/shell_cover.h).
+///
+/// A spherical code is a finite set U of unit vectors of R^n. Its covering
+/// angle theta is the largest angle from a point of the unit sphere to its
+/// nearest code point; equivalently (docs/theory.md, "Spherical codes")
+///
+///   cos theta = min_{|w| = 1} max_{u in U} w.u = inradius of conv(U),
+///
+/// the distance from the origin to the nearest facet plane of the code's
+/// convex hull, when the origin lies inside the hull (else theta >= 90 deg
+/// and the code covers no ball of radius below the shell's, so such codes
+/// are refused). Every code here carries cos theta with how it is known:
+///
+///  - closed form, proved in docs/theory.md: the regular simplex (n + 1
+///    points, cos theta = 1/n), the cross-polytope (2n, 1/sqrt(n)), the
+///    root system of D_n (2n(n - 1), min(1, 2/sqrt(n))/sqrt(2)) and the 240
+///    roots of E8 (1/sqrt(2));
+///  - exact facet enumeration (ExactCoveringCosSquared): a code of integer
+///    vectors of one norm has the facets of its hull computed exactly, as
+///    the vertices of the polar polytope {y : u.y <= 1} (lexicographic
+///    pivoting for a code closed under negation, else cddlib; rational
+///    arithmetic), so cos^2 theta is an exact rational. The tests check the
+///    closed forms against it.
+///
+/// Thread safety: the functions are reentrant; the exact enumeration holds
+/// cddlib's global lock while it runs.
+#ifndef SPHERECOVER_LATTICE_SPHERICAL_CODE_H_
+#define SPHERECOVER_LATTICE_SPHERICAL_CODE_H_
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace spherecover {
+
+/// A finite set of unit vectors with a certified covering angle.
+struct SphericalCode {
+  std::string name;  ///< "simplex", "cross-polytope", "D8-roots", "E8-roots", ...
+  /// dim x M, one unit vector per column (unit up to rounding, 1e-15).
+  Eigen::MatrixXd points;
+  /// cos theta of the covering angle theta, rounded down: every unit vector
+  /// w has max_i w.points(:, i) >= cos_angle (up to the rounding of points).
+  /// In (0, 1].
+  double cos_angle = 0.0;
+  /// How cos_angle is known, one line: "closed form (docs/theory.md,
+  /// Spherical codes: the cross-polytope)" or "exact: 19440 facets of the
+  /// hull enumerated (cddlib, rational arithmetic), cos^2 = 1/2".
+  std::string certificate;
+  int dim() const { return static_cast<int>(points.rows()); }  ///< n
+  int size() const { return static_cast<int>(points.cols()); }  ///< M
+  /// The covering angle theta in radians.
+  double angle() const;
+};
+
+/// The n + 1 vertices of a regular simplex inscribed in the unit sphere
+/// (pairwise inner products -1/n); cos theta = 1/n. n >= 1.
+SphericalCode MakeSimplexCode(int dim);
+/// The 2n points +-e_i; cos theta = 1/sqrt(n). n >= 1.
+SphericalCode MakeCrossPolytopeCode(int dim);
+/// The 2n(n-1) roots (+-e_i +- e_j)/sqrt(2) of D_n; cos theta =
+/// min(1, 2/sqrt(n))/sqrt(2). n >= 2 (D_2 is a rotated square).
+SphericalCode MakeDnRootCode(int dim);
+/// The 240 roots of E8 (SPLAG ch. 4 sec. 8.1: (+-1, +-1, 0^6) permuted and
+/// (+-1/2)^8 with an even number of minus signs), normalised; cos theta =
+/// 1/sqrt(2): their hull is Gosset's polytope 4_21, whose nearest facets are
+/// its 2160 cross-polytopes (docs/theory.md; the tests recompute it by exact
+/// facet enumeration from E8RootsDoubled()).
+SphericalCode MakeE8RootCode();
+/// The E8 roots doubled to integer vectors of squared norm 8, the input of
+/// ExactCoveringCosSquared.
+std::vector<std::vector<std::int64_t>> E8RootsDoubled();
+
+/// cos^2 theta of the code of the integer vectors `points` (columns, all of
+/// the same squared norm), exactly: the facets of conv(points) are the
+/// vertices y of {y : u.y <= 1 for every u}, at distance 1/|y| from the
+/// origin. Returns the numerator and denominator of cos^2 theta in lowest
+/// terms and, in *facets, the number of facets. Throws InvalidArgumentError
+/// for an empty set, vectors of different norms or the zero vector, and
+/// when the origin is not inside the hull (the polar is unbounded). Cost:
+/// that of the double description method, exponential in the worst case
+/// (240 points in 8-D: the 19440 facets of 4_21).
+struct ExactCosSquared {
+  std::int64_t numerator = 0;
+  std::int64_t denominator = 1;
+  std::int64_t facets = 0;
+  double value() const { return static_cast<double>(numerator) / static_cast<double>(denominator); }
+};
+ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64_t>>& points);
+
+/// Every code above that exists in dimension `dim` and has at most
+/// max_points points, sorted by size. A code whose points repeat another's
+/// with a worse angle (D_2 = a rotated cross-polytope in 2-D) is left out.
+std::vector<SphericalCode> CertifiedCodes(int dim, std::int64_t max_points);
+
+}  // namespace spherecover
+
+#endif  // SPHERECOVER_LATTICE_SPHERICAL_CODE_H_

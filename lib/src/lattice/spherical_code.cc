@@ -1,0 +1,244 @@
+// Copyright 2026 The spherecover Authors.
+#include "spherecover/lattice/spherical_code.h"
+
+#include <gmpxx.h>
+
+#include <Eigen/Householder>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "spherecover/core/error.h"
+#include "voronoi_internal.h"
+
+namespace spherecover {
+namespace {
+
+void CheckDim(const char* what, int dim, int min_dim) {
+  if (dim < min_dim || dim > 24) {
+    std::ostringstream os;
+    os << what << ": dim = " << dim << " must be in " << min_dim << "..24";
+    throw InvalidArgumentError(os.str());
+  }
+}
+
+// cos theta of a closed form, lowered by a few ulps so that it stays a lower
+// bound after rounding (the points themselves are rounded by about 1e-16).
+double RoundedDown(double cos_angle) { return cos_angle * (1.0 - 8 * std::numeric_limits<double>::epsilon()); }
+
+std::string ClosedForm(const char* which) {
+  return std::string("closed form (docs/theory.md, \"Spherical codes\": ") + which + ")";
+}
+
+// True when every row's negation is also a row (a code closed under -x).
+bool CentrallySymmetric(const std::vector<std::vector<mpz_class>>& a) {
+  std::vector<std::vector<mpz_class>> sorted = a, negated = a;
+  for (auto& row : negated)
+    for (auto& v : row) v = -v;
+  std::sort(sorted.begin(), sorted.end());
+  std::sort(negated.begin(), negated.end());
+  return sorted == negated;
+}
+
+mpq_class SquaredNorm(const std::vector<mpq_class>& y) {
+  mpq_class s = 0;
+  for (const mpq_class& v : y) s += v * v;
+  return s;
+}
+
+}  // namespace
+
+double SphericalCode::angle() const { return std::acos(std::min(1.0, std::max(-1.0, cos_angle))); }
+
+SphericalCode MakeSimplexCode(int dim) {
+  CheckDim("MakeSimplexCode", dim, 1);
+  const int n = dim;
+  // e_1..e_{n+1} minus their centroid lie in the hyperplane sum x = 0 of
+  // R^{n+1}; the Householder reflection taking (1,..,1)/sqrt(n+1) to e_{n+1}
+  // maps that hyperplane onto the first n coordinates.
+  Eigen::MatrixXd v = Eigen::MatrixXd::Identity(n + 1, n + 1);
+  v.array() -= 1.0 / (n + 1);
+  Eigen::VectorXd w = Eigen::VectorXd::Constant(n + 1, 1.0 / std::sqrt(n + 1.0));
+  w[n] -= 1.0;
+  const Eigen::MatrixXd h = Eigen::MatrixXd::Identity(n + 1, n + 1) - 2.0 * w * w.transpose() / w.squaredNorm();
+  const Eigen::MatrixXd mapped = h * v;
+  SphericalCode code;
+  code.name = "simplex";
+  code.points = mapped.topRows(n);
+  code.points.colwise().normalize();
+  code.cos_angle = RoundedDown(1.0 / n);
+  code.certificate = ClosedForm("the regular simplex, cos theta = 1/n");
+  return code;
+}
+
+SphericalCode MakeCrossPolytopeCode(int dim) {
+  CheckDim("MakeCrossPolytopeCode", dim, 1);
+  SphericalCode code;
+  code.name = "cross-polytope";
+  code.points.resize(dim, 2 * dim);
+  code.points << Eigen::MatrixXd::Identity(dim, dim), -Eigen::MatrixXd::Identity(dim, dim);
+  code.cos_angle = RoundedDown(1.0 / std::sqrt(static_cast<double>(dim)));
+  code.certificate = ClosedForm("the cross-polytope, cos theta = 1/sqrt(n)");
+  return code;
+}
+
+SphericalCode MakeDnRootCode(int dim) {
+  CheckDim("MakeDnRootCode", dim, 2);
+  const int n = dim;
+  SphericalCode code;
+  code.name = "D" + std::to_string(n) + "-roots";
+  code.points.resize(n, 2 * n * (n - 1));
+  int k = 0;
+  const double s = 1.0 / std::sqrt(2.0);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      for (int si : {1, -1}) {
+        for (int sj : {1, -1}) {
+          code.points.col(k).setZero();
+          code.points(i, k) = si * s;
+          code.points(j, k) = sj * s;
+          ++k;
+        }
+      }
+    }
+  }
+  code.cos_angle = RoundedDown(std::min(1.0, 2.0 / std::sqrt(static_cast<double>(n))) * s);
+  code.certificate = ClosedForm("the roots of D_n, cos theta = min(1, 2/sqrt(n))/sqrt(2)");
+  return code;
+}
+
+ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64_t>>& points) {
+  if (points.empty()) throw InvalidArgumentError("ExactCoveringCosSquared: no points");
+  const std::size_t n = points[0].size();
+  if (n < 1) throw InvalidArgumentError("ExactCoveringCosSquared: points of dimension 0");
+  mpz_class norm = -1;
+  std::vector<std::vector<mpz_class>> a;
+  a.reserve(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (points[k].size() != n) {
+      std::ostringstream os;
+      os << "ExactCoveringCosSquared: point " << k << " has " << points[k].size() << " coordinates, point 0 has "
+         << n;
+      throw InvalidArgumentError(os.str());
+    }
+    std::vector<mpz_class> row(n);
+    mpz_class sq = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      row[i] = mpz_class(std::to_string(points[k][i]));
+      sq += row[i] * row[i];
+    }
+    if (sq == 0) throw InvalidArgumentError("ExactCoveringCosSquared: point " + std::to_string(k) + " is zero");
+    if (norm >= 0 && sq != norm) {
+      throw InvalidArgumentError("ExactCoveringCosSquared: point " + std::to_string(k) + " has squared norm " +
+                                 sq.get_str() + ", point 0 has " + norm.get_str() +
+                                 " (a code's points are of one norm)");
+    }
+    norm = sq;
+    a.push_back(std::move(row));
+  }
+  // The facet of conv(U) polar to the vertex y is {x : y.x = 1}, at distance
+  // 1/|y|; for points of norm rho, cos theta = min over facets of
+  // (1/|y|)/rho, so cos^2 theta = 1 / (rho^2 max |y|^2).
+  mpq_class largest = 0;
+  std::int64_t facets = 0;
+  const std::vector<mpz_class> ones(a.size(), mpz_class(1));
+  try {
+    // The lexicographic pivoting enumerates the vertices of a centrally
+    // symmetric polar (a code closed under negation) much faster than the
+    // double description (E8's 19440 in 0.x s against 4.6 s); it declines
+    // other data, which then goes to cddlib.
+    std::optional<internal::IntegerPoints> pivoted;
+    if (CentrallySymmetric(a)) pivoted = internal::PolytopeVerticesByPivoting(a, ones);
+    if (pivoted) {
+      facets = static_cast<std::int64_t>(pivoted->size());
+      for (std::size_t k = 0; k < pivoted->size(); ++k) {
+        mpq_class sq = 0;
+        for (int i = 0; i < pivoted->dim; ++i) {
+          mpq_class v(mpz_class(std::to_string(pivoted->numerators[k * pivoted->dim + i])),
+                      mpz_class(std::to_string(pivoted->denominators[k])));
+          v.canonicalize();
+          sq += v * v;
+        }
+        largest = std::max(largest, sq);
+      }
+    } else {
+      const std::vector<std::vector<mpq_class>> vertices = internal::PolytopeVertices(a, ones);
+      facets = static_cast<std::int64_t>(vertices.size());
+      for (const auto& y : vertices) largest = std::max(largest, SquaredNorm(y));
+    }
+  } catch (const std::runtime_error& e) {
+    // An unbounded polar: the origin is not interior to the hull, so some
+    // closed hemisphere holds no code point in its interior.
+    throw InvalidArgumentError(std::string("ExactCoveringCosSquared: the origin is not inside the hull of the "
+                                           "points (an open hemisphere holds none of them): ") +
+                               e.what());
+  }
+  mpq_class cos2 = 1 / (largest * mpq_class(norm));
+  cos2.canonicalize();
+  if (!cos2.get_num().fits_slong_p() || !cos2.get_den().fits_slong_p()) {
+    throw OverflowError("ExactCoveringCosSquared: cos^2 theta = " + cos2.get_str() + " does not fit 64 bits");
+  }
+  ExactCosSquared out;
+  out.numerator = cos2.get_num().get_si();
+  out.denominator = cos2.get_den().get_si();
+  out.facets = facets;
+  return out;
+}
+
+std::vector<std::vector<std::int64_t>> E8RootsDoubled() {
+  // Doubled coordinates, so that every root is an integer vector of squared
+  // norm 8: 2 (+-e_i +- e_j) and (+-1)^8 with an even number of minus signs.
+  std::vector<std::vector<std::int64_t>> roots;
+  for (int i = 0; i < 8; ++i) {
+    for (int j = i + 1; j < 8; ++j) {
+      for (int si : {2, -2}) {
+        for (int sj : {2, -2}) {
+          std::vector<std::int64_t> r(8, 0);
+          r[i] = si;
+          r[j] = sj;
+          roots.push_back(r);
+        }
+      }
+    }
+  }
+  for (int mask = 0; mask < 256; ++mask) {
+    if (__builtin_popcount(static_cast<unsigned>(mask)) % 2 != 0) continue;
+    std::vector<std::int64_t> r(8);
+    for (int i = 0; i < 8; ++i) r[i] = (mask >> i & 1) ? -1 : 1;
+    roots.push_back(r);
+  }
+  return roots;
+}
+
+SphericalCode MakeE8RootCode() {
+  const std::vector<std::vector<std::int64_t>> roots = E8RootsDoubled();
+  SphericalCode code;
+  code.name = "E8-roots";
+  code.points.resize(8, static_cast<Eigen::Index>(roots.size()));
+  for (std::size_t k = 0; k < roots.size(); ++k) {
+    for (int i = 0; i < 8; ++i) code.points(i, static_cast<Eigen::Index>(k)) = roots[k][i] / std::sqrt(8.0);
+  }
+  // The exact enumeration (ExactCoveringCosSquared(E8RootsDoubled()), 1.1 s)
+  // gives 1/2 too; the tests run it.
+  code.cos_angle = RoundedDown(1.0 / std::sqrt(2.0));
+  code.certificate = ClosedForm("the roots of E8, the facets of Gosset's 4_21, cos theta = 1/sqrt(2)");
+  return code;
+}
+
+std::vector<SphericalCode> CertifiedCodes(int dim, std::int64_t max_points) {
+  CheckDim("CertifiedCodes", dim, 1);
+  std::vector<SphericalCode> codes;
+  auto fits = [&](std::int64_t size) { return size <= max_points; };
+  if (fits(dim + 1)) codes.push_back(MakeSimplexCode(dim));
+  if (fits(2LL * dim)) codes.push_back(MakeCrossPolytopeCode(dim));
+  if (dim >= 3 && fits(2LL * dim * (dim - 1))) codes.push_back(MakeDnRootCode(dim));
+  if (dim == 8 && fits(240)) codes.push_back(MakeE8RootCode());
+  std::stable_sort(codes.begin(), codes.end(),
+                   [](const SphericalCode& x, const SphericalCode& y) { return x.size() < y.size(); });
+  return codes;
+}
+
+}  // namespace spherecover

@@ -1,0 +1,164 @@
+// Copyright 2026 The spherecover Authors.
+#include "spherecover/lattice/spherical_code.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "spherecover/core/error.h"
+
+namespace spherecover {
+namespace {
+
+// max_u w.u for a unit w: the cosine of w's angle to its nearest code point.
+double Support(const SphericalCode& code, const Eigen::VectorXd& w) { return (code.points.transpose() * w).maxCoeff(); }
+
+// An independent lower bound of the covering angle's cosine from above:
+// min over random unit w of max_u w.u, each w improved by a descent of the
+// support function (the minimum of a max of linear functions on the sphere).
+// Sampling can only find directions at least as close as the deep holes, so
+// the result is >= cos theta, and close to it after the descent.
+double SampledCos(const SphericalCode& code, int samples, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal;
+  const int n = code.dim();
+  double best = 2.0;
+  for (int s = 0; s < samples; ++s) {
+    Eigen::VectorXd w(n);
+    for (int i = 0; i < n; ++i) w[i] = normal(rng);
+    w.normalize();
+    double step = 0.3;
+    double f = Support(code, w);
+    for (int it = 0; it < 400 && step > 1e-12; ++it) {
+      // Step against the average of the (near-)active code points.
+      const Eigen::VectorXd d = code.points.transpose() * w;
+      Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+      for (int k = 0; k < code.size(); ++k) {
+        if (d[k] >= f - 1e-9) g += code.points.col(k);
+      }
+      Eigen::VectorXd trial = (w - step * g).normalized();
+      const double ft = Support(code, trial);
+      if (ft < f) {
+        w = trial;
+        f = ft;
+        step *= 1.2;
+      } else {
+        step *= 0.5;
+      }
+    }
+    best = std::min(best, f);
+  }
+  return best;
+}
+
+// `deep_hole`: a direction whose nearest code point is at the claimed angle,
+// from the proof in docs/theory.md (so the angle is at least that); the
+// samples look for a direction farther from the code (there must be none).
+void ExpectUnitAndCovering(const SphericalCode& code, double expected_cos, const Eigen::VectorXd& deep_hole) {
+  SCOPED_TRACE(code.name + " in " + std::to_string(code.dim()) + "-D");
+  for (int k = 0; k < code.size(); ++k) EXPECT_NEAR(code.points.col(k).norm(), 1.0, 1e-14);
+  EXPECT_NEAR(code.cos_angle, expected_cos, 1e-14);
+  EXPECT_LE(code.cos_angle, expected_cos);
+  EXPECT_NEAR(Support(code, deep_hole.normalized()), expected_cos, 1e-14);
+  EXPECT_GE(SampledCos(code, 40, 3), code.cos_angle - 1e-12);
+}
+
+Eigen::VectorXd Ones(int n) { return Eigen::VectorXd::Ones(n); }
+Eigen::VectorXd E1(int n) { return Eigen::VectorXd::Unit(n, 0); }
+
+TEST(SphericalCodeTest, SimplexIsRegularWithCosineOneOverN) {
+  for (int n = 2; n <= 24; n += (n < 8 ? 1 : 8)) {
+    const SphericalCode code = MakeSimplexCode(n);
+    ASSERT_EQ(code.size(), n + 1);
+    const Eigen::MatrixXd g = code.points.transpose() * code.points;
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= n; ++j) EXPECT_NEAR(g(i, j), i == j ? 1.0 : -1.0 / n, 1e-14);
+    // The inradius of the regular simplex inscribed in the unit sphere is
+    // 1/n (Coxeter, Regular Polytopes, Table I).
+    ExpectUnitAndCovering(code, 1.0 / n, -code.points.col(0));
+  }
+}
+
+TEST(SphericalCodeTest, CrossPolytopeAndDnRootsMatchTheirClosedForms) {
+  for (int n : {2, 3, 4, 5, 9, 16, 24}) {
+    ExpectUnitAndCovering(MakeCrossPolytopeCode(n), 1.0 / std::sqrt(n), Ones(n));
+    if (n >= 3) {
+      const SphericalCode d = MakeDnRootCode(n);
+      EXPECT_EQ(d.size(), 2 * n * (n - 1));
+      ExpectUnitAndCovering(d, std::min(1.0, 2.0 / std::sqrt(n)) / std::sqrt(2.0), n <= 4 ? E1(n) : Ones(n));
+    }
+  }
+}
+
+// The closed forms against the exact facet enumeration, an independent path.
+TEST(SphericalCodeTest, ClosedFormsAgreeWithTheExactFacetEnumeration) {
+  for (int n = 2; n <= 6; ++n) {
+    std::vector<std::vector<std::int64_t>> cross, roots;
+    for (int i = 0; i < n; ++i) {
+      for (int s : {1, -1}) {
+        std::vector<std::int64_t> e(n, 0);
+        e[i] = s;
+        cross.push_back(e);
+      }
+      for (int j = i + 1; j < n; ++j)
+        for (int si : {1, -1})
+          for (int sj : {1, -1}) {
+            std::vector<std::int64_t> r(n, 0);
+            r[i] = si;
+            r[j] = sj;
+            roots.push_back(r);
+          }
+    }
+    const ExactCosSquared c = ExactCoveringCosSquared(cross);
+    EXPECT_EQ(c.numerator, 1);
+    EXPECT_EQ(c.denominator, n);
+    EXPECT_EQ(c.facets, 1 << n);  // the cross-polytope has 2^n facets
+    if (n >= 3) {
+      const ExactCosSquared d = ExactCoveringCosSquared(roots);
+      EXPECT_NEAR(std::sqrt(d.value()), MakeDnRootCode(n).cos_angle, 1e-14) << "n = " << n;
+    }
+  }
+}
+
+TEST(SphericalCodeTest, E8RootsHaveTheFacetsOfGossetsPolytope) {
+  const SphericalCode code = MakeE8RootCode();
+  ASSERT_EQ(code.size(), 240);
+  // 4_21 has 17280 simplex and 2160 cross-polytope facets (Coxeter, Regular
+  // Polytopes, sec. 11.8); the nearest are the cross-polytopes, at distance
+  // 1/sqrt(2) of the circumradius (the deep holes of E8 at norm 1, SPLAG ch. 4
+  // sec. 8.1).
+  const ExactCosSquared exact = ExactCoveringCosSquared(E8RootsDoubled());
+  EXPECT_EQ(exact.facets, 17280 + 2160);
+  EXPECT_EQ(exact.numerator, 1);
+  EXPECT_EQ(exact.denominator, 2);
+  ExpectUnitAndCovering(code, 1.0 / std::sqrt(2.0), E1(8));
+}
+
+TEST(SphericalCodeTest, BadInputIsNamed) {
+  EXPECT_THROW(MakeSimplexCode(0), InvalidArgumentError);
+  EXPECT_THROW(MakeDnRootCode(1), InvalidArgumentError);
+  EXPECT_THROW(MakeCrossPolytopeCode(25), InvalidArgumentError);
+  EXPECT_THROW(ExactCoveringCosSquared({}), InvalidArgumentError);
+  EXPECT_THROW(ExactCoveringCosSquared({{1, 0}, {0, 2}}), InvalidArgumentError);       // two norms
+  EXPECT_THROW(ExactCoveringCosSquared({{1, 0}, {0, 1}, {0, 0}}), InvalidArgumentError);  // zero
+  try {
+    ExactCoveringCosSquared({{1, 0}, {0, 1}, {-1, 0}});  // the half-plane y < 0 is empty
+    ADD_FAILURE() << "no throw";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("origin is not inside the hull"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SphericalCodeTest, CertifiedCodesAreSortedAndWithinTheBudget) {
+  const std::vector<SphericalCode> codes = CertifiedCodes(8, 1000);
+  ASSERT_EQ(codes.size(), 4u);  // simplex 9, cross 16, D8 112, E8 240
+  for (std::size_t k = 1; k < codes.size(); ++k) EXPECT_LE(codes[k - 1].size(), codes[k].size());
+  EXPECT_EQ(CertifiedCodes(8, 100).size(), 2u);
+}
+
+}  // namespace
+}  // namespace spherecover
