@@ -64,6 +64,8 @@ void ExpectUnitAndCovering(const SphericalCode& code, double expected_cos, const
   EXPECT_NEAR(code.cos_angle, expected_cos, 1e-14);
   EXPECT_LE(code.cos_angle, expected_cos);
   EXPECT_NEAR(Support(code, deep_hole.normalized()), expected_cos, 1e-14);
+  EXPECT_NEAR(code.deep_hole.norm(), 1.0, 1e-15);
+  EXPECT_NEAR(Support(code, code.deep_hole), expected_cos, 1e-14);
   EXPECT_GE(SampledCos(code, 40, 3), code.cos_angle - 1e-12);
 }
 

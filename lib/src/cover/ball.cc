@@ -42,6 +42,7 @@ const char* ToString(CertificateKind kind) {
     case CertificateKind::kLattice: return "lattice";
     case CertificateKind::kExact: return "exact";
     case CertificateKind::kEmpirical: return "empirical";
+    case CertificateKind::kShell: return "shell";
   }
   return "?";
 }

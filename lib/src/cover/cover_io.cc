@@ -47,11 +47,12 @@ Eigen::VectorXd Vector(const json& v, int dim, const std::string& field,
 
 CertificateKind KindFromString(const std::string& s, const std::string& file) {
   for (CertificateKind k : {CertificateKind::kNone, CertificateKind::kLattice,
-                            CertificateKind::kExact, CertificateKind::kEmpirical}) {
+                            CertificateKind::kExact, CertificateKind::kEmpirical,
+                            CertificateKind::kShell}) {
     if (s == ToString(k)) return k;
   }
   throw DataFileError(file, "certificate.kind",
-                      "'" + s + "' is not one of none, lattice, exact, empirical");
+                      "'" + s + "' is not one of none, lattice, exact, empirical, shell");
 }
 
 std::uint64_t Unsigned(const json& v, const std::string& field, const std::string& file) {

@@ -5,7 +5,6 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <Eigen/QR>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <boost/math/special_functions/beta.hpp>
 #include <cmath>
@@ -19,6 +18,7 @@
 
 #include "core/mpq_matrix_internal.h"
 #include "cover/lattice_cover_internal.h"
+#include "cover/placement_internal.h"
 #include "spherecover/core/error.h"
 #include "spherecover/lattice/closest_point.h"
 #include "spherecover/lattice/covering_radius.h"
@@ -996,45 +996,6 @@ struct Setup {
   Eigen::MatrixXd back;  // x = c + back * y (identity or L'^{-1})
 };
 
-// The covering radius at which the lattice is placed, so that the centres
-// as stored (doubles near the ball's centre c) still cover the ball at eps.
-// Storing x = c + back y rounds each coordinate by up to half an ulp of its
-// magnitude, which moves a centre by at most
-//   delta = |L'|_2 sqrt(n) ulp(M) / 2,  M = max_k |c_k| + |back|_2 (R + 2 eps)
-// in the ball's norm (the kept centres lie within R + eps of c); a point
-// within eps - delta of the intended centre is within eps of the stored one.
-// Below 1e-13 eps the shift is left to the certificates' relative tolerance
-// (kCoverTolerance = 1e-12), which already absorbs the rounding of y itself:
-// so a ball at the origin, and every table and study row, is unchanged.
-// Above 1e-6 eps the coordinates cannot resolve eps (a centre near 1e7 with
-// eps = 1e-8): refused rather than certified.
-// `lt` is L' (the identity for a Euclidean ball).
-double PlacementEps(const Ball& ball, double eps, const Eigen::MatrixXd& lt) {
-  const double offset = ball.center.size() == 0 ? 0.0 : ball.center.cwiseAbs().maxCoeff();
-  if (offset == 0.0) return eps;
-  const int n = ball.dim();
-  double lt_norm = 1.0, back_norm = 1.0;
-  if (!ball.euclidean()) {
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(lt);
-    lt_norm = svd.singularValues()(0);
-    back_norm = 1.0 / svd.singularValues()(n - 1);
-  }
-  const double M = offset + back_norm * (ball.radius + 2.0 * eps);
-  const double ulp = std::nextafter(M, std::numeric_limits<double>::infinity()) - M;
-  const double delta = lt_norm * std::sqrt(static_cast<double>(n)) * 0.5 * ulp;
-  constexpr double kAbsorbed = 1e-13, kUnresolved = 1e-6;
-  if (!(delta > kAbsorbed * eps)) return eps;
-  if (!(delta <= kUnresolved * eps)) {
-    std::ostringstream os;
-    os << "lattice cover: ball.center (largest |coordinate| " << Num(offset)
-       << ") is too far from the origin for eps = " << Num(eps) << ": doubles there are "
-       << Num(ulp) << " apart, so storing a centre moves it by up to " << Num(delta)
-       << " (more than " << kUnresolved << " eps); translate the problem nearer the origin";
-    throw InvalidArgumentError(os.str());
-  }
-  return eps - delta;
-}
-
 Setup MakeSetup(const Ball& ball, double eps_in, const Lattice& lattice) {
   Setup s;
   const int n = lattice.dim();
@@ -1042,7 +1003,7 @@ Setup MakeSetup(const Ball& ball, double eps_in, const Lattice& lattice) {
                                  ? Eigen::MatrixXd::Identity(n, n)
                                  : Eigen::MatrixXd(Eigen::LLT<Eigen::MatrixXd>(ball.P).matrixL().transpose());
   s.back = ball.euclidean() ? lt : Eigen::MatrixXd(lt.inverse());
-  const double eps = PlacementEps(ball, eps_in, lt);
+  const double eps = internal::PlacementEps(ball, eps_in, lt, "lattice cover");
   s.eps = eps;
   s.cell = internal::CachedCellGeometry(lattice);
   s.scale = eps / s.cell->rho;

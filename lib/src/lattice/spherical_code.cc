@@ -25,9 +25,9 @@ void CheckDim(const char* what, int dim, int min_dim) {
   }
 }
 
-// cos theta of a closed form, lowered by a few ulps so that it stays a lower
-// bound after rounding (the points themselves are rounded by about 1e-16).
-double RoundedDown(double cos_angle) { return cos_angle * (1.0 - 8 * std::numeric_limits<double>::epsilon()); }
+// cos theta of a closed form, lowered by 16 ulps of 1 so that it stays a
+// lower bound for the points as stored (each rounded by about 1e-16).
+double RoundedDown(double cos_angle) { return cos_angle - 16 * std::numeric_limits<double>::epsilon(); }
 
 std::string ClosedForm(const char* which) {
   return std::string("closed form (docs/theory.md, \"Spherical codes\": ") + which + ")";
@@ -70,6 +70,7 @@ SphericalCode MakeSimplexCode(int dim) {
   code.points = mapped.topRows(n);
   code.points.colwise().normalize();
   code.cos_angle = RoundedDown(1.0 / n);
+  code.deep_hole = -code.points.col(0);
   code.certificate = ClosedForm("the regular simplex, cos theta = 1/n");
   return code;
 }
@@ -81,6 +82,7 @@ SphericalCode MakeCrossPolytopeCode(int dim) {
   code.points.resize(dim, 2 * dim);
   code.points << Eigen::MatrixXd::Identity(dim, dim), -Eigen::MatrixXd::Identity(dim, dim);
   code.cos_angle = RoundedDown(1.0 / std::sqrt(static_cast<double>(dim)));
+  code.deep_hole = Eigen::VectorXd::Constant(dim, 1.0 / std::sqrt(static_cast<double>(dim)));
   code.certificate = ClosedForm("the cross-polytope, cos theta = 1/sqrt(n)");
   return code;
 }
@@ -106,6 +108,9 @@ SphericalCode MakeDnRootCode(int dim) {
     }
   }
   code.cos_angle = RoundedDown(std::min(1.0, 2.0 / std::sqrt(static_cast<double>(n))) * s);
+  // e_1 (top-two sum 1) for n <= 4, the diagonal (2/sqrt(n)) from n = 4.
+  code.deep_hole = n <= 4 ? Eigen::VectorXd(Eigen::VectorXd::Unit(n, 0))
+                          : Eigen::VectorXd(Eigen::VectorXd::Constant(n, 1.0 / std::sqrt(static_cast<double>(n))));
   code.certificate = ClosedForm("the roots of D_n, cos theta = min(1, 2/sqrt(n))/sqrt(2)");
   return code;
 }
@@ -224,6 +229,7 @@ SphericalCode MakeE8RootCode() {
   // The exact enumeration (ExactCoveringCosSquared(E8RootsDoubled()), 1.1 s)
   // gives 1/2 too; the tests run it.
   code.cos_angle = RoundedDown(1.0 / std::sqrt(2.0));
+  code.deep_hole = Eigen::VectorXd::Unit(8, 0);  // a deep hole of E8 at norm 1
   code.certificate = ClosedForm("the roots of E8, the facets of Gosset's 4_21, cos theta = 1/sqrt(2)");
   return code;
 }

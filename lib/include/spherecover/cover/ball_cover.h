@@ -43,8 +43,11 @@ enum class CertificateKind {
   kExact,      ///< 2-D and 3-D: the largest gap found exactly from the
                ///< Voronoi diagram of the centres (CGAL)
   kEmpirical,  ///< n >= 4, not a lattice: samples plus adversarial ascent
+  kShell,      ///< by construction: centres on a spherical code of certified
+               ///< covering angle, the gap bound in closed form
+               ///< (shell_cover.h), any dimension
 };
-/// "none", "lattice", "exact" or "empirical" (the cover file's
+/// "none", "lattice", "exact", "empirical" or "shell" (the cover file's
 /// certificate.kind); "?" for an invalid value.
 const char* ToString(CertificateKind kind);
 
@@ -56,7 +59,8 @@ struct Certificate {
   bool covered = false;
   /// The largest distance from a point of the ball to its nearest centre
   /// that the check found (exact for kExact; a bound from the covering radius
-  /// for kLattice; a lower bound on the true gap for kEmpirical).
+  /// for kLattice and from the code's covering angle for kShell; a lower
+  /// bound on the true gap for kEmpirical).
   double max_gap = 0.0;
   /// A point of the ball attaining max_gap.
   Eigen::VectorXd witness;

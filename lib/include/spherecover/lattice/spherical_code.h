@@ -50,6 +50,10 @@ struct SphericalCode {
   /// Spherical codes: the cross-polytope)" or "exact: 19440 facets of the
   /// hull enumerated (cddlib, rational arithmetic), cos^2 = 1/2".
   std::string certificate;
+  /// A unit vector at the covering angle from its nearest code point (a
+  /// deep hole of the code on the sphere): where a shell cover's largest
+  /// gap is attained.
+  Eigen::VectorXd deep_hole;
   int dim() const { return static_cast<int>(points.rows()); }  ///< n
   int size() const { return static_cast<int>(points.cols()); }  ///< M
   /// The covering angle theta in radians.

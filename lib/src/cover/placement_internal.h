@@ -1,0 +1,29 @@
+// Copyright 2026 The spherecover Authors.
+// The rounding of stored centres, shared by the lattice and shell covers.
+#ifndef SPHERECOVER_COVER_PLACEMENT_INTERNAL_H_
+#define SPHERECOVER_COVER_PLACEMENT_INTERNAL_H_
+
+#include <Eigen/Core>
+
+#include "spherecover/cover/ball_cover.h"
+
+namespace spherecover::internal {
+
+// The covering radius at which a cover is built, so that the centres as
+// stored (doubles near the ball's centre c) still cover the ball at eps.
+// Storing x = c + back y rounds each coordinate by up to half an ulp of its
+// magnitude, which moves a centre by at most
+//   delta = |L'|_2 sqrt(n) ulp(M) / 2,  M = max_k |c_k| + |back|_2 (R + 2 eps)
+// in the ball's norm (the centres lie within R + eps of c); a point within
+// eps - delta of the intended centre is within eps of the stored one.
+// Below 1e-13 eps the shift is left to the certificates' relative tolerance
+// (kCoverTolerance = 1e-12), which already absorbs the rounding of y itself:
+// so a ball at the origin, and every table and study row, is unchanged.
+// Above 1e-6 eps the coordinates cannot resolve eps (a centre near 1e7 with
+// eps = 1e-8): refused, with an InvalidArgumentError that starts with `who`,
+// rather than certified. `lt` is L' (the identity for a Euclidean ball).
+double PlacementEps(const Ball& ball, double eps, const Eigen::MatrixXd& lt, const char* who);
+
+}  // namespace spherecover::internal
+
+#endif  // SPHERECOVER_COVER_PLACEMENT_INTERNAL_H_

@@ -1,0 +1,163 @@
+// Copyright 2026 The spherecover Authors.
+// Shell covers: centres on a scaled spherical code (shell_cover.h).
+#include "spherecover/cover/shell_cover.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "cover/placement_internal.h"
+#include "spherecover/core/error.h"
+#include "spherecover/cover/certificate.h"
+#include "spherecover/lattice/spherical_code.h"
+
+namespace spherecover {
+namespace {
+
+// The bound of shell_cover.h for the unit ball at shell radius t: the
+// largest gap of {t u} (and 0 with the central ball) is at most this.
+double GapAt(double c, bool central_ball, double t) {
+  const double outer = std::sqrt(std::max(0.0, (t - c) * (t - c) + 1.0 - c * c));
+  const double inner = central_ball ? t / (2.0 * c) : t;
+  return std::max(inner, outer);
+}
+
+std::string Num(double x) {
+  std::ostringstream os;
+  os.precision(17);
+  os << x;
+  return os.str();
+}
+
+ShellCoverDesign Design(const SphericalCode& code, bool central_ball) {
+  ShellCoverDesign d;
+  d.code = code.name;
+  d.code_certificate = code.certificate;
+  d.code_size = code.size();
+  d.central_ball = central_ball;
+  d.gap_factor = ShellGapFactor(code.cos_angle, central_ball, &d.shell_factor);
+  return d;
+}
+
+void CheckOptions(const ShellCoverOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InvalidArgumentError("shell cover: options." + why);
+}
+
+}  // namespace
+
+double ShellGapFactor(double cos_angle, bool central_ball, double* shell_factor) {
+  const double c = cos_angle;
+  if (!(c > 0.0 && c <= 1.0)) {
+    throw InvalidArgumentError("ShellGapFactor: cos_angle = " + Num(c) + " must be in (0, 1]");
+  }
+  double t;
+  if (c * c <= (central_ball ? 0.75 : 0.5)) {
+    t = c;  // theta >= 30 (45) degrees: the sphere decides, gap sin theta
+  } else if (!central_ball) {
+    t = 1.0 / (2.0 * c);  // the origin and the sphere balance
+  } else {
+    t = 1.0 / (2.0 * c * (1.0 - 1.0 / (4.0 * c * c)));  // the central ball's reach and the sphere balance
+  }
+  if (shell_factor) *shell_factor = t;
+  // Evaluated at t rather than taken from the closed form, and raised by a
+  // few ulps, so that it bounds the gap of the t actually used.
+  return GapAt(c, central_ball, t) * (1.0 + 8 * std::numeric_limits<double>::epsilon());
+}
+
+bool ShellCoverOptions::IsValid(std::string* why) const {
+  if (max_centres >= 1) return true;
+  if (why) *why = "max_centres = " + std::to_string(max_centres) + " must be >= 1";
+  return false;
+}
+
+std::vector<ShellCoverDesign> ShellCoverDesigns(int dim, const ShellCoverOptions& options) {
+  if (dim < 1 || dim > 24) {
+    throw InvalidArgumentError("shell cover: dim = " + std::to_string(dim) + " must be in 1..24");
+  }
+  CheckOptions(options);
+  std::vector<ShellCoverDesign> designs;
+  for (const SphericalCode& code : CertifiedCodes(dim, options.max_centres)) {
+    designs.push_back(Design(code, false));
+    if (code.size() + 1 <= options.max_centres) designs.push_back(Design(code, true));
+  }
+  return designs;
+}
+
+std::optional<ShellCoverDesign> PlanShellCover(int dim, double ratio, const ShellCoverOptions& options) {
+  if (!std::isfinite(ratio) || !(ratio > 0)) {
+    throw InvalidArgumentError("shell cover: ratio R/eps = " + Num(ratio) + " must be finite and > 0");
+  }
+  std::optional<ShellCoverDesign> best;
+  for (const ShellCoverDesign& d : ShellCoverDesigns(dim, options)) {
+    if (!(ratio * d.gap_factor <= 1.0 + kCoverTolerance)) continue;
+    if (!best || d.count() < best->count() ||
+        (d.count() == best->count() && d.gap_factor < best->gap_factor)) {
+      best = d;
+    }
+  }
+  return best;
+}
+
+BallCover MakeShellCover(const Ball& ball, double eps, const ShellCoverOptions& options) {
+  ball.Validate();
+  if (!std::isfinite(eps) || !(eps > 0)) {
+    throw InvalidArgumentError("shell cover: eps = " + Num(eps) + " must be finite and > 0");
+  }
+  CheckOptions(options);
+  const int n = ball.dim();
+  const Eigen::MatrixXd lt = ball.euclidean()
+                                 ? Eigen::MatrixXd::Identity(n, n)
+                                 : Eigen::MatrixXd(Eigen::LLT<Eigen::MatrixXd>(ball.P).matrixL().transpose());
+  const Eigen::MatrixXd back = ball.euclidean() ? lt : Eigen::MatrixXd(lt.inverse());
+  // Built at eps' <= eps so that the centres as stored still cover at eps.
+  const double eps_placed = internal::PlacementEps(ball, eps, lt, "shell cover");
+  const double ratio = ball.radius / eps_placed;
+  const std::optional<ShellCoverDesign> plan = PlanShellCover(n, ratio, options);
+  if (!plan) {
+    double reach = 0.0;
+    std::string by;
+    for (const ShellCoverDesign& d : ShellCoverDesigns(n, options)) {
+      if (1.0 / d.gap_factor > reach) {
+        reach = 1.0 / d.gap_factor;
+        by = d.code + " (" + std::to_string(d.count()) + " centres)";
+      }
+    }
+    throw InvalidArgumentError("shell cover: R/eps = " + Num(ratio) + " in dimension " + std::to_string(n) +
+                               " is beyond every certified spherical code with at most " +
+                               std::to_string(options.max_centres) + " points; the largest ratio covered is " +
+                               Num(reach) + ", by " + by);
+  }
+  SphericalCode code;
+  for (SphericalCode& c : CertifiedCodes(n, options.max_centres)) {
+    if (c.name == plan->code) code = std::move(c);
+  }
+  const double t = plan->shell_factor * ball.radius;
+  BallCover cover;
+  cover.ball = ball;
+  cover.eps = eps;
+  const int count = static_cast<int>(plan->count());
+  cover.centers.resize(n, count);
+  for (int k = 0; k < code.size(); ++k) cover.centers.col(k) = ball.center + back * (t * code.points.col(k));
+  if (plan->central_ball) cover.centers.col(count - 1) = ball.center;
+  cover.method = "shell:" + code.name + (plan->central_ball ? "+centre" : "");
+  Certificate& cert = cover.certificate;
+  cert.kind = CertificateKind::kShell;
+  cert.max_gap = plan->gap_factor * ball.radius;
+  cert.covered = cert.max_gap <= eps * (1.0 + kCoverTolerance);
+  cert.witness = ball.center + back * (ball.radius * code.deep_hole);
+  std::ostringstream os;
+  os.precision(9);
+  os << "shell construction: " << code.size() << " centres on the " << code.name << " code (cos theta = "
+     << code.cos_angle << ", " << code.certificate << ") at radius " << t
+     << (plan->central_ball ? " and one at the centre" : "") << "; largest gap <= " << plan->gap_factor
+     << " R (docs/theory.md, \"Shell covers\")";
+  if (eps_placed < eps) os << "; built at eps - " << (eps - eps_placed) << " for the rounding of the stored centres";
+  cert.method = os.str();
+  return cover;
+}
+
+}  // namespace spherecover

@@ -1,0 +1,162 @@
+// Copyright 2026 The spherecover Authors.
+#include "spherecover/cover/shell_cover.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "spherecover/core/error.h"
+#include "spherecover/cover/certificate.h"
+
+namespace spherecover {
+namespace {
+
+Ball UnitBall(int n, double radius = 1.0) {
+  Ball b;
+  b.center = Eigen::VectorXd::Zero(n);
+  b.radius = radius;
+  return b;
+}
+
+// Distance from x to its nearest centre.
+double NearestDistance(const BallCover& cover, const Eigen::VectorXd& x) {
+  return (cover.centers.colwise() - x).colwise().norm().minCoeff();
+}
+
+// In 2-D and 3-D the exact checker (Voronoi diagram, CGAL) is an
+// independent oracle: the construction's bound must be the exact gap.
+TEST(ShellCoverTest, TheBoundIsTheExactGapIn2DAnd3D) {
+  for (int n : {2, 3}) {
+    for (double ratio : {1.01, 1.05, 1.1, 1.15, 1.2, 1.22, 1.4}) {
+      const std::optional<ShellCoverDesign> plan = PlanShellCover(n, ratio);
+      if (!plan) continue;
+      const BallCover cover = MakeShellCover(UnitBall(n, ratio), 1.0);
+      SCOPED_TRACE(std::to_string(n) + "-D, ratio " + std::to_string(ratio) + ": " + cover.method);
+      EXPECT_EQ(cover.certificate.kind, CertificateKind::kShell);
+      EXPECT_TRUE(cover.certificate.covered);
+      EXPECT_EQ(cover.count(), plan->count());
+      const Certificate exact = CertifyExact(cover);
+      EXPECT_TRUE(exact.covered) << BriefReport(exact, 1.0);
+      EXPECT_NEAR(exact.max_gap, cover.certificate.max_gap, 1e-9 * ratio);
+    }
+  }
+}
+
+// Literature values the constructions must meet, from their own proofs, not
+// from the code: 4 balls cover the unit 3-ball at sqrt(8/9) (simplex) and 6
+// at sqrt(2/3) (octahedron; both in the table of the best known
+// 3-D coverings), and in n-D the simplex gives sqrt(1 - 1/n^2) (optimal for
+// n + 1 balls) and the cross-polytope sqrt(1 - 1/n).
+TEST(ShellCoverTest, SimplexAndCrossPolytopeReachTheKnownRadii) {
+  EXPECT_EQ(PlanShellCover(3, 1.0 / std::sqrt(8.0 / 9.0))->count(), 4);
+  EXPECT_EQ(PlanShellCover(3, 1.158)->count(), 6);  // 11 for the A3* clip
+  EXPECT_EQ(PlanShellCover(3, 1.0 / std::sqrt(2.0 / 3.0))->count(), 6);
+  EXPECT_EQ(PlanShellCover(24, 1.02)->count(), 48);  // ~1e8 for a lattice clip
+  for (int n = 2; n <= 24; ++n) {
+    SCOPED_TRACE("n = " + std::to_string(n));
+    const double simplex = std::sqrt(1.0 - 1.0 / (n * n)), cross = std::sqrt(1.0 - 1.0 / n);
+    const std::optional<ShellCoverDesign> s = PlanShellCover(n, 1.0 / simplex);
+    ASSERT_TRUE(s);
+    EXPECT_EQ(s->count(), n + 1);
+    EXPECT_NEAR(s->gap_factor, simplex, 1e-14);
+    // Just above the simplex's reach, the cross-polytope takes over.
+    const std::optional<ShellCoverDesign> c = PlanShellCover(n, 1.0 / simplex * (1 + 1e-9));
+    ASSERT_TRUE(c);
+    EXPECT_GT(c->count(), n + 1);
+    if (n >= 3) {
+      const std::optional<ShellCoverDesign> x = PlanShellCover(n, 1.0 / cross);
+      ASSERT_TRUE(x);
+      EXPECT_EQ(x->count(), 2 * n);
+      EXPECT_NEAR(x->gap_factor, cross, 1e-14);
+    }
+  }
+}
+
+// Above 3-D: the bound is attained at the witness (so it is tight), and
+// the independent sampled verifier finds no larger gap.
+TEST(ShellCoverTest, HigherDimensionsAreTightAndPassTheSampledVerifier) {
+  for (int n : {4, 5, 8, 12, 24}) {
+    for (double ratio : {1.01, 1.02, 1.1, 1.3}) {
+      if (!PlanShellCover(n, ratio)) continue;
+      const BallCover cover = MakeShellCover(UnitBall(n, ratio), 1.0);
+      SCOPED_TRACE(std::to_string(n) + "-D, ratio " + std::to_string(ratio) + ": " + cover.method);
+      EXPECT_NEAR(cover.certificate.witness.norm(), ratio, 1e-12);
+      EXPECT_NEAR(NearestDistance(cover, cover.certificate.witness), cover.certificate.max_gap, 1e-12);
+      VerifyOptions vo;
+      vo.empirical.samples = 4000;
+      vo.empirical.ascent_starts = 40;
+      const Certificate sampled = VerifyCover(cover, vo);
+      EXPECT_LE(sampled.max_gap, cover.certificate.max_gap * (1 + 1e-12)) << BriefReport(sampled, 1.0);
+    }
+  }
+}
+
+TEST(ShellCoverTest, EllipsoidsAndFarOffsetsStayCovered) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 5; ++trial) {  // |c| up to 1e8
+    Ball ball = UnitBall(3, 1.2);
+    Eigen::Matrix3d a;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) a(i, j) = u(rng);
+    ball.P = a * a.transpose() + 0.3 * Eigen::Matrix3d::Identity();
+    ball.center = Eigen::Vector3d(u(rng), u(rng), u(rng)) * std::pow(10.0, 2 * trial);
+    const double eps = 1.0;
+    const BallCover cover = MakeShellCover(ball, eps);
+    const Certificate exact = CertifyExact(cover);
+    EXPECT_TRUE(exact.covered) << "trial " << trial << ": " << BriefReport(exact, eps) << "; " << cover.certificate.method;
+  }
+  // Too far for eps to be resolved: refused, not certified.
+  Ball far = UnitBall(3, 1e-9);
+  far.center = Eigen::Vector3d(1e9, 0, 0);
+  try {
+    MakeShellCover(far, 0.9e-9);
+    ADD_FAILURE() << "no throw";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("too far from the origin"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ShellCoverTest, BadInputAndUnreachableRatiosAreNamed) {
+  EXPECT_THROW(MakeShellCover(UnitBall(3), 0.0), InvalidArgumentError);
+  EXPECT_THROW(MakeShellCover(UnitBall(3), std::nan("")), InvalidArgumentError);
+  EXPECT_THROW(MakeShellCover(UnitBall(3, -1.0), 1.0), InvalidArgumentError);
+  EXPECT_THROW(PlanShellCover(0, 1.1), InvalidArgumentError);
+  EXPECT_THROW(PlanShellCover(3, std::nan("")), InvalidArgumentError);
+  ShellCoverOptions bad;
+  bad.max_centres = 0;
+  EXPECT_THROW(PlanShellCover(3, 1.1, bad), InvalidArgumentError);
+  EXPECT_THROW(ShellGapFactor(0.0, false, nullptr), InvalidArgumentError);
+  EXPECT_FALSE(PlanShellCover(8, 2.0));
+  try {
+    MakeShellCover(UnitBall(8, 2.0), 1.0);
+    ADD_FAILURE() << "no throw";
+  } catch (const InvalidArgumentError& e) {
+    // E8's 240 roots reach sqrt(2).
+    EXPECT_NE(std::string(e.what()).find("the largest ratio covered is 1.41421356"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("E8-roots"), std::string::npos) << e.what();
+  }
+}
+
+// The gap factor against a direct minimisation over the shell radius of
+// the convex bound (an independent check of the case analysis).
+TEST(ShellCoverTest, GapFactorIsTheMinimumOverTheShellRadius) {
+  for (double c = 0.02; c <= 1.0; c += 0.02) {
+    for (bool central : {false, true}) {
+      double best = 1e9;
+      for (int k = 0; k <= 200000; ++k) {
+        const double t = 1.5 * k / 200000.0;
+        const double outer = std::sqrt(std::max(0.0, t * t - 2 * t * c + 1.0));
+        best = std::min(best, std::max(central ? t / (2 * c) : t, outer));
+      }
+      double t;
+      EXPECT_NEAR(ShellGapFactor(c, central, &t), best, 1e-5) << "c = " << c << (central ? " with centre" : "");
+    }
+  }
+}
+
+}  // namespace
+}  // namespace spherecover
