@@ -16,8 +16,10 @@
 #include "spherecover/core/error.h"
 #include "spherecover/cover/certificate.h"
 #include "spherecover/cover/cover_io.h"
+#include "spherecover/cover/fewest_cover.h"
 #include "spherecover/cover/lattice_cover.h"
 #include "spherecover/cover/refine.h"
+#include "spherecover/cover/shell_cover.h"
 #include "spherecover/lattice/catalog.h"
 
 namespace spherecover::app {
@@ -39,13 +41,19 @@ void PutVector(std::ostream& os, const char* flag, const std::vector<double>& v)
 }
 
 // The command that reproduces a cover, with every flag that shapes it.
-std::string CommandLine(int dim, double radius, double eps, const std::string& lattice,
+std::string CommandLine(int dim, double radius, double eps, const std::string& method, const std::string& lattice,
                         const std::string& placement, std::uint64_t seed,
                         const std::vector<double>& center, const std::vector<double>& anchor) {
   std::ostringstream os;
   os.precision(17);
-  os << "spherecover cover --dim " << dim << " --radius " << radius << " --eps " << eps
-     << " --lattice " << lattice << " --placement " << placement << " --seed " << seed;
+  os << "spherecover cover --dim " << dim << " --radius " << radius << " --eps " << eps;
+  if (method == "shell") {
+    os << " --method shell";
+  } else {
+    if (method == "fewest") os << " --method fewest";
+    if (method == "lattice") os << " --lattice " << lattice;
+    os << " --placement " << placement << " --seed " << seed;
+  }
   PutVector(os, "--center", center);
   PutVector(os, "--anchor", anchor);
   return os.str();
@@ -63,12 +71,6 @@ void CheckFinite(const char* flag, const std::vector<double>& v) {
 
 json WitnessJson(const Eigen::VectorXd& w) { return std::vector<double>(w.data(), w.data() + w.size()); }
 
-
-// Refinement removes centres one by one and re-optimises the rest, so its
-// cost grows steeply with N (table.h: 2-D from 28 centres 16 s, 3-D from
-// 27 centres 5 min, one core). The limits keep a run within about an hour
-// at the default --starts.
-std::int64_t MaxRefineCentres(int dim) { return dim <= 1 ? 10000 : dim == 2 ? 150 : dim == 3 ? 60 : 30; }
 
 // The library names its fields (options.max_points); the command names
 // its flags. Rethrows a budget error with the flags and values.
@@ -89,9 +91,11 @@ std::int64_t MaxRefineCentres(int dim) { return dim <= 1 ? 10000 : dim == 2 ? 15
 // start (N = 12, 120 starts: ~2 s); n >= 3 assigns min(400 N, 40000)
 // samples to N centres for 100 sweeps a start.
 // A hop of the 2-D iterated local search costs about what a start does.
+// No search runs in 1-D, for count <= dim (both closed forms) or above 3-D
+// (the certified construction is returned; refine.h).
 double RefineSecondsEstimate(int dim, std::int64_t count, int starts, int hops) {
   const double n = static_cast<double>(count);
-  if (dim <= 1 || count <= 1) return 0.0;
+  if (dim <= 1 || count <= dim || dim >= 4) return 0.0;
   if (dim == 2) return 4e-7 * (starts + hops) * 300.0 * n * n;
   const double samples = std::min(400.0 * n, 40000.0);
   return 2e-9 * starts * 100.0 * samples * n * dim;
@@ -107,7 +111,7 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     struct Args {
       int dim = 0;
       double radius = 0, eps = 0;
-      std::string lattice = "best", placement = "centered", out;
+      std::string method = "lattice", lattice = "best", placement = "centered", out;
       std::vector<double> center, anchor;
       std::uint64_t seed = 1;
       long long max_points = 5'000'000;
@@ -118,9 +122,14 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     sub->add_option("--dim", a->dim, "Dimension n (1-24)")->required()->check(CLI::Range(1, 24));
     sub->add_option("--radius", a->radius, "Radius R of the ball to cover (> 0)")->required()->check(FinitePositive());
     sub->add_option("--eps", a->eps, "Radius eps of the covering balls (> 0)")->required()->check(FinitePositive());
-    sub->add_option("--lattice", a->lattice,
+    sub->add_option("--method", a->method,
+                    "lattice (a clip of --lattice), shell (centres on a spherical code of certified covering "
+                    "angle) or fewest (the fewest certified cover over every lattice clip, the shell covers "
+                    "and, in 2-D and 3-D, the refinement)")
+        ->check(CLI::IsMember({"lattice", "shell", "fewest"}));
+    CLI::Option* sub_lattice = sub->add_option("--lattice", a->lattice,
                     "Catalog lattice name, best (the thinnest) or fewest (the fewest centres for this ball)");
-    sub->add_option("--placement", a->placement,
+    CLI::Option* sub_placement = sub->add_option("--placement", a->placement,
                     "centered (a lattice point at c), optimized (the offset minimising N) or "
                     "anchored (a lattice point at --anchor: one fixed lattice for every ball)")
         ->check(CLI::IsMember({"centered", "optimized", "anchored"}));
@@ -128,21 +137,48 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     sub->add_option("--anchor", a->anchor,
                     "With --placement anchored: a point of the lattice (n numbers; default the origin)")
         ->delimiter(',');
-    sub->add_option("--seed", a->seed, "Seed of the optimised placement")->check(UnsignedInteger());
+    CLI::Option* sub_seed =
+        sub->add_option("--seed", a->seed, "Seed of the optimised placement")->check(UnsignedInteger());
     // 5e6 candidates take ~1 GB (lattice_cover.h); 5e7 is the most that a
     // workstation holds.
-    sub->add_option("--max-points", a->max_points, "Budget of candidate lattice points (at most 5e7, ~10 GB)")
+    CLI::Option* sub_max_points =
+        sub->add_option("--max-points", a->max_points, "Budget of candidate lattice points (at most 5e7, ~10 GB)")
         ->check(CLI::Range(1LL, 50'000'000LL));
     CLI::Option* sub_out = sub->add_option("--out", a->out, "Write the cover file here");
     sub->add_flag("--force", a->force, "Replace an existing --out file that differs");
     sub->add_flag("--count-only", a->count_only, "Only count (exactly within the budget, else estimate)");
     sub->add_flag("--refine", a->refine,
                   "Refine with Ceres: remove centres and re-optimise while the cover holds");
-    sub->add_option("--starts", a->starts, "Multi-starts of the refinement")->check(CLI::Range(1, 100000));
-    sub->add_option("--hops", a->hops, "Moves of the refinement's iterated local search (2-D; 0: none)")
-        ->check(CLI::Range(0, 100000));
+    CLI::Option* sub_starts =
+        sub->add_option("--starts", a->starts, "Multi-starts of the refinement")->check(CLI::Range(1, 100000));
+    CLI::Option* sub_hops =
+        sub->add_option("--hops", a->hops, "Moves of the refinement's iterated local search (2-D; 0: none)")
+            ->check(CLI::Range(0, 100000));
     sub->add_flag("--json", a->json, "Print JSON");
-    runners->emplace_back(sub, [a, sub_out]() {
+    runners->emplace_back(sub, [a, sub_out, sub_lattice, sub_placement, sub_seed, sub_max_points, sub_starts,
+                                sub_hops]() {
+      // Flags that shape only some methods are refused where they do not
+      // apply, rather than silently ignored.
+      if (a->method != "lattice") {
+        if (a->refine) {
+          throw InvalidArgumentError("--refine does not apply to --method " + a->method +
+                                     (a->method == "fewest" ? " (which refines in 2-D and 3-D itself)" : ""));
+        }
+        if (sub_lattice->count() > 0) {
+          throw InvalidArgumentError("--lattice does not apply to --method " + a->method +
+                                     (a->method == "fewest" ? " (which ranks every certified lattice)" : ""));
+        }
+        if (a->method == "shell") {
+          for (const CLI::Option* o : {sub_placement, sub_seed, sub_max_points, sub_starts, sub_hops}) {
+            if (o->count() > 0) throw InvalidArgumentError(o->get_name() + " does not apply to --method shell");
+          }
+          if (!a->anchor.empty()) throw InvalidArgumentError("--anchor does not apply to --method shell");
+        }
+      } else if (!a->refine) {
+        for (const CLI::Option* o : {sub_starts, sub_hops}) {
+          if (o->count() > 0) throw InvalidArgumentError(o->get_name() + " applies to --refine and --method fewest");
+        }
+      }
       if (a->refine && a->count_only) {
         throw InvalidArgumentError("--refine and --count-only cannot be combined");
       }
@@ -192,6 +228,86 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       }
       options.seed = a->seed;
       options.max_points = a->max_points;
+      // The cover as JSON (stdout and/or --out) or one line of text.
+      const auto Emit = [a](const BallCover& cover, const std::string& report, const std::string& extra_flags) {
+        Provenance prov;
+        prov.command = CommandLine(a->dim, a->radius, a->eps, a->method, a->lattice, a->placement, a->seed,
+                                   a->center, a->anchor) +
+                       extra_flags;
+        prov.version = Version();
+        prov.seed = a->seed;
+        const std::string text = (a->json || !a->out.empty()) ? CoverToJson(cover, prov) : std::string();
+        if (!a->out.empty()) WriteFileSafely(a->out, text, a->force);
+        if (a->json) {
+          std::cout << text;
+        } else {
+          std::cout << cover.count() << " balls of radius " << a->eps << " cover B(c, " << a->radius
+                    << ") in dimension " << a->dim << " (" << cover.method << ")\n"
+                    << BriefReport(cover.certificate, cover.eps) << "\n";
+          if (!report.empty()) std::cout << report << "\n";
+        }
+      };
+      if (a->method != "lattice") {
+        FewestCoverOptions fo;
+        fo.lattice = options;
+        fo.refine_options.seed = a->seed;
+        fo.refine_options.starts = a->starts;
+        fo.refine_options.hops = a->hops;
+        FewestCoverRanking ranking;
+        if (a->method == "shell") {
+          const std::optional<ShellCoverDesign> plan = PlanShellCover(ball, a->eps);
+          // MakeShellCover names the largest ratio a certified code covers.
+          if (!plan) MakeShellCover(ball, a->eps);
+          ranking.candidates.push_back({CoverCandidate::Kind::kShell,
+                                        "shell:" + plan->code + (plan->central_ball ? "+centre" : ""), nullptr,
+                                        plan->count(), true});
+        }
+        if (a->count_only) {
+          try {
+            if (a->method == "fewest") ranking = CountFewestCover(ball, a->eps, Catalog::Default(), fo);
+          } catch (const InvalidArgumentError& e) {
+            RethrowWithFlags(e, a->radius, a->eps);
+          }
+          const CoverCandidate& best = ranking.best();
+          if (a->json) {
+            json out{{"dim", a->dim},        {"radius", a->radius}, {"eps", a->eps},
+                     {"count", best.count},  {"exact", best.exact}, {"method", best.method}};
+            if (best.lattice) out["lattice"] = best.lattice->name();
+            json candidates = json::array();
+            for (const CoverCandidate& c : ranking.candidates) {
+              candidates.push_back({{"method", c.method}, {"count", c.count}, {"exact", c.exact}});
+            }
+            out["candidates"] = candidates;
+            std::cout << out.dump(1) << "\n";
+          } else {
+            std::cout << best.method << ": " << (best.exact ? "" : "about ") << best.count << " balls\n";
+            if (ranking.candidates.size() > 1) {
+              std::cerr << "fewest:";
+              for (const CoverCandidate& c : ranking.candidates) {
+                std::cerr << " " << c.method << " " << (c.exact ? "" : "~") << c.count;
+              }
+              std::cerr << "\n";
+            }
+          }
+          return 0;
+        }
+        BallCover cover;
+        try {
+          cover = a->method == "shell" ? MakeShellCover(ball, a->eps)
+                                       : MakeFewestCover(ball, a->eps, Catalog::Default(), fo, &ranking);
+        } catch (const InvalidArgumentError& e) {
+          RethrowWithFlags(e, a->radius, a->eps);
+        }
+        std::string report;
+        if (a->method == "fewest") {
+          std::ostringstream os;
+          os << "fewest:";
+          for (const CoverCandidate& c : ranking.candidates) os << " " << c.method << " " << (c.exact ? "" : "~") << c.count;
+          report = os.str();
+        }
+        Emit(cover, report, "");
+        return 0;
+      }
       // "fewest": every certified catalog lattice of this dimension, counted
       // with the placement asked for (the optimised one under --refine, which
       // starts from it), and the one with the fewest centres taken.
@@ -290,23 +406,9 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       } catch (const InvalidArgumentError& e) {
         RethrowWithFlags(e, a->radius, a->eps);
       }
-      Provenance prov;
-      prov.command = CommandLine(a->dim, a->radius, a->eps, a->lattice, a->placement, a->seed, a->center,
-                               a->anchor) +
-                     (a->refine ? " --refine --starts " + std::to_string(a->starts) + " --hops " + std::to_string(a->hops)
-                                 : "");
-      prov.version = Version();
-      prov.seed = a->seed;
-      const std::string text = (a->json || !a->out.empty()) ? CoverToJson(cover, prov) : std::string();
-      if (!a->out.empty()) WriteFileSafely(a->out, text, a->force);
-      if (a->json) {
-        std::cout << text;
-      } else {
-        std::cout << cover.count() << " balls of radius " << a->eps << " cover B(c, " << a->radius
-                  << ") in dimension " << a->dim << " (" << cover.method << ")\n"
-                  << BriefReport(cover.certificate, cover.eps) << "\n";
-        if (!refine_report.empty()) std::cout << refine_report << "\n";
-      }
+      Emit(cover, refine_report, a->refine ? " --refine --starts " + std::to_string(a->starts) + " --hops " +
+                                                 std::to_string(a->hops)
+                                           : "");
       return 0;
     });
   }

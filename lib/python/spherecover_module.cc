@@ -23,9 +23,11 @@
 #include "spherecover/cover/ball_cover.h"
 #include "spherecover/cover/certificate.h"
 #include "spherecover/cover/cover_io.h"
+#include "spherecover/cover/fewest_cover.h"
 #include "spherecover/cover/lattice_cover.h"
 #include "spherecover/cover/nearest_center.h"
 #include "spherecover/cover/refine.h"
+#include "spherecover/cover/shell_cover.h"
 #include "spherecover/lattice/catalog.h"
 #include "spherecover/lattice/closest_point.h"
 #include "spherecover/lattice/covering_radius.h"
@@ -512,7 +514,7 @@ ellipsoid {x : (x-c)' P (x-c) <= radius^2} with distances in |x|_P.)doc")
       });
 
   py::class_<Certificate>(m, "Certificate", R"doc(
-How a cover was checked: kind ('lattice', 'exact', 'empirical', 'none'),
+How a cover was checked: kind ('lattice', 'exact', 'empirical', 'shell', 'none'),
 covered (max_gap <= eps), max_gap (the largest distance from a point of the
 ball to its nearest centre that the check found: exact for 'exact', a lower
 bound for 'empirical'), witness (a point attaining it), samples, seed and a
@@ -621,6 +623,63 @@ The number of centres lattice_cover would give, without listing them:
 used when the candidates exceed max_points: estimate_paths random descents of
 the enumeration tree (standard error given; 0 selects the volume formula,
 which has none).)doc");
+
+  m.def(
+      "shell_cover",
+      [](double radius, double eps, const py::object& dim, const py::object& center, const py::object& P,
+         std::int64_t max_centres) {
+        const Ball ball = BallArgs(dim, center, radius, P);
+        ShellCoverOptions o;
+        o.max_centres = max_centres;
+        py::gil_scoped_release release;
+        return MakeShellCover(ball, eps, o);
+      },
+      py::arg("radius"), py::arg("eps"), py::arg("dim") = py::none(), py::arg("center") = py::none(),
+      py::arg("P") = py::none(), py::arg("max_centres") = 1000000, R"doc(
+The shell cover of the ball (or ellipsoid, with P) at radius eps: centres on a
+scaled spherical code of certified covering angle (simplex, cross-polytope,
+D_n roots, E8 roots), with a central ball where it helps; the fewest centres
+of any code with at most max_centres points that covers the ratio. The
+certificate is 'shell' (by construction, any dimension; docs/theory.md
+section 4a). Raises InvalidArgumentError beyond every code's reach, naming
+the largest ratio covered.)doc");
+  m.def(
+      "fewest_cover",
+      [](double radius, double eps, const py::object& dim, const py::object& center, const py::object& P,
+         const std::string& placement, std::uint64_t seed, std::int64_t max_points, bool refine, int starts,
+         int hops, bool count_only) -> py::object {
+        const Ball ball = BallArgs(dim, center, radius, P);
+        FewestCoverOptions o;
+        o.lattice = CoverOptions(placement, seed, 24, max_points, py::none());
+        o.refine = refine;
+        o.refine_options = MakeRefineOptions(starts, 300, seed, hops);
+        FewestCoverRanking ranking;
+        BallCover cover;
+        {
+          py::gil_scoped_release release;
+          if (count_only) {
+            ranking = CountFewestCover(ball, eps, Catalog::Default(), o);
+          } else {
+            cover = MakeFewestCover(ball, eps, Catalog::Default(), o, &ranking);
+          }
+        }
+        py::list candidates;
+        for (const CoverCandidate& c : ranking.candidates) {
+          candidates.append(py::make_tuple(c.method, c.count, c.exact));
+        }
+        if (count_only) return candidates;
+        return py::make_tuple(cover, candidates);
+      },
+      py::arg("radius"), py::arg("eps"), py::arg("dim") = py::none(), py::arg("center") = py::none(),
+      py::arg("P") = py::none(), py::arg("placement") = "centered", py::arg("seed") = 1,
+      py::arg("max_points") = 5000000, py::arg("refine") = true, py::arg("starts") = 120,
+      py::arg("hops") = RefineOptions{}.hops, py::arg("count_only") = false, R"doc(
+The fewest certified cover over every method: the lattice clip of every
+certified catalog lattice (with ``placement``), the shell covers and, in 2-D
+and 3-D with ``refine``, the refinement of the fewest lattice cover. Returns
+``(cover, candidates)``, or with ``count_only`` just ``candidates``: a list of
+``(method, count, exact)``, fewest first (exact is False for a lattice
+estimate beyond max_points). Same as ``spherecover cover --method fewest``.)doc");
 
   m.def("certify_exact", &CertifyExact, py::arg("cover"), py::call_guard<py::gil_scoped_release>(), R"doc(
 The exact largest gap of a cover in dimension 1, 2 or 3 (Voronoi diagram of

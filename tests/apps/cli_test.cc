@@ -256,6 +256,79 @@ TEST(CliTest, CoverLatticeFewestTakesTheSmallestCoverOfThisBall) {
   EXPECT_LT(j["count"].get<long long>(), nlohmann::json::parse(best.out)["count"].get<long long>());
 }
 
+TEST(CliTest, MethodShellGivesACertifiedCoverThatVerifyAccepts) {
+  // 3-D, R/eps = 1.158: the octahedron's 6 balls (they cover up to
+  // 1/sqrt(2/3) = 1.2247), against 15 for the best lattice clip.
+  const std::string out = ::testing::TempDir() + "/shell_cover.json";
+  std::remove(out.c_str());
+  const CliRun shell = Spherecover("cover --dim 3 --radius 1.158 --eps 1 --method shell --json --out " + out);
+  ASSERT_EQ(shell.code, 0) << shell.out << shell.out;
+  const auto j = nlohmann::json::parse(shell.out);
+  EXPECT_EQ(j["count"], 6);
+  EXPECT_EQ(j["method"], "shell:cross-polytope");
+  EXPECT_EQ(j["certificate"]["kind"], "shell");
+  EXPECT_TRUE(j["certificate"]["covered"].get<bool>());
+  const CliRun exact = Spherecover("verify --json " + out);
+  ASSERT_EQ(exact.code, 0) << exact.out;
+  EXPECT_EQ(nlohmann::json::parse(exact.out)["kind"], "exact");
+  EXPECT_NEAR(nlohmann::json::parse(exact.out)["max_gap"].get<double>(), j["certificate"]["max_gap"].get<double>(),
+              1e-9);
+  // Beyond every certified code: an error naming the largest ratio covered.
+  const CliRun far = Spherecover("cover --dim 3 --radius 3 --eps 1 --method shell");
+  EXPECT_EQ(far.code, 2);
+  EXPECT_NE(far.out.find("the largest ratio covered is"), std::string::npos) << far.out;
+  // Flags of other methods are refused by name.
+  for (const char* flag : {"--lattice A3*", "--placement optimized", "--refine", "--max-points 10", "--seed 3"}) {
+    const CliRun r = Spherecover(std::string("cover --dim 3 --radius 1.1 --eps 1 --method shell ") + flag);
+    EXPECT_EQ(r.code, 2) << flag << ": " << r.out << r.out;
+    EXPECT_NE(r.out.find("does not apply"), std::string::npos) << flag << ": " << r.out;
+  }
+}
+
+TEST(CliTest, MethodFewestRanksEveryCertifiedMethod) {
+  // 24-D, R/eps = 1.02: the cross-polytope's 48 balls against an estimated
+  // 1e8 for the best lattice clip (docs/covers.md).
+  const CliRun count = Spherecover("cover --dim 24 --radius 1.02 --eps 1 --method fewest --count-only --json");
+  ASSERT_EQ(count.code, 0) << count.out << count.out;
+  const auto j = nlohmann::json::parse(count.out);
+  EXPECT_EQ(j["count"], 48);
+  EXPECT_EQ(j["method"], "shell:cross-polytope");
+  const auto& candidates = j["candidates"];
+  ASSERT_GE(candidates.size(), 2u);
+  for (std::size_t i = 1; i < candidates.size(); ++i) {
+    EXPECT_LE(candidates[i - 1]["count"].get<long long>(), candidates[i]["count"].get<long long>());
+  }
+  // Each lattice candidate's count is what --method lattice gives for it.
+  for (const auto& c : candidates) {
+    const std::string m = c["method"];
+    if (m.rfind("lattice:A24*", 0) != 0) continue;
+    const CliRun one = Spherecover("cover --dim 24 --radius 1.02 --eps 1 --lattice 'A24*' --count-only --json");
+    ASSERT_EQ(one.code, 0) << one.out;
+    EXPECT_EQ(nlohmann::json::parse(one.out)["count"], c["count"]);
+  }
+  // 8-D, R/eps = 1.4: the 240 roots of E8 (docs/covers.md quotes both
+  // numbers), against 2095 centres for the best lattice clip.
+  const CliRun e8 = Spherecover("cover --dim 8 --radius 1.4 --eps 1 --method fewest --count-only --json");
+  ASSERT_EQ(e8.code, 0) << e8.out;
+  const auto k = nlohmann::json::parse(e8.out);
+  EXPECT_EQ(k["count"], 240);
+  EXPECT_EQ(k["method"], "shell:E8-roots");
+  EXPECT_EQ(k["candidates"][1]["method"], "lattice:A8*:centered");
+  EXPECT_EQ(k["candidates"][1]["count"], 2095);
+  // 2-D at the paper's ratio: a lattice or the refinement wins, never a
+  // shell (two disks' worth of codes reach only sqrt(2)), and the cover
+  // written is the one counted.
+  const CliRun paper = Spherecover("cover --dim 2 --radius 0.027404 --eps 0.011662 --method fewest --json --starts 40");
+  ASSERT_EQ(paper.code, 0) << paper.out;
+  const auto p = nlohmann::json::parse(paper.out);
+  EXPECT_LE(p["count"].get<int>(), 13);
+  EXPECT_EQ(p["centers"].size(), p["count"].get<std::size_t>());
+  EXPECT_NE(p["certificate"]["kind"], "empirical");
+  const CliRun refused = Spherecover("cover --dim 3 --radius 1.1 --eps 1 --method fewest --lattice A3");
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.out.find("--lattice does not apply to --method fewest"), std::string::npos) << refused.out;
+}
+
 TEST(CliTest, RefineReachesTheDiskCoveringRecordsAndFewerBallsForThePaper) {
   // Seven equal disks cover the unit disk at radius exactly 1/2 (the
   // hexagonal flower; Fejes Toth), and no fewer radius is possible.

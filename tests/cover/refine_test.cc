@@ -308,44 +308,80 @@ TEST(RefineFewerBalls, EllipsoidPaperExampleReachesNine) {
 TEST(RefineOtherDims, ThreeDimensionsIsExactlyCertified) {
   RefineOptions options;
   options.starts = 3;
-  const RefineSummary s = MinimalCoveringRadius(3, 6, options);
-  std::printf("%s\n", s.BriefReport().c_str());
-  EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
-  EXPECT_LT(s.radius, 1.0);
-  const Certificate again = CertifyExact(s.cover);
-  EXPECT_NEAR(again.max_gap, s.radius, 1e-12);
+  // 5 balls: no shell construction beats the search (the simplex plus a
+  // spare centre gives sqrt(8/9)); 4 and 6: the simplex and the octahedron,
+  // sqrt(8/9) = 0.942809 and sqrt(2/3) = 0.816497, the best known 3-D
+  // coverings for N = 4 and 6 (issue 23's table), which the search alone
+  // missed (0.956 and 0.825).
+  for (int count : {4, 5, 6}) {
+    const RefineSummary s = MinimalCoveringRadius(3, count, options);
+    SCOPED_TRACE(s.BriefReport());
+    EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
+    EXPECT_TRUE(s.cover.certificate.covered);
+    EXPECT_EQ(s.cover.count(), count);
+    EXPECT_LT(s.radius, 1.0);
+    const Certificate again = CertifyExact(s.cover);
+    EXPECT_NEAR(again.max_gap, s.radius, 1e-12);
+    if (count == 4) {
+      EXPECT_NEAR(s.radius, std::sqrt(8.0 / 9.0), 1e-12);
+    }
+    if (count == 6) {
+      EXPECT_NEAR(s.radius, std::sqrt(2.0 / 3.0), 1e-12);
+    }
+  }
 }
 
-TEST(RefineOtherDims, FourDimensionsIsASampledLowerBoundNeverCalledCovered) {
+// Above 3-D the search's radius would be a sampled lower bound, so the
+// certified construction is returned: N = n + 1 reaches sqrt(1 - 1/n^2)
+// (optimal; the Euler inequality of the simplex) and N = 2n sqrt(1 - 1/n),
+// in every dimension 4..24, and the independent sampled verifier finds no
+// larger gap.
+TEST(RefineOtherDims, AboveThreeDimensionsTheCertifiedConstructionIsReturned) {
   RefineOptions options;
   options.starts = 2;
-  const RefineSummary s = MinimalCoveringRadius(4, 10, options);
-  EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kEmpirical);
-  EXPECT_FALSE(s.cover.certificate.covered);  // a sampled gap proves nothing
-  EXPECT_GT(s.cover.certificate.samples, 20000);  // the final check is the larger one
-  EXPECT_NE(s.BriefReport().find("not certified"), std::string::npos) << s.BriefReport();
-  EXPECT_LT(s.radius, 1.0);
+  for (int n = 4; n <= 24; ++n) {
+    for (int count : {n + 1, 2 * n, 2 * n + 3}) {
+      const RefineSummary s = MinimalCoveringRadius(n, count, options);
+      SCOPED_TRACE(std::to_string(n) + "-D: " + s.BriefReport());
+      EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kShell);
+      EXPECT_TRUE(s.cover.certificate.covered);
+      EXPECT_EQ(s.termination, RefineSummary::Termination::kConstruction);
+      EXPECT_EQ(s.cover.count(), count);
+      const double known = count == n + 1 ? std::sqrt(1.0 - 1.0 / (n * n)) : std::sqrt(1.0 - 1.0 / n);
+      EXPECT_NEAR(s.radius, known, 1e-12);
+      if (n % 5 == 4) {
+        BallCover check = s.cover;
+        VerifyOptions vo;
+        vo.empirical.samples = 5000;
+        vo.empirical.ascent_starts = 50;
+        EXPECT_LE(VerifyCover(check, vo).max_gap, s.radius * (1 + 1e-12));
+      }
+    }
+  }
 }
 
 // In 24-D two balls cannot do better than one (any two centres leave a
-// point of the sphere at distance >= 1 from both), and the search's own
-// configurations sample above 1: the trivial cover is returned, exactly 1.
+// point of the sphere at distance >= 1 from both; the same holds for any
+// N <= n): the trivial cover is returned, exactly 1, as the optimum.
 TEST(RefineOtherDims, NeverWorseThanOneBall) {
   RefineOptions options;
   options.starts = 2;
-  const RefineSummary s = MinimalCoveringRadius(24, 2, options);
-  EXPECT_LE(s.radius, 1.0);
-  EXPECT_EQ(s.cover.count(), 2);
-  ASSERT_EQ(s.radius, 1.0) << s.BriefReport();  // the trivial cover, as the comment says
-  EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
-  EXPECT_TRUE(s.cover.certificate.covered);
-  EXPECT_EQ(s.termination, RefineSummary::Termination::kReachedBudget);
-  // Independently: no sampled point of the ball is farther than the radius.
-  BallCover check = s.cover;
-  check.eps = s.radius;
-  EmpiricalOptions eo;
-  eo.seed = 99;
-  EXPECT_LE(CertifyEmpirical(check, eo).max_gap, s.radius * (1 + 1e-12));
+  for (const auto& [n, count] : {std::pair{24, 2}, std::pair{5, 5}, std::pair{2, 2}}) {
+    const RefineSummary s = MinimalCoveringRadius(n, count, options);
+    SCOPED_TRACE(s.BriefReport());
+    EXPECT_EQ(s.cover.count(), count);
+    ASSERT_EQ(s.radius, 1.0);
+    EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
+    EXPECT_TRUE(s.cover.certificate.covered);
+    EXPECT_EQ(s.termination, RefineSummary::Termination::kConverged);
+    EXPECT_NE(s.cover.certificate.method.find("optimal"), std::string::npos) << s.cover.certificate.method;
+    // Independently: no sampled point of the ball is farther than the radius.
+    BallCover check = s.cover;
+    check.eps = s.radius;
+    EmpiricalOptions eo;
+    eo.seed = 99;
+    EXPECT_LE(CertifyEmpirical(check, eo).max_gap, s.radius * (1 + 1e-12));
+  }
 }
 
 TEST(RefineOneDim, ClosedForm) {

@@ -118,6 +118,30 @@ class LatticeCoverTest(unittest.TestCase):
         np.testing.assert_allclose(d[np.arange(100), idx], d.min(axis=1), atol=1e-15)
 
 
+class ShellAndFewestTest(unittest.TestCase):
+    def test_octahedron_shell(self):
+        # Six balls on the octahedron cover R/eps up to 1/sqrt(2/3) = 1.2247.
+        cover = sc.shell_cover(radius=1.2, eps=1.0, dim=3)
+        self.assertEqual(cover.count, 6)
+        self.assertEqual(cover.certificate.kind, "shell")
+        self.assertTrue(cover.certificate.covered)
+        exact = sc.certify_exact(cover)
+        self.assertAlmostEqual(exact.max_gap, cover.certificate.max_gap, places=9)
+        self.assertLessEqual(sampled_gap(cover), 1.0)
+        with self.assertRaises(sc.InvalidArgumentError):
+            sc.shell_cover(radius=3.0, eps=1.0, dim=3)
+
+    def test_fewest_matches_the_command(self):
+        # 24-D at R/eps = 1.02: the cross-polytope's 48 balls.
+        candidates = sc.fewest_cover(radius=1.02, eps=1.0, dim=24, count_only=True)
+        self.assertEqual(candidates[0][:2], ("shell:cross-polytope", 48))
+        counts = [c[1] for c in candidates]
+        self.assertEqual(counts, sorted(counts))
+        cover, ranking = sc.fewest_cover(radius=1.158, eps=1.0, dim=3, starts=8, hops=0)
+        self.assertEqual(cover.count, ranking[0][1])
+        self.assertLessEqual(sampled_gap(cover), 1.0 + 1e-12)
+
+
 class RefineTest(unittest.TestCase):
     def test_three_disks(self):
         # Three equal disks cover the unit disk at r = sqrt(3)/2 (classical).

@@ -1,6 +1,7 @@
 // Copyright 2026 The spherecover Authors.
 // Non-lattice cover refinement: see spherecover/cover/refine.h.
 #include "spherecover/cover/refine.h"
+#include "spherecover/cover/shell_cover.h"
 
 #include <ceres/ceres.h>
 
@@ -9,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <utility>
@@ -777,6 +779,8 @@ const char* ToString(RefineSummary::Termination termination) {
       return "no-improvement";
     case RefineSummary::Termination::kReachedBudget:
       return "reached-budget";
+    case RefineSummary::Termination::kConstruction:
+      return "construction";
   }
   return "unknown";
 }
@@ -793,6 +797,27 @@ std::string RefineSummary::BriefReport() const {
   return os.str();
 }
 
+// The best certified shell construction (shell_cover.h) with at most
+// `count` centres for the unit ball, padded to `count` with copies of its
+// first centre (a copy changes no gap); nullopt if no code fits.
+std::optional<BallCover> ShellConstruction(int dim, int count) {
+  ShellCoverOptions so;
+  so.max_centres = count;
+  std::optional<ShellCoverDesign> best;
+  for (const ShellCoverDesign& d : ShellCoverDesigns(dim, so)) {
+    if (!best || d.gap_factor < best->gap_factor) best = d;
+  }
+  if (!best || !(best->gap_factor < 1.0)) return std::nullopt;
+  // The cover of B(0, 1) at eps = gamma: the design is the plan at ratio
+  // 1/gamma, the fewest centres that reach it.
+  BallCover cover = MakeShellCover(UnitCover(Eigen::MatrixXd::Zero(dim, 1)).ball, best->gap_factor, so);
+  const Eigen::Index have = cover.centers.cols();
+  cover.centers.conservativeResize(Eigen::NoChange, count);
+  for (Eigen::Index k = have; k < count; ++k) cover.centers.col(k) = cover.centers.col(0);
+  cover.eps = cover.certificate.max_gap;
+  return cover;
+}
+
 RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   if (dim < 1) throw InvalidArgumentError("refine: dim = " + std::to_string(dim) + " must be >= 1");
@@ -801,6 +826,33 @@ RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& opt
   }
   CheckOptions(options);
   RefineSummary summary;
+  const auto finish = [&](const Certificate& cert) {
+    summary.radius = cert.max_gap;
+    summary.seconds = Seconds(t0);
+    summary.message = BriefReport(cert, summary.cover.eps);
+    return summary;
+  };
+  if (dim >= 2 && count <= dim) {
+    // Proven: N <= n centres lie in an affine hyperplane {v.x = d}, d <= 0
+    // for the right sign of the unit normal v, and the point v of the
+    // sphere is at distance^2 1 - 2d + |x_i|^2 >= 1 from each (docs/theory.md).
+    summary.cover = UnitCover(Eigen::MatrixXd::Zero(dim, count));
+    Certificate cert = TrivialCover(&summary.cover);
+    cert.method = "optimal: at most n balls of radius below 1 never cover the unit n-ball (their centres lie in a "
+                  "hyperplane; docs/theory.md), and the origin's ball covers it at 1";
+    summary.cover.certificate = cert;
+    summary.termination = RefineSummary::Termination::kConverged;
+    return finish(cert);
+  }
+  // Above 3-D a certified construction is preferred to the search, whose
+  // radius is only a sampled lower bound there (refine.h).
+  std::optional<BallCover> shell = dim >= 2 ? ShellConstruction(dim, count) : std::nullopt;
+  if (dim >= 4 && shell) {
+    summary.cover = std::move(*shell);
+    summary.cover.method = "refined";
+    summary.termination = RefineSummary::Termination::kConstruction;
+    return finish(summary.cover.certificate);
+  }
   Eigen::MatrixXd x(dim, count);
   double gap;
   if (dim == 1) {  // closed form: equal intervals
@@ -817,14 +869,24 @@ RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& opt
   summary.cover = UnitCover(x);
   Certificate cert = CertifyAtGap(&summary.cover, gap, options.seed);
   summary.termination = RefineSummary::Termination::kConverged;
+  // In 2-D and 3-D the construction is checked exactly too, and replaces
+  // the search's result only when clearly smaller (ties, to rounding, keep
+  // the search's).
+  if (shell) {
+    BallCover candidate = std::move(*shell);
+    candidate.method = "refined";
+    const Certificate exact = CertifyAtGap(&candidate, candidate.certificate.max_gap, options.seed);
+    if (exact.max_gap < cert.max_gap * (1.0 - 1e-12)) {
+      summary.cover = std::move(candidate);
+      summary.termination = RefineSummary::Termination::kConstruction;
+      cert = exact;
+    }
+  }
   if (!(cert.max_gap < 1.0)) {
     cert = TrivialCover(&summary.cover);
     if (count > 1) summary.termination = RefineSummary::Termination::kReachedBudget;
   }
-  summary.radius = cert.max_gap;
-  summary.seconds = Seconds(t0);
-  summary.message = BriefReport(cert, summary.cover.eps);
-  return summary;
+  return finish(cert);
 }
 
 RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,

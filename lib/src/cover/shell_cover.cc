@@ -102,7 +102,14 @@ std::optional<ShellCoverDesign> PlanShellCover(int dim, double ratio, const Shel
   return best;
 }
 
-BallCover MakeShellCover(const Ball& ball, double eps, const ShellCoverOptions& options) {
+namespace {
+
+struct Frame {
+  Eigen::MatrixXd back;  // x = c + back y (identity or L'^{-1})
+  double eps_placed;     // the radius the cover is built at (PlacementEps)
+};
+
+Frame MakeFrame(const Ball& ball, double eps, const ShellCoverOptions& options) {
   ball.Validate();
   if (!std::isfinite(eps) || !(eps > 0)) {
     throw InvalidArgumentError("shell cover: eps = " + Num(eps) + " must be finite and > 0");
@@ -112,9 +119,25 @@ BallCover MakeShellCover(const Ball& ball, double eps, const ShellCoverOptions& 
   const Eigen::MatrixXd lt = ball.euclidean()
                                  ? Eigen::MatrixXd::Identity(n, n)
                                  : Eigen::MatrixXd(Eigen::LLT<Eigen::MatrixXd>(ball.P).matrixL().transpose());
-  const Eigen::MatrixXd back = ball.euclidean() ? lt : Eigen::MatrixXd(lt.inverse());
+  Frame f;
+  f.back = ball.euclidean() ? lt : Eigen::MatrixXd(lt.inverse());
   // Built at eps' <= eps so that the centres as stored still cover at eps.
-  const double eps_placed = internal::PlacementEps(ball, eps, lt, "shell cover");
+  f.eps_placed = internal::PlacementEps(ball, eps, lt, "shell cover");
+  return f;
+}
+
+}  // namespace
+
+std::optional<ShellCoverDesign> PlanShellCover(const Ball& ball, double eps, const ShellCoverOptions& options) {
+  const Frame f = MakeFrame(ball, eps, options);
+  return PlanShellCover(ball.dim(), ball.radius / f.eps_placed, options);
+}
+
+BallCover MakeShellCover(const Ball& ball, double eps, const ShellCoverOptions& options) {
+  const Frame f = MakeFrame(ball, eps, options);
+  const int n = ball.dim();
+  const Eigen::MatrixXd& back = f.back;
+  const double eps_placed = f.eps_placed;
   const double ratio = ball.radius / eps_placed;
   const std::optional<ShellCoverDesign> plan = PlanShellCover(n, ratio, options);
   if (!plan) {

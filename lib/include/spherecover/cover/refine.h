@@ -100,6 +100,9 @@ struct RefineSummary {
     kNoImprovement,  ///< FewerBalls: no centre could be removed; the lattice
                      ///< cover is returned
     kReachedBudget,  ///< starts exhausted without a converged polish
+    kConstruction,   ///< MinimalCoveringRadius: a certified shell
+                     ///< construction (shell_cover.h) did better, or above
+                     ///< 3-D exists; no local search decided the result
   };
   Termination termination = Termination::kReachedBudget;  ///< see Termination
   /// The best cover. For MinimalCoveringRadius the ball is B(0, 1) and eps is
@@ -118,19 +121,32 @@ struct RefineSummary {
   /// "refine: N = 9, radius = 0.414214 (exact), 40 starts, 200 hops, 0.3 s".
   std::string BriefReport() const;
 };
-/// "converged", "no-improvement" or "reached-budget"; "?" if invalid.
+/// "converged", "no-improvement", "reached-budget" or "construction"; "?"
+/// if invalid.
 const char* ToString(RefineSummary::Termination termination);
 
 /// Smallest radius found for `count` equal balls covering the unit ball of
 /// dimension `dim`. Throws InvalidArgumentError if dim < 1, count < 1 or the
 /// options are invalid. dim = 1 is solved in closed form (r = 1 / count).
-/// In 1-3 D the radius is the exact largest gap of the returned centres
-/// (certificate kExact, covered = true). Above 3-D it is the largest gap
-/// found by a final sampled check of up to 1,000,000 samples and 2,000
-/// ascents (kEmpirical, samples recorded): a lower bound of the true gap, so
-/// certificate.covered is false. The radius is never above 1: a search that
-/// finds nothing below 1 returns the trivial cover (every centre at the
-/// origin, gap exactly 1, kExact) with termination kReachedBudget.
+/// count <= dim (dim >= 2) is solved exactly too: the radius is 1 (the
+/// trivial cover below; no count <= n does better, docs/theory.md).
+/// Otherwise the best certified shell construction with at most `count`
+/// centres (shell_cover.h; padded with repeated centres) competes: the
+/// simplex (count >= n + 1) gives sqrt(1 - 1/n^2), optimal for n + 1, and
+/// the cross-polytope (count >= 2n) sqrt(1 - 1/n). In 2-D and 3-D the search
+/// runs, the construction is checked exactly too (kExact), and it replaces
+/// the search's result when smaller by more than 1e-12 relative
+/// (termination kConstruction). Above 3-D, where the search's radius would be a sampled
+/// lower bound only, the construction is returned whenever one exists
+/// (certificate kShell, covered = true, termination kConstruction) and no
+/// search runs; without one (count < n + 1 is handled above, so this does
+/// not arise for the codes of lattice/spherical_code.h) the search's radius
+/// is the largest gap found by a final sampled check of up to 1,000,000
+/// samples and 2,000 ascents (kEmpirical, covered = false). In 1-3 D the
+/// radius is the exact largest gap of the returned centres (kExact). The
+/// radius is never above 1: a search that finds nothing below 1 returns the
+/// trivial cover (every centre at the origin, gap exactly 1, kExact) with
+/// termination kReachedBudget.
 RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& options = {});
 
 /// A cover of `ball` (a Euclidean ball or an ellipsoid) at radius eps with

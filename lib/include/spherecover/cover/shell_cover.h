@@ -78,6 +78,12 @@ struct ShellCoverDesign {
 /// for dim outside 1..24, ratio not finite and > 0, or invalid options.
 std::optional<ShellCoverDesign> PlanShellCover(int dim, double ratio, const ShellCoverOptions& options = {});
 
+/// The design MakeShellCover(ball, eps, options) builds, without building
+/// it: PlanShellCover at the ratio R / eps', where eps' <= eps allows for
+/// the rounding of centres stored far from the origin. Throws as
+/// MakeShellCover does, except that an unreachable ratio gives nullopt.
+std::optional<ShellCoverDesign> PlanShellCover(const Ball& ball, double eps, const ShellCoverOptions& options = {});
+
 /// Every design PlanShellCover considers, whether it covers ratio or not,
 /// with the largest ratio each covers (1 / gap_factor), for tables.
 std::vector<ShellCoverDesign> ShellCoverDesigns(int dim, const ShellCoverOptions& options = {});

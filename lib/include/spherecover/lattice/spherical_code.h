@@ -78,21 +78,23 @@ SphericalCode MakeE8RootCode();
 /// ExactCoveringCosSquared.
 std::vector<std::vector<std::int64_t>> E8RootsDoubled();
 
-/// cos^2 theta of the code of the integer vectors `points` (columns, all of
-/// the same squared norm), exactly: the facets of conv(points) are the
-/// vertices y of {y : u.y <= 1 for every u}, at distance 1/|y| from the
-/// origin. Returns the numerator and denominator of cos^2 theta in lowest
-/// terms and, in *facets, the number of facets. Throws InvalidArgumentError
-/// for an empty set, vectors of different norms or the zero vector, and
-/// when the origin is not inside the hull (the polar is unbounded). Cost:
-/// that of the double description method, exponential in the worst case
-/// (240 points in 8-D: the 19440 facets of 4_21).
+/// cos^2 theta of an integer code, exactly, as a fraction in lowest terms.
 struct ExactCosSquared {
-  std::int64_t numerator = 0;
-  std::int64_t denominator = 1;
-  std::int64_t facets = 0;
+  std::int64_t numerator = 0;    ///< of cos^2 theta
+  std::int64_t denominator = 1;  ///< of cos^2 theta, > 0
+  std::int64_t facets = 0;       ///< facets of the code's hull
+  /// cos^2 theta as a double.
   double value() const { return static_cast<double>(numerator) / static_cast<double>(denominator); }
 };
+
+/// cos^2 theta of the code of the integer vectors `points` (all of the
+/// same squared norm), exactly: the facets of conv(points) are the vertices
+/// y of {y : u.y <= 1 for every u}, at distance 1/|y| from the origin.
+/// Throws InvalidArgumentError for an empty set, vectors of different
+/// lengths or norms, the zero vector, and when the origin is not inside the
+/// hull (the polar is unbounded); OverflowError if cos^2 theta does not fit
+/// 64-bit integers. Cost: that of the vertex enumeration, exponential in the
+/// worst case (240 points in 8-D, the 19440 facets of 4_21: 1.1 s).
 ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64_t>>& points);
 
 /// Every code above that exists in dimension `dim` and has at most
