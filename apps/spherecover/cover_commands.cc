@@ -124,9 +124,9 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     sub->add_option("--eps", a->eps, "Radius eps of the covering balls (> 0)")->required()->check(FinitePositive());
     sub->add_option("--method", a->method,
                     "lattice (a clip of --lattice), shell (centres on a spherical code of certified covering "
-                    "angle) or fewest (the fewest certified cover over every lattice clip, the shell covers "
-                    "and, in 2-D and 3-D, the refinement)")
-        ->check(CLI::IsMember({"lattice", "shell", "fewest"}));
+                    "angle), refined (the same as --refine) or fewest (the fewest certified cover over every "
+                    "lattice clip, the shell covers and, in 2-D and 3-D, the refinement)")
+        ->check(CLI::IsMember({"lattice", "shell", "refined", "fewest"}));
     CLI::Option* sub_lattice = sub->add_option("--lattice", a->lattice,
                     "Catalog lattice name, best (the thinnest) or fewest (the fewest centres for this ball)");
     CLI::Option* sub_placement = sub->add_option("--placement", a->placement,
@@ -157,6 +157,10 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     sub->add_flag("--json", a->json, "Print JSON");
     runners->emplace_back(sub, [a, sub_out, sub_lattice, sub_placement, sub_seed, sub_max_points, sub_starts,
                                 sub_hops]() {
+      if (a->method == "refined") {  // DESIGN.md's spelling of --refine
+        a->method = "lattice";
+        a->refine = true;
+      }
       // Flags that shape only some methods are refused where they do not
       // apply, rather than silently ignored.
       if (a->method != "lattice") {
@@ -270,8 +274,12 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
           }
           const CoverCandidate& best = ranking.best();
           if (a->json) {
-            json out{{"dim", a->dim},        {"radius", a->radius}, {"eps", a->eps},
-                     {"count", best.count},  {"exact", best.exact}, {"method", best.method}};
+            const char* kind = best.kind == CoverCandidate::Kind::kLattice ? "lattice"
+                               : best.kind == CoverCandidate::Kind::kShell ? "shell"
+                                                                           : "exact";
+            json out{{"dim", a->dim},       {"radius", a->radius}, {"eps", a->eps},
+                     {"count", best.count}, {"exact", best.exact}, {"method", best.method},
+                     {"certificate", {{"kind", kind}}}};
             if (best.lattice) out["lattice"] = best.lattice->name();
             json candidates = json::array();
             for (const CoverCandidate& c : ranking.candidates) {

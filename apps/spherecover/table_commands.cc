@@ -60,17 +60,22 @@ std::string Fixed(double x, int digits) {
 void PrintTable(const std::vector<CoveringTableRow>& rows, std::ostream& os) {
   os << std::left << std::setw(4) << "n" << std::setw(8) << "R/eps" << std::setw(8) << "lattice"
      << std::right << std::setw(14) << "centered" << std::setw(14) << "optimized" << std::setw(10)
-     << "refined" << std::setw(16) << "lower bound" << std::setw(14) << "CFR (9)"
-     << "\n";
+     << "refined" << std::setw(14) << "fewest" << std::setw(9) << "shell" << std::setw(14) << "best"
+     << "  " << std::left << std::setw(24) << "best from" << std::right << std::setw(16) << "lower bound"
+     << std::setw(14) << "CFR (9)" << "\n";
   for (const CoveringTableRow& r : rows) {
     os << std::left << std::setw(4) << r.dim << std::setw(8) << Fixed(r.ratio, 6) << std::setw(8)
        << r.lattice << std::right << std::setw(14) << CountText(r.centered) << std::setw(14)
-       << CountText(r.optimized) << std::setw(10) << CountText(r.refined) << std::setw(16)
+       << CountText(r.optimized) << std::setw(10) << CountText(r.refined) << std::setw(14) << CountText(r.fewest)
+       << std::setw(9) << CountText(r.shell) << std::setw(14) << CountText(r.best) << "  " << std::left
+       << std::setw(24) << (r.best_method.empty() ? "-" : r.best_method) << std::right << std::setw(16)
        << r.lower_bound << std::setw(14) << Fixed(r.cfr_bound, 6) << "\n";
   }
   os << "~ an estimate (sampled beyond the budget, its standard error in the file's n_*_method; "
         "the volume formula in rows with estimate_paths = 0); - not computed (the method says "
         "why).\n"
+        "fewest = the fewest centred count of any certified lattice; shell = a shell cover "
+        "(docs/covers.md); best = the fewest certified count of the row, from the method named.\n"
         "lower bound = ceil((R/eps)^n), rigorous; CFR = tau_n (R/eps)^n, the paper's (9) "
         "generalised: a heuristic, not a bound for finite R/eps.\n";
 }
@@ -82,7 +87,7 @@ void RegisterTableCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       "table", "Generate covering tables (centred, optimised, refined counts and bounds) offline");
   struct Args {
     std::string dims = "1-24";
-    std::string ratios = "1.25,1.5,2,2.35,3,4";
+    std::string ratios = "1.02,1.05,1.1,1.158,1.25,1.5,2,2.35,3,4";
     std::string out = "data/tables";
     int threads = 0;
     CoveringTableOptions options;

@@ -293,6 +293,7 @@ TEST(CliTest, MethodFewestRanksEveryCertifiedMethod) {
   const auto j = nlohmann::json::parse(count.out);
   EXPECT_EQ(j["count"], 48);
   EXPECT_EQ(j["method"], "shell:cross-polytope");
+  EXPECT_EQ(j["certificate"]["kind"], "shell");
   const auto& candidates = j["candidates"];
   ASSERT_GE(candidates.size(), 2u);
   for (std::size_t i = 1; i < candidates.size(); ++i) {
@@ -318,7 +319,7 @@ TEST(CliTest, MethodFewestRanksEveryCertifiedMethod) {
   // 2-D at the paper's ratio: a lattice or the refinement wins, never a
   // shell (two disks' worth of codes reach only sqrt(2)), and the cover
   // written is the one counted.
-  const CliRun paper = Spherecover("cover --dim 2 --radius 0.027404 --eps 0.011662 --method fewest --json --starts 40");
+  const CliRun paper = Spherecover("cover --dim 2 --radius 0.027404 --eps 0.011662 --method fewest --json --starts 8 --hops 20");
   ASSERT_EQ(paper.code, 0) << paper.out;
   const auto p = nlohmann::json::parse(paper.out);
   EXPECT_LE(p["count"].get<int>(), 13);

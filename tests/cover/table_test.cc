@@ -327,6 +327,49 @@ nlohmann::json Timeless(const std::string& text) {
   return j;
 }
 
+// n_shell and n_best (table.h): the shell count is PlanShellCover's, best
+// is the fewest certified count, and both are recomputed when a row is read
+// (a row written before them gains them).
+TEST(CoveringTableTest, ShellAndBestAreTheFewestCertifiedCounts) {
+  CoveringTableOptions tiny = Faster();
+  tiny.work_budget = 1e4;
+  tiny.estimate_paths = 0;  // the volume formula: the estimates need no precision here
+  // 24-D, R/eps = 1.02: the cross-polytope's 48 balls against lattice
+  // estimates of about 1e8.
+  const CoveringTableRow high = ComputeCoveringTableRow(24, 1.02, tiny);
+  ASSERT_EQ(high.shell.kind, TableCount::Kind::kExact) << high.shell.method;
+  EXPECT_EQ(high.shell.value, 48);
+  EXPECT_EQ(high.shell_code, "cross-polytope");
+  EXPECT_EQ(high.best.value, 48);
+  EXPECT_EQ(high.best.kind, TableCount::Kind::kExact);
+  EXPECT_EQ(high.best_method, "shell:cross-polytope");
+  // 3-D, R/eps = 2: beyond every code (sqrt(2) at most); best is a lattice
+  // or refined count, never above any exact count of the row.
+  CoveringTableOptions no_refine = Faster();
+  no_refine.refine_max_dim = 2;
+  const CoveringTableRow low = ComputeCoveringTableRow(3, 2.0, no_refine);
+  EXPECT_FALSE(low.shell.computed()) << low.shell.method;
+  ASSERT_TRUE(low.best.computed());
+  EXPECT_EQ(low.best.kind, TableCount::Kind::kExact);
+  for (const TableCount* c : {&low.centered, &low.optimized, &low.refined, &low.fewest}) {
+    if (c->kind == TableCount::Kind::kExact) {
+      EXPECT_LE(low.best.value, c->value);
+    }
+  }
+  // Read back, and from a row without the derived fields.
+  const std::string text = CoveringTableToJson({high}, {"test", "9.9.9"});
+  EXPECT_EQ(CoveringTableToJson(CoveringTableFromJson(text, "t.json"), {"test", "9.9.9"}), text);
+  auto j = nlohmann::json::parse(text);
+  for (const char* f : {"n_shell", "n_shell_exact", "n_shell_method", "n_shell_seconds", "shell_code", "n_best",
+                        "n_best_exact", "n_best_method", "n_best_seconds", "best_method"}) {
+    ASSERT_TRUE(j["rows"][0].contains(f)) << f;
+    j["rows"][0].erase(f);
+  }
+  const std::vector<CoveringTableRow> old = CoveringTableFromJson(j.dump(), "old.json");
+  EXPECT_EQ(old.at(0).shell.value, 48);
+  EXPECT_EQ(old.at(0).best_method, "shell:cross-polytope");
+}
+
 TEST(CoveringTableTest, JsonRoundTripAndDeterminism) {
   CoveringTableOptions no_refine = Faster();
   no_refine.refine_max_dim = 2;

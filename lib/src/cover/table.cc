@@ -12,6 +12,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -25,6 +26,7 @@
 #include "spherecover/cover/ball_cover.h"
 #include "spherecover/cover/lattice_cover.h"
 #include "spherecover/cover/refine.h"
+#include "spherecover/cover/shell_cover.h"
 #include "spherecover/lattice/catalog.h"
 #include "spherecover/lattice/lattice.h"
 
@@ -305,10 +307,65 @@ std::string CoveringTableRow::BriefReport() const {
   os << "n = " << dim << ", R/eps = " << ratio << " (" << lattice << "): centered "
      << count(centered) << ", optimized " << count(optimized) << ", refined " << count(refined);
   if (fewest.computed()) os << ", fewest " << count(fewest) << " (" << fewest_lattice << ")";
+  if (shell.computed()) os << ", shell " << count(shell) << " (" << shell_code << ")";
+  if (best.computed()) os << ", best " << count(best) << " (" << best_method << ")";
   os << "; lower bound " << lower_bound << ", CFR " << Num(cfr_bound) << " (" << Num(seconds)
      << " s)";
   return os.str();
 }
+
+namespace internal {
+
+void DeriveCertifiedCounts(CoveringTableRow* row) {
+  // The shell cover: a closed form of (dim, ratio) and the codes.
+  row->shell = TableCount();
+  row->shell_code.clear();
+  if (const std::optional<ShellCoverDesign> d = PlanShellCover(row->dim, row->ratio)) {
+    row->shell.kind = TableCount::Kind::kExact;
+    row->shell.value = d->count();
+    row->shell_code = d->code + (d->central_ball ? "+centre" : "");
+    row->shell.method = "shell construction (shell_cover.h): " + std::to_string(d->code_size) + " centres on the " +
+                        d->code + " code" + (d->central_ball ? " and one at the centre" : "") +
+                        ", largest gap <= " + Num(d->gap_factor) + " R; " + d->code_certificate;
+  } else {
+    row->shell.kind = TableCount::Kind::kNotComputed;
+    row->shell.method = "no certified spherical code (shell_cover.h) reaches this ratio";
+  }
+  // The fewest over the certified counts: an exact one before any estimate.
+  // A refined count above 3-D has a sampled certificate only, so it does not
+  // compete.
+  struct Source {
+    const TableCount* count;
+    std::string method;
+  };
+  const Source sources[] = {{&row->centered, "lattice:" + row->lattice + ":centered"},
+                            {&row->optimized, "lattice:" + row->lattice + ":optimized"},
+                            {&row->fewest, "lattice:" + row->fewest_lattice + ":centered"},
+                            {row->dim <= 3 ? &row->refined : nullptr, "refined"},
+                            {&row->shell, "shell:" + row->shell_code}};
+  row->best = TableCount();
+  row->best.kind = TableCount::Kind::kNotComputed;
+  row->best.method = "no count computed";
+  row->best_method.clear();
+  for (const Source& c : sources) {
+    if (!c.count || !c.count->computed()) continue;
+    const bool exact = c.count->kind == TableCount::Kind::kExact;
+    const bool have_exact = row->best.kind == TableCount::Kind::kExact;
+    if (!row->best.computed() || (exact && !have_exact) || (exact == have_exact && c.count->value < row->best.value)) {
+      row->best.kind = c.count->kind;
+      row->best.value = c.count->value;
+      row->best_method = c.method;
+    }
+  }
+  if (row->best.computed()) {
+    row->best.method = "the fewest of the row's certified counts (" +
+                       std::string(row->best.kind == TableCount::Kind::kExact ? "smallest exact count"
+                                                                               : "no exact count: smallest estimate") +
+                       "): " + row->best_method;
+  }
+}
+
+}  // namespace internal
 
 CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
                                          const CoveringTableOptions& options) {
@@ -535,6 +592,7 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
       row.refined.method = os.str();
     }
   }
+  internal::DeriveCertifiedCounts(&row);
   row.seconds = Seconds(t0);
   return row;
 }
@@ -569,6 +627,10 @@ json RowJson(const CoveringTableRow& r) {
   internal::PutTableCount(&j, "n_refined", r.refined);
   j["fewest_lattice"] = r.fewest_lattice;
   internal::PutTableCount(&j, "n_fewest", r.fewest);
+  j["shell_code"] = r.shell_code;
+  internal::PutTableCount(&j, "n_shell", r.shell);
+  j["best_method"] = r.best_method;
+  internal::PutTableCount(&j, "n_best", r.best);
   j["lower_bound"] = r.lower_bound;
   j["volume_bound"] = r.volume_bound;
   j["cfr_thickness"] = r.cfr_thickness;
@@ -697,6 +759,9 @@ CoveringTableRow RowFromJson(const json& j, const std::string& prefix, const std
   r.cfr_thickness = Number(f("cfr_thickness"), prefix + "cfr_thickness", file);
   r.cfr_bound = Number(f("cfr_bound"), prefix + "cfr_bound", file);
   r.seconds = Number(f("seconds"), prefix + "seconds", file);
+  // n_shell and n_best are derived from the fields above, so they are
+  // recomputed rather than read (a file written before them gains them).
+  internal::DeriveCertifiedCounts(&r);
   return r;
 }
 

@@ -20,6 +20,10 @@ nlohmann::json TableOptionsToJson(const CoveringTableOptions& options);
 // row's, layout.
 void PutTableCount(nlohmann::json* j, const std::string& name, const TableCount& c);
 
+// Sets row->shell, shell_code, best and best_method from the row's other
+// fields (table.h): called by ComputeCoveringTableRow and on every row read.
+void DeriveCertifiedCounts(CoveringTableRow* row);
+
 // RegularSimplexVertexAngle(n) computed with `quadrature` Gauss-Legendre
 // nodes per level and `chebyshev` interpolation nodes (the library uses 40
 // and 48), so that a test can check the convergence of the Schlaefli

@@ -18,6 +18,8 @@
 ///    refined cover is certified exactly, and a small optimised count (when
 ///    the optimised count already equals lower_bound it is optimal and is
 ///    taken as the refined count, as always in 1-D);
+///  - n_shell: the shell cover (shell_cover.h) with the fewest centres, and
+///    n_best: the fewest of the row's certified counts (CoveringTableRow);
 ///  - volume_bound = (R/eps)^n and lower_bound = ceil(volume_bound): a
 ///    RIGOROUS lower bound on the number of balls of ANY cover, since N balls
 ///    of radius eps cover a ball of radius R only if N V_n eps^n >= V_n R^n;
@@ -207,6 +209,21 @@ struct CoveringTableRow {
   /// candidate's count. Not computed when options.rank_lattices is false.
   TableCount fewest;
   std::string fewest_lattice;  ///< the lattice of `fewest`; "" if not computed
+  /// The shell cover with the fewest centres that covers R/eps
+  /// (PlanShellCover, shell_cover.h): exact and certified by construction,
+  /// or not computed where no certified code reaches the ratio.
+  TableCount shell;
+  std::string shell_code;  ///< its code, "+centre" with a central ball; "" if none
+  /// The fewest centres of a certified cover over every count of the row:
+  /// the smallest exact count of centered, optimized, fewest, refined (n <=
+  /// 3, where its certificate is exact) and shell; when none is exact the
+  /// smallest estimate. shell and best depend only on the other fields, so
+  /// they are recomputed when a row is read (a file written before them
+  /// gains them).
+  TableCount best;
+  /// Where `best` comes from: "lattice:A8*:centered", "lattice:A2*:optimized",
+  /// "refined" or "shell:E8-roots"; "" if nothing is computed.
+  std::string best_method;
   double volume_bound = 0.0;     ///< (R/eps)^n, rigorous
   std::int64_t lower_bound = 0;  ///< ceil(volume_bound), rigorous (saturates)
   double cfr_thickness = 0.0;    ///< tau_n
