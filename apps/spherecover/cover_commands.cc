@@ -263,7 +263,7 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
           // MakeShellCover names the largest ratio a certified code covers.
           if (!plan) MakeShellCover(ball, a->eps);
           ranking.candidates.push_back({CoverCandidate::Kind::kShell,
-                                        "shell:" + plan->code + (plan->central_ball ? "+centre" : ""), nullptr,
+                                        "shell:" + plan->name(), nullptr,
                                         plan->count(), true});
         }
         if (a->count_only) {

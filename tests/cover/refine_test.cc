@@ -349,7 +349,12 @@ TEST(RefineOtherDims, AboveThreeDimensionsTheCertifiedConstructionIsReturned) {
       EXPECT_EQ(s.cover.count(), count);
       const double known = count == n + 1 ? std::sqrt(1.0 - 1.0 / (n * n)) : std::sqrt(1.0 - 1.0 / n);
       EXPECT_NEAR(s.radius, known, 1e-12);
-      if (n % 5 == 4) {
+#ifdef SPHERECOVER_INSTRUMENTED
+      const bool verify = n == 4 || n == 24;  // the sampled verifier is ~40 times slower instrumented
+#else
+      const bool verify = n % 5 == 4;
+#endif
+      if (verify) {
         BallCover check = s.cover;
         VerifyOptions vo;
         vo.empirical.samples = 5000;

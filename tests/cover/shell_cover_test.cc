@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "spherecover/core/error.h"
 #include "spherecover/cover/certificate.h"
@@ -78,8 +79,17 @@ TEST(ShellCoverTest, SimplexAndCrossPolytopeReachTheKnownRadii) {
 // Above 3-D: the bound is attained at the witness (so it is tight), and
 // the independent sampled verifier finds no larger gap.
 TEST(ShellCoverTest, HigherDimensionsAreTightAndPassTheSampledVerifier) {
-  for (int n : {4, 5, 8, 12, 24}) {
-    for (double ratio : {1.01, 1.02, 1.1, 1.3}) {
+#ifdef SPHERECOVER_INSTRUMENTED
+  // Under the sanitizers the sampled verifier is some 40 times slower (37 s
+  // for the whole grid); two dimensions and two ratios keep every code path.
+  const std::vector<int> dims = {4, 24};
+  const std::vector<double> ratios = {1.02, 1.3};
+#else
+  const std::vector<int> dims = {4, 5, 8, 12, 24};
+  const std::vector<double> ratios = {1.01, 1.02, 1.1, 1.3};
+#endif
+  for (int n : dims) {
+    for (double ratio : ratios) {
       if (!PlanShellCover(n, ratio)) continue;
       const BallCover cover = MakeShellCover(UnitBall(n, ratio), 1.0);
       SCOPED_TRACE(std::to_string(n) + "-D, ratio " + std::to_string(ratio) + ": " + cover.method);
@@ -131,6 +141,13 @@ TEST(ShellCoverTest, BadInputAndUnreachableRatiosAreNamed) {
   EXPECT_THROW(PlanShellCover(3, 1.1, bad), InvalidArgumentError);
   EXPECT_THROW(ShellGapFactor(0.0, false, nullptr), InvalidArgumentError);
   EXPECT_FALSE(PlanShellCover(8, 2.0));
+  // At R/eps <= 1 the central ball alone.
+  EXPECT_EQ(PlanShellCover(5, 1.0)->count(), 1);
+  const BallCover one = MakeShellCover(UnitBall(5, 0.5), 1.0);
+  EXPECT_EQ(one.count(), 1);
+  EXPECT_EQ(one.method, "shell:centre");
+  EXPECT_NEAR(one.certificate.max_gap, 0.5, 1e-15);
+  EXPECT_NEAR(NearestDistance(one, one.certificate.witness), 0.5, 1e-15);
   try {
     MakeShellCover(UnitBall(8, 2.0), 1.0);
     ADD_FAILURE() << "no throw";

@@ -375,8 +375,13 @@ TEST(CoveringTableTest, JsonRoundTripAndDeterminism) {
   no_refine.refine_max_dim = 2;
   CoveringTableOptions tiny = Fast();
   tiny.work_budget = 1e3;
+  // The 2-D row refines (twice: the determinism check below).
+  CoveringTableOptions refined = Fast();
+#ifdef SPHERECOVER_INSTRUMENTED
+  refined.refine_hops = 20;  // the hops took most of this test's 55 s instrumented (11c7d71)
+#endif
   const std::vector<CoveringTableRow> rows = {ComputeCoveringTableRow(3, 1.25, no_refine),
-                                              ComputeCoveringTableRow(2, 2.35, Fast()),
+                                              ComputeCoveringTableRow(2, 2.35, refined),
                                               ComputeCoveringTableRow(9, 3.0, tiny)};
   const std::string text = CoveringTableToJson(rows, {"spherecover table --test", "9.9.9"});
   const auto j = nlohmann::json::parse(text);
@@ -401,7 +406,7 @@ TEST(CoveringTableTest, JsonRoundTripAndDeterminism) {
   EXPECT_EQ(prov.version, "9.9.9");
   EXPECT_EQ(CoveringTableToJson(back, prov), text);
   // The same row twice: identical apart from the timings.
-  const CoveringTableRow again = ComputeCoveringTableRow(2, 2.35, Fast());
+  const CoveringTableRow again = ComputeCoveringTableRow(2, 2.35, refined);
   EXPECT_EQ(Timeless(CoveringTableRowsJson({again})), Timeless(CoveringTableRowsJson({rows[1]})));
 }
 

@@ -66,7 +66,12 @@ void ExpectUnitAndCovering(const SphericalCode& code, double expected_cos, const
   EXPECT_NEAR(Support(code, deep_hole.normalized()), expected_cos, 1e-14);
   EXPECT_NEAR(code.deep_hole.norm(), 1.0, 1e-15);
   EXPECT_NEAR(Support(code, code.deep_hole), expected_cos, 1e-14);
-  EXPECT_GE(SampledCos(code, 40, 3), code.cos_angle - 1e-12);
+#ifdef SPHERECOVER_INSTRUMENTED
+  const int samples = 8;  // the descents are ~40 times slower instrumented
+#else
+  const int samples = 40;
+#endif
+  EXPECT_GE(SampledCos(code, samples, 3), code.cos_angle - 1e-12);
 }
 
 Eigen::VectorXd Ones(int n) { return Eigen::VectorXd::Ones(n); }

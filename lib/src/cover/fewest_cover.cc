@@ -38,7 +38,7 @@ FewestCoverRanking Rank(const Ball& ball, double eps, const Catalog& catalog, co
   *fewest_lattice = lattices.front().lattice;
   if (const std::optional<ShellCoverDesign> shell = PlanShellCover(ball, eps, options.shell)) {
     ranking.candidates.push_back({CoverCandidate::Kind::kShell,
-                                  "shell:" + shell->code + (shell->central_ball ? "+centre" : ""), nullptr,
+                                  "shell:" + shell->name(), nullptr,
                                   shell->count(), true});
   }
   if (options.refine && (n == 2 || n == 3)) {

@@ -80,6 +80,13 @@ std::vector<ShellCoverDesign> ShellCoverDesigns(int dim, const ShellCoverOptions
   }
   CheckOptions(options);
   std::vector<ShellCoverDesign> designs;
+  // The degenerate design: the central ball alone covers R/eps <= 1.
+  ShellCoverDesign centre;
+  centre.code = "centre";
+  centre.code_certificate = "one ball at the centre covers a ball of radius at most its own";
+  centre.central_ball = true;
+  centre.gap_factor = 1.0;
+  designs.push_back(centre);
   for (const SphericalCode& code : CertifiedCodes(dim, options.max_centres)) {
     designs.push_back(Design(code, false));
     if (code.size() + 1 <= options.max_centres) designs.push_back(Design(code, true));
@@ -155,6 +162,12 @@ BallCover MakeShellCover(const Ball& ball, double eps, const ShellCoverOptions& 
                                Num(reach) + ", by " + by);
   }
   SphericalCode code;
+  if (plan->code_size == 0) {  // the central ball alone
+    code.name = plan->code;
+    code.points.resize(n, 0);
+    code.deep_hole = Eigen::VectorXd::Unit(n, 0);
+    code.certificate = plan->code_certificate;
+  }
   for (SphericalCode& c : CertifiedCodes(n, options.max_centres)) {
     if (c.name == plan->code) code = std::move(c);
   }
@@ -166,7 +179,7 @@ BallCover MakeShellCover(const Ball& ball, double eps, const ShellCoverOptions& 
   cover.centers.resize(n, count);
   for (int k = 0; k < code.size(); ++k) cover.centers.col(k) = ball.center + back * (t * code.points.col(k));
   if (plan->central_ball) cover.centers.col(count - 1) = ball.center;
-  cover.method = "shell:" + code.name + (plan->central_ball ? "+centre" : "");
+  cover.method = "shell:" + plan->name();
   Certificate& cert = cover.certificate;
   cert.kind = CertificateKind::kShell;
   cert.max_gap = plan->gap_factor * ball.radius;
@@ -174,10 +187,14 @@ BallCover MakeShellCover(const Ball& ball, double eps, const ShellCoverOptions& 
   cert.witness = ball.center + back * (ball.radius * code.deep_hole);
   std::ostringstream os;
   os.precision(9);
-  os << "shell construction: " << code.size() << " centres on the " << code.name << " code (cos theta = "
-     << code.cos_angle << ", " << code.certificate << ") at radius " << t
-     << (plan->central_ball ? " and one at the centre" : "") << "; largest gap <= " << plan->gap_factor
-     << " R (docs/theory.md, \"Shell covers\")";
+  if (code.size() == 0) {
+    os << "shell construction: the central ball alone (" << code.certificate << "); largest gap <= R";
+  } else {
+    os << "shell construction: " << code.size() << " centres on the " << code.name << " code (cos theta = "
+       << code.cos_angle << ", " << code.certificate << ") at radius " << t
+       << (plan->central_ball ? " and one at the centre" : "") << "; largest gap <= " << plan->gap_factor
+       << " R (docs/theory.md, section 4a)";
+  }
   if (eps_placed < eps) os << "; built at eps - " << (eps - eps_placed) << " for the rounding of the stored centres";
   cert.method = os.str();
   return cover;

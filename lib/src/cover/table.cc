@@ -323,10 +323,13 @@ void DeriveCertifiedCounts(CoveringTableRow* row) {
   if (const std::optional<ShellCoverDesign> d = PlanShellCover(row->dim, row->ratio)) {
     row->shell.kind = TableCount::Kind::kExact;
     row->shell.value = d->count();
-    row->shell_code = d->code + (d->central_ball ? "+centre" : "");
-    row->shell.method = "shell construction (shell_cover.h): " + std::to_string(d->code_size) + " centres on the " +
-                        d->code + " code" + (d->central_ball ? " and one at the centre" : "") +
-                        ", largest gap <= " + Num(d->gap_factor) + " R; " + d->code_certificate;
+    row->shell_code = d->name();
+    row->shell.method = d->code_size == 0
+                            ? "shell construction (shell_cover.h): the central ball alone (R/eps <= 1)"
+                            : "shell construction (shell_cover.h): " + std::to_string(d->code_size) +
+                                  " centres on the " + d->code + " code" +
+                                  (d->central_ball ? " and one at the centre" : "") + ", largest gap <= " +
+                                  Num(d->gap_factor) + " R; " + d->code_certificate;
   } else {
     row->shell.kind = TableCount::Kind::kNotComputed;
     row->shell.method = "no certified spherical code (shell_cover.h) reaches this ratio";

@@ -1,8 +1,8 @@
 // Copyright 2026 The spherecover Authors.
 /// \file
 /// Shell covers: a ball covered by the balls centred on a scaled spherical
-/// code, with or without a ball at the centre (docs/covers.md "Shell
-/// covers"; the proof is docs/theory.md "Shell covers").
+/// code, with or without a ball at the centre (docs/covers.md "Shell covers
+/// and the fewest cover"; the proof is docs/theory.md section 4a).
 ///
 /// For a code U of covering angle theta (lattice/spherical_code.h, c = cos
 /// theta) and the ball B(0, R), put the centres at t u, u in U, and perhaps
@@ -69,10 +69,15 @@ struct ShellCoverDesign {
   double shell_factor = 0.0;   ///< t / R
   /// Centres: code_size, plus one with the central ball.
   std::int64_t count() const { return code_size + (central_ball ? 1 : 0); }
+  /// "cross-polytope", "E8-roots+centre", or "centre" for the central ball
+  /// alone (code_size 0, which covers R/eps <= 1); BallCover::method is
+  /// "shell:" and this.
+  std::string name() const { return code_size == 0 ? code : code + (central_ball ? "+centre" : ""); }
 };
 
-/// The design with the fewest centres among every certified code of the
-/// dimension (CertifiedCodes) and with or without a central ball that covers
+/// The design with the fewest centres among the central ball alone (for
+/// R/eps <= 1) and every certified code of the dimension (CertifiedCodes)
+/// with or without a central ball that covers
 /// the ratio R/eps = ratio, ties broken by the smaller gap; nullopt when no
 /// code within options.max_centres covers it. Throws InvalidArgumentError
 /// for dim outside 1..24, ratio not finite and > 0, or invalid options.
@@ -90,7 +95,7 @@ std::vector<ShellCoverDesign> ShellCoverDesigns(int dim, const ShellCoverOptions
 
 /// The shell cover of `ball` (Euclidean, or an ellipsoid: built in y = L'(x -
 /// c), P = L L', and mapped back) at radius eps from PlanShellCover's
-/// design. method "shell:<code>" or "shell:<code>+centre"; certificate as in
+/// design. method "shell:" + ShellCoverDesign::name(); certificate as in
 /// the file comment. Throws InvalidArgumentError for an invalid ball, eps
 /// not finite and > 0, invalid options, a ratio that no certified code
 /// covers (the message names the largest ratio that one does), or a ball
