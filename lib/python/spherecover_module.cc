@@ -735,8 +735,10 @@ starts_run, hops_run (minimal_covering_radius in 2-D), initial_count
 The smallest radius found at which ``count`` equal balls cover the unit ball
 of dimension ``dim`` (multi-start Chebyshev-centre iteration and a Ceres
 polish, then in 2-D ``hops`` moves of an iterated local search shared among
-the ``chains`` best starts; certified exactly in 2-D and 3-D). Returns a
-RefineSummary.)doc");
+the ``chains`` best starts; certified exactly in 2-D and 3-D). count <= dim
+gives radius 1, the proven optimum; a certified shell construction competes
+(exactly checked in 2-D and 3-D) and is returned above 3-D (termination
+'construction'). Returns a RefineSummary.)doc");
   m.def(
       "fewer_balls",
       [](double radius, double eps, const py::object& dim, const py::object& center, const py::object& lattice,

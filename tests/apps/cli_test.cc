@@ -299,7 +299,10 @@ TEST(CliTest, MethodFewestRanksEveryCertifiedMethod) {
   for (std::size_t i = 1; i < candidates.size(); ++i) {
     EXPECT_LE(candidates[i - 1]["count"].get<long long>(), candidates[i]["count"].get<long long>());
   }
-  // Each lattice candidate's count is what --method lattice gives for it.
+#ifndef SPHERECOVER_INSTRUMENTED
+  // Each lattice candidate's count is what --method lattice gives for it
+  // (not under the sanitizers: the 24-D estimates, 0.9 s in Release, are
+  // what takes the time there).
   for (const auto& c : candidates) {
     const std::string m = c["method"];
     if (m.rfind("lattice:A24*", 0) != 0) continue;
@@ -307,6 +310,7 @@ TEST(CliTest, MethodFewestRanksEveryCertifiedMethod) {
     ASSERT_EQ(one.code, 0) << one.out;
     EXPECT_EQ(nlohmann::json::parse(one.out)["count"], c["count"]);
   }
+#endif
   // 8-D, R/eps = 1.4: the 240 roots of E8 (docs/covers.md quotes both
   // numbers), against 2095 centres for the best lattice clip.
   const CliRun e8 = Spherecover("cover --dim 8 --radius 1.4 --eps 1 --method fewest --count-only --json");

@@ -132,9 +132,10 @@ class ShellAndFewestTest(unittest.TestCase):
             sc.shell_cover(radius=3.0, eps=1.0, dim=3)
 
     def test_fewest_matches_the_command(self):
-        # 24-D at R/eps = 1.02: the cross-polytope's 48 balls.
-        candidates = sc.fewest_cover(radius=1.02, eps=1.0, dim=24, count_only=True)
-        self.assertEqual(candidates[0][:2], ("shell:cross-polytope", 48))
+        # 6-D at R/eps = 1.02: the cross-polytope's 12 balls (103 for the best
+        # lattice clip, docs/covers.md).
+        candidates = sc.fewest_cover(radius=1.02, eps=1.0, dim=6, count_only=True)
+        self.assertEqual(candidates[0][:2], ("shell:cross-polytope", 12))
         counts = [c[1] for c in candidates]
         self.assertEqual(counts, sorted(counts))
         cover, ranking = sc.fewest_cover(radius=1.158, eps=1.0, dim=3, starts=8, hops=0)

@@ -334,8 +334,9 @@ void DeriveCertifiedCounts(CoveringTableRow* row) {
     row->shell.kind = TableCount::Kind::kNotComputed;
     row->shell.method = "no certified spherical code (shell_cover.h) reaches this ratio";
   }
-  // The fewest over the certified counts: an exact one before any estimate.
-  // A refined count above 3-D has a sampled certificate only, so it does not
+  // The fewest over the certified counts: an exact one before any estimate,
+  // and on a tie the first of lattice, shell, refined (as FewestCover). A
+  // refined count above 3-D has a sampled certificate only, so it does not
   // compete.
   struct Source {
     const TableCount* count;
@@ -344,8 +345,8 @@ void DeriveCertifiedCounts(CoveringTableRow* row) {
   const Source sources[] = {{&row->centered, "lattice:" + row->lattice + ":centered"},
                             {&row->optimized, "lattice:" + row->lattice + ":optimized"},
                             {&row->fewest, "lattice:" + row->fewest_lattice + ":centered"},
-                            {row->dim <= 3 ? &row->refined : nullptr, "refined"},
-                            {&row->shell, "shell:" + row->shell_code}};
+                            {&row->shell, "shell:" + row->shell_code},
+                            {row->dim <= 3 ? &row->refined : nullptr, "refined"}};
   row->best = TableCount();
   row->best.kind = TableCount::Kind::kNotComputed;
   row->best.method = "no count computed";

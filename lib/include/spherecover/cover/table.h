@@ -217,7 +217,8 @@ struct CoveringTableRow {
   /// The fewest centres of a certified cover over every count of the row:
   /// the smallest exact count of centered, optimized, fewest, refined (n <=
   /// 3, where its certificate is exact) and shell; when none is exact the
-  /// smallest estimate. shell and best depend only on the other fields, so
+  /// smallest estimate. On a tie the first of centered, optimized, fewest,
+  /// shell, refined. shell and best depend only on the other fields, so
   /// they are recomputed when a row is read (a file written before them
   /// gains them).
   TableCount best;
