@@ -56,7 +56,13 @@ std::string FreshDir(const std::string& name) {
   return dir;
 }
 
+#ifdef SPHERECOVER_INSTRUMENTED
+// The 2-D refinement's hops took most of these tests' 62 s and 42 s under
+// the sanitizers (11c7d71); 20 run the same code.
+const char* kGrid = "table --dims 1-2 --ratios 1.5,2.35 --refine-starts 10 --refine-hops 20";
+#else
 const char* kGrid = "table --dims 1-2 --ratios 1.5,2.35 --refine-starts 10";
+#endif
 
 TEST(TableCliTest, TinyGridResumesAnInterruptedRun) {
   const std::string dir = FreshDir("table_cli");

@@ -7,14 +7,14 @@
 #   grid_identical_test.sh SPHERECOVER SPHERECOVER_MPI MPIRUN WORK_DIR [full|instrumented]
 # "instrumented" (the sanitizer build) runs smaller grids: the table to 5-D
 # with a work budget of 3e3 (so 4-D and 5-D are estimated, as 7-D is at
-# 2e6) and the study without 24-D: the same code paths (exact, estimated and
+# 2e6) and the study in 2-D and 3-D only: the same code paths (exact, estimated and
 # not-computed counts; budget searches) in a fraction of the 98 s this test
 # took under AddressSanitizer at 11c7d71.
 set -euo pipefail
 sc=$1 scmpi=$2 mpirun=$3 work=$4 grid=${5:-full}
 table_dims=1-7 budget=2e6 study_dims=2,3,5,24
 if [ "$grid" = instrumented ]; then
-  table_dims=1-5 budget=3e3 study_dims=2,3,5
+  table_dims=1-5 budget=3e3 study_dims=2,3
   echo "grid_identical_test: instrumented build: table --dims $table_dims --budget $budget, study --dims $study_dims"
 fi
 rm -rf "$work" && mkdir -p "$work"
