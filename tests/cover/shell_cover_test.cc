@@ -118,6 +118,8 @@ TEST(ShellCoverTest, EllipsoidsAndFarOffsetsStayCovered) {
     const BallCover cover = MakeShellCover(ball, eps);
     const Certificate exact = CertifyExact(cover);
     EXPECT_TRUE(exact.covered) << "trial " << trial << ": " << BriefReport(exact, eps) << "; " << cover.certificate.method;
+    // The certificate's bound is never below the exact gap of the centres as stored.
+    EXPECT_LE(exact.max_gap, cover.certificate.max_gap * (1 + 1e-12)) << "trial " << trial;
   }
   // Too far for eps to be resolved: refused, not certified.
   Ball far = UnitBall(3, 1e-9);

@@ -182,7 +182,10 @@ BallCover MakeShellCover(const Ball& ball, double eps, const ShellCoverOptions& 
   cover.method = "shell:" + plan->name();
   Certificate& cert = cover.certificate;
   cert.kind = CertificateKind::kShell;
-  cert.max_gap = plan->gap_factor * ball.radius;
+  // The construction's bound, plus what storing the centres may add (zero
+  // at the origin): each stored centre is within eps - eps_placed of its
+  // intended place.
+  cert.max_gap = plan->gap_factor * ball.radius + (eps - eps_placed);
   cert.covered = cert.max_gap <= eps * (1.0 + kCoverTolerance);
   cert.witness = ball.center + back * (ball.radius * code.deep_hole);
   std::ostringstream os;

@@ -30,8 +30,9 @@
 /// cross-polytope (2n balls) gives sqrt(1 - 1/n).
 ///
 /// Certificate: kind kShell, covered = true, max_gap = g plus the rounding
-/// allowance of the stored centres (as for a lattice cover far from the
-/// origin): a proof by construction, valid in every dimension.
+/// allowance of the stored centres (zero at the origin; as for a lattice
+/// cover far from the origin, the cover is built at eps' = eps - allowance):
+/// a proof by construction, valid in every dimension.
 ///
 /// Thread safety: the functions are reentrant.
 #ifndef SPHERECOVER_COVER_SHELL_COVER_H_
