@@ -157,7 +157,7 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     sub->add_flag("--json", a->json, "Print JSON");
     runners->emplace_back(sub, [a, sub_out, sub_lattice, sub_placement, sub_seed, sub_max_points, sub_starts,
                                 sub_hops]() {
-      if (a->method == "refined") {  // DESIGN.md's spelling of --refine
+      if (a->method == "refined") {  // the same as --refine
         a->method = "lattice";
         a->refine = true;
       }

@@ -25,7 +25,7 @@ void Validate(const Ball& ball, double eps, const FewestCoverOptions& options) {
 
 // The ranking; *refined receives the refined cover when one competed.
 FewestCoverRanking Rank(const Ball& ball, double eps, const Catalog& catalog, const FewestCoverOptions& options,
-                        std::optional<BallCover>* refined, const Lattice** fewest_lattice) {
+                        std::optional<BallCover>* refined) {
   Validate(ball, eps, options);
   const int n = ball.dim();
   FewestCoverRanking ranking;
@@ -35,7 +35,7 @@ FewestCoverRanking Rank(const Ball& ball, double eps, const Catalog& catalog, co
                                   "lattice:" + c.lattice->name() + ":" + ToString(options.lattice.placement),
                                   c.lattice, c.count.count, c.count.exact});
   }
-  *fewest_lattice = lattices.front().lattice;
+  const Lattice& fewest_lattice = *lattices.front().lattice;
   if (const std::optional<ShellCoverDesign> shell = PlanShellCover(ball, eps, options.shell)) {
     ranking.candidates.push_back({CoverCandidate::Kind::kShell,
                                   "shell:" + shell->name(), nullptr,
@@ -45,9 +45,9 @@ FewestCoverRanking Rank(const Ball& ball, double eps, const Catalog& catalog, co
     LatticeCoverOptions probe = options.lattice;
     probe.placement = LatticeCoverOptions::Placement::kCentered;
     probe.max_points = MaxRefineCentres(n);
-    const LatticeCoverCount c = CountLatticeCover(ball, eps, **fewest_lattice, probe);
+    const LatticeCoverCount c = CountLatticeCover(ball, eps, fewest_lattice, probe);
     if (c.exact && c.count <= MaxRefineCentres(n)) {
-      RefineSummary s = FewerBalls(ball, eps, **fewest_lattice, options.refine_options);
+      RefineSummary s = FewerBalls(ball, eps, fewest_lattice, options.refine_options);
       if (s.cover.certificate.kind == CertificateKind::kExact && s.cover.certificate.covered) {
         ranking.candidates.push_back({CoverCandidate::Kind::kRefined, "refined", nullptr, s.cover.count(), true});
         *refined = std::move(s.cover);
@@ -83,15 +83,13 @@ bool FewestCoverOptions::IsValid(std::string* why) const {
 FewestCoverRanking CountFewestCover(const Ball& ball, double eps, const Catalog& catalog,
                                     const FewestCoverOptions& options) {
   std::optional<BallCover> refined;
-  const Lattice* lattice = nullptr;
-  return Rank(ball, eps, catalog, options, &refined, &lattice);
+  return Rank(ball, eps, catalog, options, &refined);
 }
 
 BallCover MakeFewestCover(const Ball& ball, double eps, const Catalog& catalog, const FewestCoverOptions& options,
                           FewestCoverRanking* ranking) {
   std::optional<BallCover> refined;
-  const Lattice* lattice = nullptr;
-  FewestCoverRanking r = Rank(ball, eps, catalog, options, &refined, &lattice);
+  FewestCoverRanking r = Rank(ball, eps, catalog, options, &refined);
   const CoverCandidate best = r.best();
   if (ranking) *ranking = std::move(r);
   switch (best.kind) {

@@ -999,10 +999,8 @@ struct Setup {
 Setup MakeSetup(const Ball& ball, double eps_in, const Lattice& lattice) {
   Setup s;
   const int n = lattice.dim();
-  const Eigen::MatrixXd lt = ball.euclidean()
-                                 ? Eigen::MatrixXd::Identity(n, n)
-                                 : Eigen::MatrixXd(Eigen::LLT<Eigen::MatrixXd>(ball.P).matrixL().transpose());
-  s.back = ball.euclidean() ? lt : Eigen::MatrixXd(lt.inverse());
+  Eigen::MatrixXd lt;
+  internal::NormFrame(ball, &lt, &s.back);
   const double eps = internal::PlacementEps(ball, eps_in, lt, "lattice cover");
   s.eps = eps;
   s.cell = internal::CachedCellGeometry(lattice);

@@ -1,4 +1,6 @@
 // Copyright 2026 The spherecover Authors.
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
 #include <iomanip>
@@ -34,6 +36,13 @@ double PlacementEps(const Ball& ball, double eps, const Eigen::MatrixXd& lt, con
     throw InvalidArgumentError(os.str());
   }
   return eps - delta;
+}
+
+void NormFrame(const Ball& ball, Eigen::MatrixXd* lt, Eigen::MatrixXd* back) {
+  const int n = ball.dim();
+  *lt = ball.euclidean() ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(n, n))
+                         : Eigen::MatrixXd(Eigen::LLT<Eigen::MatrixXd>(ball.P).matrixL().transpose());
+  *back = ball.euclidean() ? *lt : Eigen::MatrixXd(lt->inverse());
 }
 
 }  // namespace spherecover::internal

@@ -24,6 +24,11 @@ namespace spherecover::internal {
 // rather than certified. `lt` is L' (the identity for a Euclidean ball).
 double PlacementEps(const Ball& ball, double eps, const Eigen::MatrixXd& lt, const char* who);
 
+// The frame of a ball's norm: *lt = L' (P = L L'; the identity for a
+// Euclidean ball), so that |x|_P = |L' x|, and *back = L'^{-1}, so that a
+// centre is stored as x = c + back y.
+void NormFrame(const Ball& ball, Eigen::MatrixXd* lt, Eigen::MatrixXd* back);
+
 }  // namespace spherecover::internal
 
 #endif  // SPHERECOVER_COVER_PLACEMENT_INTERNAL_H_

@@ -2,8 +2,6 @@
 // Shell covers: centres on a scaled spherical code (shell_cover.h).
 #include "spherecover/cover/shell_cover.h"
 
-#include <Eigen/Cholesky>
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -122,12 +120,9 @@ Frame MakeFrame(const Ball& ball, double eps, const ShellCoverOptions& options) 
     throw InvalidArgumentError("shell cover: eps = " + Num(eps) + " must be finite and > 0");
   }
   CheckOptions(options);
-  const int n = ball.dim();
-  const Eigen::MatrixXd lt = ball.euclidean()
-                                 ? Eigen::MatrixXd::Identity(n, n)
-                                 : Eigen::MatrixXd(Eigen::LLT<Eigen::MatrixXd>(ball.P).matrixL().transpose());
+  Eigen::MatrixXd lt;
   Frame f;
-  f.back = ball.euclidean() ? lt : Eigen::MatrixXd(lt.inverse());
+  internal::NormFrame(ball, &lt, &f.back);
   // Built at eps' <= eps so that the centres as stored still cover at eps.
   f.eps_placed = internal::PlacementEps(ball, eps, lt, "shell cover");
   return f;
