@@ -36,6 +36,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "core/data_file_internal.h"
 #include "core/json_internal.h"
 #include "grid_runner.h"
 #include "spherecover/core/data_dir.h"
@@ -201,10 +202,8 @@ struct Store {
 
 Store ReadStore(const std::string& path) {
   Store s;
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  const json j = internal::ParseJson(text.str(), path);
+  const json j =
+      internal::ParseJson(internal::ReadDataFile(path, internal::kMaxTableFileBytes), path);
   if (!j.is_object() || j.value("format", "") != kStudyFormat) {
     throw DataFileError(path, "format", std::string("must be \"") + kStudyFormat + "\"");
   }

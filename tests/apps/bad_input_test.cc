@@ -227,6 +227,25 @@ void MalformedFiles(const std::string& dir) {
     j["dim"] = 3;
     Write(dir + "/cover_dim.json", j.dump());
   }
+  {
+    // Nesting 70,000 deep inside a field (under 1 MB) once overflowed the
+    // stack while the error message was being built; a key given twice was
+    // silently taken from its last occurrence.
+    const std::string good = Slurp(dir + "/cover_good.json");
+    const std::string deep = std::string(70000, '[') + std::string(70000, ']');
+    std::string text = good;
+    text.replace(text.find("\"eps\":"), 6, "\"eps\": " + deep + ", \"x_eps\":");
+    Write(dir + "/cover_deep.json", text);
+    text = good;
+    text.replace(text.find("\"eps\":"), 6, "\"eps\": 0.7, \"eps\":");
+    Write(dir + "/cover_dup_key.json", text);
+    text = lattice.out;
+    text.replace(text.find("\"name\":"), 7, "\"name\": " + deep + ", \"x_name\":");
+    Write(dir + "/lattice_deep.json", text);
+    text = lattice.out;
+    text.replace(text.find("\"dim\":"), 6, "\"dim\": 3, \"dim\":");
+    Write(dir + "/lattice_dup_key.json", text);
+  }
   // Study output directories holding a file that is not a study.
   fs::create_directories(dir + "/study_truncated");
   Write(dir + "/study_truncated/study.json", "{\"format\": \"spherecover-stu");
@@ -276,6 +295,9 @@ const Row kLatticeCheck[] = {
     {"lattice-check @DIR@/empty.json", kData, R"(empty\.json.*(empty|no data|end of input|syntax))"},
     {"lattice-check @DIR@/truncated.json", kData, R"(truncated\.json)"},
     {"lattice-check @DIR@/binary.json", kData, R"(binary\.json)"},
+    {"lattice-check @DIR@/lattice_deep.json", kData, R"(lattice_deep\.json.*'name\[\]\.\.\.\[\] \(63 arrays\)'.*nested deeper than 64)"},
+    {"lattice-check @DIR@/lattice_dup_key.json", kData, R"(lattice_dup_key\.json.*'dim'.*twice)"},
+    {"lattice-check /dev/zero", kData, R"(/dev/zero.*larger than the 16 MiB)"},
     {"lattice-check @DIR@/lattice_format.json", kData, R"(lattice_format\.json.*format.*spherecover-lattice/99)"},
     {"lattice-check @DIR@/lattice_nonsym.json", kData, R"(lattice_nonsym\.json.*gram.*symmetric)"},
     {"lattice-check @DIR@/lattice_nonpd.json", kData, R"(lattice_nonpd\.json.*gram.*positive definite)"},
@@ -396,6 +418,8 @@ const Row kVerify[] = {
     {"verify @DIR@/cover_no_centers.json", kData, R"(cover_no_centers\.json.*cent)"},
     {"verify @DIR@/cover_dim.json", kData, R"(cover_dim\.json.*(dim|cent))"},
     {"verify @DIR@/a_dir", kData, R"(a_dir)"},
+    {"verify @DIR@/cover_deep.json", kData, R"(cover_deep\.json.*'eps\[\]\.\.\.\[\] \(63 arrays\)'.*nested deeper than 64)"},
+    {"verify @DIR@/cover_dup_key.json", kData, R"(cover_dup_key\.json.*'eps'.*appears twice)"},
     {"verify @DIR@/cover_good.json --samples 0", kUsage, R"(--samples.*0)"},
     {"verify @DIR@/cover_good.json --seed -1", kUsage, R"(--seed.*-1)"},
 };

@@ -2,10 +2,17 @@
 #include "spherecover/core/thread_pool.h"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <numeric>
+#include <chrono>
 #include <stdexcept>
+#include <system_error>
+#include <thread>
 #include <vector>
 
 namespace spherecover {
@@ -56,6 +63,49 @@ TEST(ThreadPool, ZeroCountIsANoOp) {
   bool ran = false;
   pool.ParallelFor(0, [&](std::int64_t) { ran = true; });
   EXPECT_FALSE(ran);
+}
+
+// When the system refuses a thread part-way (here an address-space limit
+// that leaves room for a few 8 MB stacks), the constructor throws
+// std::system_error after joining the workers it started, instead of
+// ending in std::terminate or hanging. Run in a child process so that the
+// limit does not touch the test runner; the sanitizers reserve terabytes of
+// shadow memory, so there is no address-space limit to set under them.
+TEST(ThreadPool, AThreadThatCannotStartThrowsCleanly) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "an address-space limit cannot be set under the sanitizers";
+#else
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    rlimit limit{};
+    getrlimit(RLIMIT_AS, &limit);
+    // Generous for the process itself, far too small for 4096 stacks.
+    limit.rlim_cur = rlim_t{1} << 30;
+    if (setrlimit(RLIMIT_AS, &limit) != 0) _exit(3);
+    try {
+      ThreadPool pool(4096);
+      _exit(1);  // all threads started: the limit did not bite
+    } catch (const std::system_error& e) {
+      const std::string what = e.what();
+      _exit(what.find("of 4096") != std::string::npos ? 0 : 2);
+    } catch (...) {
+      _exit(4);
+    }
+  }
+  int status = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (waitpid(child, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(child, SIGKILL);
+      waitpid(child, &status, 0);
+      FAIL() << "the constructor hung after a thread failed to start";
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "1: no failure, 2: message, 3: setrlimit, 4: other exception";
+#endif
 }
 
 }  // namespace

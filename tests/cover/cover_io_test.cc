@@ -242,5 +242,40 @@ TEST(CoverIo, FuzzerFindingsAreRejectedBeforeAllocating) {
   }
 }
 
+// Nesting and repeated keys (docs/reliability.md, "Bad input"): 64 levels of
+// arrays and objects are read, 65 are refused with the field's path, and a
+// key given twice in one object is refused instead of silently taking its
+// last value.
+TEST(CoverIo, NestingIsCappedAndRepeatedKeysAreRefused) {
+  const std::string head = R"({"format": "spherecover-cover/1", "dim": 1, "ball_center": [0],
+    "radius": 1, "eps": 1, "centers": [[0]], "extra": )";
+  // The outer object is level 1, so 63 arrays reach the limit of 64.
+  for (int arrays : {63, 64}) {
+    const std::string text = head + std::string(arrays, '[') + std::string(arrays, ']') + "}";
+    if (arrays == 63) {
+      EXPECT_NO_THROW(CoverFromJson(text, "x.json"));
+      continue;
+    }
+    try {
+      CoverFromJson(text, "x.json");
+      ADD_FAILURE() << "no error at " << arrays << " nested arrays";
+    } catch (const DataFileError& e) {
+      EXPECT_EQ(e.field(), "extra[]...[] (63 arrays)") << e.what();
+      EXPECT_NE(std::string(e.what()).find("nested deeper than 64"), std::string::npos);
+    }
+  }
+  const std::string twice = R"({"format": "spherecover-cover/1", "dim": 1, "ball_center": [0],
+    "radius": 1, "eps": 1, "centers": [[0]], "certificate": {"kind": "none", "kind": "none"}})";
+  try {
+    CoverFromJson(twice, "x.json");
+    ADD_FAILURE() << "a repeated key was accepted";
+  } catch (const DataFileError& e) {
+    EXPECT_EQ(e.field(), "certificate.kind") << e.what();
+  }
+  // Equal keys in different objects are not repeats.
+  EXPECT_NO_THROW(CoverFromJson(R"({"format": "spherecover-cover/1", "dim": 1, "ball_center": [0],
+    "radius": 1, "eps": 1, "centers": [[0]], "a": {"x": 1}, "b": {"x": 1}})", "x.json"));
+}
+
 }  // namespace
 }  // namespace spherecover

@@ -2,6 +2,8 @@
 #include "spherecover/core/thread_pool.h"
 
 #include <exception>
+#include <string>
+#include <system_error>
 
 namespace spherecover {
 
@@ -9,17 +11,33 @@ ThreadPool::ThreadPool(int threads) {
   size_ = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
   if (size_ < 1) size_ = 1;
   // The calling thread is one of the size_ workers.
-  for (int i = 1; i < size_; ++i) workers_.emplace_back([this] { Work(); });
+  try {
+    workers_.reserve(static_cast<std::size_t>(size_ - 1));
+    for (int i = 1; i < size_; ++i) workers_.emplace_back([this] { Work(); });
+  } catch (const std::system_error& e) {
+    // Out of threads or memory part-way (a thread limit, an address-space
+    // limit): the destructor does not run for a constructor that throws, so
+    // the started workers are stopped and joined here. Leaving them
+    // joinable would end the process in std::terminate.
+    const std::size_t started = workers_.size();
+    StopAndJoin();
+    throw std::system_error(e.code(), "cannot start thread " + std::to_string(started + 2) +
+                                          " of " + std::to_string(size_) +
+                                          " (use fewer threads)");
+  }
 }
 
-ThreadPool::~ThreadPool() {
+void ThreadPool::StopAndJoin() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
   }
   wake_.notify_all();
   for (auto& t : workers_) t.join();
+  workers_.clear();
 }
+
+ThreadPool::~ThreadPool() { StopAndJoin(); }
 
 void ThreadPool::RunShare() {
   // Called with mutex_ held; releases it while running a body.

@@ -9,9 +9,10 @@
 #include <system_error>
 #include <vector>
 
+#include "core/data_file_internal.h"
+#include "core/json_internal.h"
 #include "spherecover/core/atomic_file.h"
 #include "spherecover/core/data_dir.h"
-#include "core/json_internal.h"
 #include "spherecover/core/error.h"
 
 namespace spherecover {
@@ -32,7 +33,8 @@ json VectorToJson(const Eigen::VectorXd& v) {
 // for a double arrive as inf and are caught by Number().
 Eigen::VectorXd Vector(const json& v, int dim, const std::string& field,
                        const std::string& file) {
-  if (!v.is_array()) throw DataFileError(file, field, "expected an array, got " + v.dump());
+  if (!v.is_array())
+    throw DataFileError(file, field, "expected an array, got " + internal::Shown(v));
   if (static_cast<int>(v.size()) != dim) {
     std::ostringstream os;
     os << "has " << v.size() << " entries, expected dim = " << dim;
@@ -58,7 +60,7 @@ CertificateKind KindFromString(const std::string& s, const std::string& file) {
 std::uint64_t Unsigned(const json& v, const std::string& field, const std::string& file) {
   if (!v.is_number_integer() || (v.is_number_integer() && !v.is_number_unsigned() &&
                                  v.get<std::int64_t>() < 0)) {
-    throw DataFileError(file, field, "expected a non-negative integer, got " + v.dump());
+    throw DataFileError(file, field, "expected a non-negative integer, got " + internal::Shown(v));
   }
   return v.get<std::uint64_t>();
 }
@@ -115,7 +117,7 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
   const json& jdim = Field(j, "dim", file);
   if (!jdim.is_number_integer() || jdim.get<std::int64_t>() < 1 ||
       jdim.get<std::int64_t>() > 1000000) {
-    throw DataFileError(file, "dim", "expected an integer >= 1, got " + jdim.dump());
+    throw DataFileError(file, "dim", "expected an integer >= 1, got " + internal::Shown(jdim));
   }
   const int dim = jdim.get<int>();
 
@@ -123,17 +125,19 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
   cover.ball.center = Vector(Field(j, "ball_center", file), dim, "ball_center", file);
   cover.ball.radius = Number(Field(j, "radius", file), "radius", file);
   if (!(cover.ball.radius > 0)) {
-    throw DataFileError(file, "radius", "must be > 0, got " + j.at("radius").dump());
+    throw DataFileError(file, "radius", "must be > 0, got " + internal::Shown(j.at("radius")));
   }
   cover.eps = Number(Field(j, "eps", file), "eps", file);
-  if (!(cover.eps > 0)) throw DataFileError(file, "eps", "must be > 0, got " + j.at("eps").dump());
+  if (!(cover.eps > 0))
+    throw DataFileError(file, "eps", "must be > 0, got " + internal::Shown(j.at("eps")));
 
   if (j.contains("norm")) {
     const json& norm = j.at("norm");
     if (norm.is_string()) {
       if (norm.get<std::string>() != "euclidean") {
-        throw DataFileError(file, "norm", "expected \"euclidean\" or {\"P\": matrix}, got " +
-                                              norm.dump());
+        throw DataFileError(
+            file, "norm",
+            "expected \"euclidean\" or {\"P\": matrix}, got " + internal::Shown(norm));
       }
     } else if (norm.is_object()) {
       if (!norm.contains("P")) throw DataFileError(file, "norm.P", "missing");
@@ -158,8 +162,8 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
                                                 e.what() + ")");
       }
     } else {
-      throw DataFileError(file, "norm",
-                          "expected \"euclidean\" or {\"P\": matrix}, got " + norm.dump());
+      throw DataFileError(
+          file, "norm", "expected \"euclidean\" or {\"P\": matrix}, got " + internal::Shown(norm));
     }
   }
 
@@ -168,7 +172,8 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
 
   const json& centers = Field(j, "centers", file);
   if (!centers.is_array()) {
-    throw DataFileError(file, "centers", "expected an array of arrays, got " + centers.dump());
+    throw DataFileError(file, "centers",
+                        "expected an array of arrays, got " + internal::Shown(centers));
   }
   if (centers.empty()) throw DataFileError(file, "centers", "is empty");
   const int n = static_cast<int>(centers.size());
@@ -183,15 +188,16 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
   if (j.contains("count")) {
     const json& count = j.at("count");
     if (!count.is_number_integer() || count.get<std::int64_t>() != n) {
-      throw DataFileError(file, "count", "is " + count.dump() + " but centers has " +
-                                             std::to_string(n) + " entries");
+      throw DataFileError(
+          file, "count",
+          "is " + internal::Shown(count) + " but centers has " + std::to_string(n) + " entries");
     }
   }
 
   if (j.contains("certificate")) {
     const json& c = j.at("certificate");
     if (!c.is_object()) {
-      throw DataFileError(file, "certificate", "expected an object, got " + c.dump());
+      throw DataFileError(file, "certificate", "expected an object, got " + internal::Shown(c));
     }
     Certificate& cert = cover.certificate;
     if (c.contains("kind")) {
@@ -200,7 +206,7 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
     if (c.contains("covered")) {
       if (!c.at("covered").is_boolean()) {
         throw DataFileError(file, "certificate.covered",
-                            "expected true or false, got " + c.at("covered").dump());
+                            "expected true or false, got " + internal::Shown(c.at("covered")));
       }
       cert.covered = c.at("covered").get<bool>();
     }
@@ -226,7 +232,7 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
     if (j.contains("provenance")) {
       const json& p = j.at("provenance");
       if (!p.is_object()) {
-        throw DataFileError(file, "provenance", "expected an object, got " + p.dump());
+        throw DataFileError(file, "provenance", "expected an object, got " + internal::Shown(p));
       }
       if (p.contains("command")) {
         provenance->command = String(p.at("command"), "provenance.command", file);
@@ -241,11 +247,8 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
 }
 
 BallCover ReadCoverFile(const std::string& path, Provenance* provenance) {
-  std::ifstream in(path);
-  if (!in) throw DataFileError(path, "", "cannot open file");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return CoverFromJson(os.str(), path, provenance);
+  return CoverFromJson(internal::ReadDataFile(path, internal::kMaxCoverFileBytes), path,
+                       provenance);
 }
 
 void WriteCoverFile(const std::string& path, const BallCover& cover,

@@ -12,17 +12,18 @@
 #include <fstream>
 #include <functional>
 #include <limits>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <utility>
 
+#include "core/data_file_internal.h"
 #include "core/format_internal.h"
+#include "core/json_internal.h"
 #include "cover/lattice_cover_internal.h"
 #include "cover/table_internal.h"
 #include "spherecover/core/data_dir.h"
-#include "core/json_internal.h"
 #include "spherecover/core/error.h"
 #include "spherecover/cover/ball_cover.h"
 #include "spherecover/cover/lattice_cover.h"
@@ -650,7 +651,7 @@ using internal::String;
 int IntField(const json& v, const std::string& field, const std::string& file) {
   const std::int64_t x = Integer(v, field, file);
   if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) {
-    throw DataFileError(file, field, "integer out of range: " + v.dump());
+    throw DataFileError(file, field, "integer out of range: " + internal::Shown(v));
   }
   return static_cast<int>(x);
 }
@@ -666,7 +667,7 @@ CoveringTableOptions OptionsFromJson(const json& j, const std::string& field,
   o.optimization_starts = IntField(f("optimization_starts"), field + ".optimization_starts", file);
   if (!f("seed").is_number_unsigned()) {
     throw DataFileError(file, field + ".seed",
-                        "expected a non-negative integer, got " + f("seed").dump());
+                        "expected a non-negative integer, got " + internal::Shown(f("seed")));
   }
   o.seed = f("seed").get<std::uint64_t>();
   o.refine_max_dim = IntField(f("refine_max_dim"), field + ".refine_max_dim", file);
@@ -680,7 +681,7 @@ CoveringTableOptions OptionsFromJson(const json& j, const std::string& field,
   if (j.contains("rank_lattices")) {
     if (!j["rank_lattices"].is_boolean()) {
       throw DataFileError(file, field + ".rank_lattices",
-                          "expected true or false, got " + j["rank_lattices"].dump());
+                          "expected true or false, got " + internal::Shown(j["rank_lattices"]));
     }
     o.rank_lattices = j["rank_lattices"].get<bool>();
   } else {
@@ -714,27 +715,30 @@ TableCount CountFromJson(const json& j, const std::string& name, const std::stri
   }
   c.value = Integer(v, prefix + name, file);
   if (c.value < 1) {
-    throw DataFileError(file, prefix + name, "must be >= 1, got " + v.dump());
+    throw DataFileError(file, prefix + name, "must be >= 1, got " + internal::Shown(v));
   }
   if (!e.is_boolean()) {
-    throw DataFileError(file, prefix + name + "_exact", "expected true or false, got " + e.dump());
+    throw DataFileError(file, prefix + name + "_exact",
+                        "expected true or false, got " + internal::Shown(e));
   }
   c.kind = e.get<bool>() ? TableCount::Kind::kExact : TableCount::Kind::kEstimate;
   return c;
 }
 
 CoveringTableRow RowFromJson(const json& j, const std::string& prefix, const std::string& file) {
-  if (!j.is_object()) throw DataFileError(file, prefix, "expected an object, got " + j.dump());
+  if (!j.is_object())
+    throw DataFileError(file, prefix, "expected an object, got " + internal::Shown(j));
   auto f = [&](const char* name) -> const json& { return Field(j, name, prefix + name, file); };
   CoveringTableRow r;
   const std::int64_t dim = Integer(f("dim"), prefix + "dim", file);
   if (dim < 1 || dim > kMaxTableDim) {
-    throw DataFileError(file, prefix + "dim", "must be in 1..24, got " + f("dim").dump());
+    throw DataFileError(file, prefix + "dim", "must be in 1..24, got " + internal::Shown(f("dim")));
   }
   r.dim = static_cast<int>(dim);
   r.ratio = Number(f("ratio"), prefix + "ratio", file);
   if (!(r.ratio > 0) || r.ratio > kMaxRatio) {
-    throw DataFileError(file, prefix + "ratio", "must be > 0 and <= 1e6, got " + f("ratio").dump());
+    throw DataFileError(file, prefix + "ratio",
+                        "must be > 0 and <= 1e6, got " + internal::Shown(f("ratio")));
   }
   r.lattice = String(f("lattice"), prefix + "lattice", file);
   r.lattice_thickness = Number(f("lattice_thickness"), prefix + "lattice_thickness", file);
@@ -838,7 +842,8 @@ std::vector<CoveringTableRow> CoveringTableFromJson(const std::string& text,
     }
   }
   const json& rows = Field(j, "rows", "rows", file);
-  if (!rows.is_array()) throw DataFileError(file, "rows", "expected an array, got " + rows.dump());
+  if (!rows.is_array())
+    throw DataFileError(file, "rows", "expected an array, got " + internal::Shown(rows));
   std::vector<CoveringTableRow> out;
   std::set<std::pair<int, double>> seen;
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -847,7 +852,7 @@ std::vector<CoveringTableRow> CoveringTableFromJson(const std::string& text,
     if (!seen.insert({out.back().dim, out.back().ratio}).second) {
       throw DataFileError(file, prefix + "ratio",
                           "a second row for dim " + std::to_string(out.back().dim) + " and ratio " +
-                              rows[i]["ratio"].dump());
+                              internal::Shown(rows[i]["ratio"]));
     }
   }
   return out;
@@ -855,11 +860,8 @@ std::vector<CoveringTableRow> CoveringTableFromJson(const std::string& text,
 
 std::vector<CoveringTableRow> ReadCoveringTableFile(const std::string& path,
                                                     TableProvenance* provenance) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw DataFileError(path, "", "cannot open");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return CoveringTableFromJson(text.str(), path, provenance);
+  return CoveringTableFromJson(internal::ReadDataFile(path, internal::kMaxTableFileBytes), path,
+                               provenance);
 }
 
 bool SameTableOptions(const CoveringTableOptions& a, const CoveringTableOptions& b,

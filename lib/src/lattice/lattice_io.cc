@@ -11,6 +11,7 @@
 #include <optional>
 #include <sstream>
 
+#include "core/data_file_internal.h"
 #include "core/json_internal.h"
 #include "spherecover/core/error.h"
 
@@ -22,7 +23,8 @@ using nlohmann::json;
 // Nebe-Sloane tokens (and file names) are arbitrary bytes: dumping them into
 // a message (or a file) must not throw json::type_error 316 on invalid UTF-8.
 constexpr auto kReplaceInvalidUtf8 = json::error_handler_t::replace;
-std::string Dump(const json& v) { return v.dump(-1, ' ', false, kReplaceInvalidUtf8); }
+// Values in messages, cut short (internal::Shown).
+std::string Dump(const json& v) { return internal::Shown(v); }
 
 json RationalOrDouble(const std::optional<Rational>& exact, double value) {
   if (exact) return exact->ToString();
@@ -397,14 +399,6 @@ Lattice LatticeFromJson(const std::string& text, const std::string& file) {
 
 namespace {
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw DataFileError(path, "", "cannot open file");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
 std::string Stem(const std::string& path) {
   std::string base = path.substr(path.find_last_of('/') + 1);
   const auto dot = base.find_last_of('.');
@@ -414,7 +408,7 @@ std::string Stem(const std::string& path) {
 }  // namespace
 
 Lattice ReadLatticeFile(const std::string& path) {
-  const std::string text = ReadAll(path);
+  const std::string text = internal::ReadDataFile(path, internal::kMaxLatticeFileBytes);
   const auto first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) throw DataFileError(path, "", "file is empty");
   if (text[first] == '{') return LatticeFromJson(text, path);

@@ -26,6 +26,9 @@ class ThreadPool {
  public:
   /// threads <= 0 means std::thread::hardware_concurrency(). With one thread
   /// the calling thread does all the work and no worker is started.
+  /// Throws std::system_error (with the errno of the failed start, and the
+  /// number of the thread that could not start) when the system refuses a
+  /// thread; the workers already started are stopped and joined first.
   explicit ThreadPool(int threads = 0);
   /// Stops and joins the workers; must not race with a ParallelFor call.
   ~ThreadPool();
@@ -45,6 +48,7 @@ class ThreadPool {
  private:
   void Work();
   void RunShare();
+  void StopAndJoin();
 
   int size_ = 1;
   std::vector<std::thread> workers_;
