@@ -5,12 +5,15 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "spherecover/core/error.h"
 #include "spherecover/cover/certificate.h"
+#include "spherecover/lattice/spherical_code.h"
 
 namespace spherecover {
 namespace {
@@ -157,6 +160,82 @@ TEST(ShellCoverTest, BadInputAndUnreachableRatiosAreNamed) {
     // E8's 240 roots reach sqrt(2).
     EXPECT_NE(std::string(e.what()).find("the largest ratio covered is 1.41421356"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("E8-roots"), std::string::npos) << e.what();
+  }
+}
+
+// Plans are made from the codes' descriptions, and MakeShellCover builds
+// the chosen code alone. The path that builds every code's points
+// (CertifiedCodes, lattice/spherical_code.h) is the oracle: the designs
+// derived here from the built codes, and the centres placed here from the
+// built code's points (x = c + t u, and c with the central ball; the
+// Euclidean frame is the identity, so the product is exact), must be
+// ShellCoverDesigns' and MakeShellCover's bit for bit. The counts are
+// checked against closed forms separately (the simplex and cross-polytope
+// test above; the codes' sizes in tests/lattice/spherical_code_test.cc).
+TEST(ShellCoverTest, PlansFromDescriptionsMatchTheBuiltCodes) {
+  for (int n = 1; n <= 24; ++n) {
+    for (std::int64_t max_centres : {std::int64_t{1'000'000}, std::int64_t{100}, std::int64_t{20}}) {
+      SCOPED_TRACE("n = " + std::to_string(n) + ", max_centres = " + std::to_string(max_centres));
+      ShellCoverOptions options;
+      options.max_centres = max_centres;
+      const std::vector<SphericalCode> built = CertifiedCodes(n, max_centres);
+      std::vector<ShellCoverDesign> expected(1);
+      expected[0].code = "centre";
+      expected[0].central_ball = true;
+      expected[0].gap_factor = 1.0;
+      for (const SphericalCode& code : built) {
+        for (bool central : {false, true}) {
+          if (central && code.size() + 1 > max_centres) continue;
+          ShellCoverDesign d;
+          d.code = code.name;
+          d.code_certificate = code.certificate;
+          d.code_size = code.size();
+          d.central_ball = central;
+          d.gap_factor = ShellGapFactor(code.cos_angle, central, &d.shell_factor);
+          expected.push_back(d);
+        }
+      }
+      const std::vector<ShellCoverDesign> designs = ShellCoverDesigns(n, options);
+      ASSERT_EQ(designs.size(), expected.size());
+      for (std::size_t k = 0; k < designs.size(); ++k) {
+        SCOPED_TRACE(expected[k].name());
+        EXPECT_EQ(designs[k].code, expected[k].code);
+        if (k > 0) {  // the central ball alone has no code, and its own line
+          EXPECT_EQ(designs[k].code_certificate, expected[k].code_certificate);
+        }
+        EXPECT_EQ(designs[k].code_size, expected[k].code_size);
+        EXPECT_EQ(designs[k].central_ball, expected[k].central_ball);
+        EXPECT_EQ(designs[k].gap_factor, expected[k].gap_factor);
+        EXPECT_EQ(designs[k].shell_factor, expected[k].shell_factor);
+      }
+      for (double ratio : {0.8, 1.02, 1.05, 1.1, 1.2, 1.42}) {
+        for (double offset : {0.0, 0.37}) {
+          Ball ball = UnitBall(n, ratio);
+          for (int i = 0; i < n; ++i) ball.center[i] = offset * (i + 1);
+          const std::optional<ShellCoverDesign> plan = PlanShellCover(ball, 1.0, options);
+          if (!plan) {
+            EXPECT_THROW(MakeShellCover(ball, 1.0, options), InvalidArgumentError);
+            continue;
+          }
+          SCOPED_TRACE("ratio " + std::to_string(ratio) + ", offset " + std::to_string(offset) + ": " + plan->name());
+          const SphericalCode* code = nullptr;
+          for (const SphericalCode& c : built) {
+            if (c.name == plan->code) code = &c;
+          }
+          ASSERT_EQ(code == nullptr, plan->code_size == 0);
+          const BallCover cover = MakeShellCover(ball, 1.0, options);
+          EXPECT_EQ(cover.method, "shell:" + plan->name());
+          Eigen::MatrixXd centres(n, plan->count());
+          const double t = plan->shell_factor * ball.radius;
+          for (int k = 0; k < plan->code_size; ++k) centres.col(k) = ball.center + t * code->points.col(k);
+          if (plan->central_ball) centres.col(plan->count() - 1) = ball.center;
+          EXPECT_TRUE(cover.centers == centres);
+          const Eigen::VectorXd hole = code ? code->deep_hole : Eigen::VectorXd(Eigen::VectorXd::Unit(n, 0));
+          EXPECT_TRUE(cover.certificate.witness == ball.center + ball.radius * hole);
+          EXPECT_TRUE(cover.certificate.covered);
+        }
+      }
+    }
   }
 }
 

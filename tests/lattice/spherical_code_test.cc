@@ -172,5 +172,86 @@ TEST(SphericalCodeTest, CertifiedCodesAreSortedAndWithinTheBudget) {
   EXPECT_EQ(one[0].size(), 2);
 }
 
+// The descriptions that plans are made from against the codes built from
+// their points. Oracles: the sizes and angles of the four families in
+// closed form (n + 1 and 1/n for the regular simplex, 2n and 1/sqrt(n) for
+// the cross-polytope, Coxeter, Regular Polytopes, Table I; 2n(n - 1) and
+// min(1, 2/sqrt(n))/sqrt(2) for the D_n roots and 240 and 1/sqrt(2) for E8,
+// SPLAG ch. 4 secs. 7.1 and 8.1, with the angles proved in docs/theory.md,
+// "Spherical codes"), and the built point sets themselves, the path that
+// does not use the descriptions' sizes: their column counts, and every
+// field bit for bit.
+TEST(SphericalCodeTest, DescriptionsAreTheBuiltCodesWithoutTheirPoints) {
+  for (int n = 1; n <= 24; ++n) {
+    SCOPED_TRACE("n = " + std::to_string(n));
+    const std::vector<SphericalCodeDescription> all = CertifiedCodeDescriptions(n, 1'000'000);
+    const std::vector<SphericalCode> built = CertifiedCodes(n, 1'000'000);
+    ASSERT_EQ(all.size(), built.size());
+    ASSERT_EQ(all.size(), n == 1 ? 1u : n == 2 ? 2u : n == 8 ? 4u : 3u);
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      const SphericalCodeDescription& d = all[k];
+      const SphericalCode& c = built[k];
+      SCOPED_TRACE(d.name);
+      EXPECT_EQ(d.name, c.name);
+      EXPECT_EQ(d.dim, n);
+      EXPECT_EQ(c.dim(), n);
+      EXPECT_EQ(d.size, c.size());
+      EXPECT_EQ(d.cos_angle, c.cos_angle);  // bit for bit
+      EXPECT_EQ(d.angle(), c.angle());
+      EXPECT_EQ(d.certificate, c.certificate);
+      if (k > 0) {
+        EXPECT_LE(all[k - 1].size, d.size);
+      }
+      std::int64_t size = 0;
+      double cos_angle = 0.0;
+      if (d.name == "simplex") {
+        size = n + 1;
+        cos_angle = 1.0 / n;
+      } else if (d.name == "cross-polytope") {
+        size = 2 * n;
+        cos_angle = 1.0 / std::sqrt(n);
+      } else if (d.name == "E8-roots") {
+        size = 240;
+        cos_angle = 1.0 / std::sqrt(2.0);
+      } else {
+        EXPECT_EQ(d.name, "D" + std::to_string(n) + "-roots");
+        size = 2 * n * (n - 1);
+        cos_angle = std::min(1.0, 2.0 / std::sqrt(n)) / std::sqrt(2.0);
+      }
+      EXPECT_EQ(d.size, size);
+      EXPECT_NEAR(d.cos_angle, cos_angle, 1e-14);
+      EXPECT_LE(d.cos_angle, cos_angle);  // rounded down
+      // MakeCertifiedCode builds this code alone, the same points.
+      const SphericalCode one = MakeCertifiedCode(n, d.name);
+      EXPECT_EQ(one.name, c.name);
+      EXPECT_EQ(one.cos_angle, c.cos_angle);
+      EXPECT_TRUE(one.points == c.points);
+      EXPECT_TRUE(one.deep_hole == c.deep_hole);
+    }
+    // A budget leaves out exactly the larger codes.
+    for (std::int64_t budget : {std::int64_t{1}, std::int64_t{2 * n}, std::int64_t{239}}) {
+      const std::vector<SphericalCodeDescription> within = CertifiedCodeDescriptions(n, budget);
+      const std::vector<SphericalCode> built_within = CertifiedCodes(n, budget);
+      ASSERT_EQ(within.size(), built_within.size());
+      std::size_t expected = 0;
+      for (const SphericalCodeDescription& d : all) expected += d.size <= budget ? 1 : 0;
+      EXPECT_EQ(within.size(), expected) << "budget " << budget;
+      for (std::size_t k = 0; k < within.size(); ++k) EXPECT_EQ(within[k].name, built_within[k].name);
+    }
+  }
+  EXPECT_THROW(CertifiedCodeDescriptions(0, 10), InvalidArgumentError);
+  EXPECT_THROW(MakeCertifiedCode(25, "simplex"), InvalidArgumentError);
+  // D_2 and the 1-D cross-polytope exist but are not listed (they repeat
+  // the cross-polytope and the simplex), so they are not certified codes.
+  try {
+    MakeCertifiedCode(2, "D2-roots");
+    ADD_FAILURE() << "no throw";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("those are: simplex, cross-polytope"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(MakeCertifiedCode(1, "cross-polytope"), InvalidArgumentError);
+  EXPECT_THROW(MakeCertifiedCode(9, "E8-roots"), InvalidArgumentError);
+}
+
 }  // namespace
 }  // namespace spherecover

@@ -26,11 +26,15 @@ double GapAt(double c, bool central_ball, double t) {
 
 using spherecover::internal::RoundTrip;
 
-ShellCoverDesign Design(const SphericalCode& code, bool central_ball) {
+// Planning needs a code's size and angle only, so the designs come from the
+// descriptions (CertifiedCodeDescriptions): building the points of every
+// code to pick one would cost up to the 240 E8 roots or the 1104 D24 roots
+// per plan.
+ShellCoverDesign Design(const SphericalCodeDescription& code, bool central_ball) {
   ShellCoverDesign d;
   d.code = code.name;
   d.code_certificate = code.certificate;
-  d.code_size = code.size();
+  d.code_size = static_cast<int>(code.size);
   d.central_ball = central_ball;
   d.gap_factor = ShellGapFactor(code.cos_angle, central_ball, &d.shell_factor);
   return d;
@@ -81,9 +85,9 @@ std::vector<ShellCoverDesign> ShellCoverDesigns(int dim, const ShellCoverOptions
   centre.central_ball = true;
   centre.gap_factor = 1.0;
   designs.push_back(centre);
-  for (const SphericalCode& code : CertifiedCodes(dim, options.max_centres)) {
+  for (const SphericalCodeDescription& code : CertifiedCodeDescriptions(dim, options.max_centres)) {
     designs.push_back(Design(code, false));
-    if (code.size() + 1 <= options.max_centres) designs.push_back(Design(code, true));
+    if (code.size + 1 <= options.max_centres) designs.push_back(Design(code, true));
   }
   return designs;
 }
@@ -166,15 +170,15 @@ BallCover MakeShellCover(const Ball& ball, double eps, const ShellCoverOptions& 
   const double eps_placed = f.eps_placed;
   const double ratio = ball.radius / eps_placed;
   const ShellCoverDesign plan = PlanOrThrow(n, ratio, options);
+  // The plan has chosen one code: only its points are built.
   SphericalCode code;
   if (plan.code_size == 0) {  // the central ball alone
     code.name = plan.code;
     code.points.resize(n, 0);
     code.deep_hole = Eigen::VectorXd::Unit(n, 0);
     code.certificate = plan.code_certificate;
-  }
-  for (SphericalCode& c : CertifiedCodes(n, options.max_centres)) {
-    if (c.name == plan.code) code = std::move(c);
+  } else {
+    code = MakeCertifiedCode(n, plan.code);
   }
   const double t = plan.shell_factor * ball.radius;
   BallCover cover;

@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "spherecover/core/error.h"
 #include "voronoi_internal.h"
@@ -49,9 +50,68 @@ mpq_class SquaredNorm(const std::vector<mpq_class>& y) {
   return s;
 }
 
+// The descriptions of the codes, one function per family: the single
+// source of a code's name, size, angle and certificate, so that a plan made
+// from descriptions and a cover built from the points agree bit for bit.
+SphericalCodeDescription Describe(const char* name, int dim, std::int64_t size, double cos_angle,
+                                  std::string certificate) {
+  SphericalCodeDescription d;
+  d.name = name;
+  d.dim = dim;
+  d.size = size;
+  d.cos_angle = cos_angle;
+  d.certificate = std::move(certificate);
+  return d;
+}
+
+SphericalCodeDescription SimplexDescription(int n) {
+  return Describe("simplex", n, n + 1LL, RoundedDown(1.0 / n), ClosedForm("the regular simplex, cos theta = 1/n"));
+}
+
+SphericalCodeDescription CrossPolytopeDescription(int n) {
+  return Describe("cross-polytope", n, 2LL * n, RoundedDown(1.0 / std::sqrt(static_cast<double>(n))),
+                  ClosedForm("the cross-polytope, cos theta = 1/sqrt(n)"));
+}
+
+SphericalCodeDescription DnRootDescription(int n) {
+  const double s = 1.0 / std::sqrt(2.0);
+  SphericalCodeDescription d =
+      Describe("", n, 2LL * n * (n - 1), RoundedDown(std::min(1.0, 2.0 / std::sqrt(static_cast<double>(n))) * s),
+               ClosedForm("the roots of D_n, cos theta = min(1, 2/sqrt(n))/sqrt(2)"));
+  d.name = "D" + std::to_string(n) + "-roots";
+  return d;
+}
+
+SphericalCodeDescription E8RootDescription() {
+  // The exact enumeration (ExactCoveringCosSquared(E8RootsDoubled()), 1.1 s)
+  // gives 1/2 too; the tests run it.
+  return Describe("E8-roots", 8, 240, RoundedDown(1.0 / std::sqrt(2.0)),
+                  ClosedForm("the roots of E8, the facets of Gosset's 4_21, cos theta = 1/sqrt(2)"));
+}
+
+// A code with the description's name, angle and certificate and no points
+// yet.
+SphericalCode Unbuilt(const SphericalCodeDescription& d) {
+  SphericalCode code;
+  code.name = d.name;
+  code.cos_angle = d.cos_angle;
+  code.certificate = d.certificate;
+  return code;
+}
+
+// Builds a code that CertifiedCodeDescriptions(dim, ...) lists as `name`.
+SphericalCode BuildListed(int dim, const std::string& name) {
+  if (name == "simplex") return MakeSimplexCode(dim);
+  if (name == "cross-polytope") return MakeCrossPolytopeCode(dim);
+  if (name == "E8-roots") return MakeE8RootCode();
+  return MakeDnRootCode(dim);  // the only other family listed, "D<n>-roots"
+}
+
 }  // namespace
 
 double SphericalCode::angle() const { return std::acos(std::min(1.0, std::max(-1.0, cos_angle))); }
+
+double SphericalCodeDescription::angle() const { return std::acos(std::min(1.0, std::max(-1.0, cos_angle))); }
 
 SphericalCode MakeSimplexCode(int dim) {
   CheckDim("MakeSimplexCode", dim, 1);
@@ -65,33 +125,26 @@ SphericalCode MakeSimplexCode(int dim) {
   w[n] -= 1.0;
   const Eigen::MatrixXd h = Eigen::MatrixXd::Identity(n + 1, n + 1) - 2.0 * w * w.transpose() / w.squaredNorm();
   const Eigen::MatrixXd mapped = h * v;
-  SphericalCode code;
-  code.name = "simplex";
+  SphericalCode code = Unbuilt(SimplexDescription(n));
   code.points = mapped.topRows(n);
   code.points.colwise().normalize();
-  code.cos_angle = RoundedDown(1.0 / n);
   code.deep_hole = -code.points.col(0);
-  code.certificate = ClosedForm("the regular simplex, cos theta = 1/n");
   return code;
 }
 
 SphericalCode MakeCrossPolytopeCode(int dim) {
   CheckDim("MakeCrossPolytopeCode", dim, 1);
-  SphericalCode code;
-  code.name = "cross-polytope";
+  SphericalCode code = Unbuilt(CrossPolytopeDescription(dim));
   code.points.resize(dim, 2 * dim);
   code.points << Eigen::MatrixXd::Identity(dim, dim), -Eigen::MatrixXd::Identity(dim, dim);
-  code.cos_angle = RoundedDown(1.0 / std::sqrt(static_cast<double>(dim)));
   code.deep_hole = Eigen::VectorXd::Constant(dim, 1.0 / std::sqrt(static_cast<double>(dim)));
-  code.certificate = ClosedForm("the cross-polytope, cos theta = 1/sqrt(n)");
   return code;
 }
 
 SphericalCode MakeDnRootCode(int dim) {
   CheckDim("MakeDnRootCode", dim, 2);
   const int n = dim;
-  SphericalCode code;
-  code.name = "D" + std::to_string(n) + "-roots";
+  SphericalCode code = Unbuilt(DnRootDescription(n));
   code.points.resize(n, 2 * n * (n - 1));
   int k = 0;
   const double s = 1.0 / std::sqrt(2.0);
@@ -107,11 +160,9 @@ SphericalCode MakeDnRootCode(int dim) {
       }
     }
   }
-  code.cos_angle = RoundedDown(std::min(1.0, 2.0 / std::sqrt(static_cast<double>(n))) * s);
   // e_1 (top-two sum 1) for n <= 4, the diagonal (2/sqrt(n)) from n = 4.
   code.deep_hole = n <= 4 ? Eigen::VectorXd(Eigen::VectorXd::Unit(n, 0))
                           : Eigen::VectorXd(Eigen::VectorXd::Constant(n, 1.0 / std::sqrt(static_cast<double>(n))));
-  code.certificate = ClosedForm("the roots of D_n, cos theta = min(1, 2/sqrt(n))/sqrt(2)");
   return code;
 }
 
@@ -220,31 +271,48 @@ std::vector<std::vector<std::int64_t>> E8RootsDoubled() {
 
 SphericalCode MakeE8RootCode() {
   const std::vector<std::vector<std::int64_t>> roots = E8RootsDoubled();
-  SphericalCode code;
-  code.name = "E8-roots";
+  SphericalCode code = Unbuilt(E8RootDescription());
   code.points.resize(8, static_cast<Eigen::Index>(roots.size()));
   for (std::size_t k = 0; k < roots.size(); ++k) {
     for (int i = 0; i < 8; ++i) code.points(i, static_cast<Eigen::Index>(k)) = roots[k][i] / std::sqrt(8.0);
   }
-  // The exact enumeration (ExactCoveringCosSquared(E8RootsDoubled()), 1.1 s)
-  // gives 1/2 too; the tests run it.
-  code.cos_angle = RoundedDown(1.0 / std::sqrt(2.0));
   code.deep_hole = Eigen::VectorXd::Unit(8, 0);  // a deep hole of E8 at norm 1
-  code.certificate = ClosedForm("the roots of E8, the facets of Gosset's 4_21, cos theta = 1/sqrt(2)");
   return code;
+}
+
+std::vector<SphericalCodeDescription> CertifiedCodeDescriptions(int dim, std::int64_t max_points) {
+  CheckDim("CertifiedCodeDescriptions", dim, 1);
+  std::vector<SphericalCodeDescription> codes;
+  auto add = [&](SphericalCodeDescription d) {
+    if (d.size <= max_points) codes.push_back(std::move(d));
+  };
+  add(SimplexDescription(dim));
+  // In 1-D the cross-polytope {+1, -1} is the simplex: listed once.
+  if (dim >= 2) add(CrossPolytopeDescription(dim));
+  if (dim >= 3) add(DnRootDescription(dim));
+  if (dim == 8) add(E8RootDescription());
+  std::stable_sort(codes.begin(), codes.end(),
+                   [](const SphericalCodeDescription& x, const SphericalCodeDescription& y) { return x.size < y.size; });
+  return codes;
+}
+
+SphericalCode MakeCertifiedCode(int dim, const std::string& name) {
+  CheckDim("MakeCertifiedCode", dim, 1);
+  std::string listed;
+  for (const SphericalCodeDescription& d : CertifiedCodeDescriptions(dim, std::numeric_limits<std::int64_t>::max())) {
+    if (d.name == name) return BuildListed(dim, name);
+    listed += (listed.empty() ? "" : ", ") + d.name;
+  }
+  throw InvalidArgumentError("MakeCertifiedCode: name = \"" + name + "\" is not a certified code of dimension " +
+                             std::to_string(dim) + " (those are: " + listed + ")");
 }
 
 std::vector<SphericalCode> CertifiedCodes(int dim, std::int64_t max_points) {
   CheckDim("CertifiedCodes", dim, 1);
   std::vector<SphericalCode> codes;
-  auto fits = [&](std::int64_t size) { return size <= max_points; };
-  if (fits(dim + 1)) codes.push_back(MakeSimplexCode(dim));
-  // In 1-D the cross-polytope {+1, -1} is the simplex: listed once.
-  if (dim >= 2 && fits(2LL * dim)) codes.push_back(MakeCrossPolytopeCode(dim));
-  if (dim >= 3 && fits(2LL * dim * (dim - 1))) codes.push_back(MakeDnRootCode(dim));
-  if (dim == 8 && fits(240)) codes.push_back(MakeE8RootCode());
-  std::stable_sort(codes.begin(), codes.end(),
-                   [](const SphericalCode& x, const SphericalCode& y) { return x.size() < y.size(); });
+  for (const SphericalCodeDescription& d : CertifiedCodeDescriptions(dim, max_points)) {
+    codes.push_back(BuildListed(dim, d.name));
+  }
   return codes;
 }
 

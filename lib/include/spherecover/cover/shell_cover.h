@@ -77,11 +77,14 @@ struct ShellCoverDesign {
 };
 
 /// The design with the fewest centres among the central ball alone (for
-/// R/eps <= 1) and every certified code of the dimension (CertifiedCodes)
-/// with or without a central ball that covers
-/// the ratio R/eps = ratio, ties broken by the smaller gap; nullopt when no
-/// code within options.max_centres covers it. Throws InvalidArgumentError
-/// for dim outside 1..24, ratio not finite and > 0, or invalid options.
+/// R/eps <= 1) and every certified code of the dimension with or without a
+/// central ball that covers the ratio R/eps = ratio, ties broken by the
+/// smaller gap, then by the order of ShellCoverDesigns; nullopt when no
+/// code within options.max_centres covers it. Planned from the codes'
+/// descriptions (CertifiedCodeDescriptions, lattice/spherical_code.h): no
+/// point set is built, so the cost does not grow with the codes' sizes.
+/// Throws InvalidArgumentError for dim outside 1..24, ratio not finite and
+/// > 0, or invalid options.
 std::optional<ShellCoverDesign> PlanShellCover(int dim, double ratio, const ShellCoverOptions& options = {});
 
 /// The design MakeShellCover(ball, eps, options) builds, without building
@@ -96,16 +99,22 @@ std::optional<ShellCoverDesign> PlanShellCover(const Ball& ball, double eps, con
 ShellCoverDesign RequireShellCoverPlan(const Ball& ball, double eps, const ShellCoverOptions& options = {});
 
 /// Every design PlanShellCover considers, whether it covers ratio or not,
-/// with the largest ratio each covers (1 / gap_factor), for tables.
+/// with the largest ratio each covers (1 / gap_factor), for tables: the
+/// central ball alone, then for each code of CertifiedCodeDescriptions(dim,
+/// options.max_centres), in its order, the code alone and (when it has at
+/// most max_centres - 1 points) the code with a central ball. The fields
+/// are those the codes' built point sets (CertifiedCodes) give, bit for
+/// bit; no point set is built.
 std::vector<ShellCoverDesign> ShellCoverDesigns(int dim, const ShellCoverOptions& options = {});
 
 /// The shell cover of `ball` (Euclidean, or an ellipsoid: built in y = L'(x -
 /// c), P = L L', and mapped back) at radius eps from PlanShellCover's
-/// design. method "shell:" + ShellCoverDesign::name(); certificate as in
-/// the file comment. Throws InvalidArgumentError for an invalid ball, eps
-/// not finite and > 0, invalid options, a ratio that no certified code
-/// covers (the message names the largest ratio that one does), or a ball
-/// too far from the origin for its centres to be stored.
+/// design; of the certified codes, only the chosen one is built
+/// (MakeCertifiedCode). method "shell:" + ShellCoverDesign::name();
+/// certificate as in the file comment. Throws InvalidArgumentError for an
+/// invalid ball, eps not finite and > 0, invalid options, a ratio that no
+/// certified code covers (the message names the largest ratio that one
+/// does), or a ball too far from the origin for its centres to be stored.
 BallCover MakeShellCover(const Ball& ball, double eps, const ShellCoverOptions& options = {});
 
 }  // namespace spherecover

@@ -97,11 +97,40 @@ struct ExactCosSquared {
 /// worst case (240 points in 8-D, the 19440 facets of 4_21: 1.1 s).
 ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64_t>>& points);
 
+/// A certified code described without its points: everything a shell
+/// cover's plan needs (its size and its certified covering angle), at a
+/// cost independent of the size. The fields are those of the SphericalCode
+/// that MakeCertifiedCode(dim, name) builds (size = its size()), bit for
+/// bit: both take them from one closed form per family.
+struct SphericalCodeDescription {
+  std::string name;         ///< SphericalCode::name
+  int dim = 0;              ///< n
+  std::int64_t size = 0;    ///< M, the points the code has when built
+  double cos_angle = 0.0;   ///< SphericalCode::cos_angle (rounded down)
+  std::string certificate;  ///< SphericalCode::certificate
+  /// The covering angle theta in radians.
+  double angle() const;
+};
+
 /// Every code above that exists in dimension `dim` and has at most
-/// max_points points, sorted by size. A code whose points repeat another's
-/// with a worse angle (D_2 = a rotated cross-polytope in 2-D) is left out,
-/// and so is one that repeats another (in 1-D the cross-polytope {+1, -1}
-/// is the simplex).
+/// max_points points, described without building them, sorted by size (a
+/// stable sort of the order simplex, cross-polytope, D_n roots, E8 roots).
+/// A code whose points repeat another's with a worse angle (D_2 = a rotated
+/// cross-polytope in 2-D) is left out, and so is one that repeats another
+/// (in 1-D the cross-polytope {+1, -1} is the simplex). Throws
+/// InvalidArgumentError unless 1 <= dim <= 24. Cost: O(number of codes),
+/// whatever their sizes.
+std::vector<SphericalCodeDescription> CertifiedCodeDescriptions(int dim, std::int64_t max_points);
+
+/// The code of CertifiedCodeDescriptions(dim, any budget) called `name`,
+/// built: its points and deep hole, with name, cos_angle and certificate
+/// equal to the description's. Throws InvalidArgumentError for dim outside
+/// 1..24 or a name that is not a certified code of the dimension (the
+/// message lists those that are).
+SphericalCode MakeCertifiedCode(int dim, const std::string& name);
+
+/// The codes of CertifiedCodeDescriptions(dim, max_points), in its order,
+/// each built by MakeCertifiedCode. Throws as CertifiedCodeDescriptions.
 std::vector<SphericalCode> CertifiedCodes(int dim, std::int64_t max_points);
 
 }  // namespace spherecover
