@@ -2,9 +2,12 @@
 #include "example_common.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -403,7 +406,18 @@ int Main(const std::string& program, CLI::App& app, int argc, char** argv,
     return 2;
   }
   try {
-    return body();
+    const int code = body();
+    // A result that could not be written (a full disk, a closed pipe) must
+    // not exit 0.
+    errno = 0;
+    std::cout.flush();
+    if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      const int err = errno;
+      std::cerr << program << ": cannot write standard output"
+                << (err != 0 ? std::string(": ") + std::strerror(err) : std::string()) << "\n";
+      return code != 0 ? code : 1;
+    }
+    return code;
   } catch (const InvalidArgumentError& e) {
     std::cerr << program << ": " << e.what() << "\n";
     return 2;

@@ -91,6 +91,11 @@ inline constexpr int kExitFailure = 1;
 inline constexpr int kExitUsage = 2;
 inline constexpr int kExitData = 3;
 
+// The exit code after the output: `code`, or kExitFailure (with a line on
+// stderr) when standard output could not be written (a full disk, a closed
+// pipe, /dev/full), so that a truncated result never exits 0.
+int FlushStandardOutput(int code);
+
 }  // namespace spherecover::app
 
 #endif  // SPHERECOVER_APPS_COMMANDS_H_

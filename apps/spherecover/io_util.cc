@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cerrno>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -190,6 +191,17 @@ bool RunPlotScript(const std::string& who, const std::string& script,
   const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   if (!ok) std::cerr << who << ": drawing the figures failed (" << shown << ")\n";
   return ok;
+}
+
+int FlushStandardOutput(int code) {
+  errno = 0;
+  std::cout.flush();
+  const bool failed = !std::cout || std::fflush(stdout) != 0 || std::ferror(stdout);
+  if (!failed) return code;
+  const int err = errno;
+  std::cerr << "spherecover: cannot write standard output"
+            << (err != 0 ? std::string(": ") + std::strerror(err) : std::string()) << "\n";
+  return code != 0 ? code : kExitFailure;
 }
 
 }  // namespace spherecover::app

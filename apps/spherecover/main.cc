@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
   }
   try {
     for (auto& [sub, run] : runners)
-      if (sub->parsed()) return run();
+      if (sub->parsed()) return app::FlushStandardOutput(run());
   } catch (const InvalidArgumentError& e) {
     std::cerr << "spherecover: " << e.what() << "\n";
     return app::kExitUsage;

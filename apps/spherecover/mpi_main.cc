@@ -54,7 +54,7 @@ int RunCommands(int argc, char** argv, int rank) {
   }
   try {
     for (auto& [sub, run] : runners)
-      if (sub->parsed()) return run();
+      if (sub->parsed()) return rank == 0 ? app::FlushStandardOutput(run()) : run();
   } catch (const InvalidArgumentError& e) {
     err << "spherecover-mpi: " << e.what() << "\n";
     return app::kExitUsage;

@@ -43,6 +43,18 @@ TEST(CliTest, LatticesJsonHasEveryDimensionWithTheDesignFields) {
   EXPECT_EQ(rows[23]["name"], "Leech");
 }
 
+// Output that cannot be written is a failure, not exit 0: a full device
+// (/dev/full) for a short table and for a long one that fills the stream's
+// buffer mid-run (issue: "lattices --all --json > /dev/full exits 0").
+TEST(CliTest, AFailedWriteToStandardOutputExitsOne) {
+  for (const char* args : {"lattices > /dev/full", "lattices --all --json > /dev/full"}) {
+    const CliRun r = spherecover::testing::Spherecover(args);  // stderr kept apart
+    EXPECT_EQ(r.code, 1) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find("spherecover: cannot write standard output"), std::string::npos)
+        << args << "\n" << r.err;
+  }
+}
+
 TEST(CliTest, LatticeCheckCertifiesE8FromItsVoronoiCell) {
   const CliRun r = Spherecover("lattice-check E8 --json --starts 50 --exact voronoi");
   ASSERT_EQ(r.code, 0) << r.out;

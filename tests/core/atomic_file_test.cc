@@ -4,7 +4,12 @@
 #include "spherecover/core/atomic_file.h"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <chrono>
 
 #include <filesystem>
 #include <fstream>
@@ -100,6 +105,74 @@ TEST(AtomicFile, ConcurrentWritersNeverInterleave) {
   for (const auto& t : texts) whole = whole || got == t;
   EXPECT_TRUE(whole) << "the file holds " << got.size() << " bytes that are no writer's text";
   EXPECT_EQ(Entries(d), 1u);
+  fs::remove_all(d);
+}
+
+// The entries of d whose name marks a temporary file of WriteFileAtomically.
+int Temporaries(const fs::path& d) {
+  int k = 0;
+  for (const auto& e : fs::directory_iterator(d)) {
+    k += e.path().filename().string().find(".tmp.") != std::string::npos;
+  }
+  return k;
+}
+
+// Waits for the child; the signal that ended it, or -1 (after killing it)
+// when it is still running after a minute.
+int SignalOfChild(pid_t child) {
+  int status = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (waitpid(child, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(child, SIGKILL);
+      waitpid(child, &status, 0);
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+}
+
+// A signal that ends the process mid-write removes the temporary file and
+// still ends the process by that signal. Deterministic: a file-size limit
+// below the text's size makes the write itself raise SIGXFSZ.
+TEST(AtomicFile, ASignalDuringTheWriteRemovesTheTemporaryFile) {
+  const fs::path d = FreshDir("sigxfsz");
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    rlimit limit{};
+    limit.rlim_cur = limit.rlim_max = rlim_t{1} << 20;
+    if (setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(3);
+    try {
+      WriteFileAtomically((d / "out.json").string(), std::string(4 << 20, 'x'), true);
+    } catch (...) {
+      _exit(2);  // the write failed without the signal ending the process
+    }
+    _exit(1);
+  }
+  EXPECT_EQ(SignalOfChild(child), SIGXFSZ);
+  EXPECT_EQ(Entries(d), 0u) << "a temporary file was left behind";
+  fs::remove_all(d);
+}
+
+// SIGTERM sent while a temporary file exists (a child rewrites a 16 MiB file
+// in a loop): the child dies of SIGTERM and leaves no temporary file.
+TEST(AtomicFile, SigtermDuringAWriteLeavesNoTemporaryFile) {
+  const fs::path d = FreshDir("sigterm");
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string text(16 << 20, 'y');
+    for (;;) WriteFileAtomically((d / "out.json").string(), text, true);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (Temporaries(d) == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  kill(child, SIGTERM);
+  EXPECT_EQ(SignalOfChild(child), SIGTERM);
+  EXPECT_EQ(Temporaries(d), 0) << "a temporary file was left behind";
   fs::remove_all(d);
 }
 

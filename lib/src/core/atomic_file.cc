@@ -5,9 +5,12 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <mutex>
 #include <random>
 #include <sstream>
 #include <system_error>
@@ -46,6 +49,87 @@ void RemoveStaleTemporaries(const fs::path& dir, const std::string& name) {
   }
 }
 
+// The temporary files being written, for the signal handler to remove. A
+// signal handler may only use async-signal-safe calls, so the registry is a
+// fixed array of paths with an atomic state per slot (no allocation, no
+// lock): 0 free, 1 being filled or emptied, 2 holds a path to remove.
+constexpr int kSlots = 64;
+constexpr std::size_t kMaxPath = 4096;
+std::atomic<int> g_slot_state[kSlots];
+char g_slot_path[kSlots][kMaxPath];
+
+// The signals that end a process by default and can interrupt a write: a
+// user's Ctrl-C (SIGINT), kill's default (SIGTERM), a closed terminal
+// (SIGHUP) and a file-size limit reached mid-write (SIGXFSZ).
+constexpr int kCleanupSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGXFSZ};
+
+extern "C" void RemoveTemporariesAndReraise(int sig) {
+  const int saved = errno;
+  for (int i = 0; i < kSlots; ++i) {
+    if (g_slot_state[i].load(std::memory_order_acquire) == 2) ::unlink(g_slot_path[i]);
+  }
+  // Die of the same signal, so that the parent sees what it sent.
+  struct sigaction dfl{};
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  ::sigaction(sig, &dfl, nullptr);
+  errno = saved;
+  ::raise(sig);
+}
+
+// Installs the handler for each signal whose disposition is still the
+// default (termination), once per process. A handler the program installed
+// itself (Python's SIGINT, a controller's SIGTERM) is left alone, and so is
+// an ignored signal: the handler only acts where the process would have
+// died anyway.
+void InstallCleanupHandlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    for (int sig : kCleanupSignals) {
+      struct sigaction old{};
+      if (::sigaction(sig, nullptr, &old) != 0) continue;
+      if ((old.sa_flags & SA_SIGINFO) != 0 || old.sa_handler != SIG_DFL) continue;
+      struct sigaction act{};
+      act.sa_handler = RemoveTemporariesAndReraise;
+      sigemptyset(&act.sa_mask);
+      for (int other : kCleanupSignals) sigaddset(&act.sa_mask, other);
+      act.sa_flags = SA_RESTART;
+      ::sigaction(sig, &act, nullptr);
+    }
+  });
+}
+
+// Holds tmp in the registry while it exists; a full registry (more than
+// kSlots writes at once) or a longer path only loses the cleanup on a
+// signal, which the stale-file removal of the next write still covers.
+class RegisteredTemporary {
+ public:
+  explicit RegisteredTemporary(const std::string& tmp) {
+    if (tmp.size() >= kMaxPath) return;
+    for (int i = 0; i < kSlots; ++i) {
+      int expected = 0;
+      if (g_slot_state[i].compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
+        std::memcpy(g_slot_path[i], tmp.c_str(), tmp.size() + 1);
+        g_slot_state[i].store(2, std::memory_order_release);
+        slot_ = i;
+        return;
+      }
+    }
+  }
+  // Called once the temporary is renamed, linked or unlinked.
+  ~RegisteredTemporary() {
+    if (slot_ < 0) return;
+    g_slot_state[slot_].store(1, std::memory_order_release);
+    g_slot_path[slot_][0] = '\0';
+    g_slot_state[slot_].store(0, std::memory_order_release);
+  }
+  RegisteredTemporary(const RegisteredTemporary&) = delete;
+  RegisteredTemporary& operator=(const RegisteredTemporary&) = delete;
+
+ private:
+  int slot_ = -1;
+};
+
 std::string TemporaryName(const fs::path& dir, const std::string& name) {
   std::random_device rd;
   std::ostringstream os;
@@ -60,6 +144,10 @@ AtomicWriteResult WriteFileAtomically(const std::string& path, std::string_view 
   const std::string name = fs::path(path).filename().string();
   RemoveStaleTemporaries(dir, name);
   const std::string tmp = TemporaryName(dir, name);
+  InstallCleanupHandlers();
+  // Registered before the file exists, so that no signal finds it unlisted;
+  // unlinking a name that does not exist yet is harmless.
+  const RegisteredTemporary registered(tmp);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   if (fd < 0) Fail(errno, "cannot create a temporary file in '" + dir.string() + "'");
   auto fail = [&](int err, const std::string& what) {

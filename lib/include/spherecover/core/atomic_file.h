@@ -30,6 +30,15 @@ enum class AtomicWriteResult {
 /// file; temporary files that killed writers left behind (their pid is gone)
 /// are removed.
 ///
+/// A signal that ends the process during the write (SIGINT, SIGTERM,
+/// SIGHUP, SIGXFSZ) removes the temporary file first: on its first call this
+/// function installs a handler for each of these signals whose disposition
+/// is still the default, which removes the temporary files being written and
+/// then re-raises the signal with the default disposition, so the process
+/// still ends by that signal. Handlers the program installed, and ignored
+/// signals, are left alone. SIGKILL cannot be caught; its temporary file is
+/// removed by the next write to the same target.
+///
 /// Throws std::system_error (with the errno of the failing call) when the
 /// file cannot be written: a missing directory, no permission, a full disk.
 AtomicWriteResult WriteFileAtomically(const std::string& path, std::string_view text, bool replace);
