@@ -28,12 +28,15 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
 // - ParseDims: "1-24", "2,3,8", "1-4,8,10-12", sorted and without repeats,
 //   each dimension in 1-24;
 // - ParseNumberList: finite numbers in (lo, hi] ([lo, hi] if lo_included),
-//   sorted and without repeats.
+//   sorted and without repeats;
+// - ParseVector: the coordinates of a point, "1,-2.5,3e-2", in order, each
+//   a finite decimal number (no empty item, no "0x10", "inf" or "nan").
 // Errors are InvalidArgumentError naming `flag` and the item at fault.
 std::vector<std::string> SplitCommas(const std::string& s);
 std::vector<int> ParseDims(const std::string& text, const std::string& flag = "--dims");
 std::vector<double> ParseNumberList(const std::string& flag, const std::string& text, double lo,
                                     bool lo_included, double hi);
+std::vector<double> ParseVector(const std::string& flag, const std::string& text);
 
 // Writes `text` to `path` atomically: into a temporary file in the same
 // directory (".<name>.tmp.<pid>.<random>", created exclusively, so two

@@ -59,16 +59,6 @@ std::string CommandLine(int dim, double radius, double eps, const std::string& m
   return os.str();
 }
 
-// Throws unless every entry of a vector flag is finite.
-void CheckFinite(const char* flag, const std::vector<double>& v) {
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (!std::isfinite(v[i])) {
-      throw InvalidArgumentError(std::string(flag) + ": entry " + std::to_string(i) + " = " +
-                                 Num(v[i]) + " is not finite");
-    }
-  }
-}
-
 json WitnessJson(const Eigen::VectorXd& w) { return std::vector<double>(w.data(), w.data() + w.size()); }
 
 
@@ -119,7 +109,8 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       int dim = 0;
       double radius = 0, eps = 0;
       std::string method = "lattice", lattice = "best", placement = "centered", out;
-      std::vector<double> center, anchor;
+      std::vector<double> center, anchor;  // from center_text, anchor_text
+      std::string center_text, anchor_text;
       std::uint64_t seed = 1;
       long long max_points = 5'000'000;
       bool json = false, force = false, count_only = false, refine = false;
@@ -140,10 +131,11 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
                     "centered (a lattice point at c), optimized (the offset minimising N) or "
                     "anchored (a lattice point at --anchor: one fixed lattice for every ball)")
         ->check(CLI::IsMember({"centered", "optimized", "anchored"}));
-    sub->add_option("--center", a->center, "Ball centre c (n numbers; default the origin)")->delimiter(',');
-    sub->add_option("--anchor", a->anchor,
-                    "With --placement anchored: a point of the lattice (n numbers; default the origin)")
-        ->delimiter(',');
+    // Read as text: CLI11's own splitting drops empty items ("1,,2").
+    sub->add_option("--center", a->center_text, "Ball centre c (n comma-separated numbers; default the origin)");
+    sub->add_option("--anchor", a->anchor_text,
+                    "With --placement anchored: a point of the lattice (n comma-separated numbers; default "
+                    "the origin)");
     CLI::Option* sub_seed =
         sub->add_option("--seed", a->seed, "Seed of the optimised placement")->check(UnsignedInteger());
     // 5e6 candidates take ~1 GB (lattice_cover.h); 5e7 is the most that a
@@ -198,8 +190,8 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       }
       // --out '' is an error, not "no output": CLI11 tells them apart.
       if (sub_out->count() > 0) CheckOutputFile(a->out, a->force, /*allow_existing=*/true);
-      CheckFinite("--center", a->center);
-      CheckFinite("--anchor", a->anchor);
+      if (!a->center_text.empty()) a->center = ParseVector("--center", a->center_text);
+      if (!a->anchor_text.empty()) a->anchor = ParseVector("--anchor", a->anchor_text);
       if (!a->anchor.empty() && a->placement != "anchored") {
         throw InvalidArgumentError("--anchor is used only with --placement anchored (got --placement " +
                                    a->placement + ")");

@@ -90,4 +90,29 @@ std::vector<double> ParseNumberList(const std::string& flag, const std::string& 
   return {values.begin(), values.end()};
 }
 
+std::vector<double> ParseVector(const std::string& flag, const std::string& text) {
+  std::vector<double> x;
+  const std::vector<std::string> items = SplitCommas(text);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string& item = items[i];
+    const std::string where = "item " + std::to_string(i + 1) + " of '" + text + "'";
+    if (item.empty()) throw InvalidArgumentError(flag + ": " + where + " is empty");
+    char* end = nullptr;
+    errno = 0;
+    // strtod also reads hexadecimal, "inf" and "nan", which no coordinate
+    // is meant to be.
+    const double v = item.find_first_not_of("0123456789+-.eE") == std::string::npos
+                         ? std::strtod(item.c_str(), &end)
+                         : 0.0;
+    if (end != item.c_str() + item.size()) {
+      throw InvalidArgumentError(flag + ": " + where + ", '" + item + "', is not a decimal number");
+    }
+    if (!std::isfinite(v)) {
+      throw InvalidArgumentError(flag + ": " + where + ", '" + item + "', is not finite");
+    }
+    x.push_back(v);
+  }
+  return x;
+}
+
 }  // namespace spherecover::app

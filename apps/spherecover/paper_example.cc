@@ -234,7 +234,8 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
     double variant_gain = 0.5, variant_margin = 0.02, goal_radius = 0.05;
     double obstacle_ring = 0.1, obstacle_weight = 10.0;
     int variant_horizons = 20000;
-    std::vector<double> start{0.4, 0.6};
+    std::vector<double> start{0.4, 0.6};  // from start_text when given
+    std::string start_text;
   };
   auto a = std::make_shared<Args>();
   sub->add_option("--out", a->out, "Write JSON, CSV logs and figures (PNG, SVG) into this directory");
@@ -242,7 +243,8 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
   sub->add_flag("--json", a->json, "Print JSON");
   sub->add_flag("--no-plots", a->no_plots, "Do not draw the figures");
   sub->add_option("--horizons", a->horizons, "Control horizons to run (>= 2)")->check(CLI::Range(2, 100000));
-  sub->add_option("--start", a->start, "Start state x0 (2 numbers)")->delimiter(',');
+  // Read as text: CLI11's own splitting drops empty items ("0.4,,0.6").
+  sub->add_option("--start", a->start_text, "Start state x0 (2 comma-separated numbers; default 0.4,0.6)");
   sub->add_option("--lipschitz-samples", a->lipschitz_samples, "Samples of the Lipschitz estimate")
       ->check(CLI::Range(1, 10'000'000));
   sub->add_option("--variant-gain", a->variant_gain, "Gain K of the variant that reaches the goal")
@@ -261,17 +263,11 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
                   "Weight w of the Sec. IV obstacle-aware OCP's clearance penalty")
       ->check(FinitePositive());
   runners->emplace_back(sub, [a]() {
+    if (!a->start_text.empty()) a->start = ParseVector("--start", a->start_text);
     if (a->start.size() != 2) {
       std::ostringstream os;
-      os << "--start: need 2 finite numbers, got " << a->start.size();
+      os << "--start: need 2 numbers, got " << a->start.size();
       throw InvalidArgumentError(os.str());
-    }
-    for (std::size_t i = 0; i < 2; ++i) {
-      if (!std::isfinite(a->start[i])) {
-        std::ostringstream os;
-        os << "--start: entry " << i << " = " << a->start[i] << " is not finite";
-        throw InvalidArgumentError(os.str());
-      }
     }
     // The files --out DIR receives, checked before the computation so that
     // a user's file is never replaced without --force and nothing is

@@ -192,6 +192,8 @@ void MalformedFiles(const std::string& dir) {
   Write(dir + "/ns_dim0.gram", "%GRAM 0 0\n");
   Write(dir + "/ns_huge.gram", "%GRAM 100000000 0\n1\n");
   Write(dir + "/ns_garbage.gram", "%GRAM two 0\n1\n");
+  // strtod reads hexadecimal; a Gram entry is a decimal or a fraction.
+  Write(dir + "/ns_hex.gram", "%GRAM 2 2\n0x10 0\n0 1\n");
   {
     // Z^40: valid, but beyond what the generic decoder can check.
     std::ostringstream z;
@@ -312,6 +314,7 @@ const Row kLatticeCheck[] = {
     {"lattice-check @DIR@/ns_dim0.gram", kData, R"(ns_dim0\.gram.*%GRAM.*line 1.*1 <= n <= 64)"},
     {"lattice-check @DIR@/ns_huge.gram", kData, R"(ns_huge\.gram.*%GRAM.*line 1.*1 <= n <= 64)"},
     {"lattice-check @DIR@/ns_garbage.gram", kData, R"(ns_garbage\.gram.*%GRAM.*line 1)"},
+    {"lattice-check @DIR@/ns_hex.gram", kData, R"(ns_hex\.gram.*0x10)"},
     // A valid lattice too thick to check: refused at once with an estimate.
     {"lattice-check @DIR@/z40.gram", kUsage, R"(z40\.gram.*dimension 40.*--starts 2000.*about [0-9.e+]+ s)"},
     {"lattice-check @DIR@/a_dir", kData, R"(a_dir)"},
@@ -361,10 +364,14 @@ const Row kCover[] = {
     {"cover --dim 2 --radius 1 --eps 0.1 --center 1,2,3", kUsage, R"(--center.*3)"},
     {"cover --dim 2 --radius 1 --eps 0.1 --center 1,nan", kUsage, R"(--center.*nan)"},
     {"cover --dim 2 --radius 1 --eps 0.1 --center 1,inf", kUsage, R"(--center.*inf)"},
+    {"cover --dim 3 --radius 1 --eps 0.5 --center 1,,2", kUsage, R"(--center: item 2 of '1,,2' is empty)"},
+    {"cover --dim 2 --radius 1 --eps 0.5 --center 1,2,", kUsage, R"(--center: item 3 of '1,2,' is empty)"},
+    {"cover --dim 2 --radius 1 --eps 0.5 --center 0x10,0", kUsage, R"(--center: item 1 of '0x10,0', '0x10', is not a decimal number)"},
+    {"cover --dim 2 --radius 1 --eps 0.5 --center 1e999,0", kUsage, R"(--center: item 1 of '1e999,0', '1e999', is not finite)"},
     {"cover --dim 2 --radius 1 --eps 0.1 --placement diagonal", kUsage, R"(--placement.*diagonal)"},
     {"cover --dim 2 --radius 1 --eps 0.1 --anchor 1,2", kUsage, R"(--anchor is used only with --placement anchored \(got --placement centered\))"},
     {"cover --dim 2 --radius 1 --eps 0.1 --placement anchored --anchor 1,2,3", kUsage, R"(--anchor: has 3 numbers, but --dim is 2)"},
-    {"cover --dim 2 --radius 1 --eps 0.1 --placement anchored --anchor 1,nan", kUsage, R"(--anchor: entry 1 = nan)"},
+    {"cover --dim 2 --radius 1 --eps 0.1 --placement anchored --anchor 1,nan", kUsage, R"(--anchor: item 2 of '1,nan', 'nan', is not a decimal number)"},
     {"cover --dim 2 --radius 1 --eps 0.1 --placement anchored --anchor 1e300,0", kUsage, R"(anchor is too far.*cells away)"},
     {"cover --dim 2 --radius 1 --eps 0.5 --refine --placement optimized", kUsage, R"(--placement optimized does not apply to --refine)"},
     // Counts and seeds.
@@ -499,6 +506,7 @@ const Row kStudy[] = {
 const Row kPaperExample[] = {
     {"paper-example --start nan,0.5", kUsage, R"(--start.*nan)"},
     {"paper-example --start 0.4", kUsage, R"(--start.*1)"},
+    {"paper-example --start 0.4,,0.6", kUsage, R"(--start: item 2 of .0.4,,0.6. is empty)"},
     {"paper-example --start 2,0", kUsage, R"(--start.*2.*free space)"},
     {"paper-example --horizons 1", kUsage, R"(--horizons.*1)"},
     {"paper-example --horizons -5", kUsage, R"(--horizons.*-5)"},

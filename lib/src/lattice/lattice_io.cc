@@ -98,7 +98,11 @@ double NumberField(const json& v, const std::string& field, const std::string& f
     if (q) {
       x = q->ToDouble();
     } else {
-      // Decimals too long for a 64-bit rational are still valid numbers.
+      // Decimals too long for a 64-bit rational are still valid numbers;
+      // strtod's other forms (hexadecimal "0x10", "inf", "nan") are not.
+      if (s.find_first_not_of("0123456789+-.eE") != std::string::npos) {
+        throw DataFileError(file, field, why);
+      }
       char* end = nullptr;
       x = std::strtod(s.c_str(), &end);
       // The whole token, embedded NULs included ("1\0\0" is not a number).
