@@ -45,7 +45,10 @@ struct NominalPlan {
   double solve_seconds = 0.0;  ///< wall-clock time of Plan()
 
   /// xhat(t) by linear interpolation between knots; t is clamped to
-  /// [0, horizon].
+  /// [0, horizon]. Between knots the chord errs by h^2 |xhat''| / 8 (h the
+  /// knot spacing), far more than RK4 on the same knots: where the state at
+  /// a time that need not be a knot must be accurate, as for the centre of
+  /// a tube mouth, use IntegratePlan.
   Eigen::VectorXd StateAt(double t) const;
   /// The input held at time t.
   Eigen::VectorXd InputAt(double t) const;
@@ -73,6 +76,45 @@ class NominalPolicy {
   /// open-loop plan; decides which Lipschitz constant Theorem 1 needs.
   virtual bool is_feedback() const = 0;
 };
+
+/// The nominal state of a plan at one time, integrated to that time, with an
+/// estimate of its integration error (IntegratePlan).
+struct PlanState {
+  double time = 0.0;      ///< t, in [0, plan.horizon]
+  Eigen::VectorXd state;  ///< xhat(t), from the finer of the two integrations
+  /// Estimated bound on |state - x(t)| (Euclidean), where x is the exact
+  /// solution from plan.start: the step-doubling difference |x_h - x_{h/2}|
+  /// plus a rounding term (docs/theory.md, "5a. The integration error in
+  /// the boundary test"). An estimate, not a certificate: it holds when
+  /// halving the step at least halves the error, which RK4 gives (by a
+  /// factor 16) on a smooth field once the step resolves it. +infinity
+  /// when the integration left the domain (state not finite).
+  double error_bound = 0.0;
+  int steps = 0;  ///< RK4 steps of the finer integration
+};
+
+/// The nominal state of `plan` at time t: the solution of
+///   xhat' = f(xhat, u),  u = ClampInput(policy.Control(plan, s, xhat)),
+///   xhat(0) = plan.start,
+/// integrated with classical RK4 exactly to t, never interpolated between
+/// knots. This is the nominal trajectory of Theorem 1 for the input the
+/// true plant receives (a feedback law's closed loop, or an open-loop
+/// plan's held inputs), so it is the right centre of the tube mouth at t.
+///
+/// The steps never cross a knot of the plan (where an open-loop input
+/// switches; each stage on [t_i, t_{i+1}) asks Control for a time below
+/// t_{i+1}) and are at most t / 4 long, so the estimate has at least four
+/// steps to work with. The integration runs twice, on that grid (h) and
+/// with every step halved (h/2); the result is the finer one, and its
+/// error bound is |x_h - x_{h/2}| plus rounding (PlanState::error_bound).
+/// Costs three times a plan's integration over [0, t].
+///
+/// Thread-safe if the policy's Control and the system are (policy.h,
+/// system.h). Throws InvalidArgumentError if plan.start does not have the
+/// system's dimension or is not finite, or t is not finite, negative or
+/// beyond plan.horizon (by more than 1e-12 relative). Knot times outside
+/// (0, t) or out of order are not breakpoints and are ignored.
+PlanState IntegratePlan(const NominalPolicy& policy, const NominalPlan& plan, double t);
 
 /// u = k(x): `law` maps R^n -> R^m (with its Jacobian, for the Lipschitz
 /// constant of the closed loop). The input is clamped to the system's bounds.
