@@ -181,6 +181,11 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         for (const CLI::Option* o : {sub_starts, sub_hops}) {
           if (o->count() > 0) throw InvalidArgumentError(o->get_name() + " applies to --refine and --method fewest");
         }
+        // A lattice placed at c or at an anchor draws no random numbers.
+        if (sub_seed->count() > 0 && a->placement != "optimized") {
+          throw InvalidArgumentError("--seed applies to --placement optimized, --refine and --method fewest "
+                                     "(got --placement " + a->placement + ")");
+        }
       }
       if (a->refine && a->count_only) {
         throw InvalidArgumentError("--refine and --count-only cannot be combined");
@@ -505,12 +510,20 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     auto seed = std::make_shared<std::uint64_t>(1);
     sub->add_option("file", *file, "Cover file (spherecover-cover/1 JSON)")->required();
     sub->add_flag("--json", *as_json, "Print JSON");
-    sub->add_option("--samples", *samples, "Random samples for the empirical check (n >= 4)")
+    CLI::Option* sub_samples = sub->add_option("--samples", *samples, "Random samples for the empirical check (n >= 4)")
         ->check(CLI::Range(1LL, 1'000'000'000LL));
-    sub->add_option("--seed", *seed, "Seed of the empirical check")->check(UnsignedInteger());
-    runners->emplace_back(sub, [file, as_json, samples, seed]() {
+    CLI::Option* sub_seed = sub->add_option("--seed", *seed, "Seed of the empirical check (n >= 4)")->check(UnsignedInteger());
+    runners->emplace_back(sub, [file, as_json, samples, seed, sub_samples, sub_seed]() {
       if (std::filesystem::is_directory(*file)) throw DataFileError(*file, "", "is a directory, not a cover file");
       const BallCover cover = ReadCoverFile(*file);
+      // The exact check of 2-D and 3-D covers samples nothing.
+      for (const CLI::Option* o : {sub_samples, sub_seed}) {
+        if (o->count() > 0 && cover.ball.dim() <= 3) {
+          throw InvalidArgumentError(o->get_name() + " applies to the empirical check of covers in n >= 4 (" +
+                                     *file + " is " + std::to_string(cover.ball.dim()) +
+                                     "-D and is checked exactly)");
+        }
+      }
       VerifyOptions vo;
       vo.empirical.samples = *samples;
       vo.empirical.seed = *seed;

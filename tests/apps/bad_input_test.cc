@@ -377,6 +377,7 @@ const Row kCover[] = {
     // Counts and seeds.
     {"cover --dim 2 --radius 1 --eps 0.1 --seed -1", kUsage, R"(--seed.*-1)"},
     {"cover --dim 2 --radius 1 --eps 0.1 --seed 1.5", kUsage, R"(--seed.*1\.5)"},
+    {"cover --dim 2 --radius 1 --eps 0.5 --seed 3", kUsage, R"(--seed applies to --placement optimized, --refine and --method fewest \(got --placement centered\))"},
     {"cover --dim 2 --radius 1 --eps 0.1 --max-points 0", kUsage, R"(--max-points.*0)"},
     {"cover --dim 2 --radius 1 --eps 0.1 --max-points 1e12", kUsage, R"(--max-points.*1e12)"},
     {"cover --dim 2 --radius 1 --eps 0.1 --refine --starts 0", kUsage, R"(--starts.*0)"},
@@ -429,6 +430,8 @@ const Row kVerify[] = {
     {"verify @DIR@/cover_dup_key.json", kData, R"(cover_dup_key\.json.*'eps'.*appears twice)"},
     {"verify @DIR@/cover_good.json --samples 0", kUsage, R"(--samples.*0)"},
     {"verify @DIR@/cover_good.json --seed -1", kUsage, R"(--seed.*-1)"},
+    {"verify @DIR@/cover_good.json --samples 100", kUsage, R"(--samples applies to the empirical check of covers in n >= 4 .*cover_good\.json is 2-D and is checked exactly)"},
+    {"verify @DIR@/cover_good.json --seed 3", kUsage, R"(--seed applies to the empirical check)"},
 };
 
 const Row kRefine[] = {
