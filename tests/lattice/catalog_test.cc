@@ -7,6 +7,7 @@
 #include "spherecover/lattice/catalog.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -229,6 +230,28 @@ TEST(CatalogTest, NamesAndAliases) {
   EXPECT_EQ(c.Resolve("best", 2).name(), "A2*");
   EXPECT_THROW(c.Get("E9"), InvalidArgumentError);
   EXPECT_THROW(c.Resolve("E8", 7), InvalidArgumentError);
+}
+
+// A name or alias given by two files is refused with both files named: Find
+// would otherwise return whichever file sorts first.
+TEST(CatalogTest, ANameOfTwoLatticesIsRefused) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / ("catalog_names_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(kDir + "/E8.json", dir / "E8.json");
+  nlohmann::json d4 = nlohmann::json::parse(testing::Slurp(kDir + "/D4.json"));
+  d4["aliases"] = nlohmann::json::array({"Gosset"});  // E8's alias
+  std::ofstream(dir / "D4.json") << d4.dump();
+  try {
+    Catalog::Load(dir.string());
+    ADD_FAILURE() << "two lattices named Gosset were accepted";
+  } catch (const DataFileError& e) {
+    EXPECT_EQ(e.field(), "aliases") << e.what();
+    EXPECT_NE(std::string(e.what()).find("'Gosset' already names a lattice of"), std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace

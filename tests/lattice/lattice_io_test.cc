@@ -98,6 +98,16 @@ TEST(LatticeIoTest, EveryMalformedFieldIsNamed) {
     ExpectFieldError(j, "covering_radius_squared");
   }
   {
+    // A2*'s minimum is 2/3; 1 exceeds the norm of a basis vector (the Gram
+    // diagonal, 2/3), and 1/10 is below its shortest Gram-Schmidt length
+    // (1/2 = (2/3) (3/4)).
+    for (const char* wrong : {"1", "1/10"}) {
+      json j = A2File();
+      j["min_norm"] = wrong;
+      ExpectFieldError(j, "min_norm");
+    }
+  }
+  {
     json j = A2File();
     j["dim"] = 0;
     ExpectFieldError(j, "dim");

@@ -295,15 +295,20 @@ CellGeometry MakeCellGeometry(const Lattice& lattice, int max_exact_dim) {
   cell.basis = lattice.basis();
   cell.rho = std::sqrt(lattice.covering_radius()->squared);
   std::vector<IntVector> pairs;
+  // Without the exact cell: the squared length of a shortest vector.
+  double shortest = std::numeric_limits<double>::infinity();
   if (cell.n <= std::min(max_exact_dim, kMaxExactCellDim)) {
     pairs = VoronoiRelevantVectors(lattice);
     cell.exact_cell = true;
   } else {
-    // Any lattice vectors give valid halfspaces containing V(0).
-    const double min_norm =
-        lattice.min_norm() ? *lattice.min_norm() : FindShortestVector(lattice).norm;
+    // Any lattice vectors give valid halfspaces containing V(0). The
+    // minimum is computed, not taken from the lattice file: it also gives
+    // r_in below, and a stored value too large would claim a larger inner
+    // ball than the cell has (a lattice file's min_norm is only checked
+    // against cheap bounds when it is read).
+    shortest = FindShortestVector(lattice).norm;
     try {
-      pairs = ShortVectors(lattice, min_norm * (1 + 1e-9), {/*max_vectors=*/400'000, true});
+      pairs = ShortVectors(lattice, shortest * (1 + 1e-9), {/*max_vectors=*/400'000, true});
     } catch (const InvalidArgumentError&) {
       pairs.clear();
     }
@@ -326,7 +331,8 @@ CellGeometry MakeCellGeometry(const Lattice& lattice, int max_exact_dim) {
       cell.vectors.push_back(sign == 0 ? IntVector(pairs[i]) : IntVector(-pairs[i]));
     }
   }
-  if (lattice.min_norm()) min_len = std::min(min_len, std::sqrt(*lattice.min_norm()));
+  // The relevant vectors of the exact cell include the shortest ones.
+  min_len = std::min(min_len, std::sqrt(shortest));
   cell.r_in = std::isfinite(min_len) ? min_len / 2 : 0.0;
   const auto& cr = *lattice.covering_radius();
   if (cell.exact_cell && lattice.exact_gram() && cr.squared_exact) {

@@ -2,6 +2,7 @@
 #include "spherecover/lattice/catalog.h"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -441,7 +442,21 @@ Catalog Catalog::Load(const std::string& directory) {
   std::sort(files.begin(), files.end());
   if (files.empty()) throw DataFileError(directory, "", "holds no *.json lattice files");
   Catalog c;
-  for (const auto& f : files) c.lattices_.push_back(ReadLatticeFile(f));
+  // Every name and alias names one lattice: Find() would silently take the
+  // first file's, whichever that is.
+  std::map<std::string, std::string> owner;  // name or alias -> file
+  for (const auto& f : files) {
+    c.lattices_.push_back(ReadLatticeFile(f));
+    const Lattice& l = c.lattices_.back();
+    std::vector<std::pair<std::string, std::string>> names{{"name", l.name()}};
+    for (const std::string& a : l.aliases()) names.emplace_back("aliases", a);
+    for (const auto& [field, name] : names) {
+      const auto [it, fresh] = owner.emplace(name, f);
+      if (!fresh && it->second != f) {
+        throw DataFileError(f, field, "'" + name + "' already names a lattice of " + it->second);
+      }
+    }
+  }
   return c;
 }
 

@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <algorithm>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -333,6 +334,23 @@ Lattice LatticeFromJson(const std::string& text, const std::string& file) {
     const double mn = NumberField(j.at("min_norm"), "min_norm", file);
     if (!(mn > 0))
       throw DataFileError(file, "min_norm", "must be positive, got " + Dump(j.at("min_norm")));
+    // Bounds that cost O(n^2), not an enumeration: a basis vector is a
+    // lattice vector, so the minimum is at most the smallest diagonal entry
+    // of the Gram matrix; and it is at least the smallest squared
+    // Gram-Schmidt length, the squared diagonal of the Cholesky basis
+    // (Micciancio & Goldwasser 2002, Thm. 1.1). lattice-check recomputes it.
+    double upper = std::numeric_limits<double>::infinity(), lower = upper;
+    for (int i = 0; i < n; ++i) {
+      upper = std::min(upper, l.gram()(i, i));
+      lower = std::min(lower, l.basis()(i, i) * l.basis()(i, i));
+    }
+    if (mn > upper * (1 + 1e-9) || mn < lower * (1 - 1e-9)) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "stored " << mn << ", but a shortest vector's norm lies in [" << lower << ", " << upper
+         << "] (the Gram-Schmidt lengths and the Gram diagonal of this basis)";
+      throw DataFileError(file, "min_norm", os.str());
+    }
     l.set_min_norm(mn, ExactField(j.at("min_norm")));
   }
   if (j.contains("covering_radius_squared")) {
