@@ -40,6 +40,13 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const
       log.nominal_times.push_back(log.t0 + plan.times[i]);
       log.nominal.push_back(plan.states[i]);
     }
+    // Where delta is not a knot (a horizon longer than delta at a step that
+    // does not divide it), the log ends at the mouth's centre, the plan
+    // integrated to delta, so that it spans the whole horizon.
+    if (log.nominal.empty() || plan.times[log.nominal.size() - 1] < mo.delta * (1 - 1e-12)) {
+      log.nominal_times.push_back(log.t0 + mo.delta);
+      log.nominal.push_back(mpc.predicted());
+    }
     if (options.log_covers) log.cover_centers = mpc.next_cover().centers;
     const SimulationResult sim = Simulate(system, control, g, x, log.t0, log.t0 + mo.delta, options.simulation);
     out.max_perturbation = std::max(out.max_perturbation, sim.max_perturbation);
@@ -98,6 +105,9 @@ int StateDim(const ClosedLoopResult& r) {
 
 nlohmann::json Vec(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
+// JSON has no infinity: an integration that left the domain is null.
+nlohmann::json JsonNumber(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
 }  // namespace
 
 std::string ClosedLoopCsv(const ClosedLoopResult& r, ClosedLoopTable table) {
@@ -130,7 +140,8 @@ std::string ClosedLoopCsv(const ClosedLoopResult& r, ClosedLoopTable table) {
       Header(os, "measured_x", n);
       os << ",deviation,n_centers";
       Header(os, "chosen_x", n);
-      os << ",chosen_distance,violation,cover_seconds,policy_seconds,compute_seconds\n";
+      os << ",chosen_distance,violation,cover_seconds,policy_seconds,compute_seconds,integration_error,"
+            "tolerance\n";
       for (const BoundaryRecord& b : r.boundaries) {
         os << b.k << ',' << b.time;
         Row(os, b.predicted, n);
@@ -139,7 +150,8 @@ std::string ClosedLoopCsv(const ClosedLoopResult& r, ClosedLoopTable table) {
         os << ',' << b.deviation << ',' << b.n_centers;
         Row(os, b.chosen >= 0 ? b.chosen_center : Eigen::VectorXd(), n);
         os << ',' << b.chosen_distance << ',' << (b.violation ? 1 : 0) << ',' << b.cover_seconds << ','
-           << b.policy_seconds << ',' << b.compute_seconds << '\n';
+           << b.policy_seconds << ',' << b.compute_seconds << ',' << b.integration_error << ',' << b.tolerance
+           << '\n';
       }
       break;
     case ClosedLoopTable::kCovers:
@@ -184,6 +196,8 @@ std::string ClosedLoopJson(const ClosedLoopResult& r, bool with_boundaries) {
                       {"tube_radius", b.tube_radius},
                       {"measured", Vec(b.measured)},
                       {"deviation", b.deviation},
+                      {"integration_error", JsonNumber(b.integration_error)},
+                      {"tolerance", JsonNumber(b.tolerance)},
                       {"violation", b.violation},
                       {"n_centers", b.n_centers},
                       {"cover", b.cover_method},

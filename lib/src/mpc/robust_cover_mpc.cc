@@ -31,6 +31,14 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 constexpr int kMaxRefinedDim = 3;
 constexpr int kMaxRefinedCount = 64;
 
+// Rounding of the boundary test, in units of DBL_EPSILON (|measured| +
+// |predicted| + R): the subtraction and norm of the deviation (a few units
+// of the deviation in any dimension the library handles), the few ulps of R
+// (tube.h) and the translation of the cover's centres by the predicted
+// centre (one rounding of each coordinate). 64 leaves a wide margin and is
+// still some 1e-14 for states of order 1, far below any integration error.
+constexpr double kBoundaryRoundingUlps = 64.0;
+
 }  // namespace
 
 const char* ToString(RobustCoverMpcOptions::CoverKind kind) {
@@ -214,6 +222,20 @@ void RobustCoverMpc::Precompute() {
   next_policy_seconds_ = Seconds(start);
 }
 
+void RobustCoverMpc::Predict() {
+  const PlanState p = IntegratePlan(policy_, plan_, options_.delta);
+  if (p.state.allFinite() && std::isfinite(p.error_bound)) {
+    predicted_ = p.state;
+    predicted_error_ = p.error_bound;
+  } else {
+    // The nominal trajectory left the domain before delta. Its last finite
+    // knot keeps the mouth and the plans finite; the infinite error makes
+    // the next boundary a violation, so the controller re-plans there.
+    predicted_ = plan_.StateAt(options_.delta);
+    predicted_error_ = std::numeric_limits<double>::infinity();
+  }
+}
+
 void RobustCoverMpc::Reset(const Eigen::VectorXd& x0, double t0) {
   const int n = policy_.system().state_dim();
   if (x0.size() != n || !x0.allFinite()) {
@@ -232,7 +254,8 @@ void RobustCoverMpc::Reset(const Eigen::VectorXd& x0, double t0) {
   MouthFor(steady_bound(), &steady);
   setup_seconds_ = first + steady;
   plan_ = policy_.Plan(x0, options_.horizon, nullptr);
-  predicted_ = plan_.StateAt(options_.delta);
+  start_excess_ = 0.0;
+  Predict();
   Precompute();
 }
 
@@ -268,20 +291,35 @@ const BoundaryRecord& RobustCoverMpc::Boundary(const Eigen::VectorXd& measured) 
   rec.fits_in_delta = rec.compute_seconds <= options_.delta;
   for (const NominalPlan& p : next_plans_) rec.plans_not_converged += p.converged ? 0 : 1;
 
-  // Rounding in the integrator and the tube formula: a deviation a few ulps
-  // above R is not evidence of a violated assumption.
-  const double tol = 1e-12 * (1.0 + radius_);
+  // Theorem 1 bounds the distance to the exact nominal state; predicted_ is
+  // that state up to its integration error, which R does not contain. So
+  // the deviation may exceed R by that error (and by rounding) without any
+  // assumption failing: an attained bound would otherwise be flagged at
+  // every boundary (docs/theory.md, 5a). A start farther than eps from the
+  // plan's start (only within the previous tolerance) widens R by its excess
+  // times e^{rate delta}.
+  rec.integration_error = predicted_error_;
+  rec.tolerance = predicted_error_ + start_excess_ +
+                  kBoundaryRoundingUlps * std::numeric_limits<double>::epsilon() *
+                      (measured.norm() + predicted_.norm() + radius_);
+  const double tol = rec.tolerance;
   double start_uncertainty = options_.eps;
-  rec.violation = rec.deviation > radius_ + tol;
+  // Written so that a NaN deviation or an infinite tolerance (a prediction
+  // that left the domain) is a violation, never a pass.
+  rec.violation = !(std::isfinite(tol) && rec.deviation <= radius_ + tol);
   if (!rec.violation) {
     const NearestCenterResult r = mouth_->index->Nearest(measured - predicted_);
     rec.chosen = r.index;
     rec.chosen_center = next_cover_.centers.col(r.index);
     rec.chosen_distance = r.distance;
     rec.decoded = r.decoded;
-    // Cannot happen for a certified cover; if it does, do not pretend.
-    if (r.distance > options_.eps + tol) rec.violation = true;
+    // The distance to the nearest centre is 1-Lipschitz in the state, so a
+    // state within R + tol of the centre is within eps + tol of a centre of
+    // a cover of B(p, R). Beyond that cannot happen for a certified cover; if
+    // it does, do not pretend.
+    if (!(r.distance <= options_.eps + tol)) rec.violation = true;
   }
+  start_excess_ = 0.0;
   if (rec.violation) {
     ++violations_;
     rec.chosen = -1;
@@ -290,10 +328,15 @@ const BoundaryRecord& RobustCoverMpc::Boundary(const Eigen::VectorXd& measured) 
     start_uncertainty = options_.eps0;
   } else {
     plan_ = std::move(next_plans_[static_cast<std::size_t>(rec.chosen)]);
+    // R is affine in the start uncertainty with slope e^{rate delta}
+    // (Theorem 1), so a start beyond eps adds its excess, scaled, to the
+    // next boundary's tolerance instead of changing R (and the cover).
+    if (rec.chosen_distance > options_.eps)
+      start_excess_ = (rec.chosen_distance - options_.eps) * std::exp(options_.TubeRate() * options_.delta);
   }
   rec.plan_cost = plan_.cost;
   t_start_ += options_.delta;
-  predicted_ = plan_.StateAt(options_.delta);
+  Predict();
   radius_ = TubeRadius(start_uncertainty, policy_.system().mu(), options_.TubeRate(), options_.delta);
   Precompute();
   records_.push_back(std::move(rec));

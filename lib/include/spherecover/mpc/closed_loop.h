@@ -36,8 +36,12 @@ struct HorizonLog {
   double t0 = 0.0;                           ///< absolute start time (s)
   std::vector<double> times;                 ///< true trajectory over the horizon
   std::vector<Eigen::VectorXd> states;       ///< true states at those times
-  std::vector<Eigen::VectorXd> nominal;      ///< the applied plan's xhat on its knots
-  std::vector<double> nominal_times;         ///< absolute times of those knots
+  /// The applied plan's xhat on its knots in [0, delta]; when delta is not
+  /// a knot, then also the mouth's centre at t0 + delta (the plan integrated
+  /// to delta, RobustCoverMpc::predicted()), so the last entry is at t0 +
+  /// delta.
+  std::vector<Eigen::VectorXd> nominal;
+  std::vector<double> nominal_times;         ///< absolute times of those states
   Eigen::MatrixXd cover_centers;             ///< the cover of this horizon's mouth (dim x N)
 };
 
@@ -80,7 +84,8 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const
 ///  kNominal:    horizon, t, x... (the applied plan's nominal trajectory)
 ///  kBoundaries: k, t, predicted x..., tube_radius, measured x..., deviation,
 ///               n_centers, chosen x..., chosen_distance, violation,
-///               cover_seconds, policy_seconds, compute_seconds
+///               cover_seconds, policy_seconds, compute_seconds,
+///               integration_error, tolerance (BoundaryRecord)
 ///  kCovers:     horizon, x... (the centres of each horizon's mouth cover)
 ///@{
 enum class ClosedLoopTable { kTrajectory, kNominal, kBoundaries, kCovers };

@@ -22,6 +22,15 @@
 /// measured state itself (which costs one solve at the boundary, outside the
 /// precomputed budget). It never continues silently.
 ///
+/// The predicted centre p_{k+1} is the plan's nominal state integrated to
+/// exactly delta (IntegratePlan, policy.h), never an interpolation between
+/// knots. It carries an integration error that R does not contain, so the
+/// test is deviation > R + tolerance, where the tolerance is the estimated
+/// bound on that error plus rounding (BoundaryRecord::tolerance; tight
+/// tubes such as an attained bound would otherwise be flagged at every
+/// boundary; docs/theory.md, "5a. The integration error in the boundary
+/// test").
+///
 /// The rate of R. Theorem 1 holds with the one-sided Lipschitz constant l of
 /// the closed loop (the supremum of its logarithmic norm, tube.h), which is
 /// never above L and may be negative; RobustCoverMpcOptions::tube_rate gives
@@ -128,17 +137,18 @@ struct BoundaryRecord {
   Eigen::VectorXd predicted;   ///< p_k, the centre of the tube mouth
   double tube_radius = 0.0;    ///< R of the mouth
   Eigen::VectorXd measured;    ///< the true state
-  double deviation = 0.0;      ///< |measured - predicted|; <= tube_radius unless violated
-  /// The measured state was outside the mouth (deviation > tube_radius) or
-  /// farther than eps from every centre: an assumption (|g| <= mu, L) failed
-  /// and the controller replanned from the measured state.
+  double deviation = 0.0;      ///< |measured - predicted|; <= tube_radius + tolerance unless violated
+  /// The measured state was outside the mouth (deviation > tube_radius +
+  /// tolerance) or farther than eps + tolerance from every centre: an
+  /// assumption (|g| <= mu, L) failed and the controller replanned from the
+  /// measured state.
   bool violation = false;
   int n_centers = 0;           ///< N of the cover of this mouth
   std::string cover_method;    ///< e.g. "lattice:A2*:optimized", "refined", "single ball"
   std::string certificate;     ///< kind and gap, e.g. "exact, gap 0.01135"
   int chosen = -1;             ///< index of the chosen centre (-1 on a violation)
-  Eigen::VectorXd chosen_center;  ///< that centre (empty if deviation > tube_radius)
-  double chosen_distance = 0.0;  ///< |measured - chosen centre| (<= eps when covered)
+  Eigen::VectorXd chosen_center;  ///< that centre (empty if deviation > tube_radius + tolerance)
+  double chosen_distance = 0.0;  ///< |measured - chosen centre| (<= eps + tolerance when covered)
   bool decoded = false;          ///< the lattice decoder found it
   /// Precomputation for this boundary, done during the previous horizon.
   double cover_seconds = 0.0;    ///< 0 when the cover came from the cache
@@ -147,6 +157,23 @@ struct BoundaryRecord {
   bool fits_in_delta = false;    ///< compute_seconds <= delta
   int plans_not_converged = 0;  ///< of the N precomputed plans (NominalPlan::converged)
   double plan_cost = 0.0;        ///< J_T of the applied plan (NaN if undefined)
+  /// The slack of the boundary test (docs/theory.md, 5a), last so that the
+  /// fields above keep their order. Estimated bound on |predicted - exact
+  /// nominal state at t_k|, the error of the plan's integration to delta
+  /// (PlanState::error_bound, policy.h). +infinity if that integration left
+  /// the domain, which is reported as a violation (the mouth cannot be
+  /// placed).
+  double integration_error = 0.0;
+  /// The slack of the test: the boundary is a violation when deviation >
+  /// tube_radius + tolerance, or when the chosen centre is farther than
+  /// eps + tolerance. The sum of integration_error; (d - eps) e^{rate delta}
+  /// when the previous boundary's chosen centre lay at d > eps (possible
+  /// only within the previous tolerance; R is affine in the start
+  /// uncertainty); and 64 DBL_EPSILON (|measured| + |predicted| + R) for
+  /// the rounding of the deviation, of R and of the translated cover.
+  /// Always >= integration_error and, for a finite integration_error,
+  /// finite.
+  double tolerance = 0.0;
 };
 
 /// The paper's robust controller (Sec. III, header comment): Reset once,
@@ -185,10 +212,14 @@ class RobustCoverMpc {
   const NominalPlan& current_plan() const { return plan_; }
   double horizon_start() const { return t_start_; }
   ///@}
-  /// The predicted end point of the current horizon and the radius of the
-  /// tube mouth around it.
+  /// The predicted end point of the current horizon (the current plan
+  /// integrated to delta, IntegratePlan), the estimated bound on its
+  /// integration error (PlanState::error_bound; the next boundary's
+  /// BoundaryRecord::integration_error) and the radius of the tube mouth
+  /// around it.
   ///@{
   const Eigen::VectorXd& predicted() const { return predicted_; }
+  double predicted_error() const { return predicted_error_; }
   double tube_radius() const { return radius_; }
   ///@}
   /// The steady-state bound R* of (8) with eps = options.eps, at the rate
@@ -214,6 +245,7 @@ class RobustCoverMpc {
 
  private:
   struct Mouth;
+  void Predict();
   void Precompute();
   std::shared_ptr<const Mouth> MouthFor(double radius, double* seconds);
 
@@ -224,6 +256,10 @@ class RobustCoverMpc {
   double t_start_ = 0.0;
   int k_ = 0;
   Eigen::VectorXd predicted_;
+  double predicted_error_ = 0.0;  ///< IntegratePlan's bound for predicted_
+  /// (d - eps) e^{rate delta} when the chosen centre lay at d > eps, else 0
+  /// (BoundaryRecord::tolerance).
+  double start_excess_ = 0.0;
   double radius_ = 0.0;
   /// Precomputed for the next boundary.
   std::shared_ptr<const Mouth> mouth_;
