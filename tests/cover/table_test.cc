@@ -450,6 +450,14 @@ TEST(CoveringTableTest, InvalidFilesNameTheField) {
   // 2^32 + 1 used to wrap to a valid 1 (found with the fuzzing work, tests/fuzz).
   expect_error(edit([](auto& j) { j["rows"][0]["options"]["refine_starts"] = 4294967297LL; }),
                "rows[0].options.refine_starts");
+  // R/eps = 2 in 2-D: ceil(2^2) = 4 balls at least. A row that says less,
+  // or a count below its bound, is no table of covers.
+  expect_error(edit([](auto& j) { j["rows"][0]["lower_bound"] = 3; }), "rows[0].lower_bound");
+  expect_error(edit([](auto& j) {
+                 j["rows"][0]["n_centered"] = 3;
+                 j["rows"][0]["n_centered_exact"] = true;
+               }),
+               "rows[0].n_centered");
   EXPECT_THROW(ReadCoveringTableFile("/nonexistent/t.json"), DataFileError);
 }
 

@@ -759,6 +759,24 @@ CoveringTableRow RowFromJson(const json& j, const std::string& prefix, const std
     r.fewest = NotComputed("not computed: the row was written before the lattice ranking");
   }
   r.lower_bound = Integer(f("lower_bound"), prefix + "lower_bound", file);
+  // The bound is recomputed (exactly, table.h) and every exact count must
+  // respect it: a count below it is no cover, whatever the file says.
+  if (const std::int64_t bound = VolumeLowerBound(r.ratio, r.dim); r.lower_bound != bound) {
+    throw DataFileError(file, prefix + "lower_bound",
+                        "is " + std::to_string(r.lower_bound) + ", but ceil((R/eps)^n) for R/eps = " +
+                            internal::RoundTrip(r.ratio) + ", n = " + std::to_string(r.dim) + " is " +
+                            std::to_string(bound));
+  }
+  for (const auto& [name, count] : {std::pair<const char*, const TableCount*>{"n_centered", &r.centered},
+                                    {"n_optimized", &r.optimized},
+                                    {"n_refined", &r.refined},
+                                    {"n_fewest", &r.fewest}}) {
+    if (count->kind == TableCount::Kind::kExact && count->value < r.lower_bound) {
+      throw DataFileError(file, prefix + name,
+                          "is " + std::to_string(count->value) + ", below the row's lower bound " +
+                              std::to_string(r.lower_bound) + ": no cover has fewer balls");
+    }
+  }
   r.volume_bound = Number(f("volume_bound"), prefix + "volume_bound", file);
   r.cfr_thickness = Number(f("cfr_thickness"), prefix + "cfr_thickness", file);
   r.cfr_bound = Number(f("cfr_bound"), prefix + "cfr_bound", file);
