@@ -2,7 +2,8 @@
 // The dimension / overhead study (spherecover/mpc/study.h): the formulas
 // against independent oracles (TubeRadius of Theorem 1, the algebra of (S2)
 // by direct substitution), the rows against the covering table and its
-// rigorous bound, and the budget search against direct counts. Measured
+// rigorous bound, n_centers against the table's rule (table.h) applied by
+// hand to hand-made rows, and the budget search against direct counts. Measured
 // times are never asserted as values.
 #include "spherecover/mpc/study.h"
 
@@ -13,7 +14,12 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
+#include "cover/table_internal.h"
+#include "mpc/study_internal.h"
 #include "spherecover/core/error.h"
 #include "spherecover/cover/ball_cover.h"
 #include "spherecover/cover/certificate.h"
@@ -151,6 +157,103 @@ TEST(StudyTest, RowsAgreeWithTheTableAndTheBounds) {
                         "uncovered_bound_after_k", "lower_bound", "cfr_bound", "options"}) {
     EXPECT_TRUE(j.contains(f)) << f;
   }
+}
+
+// n_centers is the covering-table row's best with the shell covers, and the
+// best of the row's other counts without them (study.h). Hand-made table
+// rows, their shell and best derived as ComputeCoveringTableRow derives
+// them; the oracle is the rule of table.h applied by hand to each row: the
+// smallest exact count, else the smallest estimate, the refined count only
+// for n <= 3, ties to the first of centred, optimised, fewest, shell,
+// refined. The shell counts are closed forms (shell_cover.h): in 3-D at
+// R/eps = 1.1 the octahedron's 6 centres (reach 1/sqrt(2/3) = 1.22), in
+// 24-D at 1.02 the cross-polytope's 48 (reach 1/sqrt(23/24) = 1.0215); in
+// 2-D at R/eps = 2, 5-D at 1.3 and 24-D at 1.05 no certified code reaches
+// (the square and the D5 and D24 roots reach sqrt(2), 1/sin(50.8 deg) = 1.29
+// and 1.0445).
+TEST(StudyTest, CenterCountIsTheTablesBestWithTheShellToggle) {
+  auto count = [](std::int64_t value, bool exact) {
+    TableCount c;
+    c.kind = exact ? TableCount::Kind::kExact : TableCount::Kind::kEstimate;
+    c.value = value;
+    return c;
+  };
+  TableCount none;
+  none.kind = TableCount::Kind::kNotComputed;
+  struct Case {
+    int dim;
+    double ratio;
+    TableCount centered, optimized, fewest, refined;
+    const char* fewest_lattice;
+    // Expected with the shell covers and without: count, exact, from, lattice.
+    std::int64_t on;
+    bool on_exact;
+    const char* on_from;
+    const char* on_lattice;
+    std::int64_t off;
+    bool off_exact;
+    const char* off_from;
+    const char* off_lattice;
+  };
+  const Case cases[] = {
+      // The shell wins; without it the optimised count.
+      {3, 1.1, count(11, true), count(8, true), count(11, true), none, "L", 6, true, "shell", "cross-polytope", 8,
+       true, "optimized", "L"},
+      // A tie with the shell goes to the lattice count before it.
+      {3, 1.1, count(6, true), count(6, true), count(6, true), none, "L", 6, true, "centered", "L", 6, true,
+       "centered", "L"},
+      // The fewest count of the row's own lattice is its centred count.
+      {5, 1.3, count(90, true), none, count(90, true), none, "L", 90, true, "centered", "L", 90, true, "centered",
+       "L"},
+      // Another lattice's exact count beats a smaller estimate.
+      {5, 1.3, count(50, false), none, count(83, true), none, "M", 83, true, "fewest", "M", 83, true, "fewest", "M"},
+      // The refined count competes in 2-D ...
+      {2, 2.0, count(13, true), count(12, true), count(13, true), count(9, true), "L", 9, true, "refined", "L", 9,
+       true, "refined", "L"},
+      // ... and not above 3-D, where its certificate is sampled.
+      {5, 1.3, count(90, true), count(88, true), count(90, true), count(9, true), "L", 88, true, "optimized", "L", 88,
+       true, "optimized", "L"},
+      // Estimates only: the exact shell, or without it the smallest estimate.
+      {24, 1.02, count(100'000'000, false), none, count(60'000'000, false), none, "M", 48, true, "shell",
+       "cross-polytope", 60'000'000, false, "fewest", "M"},
+      // Nothing computed.
+      {24, 1.05, none, none, none, none, "", 0, false, "", "", 0, false, "", ""},
+  };
+  for (const Case& c : cases) {
+    CoveringTableRow t;
+    t.dim = c.dim;
+    t.ratio = c.ratio;
+    t.lattice = "L";
+    t.centered = c.centered;
+    t.optimized = c.optimized;
+    t.fewest = c.fewest;
+    t.fewest_lattice = c.fewest_lattice;
+    t.refined = c.refined;
+    spherecover::internal::DeriveCertifiedCounts(&t);
+    for (bool shell_covers : {true, false}) {
+      SCOPED_TRACE(std::to_string(c.dim) + "-D at " + std::to_string(c.ratio) + ", best_method " + t.best_method +
+                   (shell_covers ? ", with" : ", without") + " the shell covers");
+      StudyRow row;
+      internal::SetCenterCount(t, shell_covers, &row);
+      const bool computed = shell_covers ? c.on_from[0] != '\0' : c.off_from[0] != '\0';
+      EXPECT_EQ(row.n_centers, shell_covers ? c.on : c.off);
+      EXPECT_EQ(row.n_centers_kind, !computed                           ? TableCount::Kind::kNotComputed
+                                    : (shell_covers ? c.on_exact : c.off_exact) ? TableCount::Kind::kExact
+                                                                                : TableCount::Kind::kEstimate);
+      EXPECT_EQ(row.n_centers_from, shell_covers ? c.on_from : c.off_from);
+      EXPECT_EQ(row.n_centers_lattice, shell_covers ? c.on_lattice : c.off_lattice);
+    }
+  }
+  // A best_method that names none of the row's counts is an internal error.
+  CoveringTableRow t;
+  t.dim = 3;
+  t.ratio = 2.0;
+  t.lattice = "L";
+  t.centered = count(20, true);
+  spherecover::internal::DeriveCertifiedCounts(&t);
+  t.best_method = "lattice:M:centered";
+  StudyRow row;
+  EXPECT_THROW(internal::SetCenterCount(t, true, &row), std::logic_error);
 }
 
 TEST(StudyTest, RowsAreDeterministicApartFromSeconds) {

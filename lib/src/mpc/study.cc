@@ -11,11 +11,13 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 
 #include "core/format_internal.h"
 #include "cover/table_internal.h"
 #include "mpc/check_internal.h"
+#include "mpc/study_internal.h"
 #include "spherecover/cover/ball_cover.h"
 #include "spherecover/cover/lattice_cover.h"
 #include "spherecover/cover/shell_cover.h"
@@ -216,6 +218,53 @@ std::string StudyRow::BriefReport() const {
   return os.str();
 }
 
+namespace internal {
+
+// n_centers is the covering-table row's best (CoveringTableRow::best: the
+// order of the counts lives in the table alone); the study applies only its
+// shell toggle. Without the shell covers, best is derived again for a copy
+// of the row at a ratio that no shell design reaches (by the formulas of
+// shell_cover.h every gap factor is at least 1/3, so no design covers a
+// ratio above 3): the copy's shell count is then not computed
+// (table.h), and its best is the fewest of the row's other counts in the
+// table's order. The copy's ratio enters nothing else.
+void SetCenterCount(const CoveringTableRow& table_row, bool shell_covers, StudyRow* row) {
+  CoveringTableRow without_shell;
+  const CoveringTableRow* t = &table_row;
+  if (!shell_covers) {
+    without_shell = table_row;
+    without_shell.ratio = std::numeric_limits<double>::max();
+    spherecover::internal::DeriveCertifiedCounts(&without_shell);
+    t = &without_shell;
+  }
+  if (!t->best.computed()) return;  // n_centers stays 0, not computed
+  // best_method names the count as table.h spells it; n_centers_from and
+  // n_centers_lattice say it the study's way (study.h). "fewest" with the
+  // row's own lattice is the centred count itself, which comes first.
+  struct Source {
+    std::string method;
+    const char* from;
+    const std::string* lattice;
+  };
+  const Source sources[] = {{"lattice:" + t->lattice + ":centered", "centered", &t->lattice},
+                            {"lattice:" + t->lattice + ":optimized", "optimized", &t->lattice},
+                            {"lattice:" + t->fewest_lattice + ":centered", "fewest", &t->fewest_lattice},
+                            {"shell:" + t->shell_code, "shell", &t->shell_code},
+                            {"refined", "refined", &t->lattice}};
+  for (const Source& c : sources) {
+    if (t->best_method != c.method) continue;
+    row->n_centers = t->best.value;
+    row->n_centers_kind = t->best.kind;
+    row->n_centers_from = c.from;
+    row->n_centers_lattice = *c.lattice;
+    return;
+  }
+  throw std::logic_error("ComputeStudyRow: the table's best_method \"" + t->best_method +
+                         "\" names none of the row's counts");
+}
+
+}  // namespace internal
+
 StudyRow ComputeStudyRow(const StudyPoint& point, const StudyOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   CheckDim("ComputeStudyRow", point.dim);
@@ -251,34 +300,7 @@ StudyRow ComputeStudyRow(const StudyPoint& point, const StudyOptions& options) {
   row.shell_code = t.shell_code;
   row.lower_bound = t.lower_bound;
   row.cfr_bound = t.cfr_bound;
-  struct Source {
-    const char* name;
-    const TableCount* count;
-    const std::string* lattice;
-  };
-  // The table's order (CoveringTableRow::best). A refined count above 3-D
-  // has a sampled certificate only (refine.h), so it does not compete.
-  const Source counts[] = {{"centered", &row.centered, &row.lattice},
-                           {"optimized", &row.optimized, &row.lattice},
-                           {"fewest", &row.fewest, &row.fewest_lattice},
-                           {"shell", options.shell_covers ? &row.shell : nullptr, &row.shell_code},
-                           {"refined", point.dim <= 3 ? &row.refined : nullptr, &row.lattice}};
-  for (const Source& c : counts) {
-    if (!c.count || !c.count->computed()) continue;
-    // An estimate never displaces an exact count (an exact count is that of a
-    // cover built within the budget; see table.h).
-    const bool exact = c.count->kind == TableCount::Kind::kExact;
-    const bool have_exact = row.n_centers_kind == TableCount::Kind::kExact;
-    const bool better = row.n_centers_kind == TableCount::Kind::kNotComputed ||
-                        (exact && !have_exact) ||
-                        (exact == have_exact && c.count->value < row.n_centers);
-    if (better) {
-      row.n_centers = c.count->value;
-      row.n_centers_kind = c.count->kind;
-      row.n_centers_from = c.name;
-      row.n_centers_lattice = *c.lattice;
-    }
-  }
+  internal::SetCenterCount(t, options.shell_covers, &row);
   row.volume_bound = t.volume_bound;
   row.n_centers_saturated = row.n_centers == std::numeric_limits<std::int64_t>::max();
   row.cfr_excess = row.cfr_bound > 0 ? static_cast<double>(row.n_centers) / row.cfr_bound : 0.0;

@@ -45,11 +45,13 @@
 /// cover with the fewest centres (n_shell, shell_cover.h: a certified
 /// spherical code on one shell, perhaps with a central ball; exact and
 /// certified by construction, where a code reaches r), each exact,
-/// estimated or not computed, with its method. n_centers is the fewest
-/// centres among the certified counts, an exact count before any estimate
-/// (ties: the first of centred, optimised, fewest, shell, refined; the
-/// shell only with StudyOptions::shell_covers, the refined count only for
-/// n <= 3, where its certificate is exact), exact iff that count is.
+/// estimated or not computed, with its method. n_centers is the table
+/// row's n_best (CoveringTableRow::best and best_method, whose rule it
+/// follows: the fewest centres among the certified counts, an exact count
+/// before any estimate, the refined count only for n <= 3, ties in the
+/// table's order), exact iff that count is. Only the shell toggle is the
+/// study's: with StudyOptions::shell_covers off, n_centers is the best of
+/// the row's counts other than the shell's, by the same rule.
 ///
 /// The budget search has two parts. The lattice part counts the CENTRED
 /// lattice cover (CountLatticeCover with budget_max_points), which is
@@ -176,7 +178,11 @@ struct StudyRow {
   /// any estimate; see the header comment), its kind, which count it is
   /// ("centered", "optimized", "fewest", "shell" or "refined") and what it
   /// comes from: the lattice (`lattice`, or `fewest_lattice` for "fewest"),
-  /// or for "shell" the design (`shell_code`).
+  /// or for "shell" the design (`shell_code`). These name the table's
+  /// best_method ("lattice:A8*:centered" is "centered" when A8* is
+  /// `lattice` and "fewest" otherwise: the fewest count of `lattice` itself
+  /// is its centred count, which comes first); not computed, 0 and "" when
+  /// no count is.
   std::int64_t n_centers = 0;                                         ///< the fewest
   TableCount::Kind n_centers_kind = TableCount::Kind::kNotComputed;   ///< its kind
   std::string n_centers_from;                                         ///< which count
