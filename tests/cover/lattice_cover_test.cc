@@ -862,5 +862,23 @@ TEST(LatticeCoverTest, CountBeyondInt64IsFlaggedWithTheEstimate) {
   EXPECT_NEAR(small.value / static_cast<double>(small.count), 1.0, 1e-12);
 }
 
+// A 1-D ball so wide that the enumeration's integer coordinates pass 2^63
+// (R/eps = 1e19, 1e30): the count is the volume formula's R / eps (Z1's
+// cells have length 2 eps, so about R / eps of them meet the ball), not a
+// sample of wrapped coordinates (1e30 once gave "about 1"; 1e19 ran out of
+// memory).
+TEST(LatticeCoverTest, CoordinatesBeyondInt64FallBackToTheVolumeFormula) {
+  Ball ball;
+  ball.center = Eigen::VectorXd::Zero(1);
+  for (double ratio : {1e19, 1e30}) {
+    ball.radius = ratio;
+    const LatticeCoverCount c = CountLatticeCover(ball, 1.0, Get("Z1"), LatticeCoverOptions{});
+    EXPECT_FALSE(c.exact);
+    EXPECT_TRUE(c.saturated());
+    EXPECT_NEAR(c.value / ratio, 1.0, 1e-6) << c.method;
+    EXPECT_NE(c.method.find("too wide to sample"), std::string::npos) << c.method;
+  }
+}
+
 }  // namespace
 }  // namespace spherecover

@@ -14,6 +14,7 @@
 #include <mutex>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "core/format_internal.h"
@@ -850,6 +851,11 @@ SampledClip SampleClip(const ClipProblem& problem, std::int64_t paths, std::uint
       const double rem = bound2 - used;
       const double half = std::sqrt(std::max(0.0, rem)) / b(i, i);
       const double center = t[i] - partial / b(i, i);
+      // Converting a double beyond 2^63 to int64 is undefined: refused, and
+      // CountLatticeCover falls back to the volume formula.
+      if (!(std::abs(center) + half < 4e18)) {
+        throw std::overflow_error("SampleClip: enumeration coordinates beyond 4e18");
+      }
       const auto lo = static_cast<std::int64_t>(std::ceil(center - half));
       const auto hi = static_cast<std::int64_t>(std::floor(center + half));
       if (hi < lo) {
@@ -1339,16 +1345,13 @@ LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice&
   // Beyond the budget (lattice_cover.h): a sampled estimate of the clip at
   // the placement's offset (the centred one for kOptimized, whose search
   // needs exact clips), or the volume formula.
+  const double candidates = CandidateEstimate(s, lattice, s.cell->rho);
   auto estimate = [&]() {
     result.exact = false;
     std::ostringstream os;
     os.precision(3);
-    if (options.estimate_paths == 0) {
-      result.value = CountEstimate(s, lattice);
-      result.count = SaturatingRound(result.value);
-      result.standard_error = 0.0;
-      os << "estimate: vol(B(R + t)) / vol(cell) with t = (r_in + eps) / 2";
-    } else {
+    bool sampled = false;
+    if (options.estimate_paths > 0) {
       ClipProblem problem = s.problem;
       if (options.placement == LatticeCoverOptions::Placement::kAnchored) {
         problem.offset = AnchorOffset(s, ball, options.anchor);
@@ -1356,25 +1359,39 @@ LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice&
         problem.offset.setZero();
       }
       problem.want_slack = false;
-      const internal::SampledClip sc =
-          internal::SampleClip(problem, options.estimate_paths, options.seed);
-      result.value = sc.kept;
-      result.count = SaturatingRound(sc.kept);
-      result.standard_error = sc.kept_se;
-      os << "estimate: " << sc.paths
-         << " random descents of the enumeration tree (Knuth 1975), standard error "
-         << sc.kept_se << " (" << (sc.kept > 0 ? 100.0 * sc.kept_se / sc.kept : 0.0)
-         << " %), about " << sc.candidates << " candidates, seed " << options.seed << ", "
-         << (options.placement == LatticeCoverOptions::Placement::kOptimized
-                 ? "centred placement (the offset search needs exact clips)"
-                 : std::string(ToString(options.placement)) + " placement");
+      try {
+        const internal::SampledClip sc =
+            internal::SampleClip(problem, options.estimate_paths, options.seed);
+        result.value = sc.kept;
+        result.count = SaturatingRound(sc.kept);
+        result.standard_error = sc.kept_se;
+        os << "estimate: " << sc.paths
+           << " random descents of the enumeration tree (Knuth 1975), standard error "
+           << sc.kept_se << " (" << (sc.kept > 0 ? 100.0 * sc.kept_se / sc.kept : 0.0)
+           << " %), about " << sc.candidates << " candidates, seed " << options.seed << ", "
+           << (options.placement == LatticeCoverOptions::Placement::kOptimized
+                   ? "centred placement (the offset search needs exact clips)"
+                   : std::string(ToString(options.placement)) + " placement");
+        sampled = true;
+      } catch (const std::overflow_error&) {
+        // The descents walk integer coordinates, which here exceed what an
+        // int64 holds (a 1-D ball of R/eps = 1e19); the volume formula
+        // needs none.
+        os << "estimate: the enumeration's coordinates exceed 4e18, too wide to sample; ";
+      }
+    }
+    if (!sampled) {
+      result.value = CountEstimate(s, lattice);
+      result.count = SaturatingRound(result.value);
+      result.standard_error = 0.0;
+      os << (options.estimate_paths > 0 ? "" : "estimate: ")
+         << "vol(B(R + t)) / vol(cell) with t = (r_in + eps) / 2";
     }
     os << " (candidates beyond max_points = " << options.max_points << ")";
     if (result.saturated()) os << "; the estimate exceeds 2^63 - 1, which count holds";
     result.method = os.str();
     return result;
   };
-  const double candidates = CandidateEstimate(s, lattice, s.cell->rho);
   if (candidates > 4.0 * static_cast<double>(options.max_points)) return estimate();
   Place(&placed, ball, lattice, options);
   s.problem.cell = s.cell.get();
