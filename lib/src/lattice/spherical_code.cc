@@ -5,6 +5,7 @@
 
 #include <Eigen/Householder>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -244,38 +245,52 @@ ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64
   return out;
 }
 
-std::vector<std::vector<std::int64_t>> E8RootsDoubled() {
-  // Doubled coordinates, so that every root is an integer vector of squared
-  // norm 8: 2 (+-e_i +- e_j) and (+-1)^8 with an even number of minus signs.
-  std::vector<std::vector<std::int64_t>> roots;
+namespace {
+
+// Calls emit(r) for each E8 root r in doubled coordinates, so that every
+// root is an integer vector of squared norm 8: 2 (+-e_i +- e_j) and (+-1)^8
+// with an even number of minus signs. One order for the integer code and
+// the unit code, which fills its matrix directly (240 vectors allocated and
+// copied took most of the 8-D shell cover's time).
+template <typename Emit>
+void ForEachE8RootDoubled(Emit emit) {
+  std::array<int, 8> r;
   for (int i = 0; i < 8; ++i) {
     for (int j = i + 1; j < 8; ++j) {
       for (int si : {2, -2}) {
         for (int sj : {2, -2}) {
-          std::vector<std::int64_t> r(8, 0);
+          r.fill(0);
           r[i] = si;
           r[j] = sj;
-          roots.push_back(r);
+          emit(r);
         }
       }
     }
   }
   for (int mask = 0; mask < 256; ++mask) {
     if (__builtin_popcount(static_cast<unsigned>(mask)) % 2 != 0) continue;
-    std::vector<std::int64_t> r(8);
     for (int i = 0; i < 8; ++i) r[i] = (mask >> i & 1) ? -1 : 1;
-    roots.push_back(r);
+    emit(r);
   }
+}
+
+}  // namespace
+
+std::vector<std::vector<std::int64_t>> E8RootsDoubled() {
+  std::vector<std::vector<std::int64_t>> roots;
+  roots.reserve(240);
+  ForEachE8RootDoubled([&](const std::array<int, 8>& r) { roots.emplace_back(r.begin(), r.end()); });
   return roots;
 }
 
 SphericalCode MakeE8RootCode() {
-  const std::vector<std::vector<std::int64_t>> roots = E8RootsDoubled();
   SphericalCode code = Unbuilt(E8RootDescription());
-  code.points.resize(8, static_cast<Eigen::Index>(roots.size()));
-  for (std::size_t k = 0; k < roots.size(); ++k) {
-    for (int i = 0; i < 8; ++i) code.points(i, static_cast<Eigen::Index>(k)) = roots[k][i] / std::sqrt(8.0);
-  }
+  code.points.resize(8, 240);
+  Eigen::Index k = 0;
+  ForEachE8RootDoubled([&](const std::array<int, 8>& r) {
+    for (int i = 0; i < 8; ++i) code.points(i, k) = r[i] / std::sqrt(8.0);
+    ++k;
+  });
   code.deep_hole = Eigen::VectorXd::Unit(8, 0);  // a deep hole of E8 at norm 1
   return code;
 }
