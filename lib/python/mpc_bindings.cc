@@ -500,6 +500,17 @@ RobustCoverMpcOptions::CoverKind CoverKindArg(const std::string& s) {
 
 Perturbation MakePythonPerturbation(const py::object& g, double bound, const std::string& name, double lipschitz) {
   if (!PyCallable_Check(g.ptr())) throw InvalidArgumentError("g: expected a callable g(t, x, u)");
+  // NaN would compare false in every check of the bound (docs/python.md).
+  if (!std::isfinite(bound) || bound < 0.0) {
+    std::ostringstream os;
+    os << "bound: must be a finite number >= 0 (the mu of (6)), got " << bound;
+    throw InvalidArgumentError(os.str());
+  }
+  if (!std::isnan(lipschitz) && !(lipschitz >= 0.0 && std::isfinite(lipschitz))) {
+    std::ostringstream os;
+    os << "lipschitz: must be a finite number >= 0, or NaN for not stated, got " << lipschitz;
+    throw InvalidArgumentError(os.str());
+  }
   auto ref = std::make_shared<PyRef>(g);
   Perturbation p;
   p.name = name;
@@ -513,8 +524,37 @@ Perturbation MakePythonPerturbation(const py::object& g, double bound, const std
   return p;
 }
 
+// spherecover.SimulationError: a run whose integration failed (a non-finite
+// state, a step-size underflow), raised unless on_failure="return"; its
+// .result holds the partial result.
+PyObject* g_simulation_error = nullptr;
+
+void CheckOnFailure(const std::string& on_failure) {
+  if (on_failure != "raise" && on_failure != "return") {
+    throw InvalidArgumentError("on_failure: expected 'raise' or 'return', got '" + on_failure + "'");
+  }
+}
+
+template <typename Result>
+[[noreturn]] void RaiseSimulationError(const std::string& what, Result result) {
+  py::object exc = py::reinterpret_borrow<py::object>(g_simulation_error)(
+      what + " (pass on_failure='return' for the partial result)");
+  exc.attr("result") = py::cast(std::move(result));
+  PyErr_SetObject(g_simulation_error, exc.ptr());
+  throw py::error_already_set();
+}
+
 // The controller with the policy it references (kept alive by keep_alive).
 void BindController(py::module_& m) {
+  g_simulation_error = PyErr_NewExceptionWithDoc(
+      "spherecover.SimulationError",
+      "The integration of the true plant failed (a non-finite state, a step-size underflow, the\n"
+      "step limit), so the run did not reach its end. A RuntimeError; .result holds the partial\n"
+      "result (a ClosedLoopResult or SimulationResult). Pass on_failure='return' to get it back\n"
+      "instead.",
+      PyExc_RuntimeError, nullptr);
+  if (g_simulation_error == nullptr) throw py::error_already_set();
+  m.attr("SimulationError") = py::handle(g_simulation_error);
   py::class_<CoverCache, std::shared_ptr<CoverCache>>(m, "CoverCache", R"doc(
 Covers of tube mouths shared between controllers (keyed on dimension,
 R/eps, cover kind, lattice and seed). Thread-safe.)doc")
@@ -681,6 +721,8 @@ The policy is kept alive by the controller.)doc")
       .def_readonly("mean_compute_seconds", &ClosedLoopResult::mean_compute_seconds)
       .def_readonly("horizons_over_delta", &ClosedLoopResult::horizons_over_delta)
       .def_property_readonly("final_state", [](const ClosedLoopResult& r) { return ToNumpy(r.final_state); })
+      .def_property_readonly("ending", [](const ClosedLoopResult& r) { return std::string(ToString(r.ending)); },
+                             "'completed', 'stopped' (by stop(x)) or 'simulation_failed'.")
       .def_readonly("termination", &ClosedLoopResult::termination)
       .def_property_readonly(
           "trajectory",
@@ -711,7 +753,9 @@ The policy is kept alive by the controller.)doc")
   m.def(
       "run_closed_loop",
       [](RobustCoverMpc& mpc, const Perturbation& g, const py::object& x0, int horizons, const SphereWorld* world,
-         bool log_covers, const py::object& stop, double abs_tol, double rel_tol, double max_step) {
+         bool log_covers, const py::object& stop, double abs_tol, double rel_tol, double max_step,
+         const std::string& on_failure) {
+        CheckOnFailure(on_failure);
         ClosedLoopOptions o;
         o.horizons = horizons;
         o.log_covers = log_covers;
@@ -726,17 +770,30 @@ The policy is kept alive by the controller.)doc")
           };
         }
         const Eigen::VectorXd x = ToVector(x0, "x0", mpc.policy().system().state_dim());
-        py::gil_scoped_release release;
-        return RunClosedLoop(mpc, g, x, o, world);
+        ClosedLoopResult r;
+        {
+          py::gil_scoped_release release;
+          r = RunClosedLoop(mpc, g, x, o, world);
+        }
+        if (r.ending == ClosedLoopResult::Ending::kSimulationFailed && on_failure == "raise") {
+          const std::string what = "run_closed_loop: " + r.termination;  // before r is moved
+          RaiseSimulationError(what, std::move(r));
+        }
+        return r;
       },
       py::arg("mpc"), py::arg("perturbation"), py::arg("x0"), py::arg("horizons") = 100,
       py::arg("world") = nullptr, py::arg("log_covers") = true, py::arg("stop") = py::none(),
       py::arg("abs_tol") = 1e-9, py::arg("rel_tol") = 1e-9,
-      py::arg("max_step") = std::numeric_limits<double>::infinity(), R"doc(
+      py::arg("max_step") = std::numeric_limits<double>::infinity(), py::arg("on_failure") = "raise",
+      R"doc(
 Runs the controller from x0 for ``horizons`` horizons against the true plant
 f + g (Dormand-Prince, tolerances abs_tol/rel_tol); ``world`` (optional)
 measures clearance; ``stop(x)`` (optional) ends the run at a boundary.
-Returns a ClosedLoopResult. The GIL is released; Python callbacks take it.)doc");
+Returns a ClosedLoopResult (``ending``: 'completed' or 'stopped'). When the
+integration fails (a non-finite state from f or g, a step-size underflow) it
+raises SimulationError, whose .result is the partial result;
+``on_failure='return'`` returns that result instead (``ending`` is then
+'simulation_failed'). The GIL is released; Python callbacks take it.)doc");
 
   py::class_<SimulationResult>(m, "SimulationResult", "The result of simulate.")
       .def_property_readonly("termination", [](const SimulationResult& r) { return std::string(ToString(r.termination)); })
@@ -753,7 +810,8 @@ Returns a ClosedLoopResult. The GIL is released; Python callbacks take it.)doc")
   m.def(
       "simulate",
       [](const System& s, const py::object& control, const Perturbation& g, const py::object& x0, double t0, double t1,
-         double abs_tol, double rel_tol, double max_step) {
+         double abs_tol, double rel_tol, double max_step, const std::string& on_failure) {
+        CheckOnFailure(on_failure);
         ControlLaw law;
         if (!control.is_none()) {
           if (!PyCallable_Check(control.ptr())) throw InvalidArgumentError("control: expected a callable u(t, x)");
@@ -770,13 +828,27 @@ Returns a ClosedLoopResult. The GIL is released; Python callbacks take it.)doc")
         o.rel_tol = rel_tol;
         o.max_step = max_step;
         const Eigen::VectorXd x = ToVector(x0, "x0", s.state_dim());
-        py::gil_scoped_release release;
-        return Simulate(s, law, g, x, t0, t1, o);
+        SimulationResult r;
+        {
+          py::gil_scoped_release release;
+          r = Simulate(s, law, g, x, t0, t1, o);
+        }
+        // Python's simulate sets no stop, so any unfinished run is a failure
+        // of the integration.
+        const bool failed = r.termination != SimulationResult::Termination::kCompleted &&
+                            r.termination != SimulationResult::Termination::kStopped;
+        if (failed && on_failure == "raise") {
+          const std::string what = "simulate: " + std::string(ToString(r.termination)) + ": " + r.message;
+          RaiseSimulationError(what, std::move(r));
+        }
+        return r;
       },
       py::arg("system"), py::arg("control"), py::arg("perturbation"), py::arg("x0"), py::arg("t0"), py::arg("t1"),
       py::arg("abs_tol") = 1e-9, py::arg("rel_tol") = 1e-9,
-      py::arg("max_step") = std::numeric_limits<double>::infinity(),
-      "Integrates xdot = f(x, u) + g(t, x, u), u = control(t, x) (a Python function or None), over [t0, t1].");
+      py::arg("max_step") = std::numeric_limits<double>::infinity(), py::arg("on_failure") = "raise",
+      "Integrates xdot = f(x, u) + g(t, x, u), u = control(t, x) (a Python function or None), over [t0, t1]. "
+      "An unfinished integration (a non-finite state, a step-size underflow, the step limit) raises "
+      "SimulationError (.result: the partial SimulationResult) unless on_failure='return'.");
 }
 
 }  // namespace

@@ -285,6 +285,22 @@ TEST(Simulate, BadArguments) {
   bad.name = "bad";
   bad.g = [](double, const Eigen::VectorXd&, const Eigen::VectorXd&) { return Eigen::VectorXd(1); };
   EXPECT_THROW(Simulate(sys, zero, bad, x0, 0, 1), InvalidArgumentError);
+  // A claimed bound of NaN compares false with every |g|, so it would never
+  // be exceeded: refused, as are negative and infinite bounds.
+  for (double mu : {std::nan(""), -1.0, static_cast<double>(INFINITY)}) {
+    Perturbation claim = ZeroPerturbation();
+    claim.bound = mu;
+    try {
+      Simulate(sys, zero, claim, x0, 0, 1);
+      ADD_FAILURE() << "bound " << mu << " accepted";
+    } catch (const InvalidArgumentError& e) {
+      EXPECT_NE(std::string(e.what()).find("bound must be a finite number >= 0"), std::string::npos)
+          << e.what();
+    }
+  }
+  Perturbation negative_lipschitz = ZeroPerturbation();
+  negative_lipschitz.lipschitz = -1.0;
+  EXPECT_THROW(Simulate(sys, zero, negative_lipschitz, x0, 0, 1), InvalidArgumentError);
   // t1 == t0: just the start.
   const SimulationResult r = Simulate(sys, zero, ZeroPerturbation(), x0, 0.5, 0.5);
   EXPECT_EQ(r.times.size(), 1u);

@@ -75,6 +75,39 @@ class MpcTest(unittest.TestCase):
         self.assertEqual(x.shape[1], 2)
         self.assertEqual(len(t), len(x))
 
+    def test_nan_never_passes_silently(self):
+        # A claimed bound of NaN or -1 would pass every comparison with it.
+        g = lambda t, x, u: np.zeros(2)
+        for bad in (float("nan"), -1.0, float("inf")):
+            with self.assertRaisesRegex(sc.InvalidArgumentError, "bound: must be a finite number >= 0"):
+                sc.Perturbation(g, bad)
+        with self.assertRaisesRegex(sc.InvalidArgumentError, "lipschitz"):
+            sc.Perturbation(g, 0.1, lipschitz=-2.0)
+        # A plant whose state turns NaN in the second horizon: an error that
+        # carries the partial result, or with on_failure='return' the
+        # result marked simulation_failed; never a normal return.
+        policy = sc.FeedbackPolicy(python_system(), lambda x: -K * nav_gradient(self.world, KAPPA, x), DELTA / 20)
+        eps = sc.tube_radius(0.0, MU, L, DELTA)
+        mpc = sc.RobustCoverMpc(policy, delta=DELTA, eps=eps, lipschitz=L, cover="optimized", lattice="A2*",
+                                threads=1)
+        poison = sc.Perturbation(lambda t, x, u: np.full(2, np.nan) if t > 1.5 * DELTA else np.zeros(2), MU)
+        with self.assertRaises(sc.SimulationError) as cm:
+            sc.run_closed_loop(mpc, poison, X0, horizons=5)
+        self.assertTrue(issubclass(sc.SimulationError, RuntimeError))
+        self.assertIn("horizon 2", str(cm.exception))
+        self.assertEqual(cm.exception.result.ending, "simulation_failed")
+        self.assertEqual(len(cm.exception.result.boundaries), 1)
+        res = sc.run_closed_loop(mpc, poison, X0, horizons=5, on_failure="return")
+        self.assertEqual(res.ending, "simulation_failed")
+        self.assertIn('"ending": "simulation_failed"', res.json())
+        with self.assertRaises(sc.SimulationError):
+            sc.simulate(python_system(), lambda t, x: np.zeros(2), poison, X0, 0.0, 1.0)
+        self.assertEqual(sc.simulate(python_system(), lambda t, x: np.zeros(2), poison, X0, 0.0, 1.0,
+                                     on_failure="return").termination, "non-finite state")
+        with self.assertRaisesRegex(sc.InvalidArgumentError, "on_failure"):
+            sc.run_closed_loop(mpc, poison, X0, horizons=5, on_failure="ignore")
+        self.assertEqual(sc.run_closed_loop(mpc, sc.zero_perturbation(), X0, horizons=2).ending, "completed")
+
     def test_exception_from_worker_threads(self):
         # The law raises on some calls: the controller plans on its pool
         # threads (which take the GIL to call it), and the exception must

@@ -65,6 +65,7 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const
     out.horizons.push_back(std::move(log));
     if (sim.termination != SimulationResult::Termination::kCompleted) {
       out.termination = "simulation stopped in horizon " + std::to_string(k + 1) + ": " + sim.message;
+      out.ending = ClosedLoopResult::Ending::kSimulationFailed;
       break;
     }
     x = sim.states.back();
@@ -76,6 +77,7 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const
     out.boundaries.push_back(rec);
     if (options.stop && options.stop(x)) {
       out.termination = "stopped after " + std::to_string(k + 1) + " horizons";
+      out.ending = ClosedLoopResult::Ending::kStopped;
       break;
     }
   }
@@ -84,6 +86,18 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const
   out.final_state = x;
   if (world == nullptr) out.min_clearance = std::numeric_limits<double>::quiet_NaN();
   return out;
+}
+
+const char* ToString(ClosedLoopResult::Ending ending) {
+  switch (ending) {
+    case ClosedLoopResult::Ending::kCompleted:
+      return "completed";
+    case ClosedLoopResult::Ending::kStopped:
+      return "stopped";
+    case ClosedLoopResult::Ending::kSimulationFailed:
+      return "simulation_failed";
+  }
+  return "unknown";
 }
 
 namespace {
@@ -186,6 +200,7 @@ std::string ClosedLoopJson(const ClosedLoopResult& r, bool with_boundaries) {
   j["compute_seconds_per_horizon"] = {{"mean", r.mean_compute_seconds}, {"max", r.max_compute_seconds}};
   j["horizons_over_delta"] = r.horizons_over_delta;
   j["final_state"] = Vec(r.final_state);
+  j["ending"] = ToString(r.ending);
   j["termination"] = r.termination;
   if (with_boundaries) {
     nlohmann::json rows = nlohmann::json::array();

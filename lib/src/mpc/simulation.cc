@@ -179,6 +179,20 @@ SimulationResult Simulate(const System& system, const ControlLaw& control,
     os << "t0 = " << t0 << ", t1 = " << t1 << " (must be finite with t1 >= t0)";
     Fail(kFn, os.str());
   }
+  // The claimed bound decides bound_exceeded and, in the closed loop, the
+  // tube: NaN would compare false everywhere and pass every check.
+  if (!std::isfinite(perturbation.bound) || perturbation.bound < 0.0) {
+    os << "perturbation '" << perturbation.name << "': bound must be a finite number >= 0, got "
+       << perturbation.bound;
+    Fail(kFn, os.str());
+  }
+  if (!std::isnan(perturbation.lipschitz) &&
+      !(perturbation.lipschitz >= 0.0 && std::isfinite(perturbation.lipschitz))) {
+    os << "perturbation '" << perturbation.name
+       << "': lipschitz must be a finite number >= 0 or NaN (not stated), got "
+       << perturbation.lipschitz;
+    Fail(kFn, os.str());
+  }
   std::string why;
   if (!options.IsValid(&why)) Fail(kFn, "options: " + why);
   for (std::size_t j = 0; j < options.output_times.size(); ++j) {

@@ -67,8 +67,16 @@ struct ClosedLoopResult {
   double mean_compute_seconds = 0.0;       ///< over horizons
   int horizons_over_delta = 0;             ///< compute time > delta
   Eigen::VectorXd final_state;             ///< true state at the end of the run
+  /// How the run ended. kSimulationFailed (a non-finite state, a step-size
+  /// underflow, the step limit) means the horizons after the failure were
+  /// never run, so violations and the bounds say nothing about them.
+  enum class Ending { kCompleted, kStopped, kSimulationFailed };
+  Ending ending = Ending::kCompleted;
   std::string termination;                 ///< "completed N horizons" / "stopped: ..." / simulation failure
 };
+
+/// "completed", "stopped" or "simulation_failed".
+const char* ToString(ClosedLoopResult::Ending ending);
 
 /// Runs `mpc` from x0 for options.horizons horizons against perturbation g.
 /// world (may be null) is used only to measure clearance. Throws what

@@ -159,7 +159,9 @@ const char* ToString(SimulationResult::Termination termination);
 
 /// Integrates xdot = f(x, u) + g(t, x, u) from x(t0) = x0 over [t0, t1].
 /// Throws InvalidArgumentError if x0 has the wrong size or is not finite,
-/// t0 or t1 is not finite or t1 < t0, the options are invalid or an output
+/// t0 or t1 is not finite or t1 < t0, the perturbation's bound is not a
+/// finite number >= 0 (or its lipschitz is neither NaN nor one), the
+/// options are invalid or an output
 /// time lies outside [t0, t1], `control` is empty while the system has
 /// inputs, or control/g return vectors of the wrong size. An unfinished run
 /// is a termination value, not an exception.
