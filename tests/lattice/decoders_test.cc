@@ -896,6 +896,42 @@ TEST(DecodersTest, MakeDecoderOnConstructions) {
   }
 }
 
+// Far from the origin (|x| ~ 5e13, near the 2^46 limit) the decoders stay
+// exact up to the rounding of x itself: the nearest point to B k + y is
+// B k + (the nearest point to y), so the distances agree. The Leech decoder
+// once returned points 0.15 covering radii too far there (its frame change
+// and scaling by sqrt 8 lost the low bits of x); the generic decoder of
+// Lambda23* 0.7.
+TEST(DecodersTest, FarFromTheOriginTheDistanceIsTranslationInvariant) {
+  std::vector<Lattice> cases;
+  cases.push_back(MakeLeech());
+  cases.push_back(MakeLambda23Star());
+  cases.push_back(MakeE8());
+  cases.push_back(MakeAnStar(24));
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 2.0);
+  for (const Lattice& lattice : cases) {
+    const auto dec = MakeDecoder(lattice);
+    const int n = lattice.dim();
+    // Coefficients that put B k about 5e13 out, B's diagonal being O(1).
+    const VectorXd k = (lattice.basis().triangularView<Eigen::Upper>().solve(
+                            VectorXd::Constant(n, 5e13 / std::sqrt(n))))
+                           .array()
+                           .round()
+                           .matrix();
+    for (int t = 0; t < 40; ++t) {
+      VectorXd y(n);
+      for (int i = 0; i < n; ++i) y[i] = g(rng);
+      const VectorXd x = lattice.basis() * k + y;
+      const double far = (x - dec->Closest(x)).norm();
+      const double near = (y - dec->Closest(y)).norm();
+      // x is y moved by B k up to the rounding of x (ulp 2^-8 at 5e13, over
+      // n coordinates): well below the old errors of 0.2 and more.
+      ASSERT_NEAR(far, near, 0.05) << lattice.name() << " at |x| = " << x.norm();
+    }
+  }
+}
+
 TEST(DecodersTest, MisuseThrows) {
   EXPECT_THROW(MakeZnDecoder(0), InvalidArgumentError);
   EXPECT_THROW(MakeDnDecoder(1), InvalidArgumentError);

@@ -380,6 +380,53 @@ class NaturalFrameDecoder final : public DecoderBase {
   std::vector<double> from_;  // n x m
 };
 
+// Far from the origin a decoder loses the low bits of x in its own
+// arithmetic (the frame change to natural coordinates, a scaling by sqrt 8,
+// the Babai point of the generic decoder): Leech near 5e13 returned points
+// 0.15 covering radii beyond the covering radius. This wrapper first moves
+// x near the origin by a lattice point q = B k, k = round(B^-1 x), in long
+// double (64-bit mantissa: B k is then within ~n |x| 2^-64 of the true
+// lattice point, far below the ulp of x), decodes the small residual
+// x - q, and adds q back. Below kTranslateAbove the inner decoder is exact
+// as it is and runs unchanged (the covers query relative coordinates).
+class TranslatingDecoder final : public DecoderBase {
+ public:
+  TranslatingDecoder(std::unique_ptr<ClosestPointDecoder> inner, const Eigen::MatrixXd& basis)
+      : inner_(std::move(inner)), n_(static_cast<int>(basis.cols())), basis_(basis) {}
+  int dim() const override { return n_; }
+  std::string name() const override { return inner_->name(); }
+  void ClosestUnchecked(const double* x, double* out) const override {
+    constexpr double kTranslateAbove = 1048576.0;  // 2^20
+    double big = 0.0;
+    for (int i = 0; i < n_; ++i) big = std::max(big, std::fabs(x[i]));
+    if (big < kTranslateAbove) {
+      inner_->ClosestUnchecked(x, out);
+      return;
+    }
+    ScratchArray<long double> k(n_), q(n_);
+    ScratchArray<double> r(n_);
+    // basis_ is the upper-triangular Cholesky basis: back substitution.
+    for (int i = n_ - 1; i >= 0; --i) {
+      long double s = x[i];
+      for (int j = i + 1; j < n_; ++j) s -= static_cast<long double>(basis_(i, j)) * k[j];
+      k[i] = std::nearbyint(s / static_cast<long double>(basis_(i, i)));
+    }
+    for (int i = 0; i < n_; ++i) {
+      long double s = 0.0L;
+      for (int j = i; j < n_; ++j) s += static_cast<long double>(basis_(i, j)) * k[j];
+      q[i] = s;
+      r[i] = static_cast<double>(static_cast<long double>(x[i]) - s);
+    }
+    inner_->ClosestUnchecked(r.data(), r.data());
+    for (int i = 0; i < n_; ++i) out[i] = static_cast<double>(q[i] + static_cast<long double>(r[i]));
+  }
+
+ private:
+  std::unique_ptr<ClosestPointDecoder> inner_;
+  int n_;
+  Eigen::MatrixXd basis_;
+};
+
 // The family decoder for the lattice's natural embedding and the Gram
 // determinant the family has at the decoder's scale; nullptr if the family
 // has none or the dimensions do not fit.
@@ -538,7 +585,10 @@ std::unique_ptr<ClosestPointDecoder> PermutedLeechDecoder(const Lattice& lattice
 std::unique_ptr<ClosestPointDecoder> MakeDecoder(const Lattice& lattice) {
   double family_det = 0.0;
   std::unique_ptr<ClosestPointDecoder> inner = FamilyDecoder(lattice, &family_det);
-  if (inner == nullptr) return MakeGenericDecoder(lattice);
+  auto translated = [&lattice](std::unique_ptr<ClosestPointDecoder> d) {
+    return std::make_unique<TranslatingDecoder>(std::move(d), lattice.basis());
+  };
+  if (inner == nullptr) return translated(MakeGenericDecoder(lattice));
 
   // The family decoder applies only if the natural basis generates exactly
   // the family's lattice at the decoder's scale. Anything else (another
@@ -548,7 +598,7 @@ std::unique_ptr<ClosestPointDecoder> MakeDecoder(const Lattice& lattice) {
   if (!DecoderFits(lattice, *inner, family_det)) {
     inner = lattice.family() == LatticeFamily::kLeech ? PermutedLeechDecoder(lattice) : nullptr;
     if (inner == nullptr || !DecoderFits(lattice, *inner, family_det)) {
-      return MakeGenericDecoder(lattice);
+      return translated(MakeGenericDecoder(lattice));
     }
   }
   const Eigen::MatrixXd& basis = lattice.natural_basis();
@@ -565,7 +615,8 @@ std::unique_ptr<ClosestPointDecoder> MakeDecoder(const Lattice& lattice) {
     const Eigen::VectorXd col = lattice.FromNatural(Eigen::VectorXd::Unit(m, j));
     for (int i = 0; i < n; ++i) from[static_cast<std::size_t>(i) * m + j] = col[i];
   }
-  return std::make_unique<NaturalFrameDecoder>(std::move(inner), n, std::move(to), std::move(from));
+  return translated(
+      std::make_unique<NaturalFrameDecoder>(std::move(inner), n, std::move(to), std::move(from)));
 }
 
 }  // namespace spherecover

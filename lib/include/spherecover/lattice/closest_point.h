@@ -66,6 +66,10 @@ std::unique_ptr<ClosestPointDecoder> MakeGenericDecoder(const Lattice& lattice);
 /// falls back to the generic decoder. A Leech lattice built from a Golay code
 /// in another coordinate order (e.g. the cyclic code) is matched to the
 /// decoder's code by a coordinate permutation (an octad search, milliseconds).
+/// A query with an entry of magnitude 2^20 or more is first moved near the
+/// origin by a lattice point computed in long double, so that the answer is
+/// exact up to the rounding of x and of the returned point at any magnitude
+/// below 2^46 (a frame change in doubles alone loses the low bits of x).
 std::unique_ptr<ClosestPointDecoder> MakeDecoder(const Lattice& lattice);
 
 /// Fast decoders in natural coordinates (Conway & Sloane, SPLAG ch. 20, and
