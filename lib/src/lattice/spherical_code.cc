@@ -250,8 +250,9 @@ namespace {
 // Calls emit(r) for each E8 root r in doubled coordinates, so that every
 // root is an integer vector of squared norm 8: 2 (+-e_i +- e_j) and (+-1)^8
 // with an even number of minus signs. One order for the integer code and
-// the unit code, which fills its matrix directly (240 vectors allocated and
-// copied took most of the 8-D shell cover's time).
+// the unit code; the unit code fills its matrix directly, because
+// allocating 240 integer vectors first would cost more than the rest of an
+// 8-D shell cover (about 15 us against 2 us for the matrix).
 template <typename Emit>
 void ForEachE8RootDoubled(Emit emit) {
   std::array<int, 8> r;
