@@ -194,6 +194,8 @@ void MalformedFiles(const std::string& dir) {
   Write(dir + "/ns_garbage.gram", "%GRAM two 0\n1\n");
   // strtod reads hexadecimal; a Gram entry is a decimal or a fraction.
   Write(dir + "/ns_hex.gram", "%GRAM 2 2\n0x10 0\n0 1\n");
+  // Z^2 scaled by 1e-40 ran 22 s and 1.5 GB before an internal error.
+  Write(dir + "/ns_tiny.gram", "%GRAM 2 2\n1e-40 0\n0 1e-40\n");
   {
     // Z^40: valid, but beyond what the generic decoder can check.
     std::ostringstream z;
@@ -315,6 +317,7 @@ const Row kLatticeCheck[] = {
     {"lattice-check @DIR@/ns_huge.gram", kData, R"(ns_huge\.gram.*%GRAM.*line 1.*1 <= n <= 64)"},
     {"lattice-check @DIR@/ns_garbage.gram", kData, R"(ns_garbage\.gram.*%GRAM.*line 1)"},
     {"lattice-check @DIR@/ns_hex.gram", kData, R"(ns_hex\.gram.*0x10)"},
+    {"lattice-check @DIR@/ns_tiny.gram", kData, R"(ns_tiny\.gram: field '%GRAM': gram has scale det\^\(1/n\) = 1e-40, outside \[1e-12, 1e12\])"},
     // A valid lattice too thick to check: refused at once with an estimate.
     {"lattice-check @DIR@/z40.gram", kUsage, R"(z40\.gram.*dimension 40.*--starts 2000.*about [0-9.e+]+ s)"},
     {"lattice-check @DIR@/a_dir", kData, R"(a_dir)"},

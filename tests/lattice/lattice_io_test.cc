@@ -246,9 +246,30 @@ TEST(LatticeIoTest, FuzzerFindingsAreDataFileErrors) {
   } catch (const DataFileError& e) {
     EXPECT_EQ(e.field(), "%GRAM entry 1") << e.what();
   }
-  const Lattice tiny = LatticeFromNebeSloane("%GRAM 1 1\n1e-0000300\n", "x", "x.gram");
-  EXPECT_DOUBLE_EQ(tiny.gram()(0, 0), 1e-300);
-  EXPECT_FALSE(tiny.exact_gram().has_value());
+  // Seven exponent digits: read by strtod, not as an exact rational.
+  const Lattice small = LatticeFromNebeSloane("%GRAM 1 1\n1e-0000003\n", "x", "x.gram");
+  EXPECT_DOUBLE_EQ(small.gram()(0, 0), 1e-3);
+  EXPECT_FALSE(small.exact_gram().has_value());
+}
+
+// Scales far from 1 defeat the library's absolute tolerances (Z^3 scaled by
+// 1e-40 ran 22 s and 1.5 GB in the enumeration before failing, by 1e40 the
+// decoder refused its own queries): refused when read, naming the file.
+TEST(LatticeIoTest, ExtremeScalesAreRefusedWhenRead) {
+  for (const char* entry : {"1e-300", "1e-40", "1e-13", "1e13", "1e40"}) {
+    const std::string text = std::string("%GRAM 3 0\n") + entry + "\n0 " + entry + "\n0 0 " + entry + "\n";
+    try {
+      LatticeFromNebeSloane(text, "x", "x.gram");
+      ADD_FAILURE() << "accepted scale " << entry;
+    } catch (const DataFileError& e) {
+      EXPECT_EQ(e.field(), "%GRAM") << e.what();
+      EXPECT_NE(std::string(e.what()).find("outside [1e-12, 1e12]"), std::string::npos) << e.what();
+    }
+  }
+  for (const char* entry : {"1e-12", "1e12"}) {  // the ends of the range
+    const std::string text = std::string("%GRAM 3 0\n") + entry + "\n0 " + entry + "\n0 0 " + entry + "\n";
+    EXPECT_NO_THROW(LatticeFromNebeSloane(text, "x", "x.gram")) << entry;
+  }
 }
 
 }  // namespace

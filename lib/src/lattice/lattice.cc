@@ -126,6 +126,11 @@ Lattice::Lattice(std::string name, const Eigen::MatrixXd& gram) : name_(std::mov
   Init();
 }
 
+namespace {
+// ln(1e12): the largest |ln det^(1/n)| a lattice may have (see Init).
+constexpr double kMaxLogScale = 27.631021115928547;
+}  // namespace
+
 void Lattice::Init() {
   Eigen::LLT<Eigen::MatrixXd> llt(gram_);
   if (llt.info() != Eigen::Success || (llt.matrixL().toDenseMatrix().diagonal().array() <= 0).any()) {
@@ -133,6 +138,21 @@ void Lattice::Init() {
                                DefinitenessDetail(gram_));
   }
   basis_ = llt.matrixU();
+  // The scale det^(1/n), from logarithms so that it cannot overflow. Far
+  // from 1 the library's absolute tolerances stop holding (Z^3 scaled by
+  // 1e-20 runs 8x slower, by 1e-30 or 1e30 it fails in the enumeration or
+  // the decoder); twelve decades either way are refused up front.
+  double log_scale = 0.0;
+  for (int i = 0; i < dim(); ++i) log_scale += 2.0 * std::log(basis_(i, i));
+  log_scale /= dim();
+  if (!(std::fabs(log_scale) <= kMaxLogScale)) {
+    std::ostringstream os;
+    os.precision(3);
+    os << "lattice '" << name_ << "': gram has scale det^(1/n) = " << std::exp(log_scale)
+       << ", outside [1e-12, 1e12] where the library's tolerances hold; multiply the Gram matrix "
+          "by a power of 10 (covers scale with it)";
+    throw InvalidArgumentError(os.str());
+  }
   basis_inverse_ = basis_.triangularView<Eigen::Upper>().solve(
       Eigen::MatrixXd::Identity(dim(), dim()));
   const double diag = basis_.diagonal().prod();

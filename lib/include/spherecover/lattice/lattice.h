@@ -89,7 +89,9 @@ struct CoveringRadius {
 class Lattice {
  public:
   /// Exact Gram matrix. Throws InvalidArgumentError (naming `name`) if gram is
-  /// empty, not square, not symmetric or not positive definite.
+  /// empty, not square, not symmetric or not positive definite, or if its
+  /// scale det^(1/n) lies outside [1e-12, 1e12] (basis vectors of length
+  /// about 1e-6 to 1e6; beyond, the library's absolute tolerances fail).
   Lattice(std::string name, RationalMatrix gram);
   /// Floating Gram matrix, for user lattices with no exact form. Same checks,
   /// with a relative symmetry tolerance of 1e-12 and a Cholesky test; NaN or
