@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "child_process.h"
 #include "file_util.h"
 
 namespace spherecover {
@@ -121,15 +122,7 @@ int Temporaries(const fs::path& d) {
 // when it is still running after a minute.
 int SignalOfChild(pid_t child) {
   int status = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (waitpid(child, &status, WNOHANG) == 0) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      kill(child, SIGKILL);
-      waitpid(child, &status, 0);
-      return -1;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
+  if (!testing::WaitForChild(child, 60, &status)) return -1;
   return WIFSIGNALED(status) ? WTERMSIG(status) : 0;
 }
 

@@ -15,6 +15,8 @@
 #include <thread>
 #include <vector>
 
+#include "child_process.h"
+
 namespace spherecover {
 namespace {
 
@@ -94,15 +96,8 @@ TEST(ThreadPool, AThreadThatCannotStartThrowsCleanly) {
     }
   }
   int status = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (waitpid(child, &status, WNOHANG) == 0) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      kill(child, SIGKILL);
-      waitpid(child, &status, 0);
-      FAIL() << "the constructor hung after a thread failed to start";
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  ASSERT_TRUE(testing::WaitForChild(child, 60, &status))
+      << "the constructor hung after a thread failed to start";
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   EXPECT_EQ(WEXITSTATUS(status), 0) << "1: no failure, 2: message, 3: setrlimit, 4: other exception";
 #endif
