@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
+#include <vector>
+
 #include "spherecover/core/error.h"
 
 namespace spherecover {
@@ -62,6 +66,51 @@ TEST(RationalMatrixTest, DeterminantInverseDefiniteness) {
   EXPECT_FALSE(IsPositiveDefinite(g));
   g(0, 1) = 3;
   EXPECT_FALSE(IsPositiveDefinite(g));  // not symmetric
+}
+
+// The fraction-free determinant and definiteness test against independent
+// oracles: the Leibniz sum over permutations (exact, in Rational) for random
+// rational 4 x 4 matrices with zero leading entries (row swaps needed), and
+// Sylvester's criterion evaluated by that sum for random symmetric ones.
+Rational Leibniz(const RationalMatrix& a, int n) {
+  std::vector<int> p(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) p[static_cast<std::size_t>(i)] = i;
+  Rational det(0);
+  do {
+    int inversions = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) inversions += p[static_cast<std::size_t>(i)] > p[static_cast<std::size_t>(j)];
+    Rational term(inversions % 2 == 0 ? 1 : -1);
+    for (int i = 0; i < n; ++i) term = term * a(i, p[static_cast<std::size_t>(i)]);
+    det = det + term;
+  } while (std::next_permutation(p.begin(), p.end()));
+  return det;
+}
+
+TEST(RationalMatrixTest, DeterminantAndDefinitenessMatchLeibniz) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> num(-6, 6), den(1, 5);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 1 + trial % 4;
+    RationalMatrix a(n, n), s(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) a(i, j) = Rational(num(rng), den(rng));
+    if (trial % 3 == 0) a(0, 0) = Rational(0);  // forces a row swap
+    EXPECT_EQ(Determinant(a), Leibniz(a, n)) << "trial " << trial;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j <= i; ++j) s(i, j) = s(j, i) = Rational(num(rng), den(rng));
+    if (trial % 2 == 0) {
+      for (int i = 0; i < n; ++i) s(i, i) = s(i, i) + Rational(20);  // mostly definite
+    }
+    bool minors_positive = true;
+    for (int k = 1; k <= n; ++k) {
+      RationalMatrix lead(k, k);
+      for (int i = 0; i < k; ++i)
+        for (int j = 0; j < k; ++j) lead(i, j) = s(i, j);
+      minors_positive = minors_positive && Leibniz(lead, k) > Rational(0);
+    }
+    EXPECT_EQ(IsPositiveDefinite(s), minors_positive) << "trial " << trial;
+  }
 }
 
 }  // namespace

@@ -227,26 +227,70 @@ RationalMatrix operator*(const Rational& s, const RationalMatrix& a) {
   return c;
 }
 
+namespace {
+
+// The matrix scaled to integers by the least common multiple D of its
+// denominators, for fraction-free (Bareiss) elimination: mpq arithmetic
+// reduces every intermediate by a gcd, which made the catalog's 24 x 24
+// determinants and definiteness tests most of its load time.
+std::vector<std::vector<mpz_class>> ScaledToIntegers(const RationalMatrix& a, mpz_class* d) {
+  *d = 1;
+  for (int i = 0; i < a.rows(); ++i)
+    for (int j = 0; j < a.cols(); ++j) mpz_lcm(d->get_mpz_t(), d->get_mpz_t(), mpz_class(static_cast<long>(a(i, j).den())).get_mpz_t());
+  std::vector<std::vector<mpz_class>> m(a.rows(), std::vector<mpz_class>(a.cols()));
+  for (int i = 0; i < a.rows(); ++i)
+    for (int j = 0; j < a.cols(); ++j) {
+      m[i][j] = mpz_class(static_cast<long>(a(i, j).num())) * (*d / static_cast<long>(a(i, j).den()));
+    }
+  return m;
+}
+
+// Bareiss elimination of the integer matrix m in place (Bareiss 1968): after
+// step k, m[k][k] is the (k + 1)-th leading principal minor of the matrix
+// (with rows swapped when `pivot` allows it). Returns false, without
+// finishing, if a zero pivot is met and cannot (or may not) be swapped;
+// *sign is -1 after an odd number of swaps.
+bool Bareiss(std::vector<std::vector<mpz_class>>* mp, bool pivot, bool stop_at_nonpositive,
+             int* sign) {
+  auto& m = *mp;
+  const int n = static_cast<int>(m.size());
+  *sign = 1;
+  mpz_class prev = 1;
+  for (int k = 0; k < n; ++k) {
+    if (m[k][k] == 0 && pivot) {
+      int p = k + 1;
+      while (p < n && m[p][k] == 0) ++p;
+      if (p == n) return false;
+      std::swap(m[p], m[k]);
+      *sign = -*sign;
+    }
+    if (m[k][k] == 0 || (stop_at_nonpositive && m[k][k] < 0)) return false;
+    for (int i = k + 1; i < n; ++i) {
+      for (int j = k + 1; j < n; ++j) {
+        m[i][j] = m[i][j] * m[k][k] - m[i][k] * m[k][j];
+        mpz_divexact(m[i][j].get_mpz_t(), m[i][j].get_mpz_t(), prev.get_mpz_t());
+      }
+    }
+    prev = m[k][k];
+  }
+  return true;
+}
+
+}  // namespace
+
 Rational Determinant(const RationalMatrix& a) {
   RequireSquare(a, "Determinant");
-  MpqMatrix m = ToMpq(a);
   const int n = a.rows();
-  mpq_class det = 1;
-  for (int c = 0; c < n; ++c) {
-    int p = c;
-    while (p < n && m[p][c] == 0) ++p;
-    if (p == n) return Rational(0);
-    if (p != c) {
-      std::swap(m[p], m[c]);
-      det = -det;
-    }
-    det *= m[c][c];
-    for (int r = c + 1; r < n; ++r) {
-      if (m[r][c] == 0) continue;
-      const mpq_class f = m[r][c] / m[c][c];
-      for (int k = c; k < n; ++k) m[r][k] -= f * m[c][k];
-    }
-  }
+  if (n == 0) return Rational(1);
+  mpz_class d;
+  auto m = ScaledToIntegers(a, &d);
+  int sign = 1;
+  if (!Bareiss(&m, /*pivot=*/true, /*stop_at_nonpositive=*/false, &sign)) return Rational(0);
+  // det(D a) = D^n det(a).
+  mpz_class dn;
+  mpz_pow_ui(dn.get_mpz_t(), d.get_mpz_t(), static_cast<unsigned long>(n));
+  mpq_class det(sign * m[n - 1][n - 1], dn);
+  det.canonicalize();
   return FromMpq(det);
 }
 
@@ -294,19 +338,13 @@ RationalMatrix Inverse(const RationalMatrix& a) {
 bool IsPositiveDefinite(const RationalMatrix& a) {
   RequireSquare(a, "IsPositiveDefinite");
   if (!a.IsSymmetric()) return false;
-  // Symmetric Gaussian elimination without pivoting: a is positive definite
-  // iff every pivot is positive (the pivots are ratios of leading minors).
-  MpqMatrix m = ToMpq(a);
-  const int n = a.rows();
-  for (int c = 0; c < n; ++c) {
-    if (m[c][c] <= 0) return false;
-    for (int r = c + 1; r < n; ++r) {
-      if (m[r][c] == 0) continue;
-      const mpq_class f = m[r][c] / m[c][c];
-      for (int k = c; k < n; ++k) m[r][k] -= f * m[c][k];
-    }
-  }
-  return true;
+  // Sylvester's criterion: a symmetric matrix is positive definite iff every
+  // leading principal minor is positive; Bareiss without row swaps yields
+  // them in turn (scaled by D^k > 0, which keeps their signs).
+  mpz_class d;
+  auto m = ScaledToIntegers(a, &d);
+  int sign = 1;
+  return Bareiss(&m, /*pivot=*/false, /*stop_at_nonpositive=*/true, &sign);
 }
 
 }  // namespace spherecover

@@ -158,18 +158,19 @@ void Lattice::Init() {
   const double diag = basis_.diagonal().prod();
   det_ = diag * diag;
   // The exact determinant, where it fits in a Rational (it does for every
-  // construction; a user's Gram with long entries may not).
-  if (const auto d = exact_det()) det_ = d->ToDouble();
+  // construction; a user's Gram with long entries may not). Computed once:
+  // reading a lattice file asks for it several times.
+  if (exact_gram_) {
+    try {
+      exact_det_ = Determinant(*exact_gram_);
+    } catch (const OverflowError&) {
+      exact_det_.reset();
+    }
+  }
+  if (exact_det_) det_ = exact_det_->ToDouble();
 }
 
-std::optional<Rational> Lattice::exact_det() const {
-  if (!exact_gram_) return std::nullopt;
-  try {
-    return Determinant(*exact_gram_);
-  } catch (const OverflowError&) {
-    return std::nullopt;
-  }
-}
+std::optional<Rational> Lattice::exact_det() const { return exact_det_; }
 
 Eigen::VectorXd Lattice::Coefficients(const Eigen::VectorXd& x) const {
   return basis_inverse_ * x;

@@ -177,6 +177,7 @@ class Lattice {
   Eigen::MatrixXd basis_;
   Eigen::MatrixXd basis_inverse_;
   double det_ = 0.0;
+  std::optional<Rational> exact_det_;  ///< set by Init when it fits
   LatticeFamily family_ = LatticeFamily::kGeneric;
   Eigen::MatrixXd natural_basis_;
   Eigen::MatrixXd natural_to_coeff_;  ///< left inverse of natural_basis_
