@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "cover/placement_internal.h"
 #include "spherecover/core/error.h"
 
 namespace spherecover {
@@ -26,7 +27,21 @@ void Validate(const Ball& ball, double eps, const FewestCoverOptions& options) {
 // The ranking; *refined receives the refined cover when one competed.
 FewestCoverRanking Rank(const Ball& ball, double eps, const Catalog& catalog, const FewestCoverOptions& options,
                         std::optional<BallCover>* refined) {
-  Validate(ball, eps, options);
+  const double estimate = FewestCoverSeconds(ball, eps, catalog, options);  // validates
+  if (estimate > options.max_seconds) {
+    std::ostringstream os;
+    os.precision(2);
+    os << "fewest cover: the lattice counts (placement " << ToString(options.lattice.placement)
+       << ", optimization_starts = " << options.lattice.optimization_starts << ")";
+    if (options.refine && (ball.dim() == 2 || ball.dim() == 3)) {
+      os << " and the refinement (refine_options.starts = " << options.refine_options.starts
+         << (ball.dim() == 2 ? ", refine_options.hops = " + std::to_string(options.refine_options.hops) : "")
+         << ")";
+    }
+    os << " would take about " << estimate << " s (estimate; options.max_seconds = " << options.max_seconds
+       << " s): use a larger eps, fewer starts, or refine = false";
+    throw InvalidArgumentError(os.str());
+  }
   const int n = ball.dim();
   FewestCoverRanking ranking;
   const std::vector<LatticeCandidate> lattices = RankLatticesByCount(ball, eps, catalog, options.lattice);
@@ -67,7 +82,36 @@ FewestCoverRanking Rank(const Ball& ball, double eps, const Catalog& catalog, co
 
 std::int64_t MaxRefineCentres(int dim) { return dim <= 1 ? 10000 : dim == 2 ? 150 : dim == 3 ? 60 : 30; }
 
+double FewestCoverSeconds(const Ball& ball, double eps, const Catalog& catalog, const FewestCoverOptions& options) {
+  Validate(ball, eps, options);
+  const int n = ball.dim();
+  double seconds = internal::RankLatticesSeconds(ball, eps, catalog, options.lattice);
+  if (options.refine && (n == 2 || n == 3)) {
+    // As Rank: the refinement runs only on a cover of at most
+    // MaxRefineCentres(n) centres (of the fewest lattice; best_covering(n)
+    // stands in for it, whose cover is within a few centres of it).
+    const Lattice& lattice = catalog.BestCovering(n);
+    LatticeCoverOptions probe = options.lattice;
+    probe.placement = LatticeCoverOptions::Placement::kCentered;
+    probe.anchor.resize(0);
+    probe.max_points = MaxRefineCentres(n);
+    const LatticeCoverCount c = CountLatticeCover(ball, eps, lattice, probe);
+    if (c.exact && c.count <= MaxRefineCentres(n)) {
+      seconds += FewerBallsSeconds(ball, eps, lattice, options.refine_options);
+    }
+  }
+  return seconds;
+}
+
 bool FewestCoverOptions::IsValid(std::string* why) const {
+  if (!(max_seconds > 0)) {
+    if (why) {
+      std::ostringstream os;
+      os << "max_seconds = " << max_seconds << " must be > 0";
+      *why = os.str();
+    }
+    return false;
+  }
   std::string inner;
   if (!shell.IsValid(&inner)) {
     if (why) *why = "shell." + inner;

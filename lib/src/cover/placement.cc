@@ -2,11 +2,13 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
 #include <sstream>
 
+#include "cover/lattice_cover_internal.h"
 #include "cover/placement_internal.h"
 #include "spherecover/core/error.h"
 
@@ -43,6 +45,79 @@ void NormFrame(const Ball& ball, Eigen::MatrixXd* lt, Eigen::MatrixXd* back) {
   *lt = ball.euclidean() ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(n, n))
                          : Eigen::MatrixXd(Eigen::LLT<Eigen::MatrixXd>(ball.P).matrixL().transpose());
   *back = ball.euclidean() ? *lt : Eigen::MatrixXd(lt->inverse());
+}
+
+// The cost model of the lattice covers. Fitted to CountLatticeCover and
+// MakeLatticeCover on one core of the project's machine (Release, commit
+// 4fcf53b, the cell geometry already cached), with the candidates c =
+// V_n (R/eps + 1)^n rho^n / sqrt(det) (the clip's enumeration bound, as
+// lattice_cover.cc estimates it), m the rows of the cell and the shell s =
+// 1 - ((R/eps - 1) / (R/eps + 1))^n, the fraction of the candidates near
+// the sphere that need the distance-to-cell solve:
+//  - a clip costs c (40 + 2 m n s) ns with the exact cell (n <= 12). The
+//    centred counts measured 27-45 ns a candidate in 2-D and 3-D, 108-257
+//    in 4-D and 5-D (D5 at R/eps = 10: 1417, its rational tie checks), 385
+//    and 623 (E6*, SC6), 547 (E7*), 2772 (E8), 5387 (SC8), 2642 (A8*),
+//    11885 (A10*) and 68107 (A12*, m = 8190), for 0.3-3.3 times the model;
+//    the clips of the offset search, which also solve for the tie-break's
+//    slack, 36-67 (2-D), 103-183 (3-D), 500 (A4*), 1218 (A5*), 1555 (SC6)
+//    and 5972 (SC8) ns, for 0.5-1.5 times it;
+//  - with the superset cell of n > 12, whose candidates near the sphere are
+//    settled by cutting planes from the decoder, c (50 + (0.05 m n + 3000)
+//    s) ns: A13* 3150, A16* 3550, A20* 400 and the Leech lattice 15500 ns a
+//    candidate actually enumerated (the bound c is up to 14 times the
+//    actual count there, so the model errs high);
+//  - the offset search makes 12.5 x 2n clips from each of its
+//    optimization_starts + 2 starts (the centred and the deep-hole offset):
+//    measured 11.6-14.4 x 2n in 2-D to 8-D with 0 to 24 random starts; at
+//    most max_clips when that is set;
+//  - MakeLatticeCover also stores each centre, its point and the deep-hole
+//    witness search: (0.1 + 0.1 n) us a candidate (measured 0.4 us in 3-D
+//    at R/eps = 40, 10^5 centres);
+//  - beyond 4 max_points candidates nothing is clipped: MakeLatticeCover
+//    refuses, and CountLatticeCover samples estimate_paths descents, about
+//    2 us a level (the Leech lattice: 4000 descents, 0.17 s).
+double LatticeCoverSeconds(const Ball& ball, double eps, const Lattice& lattice,
+                           const LatticeCoverOptions& options, bool builds_cover) {
+  const int n = lattice.dim();
+  const auto& cr = lattice.covering_radius();
+  if (ball.dim() != n || !std::isfinite(eps) || !(eps > 0) || !std::isfinite(ball.radius) ||
+      !(ball.radius > 0) || !cr || !(cr->squared > 0) || !options.IsValid(nullptr)) {
+    return 0.0;
+  }
+  if (cr->certificate != RadiusCertificate::kComputed && cr->certificate != RadiusCertificate::kLiterature &&
+      cr->certificate != RadiusCertificate::kUpperBound) {
+    return 0.0;
+  }
+  const double ratio = ball.radius / eps;
+  const double log_candidates = std::log(UnitBallVolume(n)) + n * std::log((ratio + 1.0) * std::sqrt(cr->squared)) -
+                                0.5 * std::log(lattice.det());
+  const double budget = static_cast<double>(options.max_points);
+  if (!(log_candidates <= std::log(4.0 * budget))) {
+    return 2e-6 * static_cast<double>(options.estimate_paths) * n;
+  }
+  const double clipped = std::min(std::exp(log_candidates), budget);
+  const std::shared_ptr<const CellGeometry> cell = CachedCellGeometry(lattice);
+  const double m = static_cast<double>(cell->normals.rows());
+  const double shell = 1.0 - std::pow(std::max(0.0, (ratio - 1.0) / (ratio + 1.0)), n);
+  const double per_candidate =
+      cell->exact_cell ? 40e-9 + 2e-9 * m * n * shell : 50e-9 + (0.05e-9 * m * n + 3e-6) * shell;
+  double clips = 1.0;
+  if (options.placement == LatticeCoverOptions::Placement::kOptimized) {
+    clips += 12.5 * 2.0 * n * (options.optimization_starts + 2.0);
+    if (options.max_clips > 0) clips = std::min(clips, 1.0 + static_cast<double>(options.max_clips));
+  }
+  const double store = builds_cover ? (0.1e-6 + 0.1e-6 * n) * clipped : 0.0;
+  return clips * clipped * per_candidate + store;
+}
+
+double RankLatticesSeconds(const Ball& ball, double eps, const Catalog& catalog,
+                           const LatticeCoverOptions& options) {
+  double seconds = 0.0;
+  for (const Lattice* lattice : CertifiedLattices(catalog, ball.dim())) {
+    seconds += LatticeCoverSeconds(ball, eps, *lattice, options, /*builds_cover=*/false);
+  }
+  return seconds;
 }
 
 }  // namespace spherecover::internal

@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "cover/placement_internal.h"
 #include "cover/refine_internal.h"
 #include "spherecover/core/error.h"
 #include "spherecover/cover/certificate.h"
@@ -760,6 +761,96 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// ---- Cost model (MinimalCoveringRadiusSeconds, FewerBallsSeconds) ---------
+//
+// Seconds of one start (or one hop, which costs about the same) with n
+// centres, fitted to runs on one core of the project's machine (Release,
+// commit 4fcf53b), marginal times of 1 to 40 starts:
+//
+// 2-D: Chebyshev sweeps of O(n^2) each, at most max_iterations of them (the
+// sweeps stop when no centre moves by 1e-10, so beyond ~1000 they rarely all
+// run), then the polish, about linear in n:
+//   4e-7 n^2 min(max_iterations, 1000) + 3e-4 n.
+// Measured at 300 iterations: 1.2, 3.8, 6, 19, 40, 144, 376, 679 and 1383
+// ms for n = 3, 5, 8, 12, 20, 30, 50, 100 and 150 (model: 0.5-2.4 times);
+// n = 12 at 1, 30 and 3000 iterations: 7.7, 16 and 208 ms; n = 30 at 3000:
+// 185 ms (model 6 times: converged early); a hop 4.4-35 ms for n = 5 to 50.
+double Start2DSeconds(double n, int iterations) {
+  return 4e-7 * n * n * std::min(iterations, 1000) + 3e-4 * n;
+}
+
+// The exact 3-D search (n <= kExactSearch3DMaxCount): the critical points of
+// all quadruples, and a polish that takes longer from a less converged
+// start, so fewer than 300 sweeps cost more (up to 8 times, measured 6.7
+// times at n = 12 with 30 sweeps, 3.9 at n = 20 with 1):
+//   (3e-3 + 1e-5 n^3.3) clamp(300 / max_iterations, 1, 8).
+// Measured at 300 iterations: 3-10 ms for n = 4 to 8, 58 ms (n = 12), 110
+// (16), 196 (20), 440-1500 (30: 106 s for the 120 starts and 200 hops of
+// the defaults, 0.33 s each) and 2300 (40) ms (model: 0.5-2.3 times).
+double Start3DExactSeconds(double n, int iterations) {
+  return (3e-3 + 1e-5 * std::pow(n, 3.3)) * std::clamp(300.0 / iterations, 1.0, 8.0);
+}
+
+// The sampled minimax of the other cases (OptimiseGeneric plus the 20,000
+// probe gaps of a start): m = min(400 n, 40000) samples, min(it, 100)
+// assignment sweeps of m n dim distances, then max(2, min(it / 50, 6))
+// Ceres rounds over the samples near the gap, whose dense QR (at most 200
+// parameters, p = dim n + 1) costs about residuals x p^2 and dominates:
+//   0.02 + 1e-9 sweeps m n dim + 2e-5 n dim + rounds / 6 (4e-7 m dim^2
+//   + [p <= 200] 2e-5 dim^2 n^3).
+// Measured, one start at 300 iterations (model in brackets): dim 3, n = 5,
+// 10, 20, 41: 0.08, 0.25, 1.28, 5.6 s [0.04, 0.23, 1.5, 12.5]; n = 70, 100,
+// 200, 400 (sparse): 1.16, 2.27, 1.9, 3.2 s [0.7, 1.4, 2.6, 4.9]; dim 4, n
+// = 5, 10, 20, 30: 0.19, 0.30, 2.2, 3.8 s [0.08, 0.38, 2.7, 8.8]; dim 6, n
+// = 8, 16, 30: 0.64, 4.0, 13.9 s [0.4, 2.4, 19.6]; dim 8, n = 10, 20: 1.8,
+// 12.6 s [1.3, 10.3]; (8, 30), (12, 20), (24, 30), sparse: 1.1, 1.0, 5.0 s
+// [0.6, 0.7, 3.6].
+double StartGenericSeconds(int dim, double n, int iterations) {
+  const double m = std::min(400.0 * n, 40000.0);
+  const double sweeps = std::min(iterations, 100);
+  const double rounds = std::max(2, std::min(iterations / 50, 6));
+  const double d = dim, p = d * n + 1.0;
+  double ceres = 4e-7 * m * d * d;
+  if (p <= 200.0) ceres += 2e-5 * d * d * n * n * n;
+  return 0.02 + 1e-9 * sweeps * m * n * d + 2e-5 * n * d + rounds / 6.0 * ceres;
+}
+
+// The hops the exact 3-D search makes: hops / chains after each start that
+// lowers the best gap, at most `hops` (refine3d.cc), so at most this.
+double Hops3D(const RefineOptions& options) {
+  const double share = std::max(1, options.hops / options.chains);
+  return std::min<double>(options.hops, share * options.starts);
+}
+
+// The refinement of FewerBalls from a lattice cover of `count` centres:
+// every removal tries warm starts (one start each, most removals need one
+// or two), and the last round, which fails, runs all its warm starts and
+// then the fresh multi-start (with the hops in 2-D), at about 0.8 count
+// centres (measured: 6 -> 5, 12 -> 9, 17 -> 14, 28 -> 23 in 2-D, 8 -> 4,
+// 15 -> 12, 27 -> 23 in 3-D, 22 -> 8 in 4-D). So about 2 count + starts +
+// hops starts at 0.8 count centres, and above 3-D a final sampled check of
+// up to 10^6 samples (~1 s). Measured against the covering table's rows
+// (data/tables: 120 starts and 200 hops, n = 2 and 3, 4 to 28 centres:
+// 0.16-28 s in 2-D, 7.6-230 s in 3-D), the model gives 0.9-4.4 times the
+// time in 2-D and 0.9-3.1 times in 3-D; 4-D, 2 starts, 22 and 31 centres:
+// 17.7 and 66 s measured, 4.8 times that estimated.
+double RefinementSeconds(int dim, std::int64_t count, const RefineOptions& options) {
+  if (count <= 1) return 0.0;
+  const double n = std::max(1.0, 0.8 * static_cast<double>(count));
+  const double starts = 2.0 * static_cast<double>(count) + options.starts + (dim == 2 ? options.hops : 0);
+  const double start = dim == 2 ? Start2DSeconds(n, options.max_iterations)
+                                : StartGenericSeconds(dim, n, options.max_iterations);
+  return starts * start + (dim >= 4 ? 1.0 : 0.0);
+}
+
+// "about 1.2e+05 s" with two significant figures, as the program prints it.
+std::string Brief(double seconds) {
+  std::ostringstream os;
+  os.precision(2);
+  os << seconds;
+  return os.str();
+}
+
 }  // namespace
 
 bool RefineOptions::IsValid(std::string* why) const {
@@ -772,6 +863,8 @@ bool RefineOptions::IsValid(std::string* why) const {
     os << "chains = " << chains << " must be >= 1";
   } else if (max_iterations < 1) {
     os << "max_iterations = " << max_iterations << " must be >= 1";
+  } else if (!(max_seconds > 0)) {
+    os << "max_seconds = " << max_seconds << " must be > 0";
   } else {
     return true;
   }
@@ -826,13 +919,67 @@ std::optional<BallCover> ShellConstruction(int dim, int count) {
   return cover;
 }
 
-RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
+double MinimalCoveringRadiusSeconds(int dim, int count, const RefineOptions& options) {
   if (dim < 1) throw InvalidArgumentError("refine: dim = " + std::to_string(dim) + " must be >= 1");
   if (count < 1) {
     throw InvalidArgumentError("refine: count = " + std::to_string(count) + " must be >= 1");
   }
   CheckOptions(options);
+  // The closed forms and the constructions: 0.02-0.09 s measured for
+  // 10^5 centres (1-D, 8-D, 24-D), the shell designs and the padding.
+  const double n = count;
+  if (dim == 1 || count == 1 || count <= dim || dim >= 4) return 1e-6 * n;
+  // The certificate of the result and the competing construction (CGAL's
+  // exact gap): small beside the search.
+  const double certify = 1e-5 * n;
+  if (dim == 2) return (options.starts + options.hops) * Start2DSeconds(n, options.max_iterations) + certify;
+  if (count <= internal::kExactSearch3DMaxCount) {
+    return (options.starts + Hops3D(options)) * Start3DExactSeconds(n, options.max_iterations) + certify;
+  }
+  return options.starts * StartGenericSeconds(dim, n, options.max_iterations) + certify;
+}
+
+double FewerBallsSeconds(const Ball& ball, double eps, const Lattice& lattice, const RefineOptions& options) {
+  ball.Validate();
+  if (!std::isfinite(eps) || eps <= 0.0) {
+    std::ostringstream os;
+    os << "refine: eps = " << eps << " must be finite and > 0";
+    throw InvalidArgumentError(os.str());
+  }
+  CheckOptions(options);
+  LatticeCoverOptions lo;
+  lo.placement = LatticeCoverOptions::Placement::kOptimized;
+  lo.seed = options.seed;
+  const double place = internal::LatticeCoverSeconds(ball, eps, lattice, lo, /*builds_cover=*/true);
+  // The size of the cover to refine: counted with the optimised placement
+  // when its offset search is estimated below a second, since at small
+  // ratios the placement changes the count most (3-D, R/eps = 0.9: 6
+  // centres optimised, 15 centred, and the generic refinement's cost grows
+  // like N^3); otherwise the centred count, which errs high. Exact up to
+  // 10^5 centres, sampled beyond, where the refinement is far beyond any
+  // limit anyway.
+  constexpr double kCheapPlacement = 1.0;
+  LatticeCoverOptions probe = place <= kCheapPlacement ? lo : LatticeCoverOptions();
+  probe.max_points = 100000;
+  probe.estimate_paths = 200;
+  const LatticeCoverCount c = CountLatticeCover(ball, eps, lattice, probe);  // checks the dimension
+  return place + RefinementSeconds(ball.dim(), c.count, options);
+}
+
+RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double estimate = MinimalCoveringRadiusSeconds(dim, count, options);  // checks the arguments
+  if (estimate > options.max_seconds) {
+    std::ostringstream os;
+    os << "refine: MinimalCoveringRadius(dim = " << dim << ", count = " << count << ") with starts = "
+       << options.starts;
+    const bool hopping = dim == 2 || (dim == 3 && count <= internal::kExactSearch3DMaxCount);
+    if (hopping) os << ", hops = " << options.hops;
+    os << ", max_iterations = " << options.max_iterations << " would take about " << Brief(estimate)
+       << " s (estimate; options.max_seconds = " << Brief(options.max_seconds)
+       << " s): use a smaller count or fewer starts" << (hopping ? " or hops" : "");
+    throw InvalidArgumentError(os.str());
+  }
   RefineSummary summary;
   const auto finish = [&](const Certificate& cert) {
     summary.radius = cert.max_gap;
@@ -914,8 +1061,32 @@ RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
   LatticeCoverOptions lo;
   lo.placement = LatticeCoverOptions::Placement::kOptimized;
   lo.seed = options.seed;
-  const BallCover lat = MakeLatticeCover(ball, eps, lattice, lo);  // checks the dimension
   const int dim = ball.dim();
+  // Before the offset search, its own estimate; before the refinement, the
+  // estimate from the lattice cover's actual size.
+  const auto refuse = [&](const std::string& what, double estimate, const std::string& advice) {
+    std::ostringstream os;
+    os << "refine: " << what << " would take about " << Brief(estimate)
+       << " s (estimate; options.max_seconds = " << Brief(options.max_seconds) << " s): " << advice;
+    throw InvalidArgumentError(os.str());
+  };
+  const double place = internal::LatticeCoverSeconds(ball, eps, lattice, lo, /*builds_cover=*/true);
+  if (place > options.max_seconds) {
+    std::ostringstream what;
+    what << "the optimised lattice cover of a ball of radius " << ball.radius << " at eps = " << eps
+         << " in dimension " << dim << " (its offset search)";
+    refuse(what.str(), place, "use a larger eps");
+  }
+  const BallCover lat = MakeLatticeCover(ball, eps, lattice, lo);  // checks the dimension
+  const double refinement = RefinementSeconds(dim, lat.count(), options);
+  if (refinement > options.max_seconds) {
+    std::ostringstream what;
+    what << "FewerBalls from " << lat.count() << " lattice centres in dimension " << dim
+         << " with starts = " << options.starts;
+    if (dim == 2) what << ", hops = " << options.hops;
+    what << ", max_iterations = " << options.max_iterations;
+    refuse(what.str(), refinement, std::string("use a larger eps or fewer starts") + (dim == 2 ? " or hops" : ""));
+  }
   const double R = ball.radius, target = eps / R;
   RefineSummary summary;
   summary.initial_count = lat.count();

@@ -11,6 +11,7 @@
 // maximum (a hole). The active set is grown from the decoder's answers at
 // rejected trial points, which are the points that became nearer.
 #include <Eigen/Core>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -21,6 +22,7 @@
 
 #include "spherecover/core/error.h"
 #include "spherecover/lattice/covering_radius.h"
+#include "spherecover/lattice/enumeration.h"
 
 namespace spherecover {
 namespace {
@@ -116,11 +118,7 @@ void MinNormInHull(const double* g, int n, int m, HullWorkspace& ws, double* w) 
   }
 }
 
-}  // namespace
-
-AdversarialResult AdversarialCoveringSearch(const Lattice& lattice,
-                                            const ClosestPointDecoder& decoder,
-                                            const AdversarialOptions& options) {
+void CheckArguments(const Lattice& lattice, const ClosestPointDecoder& decoder, const AdversarialOptions& options) {
   const int n = lattice.dim();
   if (decoder.dim() != n) {
     std::ostringstream os;
@@ -139,6 +137,70 @@ AdversarialResult AdversarialCoveringSearch(const Lattice& lattice,
        << options.ascent_iterations;
     throw InvalidArgumentError(os.str());
   }
+}
+
+// Nodes the generic decoder (Schnorr-Euchner enumeration on an LLL-reduced
+// basis) visits for a query at distance r from the lattice, by the
+// Gaussian heuristic: sum over levels k of V_k r^k / (R_{n-k} ... R_{n-1}),
+// with R the Gram-Schmidt lengths (Hanrot & Stehle, "Improved analysis of
+// Kannan's shortest lattice vector algorithm", CRYPTO 2007, sec. 2). The
+// ascent's queries end at holes, at most the covering radius rho away, so
+// r = rho; without a known rho, Babai's bound |diag R| / 2 >= rho (which
+// overestimates by up to 470 times in the catalog: Lambda23).
+double GenericDecodeNodes(const Lattice& lattice) {
+  const Eigen::MatrixXd M = lattice.basis() * LllReduce(lattice.gram()).cast<double>();
+  const Eigen::MatrixXd R = Eigen::HouseholderQR<Eigen::MatrixXd>(M).matrixQR();
+  const int n = lattice.dim();
+  const auto& cr = lattice.covering_radius();
+  const double r = cr && cr->squared > 0 ? std::sqrt(cr->squared) : 0.5 * R.diagonal().norm();
+  double log_prod = 0.0, nodes = 0.0;
+  for (int k = 1; k <= n; ++k) {
+    log_prod += std::log(std::fabs(R(n - k, n - k)));
+    nodes += std::exp(std::log(UnitBallVolume(k)) + k * std::log(r) - log_prod);
+  }
+  return nodes;
+}
+
+}  // namespace
+
+// The cost model, fitted on one core of the project's machine (Release,
+// commit 4fcf53b), 20 or 200 starts of the catalog lattices:
+//  - decoder calls per start: 1 + min(ascent_iterations, 20 + 20 n), the
+//    ascent ending earlier in low dimensions (measured 46-49 in 2-D, 87 in
+//    4-D, 124-151 in 6-D, 137-139 in 7-D, 138-182 in 8-D, 169 in 9-D,
+//    195-201 from 11-D on; at most 201 with the default 200 iterations);
+//  - a call: 0.5 + 0.4 n us of the ascent's own work (the active set, up to
+//    4n + 4 points, and its hull) and the fast decoders (measured 0.4-0.6
+//    us in 2-D, 1.3 in 4-D, 2.4-4.1 in 8-D, 4.7-7.6 in 16-D, 5.2-10.4 in
+//    24-D: Zn, Dn, Dn*, An, An*, E8 and the Leech hexacode decoder); the
+//    generic decoder adds 0.013 us a node of GenericDecodeNodes (measured
+//    0.0096-0.017 us for the lattices whose nodes dominate: A19^2, A21^2,
+//    Lambda22, Lambda23, and their duals, 57 us to 17.5 ms a call).
+double AdversarialSearchSeconds(const Lattice& lattice, const ClosestPointDecoder& decoder,
+                                const AdversarialOptions& options) {
+  CheckArguments(lattice, decoder, options);
+  const int n = lattice.dim();
+  const double calls = 1.0 + std::min(options.ascent_iterations, 20 + 20 * n);
+  double per_call = 0.5e-6 + 0.4e-6 * n;
+  if (decoder.name() == "generic") per_call += 0.013e-6 * GenericDecodeNodes(lattice);
+  return static_cast<double>(options.random_starts) * calls * per_call;
+}
+
+AdversarialResult AdversarialCoveringSearch(const Lattice& lattice,
+                                            const ClosestPointDecoder& decoder,
+                                            const AdversarialOptions& options) {
+  const double estimate = AdversarialSearchSeconds(lattice, decoder, options);  // checks the arguments
+  if (estimate > kMaxAdversarialSeconds) {
+    std::ostringstream os;
+    os.precision(2);
+    os << "AdversarialCoveringSearch: options.random_starts = " << options.random_starts
+       << " with ascent_iterations = " << options.ascent_iterations << " on '" << lattice.name()
+       << "' (dimension " << lattice.dim() << ", decoder " << decoder.name() << ") would take about "
+       << estimate << " s (estimate; the limit kMaxAdversarialSeconds is " << kMaxAdversarialSeconds
+       << " s): use fewer random_starts, or several searches with other seeds";
+    throw InvalidArgumentError(os.str());
+  }
+  const int n = lattice.dim();
 
   const Eigen::MatrixXd& basis = lattice.basis();
   // Length scale det^(1/n), the size of a cell of unit-volume shape: the

@@ -1017,6 +1017,7 @@ bool CoveringOptimizationOptions::IsValid(std::string* why) const {
   else if (max_wall_trials < 0) reason = "max_wall_trials must be >= 0";
   else if (!(barrier_final > 0 && barrier_final <= 1e-3)) reason = "barrier_final must be in (0, 1e-3]";
   else if (max_kkt_polish_constraints < 0) reason = "max_kkt_polish_constraints must be >= 0";
+  else if (!(max_seconds > 0)) reason = "max_seconds must be > 0";
   if (reason.empty()) return true;
   if (why != nullptr) *why = reason;
   return false;
@@ -1041,12 +1042,45 @@ std::string CoveringOptimizationSummary::BriefReport() const {
   return os.str();
 }
 
-CoveringOptimizationSummary MinimizeCoveringDensity(const Lattice& start,
-                                                    const CoveringOptimizationOptions& options) {
+// The cost model, fitted on one core of the project's machine (Release,
+// commit 4fcf53b, the default options). Seconds of one start by dimension,
+// with the default max_outer_iterations and max_wall_trials, from the
+// measured catalog starts: 2-D 0.2-0.7 ms (Z2, A2, A2*), 3-D 0.4-0.6 ms (Z3,
+// A3, A3*, D3), 4-D 1.4-3.5 ms (Z4, A4, A4*, D4, D4*), 5-D 0.02-1.6 s
+// (A5* 0.02, D5 0.27, Z5 0.38, A5 0.85, D5* 1.6), 6-D 0.6-48 s (A6* 0.63,
+// E6* 23, SC6 25, D6 27 with 10 crossings, Z6 48), 7-D about 140 s (A7*,
+// docs/lattices.md), 8-D 44 s for E8's first L-type alone and 122 s with a
+// crossing (docs/lattices.md, "SC8"); 9-D and 10-D are extrapolated by the
+// growth of the simplex classes, (n+1)!/2. A start solves its first
+// L-type, and for each crossing up to max_wall_trials neighbours; most
+// starts make 0-2 crossings, so the table, for the default 8 trials, scales
+// by (1 + max_wall_trials) / 9 when max_outer_iterations > 0. Without
+// crossings a start costs about a third (E8: 44 s against 122 s with one
+// crossing; from Z4 the same 1.8 ms, its optimum needing none).
+double MinimizeCoveringDensitySeconds(const Lattice& start, const CoveringOptimizationOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw InvalidArgumentError("MinimizeCoveringDensity: " + why);
   const int n = start.dim();
   if (n < 1 || n > kMaxDim) throw InvalidArgumentError("MinimizeCoveringDensity: dimension must be 1..10");
+  static constexpr double kStartSeconds[kMaxDim + 1] = {0.0, 1e-4, 3e-4, 6e-4, 2.5e-3, 0.2,
+                                                        6.0, 100.0, 200.0, 5e3, 1e5};
+  const double scale = options.max_outer_iterations > 0 ? (1.0 + options.max_wall_trials) / 9.0 : 1.0 / 3.0;
+  return static_cast<double>(options.starts) * kStartSeconds[n] * scale;
+}
+
+CoveringOptimizationSummary MinimizeCoveringDensity(const Lattice& start,
+                                                    const CoveringOptimizationOptions& options) {
+  const double estimate = MinimizeCoveringDensitySeconds(start, options);  // checks the arguments
+  if (estimate > options.max_seconds) {
+    std::ostringstream os;
+    os.precision(2);
+    os << "MinimizeCoveringDensity: starts = " << options.starts << " from '" << start.name() << "' (dimension "
+       << start.dim() << ") with max_outer_iterations = " << options.max_outer_iterations
+       << ", max_wall_trials = " << options.max_wall_trials << " would take about " << estimate
+       << " s (estimate; options.max_seconds = " << options.max_seconds << " s): use fewer starts";
+    throw InvalidArgumentError(os.str());
+  }
+  const int n = start.dim();
   const auto t0 = std::chrono::steady_clock::now();
   CoveringOptimizationSummary summary;
   summary.thickness = std::numeric_limits<double>::infinity();

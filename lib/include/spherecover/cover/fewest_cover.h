@@ -36,6 +36,12 @@ struct FewestCoverOptions {
   /// MaxRefineCentres(n) centres (that refinement takes seconds to a minute).
   bool refine = true;
   RefineOptions refine_options;  ///< starts, hops and seed of the refinement
+  /// The longest the whole call may be estimated to take, in seconds
+  /// (FewestCoverSeconds): beyond it the call throws InvalidArgumentError
+  /// before any work. An hour, the limit of the program (README.md);
+  /// infinity turns the check off. Must be > 0. (The refinement also obeys
+  /// refine_options.max_seconds.)
+  double max_seconds = 3600.0;
   /// False, with *why naming the field and value, if a setting is invalid.
   bool IsValid(std::string* why) const;
 };
@@ -69,10 +75,22 @@ struct FewestCoverRanking {
   const CoverCandidate& best() const { return candidates.front(); }
 };
 
+/// The estimated wall time, in seconds on one core of a Release build, of
+/// CountFewestCover or MakeFewestCover: the count of every certified
+/// lattice with options.lattice (its placement, offset search and budget;
+/// the cost model of the lattice covers, lib/src/cover/placement.cc) and,
+/// in 2-D and 3-D, the refinement (FewerBallsSeconds) of best_covering(n)'s
+/// cover when it has at most MaxRefineCentres(n) centres. An estimate, not
+/// a bound. Throws InvalidArgumentError as CountFewestCover does for
+/// invalid arguments.
+double FewestCoverSeconds(const Ball& ball, double eps, const Catalog& catalog,
+                          const FewestCoverOptions& options = {});
+
 /// The counts of every method without building the covers, except the
 /// refinement, which is run (it has no count without its cover). Throws
-/// InvalidArgumentError for an invalid ball, eps not finite and > 0, or
-/// invalid options.
+/// InvalidArgumentError for an invalid ball, eps not finite and > 0,
+/// invalid options, or a FewestCoverSeconds estimate beyond
+/// options.max_seconds (before any work).
 FewestCoverRanking CountFewestCover(const Ball& ball, double eps, const Catalog& catalog,
                                     const FewestCoverOptions& options = {});
 

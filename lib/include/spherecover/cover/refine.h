@@ -118,6 +118,13 @@ struct RefineOptions {
   int max_iterations = 300;
   /// Seed of std::mt19937_64; the same seed gives the same result.
   std::uint64_t seed = 1;
+  /// The longest a call may be estimated to take, in seconds
+  /// (MinimalCoveringRadiusSeconds, FewerBallsSeconds): beyond it the call
+  /// throws InvalidArgumentError at once, naming the options and the
+  /// estimate, instead of running for hours or exhausting memory. An hour,
+  /// the limit of the program (README.md); infinity turns the check off.
+  /// Must be > 0.
+  double max_seconds = 3600.0;
   /// False, with *why naming the field, value and rule, if a field is out of
   /// range.
   bool IsValid(std::string* why) const;
@@ -157,10 +164,33 @@ struct RefineSummary {
 /// if invalid.
 const char* ToString(RefineSummary::Termination termination);
 
+/// The estimated wall time, in seconds on one core of a Release build, of
+/// MinimalCoveringRadius(dim, count, options): a cost model fitted to
+/// measured runs (refine.cc lists the fit and its data), within a factor of
+/// 10 of the measured time on the cases of tests/cover/cost_model_test.cc;
+/// an estimate, not a bound. Every option that multiplies the work counts:
+/// starts, hops and chains (the hops run in 2-D and in the exact 3-D
+/// search), max_iterations, and the dimension and count. 0 where no search
+/// runs (1-D, count <= dim, and above 3-D, where a construction is
+/// returned). Throws InvalidArgumentError for the arguments
+/// MinimalCoveringRadius refuses (other than the estimate itself).
+double MinimalCoveringRadiusSeconds(int dim, int count, const RefineOptions& options = {});
+
+/// The estimated wall time, in seconds (as MinimalCoveringRadiusSeconds), of
+/// FewerBalls(ball, eps, lattice, options): the offset search of its
+/// optimised lattice cover, and the refinement of that cover, whose size
+/// is taken from the centred lattice cover (CountLatticeCover with a small
+/// budget, sampled beyond it). Counts starts, hops (2-D), max_iterations,
+/// the dimension and the number of centres. Throws InvalidArgumentError for
+/// the arguments FewerBalls refuses (other than the estimate itself).
+double FewerBallsSeconds(const Ball& ball, double eps, const Lattice& lattice,
+                         const RefineOptions& options = {});
+
 /// Smallest radius found for `count` equal balls covering the unit ball of
-/// dimension `dim`. Throws InvalidArgumentError if dim < 1, count < 1 or the
-/// options are invalid. dim = 1 is solved in closed form (r = 1 / count).
-/// count <= dim (dim >= 2) is solved exactly too: the radius is 1 (the
+/// dimension `dim`. Throws InvalidArgumentError if dim < 1, count < 1, the
+/// options are invalid, or MinimalCoveringRadiusSeconds exceeds
+/// options.max_seconds (before any work). dim = 1 is solved in closed form
+/// (r = 1 / count). count <= dim (dim >= 2) is solved exactly too: the radius is 1 (the
 /// trivial cover below; no count <= n does better, docs/theory.md).
 /// Otherwise the best certified shell construction with at most `count`
 /// centres (shell_cover.h; padded with repeated centres) competes: the
@@ -195,7 +225,10 @@ RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& opt
 /// one that also passes a final check of up to 1,000,000 samples (kEmpirical:
 /// no gap above eps was found, which is evidence, not a proof), else the
 /// lattice cover. Throws InvalidArgumentError for an invalid ball, eps
-/// not finite and > 0, a lattice of another dimension, or invalid options.
+/// not finite and > 0, a lattice of another dimension, invalid options, or
+/// an estimated time beyond options.max_seconds: the offset search's before
+/// it runs, and the refinement's, from the lattice cover's actual size,
+/// before the refinement runs.
 RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
                          const RefineOptions& options = {});
 

@@ -105,10 +105,17 @@ struct CoveringOptimizationOptions {
   int max_kkt_polish_constraints = 1000;
   /// Print progress to stderr.
   bool verbose = false;
+  /// The longest a call may be estimated to take, in seconds
+  /// (MinimizeCoveringDensitySeconds): beyond it the call throws
+  /// InvalidArgumentError at once, naming the options and the estimate. An
+  /// hour, the limit of the program (README.md); infinity turns the check
+  /// off. Must be > 0.
+  double max_seconds = 3600.0;
 
   /// True if every field is in range: max_outer_iterations >= 0, starts >= 1,
   /// perturbation finite and >= 0, wall_step in (0, 0.1), max_wall_trials >=
-  /// 0, barrier_final in (0, 1e-3], max_kkt_polish_constraints >= 0.
+  /// 0, barrier_final in (0, 1e-3], max_kkt_polish_constraints >= 0,
+  /// max_seconds > 0.
   /// Otherwise false, with the field and the
   /// rule in *why (if why is not null).
   bool IsValid(std::string* why) const;
@@ -144,8 +151,22 @@ struct CoveringOptimizationSummary {
 /// "local optimum" or "max outer iterations".
 const char* ToString(CoveringOptimizationSummary::Termination termination);
 
-/// Throws InvalidArgumentError if !options.IsValid() or start.dim() is not in
-/// [1, 10].
+/// The estimated wall time, in seconds on one core of a Release build, of
+/// MinimizeCoveringDensity(start, options): starts times the cost of a
+/// start in the dimension (its first L-type, and up to max_wall_trials
+/// neighbouring L-types for each wall crossing when max_outer_iterations
+/// > 0), the cost of an L-type growing with its (n+1)!/2 simplex classes.
+/// A cost model fitted to measured runs (covering_optimization.cc lists the
+/// fit and its data), within a factor of 10 of the measured time on the
+/// cases of tests/cover/cost_model_test.cc. Starts of one dimension differ
+/// by up to 40 times (from A6*, 0.6 s; from Z6, 48 s), so other starts can
+/// be that far from it. Throws InvalidArgumentError as
+/// MinimizeCoveringDensity does for invalid arguments.
+double MinimizeCoveringDensitySeconds(const Lattice& start, const CoveringOptimizationOptions& options = {});
+
+/// Throws InvalidArgumentError if !options.IsValid(), start.dim() is not in
+/// [1, 10], or MinimizeCoveringDensitySeconds exceeds options.max_seconds
+/// (before any work).
 CoveringOptimizationSummary MinimizeCoveringDensity(const Lattice& start,
                                                     const CoveringOptimizationOptions& options = {});
 

@@ -225,6 +225,27 @@ struct AdversarialResult {
   std::uint64_t seed = 0;    ///< options.seed, to reproduce the search
 };
 
+/// The longest an AdversarialCoveringSearch may be estimated to take, in
+/// seconds (AdversarialSearchSeconds): an hour, the limit of the program
+/// (README.md). A longer search is refused; several searches with other
+/// seeds do the same work in parts.
+inline constexpr double kMaxAdversarialSeconds = 3600.0;
+
+/// The estimated wall time, in seconds on one core of a Release build, of
+/// AdversarialCoveringSearch(lattice, decoder, options): random_starts
+/// times the decoder calls of one ascent (at most 1 + ascent_iterations,
+/// fewer in low dimensions) times the cost of a call, the ascent's own work
+/// plus, for the generic decoder (decoder.name() == "generic"), the nodes
+/// its enumeration visits by the Gaussian heuristic at the covering radius
+/// (at a bound on it, Babai's, when the lattice has none). A cost model
+/// fitted to measured searches (adversarial.cc lists the fit and its data),
+/// within a factor of 10 of the measured time on the cases of
+/// tests/cover/cost_model_test.cc; an estimate, not a bound. Throws
+/// InvalidArgumentError as AdversarialCoveringSearch does for invalid
+/// arguments.
+double AdversarialSearchSeconds(const Lattice& lattice, const ClosestPointDecoder& decoder,
+                                const AdversarialOptions& options = {});
+
 /// A lower bound on the covering radius: random starts in the fundamental
 /// parallelepiped plus local ascent of the distance to the nearest lattice
 /// point. The ascent direction at x is x - Closest(x) when one lattice point
@@ -237,8 +258,9 @@ struct AdversarialResult {
 /// decoder call is counted in samples. Deterministic for a given seed.
 /// With an exact decoder the result never exceeds the covering radius.
 /// Throws InvalidArgumentError if decoder.dim() != lattice.dim() (the decoder
-/// must take Cholesky-frame queries, as MakeDecoder's do) or an option is out
-/// of range.
+/// must take Cholesky-frame queries, as MakeDecoder's do), an option is out
+/// of range, or AdversarialSearchSeconds exceeds kMaxAdversarialSeconds
+/// (before any work).
 AdversarialResult AdversarialCoveringSearch(const Lattice& lattice,
                                             const ClosestPointDecoder& decoder,
                                             const AdversarialOptions& options = {});
