@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "cover/placement_internal.h"
 #include "spherecover/core/data_dir.h"
 #include "spherecover/core/error.h"
 #include "spherecover/cover/certificate.h"
@@ -76,28 +77,17 @@ json WitnessJson(const Eigen::VectorXd& w) { return std::vector<double>(w.data()
                              "; use --count-only for the count, or a larger --eps");
 }
 
-// A rough cost model of MinimalCoveringRadius (refine.h), in seconds on one
-// core (Release): 2-D Chebyshev sweeps are O(N^2) per sweep, 300 sweeps a
-// start (N = 12, 120 starts: ~2 s); n >= 3 assigns min(400 N, 40000)
-// samples to N centres for 100 sweeps a start.
-// A hop of the 2-D iterated local search costs about what a start does.
-// No search runs in 1-D, for count <= dim (both closed forms) or above 3-D
-// (the certified construction is returned; refine.h).
-double RefineSecondsEstimate(int dim, std::int64_t count, int starts, int hops) {
-  const double n = static_cast<double>(count);
-  if (dim <= 1 || count <= dim || dim >= 4) return 0.0;
-  if (dim == 2) return 4e-7 * (starts + hops) * 300.0 * n * n;
-  if (count <= kRefine3DExactMaxCount) {
-    // The exact 3-D search: 106 s measured at N = 30 with 120 starts and
-    // 200 hops, 2-3 times off elsewhere for N <= 40 (tests/cover/
-    // refine3d_test.cc's disabled sweep): 6e-6 s x 120 x N^3.5 at the
-    // defaults, linear in the starts and hops.
-    return 6e-6 * 120.0 * std::pow(n, 3.5) * (starts + hops) / 320.0;
-  }
-  const double samples = std::min(400.0 * n, 40000.0);
-  return 2e-9 * starts * 100.0 * samples * n * dim;
+// Refuses a request whose estimated time (the library's cost models:
+// refine.h, fewest_cover.h, lib/src/cover/placement.cc) exceeds the limit,
+// before any work: "<what> would take about <seconds> s (estimate; the
+// limit is <limit> s): <advice>".
+void RefuseIfTooLong(double seconds, double limit, const std::string& what, const std::string& advice) {
+  if (!(seconds > limit)) return;
+  std::ostringstream os;
+  os.precision(2);
+  os << what << " would take about " << seconds << " s (estimate; the limit is " << limit << " s): " << advice;
+  throw InvalidArgumentError(os.str());
 }
-constexpr double kMaxRefineSeconds = 3600.0;
 
 }  // namespace
 
@@ -262,6 +252,23 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         fo.refine_options.starts = a->starts;
         fo.refine_options.hops = a->hops;
         FewestCoverRanking ranking;
+        if (a->method == "fewest") {
+          double seconds = 0.0;
+          try {
+            seconds = FewestCoverSeconds(ball, a->eps, Catalog::Default(), fo);
+          } catch (const InvalidArgumentError& e) {
+            RethrowWithFlags(e, a->radius, a->eps);
+          }
+          const bool refining = a->dim == 2 || a->dim == 3;
+          RefuseIfTooLong(seconds, fo.max_seconds,
+                          "cover: --method fewest of --radius " + Num(a->radius) + " at --eps " + Num(a->eps) +
+                              " in --dim " + std::to_string(a->dim) + " with --placement " + a->placement +
+                              (refining ? " (and the refinement with --starts " + std::to_string(a->starts) +
+                                              (a->dim == 2 ? " and --hops " + std::to_string(a->hops) : "") + ")"
+                                        : ""),
+                          std::string("use a larger --eps") + (refining ? " or fewer --starts" : "") +
+                              (a->placement == "optimized" ? ", or --placement centered" : ""));
+        }
         if (a->method == "shell") {
           const ShellCoverDesign plan = RequireShellCoverPlan(ball, a->eps);
           ranking.candidates.push_back({CoverCandidate::Kind::kShell,
@@ -328,6 +335,15 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         LatticeCoverOptions rank_options = options;
         if (a->refine) rank_options.placement = LatticeCoverOptions::Placement::kOptimized;
         try {
+          RefuseIfTooLong(internal::RankLatticesSeconds(ball, a->eps, Catalog::Default(), rank_options),
+                          internal::kMaxLatticeCoverSeconds,
+                          "cover: --lattice fewest (a count of every certified lattice) of --radius " +
+                              Num(a->radius) + " at --eps " + Num(a->eps) + " in --dim " + std::to_string(a->dim) +
+                              " with --placement " + ToString(rank_options.placement),
+                          std::string("use a larger --eps") +
+                              (rank_options.placement == LatticeCoverOptions::Placement::kOptimized
+                                   ? (a->refine ? "" : ", or --placement centered")
+                                   : ", or a smaller --max-points"));
           ranked = RankLatticesByCount(ball, a->eps, Catalog::Default(), rank_options);
         } catch (const InvalidArgumentError& e) {
           RethrowWithFlags(e, a->radius, a->eps);
@@ -351,7 +367,6 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         throw InvalidArgumentError("--lattice '" + a->lattice + "' has dimension " + std::to_string(lattice.dim()) +
                                    ", but --dim is " + std::to_string(a->dim));
       }
-      if (!ranking.empty()) std::cerr << ranking << "\n";
       if (a->refine) {
         // Fail fast: refinement of a large cover would run for hours.
         LatticeCoverOptions probe = options;
@@ -370,7 +385,27 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
                                      " refinement is limited to " + std::to_string(limit) +
                                      " (drop --refine, or use a larger --eps)");
         }
+        RefineOptions ro;
+        ro.seed = a->seed;
+        ro.starts = a->starts;
+        ro.hops = a->hops;
+        RefuseIfTooLong(FewerBallsSeconds(ball, a->eps, lattice, ro), ro.max_seconds,
+                        "--refine: refining the lattice cover of --radius " + Num(a->radius) + " at --eps " +
+                            Num(a->eps) + " (" + (c.exact ? "" : "about ") + std::to_string(c.count) +
+                            " centres) in --dim " + std::to_string(a->dim) + " with --starts " +
+                            std::to_string(a->starts) + (a->dim == 2 ? " and --hops " + std::to_string(a->hops) : ""),
+                        std::string("use fewer --starts") + (a->dim == 2 ? " or --hops" : "") +
+                            ", a larger --eps, or drop --refine");
+      } else {
+        RefuseIfTooLong(internal::LatticeCoverSeconds(ball, a->eps, lattice, options, !a->count_only),
+                        internal::kMaxLatticeCoverSeconds,
+                        "cover: the lattice cover of --radius " + Num(a->radius) + " at --eps " + Num(a->eps) +
+                            " in --dim " + std::to_string(a->dim) + " with --placement " + a->placement +
+                            " and --max-points " + std::to_string(a->max_points),
+                        a->placement == "optimized" ? "use a larger --eps, or --placement centered"
+                                                    : "use a larger --eps or a smaller --max-points");
       }
+      if (!ranking.empty()) std::cerr << ranking << "\n";
       if (a->count_only) {
         const LatticeCoverCount c = CountLatticeCover(ball, a->eps, lattice, options);
         if (a->json) {
@@ -446,24 +481,18 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     sub->add_flag("--json", a->json, "Print JSON");
     runners->emplace_back(sub, [a]() {
       if (!a->out.empty()) CheckOutputFile(a->out, a->force, /*allow_existing=*/true);
-      // The hops run in 2-D and in the exact 3-D search.
-      const bool hopping = a->dim == 2 || (a->dim == 3 && a->count <= kRefine3DExactMaxCount);
-      const int hops = hopping ? a->hops : 0;
-      const double seconds = RefineSecondsEstimate(a->dim, a->count, a->starts, hops);
-      if (seconds > kMaxRefineSeconds) {
-        std::ostringstream os;
-        os.precision(2);
-        os << "refine: --count " << a->count << " in --dim " << a->dim << " with --starts " << a->starts;
-        if (hopping) os << " and --hops " << a->hops;
-        os << " would take about " << seconds << " s (estimate; the limit is " << kMaxRefineSeconds
-           << " s): use a smaller --count or fewer --starts" << (hopping ? " or --hops" : "");
-        throw InvalidArgumentError(os.str());
-      }
       RefineOptions ro;
       ro.seed = a->seed;
       ro.starts = a->starts;
       ro.hops = a->hops;
       ro.chains = a->chains;
+      // The hops run in 2-D and in the exact 3-D search.
+      const bool hopping = a->dim == 2 || (a->dim == 3 && a->count <= kRefine3DExactMaxCount);
+      RefuseIfTooLong(MinimalCoveringRadiusSeconds(a->dim, a->count, ro), ro.max_seconds,
+                      "refine: --count " + std::to_string(a->count) + " in --dim " + std::to_string(a->dim) +
+                          " with --starts " + std::to_string(a->starts) +
+                          (hopping ? " and --hops " + std::to_string(a->hops) : ""),
+                      std::string("use a smaller --count or fewer --starts") + (hopping ? " or --hops" : ""));
       const RefineSummary s = MinimalCoveringRadius(a->dim, a->count, ro);
       Provenance prov;
       prov.command = "spherecover refine --dim " + std::to_string(a->dim) + " --count " +

@@ -3,9 +3,9 @@
 // `lattices`, `lattice-check`, `generate-lattices`, `export-lattice` and
 // `optimize-lattice`: the lattice catalog (docs/lattices.md), and
 // the local search for thinner coverings (issue 2's rediscovery).
-#include <Eigen/QR>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <filesystem>
 #include <fstream>
@@ -67,29 +67,17 @@ json LatticeRow(const Lattice& l) {
   return j;
 }
 
-// Nodes the generic decoder (Schnorr-Euchner enumeration on an LLL-reduced
-// basis) visits for one query far from the lattice, by the Gaussian
-// heuristic: sum over levels k of V_k r^k / (R_{n-k} ... R_{n-1}), with R the
-// Gram-Schmidt lengths and r = |diag R| / 2 >= the covering radius (Hanrot
-// & Stehle, "Improved analysis of Kannan's shortest lattice vector
-// algorithm", CRYPTO 2007, sec. 2). Exponential in n for thick lattices.
-double GenericDecodeNodes(const Lattice& l) {
-  const Eigen::MatrixXd M = l.basis() * LllReduce(l.gram()).cast<double>();
-  const Eigen::MatrixXd R = Eigen::HouseholderQR<Eigen::MatrixXd>(M).matrixQR();
-  const int n = l.dim();
-  const double r = 0.5 * R.diagonal().norm();
-  double log_prod = 0.0, nodes = 0.0;
-  for (int k = 1; k <= n; ++k) {
-    log_prod += std::log(std::fabs(R(n - k, n - k)));
-    nodes += std::exp(std::log(UnitBallVolume(k)) + k * std::log(r) - log_prod);
-  }
-  return nodes;
+// Refuses a request whose estimated time (the library's cost models:
+// covering_radius.h, covering_optimization.h) exceeds the limit, before any
+// work: "<what> would take about <seconds> s (estimate; the limit is
+// <limit> s): <advice>".
+void RefuseIfTooLong(double seconds, double limit, const std::string& what, const std::string& advice) {
+  if (!(seconds > limit)) return;
+  std::ostringstream os;
+  os.precision(2);
+  os << what << " would take about " << seconds << " s (estimate; the limit is " << limit << " s): " << advice;
+  throw InvalidArgumentError(os.str());
 }
-
-// The adversarial search of lattice-check makes about 200 decoder calls a
-// start (measured: 1918 calls for 10 starts on Z^16), and the generic
-// decoder visits about 3e7 nodes a second (measured on Z^16).
-constexpr double kCallsPerStart = 200.0, kNodesPerSecond = 3e7, kMaxCheckSeconds = 3600.0;
 
 std::string FileName(const std::string& lattice_name) {
   std::string f;
@@ -201,21 +189,18 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       } else {
         l = &Catalog::Default().Get(*target);
       }
-      if (MakeDecoder(*l)->name() == "generic") {
-        const double seconds = GenericDecodeNodes(*l) * kCallsPerStart * static_cast<double>(*starts) / kNodesPerSecond;
-        if (seconds > kMaxCheckSeconds) {
-          std::ostringstream os;
-          os.precision(2);
-          os << "lattice-check: '" << *target << "' (dimension " << l->dim()
-             << ") has no fast decoder; the adversarial search with --starts " << *starts
-             << " would take about " << seconds << " s (estimate; the limit is " << kMaxCheckSeconds
-             << " s): use fewer --starts";
-          throw InvalidArgumentError(os.str());
-        }
-      }
       CertifyOptions options;
       options.adversarial.random_starts = *starts;
       options.adversarial.seed = *seed;
+      {
+        const std::unique_ptr<ClosestPointDecoder> decoder = MakeDecoder(*l);
+        const std::string where = "lattice-check: '" + *target + "' (dimension " + std::to_string(l->dim()) + ")" +
+                                  (decoder->name() == "generic" ? " has no fast decoder;"
+                                                                : ", decoder " + decoder->name() + ":");
+        RefuseIfTooLong(AdversarialSearchSeconds(*l, *decoder, options.adversarial), kMaxAdversarialSeconds,
+                        where + " the adversarial search with --starts " + std::to_string(*starts),
+                        "use fewer --starts");
+      }
       options.exact = ParseExact(*exact);
       const LatticeCheckReport r = CheckLattice(*l, options);
       if (*as_json) {
@@ -348,6 +333,10 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       o.max_outer_iterations = a->max_outer;
       o.barrier_final = a->barrier_final;
       o.max_kkt_polish_constraints = a->max_kkt;
+      RefuseIfTooLong(MinimizeCoveringDensitySeconds(start, o), o.max_seconds,
+                      "optimize-lattice: '" + a->start + "' (dimension " + std::to_string(n) + ") with --starts " +
+                          std::to_string(a->starts) + " and --max-outer " + std::to_string(a->max_outer),
+                      "use fewer --starts");
       const CoveringOptimizationSummary s = MinimizeCoveringDensity(start, o);
       if (!std::isfinite(s.thickness)) {
         throw InvalidArgumentError("optimize-lattice: no start of '" + a->start +
