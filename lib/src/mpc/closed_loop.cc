@@ -12,6 +12,12 @@
 #include "spherecover/mpc/tube.h"
 
 namespace spherecover::mpc {
+namespace {
+
+// ClosedLoopOptions::monitor_points_per_horizon's upper limit (closed_loop.h).
+constexpr int kMaxMonitorPoints = 1000000;
+
+}  // namespace
 
 ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const Eigen::VectorXd& x0,
                                const ClosedLoopOptions& options, const SphereWorld* world) {
@@ -20,9 +26,26 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const
     os << "closed loop: horizons = " << options.horizons << " (must be >= 1)";
     throw InvalidArgumentError(os.str());
   }
+  if (options.monitor_points_per_horizon < 0 || options.monitor_points_per_horizon > kMaxMonitorPoints) {
+    std::ostringstream os;
+    os << "closed loop: monitor_points_per_horizon = " << options.monitor_points_per_horizon << " (must be in [0, "
+       << kMaxMonitorPoints << "])";
+    throw InvalidArgumentError(os.str());
+  }
   const RobustCoverMpcOptions& mo = mpc.options();
   const System& system = mpc.policy().system();
   ClosedLoopResult out;
+  out.lipschitz = mo.lipschitz;
+  out.lipschitz_kind = mo.lipschitz_kind;
+  out.tube_rate = mo.TubeRate();
+  out.eps = mo.eps;
+  out.eps0 = mo.eps0;
+  out.delta = mo.delta;
+  out.mu = system.mu();
+  out.cover = ToString(mo.cover);
+  out.lattice = mo.lattice;
+  // Every tube of the controller is a Euclidean ball (tube.h).
+  out.metric = "euclidean";
   out.steady_bound = mpc.steady_bound();
   out.first_bound = mpc.first_bound();  // with the tube rate (RobustCoverMpcOptions::TubeRate)
   out.min_clearance = std::numeric_limits<double>::infinity();
@@ -48,7 +71,22 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const
       log.nominal.push_back(mpc.predicted());
     }
     if (options.log_covers) log.cover_centers = mpc.next_cover().centers;
-    const SimulationResult sim = Simulate(system, control, g, x, log.t0, log.t0 + mo.delta, options.simulation);
+    const double t1 = log.t0 + mo.delta;
+    SimulationOptions sim_options = options.simulation;
+    const int m = options.monitor_points_per_horizon;
+    for (int j = 1; j <= m; ++j) sim_options.output_times.push_back(log.t0 + mo.delta * j / (m + 1));
+    const SimulationResult sim = Simulate(system, control, g, x, log.t0, t1, sim_options);
+    if (options.monitor) {
+      // Strictly inside: the state at t_k is the boundary's measured state,
+      // and the one at t_{k+1} is what Boundary tests.
+      bool exceeded = false;
+      for (std::size_t i = 0; i < sim.times.size(); ++i) {
+        if (!(sim.times[i] > log.t0 && sim.times[i] < t1) || !sim.states[i].allFinite()) continue;
+        exceeded = mpc.Monitor(sim.times[i], sim.states[i]).exceeded || exceeded;
+        ++out.in_horizon_checks;
+      }
+      out.in_horizon_exceeded_horizons += exceeded ? 1 : 0;
+    }
     out.max_perturbation = std::max(out.max_perturbation, sim.max_perturbation);
     out.perturbation_bound_exceeded = out.perturbation_bound_exceeded || sim.bound_exceeded;
     if (world != nullptr) {
@@ -82,6 +120,8 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const
     }
   }
   out.violations = mpc.violations();
+  out.in_horizon_exceedances = mpc.exceedances();
+  out.in_horizon_exceedance_count = static_cast<int>(out.in_horizon_exceedances.size());
   out.mean_compute_seconds = out.boundaries.empty() ? 0.0 : compute_sum / static_cast<double>(out.boundaries.size());
   out.final_state = x;
   if (world == nullptr) out.min_clearance = std::numeric_limits<double>::quiet_NaN();
@@ -168,6 +208,19 @@ std::string ClosedLoopCsv(const ClosedLoopResult& r, ClosedLoopTable table) {
            << '\n';
       }
       break;
+    case ClosedLoopTable::kExceedances:
+      os << "horizon,t,elapsed,deviation,tube_radius,excess,integration_error,tolerance";
+      Header(os, "measured_x", n);
+      Header(os, "nominal_x", n);
+      os << '\n';
+      for (const InHorizonRecord& e : r.in_horizon_exceedances) {
+        os << e.horizon << ',' << e.time << ',' << e.elapsed << ',' << e.deviation << ',' << e.tube_radius << ','
+           << e.excess << ',' << e.integration_error << ',' << e.tolerance;
+        Row(os, e.measured, n);
+        Row(os, e.nominal, n);
+        os << '\n';
+      }
+      break;
     case ClosedLoopTable::kCovers:
       os << "horizon";
       Header(os, "x", n);
@@ -202,6 +255,19 @@ std::string ClosedLoopJson(const ClosedLoopResult& r, bool with_boundaries) {
   j["final_state"] = Vec(r.final_state);
   j["ending"] = ToString(r.ending);
   j["termination"] = r.termination;
+  j["in_horizon_checks"] = r.in_horizon_checks;
+  j["in_horizon_exceedance_count"] = r.in_horizon_exceedance_count;
+  j["in_horizon_exceeded_horizons"] = r.in_horizon_exceeded_horizons;
+  j["lipschitz"] = r.lipschitz;
+  j["lipschitz_kind"] = r.lipschitz_kind;
+  j["tube_rate"] = r.tube_rate;
+  j["eps"] = r.eps;
+  j["eps0"] = r.eps0;
+  j["delta"] = r.delta;
+  j["mu"] = r.mu;
+  j["cover"] = r.cover;
+  j["lattice"] = r.lattice;
+  j["metric"] = r.metric;
   if (with_boundaries) {
     nlohmann::json rows = nlohmann::json::array();
     for (const BoundaryRecord& b : r.boundaries) {
@@ -228,6 +294,20 @@ std::string ClosedLoopJson(const ClosedLoopResult& r, bool with_boundaries) {
                       {"plans_not_converged", b.plans_not_converged}});
     }
     j["boundaries"] = rows;
+    nlohmann::json inside = nlohmann::json::array();
+    for (const InHorizonRecord& e : r.in_horizon_exceedances) {
+      inside.push_back({{"horizon", e.horizon},
+                        {"time", e.time},
+                        {"elapsed", e.elapsed},
+                        {"measured", Vec(e.measured)},
+                        {"nominal", Vec(e.nominal)},
+                        {"deviation", JsonNumber(e.deviation)},
+                        {"tube_radius", JsonNumber(e.tube_radius)},
+                        {"excess", JsonNumber(e.excess)},
+                        {"integration_error", JsonNumber(e.integration_error)},
+                        {"tolerance", JsonNumber(e.tolerance)}});
+    }
+    j["in_horizon_exceedances"] = inside;
   }
   return j.dump(1);
 }

@@ -1,11 +1,13 @@
 // Copyright 2026 The spherecover Authors.
 #include "spherecover/mpc/robust_cover_mpc.h"
 
+#include <algorithm>
 #include <chrono>
 #include <limits>
 #include <cmath>
 #include <sstream>
 #include <utility>
+#include <vector>
 
 #include "spherecover/core/error.h"
 #include "spherecover/cover/lattice_cover.h"
@@ -38,6 +40,22 @@ constexpr int kMaxRefinedCount = 64;
 // centre (one rounding of each coordinate). 64 leaves a wide margin and is
 // still some 1e-14 for states of order 1, far below any integration error.
 constexpr double kBoundaryRoundingUlps = 64.0;
+
+// A measurement time may lie outside [t_k, t_k + delta] by this much times
+// (|t_k| + delta): t_k is a sum of k deltas and t_k + delta a further sum,
+// so a caller's own t_k + delta can differ from the controller's by a few
+// ulps of |t_k|; 1e-12 is thousands of them and still far below any step
+// of an integrator.
+constexpr double kHorizonTimeSlack = 1e-12;
+
+// Monitor's integration of the nominal state uses IntegratePlan's rules
+// (policy.cc): steps at most delta / 4, so that the step-doubling estimate
+// has steps that resolve the horizon; 8 DBL_EPSILON (|x| + h |xhat'|) of
+// rounding per RK4 step; knots within 1e-12 (relative) of a piece's ends
+// are those ends, rounded.
+constexpr int kMinTrackSteps = 4;
+constexpr double kTrackRoundingUlpsPerStep = 8.0;
+constexpr double kTrackMergeRelative = 1e-12;
 
 }  // namespace
 
@@ -222,7 +240,60 @@ void RobustCoverMpc::Precompute() {
   next_policy_seconds_ = Seconds(start);
 }
 
+void RobustCoverMpc::AdvanceTrack(double s) {
+  if (s < track_.s || track_.coarse.size() == 0) {
+    track_ = Track{};
+    track_.coarse = plan_.start;
+    track_.fine = plan_.start;
+  }
+  if (s == track_.s || !track_.finite) return;
+  const System& sys = policy_.system();
+  // Breakpoints: the knots inside (track_.s, s), then s. A piece never
+  // crosses a knot, where an open-loop input switches, so each stage sees
+  // its piece's own input (its time stays below the piece's end).
+  const double merge = kTrackMergeRelative * std::max(s, options_.delta);
+  std::vector<double> grid{track_.s};
+  for (double knot : plan_.times)
+    if (knot > grid.back() + merge && knot < s - merge) grid.push_back(knot);
+  grid.push_back(s);
+  const double longest = options_.delta / kMinTrackSteps;
+  for (std::size_t j = 0; j + 1 < grid.size(); ++j) {
+    const double a = grid[j], b = grid[j + 1];
+    const double below_b = std::nextafter(b, -std::numeric_limits<double>::infinity());
+    const auto field = [&](double at, const Eigen::VectorXd& x) {
+      return sys.Evaluate(x, sys.ClampInput(policy_.Control(plan_, std::min(at, below_b), x)));
+    };
+    // 1e-9: a piece of exactly `longest` is one step, not two after rounding.
+    const int m = std::max(1, static_cast<int>(std::ceil((b - a) / longest - 1e-9)));
+    const auto rollout = [&](Eigen::VectorXd& x, int steps, bool fine) {
+      for (int k = 0; k < steps; ++k) {
+        // Step ends from the piece's ends, not by accumulation.
+        const double s0 = a + (b - a) * k / steps;
+        const double s1 = k + 1 == steps ? b : a + (b - a) * (k + 1) / steps;
+        const double h = s1 - s0;
+        const Eigen::VectorXd k1 = field(s0, x);
+        const Eigen::VectorXd k2 = field(s0 + 0.5 * h, x + 0.5 * h * k1);
+        const Eigen::VectorXd k3 = field(s0 + 0.5 * h, x + 0.5 * h * k2);
+        const Eigen::VectorXd k4 = field(s1, x + h * k3);
+        if (fine) {
+          track_.scale = std::max(track_.scale, x.norm() + h * k1.norm());
+          ++track_.fine_steps;
+        }
+        x += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        if (!x.allFinite()) return false;
+      }
+      return true;
+    };
+    if (!rollout(track_.coarse, m, false) || !rollout(track_.fine, 2 * m, true)) {
+      track_.finite = false;
+      break;
+    }
+  }
+  track_.s = s;
+}
+
 void RobustCoverMpc::Predict() {
+  track_ = Track{};
   const PlanState p = IntegratePlan(policy_, plan_, options_.delta);
   if (p.state.allFinite() && std::isfinite(p.error_bound)) {
     predicted_ = p.state;
@@ -246,8 +317,11 @@ void RobustCoverMpc::Reset(const Eigen::VectorXd& x0, double t0) {
   if (!std::isfinite(t0)) Fail("t0", t0, "must be finite");
   records_.clear();
   violations_ = 0;
+  exceedances_.clear();
+  monitored_ = 0;
   k_ = 0;
   t_start_ = t0;
+  start_uncertainty_ = options_.eps0;
   radius_ = first_bound();
   double first = 0.0, steady = 0.0;
   MouthFor(radius_, &first);
@@ -261,6 +335,74 @@ void RobustCoverMpc::Reset(const Eigen::VectorXd& x0, double t0) {
 
 Eigen::VectorXd RobustCoverMpc::Control(double t, const Eigen::VectorXd& x) const {
   return policy_.Control(plan_, t - t_start_, x);
+}
+
+double RobustCoverMpc::StartExcessAt(double s) const {
+  // Only when there is an excess: 0 times an overflowing e^{rate s} is NaN.
+  return start_excess_ > 0 ? start_excess_ * std::exp(options_.TubeRate() * s) : 0.0;
+}
+
+InHorizonRecord RobustCoverMpc::Monitor(double t, const Eigen::VectorXd& measured) {
+  if (!mouth_) throw InvalidArgumentError("robust cover MPC: call Reset before Monitor");
+  const double slack = kHorizonTimeSlack * (std::fabs(t_start_) + options_.delta);
+  const double t_end = t_start_ + options_.delta;
+  if (!(t >= t_start_ - slack && t <= t_end + slack)) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "robust cover MPC: Monitor: t = " << t << " (must be finite and in the current horizon [" << t_start_
+       << ", " << t_end << "])";
+    throw InvalidArgumentError(os.str());
+  }
+  if (measured.size() != predicted_.size() || !measured.allFinite()) {
+    std::ostringstream os;
+    os << "robust cover MPC: Monitor: measured has size " << measured.size() << " (expected " << predicted_.size()
+       << ") or is not finite";
+    throw InvalidArgumentError(os.str());
+  }
+  InHorizonRecord rec;
+  rec.horizon = k_;
+  rec.time = t;
+  // At or beyond the controller's own t_k + delta the elapsed time is delta
+  // itself, not (t_k + delta) - t_k, which may differ from it by an ulp: the
+  // check at the end of the horizon is then exactly the boundary's.
+  rec.elapsed = t >= t_end ? options_.delta : std::clamp(t - t_start_, 0.0, options_.delta);
+  rec.measured = measured;
+  if (rec.elapsed == options_.delta) {
+    // The mouth's centre and its bound: the check is the boundary test.
+    rec.nominal = predicted_;
+    rec.integration_error = predicted_error_;
+  } else {
+    // Continued from the previous measurement instead of IntegratePlan from
+    // 0 each time: a horizon's measurements then cost about one
+    // integration to delta, not one each. The estimate is IntegratePlan's
+    // (docs/theory.md, 5a); the measurement times are merely further
+    // breakpoints of the same two rollouts.
+    AdvanceTrack(rec.elapsed);
+    rec.nominal = track_.fine;
+    rec.integration_error =
+        track_.finite ? (track_.coarse - track_.fine).norm() + kTrackRoundingUlpsPerStep *
+                                                                   std::numeric_limits<double>::epsilon() *
+                                                                   track_.fine_steps *
+                                                                   std::max(track_.scale, track_.fine.norm())
+                      : std::numeric_limits<double>::infinity();
+  }
+  rec.deviation = (measured - rec.nominal).norm();
+  const double rate = options_.TubeRate();
+  rec.tube_radius = TubeRadius(start_uncertainty_, policy_.system().mu(), rate, rec.elapsed);
+  rec.excess = rec.deviation - rec.tube_radius;
+  // The boundary test's slack at s (docs/theory.md, 5a): Theorem 1 bounds
+  // the distance to the exact nominal state, which rec.nominal misses by its
+  // integration error; a start beyond eps widens R(s) by its excess times
+  // e^{rate s} (R is affine in the start uncertainty); and rounding.
+  rec.tolerance = rec.integration_error + StartExcessAt(rec.elapsed) +
+                  kBoundaryRoundingUlps * std::numeric_limits<double>::epsilon() *
+                      (measured.norm() + (rec.nominal.allFinite() ? rec.nominal.norm() : 0.0) + rec.tube_radius);
+  // Written so that a NaN deviation or an infinite tolerance is an
+  // exceedance, never a pass (as the boundary test).
+  rec.exceeded = !(std::isfinite(rec.tolerance) && rec.deviation <= rec.tube_radius + rec.tolerance);
+  ++monitored_;
+  if (rec.exceeded) exceedances_.push_back(rec);
+  return rec;
 }
 
 const BoundaryRecord& RobustCoverMpc::Boundary(const Eigen::VectorXd& measured) {
@@ -299,11 +441,10 @@ const BoundaryRecord& RobustCoverMpc::Boundary(const Eigen::VectorXd& measured) 
   // plan's start (only within the previous tolerance) widens R by its excess
   // times e^{rate delta}.
   rec.integration_error = predicted_error_;
-  rec.tolerance = predicted_error_ + start_excess_ +
+  rec.tolerance = predicted_error_ + StartExcessAt(options_.delta) +
                   kBoundaryRoundingUlps * std::numeric_limits<double>::epsilon() *
                       (measured.norm() + predicted_.norm() + radius_);
   const double tol = rec.tolerance;
-  double start_uncertainty = options_.eps;
   // Written so that a NaN deviation or an infinite tolerance (a prediction
   // that left the domain) is a violation, never a pass.
   rec.violation = !(std::isfinite(tol) && rec.deviation <= radius_ + tol);
@@ -320,24 +461,24 @@ const BoundaryRecord& RobustCoverMpc::Boundary(const Eigen::VectorXd& measured) 
     if (!(r.distance <= options_.eps + tol)) rec.violation = true;
   }
   start_excess_ = 0.0;
+  start_uncertainty_ = options_.eps;
   if (rec.violation) {
     ++violations_;
     rec.chosen = -1;
     // Recover: plan from the measured state itself (known within eps0).
     plan_ = policy_.Plan(measured, options_.horizon, &plan_);
-    start_uncertainty = options_.eps0;
+    start_uncertainty_ = options_.eps0;
   } else {
     plan_ = std::move(next_plans_[static_cast<std::size_t>(rec.chosen)]);
-    // R is affine in the start uncertainty with slope e^{rate delta}
+    // R(s) is affine in the start uncertainty with slope e^{rate s}
     // (Theorem 1), so a start beyond eps adds its excess, scaled, to the
-    // next boundary's tolerance instead of changing R (and the cover).
-    if (rec.chosen_distance > options_.eps)
-      start_excess_ = (rec.chosen_distance - options_.eps) * std::exp(options_.TubeRate() * options_.delta);
+    // tolerances of the next horizon instead of changing R (and the cover).
+    if (rec.chosen_distance > options_.eps) start_excess_ = rec.chosen_distance - options_.eps;
   }
   rec.plan_cost = plan_.cost;
   t_start_ += options_.delta;
   Predict();
-  radius_ = TubeRadius(start_uncertainty, policy_.system().mu(), options_.TubeRate(), options_.delta);
+  radius_ = TubeRadius(start_uncertainty_, policy_.system().mu(), options_.TubeRate(), options_.delta);
   Precompute();
   records_.push_back(std::move(rec));
   return records_.back();

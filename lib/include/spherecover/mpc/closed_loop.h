@@ -4,7 +4,9 @@
 /// RobustCoverMpc over a number of control horizons, with everything the
 /// paper's Figs. 3 and 4 show logged: the true trajectory, the nominal
 /// trajectory of every horizon, the predicted tube mouths, their covers and
-/// the chosen centres, and the compute time of every horizon.
+/// the chosen centres, and the compute time of every horizon; and the true
+/// state against the tube R(t) inside every horizon (RobustCoverMpc::Monitor),
+/// not only at its end.
 #ifndef SPHERECOVER_MPC_CLOSED_LOOP_H_
 #define SPHERECOVER_MPC_CLOSED_LOOP_H_
 
@@ -29,6 +31,20 @@ struct ClosedLoopOptions {
   /// Optional: stop early when this returns true at a boundary (e.g. the
   /// state reached the goal's neighbourhood).
   std::function<bool(const Eigen::VectorXd& x)> stop;
+  /// Check the true state against R(t) of Theorem 1 at every point the
+  /// integrator outputs strictly inside each horizon (RobustCoverMpc::Monitor;
+  /// the horizon's ends are the boundary test's). On by default: Sec.
+  /// III-C's feasibility rests on R(t) for all t, and a boundary can pass
+  /// while the tube broke inside. Each point costs one IntegratePlan.
+  bool monitor = true;
+  /// Output times added to each horizon for the monitor, equally spaced
+  /// strictly inside it: t_k + j delta / (M + 1), j = 1..M. 0: only the
+  /// integrator's own steps, which for a slow loop (the paper's needs 6 per
+  /// unit time) may be none inside a horizon; each added time is a stop
+  /// and restart of the integrator (SimulationOptions::output_times).
+  /// Must be in [0, 1e6] (a million points per horizon is far beyond any
+  /// use and keeps a mistyped value from exhausting memory).
+  int monitor_points_per_horizon = 0;
 };
 
 /// What happened in one horizon [t0, t0 + delta] of a closed loop.
@@ -73,13 +89,50 @@ struct ClosedLoopResult {
   enum class Ending { kCompleted, kStopped, kSimulationFailed };
   Ending ending = Ending::kCompleted;
   std::string termination;                 ///< "completed N horizons" / "stopped: ..." / simulation failure
+  /// Inside the horizons (ClosedLoopOptions::monitor): the measurements
+  /// checked against R(t), every one that exceeded it (time, deviation,
+  /// R(t), excess; RobustCoverMpc::exceedances()), their count and the
+  /// number of horizons with at least one. An exceedance inside a horizon is
+  /// not a boundary violation and is not counted in `violations`.
+  ///@{
+  int in_horizon_checks = 0;
+  std::vector<InHorizonRecord> in_horizon_exceedances;
+  int in_horizon_exceedance_count = 0;
+  int in_horizon_exceeded_horizons = 0;
+  ///@}
+  /// What the run assumed (the controller's RobustCoverMpcOptions and the
+  /// system's mu), so that a result can be read without its set-up: the
+  /// Lipschitz constant L and how it was obtained, the rate l of R
+  /// (RobustCoverMpcOptions::TubeRate; L unless a one-sided rate was
+  /// given), eps, eps0, delta, mu of (6), the cover kind ("centered",
+  /// "optimized", "refined", "best"; each boundary's cover_method says which
+  /// was used) and lattice (a catalog name or "best"), and the metric of the
+  /// tube's norm: "euclidean", the norm of every tube the controller builds
+  /// (tube.h).
+  ///@{
+  double lipschitz = 0.0;
+  std::string lipschitz_kind;
+  double tube_rate = 0.0;
+  double eps = 0.0;
+  double eps0 = 0.0;
+  double delta = 0.0;
+  double mu = 0.0;
+  std::string cover;
+  std::string lattice;
+  std::string metric = "euclidean";
+  ///@}
 };
 
 /// "completed", "stopped" or "simulation_failed".
 const char* ToString(ClosedLoopResult::Ending ending);
 
 /// Runs `mpc` from x0 for options.horizons horizons against perturbation g.
-/// world (may be null) is used only to measure clearance. Throws what
+/// world (may be null) is used only to measure clearance. With
+/// options.monitor, every point of the simulated true trajectory strictly
+/// inside a horizon goes to mpc.Monitor before the horizon's Boundary (also
+/// in a horizon whose simulation failed, up to the failure). Throws
+/// InvalidArgumentError if options.horizons < 1 or
+/// options.monitor_points_per_horizon is outside [0, 1e6], and what
 /// RobustCoverMpc and Simulate throw on bad arguments; a simulation failure
 /// (non-finite state, step underflow) ends the run with its message in
 /// termination.
@@ -95,13 +148,20 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const
 ///               cover_seconds, policy_seconds, compute_seconds,
 ///               integration_error, tolerance (BoundaryRecord)
 ///  kCovers:     horizon, x... (the centres of each horizon's mouth cover)
+///  kExceedances: horizon, t, elapsed, deviation, tube_radius, excess,
+///               integration_error, tolerance, measured x..., nominal x...
+///               (the in-horizon exceedances, InHorizonRecord)
 ///@{
-enum class ClosedLoopTable { kTrajectory, kNominal, kBoundaries, kCovers };
+enum class ClosedLoopTable { kTrajectory, kNominal, kBoundaries, kCovers, kExceedances };
 std::string ClosedLoopCsv(const ClosedLoopResult& result, ClosedLoopTable table);
 ///@}
 
-/// A JSON summary (one object): the scalar fields of ClosedLoopResult and,
-/// when with_boundaries, every BoundaryRecord.
+/// A JSON summary (one object): the scalar fields of ClosedLoopResult (with
+/// what the run assumed: lipschitz, lipschitz_kind, tube_rate, eps, eps0,
+/// delta, mu, cover, lattice, metric; and in_horizon_checks,
+/// in_horizon_exceedance_count, in_horizon_exceeded_horizons) and, when
+/// with_boundaries, every BoundaryRecord ("boundaries") and every
+/// InHorizonRecord ("in_horizon_exceedances"). Non-finite numbers are null.
 std::string ClosedLoopJson(const ClosedLoopResult& result, bool with_boundaries);
 
 }  // namespace spherecover::mpc

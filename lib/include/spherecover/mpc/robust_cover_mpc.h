@@ -31,6 +31,18 @@
 /// boundary; docs/theory.md, "5a. The integration error in the boundary
 /// test").
 ///
+/// Inside the horizon. Theorem 1 bounds the deviation at every t of the
+/// horizon, |x(t) - xhat(t - t_k)| <= R(t - t_k), not only at its end, and
+/// the feasibility of Sec. III-C (the union of the tube balls over [0,
+/// delta] missing the obstacles) rests on that. Monitor() takes a
+/// measurement at any t in [t_k, t_k + delta] and checks it against R(t -
+/// t_k) with the same kind of slack as the boundary test; every exceedance
+/// is kept in exceedances(). An exceedance is reported, not acted on: the
+/// applied plan stays, and the boundary test at t_{k+1} decides as before
+/// (an exceedance inside need not be one at the end, for a disturbance that
+/// pushes out and then back in). RunClosedLoop (closed_loop.h) feeds every
+/// point the simulator computes inside each horizon.
+///
 /// The rate of R. Theorem 1 holds with the one-sided Lipschitz constant l of
 /// the closed loop (the supremum of its logarithmic norm, tube.h), which is
 /// never above L and may be negative; RobustCoverMpcOptions::tube_rate gives
@@ -176,13 +188,52 @@ struct BoundaryRecord {
   double tolerance = 0.0;
 };
 
+/// One measurement inside a horizon checked against the tube of Theorem 1
+/// (RobustCoverMpc::Monitor): with s = t - t_k in [0, delta], the true state
+/// x(t) should satisfy |x(t) - xhat(s)| <= R(s) = eps e^{l s} + mu (e^{l s}
+/// - 1) / l (Theorem 1; l the tube rate, eps the start uncertainty of the
+/// horizon).
+struct InHorizonRecord {
+  /// The horizon [t_k, t_k + delta]: k = 0 for the first, whose end is the
+  /// boundary with BoundaryRecord::k = k + 1.
+  int horizon = 0;
+  double time = 0.0;          ///< t (s), absolute
+  double elapsed = 0.0;       ///< s = t - t_k, in [0, delta]
+  Eigen::VectorXd measured;   ///< x(t), the true state
+  /// xhat(s): the applied plan integrated to s, never interpolated between
+  /// knots; at s = delta the mouth's centre (predicted()). RK4 with step
+  /// doubling as in IntegratePlan (policy.h), continued from the previous
+  /// measurement of the horizon (RobustCoverMpc::Monitor).
+  Eigen::VectorXd nominal;
+  double deviation = 0.0;     ///< |measured - nominal|
+  /// R(s) of Theorem 1 at the controller's tube rate
+  /// (RobustCoverMpcOptions::TubeRate) from the horizon's start uncertainty
+  /// (eps, or eps0 after Reset and after a violation); R(delta) is the
+  /// horizon's BoundaryRecord::tube_radius.
+  double tube_radius = 0.0;
+  double excess = 0.0;        ///< deviation - tube_radius; negative inside the tube
+  /// Estimated bound on |nominal - exact xhat(s)|, as PlanState::error_bound
+  /// (|x_h - x_{h/2}| plus rounding); +infinity if the integration left the
+  /// domain.
+  double integration_error = 0.0;
+  /// The slack, as the boundary test's (BoundaryRecord::tolerance) at s:
+  /// integration_error + (d - eps)+ e^{l s} (d the distance of the
+  /// horizon's start to the plan's start, when it exceeded eps within the
+  /// previous tolerance) + 64 DBL_EPSILON (|measured| + |nominal| + R(s)).
+  double tolerance = 0.0;
+  /// excess > tolerance, or the nominal state could not be integrated (an
+  /// infinite integration_error): an assumption (|g| <= mu, the rate) failed
+  /// somewhere in [t_k, t].
+  bool exceeded = false;
+};
+
 /// The paper's robust controller (Sec. III, header comment): Reset once,
 /// then per horizon Control() during it and Boundary() at its end.
 ///
 /// Owns a thread pool that runs the N plans of a horizon in parallel (with
 /// options.threads threads, 0: all cores), so the policy is called from
-/// several threads at once. Reset() and Boundary() modify the controller and
-/// must not run concurrently with any other call on it.
+/// several threads at once. Reset(), Monitor() and Boundary() modify the
+/// controller and must not run concurrently with any other call on it.
 class RobustCoverMpc {
  public:
   /// The policy must outlive the controller. Throws InvalidArgumentError
@@ -201,6 +252,22 @@ class RobustCoverMpc {
   /// The input at time t in the current horizon [t_k, t_k + delta] when the
   /// true state is x.
   Eigen::VectorXd Control(double t, const Eigen::VectorXd& x) const;
+
+  /// A measurement x(t) at time t inside the current horizon, t in [t_k, t_k
+  /// + delta] (up to 1e-12 (|t_k| + delta) for rounding): compares
+  /// |measured - xhat(t - t_k)| with R(t - t_k) plus the slack (InHorizonRecord)
+  /// and returns the record. An exceedance is also appended to
+  /// exceedances(); nothing else changes (the plan stays, see the header
+  /// comment). The nominal state is integrated as IntegratePlan integrates
+  /// it (two RK4 rollouts, steps h and h/2, never across a knot, at most
+  /// delta / 4 long), continued from the previous call's time when t is
+  /// later, so the measurements of a horizon in increasing time cost about
+  /// one IntegratePlan to delta in all (an earlier t restarts from t_k); at
+  /// t = t_k + delta it is predicted() with predicted_error(), so the check
+  /// there is the boundary test. Throws InvalidArgumentError naming the
+  /// argument before Reset, if t is not finite or outside the horizon, or
+  /// if measured has the wrong size or is not finite.
+  InHorizonRecord Monitor(double t, const Eigen::VectorXd& measured);
 
   /// The boundary t_{k+1}: takes the measured state, chooses the plan for
   /// the next horizon and precomputes the one after. Returns its record
@@ -233,6 +300,12 @@ class RobustCoverMpc {
   const std::vector<BoundaryRecord>& records() const { return records_; }
   int violations() const { return violations_; }
   ///@}
+  /// Every Monitor() measurement since Reset that exceeded the tube, in
+  /// order, and how many measurements Monitor() checked.
+  ///@{
+  const std::vector<InHorizonRecord>& exceedances() const { return exceedances_; }
+  int monitored() const { return monitored_; }
+  ///@}
   /// Time Reset spent computing covers before the loop started.
   double setup_seconds() const { return setup_seconds_; }
   /// The cover of the next tube mouth (translated to predicted()).
@@ -245,8 +318,21 @@ class RobustCoverMpc {
 
  private:
   struct Mouth;
+  /// The applied plan's nominal state at track_s_ from two rollouts (steps h
+  /// and h/2), for Monitor.
+  struct Track {
+    double s = 0.0;
+    Eigen::VectorXd coarse, fine;
+    int fine_steps = 0;
+    double scale = 0.0;  ///< max over the fine steps of |x| + h |xhat'|
+    bool finite = true;
+  };
+  /// Advances track_ to s in [0, delta] (from 0 if s < track_.s).
+  void AdvanceTrack(double s);
   void Predict();
   void Precompute();
+  /// start_excess_ e^{rate s}: the widening of R(s) by a start beyond eps.
+  double StartExcessAt(double s) const;
   std::shared_ptr<const Mouth> MouthFor(double radius, double* seconds);
 
   const NominalPolicy& policy_;
@@ -257,9 +343,12 @@ class RobustCoverMpc {
   int k_ = 0;
   Eigen::VectorXd predicted_;
   double predicted_error_ = 0.0;  ///< IntegratePlan's bound for predicted_
-  /// (d - eps) e^{rate delta} when the chosen centre lay at d > eps, else 0
-  /// (BoundaryRecord::tolerance).
+  /// (d - eps) when the chosen centre lay at d > eps, else 0; the tolerance
+  /// at s adds it times e^{rate s} (BoundaryRecord::tolerance).
   double start_excess_ = 0.0;
+  /// The start uncertainty of the current horizon: eps, or eps0 after Reset
+  /// and after a violation. R(s) of the horizon grows from it.
+  double start_uncertainty_ = 0.0;
   double radius_ = 0.0;
   /// Precomputed for the next boundary.
   std::shared_ptr<const Mouth> mouth_;
@@ -270,6 +359,9 @@ class RobustCoverMpc {
   std::map<double, std::shared_ptr<const Mouth>> mouths_;  ///< by R
   std::vector<BoundaryRecord> records_;
   int violations_ = 0;
+  std::vector<InHorizonRecord> exceedances_;
+  int monitored_ = 0;
+  Track track_;  ///< restarted at each new plan (Predict)
   double setup_seconds_ = 0.0;
 };
 
