@@ -3,7 +3,7 @@ find_package(CLI11 REQUIRED)
 # `spherecover-mpi`, which differ only in where grid rows are computed
 # (grid_runner.h).
 add_library(spherecover_commands STATIC
-  lattice_commands.cc cover_commands.cc io_util.cc list_args.cc paper_example.cc table_commands.cc study_commands.cc
+  lattice_commands.cc cover_commands.cc io_util.cc list_args.cc names.cc paper_example.cc table_commands.cc study_commands.cc
   grid_runner.cc)
 target_link_libraries(spherecover_commands PUBLIC spherecover::mpc CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(spherecover_commands PRIVATE ${SPHERECOVER_WARNINGS})

@@ -94,6 +94,15 @@ inline constexpr int kExitFailure = 1;
 inline constexpr int kExitUsage = 2;
 inline constexpr int kExitData = 3;
 
+// Mistyped names (names.cc). NearestName: the name of `names` nearest to
+// `word` in edit distance, or "" when none is near enough to suggest.
+// UnknownFlag: for the arguments after the subcommand's name, a message for
+// the first "--flag" that `sub` does not have (with a suggestion), or "";
+// CLI11 alone would report a required flag as missing instead ("--esp 0.5"
+// gave "--eps is required").
+std::string NearestName(const std::string& word, const std::vector<std::string>& names);
+std::string UnknownFlag(const CLI::App& sub, const std::vector<std::string>& args);
+
 // The exit code after the output: `code`, or kExitFailure (with a line on
 // stderr) when standard output could not be written (a full disk, a closed
 // pipe, /dev/full), so that a truncated result never exits 0.

@@ -6,6 +6,7 @@
 // over one library entry point; see README.md for the list.
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "spherecover/core/data_dir.h"
@@ -40,15 +41,40 @@ int main(int argc, char** argv) {
       return app::kExitUsage;
     }
   }
-  if (argc > 1 && argv[1][0] != '-') {
-    bool known = false;
-    std::string names;
-    for (const CLI::App* sub : app.get_subcommands({})) {
-      known = known || sub->get_name() == argv[1];
-      names += (names.empty() ? "" : ", ") + sub->get_name();
+  // `spherecover help [subcommand]`, as with git and many other tools.
+  if (argc > 1 && std::string(argv[1]) == "help") {
+    app.name(argv[0]);  // what parse() would set, for the usage line
+    if (argc == 2) {
+      std::cout << app.help();
+      return app::FlushStandardOutput(0);
     }
-    if (!known) {
-      std::cerr << "spherecover: unknown subcommand '" << argv[1] << "' (known: " << names << ")\n";
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      if (sub->get_name() == argv[2]) {
+        std::cout << sub->help(argv[0]);
+        return app::FlushStandardOutput(0);
+      }
+    }
+  }
+  if (argc > 1 && argv[1][0] != '-') {
+    const CLI::App* chosen = nullptr;
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      if (sub->get_name() == argv[1]) chosen = sub;
+      names.push_back(sub->get_name());
+    }
+    const std::string word = argc > 1 && std::string(argv[1]) == "help" && argc > 2 ? argv[2] : argv[1];
+    if (chosen == nullptr) {
+      std::string known;
+      for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+      const std::string near = app::NearestName(word, names);
+      std::cerr << "spherecover: unknown subcommand '" << word << "'"
+                << (near.empty() ? "" : " (did you mean " + near + "?)") << " (known: " << known
+                << ")\n";
+      return app::kExitUsage;
+    }
+    const std::string unknown = app::UnknownFlag(*chosen, std::vector<std::string>(argv + 2, argv + argc));
+    if (!unknown.empty()) {
+      std::cerr << "spherecover: " << unknown << "\n";
       return app::kExitUsage;
     }
   }
@@ -59,7 +85,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "spherecover: " << e.what() << "\n";
+    std::cerr << "spherecover: " << e.what()
+              << (argc == 1 ? " (see spherecover --help or spherecover help)" : "") << "\n";
     return app::kExitUsage;
   }
   try {

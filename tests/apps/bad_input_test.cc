@@ -273,6 +273,12 @@ const Row kTopLevel[] = {
     {"", kUsage, R"(subcommand)"},
     {"frobnicate", kUsage, R"(unknown subcommand 'frobnicate')"},
     {"--bogus", kUsage, R"(unknown option '--bogus')"},
+    {"covr --dim 2", kUsage, R"(unknown subcommand 'covr' \(did you mean cover\?\))"},
+    {"help covr", kUsage, R"(unknown subcommand 'covr' \(did you mean cover\?\))"},
+    // A mistyped flag is named, not reported as a missing required one.
+    {"cover --dim 2 --esp 0.5 --radius 1", kUsage, R"(unknown option '--esp' for cover \(did you mean --eps\?\))"},
+    {"lattice-check E8 --stars 5", kUsage, R"(unknown option '--stars' for lattice-check \(did you mean --starts\?\))"},
+    {"verify x.json --frobnicate", kUsage, R"(unknown option '--frobnicate' for verify; see spherecover verify --help)"},
 };
 
 const Row kLattices[] = {
@@ -321,6 +327,8 @@ const Row kLatticeCheck[] = {
     // A valid lattice too thick to check: refused at once with an estimate.
     {"lattice-check @DIR@/z40.gram", kUsage, R"(z40\.gram.*dimension 40.*--starts 2000.*about [0-9.e+]+ s)"},
     {"lattice-check @DIR@/a_dir", kData, R"(a_dir)"},
+    // A fast decoder, but far too many starts: refused at once with an estimate.
+    {"lattice-check E8 --starts 100000000", kUsage, R"('E8' \(dimension 8\), decoder E8: the adversarial search with --starts 100000000 would take about [0-9.e+]+ s \(estimate; the limit is 3\.6e\+03 s\))"},
 };
 
 const Row kExportLattice[] = {
@@ -396,6 +404,13 @@ const Row kCover[] = {
     {"cover --dim 2 --radius 1 --eps 0.5 --out @DIR@/no/such/dir/c.json", kUsage, R"(--out.*no/such/dir)"},
     {"cover --dim 2 --radius 1 --eps 0.5 --out @DIR@/a_dir", kUsage, R"(--out.*a_dir)"},
     {"cover --dim 2 --radius 1 --eps 0.5 --out ''", kUsage, R"(--out.*'')"},
+    // Work that --starts, --hops or the offset search multiplies: refused at once.
+    {"cover --dim 2 --radius 3 --eps 1 --refine --starts 100000 --hops 100000", kUsage, R"(--refine: refining .*--starts 100000 and --hops 100000 would take about [0-9.e+]+ s \(estimate)"},
+    {"cover --dim 3 --radius 1.1 --eps 1 --refine --starts 100000", kUsage, R"(--refine: .*in --dim 3 with --starts 100000 would take about [0-9.e+]+ s)"},
+    {"cover --dim 8 --radius 4 --eps 1 --placement optimized", kUsage, R"(--dim 8 with --placement optimized.*would take about [0-9.e+]+ s \(estimate)"},
+    {"cover --dim 8 --radius 4 --eps 1 --placement optimized --count-only", kUsage, R"(--dim 8 with --placement optimized.*would take about [0-9.e+]+ s)"},
+    {"cover --dim 8 --radius 4 --eps 1 --lattice fewest --placement optimized --count-only", kUsage, R"(--lattice fewest.*would take about [0-9.e+]+ s)"},
+    {"cover --dim 2 --radius 3 --eps 1 --method fewest --starts 100000 --hops 100000", kUsage, R"(--method fewest.*--starts 100000 and --hops 100000\) would take about [0-9.e+]+ s)"},
 };
 
 const Row kOptimizeLattice[] = {
@@ -413,6 +428,8 @@ const Row kOptimizeLattice[] = {
     {"optimize-lattice Z3 --exact fast", kUsage, R"(--exact.*fast)"},
     {"optimize-lattice Z3 --barrier-final 0", kUsage, R"(--barrier-final.*0)"},
     {"optimize-lattice Z3 --max-kkt -1", kUsage, R"(--max-kkt.*-1)"},
+    // Too many starts for the dimension: refused at once with an estimate.
+    {"optimize-lattice Z6 --starts 10000", kUsage, R"('Z6' \(dimension 6\) with --starts 10000 and --max-outer 60 would take about [0-9.e+]+ s \(estimate)"},
 };
 
 const Row kVerify[] = {
@@ -453,6 +470,9 @@ const Row kRefine[] = {
     {"refine --dim 2 --count 5 --hops -1", kUsage, R"(--hops.*-1)"},
     {"refine --dim 2 --count 5 --chains 0", kUsage, R"(--chains.*0)"},
     {"refine --dim 2 --count 5 --out @DIR@/no/such/dir/r.json", kUsage, R"(--out.*no/such/dir)"},
+    // Small counts with far too many starts or hops: refused at once with an estimate.
+    {"refine --dim 2 --count 50 --starts 100000", kUsage, R"(--count 50 in --dim 2 with --starts 100000 and --hops 200 would take about [0-9.e+]+ s)"},
+    {"refine --dim 3 --count 12 --starts 100000 --hops 100000", kUsage, R"(--count 12 in --dim 3 with --starts 100000 and --hops 100000 would take about [0-9.e+]+ s)"},
 };
 
 const Row kTable[] = {

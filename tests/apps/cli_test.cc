@@ -43,6 +43,18 @@ TEST(CliTest, LatticesJsonHasEveryDimensionWithTheDesignFields) {
   EXPECT_EQ(rows[23]["name"], "Leech");
 }
 
+// `spherecover help` and `spherecover help <subcommand>` print the same
+// text as --help.
+TEST(CliTest, HelpSubcommandPrintsTheHelp) {
+  const CliRun all = spherecover::testing::Spherecover("help");
+  EXPECT_EQ(all.code, 0) << all.err;
+  EXPECT_EQ(all.out, spherecover::testing::Spherecover("--help").out);
+  const CliRun cover = spherecover::testing::Spherecover("help cover");
+  EXPECT_EQ(cover.code, 0) << cover.err;
+  EXPECT_EQ(cover.out, spherecover::testing::Spherecover("cover --help").out);
+  EXPECT_NE(cover.out.find("--eps"), std::string::npos);
+}
+
 // Output that cannot be written is a failure, not exit 0: a full device
 // (/dev/full) for a short table and for a long one that fills the stream's
 // buffer mid-run (issue: "lattices --all --json > /dev/full exits 0").
