@@ -597,6 +597,24 @@ R/eps, cover kind, lattice and seed). Thread-safe.)doc")
       .def_readonly("plans_not_converged", &BoundaryRecord::plans_not_converged)
       .def_readonly("plan_cost", &BoundaryRecord::plan_cost);
 
+  py::class_<InHorizonRecord>(m, "InHorizonRecord", R"doc(
+One measurement inside a horizon checked against the tube R(s) of Theorem 1,
+s = t - t_k (RobustCoverMpc.monitor; run_closed_loop's in-horizon check).)doc")
+      .def_readonly("horizon", &InHorizonRecord::horizon, "k of the horizon [t_k, t_k + delta], from 0.")
+      .def_readonly("time", &InHorizonRecord::time, "t (absolute).")
+      .def_readonly("elapsed", &InHorizonRecord::elapsed, "s = t - t_k, in [0, delta].")
+      .def_property_readonly("measured", [](const InHorizonRecord& r) { return ToNumpy(r.measured); })
+      .def_property_readonly("nominal", [](const InHorizonRecord& r) { return ToNumpy(r.nominal); },
+                             "xhat(s): the applied plan integrated to s.")
+      .def_readonly("deviation", &InHorizonRecord::deviation, "|measured - nominal|.")
+      .def_readonly("tube_radius", &InHorizonRecord::tube_radius, "R(s) at the tube rate.")
+      .def_readonly("excess", &InHorizonRecord::excess, "deviation - tube_radius (negative inside).")
+      .def_readonly("integration_error", &InHorizonRecord::integration_error,
+                    "Estimated bound on the nominal state's integration error (step doubling).")
+      .def_readonly("tolerance", &InHorizonRecord::tolerance,
+                    "The slack: exceeded is excess > tolerance.")
+      .def_readonly("exceeded", &InHorizonRecord::exceeded);
+
   py::class_<RobustCoverMpc>(m, "RobustCoverMpc", R"doc(
 The paper's robust cover MPC (Sec. III): during each horizon it covers the
 predicted tube mouth with balls of radius eps and plans, on a thread pool,
@@ -655,6 +673,21 @@ The policy is kept alive by the controller.)doc")
              return c.Boundary(x);
            },
            py::arg("measured"), "The boundary t_{k+1}: picks the next plan; returns its BoundaryRecord.")
+      .def("monitor",
+           [](RobustCoverMpc& c, double t, const py::object& measured) {
+             const Eigen::VectorXd x = ToVector(measured, "measured", c.policy().system().state_dim());
+             py::gil_scoped_release release;
+             return c.Monitor(t, x);
+           },
+           py::arg("t"), py::arg("measured"), R"doc(
+A measurement at time t in the current horizon [t_k, t_k + delta]: checks
+|measured - xhat(t - t_k)| against R(t - t_k) and returns the
+InHorizonRecord; an exceedance is also kept in ``exceedances``. Raises
+InvalidArgumentError for a t outside the horizon or a measured state of the
+wrong size or not finite.)doc")
+      .def_property_readonly("exceedances", &RobustCoverMpc::exceedances,
+                             "Every monitored measurement since reset that exceeded the tube.")
+      .def_property_readonly("monitored", &RobustCoverMpc::monitored, "Measurements monitor checked since reset.")
       .def_property_readonly("current_plan", &RobustCoverMpc::current_plan)
       .def_property_readonly("horizon_start", &RobustCoverMpc::horizon_start)
       .def_property_readonly("predicted", [](const RobustCoverMpc& c) { return ToNumpy(c.predicted()); })
@@ -724,6 +757,23 @@ The policy is kept alive by the controller.)doc")
       .def_property_readonly("ending", [](const ClosedLoopResult& r) { return std::string(ToString(r.ending)); },
                              "'completed', 'stopped' (by stop(x)) or 'simulation_failed'.")
       .def_readonly("termination", &ClosedLoopResult::termination)
+      .def_readonly("in_horizon_checks", &ClosedLoopResult::in_horizon_checks,
+                    "Points of the true trajectory inside the horizons checked against R(t).")
+      .def_readonly("in_horizon_exceedances", &ClosedLoopResult::in_horizon_exceedances,
+                    "Every one that exceeded it: a list of InHorizonRecord.")
+      .def_readonly("in_horizon_exceedance_count", &ClosedLoopResult::in_horizon_exceedance_count)
+      .def_readonly("in_horizon_exceeded_horizons", &ClosedLoopResult::in_horizon_exceeded_horizons,
+                    "Horizons with at least one in-horizon exceedance.")
+      .def_readonly("lipschitz", &ClosedLoopResult::lipschitz, "L the controller was given.")
+      .def_readonly("lipschitz_kind", &ClosedLoopResult::lipschitz_kind, "'given' or 'estimated'.")
+      .def_readonly("tube_rate", &ClosedLoopResult::tube_rate, "The rate l of R (L unless a one-sided rate was given).")
+      .def_readonly("eps", &ClosedLoopResult::eps)
+      .def_readonly("eps0", &ClosedLoopResult::eps0)
+      .def_readonly("delta", &ClosedLoopResult::delta)
+      .def_readonly("mu", &ClosedLoopResult::mu, "mu of (6), the system's.")
+      .def_readonly("cover", &ClosedLoopResult::cover, "The cover kind asked for ('centered', ..., 'best').")
+      .def_readonly("lattice", &ClosedLoopResult::lattice, "A catalog name or 'best'.")
+      .def_readonly("metric", &ClosedLoopResult::metric, "The norm of the tubes: 'euclidean'.")
       .def_property_readonly(
           "trajectory",
           [](const ClosedLoopResult& r) {
@@ -744,21 +794,24 @@ The policy is kept alive by the controller.)doc")
             else if (table == "nominal") t = ClosedLoopTable::kNominal;
             else if (table == "boundaries") t = ClosedLoopTable::kBoundaries;
             else if (table == "covers") t = ClosedLoopTable::kCovers;
-            else throw InvalidArgumentError("table: expected trajectory, nominal, boundaries or covers, got '" + table + "'");
+            else if (table == "exceedances") t = ClosedLoopTable::kExceedances;
+            else throw InvalidArgumentError("table: expected trajectory, nominal, boundaries, covers or exceedances, got '" + table + "'");
             return ClosedLoopCsv(r, t);
           },
-          py::arg("table"), "The log as CSV text: 'trajectory', 'nominal', 'boundaries' or 'covers'.")
+          py::arg("table"), "The log as CSV text: 'trajectory', 'nominal', 'boundaries', 'covers' or 'exceedances'.")
       .def("json", &ClosedLoopJson, py::arg("with_boundaries") = false, "A JSON summary.");
 
   m.def(
       "run_closed_loop",
       [](RobustCoverMpc& mpc, const Perturbation& g, const py::object& x0, int horizons, const SphereWorld* world,
          bool log_covers, const py::object& stop, double abs_tol, double rel_tol, double max_step,
-         const std::string& on_failure) {
+         const std::string& on_failure, bool monitor, int monitor_points_per_horizon) {
         CheckOnFailure(on_failure);
         ClosedLoopOptions o;
         o.horizons = horizons;
         o.log_covers = log_covers;
+        o.monitor = monitor;
+        o.monitor_points_per_horizon = monitor_points_per_horizon;
         o.simulation.abs_tol = abs_tol;
         o.simulation.rel_tol = rel_tol;
         o.simulation.max_step = max_step;
@@ -785,10 +838,14 @@ The policy is kept alive by the controller.)doc")
       py::arg("world") = nullptr, py::arg("log_covers") = true, py::arg("stop") = py::none(),
       py::arg("abs_tol") = 1e-9, py::arg("rel_tol") = 1e-9,
       py::arg("max_step") = std::numeric_limits<double>::infinity(), py::arg("on_failure") = "raise",
+      py::arg("monitor") = true, py::arg("monitor_points_per_horizon") = 0,
       R"doc(
 Runs the controller from x0 for ``horizons`` horizons against the true plant
 f + g (Dormand-Prince, tolerances abs_tol/rel_tol); ``world`` (optional)
 measures clearance; ``stop(x)`` (optional) ends the run at a boundary.
+``monitor`` checks every integrator point inside each horizon against R(t)
+(``in_horizon_exceedances``); ``monitor_points_per_horizon`` adds that many
+equally spaced output times inside each horizon.
 Returns a ClosedLoopResult (``ending``: 'completed' or 'stopped'). When the
 integration fails (a non-finite state from f or g, a step-size underflow) it
 raises SimulationError, whose .result is the partial result;

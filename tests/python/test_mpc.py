@@ -148,6 +148,66 @@ class MpcTest(unittest.TestCase):
         self.assertEqual(est.kind, "estimated")
         self.assertAlmostEqual(est.value, ref.value, delta=1e-4 * ref.value)
 
+    def test_in_horizon_exceedances_and_what_the_run_assumed(self):
+        # x' = a x (u = a x on x' = u) told L = 0.9 a, with g = mu e / |e| outward from the exact
+        # nominal c e^{a s}: every boundary is a violation, so every horizon starts exactly and
+        # the excess at s is mu ((e^{a s} - 1) / a - (e^{b s} - 1) / b) at every point inside
+        # (closed form; tests/mpc/in_horizon_test.cc).
+        import json
+        a, mu, delta, eps = 0.5, 0.05, 0.2, 0.02
+        b = 0.9 * a
+        policy = sc.FeedbackPolicy(sc.single_integrator(2, mu), lambda x: a * np.asarray(x), 0.05,
+                                   jacobian=lambda x: a * np.eye(2))
+        mpc = sc.RobustCoverMpc(policy, delta=delta, eps=eps, lipschitz=b, cover="centered", lattice="A2*",
+                                threads=1)
+
+        def outward(t, x, u):
+            c = mpc.current_plan.start
+            e = x - c * np.exp(a * (t - mpc.horizon_start))
+            n = np.linalg.norm(e)
+            return mu * (c / np.linalg.norm(c) if n < 1e-14 else e / n)
+
+        g = sc.Perturbation(outward, bound=mu, name="outward")
+        res = sc.run_closed_loop(mpc, g, [0.8, -0.6], horizons=3, log_covers=False, monitor_points_per_horizon=4)
+        self.assertEqual(res.violations, 3)
+        self.assertGreaterEqual(res.in_horizon_checks, 3 * 4)
+        self.assertEqual(res.in_horizon_exceedance_count, res.in_horizon_checks)
+        self.assertEqual(res.in_horizon_exceeded_horizons, 3)
+        records = res.in_horizon_exceedances
+        self.assertEqual(len(records), res.in_horizon_checks)
+        for r in records:
+            t0 = res.horizons[r.horizon].t0
+            self.assertTrue(t0 < r.time < t0 + delta)
+            s = r.elapsed
+            self.assertAlmostEqual(s, r.time - t0, delta=1e-15)
+            self.assertAlmostEqual(r.excess, mu * (np.expm1(a * s) / a - np.expm1(b * s) / b), delta=1e-9)
+            self.assertTrue(r.exceeded)
+            self.assertGreater(r.excess, r.tolerance)
+            self.assertEqual(r.measured.shape, (2,))
+        # What the run assumed, in the result and its JSON.
+        want = {"lipschitz": b, "lipschitz_kind": "given", "tube_rate": b, "eps": eps, "eps0": 0.0,
+                "delta": delta, "mu": mu, "cover": "centered", "lattice": "A2*", "metric": "euclidean"}
+        summary = json.loads(res.json(True))
+        for key, value in want.items():
+            self.assertEqual(getattr(res, key), value, key)
+            self.assertEqual(summary[key], value, key)
+        self.assertEqual(summary["in_horizon_exceedance_count"], len(records))
+        self.assertEqual(summary["in_horizon_exceedances"][0]["time"], records[0].time)
+        self.assertTrue(res.csv("exceedances").startswith("horizon,t,elapsed,deviation,tube_radius,excess,"))
+        # The controller's own check; bad measurements are refused, naming the argument.
+        mpc.reset([0.8, -0.6], 1.0)
+        rec = mpc.monitor(1.1, mpc.current_plan.start * np.exp(a * 0.1))  # the exact nominal state
+        self.assertFalse(rec.exceeded)
+        self.assertAlmostEqual(rec.elapsed, 0.1, delta=1e-15)
+        self.assertLess(rec.deviation, 1e-9)
+        self.assertEqual(mpc.monitored, 1)
+        with self.assertRaisesRegex(sc.InvalidArgumentError, "t = "):
+            mpc.monitor(1.5, [0.8, -0.6])
+        with self.assertRaisesRegex(sc.InvalidArgumentError, "measured"):
+            mpc.monitor(1.1, [0.8, float("nan")])
+        with self.assertRaisesRegex(sc.InvalidArgumentError, "measured"):
+            mpc.monitor(1.1, [0.8, -0.6, 0.0])
+
 
 if __name__ == "__main__":
     unittest.main()
