@@ -18,6 +18,9 @@
 #include <vector>
 
 #include "conversions.h"
+// The lattice covers' cost model, which the library keeps private
+// (lib/src/cover/placement.cc); the bindings refuse with it as the program does.
+#include "../src/cover/placement_internal.h"
 #include "spherecover/core/data_dir.h"
 #include "spherecover/core/error.h"
 #include "spherecover/cover/ball_cover.h"
@@ -470,6 +473,31 @@ LatticeCoverOptions CoverOptions(const std::string& placement, std::uint64_t see
   return o;
 }
 
+// The program's caps on a lattice cover (README.md), which the library
+// leaves to its caller: a cover of at most 5e7 candidates (about 10 GB of
+// centres; a larger max_points ran to MemoryError), and a clip and offset
+// search estimated within an hour (a large optimization_starts, or the
+// optimised placement in 8-D at R/eps = 4, ran for hours).
+void CheckLatticeCoverCost(const Ball& ball, double eps, const Lattice& lattice, const LatticeCoverOptions& o,
+                           bool builds_cover) {
+  constexpr std::int64_t kMaxPoints = 50'000'000;
+  if (builds_cover && o.max_points > kMaxPoints) {
+    throw InvalidArgumentError("max_points: at most " + std::to_string(kMaxPoints) +
+                               " (about 10 GB of centres), got " + std::to_string(o.max_points));
+  }
+  const double seconds = spherecover::internal::LatticeCoverSeconds(ball, eps, lattice, o, builds_cover);
+  if (seconds > spherecover::internal::kMaxLatticeCoverSeconds) {
+    std::ostringstream os;
+    os.precision(2);
+    os << "lattice cover of radius " << ball.radius << " at eps " << eps << " in dimension " << ball.dim()
+       << " with placement '" << ToString(o.placement) << "', optimization_starts " << o.optimization_starts
+       << " and max_points " << o.max_points << " would take about " << seconds << " s (estimate; the limit is "
+       << spherecover::internal::kMaxLatticeCoverSeconds << " s): use a larger eps, fewer optimization_starts "
+       << "or placement 'centered'";
+    throw InvalidArgumentError(os.str());
+  }
+}
+
 RefineOptions MakeRefineOptions(int starts, int max_iterations, std::uint64_t seed, int hops,
                                 int chains = RefineOptions{}.chains) {
   RefineOptions o;
@@ -582,6 +610,7 @@ its ``certificate``, ``method`` ('lattice:A2*:centered', 'refined', ...) and
         const Ball ball = BallArgs(dim, center, radius, P);
         const LatticeCoverOptions o = CoverOptions(placement, seed, optimization_starts, max_points, anchor);
         const Lattice& l = ResolveLattice(lattice, ball.dim());
+        CheckLatticeCoverCost(ball, eps, l, o, /*builds_cover=*/true);
         py::gil_scoped_release release;
         return MakeLatticeCover(ball, eps, l, o);
       },
@@ -596,7 +625,9 @@ lattice point at ``anchor``, default the origin, so that covers of different
 balls share one fixed lattice) and clipped
 conservatively. ``lattice`` is a catalog name, 'best' or a Lattice. The
 certificate is 'lattice' (by construction). Raises InvalidArgumentError for
-eps <= 0 or non-finite, an invalid ball, or more than max_points candidates.)doc");
+eps <= 0 or non-finite, an invalid ball, more than max_points candidates,
+max_points above 5e7, or an estimated time (the clip and the offset search)
+above an hour, as the program does.)doc");
   m.def(
       "count_lattice_cover",
       [](double radius, double eps, const py::object& dim, const py::object& center, const py::object& lattice,
@@ -608,6 +639,7 @@ eps <= 0 or non-finite, an invalid ball, or more than max_points candidates.)doc
         std::string why;
         if (!o.IsValid(&why)) throw InvalidArgumentError(why);
         const Lattice& l = ResolveLattice(lattice, ball.dim());
+        CheckLatticeCoverCost(ball, eps, l, o, /*builds_cover=*/false);
         LatticeCoverCount c;
         {
           py::gil_scoped_release release;
