@@ -399,6 +399,23 @@ TEST(InHorizon, AtTheEndOfTheHorizonTheCheckIsTheBoundaryTest) {
   }
 }
 
+TEST(InHorizon, TheNominalStateIsWithinItsBoundInAnyOrder) {
+  // Measurements in increasing time continue the nominal's integration; an
+  // earlier one restarts it from the plan's start. Either way the nominal is
+  // the closed form c e^{a s} within its stated error.
+  const FeedbackPolicy policy = Policy<2>();
+  RobustCoverMpc mpc(policy, Options(kA, 0.0));
+  const Eigen::Vector2d c(0.9, -1.2);
+  mpc.Reset(c);
+  for (double s : {0.03, 0.15, 0.05, 0.1, 0.1, 0.0, 0.19}) {
+    const InHorizonRecord rec = mpc.Monitor(s, c);
+    const double error = (rec.nominal - c * std::exp(kA * s)).norm();
+    EXPECT_LE(error, rec.integration_error) << "s = " << s;
+    EXPECT_LT(rec.integration_error, 1e-9) << "s = " << s;
+    EXPECT_EQ(rec.elapsed, s);
+  }
+}
+
 // The message of the InvalidArgumentError that f throws ("" if none).
 template <typename F>
 std::string Refusal(F f) {

@@ -241,18 +241,23 @@ void RobustCoverMpc::Precompute() {
 }
 
 void RobustCoverMpc::AdvanceTrack(double s) {
-  if (s < track_.s || track_.coarse.size() == 0) {
-    track_ = Track{};
-    track_.coarse = plan_.start;
-    track_.fine = plan_.start;
+  // Advanced on a copy: if the policy throws, the track stays where it was.
+  Track next = track_;
+  if (s < next.s || next.coarse.size() == 0) {
+    next = Track{};
+    next.coarse = plan_.start;
+    next.fine = plan_.start;
   }
-  if (s == track_.s || !track_.finite) return;
+  if (s == next.s || !next.finite) {
+    track_ = std::move(next);
+    return;
+  }
   const System& sys = policy_.system();
   // Breakpoints: the knots inside (track_.s, s), then s. A piece never
   // crosses a knot, where an open-loop input switches, so each stage sees
   // its piece's own input (its time stays below the piece's end).
   const double merge = kTrackMergeRelative * std::max(s, options_.delta);
-  std::vector<double> grid{track_.s};
+  std::vector<double> grid{next.s};
   for (double knot : plan_.times)
     if (knot > grid.back() + merge && knot < s - merge) grid.push_back(knot);
   grid.push_back(s);
@@ -276,20 +281,21 @@ void RobustCoverMpc::AdvanceTrack(double s) {
         const Eigen::VectorXd k3 = field(s0 + 0.5 * h, x + 0.5 * h * k2);
         const Eigen::VectorXd k4 = field(s1, x + h * k3);
         if (fine) {
-          track_.scale = std::max(track_.scale, x.norm() + h * k1.norm());
-          ++track_.fine_steps;
+          next.scale = std::max(next.scale, x.norm() + h * k1.norm());
+          ++next.fine_steps;
         }
         x += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
         if (!x.allFinite()) return false;
       }
       return true;
     };
-    if (!rollout(track_.coarse, m, false) || !rollout(track_.fine, 2 * m, true)) {
-      track_.finite = false;
+    if (!rollout(next.coarse, m, false) || !rollout(next.fine, 2 * m, true)) {
+      next.finite = false;
       break;
     }
   }
-  track_.s = s;
+  next.s = s;
+  track_ = std::move(next);
 }
 
 void RobustCoverMpc::Predict() {
@@ -379,12 +385,10 @@ InHorizonRecord RobustCoverMpc::Monitor(double t, const Eigen::VectorXd& measure
     // breakpoints of the same two rollouts.
     AdvanceTrack(rec.elapsed);
     rec.nominal = track_.fine;
-    rec.integration_error =
-        track_.finite ? (track_.coarse - track_.fine).norm() + kTrackRoundingUlpsPerStep *
-                                                                   std::numeric_limits<double>::epsilon() *
-                                                                   track_.fine_steps *
-                                                                   std::max(track_.scale, track_.fine.norm())
-                      : std::numeric_limits<double>::infinity();
+    const double rounding = kTrackRoundingUlpsPerStep * std::numeric_limits<double>::epsilon() *
+                            track_.fine_steps * std::max(track_.scale, track_.fine.norm());
+    rec.integration_error = track_.finite ? (track_.coarse - track_.fine).norm() + rounding
+                                          : std::numeric_limits<double>::infinity();
   }
   rec.deviation = (measured - rec.nominal).norm();
   const double rate = options_.TubeRate();

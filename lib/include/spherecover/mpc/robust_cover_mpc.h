@@ -318,16 +318,17 @@ class RobustCoverMpc {
 
  private:
   struct Mouth;
-  /// The applied plan's nominal state at track_s_ from two rollouts (steps h
-  /// and h/2), for Monitor.
+  /// The applied plan's nominal state at time s of the horizon from two RK4
+  /// rollouts (steps h and h/2), for Monitor.
   struct Track {
-    double s = 0.0;
+    double s = 0.0;  ///< time reached, from the horizon's start
     Eigen::VectorXd coarse, fine;
     int fine_steps = 0;
     double scale = 0.0;  ///< max over the fine steps of |x| + h |xhat'|
     bool finite = true;
   };
-  /// Advances track_ to s in [0, delta] (from 0 if s < track_.s).
+  /// Advances track_ to s in [0, delta] (from 0 if s < track_.s); leaves it
+  /// unchanged if the policy throws.
   void AdvanceTrack(double s);
   void Predict();
   void Precompute();
