@@ -145,14 +145,22 @@ void CheckArguments(const Lattice& lattice, const ClosestPointDecoder& decoder, 
 // with R the Gram-Schmidt lengths (Hanrot & Stehle, "Improved analysis of
 // Kannan's shortest lattice vector algorithm", CRYPTO 2007, sec. 2). The
 // ascent's queries end at holes, at most the covering radius rho away, so
-// r = rho; without a known rho, Babai's bound |diag R| / 2 >= rho (which
-// overestimates by up to 470 times in the catalog: Lambda23).
+// r = rho. Without a known rho (a lattice being built, a user's file), r is
+// the geometric mean of the two bounds rho >= (sqrt(det) / V_n)^(1/n) (a
+// thickness of at least 1) and rho <= |diag R| / 2 (Babai): for the
+// catalog's lattices with the generic decoder that puts the node count
+// within 0.14 to 23 times the count at rho (A19^2, Lambda23*), where
+// Babai's bound alone gave up to 12000 times (Lambda23*: 470 for Lambda23,
+// whose regeneration searches before its rho is known). Thick lattices
+// (Z^n, whose rho is Babai's bound) come out lower, down to 1/500 for Z^24.
 double GenericDecodeNodes(const Lattice& lattice) {
   const Eigen::MatrixXd M = lattice.basis() * LllReduce(lattice.gram()).cast<double>();
   const Eigen::MatrixXd R = Eigen::HouseholderQR<Eigen::MatrixXd>(M).matrixQR();
   const int n = lattice.dim();
   const auto& cr = lattice.covering_radius();
-  const double r = cr && cr->squared > 0 ? std::sqrt(cr->squared) : 0.5 * R.diagonal().norm();
+  const double upper = 0.5 * R.diagonal().norm();
+  const double lower = std::pow(std::sqrt(lattice.det()) / UnitBallVolume(n), 1.0 / n);
+  const double r = cr && cr->squared > 0 ? std::sqrt(cr->squared) : std::sqrt(lower * upper);
   double log_prod = 0.0, nodes = 0.0;
   for (int k = 1; k <= n; ++k) {
     log_prod += std::log(std::fabs(R(n - k, n - k)));

@@ -237,7 +237,8 @@ inline constexpr double kMaxAdversarialSeconds = 3600.0;
 /// fewer in low dimensions) times the cost of a call, the ascent's own work
 /// plus, for the generic decoder (decoder.name() == "generic"), the nodes
 /// its enumeration visits by the Gaussian heuristic at the covering radius
-/// (at a bound on it, Babai's, when the lattice has none). A cost model
+/// (when the lattice has none, at the geometric mean of a lower and an
+/// upper bound on it, which errs by up to some tens). A cost model
 /// fitted to measured searches (adversarial.cc lists the fit and its data),
 /// within a factor of 10 of the measured time on the cases of
 /// tests/cover/cost_model_test.cc; an estimate, not a bound. Throws
