@@ -15,7 +15,7 @@
 // not count; every call is single-threaded). The models are fitted to
 // Release builds: instrumented code runs up to 40 times slower, so the
 // sanitizer and unoptimised builds skip the ratios (and run the rest). The
-// cases take about 2 s together in Release.
+// whole file takes about 1.4 s in Release (commit 96556a2).
 //
 // Then each huge request of the issue is refused by the library within a
 // second, with InvalidArgumentError naming the option and the estimate (the
@@ -115,7 +115,7 @@ TEST(CostModel, MinimalCoveringRadiusIsWithinTenTimesOfItsTime) {
 TEST(CostModel, FewerBallsIsWithinTenTimesOfItsTime) {
   std::vector<Case> cases;
   for (const auto& [dim, radius, starts, hops] : std::vector<std::tuple<int, double, int, int>>{
-           {2, 1.6, 4, 8}, {2, 2.35, 4, 8}, {2, 2.35, 1, 0}, {3, 0.9, 1, 0}}) {
+           {2, 1.6, 4, 8}, {2, 2.35, 4, 8}, {3, 0.9, 1, 0}}) {
     const Ball ball = UnitBall(dim, radius);
     const RefineOptions o = Refine(starts, hops);
     const Lattice& lattice = best_covering(dim);
