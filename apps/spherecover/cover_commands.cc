@@ -43,7 +43,7 @@ void PutVector(std::ostream& os, const char* flag, const std::vector<double>& v)
 
 // The command that reproduces a cover, with every flag that shapes it.
 std::string CommandLine(int dim, double radius, double eps, const std::string& method, const std::string& lattice,
-                        const std::string& placement, std::uint64_t seed,
+                        const std::string& placement, std::uint64_t seed, bool seeded,
                         const std::vector<double>& center, const std::vector<double>& anchor) {
   std::ostringstream os;
   os.precision(17);
@@ -53,7 +53,9 @@ std::string CommandLine(int dim, double radius, double eps, const std::string& m
   } else {
     if (method == "fewest") os << " --method fewest";
     if (method == "lattice") os << " --lattice " << lattice;
-    os << " --placement " << placement << " --seed " << seed;
+    // --seed only where it shapes the cover (cover refuses it elsewhere).
+    os << " --placement " << placement;
+    if (seeded) os << " --seed " << seed;
   }
   PutVector(os, "--center", center);
   PutVector(os, "--anchor", anchor);
@@ -229,8 +231,9 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       // The cover as JSON (stdout and/or --out) or one line of text.
       const auto Emit = [a](const BallCover& cover, const std::string& report, const std::string& extra_flags) {
         Provenance prov;
+        const bool seeded = a->refine || a->method == "fewest" || a->placement == "optimized";
         prov.command = CommandLine(a->dim, a->radius, a->eps, a->method, a->lattice, a->placement, a->seed,
-                                   a->center, a->anchor) +
+                                   seeded, a->center, a->anchor) +
                        extra_flags;
         prov.version = Version();
         prov.seed = a->seed;
