@@ -87,7 +87,7 @@ struct ClosedLoopResult {
   /// underflow, the step limit) means the horizons after the failure were
   /// never run, so violations and the bounds say nothing about them.
   enum class Ending { kCompleted, kStopped, kSimulationFailed };
-  Ending ending = Ending::kCompleted;
+  Ending ending = Ending::kCompleted;  ///< how the run ended (see Ending)
   std::string termination;                 ///< "completed N horizons" / "stopped: ..." / simulation failure
   /// Inside the horizons (ClosedLoopOptions::monitor): the measurements
   /// checked against R(t), every one that exceeded it (time, deviation,
