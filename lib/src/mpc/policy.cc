@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "mpc/plan_rk4_internal.h"
 #include "spherecover/core/error.h"
 
 namespace spherecover::mpc {
@@ -22,71 +23,51 @@ std::size_t Segment(const std::vector<double>& times, double t) {
   return static_cast<std::size_t>(it - times.begin()) - 1;
 }
 
-// IntegratePlan's coarse grid has at least this many steps over [0, t]:
-// with one or two steps the step-doubling difference says little about the
-// error (the step may not resolve the field at all).
-constexpr int kMinIntegrationSteps = 4;
+}  // namespace
 
-// Rounding of one RK4 step, in units of DBL_EPSILON (|x| + h |xhat'|): the
-// update x + h/6 (k1 + 2 k2 + 2 k3 + k4) rounds each component about six
-// times, and f itself is rounded; 8 units per step, summed over the steps
-// without cancellation, bound that with room to spare. It matters only where
-// the truncation error is below rounding (very small steps), where
-// |x_h - x_{h/2}| is rounding noise and can undershoot the error.
-constexpr double kRoundingUlpsPerStep = 8.0;
+namespace internal {
 
-// Knots closer than this (relative to t) to the previous breakpoint or to t
-// are not breakpoints: a knot at t (1 - 1e-16) is t itself, rounded.
-constexpr double kMergeRelative = 1e-12;
+std::vector<double> PlanBreakpoints(const NominalPlan& plan, double from, double to, double merge) {
+  std::vector<double> grid{from};
+  for (double knot : plan.times)
+    if (knot > grid.back() + merge && knot < to - merge) grid.push_back(knot);
+  grid.push_back(to);
+  return grid;
+}
 
-// One run of IntegratePlan over the breakpoints, each piece split into
-// `splits[j]` equal RK4 steps.
-struct Rollout {
-  Eigen::VectorXd x;
-  int steps = 0;
-  double scale = 0.0;  // max over steps of |x| + h |xhat'|
-  bool finite = true;
-};
-
-Rollout Integrate(const NominalPolicy& policy, const NominalPlan& plan, const std::vector<double>& grid,
-                  const std::vector<int>& splits) {
+bool AdvanceRk4(const NominalPolicy& policy, const NominalPlan& plan, const std::vector<double>& grid,
+                double longest, int split, Eigen::VectorXd* x, double* scale, int* steps) {
   const System& sys = policy.system();
-  Rollout r;
-  r.x = plan.start;
   for (std::size_t j = 0; j + 1 < grid.size(); ++j) {
     const double a = grid[j], b = grid[j + 1];
     // An open-loop input switches at b: stages must see the piece's own
     // input, so their times stay below b (as Simulate's pieces do).
     const double below_b = std::nextafter(b, -std::numeric_limits<double>::infinity());
-    const auto field = [&](double s, const Eigen::VectorXd& x) {
-      const double at = std::min(s, below_b);
-      return sys.Evaluate(x, sys.ClampInput(policy.Control(plan, at, x)));
+    const auto field = [&](double s, const Eigen::VectorXd& y) {
+      return sys.Evaluate(y, sys.ClampInput(policy.Control(plan, std::min(s, below_b), y)));
     };
-    const int m = splits[j];
+    // 1e-9: a piece of exactly `longest` is one step, not two after rounding.
+    const int m = split * std::max(1, static_cast<int>(std::ceil((b - a) / longest - 1e-9)));
     for (int k = 0; k < m; ++k) {
       // Step ends from the piece's ends, not by accumulation, so the last
       // step ends at b exactly.
       const double s0 = a + (b - a) * k / m;
       const double s1 = k + 1 == m ? b : a + (b - a) * (k + 1) / m;
       const double h = s1 - s0;
-      const Eigen::VectorXd k1 = field(s0, r.x);
-      const Eigen::VectorXd k2 = field(s0 + 0.5 * h, r.x + 0.5 * h * k1);
-      const Eigen::VectorXd k3 = field(s0 + 0.5 * h, r.x + 0.5 * h * k2);
-      const Eigen::VectorXd k4 = field(s1, r.x + h * k3);
-      r.scale = std::max(r.scale, r.x.norm() + h * k1.norm());
-      r.x += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-      ++r.steps;
-      if (!r.x.allFinite()) {
-        r.finite = false;
-        return r;
-      }
+      const Eigen::VectorXd k1 = field(s0, *x);
+      const Eigen::VectorXd k2 = field(s0 + 0.5 * h, *x + 0.5 * h * k1);
+      const Eigen::VectorXd k3 = field(s0 + 0.5 * h, *x + 0.5 * h * k2);
+      const Eigen::VectorXd k4 = field(s1, *x + h * k3);
+      if (scale != nullptr) *scale = std::max(*scale, x->norm() + h * k1.norm());
+      if (steps != nullptr) ++*steps;
+      *x += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      if (!x->allFinite()) return false;
     }
   }
-  r.scale = std::max(r.scale, r.x.norm());
-  return r;
+  return true;
 }
 
-}  // namespace
+}  // namespace internal
 
 PlanState IntegratePlan(const NominalPolicy& policy, const NominalPlan& plan, double t) {
   const int n = policy.system().state_dim();
@@ -104,25 +85,15 @@ PlanState IntegratePlan(const NominalPolicy& policy, const NominalPlan& plan, do
   out.time = t;
   out.state = plan.start;
   if (t == 0.0) return out;
-  // Breakpoints: 0, the knots inside (0, t), t.
-  const double merge = kMergeRelative * t;
-  std::vector<double> grid{0.0};
-  for (double knot : plan.times)
-    if (knot > grid.back() + merge && knot < t - merge) grid.push_back(knot);
-  grid.push_back(t);
-  const double longest = t / kMinIntegrationSteps;
-  std::vector<int> coarse, fine;
-  for (std::size_t j = 0; j + 1 < grid.size(); ++j) {
-    // 1e-9: a piece of exactly `longest` is one step, not two after rounding.
-    const int m = std::max(1, static_cast<int>(std::ceil((grid[j + 1] - grid[j]) / longest - 1e-9)));
-    coarse.push_back(m);
-    fine.push_back(2 * m);
-  }
-  const Rollout h = Integrate(policy, plan, grid, coarse);
-  const Rollout half = Integrate(policy, plan, grid, fine);
-  out.state = half.x;
-  out.steps = half.steps;
-  if (!h.finite || !half.finite) {
+  // Breakpoints: 0, the knots inside (0, t), t; steps of at most t / 4 and
+  // their halves.
+  const std::vector<double> grid = internal::PlanBreakpoints(plan, 0.0, t, internal::kMergeRelative * t);
+  const double longest = t / internal::kMinIntegrationSteps;
+  Eigen::VectorXd coarse = plan.start;
+  double scale = 0.0;
+  const bool coarse_finite = internal::AdvanceRk4(policy, plan, grid, longest, 1, &coarse, nullptr, nullptr);
+  const bool fine_finite = internal::AdvanceRk4(policy, plan, grid, longest, 2, &out.state, &scale, &out.steps);
+  if (!coarse_finite || !fine_finite) {
     out.error_bound = std::numeric_limits<double>::infinity();
     return out;
   }
@@ -131,8 +102,10 @@ PlanState IntegratePlan(const NominalPolicy& policy, const NominalPlan& plan, do
   // x_{h/2}| and so |e_{h/2}| <= |x_h - x_{h/2}|. For RK4 the ratio is 16 on
   // a resolved smooth field, so this is the Richardson estimate
   // |x_h - x_{h/2}| / 15 with a safety factor of 15 (docs/theory.md, 5a).
-  out.error_bound = (h.x - half.x).norm() +
-                    kRoundingUlpsPerStep * std::numeric_limits<double>::epsilon() * half.steps * half.scale;
+  scale = std::max(scale, out.state.norm());
+  out.error_bound = (coarse - out.state).norm() + internal::kRoundingUlpsPerStep *
+                                                      std::numeric_limits<double>::epsilon() *
+                                                      out.steps * scale;
   return out;
 }
 

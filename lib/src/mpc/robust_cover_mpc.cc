@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "mpc/plan_rk4_internal.h"
 #include "spherecover/core/error.h"
 #include "spherecover/cover/lattice_cover.h"
 #include "spherecover/cover/refine.h"
@@ -47,15 +48,6 @@ constexpr double kBoundaryRoundingUlps = 64.0;
 // ulps of |t_k|; 1e-12 is thousands of them and still far below any step
 // of an integrator.
 constexpr double kHorizonTimeSlack = 1e-12;
-
-// Monitor's integration of the nominal state uses IntegratePlan's rules
-// (policy.cc): steps at most delta / 4, so that the step-doubling estimate
-// has steps that resolve the horizon; 8 DBL_EPSILON (|x| + h |xhat'|) of
-// rounding per RK4 step; knots within 1e-12 (relative) of a piece's ends
-// are those ends, rounded.
-constexpr int kMinTrackSteps = 4;
-constexpr double kTrackRoundingUlpsPerStep = 8.0;
-constexpr double kTrackMergeRelative = 1e-12;
 
 }  // namespace
 
@@ -252,48 +244,14 @@ void RobustCoverMpc::AdvanceTrack(double s) {
     track_ = std::move(next);
     return;
   }
-  const System& sys = policy_.system();
-  // Breakpoints: the knots inside (track_.s, s), then s. A piece never
-  // crosses a knot, where an open-loop input switches, so each stage sees
-  // its piece's own input (its time stays below the piece's end).
-  const double merge = kTrackMergeRelative * std::max(s, options_.delta);
-  std::vector<double> grid{next.s};
-  for (double knot : plan_.times)
-    if (knot > grid.back() + merge && knot < s - merge) grid.push_back(knot);
-  grid.push_back(s);
-  const double longest = options_.delta / kMinTrackSteps;
-  for (std::size_t j = 0; j + 1 < grid.size(); ++j) {
-    const double a = grid[j], b = grid[j + 1];
-    const double below_b = std::nextafter(b, -std::numeric_limits<double>::infinity());
-    const auto field = [&](double at, const Eigen::VectorXd& x) {
-      return sys.Evaluate(x, sys.ClampInput(policy_.Control(plan_, std::min(at, below_b), x)));
-    };
-    // 1e-9: a piece of exactly `longest` is one step, not two after rounding.
-    const int m = std::max(1, static_cast<int>(std::ceil((b - a) / longest - 1e-9)));
-    const auto rollout = [&](Eigen::VectorXd& x, int steps, bool fine) {
-      for (int k = 0; k < steps; ++k) {
-        // Step ends from the piece's ends, not by accumulation.
-        const double s0 = a + (b - a) * k / steps;
-        const double s1 = k + 1 == steps ? b : a + (b - a) * (k + 1) / steps;
-        const double h = s1 - s0;
-        const Eigen::VectorXd k1 = field(s0, x);
-        const Eigen::VectorXd k2 = field(s0 + 0.5 * h, x + 0.5 * h * k1);
-        const Eigen::VectorXd k3 = field(s0 + 0.5 * h, x + 0.5 * h * k2);
-        const Eigen::VectorXd k4 = field(s1, x + h * k3);
-        if (fine) {
-          next.scale = std::max(next.scale, x.norm() + h * k1.norm());
-          ++next.fine_steps;
-        }
-        x += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        if (!x.allFinite()) return false;
-      }
-      return true;
-    };
-    if (!rollout(next.coarse, m, false) || !rollout(next.fine, 2 * m, true)) {
-      next.finite = false;
-      break;
-    }
-  }
+  // IntegratePlan's rules (mpc/plan_rk4_internal.h), from the last
+  // measurement on: pieces never cross a knot, coarse steps of at most
+  // delta / 4 and their halves.
+  const std::vector<double> grid = internal::PlanBreakpoints(
+      plan_, next.s, s, internal::kMergeRelative * std::max(s, options_.delta));
+  const double longest = options_.delta / internal::kMinIntegrationSteps;
+  next.finite = internal::AdvanceRk4(policy_, plan_, grid, longest, 1, &next.coarse, nullptr, nullptr) &&
+                internal::AdvanceRk4(policy_, plan_, grid, longest, 2, &next.fine, &next.scale, &next.fine_steps);
   next.s = s;
   track_ = std::move(next);
 }
@@ -385,7 +343,7 @@ InHorizonRecord RobustCoverMpc::Monitor(double t, const Eigen::VectorXd& measure
     // breakpoints of the same two rollouts.
     AdvanceTrack(rec.elapsed);
     rec.nominal = track_.fine;
-    const double rounding = kTrackRoundingUlpsPerStep * std::numeric_limits<double>::epsilon() *
+    const double rounding = internal::kRoundingUlpsPerStep * std::numeric_limits<double>::epsilon() *
                             track_.fine_steps * std::max(track_.scale, track_.fine.norm());
     rec.integration_error = track_.finite ? (track_.coarse - track_.fine).norm() + rounding
                                           : std::numeric_limits<double>::infinity();
