@@ -313,11 +313,16 @@ std::string CoveringTableRow::BriefReport() const {
 
 namespace internal {
 
-void DeriveCertifiedCounts(CoveringTableRow* row) {
+void DeriveCertifiedCounts(CoveringTableRow* row, bool with_shell) {
   // The shell cover: a closed form of (dim, ratio) and the codes.
   row->shell = TableCount();
   row->shell_code.clear();
-  if (const std::optional<ShellCoverDesign> d = PlanShellCover(row->dim, row->ratio)) {
+  const std::optional<ShellCoverDesign> d =
+      with_shell ? PlanShellCover(row->dim, row->ratio) : std::nullopt;
+  if (!with_shell) {
+    row->shell.kind = TableCount::Kind::kNotComputed;
+    row->shell.method = "not computed: shell covers left out";
+  } else if (d) {
     row->shell.kind = TableCount::Kind::kExact;
     row->shell.value = d->count();
     row->shell_code = d->name();

@@ -22,7 +22,9 @@ void PutTableCount(nlohmann::json* j, const std::string& name, const TableCount&
 
 // Sets row->shell, shell_code, best and best_method from the row's other
 // fields (table.h): called by ComputeCoveringTableRow and on every row read.
-void DeriveCertifiedCounts(CoveringTableRow* row);
+// With with_shell false the shell count is left not computed, so best is the
+// fewest of the other counts (the study's --lattice-only).
+void DeriveCertifiedCounts(CoveringTableRow* row, bool with_shell = true);
 
 // RegularSimplexVertexAngle(n) computed with `quadrature` Gauss-Legendre
 // nodes per level and `chebyshev` interpolation nodes (the library uses 40

@@ -223,18 +223,14 @@ namespace internal {
 // n_centers is the covering-table row's best (CoveringTableRow::best: the
 // order of the counts lives in the table alone); the study applies only its
 // shell toggle. Without the shell covers, best is derived again for a copy
-// of the row at a ratio that no shell design reaches (by the formulas of
-// shell_cover.h every gap factor is at least 1/3, so no design covers a
-// ratio above 3): the copy's shell count is then not computed
-// (table.h), and its best is the fewest of the row's other counts in the
-// table's order. The copy's ratio enters nothing else.
+// of the row with the shell count left out, so it is the fewest of the
+// row's other counts in the table's order.
 void SetCenterCount(const CoveringTableRow& table_row, bool shell_covers, StudyRow* row) {
   CoveringTableRow without_shell;
   const CoveringTableRow* t = &table_row;
   if (!shell_covers) {
     without_shell = table_row;
-    without_shell.ratio = std::numeric_limits<double>::max();
-    spherecover::internal::DeriveCertifiedCounts(&without_shell);
+    spherecover::internal::DeriveCertifiedCounts(&without_shell, /*with_shell=*/false);
     t = &without_shell;
   }
   if (!t->best.computed()) return;  // n_centers stays 0, not computed
