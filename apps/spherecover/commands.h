@@ -94,6 +94,13 @@ inline constexpr int kExitFailure = 1;
 inline constexpr int kExitUsage = 2;
 inline constexpr int kExitData = 3;
 
+// Refuses a request whose estimated time (one of the library's cost models:
+// refine.h, fewest_cover.h, covering_radius.h, covering_optimization.h,
+// lib/src/cover/placement.cc) exceeds `limit`, before any work:
+// InvalidArgumentError "<what> would take about <seconds> s (estimate; the
+// limit is <limit> s): <advice>".
+void RefuseIfTooLong(double seconds, double limit, const std::string& what, const std::string& advice);
+
 // Mistyped names (names.cc). NearestName: the name of `names` nearest to
 // `word` in edit distance, or "" when none is near enough to suggest.
 // UnknownFlag: for the arguments after the subcommand's name, a message for

@@ -79,18 +79,6 @@ json WitnessJson(const Eigen::VectorXd& w) { return std::vector<double>(w.data()
                              "; use --count-only for the count, or a larger --eps");
 }
 
-// Refuses a request whose estimated time (the library's cost models:
-// refine.h, fewest_cover.h, lib/src/cover/placement.cc) exceeds the limit,
-// before any work: "<what> would take about <seconds> s (estimate; the
-// limit is <limit> s): <advice>".
-void RefuseIfTooLong(double seconds, double limit, const std::string& what, const std::string& advice) {
-  if (!(seconds > limit)) return;
-  std::ostringstream os;
-  os.precision(2);
-  os << what << " would take about " << seconds << " s (estimate; the limit is " << limit << " s): " << advice;
-  throw InvalidArgumentError(os.str());
-}
-
 }  // namespace
 
 void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>>* runners) {

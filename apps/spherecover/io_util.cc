@@ -204,4 +204,12 @@ int FlushStandardOutput(int code) {
   return code != 0 ? code : kExitFailure;
 }
 
+void RefuseIfTooLong(double seconds, double limit, const std::string& what, const std::string& advice) {
+  if (!(seconds > limit)) return;
+  std::ostringstream os;
+  os.precision(2);
+  os << what << " would take about " << seconds << " s (estimate; the limit is " << limit << " s): " << advice;
+  throw InvalidArgumentError(os.str());
+}
+
 }  // namespace spherecover::app

@@ -67,18 +67,6 @@ json LatticeRow(const Lattice& l) {
   return j;
 }
 
-// Refuses a request whose estimated time (the library's cost models:
-// covering_radius.h, covering_optimization.h) exceeds the limit, before any
-// work: "<what> would take about <seconds> s (estimate; the limit is
-// <limit> s): <advice>".
-void RefuseIfTooLong(double seconds, double limit, const std::string& what, const std::string& advice) {
-  if (!(seconds > limit)) return;
-  std::ostringstream os;
-  os.precision(2);
-  os << what << " would take about " << seconds << " s (estimate; the limit is " << limit << " s): " << advice;
-  throw InvalidArgumentError(os.str());
-}
-
 std::string FileName(const std::string& lattice_name) {
   std::string f;
   for (char c : lattice_name) f += c == '*' ? std::string("_dual") : c == '^' ? std::string("_r") : std::string(1, c);

@@ -939,7 +939,11 @@ double MinimalCoveringRadiusSeconds(int dim, int count, const RefineOptions& opt
   return options.starts * StartGenericSeconds(dim, n, options.max_iterations) + certify;
 }
 
-double FewerBallsSeconds(const Ball& ball, double eps, const Lattice& lattice, const RefineOptions& options) {
+namespace {
+
+// FewerBalls' checks of its arguments and the optimised placement it
+// starts from, shared with its cost model.
+LatticeCoverOptions FewerBallsPlacement(const Ball& ball, double eps, const RefineOptions& options) {
   ball.Validate();
   if (!std::isfinite(eps) || eps <= 0.0) {
     std::ostringstream os;
@@ -950,6 +954,13 @@ double FewerBallsSeconds(const Ball& ball, double eps, const Lattice& lattice, c
   LatticeCoverOptions lo;
   lo.placement = LatticeCoverOptions::Placement::kOptimized;
   lo.seed = options.seed;
+  return lo;
+}
+
+}  // namespace
+
+double FewerBallsSeconds(const Ball& ball, double eps, const Lattice& lattice, const RefineOptions& options) {
+  const LatticeCoverOptions lo = FewerBallsPlacement(ball, eps, options);
   const double place = internal::LatticeCoverSeconds(ball, eps, lattice, lo, /*builds_cover=*/true);
   // The size of the cover to refine: counted with the optimised placement
   // when its offset search is estimated below a second, since at small
@@ -1051,16 +1062,7 @@ RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& opt
 RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
                          const RefineOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  ball.Validate();
-  if (!std::isfinite(eps) || eps <= 0.0) {
-    std::ostringstream os;
-    os << "refine: eps = " << eps << " must be finite and > 0";
-    throw InvalidArgumentError(os.str());
-  }
-  CheckOptions(options);
-  LatticeCoverOptions lo;
-  lo.placement = LatticeCoverOptions::Placement::kOptimized;
-  lo.seed = options.seed;
+  const LatticeCoverOptions lo = FewerBallsPlacement(ball, eps, options);
   const int dim = ball.dim();
   // Before the offset search, its own estimate; before the refinement, the
   // estimate from the lattice cover's actual size.
