@@ -79,7 +79,12 @@ if(TARGET spherecover AND NOT SPHERECOVER_SANITIZE)
   add_test(NAME install_and_consume
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                    ${_install_py_args})
-  set_tests_properties(install_and_consume PROPERTIES TIMEOUT 900)
+  # COST: the script-driven tests are among the longest and come last in
+  # the test order; on a clean clone (no cost data yet) ctest -j starts a
+  # test with a higher COST first, so they run beside the rest instead of
+  # after it (the tail of python_test_cover alone, 57 s instrumented, ended
+  # the sanitize stage of the fresh-clone CI of 07093d4).
+  set_tests_properties(install_and_consume PROPERTIES TIMEOUT 900 COST 300)
 endif()
 
 # The grid commands under MPI give the rows of a single process
@@ -97,7 +102,7 @@ if(TARGET spherecover AND TARGET spherecover-mpi)
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mpi/grid_identical_test.sh
                      $<TARGET_FILE:spherecover> $<TARGET_FILE:spherecover-mpi>
                      ${SPHERECOVER_MPIRUN} ${PROJECT_BINARY_DIR}/mpi-test ${_mpi_grid})
-    set_tests_properties(mpi_grid_identical PROPERTIES TIMEOUT 600 LABELS mpi)
+    set_tests_properties(mpi_grid_identical PROPERTIES TIMEOUT 600 LABELS mpi COST 300)
     if(SPHERECOVER_SANITIZE MATCHES "address")
       # Open MPI (Debian's, uninstrumented) does not free what MPI_Init
       # allocates, and unloads its plugins before LeakSanitizer runs, so
@@ -156,10 +161,14 @@ if(TARGET spherecover_python)
     set_tests_properties(python_${_py_name} PROPERTIES TIMEOUT 300 LABELS python
                          ENVIRONMENT "PYTHONPATH=${SPHERECOVER_PYTHONPATH};PYTHONDONTWRITEBYTECODE=1")
   endforeach()
+  # The longest of them start first (COST, as for install_and_consume).
+  if(TEST python_test_cover)
+    set_tests_properties(python_test_cover PROPERTIES COST 500)
+  endif()
   add_test(NAME python_paper_example
            COMMAND ${SPHERECOVER_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/paper_example.py
                    --horizons 5 --out ${PROJECT_BINARY_DIR}/python_paper_example_fig3.png)
-  set_tests_properties(python_paper_example PROPERTIES TIMEOUT 300 LABELS python
+  set_tests_properties(python_paper_example PROPERTIES TIMEOUT 300 LABELS python COST 300
                        ENVIRONMENT "PYTHONPATH=${SPHERECOVER_PYTHONPATH};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
   if(SPHERECOVER_PYTHON_PRELOAD)
     # AddressSanitizer build (lib/python/CMakeLists.txt): the interpreter is

@@ -128,7 +128,14 @@ TEST(ClipTest, SupersetWithCuttingPlanesEqualsTheExactCellUpTo8Dimensions) {
   // exactly what the exact cell (all Voronoi-relevant vectors) keeps: the
   // cuts keep a point only with a witness of V(p) in the ball.
   std::mt19937_64 rng(1215);
-  for (const std::string name : {"A4*", "D5", "E6*", "E7*", "E8", "A8*"}) {
+#ifdef SPHERECOVER_INSTRUMENTED
+  // Under the sanitizers A8*'s exact cell (9! vertices) and clips took most
+  // of the test's 37 s (fresh-clone CI of 07093d4); E8 keeps the 8-D case.
+  const std::vector<std::string> names = {"A4*", "D5", "E6*", "E7*", "E8"};
+#else
+  const std::vector<std::string> names = {"A4*", "D5", "E6*", "E7*", "E8", "A8*"};
+#endif
+  for (const std::string& name : names) {
     const Lattice& lattice = Get(name);
     const int n = lattice.dim();
     const CellGeometry exact = internal::MakeCellGeometry(lattice);
@@ -195,10 +202,18 @@ TEST(SampleClipTest, AgreesWithTheEnumerationWithinItsStandardError) {
     double ratio;
   };
   std::mt19937_64 rng(11);
-  for (const Case& c : {Case{"A7*", 3.0}, Case{"SC8", 1.5}, Case{"A9*", 2.0}, Case{"Z5", 4.0},
-                        Case{"E7*", 1.5},
-                        // Levels of more than 32 children: the continuous draw.
-                        Case{"Z3", 60.0}, Case{"D4", 16.0}, Case{"hexagonal", 300.0}}) {
+#ifdef SPHERECOVER_INSTRUMENTED
+  // Under the sanitizers (26 s for all eight cases in the fresh-clone CI of
+  // 07093d4) one case of each kind: the enumerated descent, and levels of
+  // more than 32 children drawn from the continuous heuristic.
+  const std::vector<Case> cases = {Case{"E7*", 1.5}, Case{"Z3", 60.0}};
+#else
+  const std::vector<Case> cases = {Case{"A7*", 3.0}, Case{"SC8", 1.5}, Case{"A9*", 2.0}, Case{"Z5", 4.0},
+                                   Case{"E7*", 1.5},
+                                   // Levels of more than 32 children: the continuous draw.
+                                   Case{"Z3", 60.0}, Case{"D4", 16.0}, Case{"hexagonal", 300.0}};
+#endif
+  for (const Case& c : cases) {
     const Lattice& l = Get(c.name);
     const CellGeometry cell = internal::MakeCellGeometry(l);
     for (bool centred : {true, false}) {

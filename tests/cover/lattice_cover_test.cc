@@ -467,9 +467,14 @@ TEST(MeanLatticeCoverCountTest, IsTheAverageOfExactCountsAtRandomOffsets) {
   const MeanLatticeCoverCount m = EstimateMeanLatticeCoverCount(ball, 1.0, l, 20000, 1);
   EXPECT_LE(std::abs(m.mean - avg), 4 * std::hypot(m.standard_error, avg_se))
       << m.mean << " +- " << m.standard_error << " vs " << avg << " +- " << avg_se;
+#ifndef SPHERECOVER_INSTRUMENTED
+  // The offset search was 84 % of this test under the sanitizers (29 s in
+  // the fresh-clone CI of 07093d4); it runs instrumented in the optimised
+  // placement tests (LatticeCoverTest.*, CoveringTableTest.*).
   LatticeCoverOptions opt;
   opt.placement = Placement::kOptimized;
   EXPECT_LE(static_cast<double>(CountLatticeCover(ball, 1.0, l, opt).count), m.mean + 4 * m.standard_error);
+#endif
 }
 
 TEST(MeanLatticeCoverCountTest, RejectsBadArguments) {
