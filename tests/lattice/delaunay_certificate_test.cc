@@ -5,11 +5,15 @@
 // method: relevant vectors and vertex enumeration, no triangulation), and
 // for A_n* the closed form rho^2 / min = (n + 2) / 12 (Conway & Sloane,
 // SPLAG, 3rd ed., ch. 4 sec. 6.6: rho^2 = n(n+2)/(12(n+1)) at minimal norm
-// n/(n+1)). The broken witnesses show that each condition of the proof can
-// fail.
+// n/(n+1)), and for Z^n, D_n and the Coxeter lattices, whose Delaunay cells
+// are not simplices, the closed forms of SPLAG ch. 4 and the Voronoi cell.
+// The volume of a fundamental domain (n! in units of a unimodular simplex)
+// tells a triangulation from an overlapping witness. The broken witnesses
+// show that each condition of the proof can fail.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -143,6 +147,101 @@ TEST(DelaunayCertificateTest, DegenerateLatticesAreCertifiedCorrectlyOrRefused) 
   // witnesses passes; a change that made them all fail would leave the
   // value checks above unexercised.
   EXPECT_EQ(certified, 3);
+}
+
+// Twice the sum of |det V| over the witness's classes (each stands for
+// itself and its image under x -> -x), in coefficient coordinates where a
+// fundamental domain has volume 1: n! exactly when the simplices tile space
+// without overlap (each has volume |det V| / n!), more when they overlap.
+double TwiceTheSummedVolumes(const std::vector<IntMatrix>& simplices) {
+  double sum = 0;
+  for (const IntMatrix& s : simplices) {
+    const Eigen::Index n = s.cols();
+    Eigen::MatrixXd v(n, n);
+    for (Eigen::Index i = 0; i < n; ++i) v.row(i) = (s.row(i + 1) - s.row(0)).cast<double>();
+    sum += 2 * std::abs(v.determinant());
+  }
+  return sum;
+}
+
+TEST(DelaunayCertificateTest, APerturbedWitnessCertifiesLatticesWithTies) {
+  // Delaunay cells that are not simplices: cubes (Z^4), cross polytopes (D4,
+  // D5; SPLAG ch. 4 sec. 7), and the Coxeter lattices A_n^r (SPLAG ch. 4
+  // sec. 6.6), whose symmetric group S_{n+1} ties many empty spheres. The
+  // triangulation of a perturbed Gram matrix is a true triangulation (its
+  // volumes sum to one fundamental domain), every circumball is empty under
+  // the exact Gram matrix (so it refines the Delaunay subdivision), and the
+  // radius is the Voronoi cell's.
+  const Lattice lattices[] = {MakeZn(4), MakeDn(4), MakeDn(5), MakeCoxeter(5, 2), MakeCoxeter(5, 3),
+                              MakeCoxeter(7, 4)};
+  DelaunayCertificateOptions options;
+  options.witness_perturbation = 1e-6;
+  for (const Lattice& l : lattices) {
+    SCOPED_TRACE(l.name());
+    options.check_every_simplex = l.dim() <= 5;
+    const DelaunayCertificate d = CertifyCoveringRadiusByDelaunay(l, options);
+    ASSERT_TRUE(d.certified) << d.failure;
+    EXPECT_NE(d.method.find("perturbed Gram matrix"), std::string::npos) << d.method;
+    // The unperturbed witness, for contrast where it is cheap (A7^4's has
+    // 67138 overlapping classes and takes 17 s).
+    const DelaunayTriangulation t =
+        l.dim() <= 5 ? ComputeDelaunayTriangulation(l.gram()) : DelaunayTriangulation{};
+    const VoronoiCellSummary v = ComputeVoronoiCell(l);
+    ASSERT_TRUE(v.covering_radius_squared_exact.has_value());
+    ASSERT_TRUE(d.covering_radius_squared_exact.has_value());
+    EXPECT_EQ(*d.covering_radius_squared_exact, *v.covering_radius_squared_exact)
+        << "Delaunay " << d.covering_radius_squared_text << ", Voronoi " << v.covering_radius_squared_exact->ToString();
+    EXPECT_NEAR(d.deep_hole.squaredNorm(), d.covering_radius_squared, 1e-9 * d.covering_radius_squared);
+    // Rebuild the perturbed witness as the certificate does, to count it.
+    Eigen::MatrixXd q(l.dim(), l.dim());
+    std::mt19937_64 rng(options.witness_seed);
+    for (int i = 0; i < l.dim(); ++i)
+      for (int j = i; j < l.dim(); ++j) q(i, j) = q(j, i) = 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53 - 1.0;
+    const Eigen::MatrixXd perturbed = l.gram() + options.witness_perturbation * l.gram().trace() / l.dim() * q;
+    const DelaunayTriangulation w = ComputeDelaunayTriangulation(perturbed);
+    EXPECT_EQ(static_cast<std::int64_t>(w.simplices.size()), d.num_simplex_classes);
+    double factorial = 1;
+    for (int k = 2; k <= l.dim(); ++k) factorial *= k;
+    EXPECT_NEAR(TwiceTheSummedVolumes(w.simplices), factorial, 1e-6 * factorial);
+    std::printf("[ delaunay ] %s: perturbed witness %lld classes (unperturbed %zu, volume %.0f of %.0f), rho^2 = %s, "
+                "%.3f s (Voronoi %.3f s)\n",
+                l.name().c_str(), static_cast<long long>(d.num_simplex_classes), t.simplices.size(),
+                TwiceTheSummedVolumes(t.simplices), factorial, d.covering_radius_squared_text.c_str(), d.seconds,
+                v.seconds);
+  }
+}
+
+TEST(DelaunayCertificateTest, ATooLargePerturbationCertifiesNothingFalse) {
+  // The certificate is checked against the exact Gram matrix alone: a
+  // perturbation too large to refine the Delaunay subdivision can only fail
+  // (b), never certify a wrong radius. Z^3 (rho^2 = 3/4 at min norm 1,
+  // SPLAG ch. 4 sec. 5) and A5^2 (the Voronoi cell) with t up to 1e-2.
+  struct Case {
+    Lattice lattice;
+    Rational rho2;
+  };
+  const Case cases[] = {{MakeZn(3), Rational(3, 4)}, {MakeCoxeter(5, 2), *ComputeVoronoiCell(MakeCoxeter(5, 2)).covering_radius_squared_exact}};
+  for (const Case& c : cases) {
+    for (double t : {1e-4, 1e-3, 1e-2}) {
+      for (std::uint64_t seed : {1u, 2u, 3u}) {
+        DelaunayCertificateOptions options;
+        options.witness_perturbation = t;
+        options.witness_seed = seed;
+        const DelaunayCertificate d = CertifyCoveringRadiusByDelaunay(c.lattice, options);
+        if (d.certified) {
+          EXPECT_EQ(*d.covering_radius_squared_exact, c.rho2) << c.lattice.name() << " t " << t << " seed " << seed;
+        } else {
+          EXPECT_FALSE(d.failure.empty());
+        }
+      }
+    }
+  }
+  DelaunayCertificateOptions bad;
+  for (double t : {-1e-6, 0.02, std::nan("")}) {
+    bad.witness_perturbation = t;
+    EXPECT_THROW(CertifyCoveringRadiusByDelaunay(MakeZn(2), bad), InvalidArgumentError) << t;
+  }
+  EXPECT_THROW(ComputeDelaunayTriangulation(MakeZn(2).gram(), -1.0), InvalidArgumentError);
 }
 
 TEST(DelaunayCertificateTest, FloatingGramIsTakenAsItsDoubles) {

@@ -995,12 +995,15 @@ LTypeState SolveAt(const Mat& g, double hint, double mu_final, int max_kkt) {
 
 }  // namespace
 
-DelaunayTriangulation ComputeDelaunayTriangulation(const Eigen::MatrixXd& gram) {
+DelaunayTriangulation ComputeDelaunayTriangulation(const Eigen::MatrixXd& gram, double radius_squared_hint) {
   const int n = static_cast<int>(gram.rows());
   if (n < 1 || n > kMaxDim || gram.cols() != gram.rows()) {
     throw InvalidArgumentError("ComputeDelaunayTriangulation: need a square Gram matrix of dimension 1..10");
   }
-  DelaunayTriangulation t = Triangulate(gram, 0.0, nullptr);
+  if (!(radius_squared_hint >= 0) || !std::isfinite(radius_squared_hint)) {
+    throw InvalidArgumentError("ComputeDelaunayTriangulation: radius_squared_hint must be finite and >= 0");
+  }
+  DelaunayTriangulation t = Triangulate(gram, radius_squared_hint, nullptr);
   for (IntMatrix& s : t.simplices) {
     const IntMatrix origin = s.row(0);
     for (int i = 0; i < s.rows(); ++i) s.row(i) -= origin;

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <random>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -68,26 +69,19 @@ int BareissSign(std::vector<T> a, int n) {
   return d > 0 ? sign : (d < 0 ? -sign : 0);
 }
 
-// Sign of the determinant of the integer rows, exactly.
-int OrientationSign(const std::vector<std::vector<std::int64_t>>& rows) {
-  const int n = static_cast<int>(rows.size());
+// Sign of the determinant of the n x n integer matrix d (row-major), exactly.
+int OrientationSign(const std::int64_t* d, int n) {
   double log2_bound = 0;  // Hadamard: |minor| <= product of row norms
-  for (const auto& r : rows) {
+  for (int i = 0; i < n; ++i) {
     double s = 0;
-    for (std::int64_t v : r) s += static_cast<double>(v) * static_cast<double>(v);
+    for (int j = 0; j < n; ++j) s += static_cast<double>(d[i * n + j]) * static_cast<double>(d[i * n + j]);
     log2_bound += 0.5 * std::log2(std::max(s, 1.0));
   }
-  if (log2_bound < 60) {
-    std::vector<Wide> a;
-    a.reserve(static_cast<std::size_t>(n * n));
-    for (const auto& r : rows)
-      for (std::int64_t v : r) a.push_back(v);
-    return BareissSign(std::move(a), n);
-  }
+  const std::size_t size = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
+  if (log2_bound < 60) return BareissSign(std::vector<Wide>(d, d + size), n);
   std::vector<mpz_class> a;
-  a.reserve(static_cast<std::size_t>(n * n));
-  for (const auto& r : rows)
-    for (std::int64_t v : r) a.emplace_back(static_cast<long>(v));
+  a.reserve(size);
+  for (std::size_t k = 0; k < size; ++k) a.emplace_back(static_cast<long>(d[k]));
   return BareissSign(std::move(a), n);
 }
 
@@ -147,46 +141,80 @@ struct Circumsphere {
   mpq_class r2;
 };
 
+// Buffers of RecordFacet, reused from call to call: it runs twice per facet
+// class (828085 classes for A9^5), and allocating them each time took a
+// third of the certificate's time.
+struct FacetWorkspace {
+  std::vector<std::int64_t> rel, sorted, best, apex, best_apexes, d;
+  std::vector<int> order;
+};
+
 // Canonical key of a facet modulo lattice translations and x -> -x, with the
 // side of every image of the opposite vertex that realises the key
-// (+1 / -1: sign of the orientation determinant in key coordinates).
-void RecordFacet(const std::vector<std::vector<std::int64_t>>& facet, const std::vector<std::int64_t>& apex,
-                 std::map<std::vector<std::int64_t>, unsigned>* sides) {
-  const std::size_t m = facet.size();  // n points
-  const std::size_t n = apex.size();
-  std::vector<std::int64_t> best;
-  std::vector<std::vector<std::int64_t>> best_rows;
-  std::vector<std::vector<std::int64_t>> best_apexes;
-  std::vector<std::vector<std::int64_t>> rows(m, std::vector<std::int64_t>(n));
-  std::vector<std::int64_t> image_apex(n);
+// (+1 / -1: sign of the orientation determinant in key coordinates). facet
+// holds its n points as rows (n x n, row-major), apex the opposite vertex.
+void RecordFacet(const std::int64_t* facet, const std::int64_t* apex, int n,
+                 std::map<std::vector<std::int64_t>, unsigned>* sides, FacetWorkspace* w) {
+  const std::size_t m = static_cast<std::size_t>(n);  // points of the facet
+  const std::size_t nn = m * m;
+  w->rel.resize(nn);
+  w->sorted.resize(nn);
+  w->apex.resize(m);
+  w->order.resize(m);
+  w->best.clear();
+  w->best_apexes.clear();
+  auto row_less = [&](int a, int b) {
+    const std::int64_t* ra = &w->rel[static_cast<std::size_t>(a) * m];
+    const std::int64_t* rb = &w->rel[static_cast<std::size_t>(b) * m];
+    return std::lexicographical_compare(ra, ra + m, rb, rb + m);
+  };
   for (std::size_t v = 0; v < m; ++v) {
     for (int sign = -1; sign <= 1; sign += 2) {
       for (std::size_t i = 0; i < m; ++i)
-        for (std::size_t j = 0; j < n; ++j) rows[i][j] = sign * (facet[i][j] - facet[v][j]);
-      for (std::size_t j = 0; j < n; ++j) image_apex[j] = sign * (apex[j] - facet[v][j]);
-      std::sort(rows.begin(), rows.end());
-      std::vector<std::int64_t> flat;
-      flat.reserve(m * n);
-      for (const auto& r : rows) flat.insert(flat.end(), r.begin(), r.end());
-      if (best.empty() || flat < best) {
-        best = std::move(flat);
-        best_rows = rows;
-        best_apexes.assign(1, image_apex);
-      } else if (flat == best) {
-        best_apexes.push_back(image_apex);
+        for (std::size_t j = 0; j < m; ++j) w->rel[i * m + j] = sign * (facet[i * m + j] - facet[v * m + j]);
+      for (std::size_t j = 0; j < m; ++j) w->apex[j] = sign * (apex[j] - facet[v * m + j]);
+      for (std::size_t i = 0; i < m; ++i) w->order[i] = static_cast<int>(i);
+      std::sort(w->order.begin(), w->order.end(), row_less);
+      for (std::size_t i = 0; i < m; ++i) {
+        std::copy_n(&w->rel[static_cast<std::size_t>(w->order[i]) * m], m, &w->sorted[i * m]);
+      }
+      const bool less = w->best.empty() || std::lexicographical_compare(w->sorted.begin(), w->sorted.end(),
+                                                                        w->best.begin(), w->best.end());
+      if (less) {
+        w->best = w->sorted;
+        w->best_apexes.assign(w->apex.begin(), w->apex.end());
+      } else if (w->sorted == w->best) {
+        w->best_apexes.insert(w->best_apexes.end(), w->apex.begin(), w->apex.end());
       }
     }
   }
   unsigned bits = 0;
-  for (const auto& a : best_apexes) {
-    std::vector<std::vector<std::int64_t>> d(n, std::vector<std::int64_t>(n));
+  w->d.resize(nn);
+  for (std::size_t a = 0; a < w->best_apexes.size(); a += m) {
     for (std::size_t i = 1; i < m; ++i)
-      for (std::size_t j = 0; j < n; ++j) d[i - 1][j] = best_rows[i][j] - best_rows[0][j];
-    for (std::size_t j = 0; j < n; ++j) d[n - 1][j] = a[j] - best_rows[0][j];
-    const int s = OrientationSign(d);
+      for (std::size_t j = 0; j < m; ++j) w->d[(i - 1) * m + j] = w->best[i * m + j] - w->best[j];
+    for (std::size_t j = 0; j < m; ++j) w->d[(m - 1) * m + j] = w->best_apexes[a + j] - w->best[j];
+    const int s = OrientationSign(w->d.data(), n);
     bits |= s > 0 ? 1u : (s < 0 ? 2u : 4u);
   }
-  (*sides)[best] |= bits;
+  (*sides)[w->best] |= bits;
+}
+
+// t (trace G / n) Q for a seeded random symmetric Q with entries uniform in
+// [-1, 1]: scaled to G, so that t is a relative size whatever the lattice's
+// normalisation. The entries come from the top 53 bits of each draw, not
+// std::uniform_real_distribution, whose mapping the standard leaves open: the
+// witness is then the same on every standard library.
+Eigen::MatrixXd PerturbationOf(const Eigen::MatrixXd& gram, double t, std::uint64_t seed) {
+  const Eigen::Index n = gram.rows();
+  std::mt19937_64 rng(seed);
+  Eigen::MatrixXd q(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = i; j < n; ++j) {
+      q(i, j) = q(j, i) = 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53 - 1.0;
+    }
+  }
+  return (t * gram.trace() / static_cast<double>(n)) * q;
 }
 
 void Elapsed(std::chrono::steady_clock::time_point start, double* seconds) {
@@ -234,21 +262,20 @@ DelaunayCertificate CertifyCoveringRadius(const Lattice& lattice, const std::vec
   if (simplices.empty()) return fail("the witness holds no simplex");
 
   const MpqMatrix g = internal::ExactGramOf(lattice);
-  auto row = [&](const IntMatrix& s, int i) {
-    std::vector<std::int64_t> r(static_cast<std::size_t>(n));
-    for (int j = 0; j < n; ++j) r[static_cast<std::size_t>(j)] = s(i, j);
-    return r;
-  };
-
   // (a) Facet closure: both sides of every facet class are covered.
   std::map<std::vector<std::int64_t>, unsigned> sides;
+  FacetWorkspace workspace;
+  std::vector<std::int64_t> facet(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
+  std::vector<std::int64_t> apex(static_cast<std::size_t>(n));
   for (const IntMatrix& s : simplices) {
-    std::vector<std::vector<std::int64_t>> facet;
     for (int i = 0; i <= n; ++i) {
-      facet.clear();
-      for (int r = 0; r <= n; ++r)
-        if (r != i) facet.push_back(row(s, r));
-      RecordFacet(facet, row(s, i), &sides);
+      std::size_t k = 0;
+      for (int r = 0; r <= n; ++r) {
+        if (r == i) continue;
+        for (int j = 0; j < n; ++j) facet[k++] = s(r, j);
+      }
+      for (int j = 0; j < n; ++j) apex[static_cast<std::size_t>(j)] = s(i, j);
+      RecordFacet(facet.data(), apex.data(), n, &sides, &workspace);
     }
   }
   cert.num_facet_classes = static_cast<std::int64_t>(sides.size());
@@ -386,9 +413,38 @@ DelaunayCertificate CertifyCoveringRadiusByDelaunay(const Lattice& lattice,
        << lattice.dim() << ", beyond options.max_dim = " << options.max_dim;
     throw InvalidArgumentError(os.str());
   }
-  const DelaunayTriangulation t = ComputeDelaunayTriangulation(lattice.gram());
-  DelaunayCertificate cert = CertifyCoveringRadius(lattice, t.simplices, options);
-  if (cert.certified) cert.method += "; witness: a gift-wrapping Delaunay triangulation in floating point";
+  const double t = options.witness_perturbation;
+  if (!(t >= 0 && t <= 1e-2)) {
+    std::ostringstream os;
+    os << "CertifyCoveringRadiusByDelaunay: options.witness_perturbation = " << t
+       << " must be finite and in [0, 1e-2]";
+    throw InvalidArgumentError(os.str());
+  }
+  Eigen::MatrixXd gram = lattice.gram();
+  double hint = 0;
+  if (t > 0) {
+    gram += PerturbationOf(gram, t, options.witness_seed);
+    // The perturbed path serves the larger lattices (9-D and 10-D), where
+    // the candidates' scan dominates; a short adversarial search (16 starts,
+    // some milliseconds) puts the candidate radius near 2 rho instead of
+    // twice the longest basis vector. A low estimate costs a retry, never
+    // the result (ComputeDelaunayTriangulation).
+    AdversarialOptions ao;
+    ao.random_starts = 16;
+    ao.seed = options.witness_seed;
+    hint = AdversarialCoveringSearch(lattice, *MakeDecoder(lattice), ao).max_distance_squared;
+  }
+  const DelaunayTriangulation witness = ComputeDelaunayTriangulation(gram, hint);
+  DelaunayCertificate cert = CertifyCoveringRadius(lattice, witness.simplices, options);
+  if (cert.certified) {
+    std::ostringstream os;
+    os << "; witness: a gift-wrapping Delaunay triangulation in floating point";
+    if (t > 0) {
+      os << " of the perturbed Gram matrix G + t (tr G / n) Q (t = " << t << ", Q seeded with "
+         << options.witness_seed << ")";
+    }
+    cert.method += os.str();
+  }
   Elapsed(start, &cert.seconds);
   return cert;
 }

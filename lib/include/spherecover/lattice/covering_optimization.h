@@ -65,8 +65,16 @@ struct DelaunayTriangulation {
 /// Throws InvalidArgumentError unless gram is symmetric positive definite with
 /// 1 <= n <= 10. For a degenerate Gram matrix (a Delaunay cell that is not a
 /// simplex) the result is one of the triangulations compatible with it,
-/// chosen by floating-point tie breaking.
-DelaunayTriangulation ComputeDelaunayTriangulation(const Eigen::MatrixXd& gram);
+/// chosen by floating-point tie breaking. The lattice vectors that can close
+/// a simplex are enumerated once, up to 4.2 times radius_squared_hint (an
+/// estimate of the squared covering radius; with 0, 4 times the largest
+/// diagonal entry of gram) and by 1.5 times more until every circumsphere
+/// found lies within it, so the hint changes the cost, not the result's
+/// validity: the candidates number about (4.2 hint)^(n/2) per unit volume,
+/// ten times fewer than by the diagonal for A9^5, and their scan is most of
+/// the time.
+DelaunayTriangulation ComputeDelaunayTriangulation(const Eigen::MatrixXd& gram,
+                                                   double radius_squared_hint = 0.0);
 
 /// Settings of MinimizeCoveringDensity; check them with IsValid.
 struct CoveringOptimizationOptions {

@@ -99,6 +99,27 @@ struct DelaunayCertificateOptions {
   /// Also check that every simplex's circumball is empty, which proves the
   /// witness a Delaunay triangulation; the radius needs only the largest.
   bool check_every_simplex = false;
+  /// CertifyCoveringRadiusByDelaunay computes its witness from the Gram
+  /// matrix G + t (trace G / n) Q, t = witness_perturbation and Q a seeded
+  /// random symmetric matrix with entries uniform in [-1, 1], instead of G
+  /// itself (0). Where a Delaunay cell of G is not a simplex (Z^n, D_n, E8,
+  /// the Coxeter lattices A_n^r), floating gift wrapping breaks its ties
+  /// inconsistently and the witness can fail condition (a); a generic G + tQ
+  /// has a true triangulation, and for small t it is a regular
+  /// triangulation that refines the Delaunay subdivision of G (Lee, "Regular
+  /// triangulations of convex polytopes", 1991: a lifting perturbed by less
+  /// than its smallest non-tied gap refines the original subdivision). Every
+  /// simplex inside one cell of G has that cell's circumsphere under G, so
+  /// the largest circumradius under G is rho. The certificate is checked
+  /// against G alone, so a t too large for that costs only success (a
+  /// circumball that contains a lattice point fails (b)), never soundness.
+  /// 1e-6 is far above the gift wrapping's floating tolerances (1e-9 and
+  /// rounding near 1e-13) and far below the gaps of Gram matrices with
+  /// small denominators (1e-2 relative for A9^5, entries in Z/5). Must be
+  /// finite and in [0, 1e-2].
+  double witness_perturbation = 0.0;
+  /// Seed (std::mt19937_64) of the perturbation Q.
+  std::uint64_t witness_seed = 1;
 };
 
 /// The result of a Delaunay certificate. Only when `certified` are the
