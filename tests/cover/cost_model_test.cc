@@ -115,7 +115,7 @@ TEST(CostModel, MinimalCoveringRadiusIsWithinTenTimesOfItsTime) {
 TEST(CostModel, FewerBallsIsWithinTenTimesOfItsTime) {
   std::vector<Case> cases;
   for (const auto& [dim, radius, starts, hops] : std::vector<std::tuple<int, double, int, int>>{
-           {2, 1.6, 4, 8}, {2, 2.35, 4, 8}, {3, 0.9, 1, 0}}) {
+           {2, 1.6, 4, 8}, {2, 2.35, 4, 8}, {3, 0.9, 1, 0}, {3, 1.25, 4, 8}, {3, 1.5, 4, 8}}) {
     const Ball ball = UnitBall(dim, radius);
     const RefineOptions o = Refine(starts, hops);
     const Lattice& lattice = best_covering(dim);
@@ -212,6 +212,9 @@ TEST(CostModel, HugeRequestsAreRefusedAtOnceWithTheEstimate) {
   ExpectRefusedAtOnce("FewerBalls, 2-D, R/eps = 3, 10^5 starts and hops",
                       [] { FewerBalls(UnitBall(2, 3.0), 1.0, best_covering(2), Refine(100000, 100000)); },
                       "FewerBalls from [0-9]+ lattice centres.*starts = 100000, hops = 100000.*" + about);
+  ExpectRefusedAtOnce("FewerBalls, 3-D, R/eps = 2, 10^5 starts (the exact search)",
+                      [] { FewerBalls(UnitBall(3, 2.0), 1.0, best_covering(3), Refine(100000, 200)); },
+                      "FewerBalls from [0-9]+ lattice centres in dimension 3 with starts = 100000, hops = 200.*" + about);
   ExpectRefusedAtOnce("FewerBalls, 8-D, R/eps = 4 (the offset search)",
                       [] { FewerBalls(UnitBall(8, 4.0), 1.0, best_covering(8)); },
                       "offset search.*" + about);

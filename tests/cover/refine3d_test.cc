@@ -22,6 +22,17 @@
 // 12), so r_N >= sin theta_N >= sqrt(1 - cot^2(N pi / (6 (N - 2))) / 3). A
 // certified radius below it would be a broken certificate.
 //
+// FewerBalls in 3-D (the fewest balls of radius eps covering B(c, R)): the
+// fewest N with r_N <= eps / R. R/eps = 2: E. Wynn (MathOverflow question
+// 98007, 2012) shows that 21 balls of radius 1/2 are needed to cover the
+// unit ball and that 21 suffice (20 centres of a spherical covering at
+// radius 0.8595 and one at the origin), so exactly 21, and a count below 21
+// would be a broken certificate. R/eps = 1.2: r_6 = sqrt(2/3) = 0.816497 <=
+// 1/1.2 (the octahedron) and r_5 = 2/sqrt(5) = 0.894427 > 1/1.2 (the table
+// above), so 6. R/eps = 1.06: r_4 = sqrt(8/9) = 0.942809 <= 1/1.06 = 0.943396
+// (the simplex), and at most n = 3 balls of radius below 1 never cover (their
+// centres lie in a plane; docs/theory.md), so 4.
+//
 // N = 8 and 9: the optimal covering angles are known (K. Schuette, Math.
 // Ann. 129 (1955) 181-186, for N <= 8; L. Wimmer, "Covering the sphere with
 // 8 or 9 equal circles", 2003), but their values were not available here,
@@ -40,8 +51,13 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <chrono>
+
 #include "spherecover/cover/certificate.h"
 #include "spherecover/cover/refine.h"
+#include "spherecover/lattice/catalog.h"
 
 namespace spherecover {
 namespace internal {
@@ -219,6 +235,95 @@ TEST(Refine3D, MoreStartsNeverWorseAndDeterministic) {
     const RefineSummary again = MinimalCoveringRadius(3, n, options);
     EXPECT_TRUE(again.cover.centers == s.cover.centers);
     EXPECT_EQ(again.radius, s.radius);
+  }
+}
+
+// The largest |.|_P distance from the ball (x - c)' P (x - c) <= R^2 to the
+// nearest centre, by brute force: the centres are mapped to the unit ball
+// (y = L'(x - c) / R, P = L L', where |x - x'|_P = R |y - y'|) by the test
+// itself and SampledGap's sphere and ball samples, pushed uphill, measure
+// the gap there.
+double SampledGapOfCover(const BallCover& cover, std::uint64_t seed) {
+  const Ball& ball = cover.ball;
+  Eigen::Matrix3d lt = Eigen::Matrix3d::Identity();
+  if (!ball.euclidean()) lt = Eigen::LLT<Eigen::Matrix3d>(Eigen::Matrix3d(ball.P)).matrixL().transpose();
+  const Eigen::MatrixXd y = lt * (cover.centers.colwise() - ball.center) / ball.radius;
+  return ball.radius * SampledGap(y, 20000, seed);
+}
+
+void ExpectFewest(const RefineSummary& s, double eps, int expected) {
+  SCOPED_TRACE(s.BriefReport());
+  std::printf("%s\n", s.BriefReport().c_str());
+  EXPECT_EQ(s.cover.count(), expected);
+  EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
+  EXPECT_TRUE(s.cover.certificate.covered);
+  EXPECT_LE(s.radius, eps);
+  EXPECT_EQ(s.cover.eps, eps);
+  const Certificate again = VerifyCover(s.cover);
+  EXPECT_TRUE(again.covered) << BriefReport(again, eps);
+  const double sampled = SampledGapOfCover(s.cover, 17);
+  EXPECT_LE(sampled, eps * (1 + 1e-9));
+  EXPECT_GE(sampled, 0.98 * s.radius);  // the samples reach the gap: the check has teeth
+}
+
+// R/eps = 2 with the default options: exactly Wynn's 21 (file comment), on
+// the unit ball at eps = 1/2. About 17 s in Release, most of it the
+// multi-start with 20 centres that fails (120 starts and their hops); the
+// sanitize stage skips it and runs the same code in the tests below.
+TEST(FewerBalls3D, RatioTwoGivesWynnsTwentyOne) {
+  Ball ball;
+  ball.center = Eigen::Vector3d::Zero();
+  ball.radius = 1.0;
+  const RefineSummary s = FewerBalls(ball, 0.5, best_covering(3));
+  EXPECT_GT(s.initial_count, 21);
+  ExpectFewest(s, 0.5, 21);
+  EXPECT_EQ(s.termination, RefineSummary::Termination::kConverged);
+}
+
+// The same ratio at another centre and scale, with fewer starts and hops
+// (the removals down to 21 are warm starts; the starts decide only the
+// round of 20 that fails): 21 again, and the same seed gives the same
+// centres.
+TEST(FewerBalls3D, RatioTwoAtAnotherCentreAndScale) {
+  Ball ball;
+  ball.center = Eigen::Vector3d(3.0, -1.0, 2.0);
+  ball.radius = 2.5;
+  RefineOptions options;
+  options.starts = 12;
+  options.hops = 20;
+  const RefineSummary s = FewerBalls(ball, 1.25, best_covering(3), options);
+  ExpectFewest(s, 1.25, 21);
+  const RefineSummary again = FewerBalls(ball, 1.25, best_covering(3), options);
+  EXPECT_TRUE(again.cover.centers == s.cover.centers);
+  EXPECT_EQ(again.radius, s.radius);
+}
+
+// The octahedron and the simplex (file comment): 6 at R/eps = 1.2 and 4 at
+// 1.06, for a Euclidean ball and for an ellipsoid (x - c)' P (x - c) <= R^2
+// with gaps in |.|_P, whose sampled check runs in x with |.|_P.
+TEST(FewerBalls3D, OctahedronAndSimplexRatios) {
+  RefineOptions options;
+#ifdef SPHERECOVER_INSTRUMENTED
+  options.starts = 3;
+  options.hops = 4;
+#endif
+  for (const auto& [ratio, expected] : {std::pair{1.2, 6}, std::pair{1.06, 4}}) {
+    for (bool ellipsoid : {false, true}) {
+      Ball ball;
+      ball.center = Eigen::Vector3d(-0.5, 0.25, 1.0);
+      ball.radius = 0.8;
+      if (ellipsoid) {
+        ball.P = (Eigen::Matrix3d() << 4.0, 1.0, 0.5, 1.0, 2.0, 0.0, 0.5, 0.0, 1.0).finished();
+      }
+      const double eps = ball.radius / ratio;
+      SCOPED_TRACE("R/eps = " + std::to_string(ratio) + (ellipsoid ? ", ellipsoid" : ""));
+      const RefineSummary s = FewerBalls(ball, eps, best_covering(3), options);
+      ExpectFewest(s, eps, expected);
+      EXPECT_LT(s.cover.count(), s.initial_count);
+      if (ellipsoid) {
+        EXPECT_EQ(s.cover.ball.P, ball.P);
+      }
+    }
   }
 }
 

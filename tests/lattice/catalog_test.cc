@@ -18,6 +18,8 @@
 
 #include "file_util.h"
 #include "spherecover/core/error.h"
+#include "spherecover/lattice/closest_point.h"
+#include "spherecover/lattice/enumeration.h"
 #include "spherecover/lattice/lattice_io.h"
 
 namespace spherecover {
@@ -73,8 +75,32 @@ TEST_P(RegenerateTest, FileMatchesConstruction) {
   ASSERT_TRUE(std::ifstream(FileFor(e.name)))
       << "no file " << FileFor(e.name) << ": run `spherecover generate-lattices`";
   const std::string stored = testing::Slurp(FileFor(e.name));
-  const Lattice l = BuildCatalogLattice(e);
+  if (!e.long_certificate) {
+    const Lattice l = BuildCatalogLattice(e);
+    ExpectSameJson(json::parse(LatticeToJson(l)), json::parse(stored), e.name);
+    return;
+  }
+  // A certificate of minutes (A9^5) is rerun by `spherecover generate-lattices
+  // --only NAME`, not here. Everything else is rebuilt and compared, and the
+  // stored radius is checked both ways, independently of the certificate:
+  // the stored deep hole is at exactly that distance from the lattice (an
+  // exact decoder), so rho is at least it, and an adversarial search never
+  // finds a point farther away.
+  const Lattice file = ReadLatticeFile(FileFor(e.name));
+  ASSERT_TRUE(file.covering_radius().has_value());
+  const CoveringRadius& rho = *file.covering_radius();
+  EXPECT_EQ(rho.certificate, RadiusCertificate::kComputed);
+  EXPECT_NE(rho.source.find("Delaunay certificate"), std::string::npos) << rho.source;
+  Lattice l = e.build();
+  const ShortestVector sv = FindShortestVector(l);
+  l.set_min_norm(sv.norm, sv.exact_norm);
+  l.set_covering_radius(rho);
   ExpectSameJson(json::parse(LatticeToJson(l)), json::parse(stored), e.name);
+  const auto decoder = MakeDecoder(l);
+  ASSERT_EQ(rho.deep_hole.size(), l.dim());
+  EXPECT_NEAR((rho.deep_hole - decoder->Closest(rho.deep_hole)).squaredNorm(), rho.squared, 1e-9 * rho.squared);
+  const AdversarialResult adv = AdversarialCoveringSearch(l, *decoder, CertifyOptions{}.adversarial);
+  EXPECT_LE(adv.max_distance_squared, rho.squared * (1 + 1e-9));
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalog, RegenerateTest,
@@ -189,10 +215,12 @@ TEST(CatalogTest, ThicknessEqualsTheRecordWhereTheCatalogHasTheRecordLattice) {
     const char* holder;
     double theta;
   };
+  // A9^5: its radius is certified here by a Delaunay certificate (rho^2 =
+  // 24/25), and its thickness is the 9-D record to every printed digit.
   const Record records[] = {{2, "A2*", 1.209199},   {3, "A3*", 5 * std::sqrt(5.0) * M_PI / 24},
                             {4, "A4*", 1.765529},   {5, "A5*", 2.124286},
-                            {10, "A10*", 5.251713}, {12, "A12*", 7.510113},
-                            {24, "Leech", 7.903536}};
+                            {9, "A9^5", 4.340185},  {10, "A10*", 5.251713},
+                            {12, "A12*", 7.510113}, {24, "Leech", 7.903536}};
   for (const Record& r : records) {
     const Lattice& best = c.BestCovering(r.n);
     EXPECT_EQ(best.name(), r.holder) << r.n;

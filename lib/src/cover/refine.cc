@@ -25,12 +25,10 @@
 namespace spherecover {
 namespace internal {
 
-// The 3-D search (refine3d.cc), for up to kExactSearch3DMaxCount centres
-// (its critical points are enumerated over all quadruples of centres).
+// The 3-D search (refine3d.cc, declared in refine_internal.h), for up to
+// kExactSearch3DMaxCount centres (its critical points are enumerated over
+// all quadruples of centres).
 constexpr int kExactSearch3DMaxCount = kRefine3DExactMaxCount;
-Eigen::MatrixXd BestConfiguration3D(int count, int starts, int hops, int chains,
-                                    int iterations, std::uint64_t seed, double* gap, int* starts_run,
-                                    int* hops_run);
 
 namespace {
 
@@ -822,20 +820,75 @@ double Hops3D(const RefineOptions& options) {
   return std::min<double>(options.hops, share * options.starts);
 }
 
-// The refinement of FewerBalls from a lattice cover of `count` centres:
-// every removal tries warm starts (one start each, most removals need one
-// or two), and the last round, which fails, runs all its warm starts and
-// then the fresh multi-start (with the hops in 2-D), at about 0.8 count
-// centres (measured: 6 -> 5, 12 -> 9, 17 -> 14, 28 -> 23 in 2-D, 8 -> 4,
-// 15 -> 12, 27 -> 23 in 3-D, 22 -> 8 in 4-D). So about 2 count + starts +
-// hops starts at 0.8 count centres, and above 3-D a final sampled check of
-// up to 10^6 samples (~1 s). Measured against the covering table's rows
-// (data/tables: 120 starts and 200 hops, n = 2 and 3, 4 to 28 centres:
-// 0.16-28 s in 2-D, 7.6-230 s in 3-D), the model gives 0.9-4.4 times the
-// time in 2-D and 0.9-3.1 times in 3-D; 4-D, 2 starts, 22 and 31 centres:
-// 17.7 and 66 s measured, 4.8 times that estimated.
-double RefinementSeconds(int dim, std::int64_t count, const RefineOptions& options) {
+// L. Fejes Toth's lower bound on the smallest radius r_N at which N balls
+// cover the unit 3-ball (docs/covers.md, "Refinement in 3-D": the caps they
+// cut from the sphere cover it, so r_N >= sin theta_N >= this).
+double FejesTothRadius(int n) {
+  const double c = 1.0 / std::tan(n * internal::kPi / (6.0 * (n - 2))) / std::sqrt(3.0);
+  return std::sqrt(std::max(0.0, 1.0 - c * c));
+}
+
+// FewerBalls' warm starts per removal in the exact 3-D search: the
+// removals whose holes are smallest (RemovalOrder3D). Most removals succeed
+// at the first (R/eps = 1.02..2: every one did but the last round's), and
+// the last round, which fails, goes on to the multi-start, which costs some
+// 30 times more, so more warm starts buy little.
+constexpr int kWarmStarts3D = 4;
+
+// The exact 3-D refinement of FewerBalls from `top` centres at target
+// eps / R: removals, each the ranking of the centres and (mostly) one warm
+// start of about a start's cost, down to the count where the rigorous
+// Fejes Toth bound allows a cover (an estimate of the final count from
+// below: 19, 10, 6 and 4 at R/eps = 2, 1.5, 1.2 and 1.06, where 21, 11, 6
+// and 4 are reached), then the round that fails there: its warm starts and
+// the whole multi-start with its hops at that count. Unless the final count
+// is n + 1 = 4, where no round is tried below (refine.cc, FewerBalls).
+double Refinement3DExactSeconds(int top, double target, const RefineOptions& options) {
+  int last = 4;
+  while (last < top && FejesTothRadius(last) > target) ++last;
+  double seconds = 0.0;
+  for (int n = top - 1; n >= last; --n) seconds += 2.0 * Start3DExactSeconds(n, options.max_iterations);
+  if (last > 4 || FejesTothRadius(4) > target) {
+    seconds += (kWarmStarts3D + options.starts + Hops3D(options)) * Start3DExactSeconds(last, options.max_iterations);
+  }
+  return seconds;
+}
+
+// The refinement of FewerBalls from a lattice cover of `count` centres at
+// target eps / R (= `target`).
+//
+// 2-D, and above 3-D: every removal tries warm starts (one start each, most
+// removals need one or two), and the last round, which fails, runs all its
+// warm starts and then the fresh multi-start (with the hops in 2-D), at
+// about 0.8 count centres (measured: 6 -> 5, 12 -> 9, 17 -> 14, 28 -> 23 in
+// 2-D, 22 -> 8 in 4-D). So about 2 count + starts + hops starts at 0.8
+// count centres, and above 3-D a final sampled check of up to 10^6 samples
+// (~1 s). Measured against the covering table's rows (data/tables: 120
+// starts and 200 hops, n = 2, 4 to 28 centres: 0.16-28 s), the model gives
+// 0.9-4.4 times the time; 4-D, 2 starts, 22 and 31 centres: 17.7 and 66 s
+// measured, 4.8 times that estimated.
+//
+// 3-D: the exact search (Refinement3DExactSeconds) for the removals with at
+// most kExactSearch3DMaxCount centres; above, the sampled minimax's warm
+// starts, one removal each, and its multi-start (in case it fails there).
+// Measured, CPU time on one core, defaults, seed 1 (model in brackets):
+// R/eps = 1.02, 1.1, 1.25, 1.5 and 2, from 8, 10, 12, 15 and 27 lattice
+// centres down to 4, 5, 7, 11 and 21: 0.04, 0.33, 0.53, 6.2 and 17 s [0.05,
+// 1.7, 3.2, 7.9, 60], 1.3 to 5.9 times; the model counts every hop, and the
+// failing round spends a quarter to a half of them.
+double RefinementSeconds(int dim, std::int64_t count, double target, const RefineOptions& options) {
   if (count <= 1) return 0.0;
+  if (dim == 3) {
+    double seconds = 0.0;
+    std::int64_t top = count;
+    if (count - 1 > internal::kExactSearch3DMaxCount) {
+      const double n = static_cast<double>(count);
+      seconds += (2.0 * static_cast<double>(count - 1 - internal::kExactSearch3DMaxCount) + options.starts) *
+                 StartGenericSeconds(3, n, options.max_iterations);
+      top = internal::kExactSearch3DMaxCount + 1;
+    }
+    return seconds + Refinement3DExactSeconds(static_cast<int>(top), target, options);
+  }
   const double n = std::max(1.0, 0.8 * static_cast<double>(count));
   const double starts = 2.0 * static_cast<double>(count) + options.starts + (dim == 2 ? options.hops : 0);
   const double start = dim == 2 ? Start2DSeconds(n, options.max_iterations)
@@ -974,7 +1027,7 @@ double FewerBallsSeconds(const Ball& ball, double eps, const Lattice& lattice, c
   probe.max_points = 100000;
   probe.estimate_paths = 200;
   const LatticeCoverCount c = CountLatticeCover(ball, eps, lattice, probe);  // checks the dimension
-  return place + RefinementSeconds(ball.dim(), c.count, options);
+  return place + RefinementSeconds(ball.dim(), c.count, eps / ball.radius, options);
 }
 
 RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& options) {
@@ -1080,14 +1133,17 @@ RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
     refuse(what.str(), place, "use a larger eps");
   }
   const BallCover lat = MakeLatticeCover(ball, eps, lattice, lo);  // checks the dimension
-  const double refinement = RefinementSeconds(dim, lat.count(), options);
+  const double refinement = RefinementSeconds(dim, lat.count(), eps / ball.radius, options);
   if (refinement > options.max_seconds) {
     std::ostringstream what;
     what << "FewerBalls from " << lat.count() << " lattice centres in dimension " << dim
          << " with starts = " << options.starts;
-    if (dim == 2) what << ", hops = " << options.hops;
+    // The hops run in 2-D and in the exact 3-D search (at most
+    // kExactSearch3DMaxCount centres, which every 3-D refinement reaches).
+    const bool hopping = dim == 2 || dim == 3;
+    if (hopping) what << ", hops = " << options.hops;
     what << ", max_iterations = " << options.max_iterations;
-    refuse(what.str(), refinement, std::string("use a larger eps or fewer starts") + (dim == 2 ? " or hops" : ""));
+    refuse(what.str(), refinement, std::string("use a larger eps or fewer starts") + (hopping ? " or hops" : ""));
   }
   const double R = ball.radius, target = eps / R;
   RefineSummary summary;
@@ -1129,6 +1185,44 @@ RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
   while (current.cols() > 1) {
     const int n = static_cast<int>(current.cols());
     bool removed = false;
+    // At most n balls of radius below 1 never cover the unit n-ball
+    // (MinimalCoveringRadius, docs/theory.md): no search is needed to know
+    // that n - 1 <= 3 centres fail when eps < R.
+    if (dim == 3 && n - 1 <= dim && target < 1.0) break;
+    if (dim == 3 && n - 1 <= internal::kExactSearch3DMaxCount) {
+      // The exact 3-D search (refine3d.cc). Warm starts: the removals in
+      // RemovalOrder3D's order, at most kWarmStarts3D of them, each
+      // re-optimised with the exact-gap polish.
+      const std::vector<int> order = internal::RemovalOrder3D(current);
+      for (int t = 0; t < std::min(n, kWarmStarts3D) && !removed; ++t) {
+        Eigen::Matrix3Xd y(3, n - 1);
+        for (int i = 0, c = 0; i < n; ++i) {
+          if (i != order[t]) y.col(c++) = current.col(i);
+        }
+        const double g = internal::WarmStart3D(&y, options.max_iterations, target);
+        ++summary.starts_run;
+        if (accept(y, g)) {
+          current = y;
+          removed = true;
+        }
+      }
+      if (!removed) {
+        // The multi-start of MinimalCoveringRadius with n - 1 centres, its
+        // hops included, stopped once the gap is <= eps / R. It does not
+        // depend on the current centres: it is the same search for every
+        // ball and lattice, seeded by options.seed.
+        double g;
+        const Eigen::MatrixXd z = internal::BestConfiguration3D(
+            n - 1, options.starts, options.hops, options.chains, options.max_iterations, options.seed, &g,
+            &summary.starts_run, &summary.hops_run, target);
+        if (accept(z, g)) {
+          current = z;
+          removed = true;
+        }
+      }
+      if (!removed) break;
+      continue;
+    }
     // Warm starts: drop centre k, re-optimise the rest.
     for (int k = 0; k < n && !removed; ++k) {
       Eigen::MatrixXd y(dim, n - 1);

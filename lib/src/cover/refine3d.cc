@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "cover/refine_internal.h"
 #include "spherecover/cover/refine.h"
 
 namespace spherecover {
@@ -307,9 +308,23 @@ std::vector<CriticalPoint3D> CriticalPoints3D(const Eigen::Matrix3Xd& x) {
   return cps;
 }
 
+namespace {
+const std::vector<Eigen::Vector3d>& SphereSamples();
+}  // namespace
+
 double Gap3D(const Eigen::Matrix3Xd& x) {
   double g = 0.0;
   for (const CriticalPoint3D& c : CriticalPoints3D(x)) g = std::max(g, c.dist);
+  // A floor that holds whatever the enumeration misses: the nearest-centre
+  // distance of any sphere point is at most the gap. Nearly coincident
+  // centres (which the search reaches for N <= 3, where every configuration
+  // has gap >= 1 and the iteration drifts to the origin) make the
+  // circumcentres singular, so no critical point survives and the
+  // enumeration alone would report a gap near 0. Where the enumeration is
+  // complete the floor is below it and changes nothing.
+  for (const Eigen::Vector3d& q : SphereSamples()) {
+    g = std::max(g, std::sqrt((x.colwise() - q).colwise().squaredNorm().minCoeff()));
+  }
   return g;
 }
 
@@ -679,21 +694,57 @@ void Move3D(std::mt19937_64& rng, double gap, Eigen::Matrix3Xd* y) {
 
 }  // namespace
 
+// FewerBalls' warm start (refine.cc): the Chebyshev iteration from *x (a
+// cover with one centre removed) and the polish rounds; when that ends
+// within 3 % of the target, the polish is run to convergence, as for a new
+// best start of the search, since the last fraction of a percent decides
+// whether the cover holds. Returns the exact gap.
+double WarmStart3D(Eigen::Matrix3Xd* x, int iterations, double target) {
+  double g = Optimise3D(x, iterations, 12, 1e-4);
+  if (g > target && g <= target * 1.03) g = Optimise3D(x, 0, 60, 1e-12);
+  return g;
+}
+
+// The centres of x in the order FewerBalls tries to remove them: by the
+// exact gap the other centres leave before any re-optimisation, smallest
+// first (ties by index), since the warm start is a local search and a
+// smaller hole is nearer to a cover. One Gap3D per centre: about a sweep of
+// the Chebyshev iteration each.
+std::vector<int> RemovalOrder3D(const Eigen::Matrix3Xd& x) {
+  const int n = static_cast<int>(x.cols());
+  std::vector<std::pair<double, int>> by_gap;
+  for (int k = 0; k < n; ++k) {
+    Eigen::Matrix3Xd y(3, n - 1);
+    for (int i = 0, c = 0; i < n; ++i) {
+      if (i != k) y.col(c++) = x.col(i);
+    }
+    by_gap.emplace_back(Gap3D(y), k);
+  }
+  std::sort(by_gap.begin(), by_gap.end());
+  std::vector<int> order;
+  for (const auto& [g, k] : by_gap) order.push_back(k);
+  return order;
+}
+
 // The 3-D search (refine.h). Starts are processed in order, each from the
 // same random stream, and a start that lowers the best gap found so far is
 // followed at once by up to hops / chains moves of the iterated local search
 // from it (a move kept only if it lowers the exact gap), until `hops` moves
 // have been made in all. What start s does depends only on the seed and on
-// starts 0..s-1, so more starts never give a larger gap.
+// starts 0..s-1, so more starts never give a larger gap. The search stops as
+// soon as the best gap is <= target (FewerBalls' goal; -infinity for
+// MinimalCoveringRadius): up to that point it is the same search, so
+// FewerBalls reaches `count` centres whenever MinimalCoveringRadius with the
+// same options and seed finds a radius <= target.
 Eigen::MatrixXd BestConfiguration3D(int count, int starts, int hops, int chains,
                                     int iterations, std::uint64_t seed, double* gap, int* starts_run,
-                                    int* hops_run) {
+                                    int* hops_run, double target) {
   std::mt19937_64 rng(seed);
   Eigen::Matrix3Xd best;
   double best_gap = std::numeric_limits<double>::infinity();
   int hops_left = hops;
   const int share = std::max(1, hops / std::max(1, chains));
-  for (int s = 0; s < starts; ++s) {
+  for (int s = 0; s < starts && !(best_gap <= target); ++s) {
     Eigen::Matrix3Xd x = Start3D(count, s, rng);
     double g = Optimise3D(&x, iterations, 12, 1e-4, best_gap * 1.03);
     ++*starts_run;
@@ -706,7 +757,8 @@ Eigen::MatrixXd BestConfiguration3D(int count, int starts, int hops, int chains,
       continue;
     }
     const int budget = std::min(share, hops_left);
-    for (int h = 0; h < budget; ++h) {
+    int h = 0;
+    for (; h < budget && !(g <= target); ++h) {
       Eigen::Matrix3Xd y = x;
       Move3D(rng, g, &y);
       double gy = Optimise3D(&y, iterations, 12, 1e-4, g * 1.03);
@@ -716,8 +768,8 @@ Eigen::MatrixXd BestConfiguration3D(int count, int starts, int hops, int chains,
         x = y;
       }
     }
-    hops_left -= budget;
-    *hops_run += budget;
+    hops_left -= budget;  // a chain stopped at the target ends the search
+    *hops_run += h;
     if (g < best_gap) {
       best_gap = g;
       best = x;

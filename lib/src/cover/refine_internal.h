@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace spherecover {
@@ -44,6 +45,29 @@ double Polish2D(Eigen::Matrix2Xd* x);
 // Smallest enclosing circle of points (Welzl 1991, iterative form).
 void MinEnclosingCircle(const std::vector<Eigen::Vector2d>& points, Eigen::Vector2d* center,
                         double* radius);
+
+// ---- The exact 3-D search (refine3d.cc) -------------------------------------
+
+// The exact largest gap of centres x (3 x N) over the unit ball, from the
+// critical points of every quadruple, triple and pair of centres (O(N^5)).
+double Gap3D(const Eigen::Matrix3Xd& x);
+
+// The multi-start search of MinimalCoveringRadius in 3-D (refine.h) for
+// `count` centres in the unit ball; returns the best centres and their exact
+// gap in *gap, and adds the starts and hops made to *starts_run, *hops_run.
+// It stops as soon as the best gap is <= target.
+Eigen::MatrixXd BestConfiguration3D(int count, int starts, int hops, int chains, int iterations,
+                                    std::uint64_t seed, double* gap, int* starts_run, int* hops_run,
+                                    double target = -std::numeric_limits<double>::infinity());
+
+// FewerBalls' warm start in 3-D: the Chebyshev iteration (at most
+// `iterations` sweeps) and the exact-gap polish from *x, the polish run to
+// convergence when the gap ends within 3 % of target. Returns the exact gap.
+double WarmStart3D(Eigen::Matrix3Xd* x, int iterations, double target);
+
+// The centres of x, ordered by the exact gap the others leave (smallest
+// first, ties by index): the order in which FewerBalls tries removals.
+std::vector<int> RemovalOrder3D(const Eigen::Matrix3Xd& x);
 
 }  // namespace internal
 }  // namespace spherecover

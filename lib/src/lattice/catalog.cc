@@ -216,10 +216,23 @@ std::vector<CatalogEntry> Define() {
   for (int n = 2; n <= 21; ++n) {
     for (int r = 2; r <= n; ++r) {
       if ((n + 1) % r != 0) continue;
-      e.push_back({"A" + std::to_string(n) + "^" + std::to_string(r),
-                   [n, r] { return MakeCoxeter(n, r); },
-                   n <= 8 ? RadiusMethod::kVoronoi : RadiusMethod::kLowerBound, std::nullopt,
-                   nullptr, ""});
+      CatalogEntry c{"A" + std::to_string(n) + "^" + std::to_string(r),
+                     [n, r] { return MakeCoxeter(n, r); },
+                     n <= 8 ? RadiusMethod::kVoronoi : RadiusMethod::kLowerBound, std::nullopt,
+                     nullptr, ""};
+      if (n == 9 && r == 5) {
+        // The 9-D record (Schuermann & Vallentin 2006, Table 1: 4.340185).
+        // Its Delaunay cells are not simplices, so the witness is the
+        // triangulation of a perturbed Gram matrix (covering_radius.h):
+        // 165617 simplex classes, about 100 s on one core. A9^2's cells
+        // give no record and are not certified. In 11 and more dimensions
+        // a triangulation has up to n!/2 classes (2e7 in 11-D), beyond this
+        // certificate's memory and time (docs/lattices.md).
+        c.method = RadiusMethod::kDelaunay;
+        c.witness_perturbation = 1e-6;
+        c.long_certificate = true;
+      }
+      e.push_back(std::move(c));
     }
   }
   e.push_back({"SC6", MakeSc6, RadiusMethod::kVoronoi, std::nullopt, nullptr, ""});
@@ -354,6 +367,15 @@ Lattice BuildCatalogLattice(const CatalogEntry& entry, const CertifyOptions& opt
       break;
     }
     case RadiusMethod::kDelaunay: {
+      if (entry.witness_perturbation > 0) {
+        DelaunayCertificateOptions dopt;
+        dopt.max_dim = 10;  // ComputeDelaunayTriangulation's limit
+        dopt.witness_perturbation = entry.witness_perturbation;
+        const DelaunayCertificate d = CertifyCoveringRadiusByDelaunay(l, dopt);
+        if (!d.certified) throw std::runtime_error(entry.name + ": the Delaunay certificate failed: " + d.failure);
+        rho = CoveringRadiusFromDelaunay(d);
+        break;
+      }
       const ExactRadiusResult e = ComputeCoveringRadiusExactly(l, ExactRadiusMethod::kDelaunay, options.voronoi_max_dim);
       if (!e.certified) {
         throw std::runtime_error(entry.name + ": the Delaunay certificate failed: " + e.delaunay->failure);

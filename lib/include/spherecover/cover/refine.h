@@ -67,11 +67,27 @@
 /// the defaults and seed 1 this reaches sin theta_N for N = 4..7, theta_N
 /// the published optimal covering angle of the sphere by N caps
 /// (tests/cover/refine3d_test.cc; N = 8..30 in docs/covers.md, "Refinement
-/// in 3-D"). FewerBalls in 3-D, more than 40 centres in 3-D, and
-/// n >= 4 when no construction exists use a discretised minimax (sample
-/// points of the ball assigned to their nearest centre, residuals
-/// max(0, |p - x_i| - r)), solved with Ceres, a heuristic with no claim of
-/// reaching published values.
+/// in 3-D").
+///
+/// 3-D FewerBalls runs every removal attempt with at most
+/// kRefine3DExactMaxCount centres on the same machinery: warm starts (the
+/// current centres less one, the removals whose holes are smallest first, at
+/// most four, each through the Chebyshev iteration and the exact-gap polish),
+/// then, if none holds at eps, the multi-start search above with its hops,
+/// stopped as soon as the exact gap is <= eps / R. That search does not
+/// depend on the current centres: up to the stop it is MinimalCoveringRadius's
+/// with the same options, so FewerBalls reaches N centres whenever
+/// MinimalCoveringRadius(3, N, options) finds a radius <= eps / R. With the
+/// defaults it reaches 21 at R/eps = 2, the count E. Wynn (2012,
+/// MathOverflow question 98007) proves necessary and sufficient
+/// (tests/cover/refine3d_test.cc). A removal to n <= 3 centres is not tried
+/// when eps < R (at most n balls of radius below 1 never cover; docs/theory.md).
+///
+/// More than 40 centres in 3-D (MinimalCoveringRadius, and FewerBalls'
+/// removals above 40), and n >= 4 when no construction exists, use a
+/// discretised minimax (sample points of the ball assigned to their nearest
+/// centre, residuals max(0, |p - x_i| - r)), solved with Ceres, a heuristic
+/// with no claim of reaching published values.
 ///
 /// Certification: the returned radius is ALWAYS the certified largest gap of
 /// the returned centres: CertifyExact in 2-D and 3-D (kExact), and
@@ -92,9 +108,10 @@
 
 namespace spherecover {
 
-/// The most centres for which 3-D MinimalCoveringRadius runs the exact
-/// critical-point search (refine3d.cc; its cost grows like N^5, about 5 s a
-/// start at N = 40); beyond it 3-D uses the sampled minimax.
+/// The most centres for which 3-D MinimalCoveringRadius, and each removal
+/// attempt of 3-D FewerBalls, run the exact critical-point search
+/// (refine3d.cc; its cost grows like N^5, about 5 s a start at N = 40);
+/// beyond it 3-D uses the sampled minimax.
 inline constexpr int kRefine3DExactMaxCount = 40;
 
 /// Effort and seed of MinimalCoveringRadius and FewerBalls.
@@ -106,7 +123,8 @@ struct RefineOptions {
   /// core). Must be >= 1.
   int starts = 120;
   /// Moves of the iterated local search (2-D: after the starts; 3-D: after
-  /// each start that lowers the best gap, hops / chains at a time; not used
+  /// each start that lowers the best gap, hops / chains at a time, in
+  /// MinimalCoveringRadius and in each multi-start of FewerBalls; not used
   /// above 3-D; 0 turns it off). Must be >= 0.
   int hops = 200;
   /// Best distinct starts the hops are shared among, hops / chains each.
@@ -180,9 +198,12 @@ double MinimalCoveringRadiusSeconds(int dim, int count, const RefineOptions& opt
 /// FewerBalls(ball, eps, lattice, options): the offset search of its
 /// optimised lattice cover, and the refinement of that cover, whose size
 /// is taken from the centred lattice cover (CountLatticeCover with a small
-/// budget, sampled beyond it). Counts starts, hops (2-D), max_iterations,
-/// the dimension and the number of centres. Throws InvalidArgumentError for
-/// the arguments FewerBalls refuses (other than the estimate itself).
+/// budget, sampled beyond it). Counts starts, hops (2-D and 3-D),
+/// max_iterations, the dimension, the number of centres and, in 3-D, the
+/// ratio R/eps (through L. Fejes Toth's lower bound on the radius of N balls,
+/// which bounds the count the removals reach from below). Throws
+/// InvalidArgumentError for the arguments FewerBalls refuses (other than the
+/// estimate itself).
 double FewerBallsSeconds(const Ball& ball, double eps, const Lattice& lattice,
                          const RefineOptions& options = {});
 
@@ -214,8 +235,9 @@ RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& opt
 /// A cover of `ball` (a Euclidean ball or an ellipsoid) at radius eps with
 /// as few centres as the refinement finds: starting from
 /// MakeLatticeCover(kOptimized), it repeatedly removes one centre and
-/// re-optimises the remaining ones (warm start, then fresh multi-starts and, in 2-D, the hops)
-/// while the certified gap stays <= eps. An ellipsoid (x-c)' P (x-c) <= R^2,
+/// re-optimises the remaining ones (warm starts, then fresh multi-starts and,
+/// in 2-D and in the exact 3-D search, the hops; see the file comment) while
+/// the certified gap stays <= eps. An ellipsoid (x-c)' P (x-c) <= R^2,
 /// with gaps in the norm |.|_P, is refined in y = L'(x - c) (P = L L'),
 /// where it is the Euclidean ball B(0, R); the centres are mapped back and
 /// certified in x with |.|_P. The returned cover has certificate.covered =

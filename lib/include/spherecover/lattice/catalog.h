@@ -61,6 +61,17 @@ struct CatalogEntry {
   std::function<Eigen::VectorXd(const Lattice&)> literature_deep_hole;
   std::string source;
   ///@}
+  /// For kDelaunay: DelaunayCertificateOptions::witness_perturbation, > 0
+  /// where the Delaunay cells are not all simplices (the Coxeter lattices
+  /// A_n^r of 9 and 10 dimensions); the certificate then runs up to 10
+  /// dimensions.
+  double witness_perturbation = 0.0;
+  /// The certificate takes minutes (A9^5: 165617 simplex classes): the
+  /// regeneration test (tests/lattice/catalog_test.cc) does not rerun it but
+  /// checks the stored radius both ways (the stored deep hole at exactly that
+  /// distance, an adversarial search never beyond it), and
+  /// `spherecover generate-lattices --only NAME` reruns it.
+  bool long_certificate = false;
 };
 /// Every lattice the catalog stores, in a fixed order.
 const std::vector<CatalogEntry>& CatalogDefinition();
