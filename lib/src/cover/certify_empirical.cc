@@ -10,6 +10,7 @@
 #include <numeric>
 #include <random>
 #include <sstream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -344,7 +345,24 @@ Certificate CertifyEmpirical(const BallCover& cover, const EmpiricalOptions& opt
 Certificate VerifyCover(const BallCover& cover, const VerifyOptions& options) {
   internal::ValidateCoverForCheck(cover);
   if (cover.ball.dim() <= 3) return CertifyExact(cover);
-  return CertifyEmpirical(cover, options.empirical);
+  if (!(options.exact_max_work > 0)) return CertifyEmpirical(cover, options.empirical);
+  if (cover.count() > options.exact_max_centres) {
+    Certificate cert = CertifyEmpirical(cover, options.empirical);
+    cert.method += "; the exact n-D check was not affordable (" + std::to_string(cover.count()) +
+                   " centres > exact_max_centres = " + std::to_string(options.exact_max_centres) +
+                   ")";
+    return cert;
+  }
+  const internal::ExactNdResult exact =
+      internal::CertifyExactNd(cover, options.exact_max_work);
+  if (exact.completed) return exact.certificate;
+  Certificate cert = CertifyEmpirical(cover, options.empirical);
+  std::ostringstream os;
+  os << "; the exact n-D check was not affordable (stopped at exact_max_work = "
+     << options.exact_max_work << " after " << exact.face_tests << " face tests, " << exact.faces
+     << " faces visited)";
+  cert.method += os.str();
+  return cert;
 }
 
 std::string BriefReport(const Certificate& certificate, double eps) {

@@ -1,10 +1,11 @@
 // Copyright 2026 The spherecover Authors.
 // Private helpers shared by the cover checkers (certify_exact.cc,
-// certify_empirical.cc). Not installed.
+// certify_exact_nd.cc, certify_empirical.cc). Not installed.
 #ifndef SPHERECOVER_SRC_COVER_CERTIFY_INTERNAL_H_
 #define SPHERECOVER_SRC_COVER_CERTIFY_INTERNAL_H_
 
 #include <Eigen/Core>
+#include <cstdint>
 
 #include "spherecover/cover/ball_cover.h"
 #include "spherecover/cover/certificate.h"
@@ -37,6 +38,33 @@ double NearestDistanceBruteForce(const Eigen::MatrixXd& centers, const Eigen::Ve
 // candidates, so the same maximum. Used for tiny or degenerate inputs and by
 // tests as a cross-check of the CGAL path. dim 2 or 3.
 Certificate CertifyExactBruteForce(const BallCover& cover);
+
+// The exact largest gap in any dimension (certify_exact_nd.cc), from the
+// faces of the Voronoi diagram of the centres that meet the ball: depth-first
+// over subsets S of centres (increasing indices, affinely independent), a
+// subset kept when a least-distance solve does not prove its face outside the
+// ball (a superset's face lies in the subset's, so a dropped face drops all
+// its supersets); each kept face gives the critical points of the distance on
+// its flat cut by the sphere (and a Voronoi vertex for n + 1 centres), and
+// the largest nearest-centre distance over them is the gap (docs/theory.md,
+// 7a). Stops, with completed = false and no certificate, before the work of
+// its least-distance solves (m n^2 for a face of m rows in n dimensions)
+// would exceed max_work. When completed:
+// kind kExact, max_gap and witness, covered iff the gap plus the candidates'
+// rounding allowance (`upper`) is <= eps (1 + kCoverTolerance), and a method
+// line with the faces visited and candidates evaluated. Validates like
+// CertifyExact; any dimension >= 1.
+struct ExactNdResult {
+  bool completed = false;
+  Certificate certificate;  // valid when completed
+  std::int64_t faces = 0;       // faces visited (kept subsets)
+  std::int64_t face_tests = 0;  // least-distance solves
+  double work = 0.0;            // their sum of m n^2
+  std::int64_t candidates = 0;  // points evaluated
+  double upper = 0.0;           // largest gap + rounding allowance
+  double seconds = 0.0;
+};
+ExactNdResult CertifyExactNd(const BallCover& cover, double max_work);
 
 // covered = max_gap <= eps (1 + kCoverTolerance).
 inline bool GapCovered(double max_gap, double eps) {

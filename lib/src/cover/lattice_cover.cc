@@ -405,7 +405,21 @@ CellDistance DistanceToCell(const CellGeometry& cell, const Eigen::VectorXd& z) 
   const Distance d = SolveDistance(cell, znorm, maxh, EarlyExit{}, &ws);
   out.lower_bound = d.lower_bound;
   out.estimate = d.estimate;
-  if (d.has_lambda) out.lambda = ws.lambda;
+  if (d.has_lambda) {
+    out.lambda = ws.lambda;
+  } else if (d.early == Early::kNone && ws.u.sum() > 0) {
+    // 1 - h'u <= 0: the rows are infeasible (never for a lattice cell, which
+    // contains 0; the n-D certificate asks about Voronoi faces, which may be
+    // empty). u >= 0 still gives the valid inequality (A'u).x <= u'd, so
+    // dist(z, polyhedron) >= u'h / |A'u| (infinite when A'u = 0).
+    out.lambda = ws.u;
+    const double gn = (cell.normals.transpose() * ws.u).norm();
+    const double uh = ws.u.dot(ws.h);
+    if (uh > 0) {
+      out.lower_bound = std::max(
+          out.lower_bound, gn > 0 ? uh / gn : std::numeric_limits<double>::infinity());
+    }
+  }
   return out;
 }
 

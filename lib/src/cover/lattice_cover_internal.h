@@ -57,7 +57,9 @@ std::shared_ptr<const CellGeometry> CachedCellGeometry(const Lattice& lattice);
 struct CellDistance {
   double lower_bound = 0.0;  // a valid lower bound on dist(z, V(0))
   double estimate = 0.0;     // |z - projection| from the LDP solution
-  Eigen::VectorXd lambda;    // multipliers (size m) of the normalised rows
+  Eigen::VectorXd lambda;    // multipliers (size m) of the normalised rows; for
+                             // infeasible rows, the NNLS multipliers u that
+                             // prove it (u >= 0, u'h > 0 = |A'u| up to rounding)
 };
 CellDistance DistanceToCell(const CellGeometry& cell, const Eigen::VectorXd& z);
 

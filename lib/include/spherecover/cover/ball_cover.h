@@ -40,9 +40,11 @@ enum class CertificateKind {
   kNone,       ///< not certified
   kLattice,    ///< by construction: a lattice of certified covering radius
                ///< <= eps, clipped conservatively
-  kExact,      ///< 2-D and 3-D: the largest gap found exactly from the
-               ///< Voronoi diagram of the centres (CGAL)
-  kEmpirical,  ///< n >= 4, not a lattice: samples plus adversarial ascent
+  kExact,      ///< the largest gap found exactly from the Voronoi diagram
+               ///< of the centres: CGAL in 2-D and 3-D, the faces that meet
+               ///< the ball above (few centres; certificate.h, VerifyCover)
+  kEmpirical,  ///< n >= 4, not a lattice, too many centres for kExact:
+               ///< samples plus adversarial ascent
   kShell,      ///< by construction: centres on a spherical code of certified
                ///< covering angle, the gap bound in closed form
                ///< (shell_cover.h), any dimension

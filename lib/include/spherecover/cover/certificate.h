@@ -22,6 +22,13 @@
 ///    corner (edge n sphere). The checker evaluates the nearest-centre
 ///    distance at every such candidate (candidates off their cell are still
 ///    points of B, so they can only give lower values): the maximum is g.
+///  - The exact n-D check of VerifyCover (dim >= 4, few centres): the same
+///    extreme points in any dimension. A point of B maximising the gap, with
+///    S its nearest centres, is a local maximum of |x - x_s| on the flat A_S
+///    of points equidistant from S, cut by B; it is (a) a Voronoi vertex
+///    (A_S a point) inside B, or (b) a critical point of the linear function
+///    |x - x_s|^2 on the sub-sphere A_S n sphere, of which there are two
+///    (docs/theory.md, section 7a).
 ///  - CertifyEmpirical (any dim): uniform samples in B plus adversarial local
 ///    ascent of the distance to the nearest centre, projected onto B. The
 ///    result is a LOWER bound on g; kEmpirical never proves a cover.
@@ -90,14 +97,40 @@ Certificate CertifyEmpirical(const BallCover& cover, const EmpiricalOptions& opt
 
 /// Settings of VerifyCover.
 struct VerifyOptions {
-  /// Used when the dimension is above 3.
+  /// Above 3-D: the work allowed the exact check, in units of m n^2 per
+  /// face test (one least-distance solve of m rows in n dimensions, which
+  /// costs about that). Measured in Release on a shared two-core machine,
+  /// 1.5e8 units take about 1 s in every dimension 4-8; the default covers
+  /// every shell of the simplex and the cross-polytope up to 8-D (the 16
+  /// centres of 8-D: 3.1e7) and random covers of up to 30 centres in 4-6 D
+  /// (6-D, 30 centres: 6.8e7), and stops where the face count explodes
+  /// (8-D, 30 centres: 1.1e9, 7 s). docs/covers.md, "Certificates", has
+  /// the table. 0 or less: never exact above 3-D.
+  double exact_max_work = 1.5e8;
+  /// Above 3-D: covers of more centres skip the exact check at once (at 200
+  /// centres even 4-D needs several times the default budget, and each
+  /// test costs O(N n) more).
+  int exact_max_centres = 200;
+  /// Used above 3-D when the exact check is not affordable.
   EmpiricalOptions empirical;
 };
 
 /// The independent verifier used by `spherecover verify`: CertifyExact for
-/// dim <= 3 (dim 1 is handled exactly too), CertifyEmpirical above. The
-/// cover's own certificate is ignored: a lattice cover re-checked here gets
-/// the kind of the check, not kLattice.
+/// dim <= 3 (dim 1 is handled exactly too). Above 3-D, the exact n-D check
+/// where it is affordable (at most exact_max_centres centres, and its
+/// enumeration finished within exact_max_work): kind
+/// kExact, method "voronoi-nd (...)" with the faces visited, the face tests
+/// and the candidates evaluated; covered iff the gap plus the candidates'
+/// rounding allowance is <= eps (1 + kCoverTolerance). Otherwise
+/// CertifyEmpirical with options.empirical, whose method line then says why
+/// the exact check was not used. The n-D check enumerates the faces of the
+/// centres' Voronoi diagram that meet the ball, depth-first over subsets of
+/// centres, pruned by a least-distance bound (a superset's face lies in the
+/// subset's face), and evaluates the critical points of each face: a
+/// Voronoi vertex inside the ball, or the two points of the face's flat cut
+/// by the sphere where the distance to its centres is extremal
+/// (docs/theory.md, section 7a). The cover's own certificate is ignored: a
+/// lattice cover re-checked here gets the kind of the check, not kLattice.
 Certificate VerifyCover(const BallCover& cover, const VerifyOptions& options = {});
 
 /// "exact: covered, max_gap = 0.0123 (eps = 0.0125) at (..)" for logs and apps.
