@@ -46,6 +46,7 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const
   out.lattice = mo.lattice;
   // Every tube of the controller is a Euclidean ball (tube.h).
   out.metric = "euclidean";
+  if (mo.rate_region) out.rate_region = mo.rate_region->Describe();
   out.steady_bound = mpc.steady_bound();
   out.first_bound = mpc.first_bound();  // with the tube rate (RobustCoverMpcOptions::TubeRate)
   out.min_clearance = std::numeric_limits<double>::infinity();
@@ -122,6 +123,10 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const
   out.violations = mpc.violations();
   out.in_horizon_exceedances = mpc.exceedances();
   out.in_horizon_exceedance_count = static_cast<int>(out.in_horizon_exceedances.size());
+  out.region_exits = mpc.region_exits();
+  for (const RegionExitRecord& e : out.region_exits) {
+    (e.what == RegionExitRecord::What::kState ? out.region_state_exits : out.region_mouth_exits) += 1;
+  }
   out.mean_compute_seconds = out.boundaries.empty() ? 0.0 : compute_sum / static_cast<double>(out.boundaries.size());
   out.final_state = x;
   if (world == nullptr) out.min_clearance = std::numeric_limits<double>::quiet_NaN();
@@ -268,6 +273,9 @@ std::string ClosedLoopJson(const ClosedLoopResult& r, bool with_boundaries) {
   j["cover"] = r.cover;
   j["lattice"] = r.lattice;
   j["metric"] = r.metric;
+  j["rate_region"] = r.rate_region.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.rate_region);
+  j["region_state_exits"] = r.region_state_exits;
+  j["region_mouth_exits"] = r.region_mouth_exits;
   if (with_boundaries) {
     nlohmann::json rows = nlohmann::json::array();
     for (const BoundaryRecord& b : r.boundaries) {
@@ -291,7 +299,10 @@ std::string ClosedLoopJson(const ClosedLoopResult& r, bool with_boundaries) {
                       {"policy_seconds", b.policy_seconds},
                       {"compute_seconds", b.compute_seconds},
                       {"fits_in_delta", b.fits_in_delta},
-                      {"plans_not_converged", b.plans_not_converged}});
+                      {"plans_not_converged", b.plans_not_converged},
+                      {"region_excess", b.region_excess},
+                      {"outside_region", b.outside_region},
+                      {"next_mouth_outside_region", b.next_mouth_outside_region}});
     }
     j["boundaries"] = rows;
     nlohmann::json inside = nlohmann::json::array();
@@ -308,6 +319,16 @@ std::string ClosedLoopJson(const ClosedLoopResult& r, bool with_boundaries) {
                         {"tolerance", JsonNumber(e.tolerance)}});
     }
     j["in_horizon_exceedances"] = inside;
+    nlohmann::json exits = nlohmann::json::array();
+    for (const RegionExitRecord& e : r.region_exits) {
+      exits.push_back({{"what", ToString(e.what)},
+                       {"horizon", e.horizon},
+                       {"time", e.time},
+                       {"point", Vec(e.point)},
+                       {"excess", JsonNumber(e.excess)},
+                       {"radius", e.radius}});
+    }
+    j["region_exits"] = exits;
   }
   return j.dump(1);
 }

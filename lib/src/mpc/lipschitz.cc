@@ -45,54 +45,24 @@ double LogNorm(const Eigen::MatrixXd& J) {
 // Which supremum an estimate seeks.
 enum class Quantity { kLipschitz, kOneSided };
 
-// The search space of one estimate: z = (x, u) with x admissible at the
-// margin and u in a box (u empty for a field).
+// The search space of one estimate: z = (x, u) with x in the region and u
+// in a box (u empty for a field).
 struct Problem {
-  const SphereWorld* world = nullptr;
-  double margin = 0.0;
+  const Region* region = nullptr;
   Eigen::VectorXd u_lower, u_upper;
   // |dF/dx|_2 (or mu_2(dF/dx)) at z; NaN when the Jacobian is not finite.
   std::function<double(const Eigen::VectorXd& z)> objective;
 
-  int n() const { return world->dim(); }
+  int n() const { return region->dim(); }
   int m() const { return static_cast<int>(u_lower.size()); }
 
-  bool Admissible(const Eigen::VectorXd& z) const {
-    return world->Clearance(z.data()).distance >= margin;
-  }
+  bool Admissible(const Eigen::VectorXd& z) const { return region->Contains(z.head(n())); }
 
-  // Radial projection of the x part onto {Clearance >= margin} (a few
-  // rounds, since pushing out of one inflated obstacle can move the point
-  // towards the workspace boundary) and clamping of the u part. The caller
-  // still checks Admissible(): the rounds need not converge when inflated
-  // obstacles touch.
+  // The x part onto the region (Region::Project; for a world the caller
+  // still checks Admissible(), since the radial rounds need not converge
+  // when inflated obstacles touch) and the u part clamped to its bounds.
   Eigen::VectorXd Project(Eigen::VectorXd z) const {
-    const int dim = n();
-    const Eigen::VectorXd& c0 = world->workspace_center();
-    const double inner = (world->workspace_radius() - margin) * (1.0 - 1e-12);
-    for (int round = 0; round < 8; ++round) {
-      bool moved = false;
-      Eigen::VectorXd d = z.head(dim) - c0;
-      const double r = d.norm();
-      if (r > inner) {
-        z.head(dim) = c0 + d * (inner / r);
-        moved = true;
-      }
-      for (const Sphere& o : world->obstacles()) {
-        const double outer = (o.radius + margin) * (1.0 + 1e-12);
-        Eigen::VectorXd e = z.head(dim) - o.center;
-        double q = e.norm();
-        if (q < outer) {
-          if (q == 0.0) {
-            e = Eigen::VectorXd::Unit(dim, 0);
-            q = 1.0;
-          }
-          z.head(dim) = o.center + e * (outer / q);
-          moved = true;
-        }
-      }
-      if (!moved) break;
-    }
+    z.head(n()) = region->Project(z.head(n()));
     if (m() > 0) z.tail(m()) = z.tail(m()).cwiseMax(u_lower).cwiseMin(u_upper);
     return z;
   }
@@ -109,7 +79,7 @@ struct Candidate {
 Candidate Ascend(const Problem& p, Candidate start, const LipschitzOptions& options,
                  std::int64_t* evaluations) {
   const int d = static_cast<int>(start.z.size());
-  const double scale_x = p.world->workspace_radius();
+  const double scale_x = p.region->Scale();
   Eigen::VectorXd scale(d);
   for (int k = 0; k < d; ++k) {
     scale[k] = k < p.n() ? scale_x : std::max(1e-12, p.u_upper[k - p.n()] - p.u_lower[k - p.n()]);
@@ -166,7 +136,7 @@ Search Maximise(const Problem& p, const std::vector<Eigen::VectorXd>& starts_z,
     ++s.evaluations;
     if (!std::isfinite(v)) {
       std::ostringstream os;
-      os << what << " has a non-finite Jacobian at an admissible sample (margin " << p.margin
+      os << what << " has a non-finite Jacobian at a sample of the region (" << p.region->Describe()
          << ")";
       Fail(function, os.str());
     }
@@ -194,23 +164,20 @@ std::string Method(const Search& s, const Problem& p, int samples, std::uint64_t
   } else {
     os << "max lambda_max((J + J^T)/2), J = d" << what << "/dx,";
   }
-  os << " over " << samples << " admissible samples (margin " << p.margin << ", seed " << seed
-     << "; sampled max " << s.sampled << "), then projected ascent from the best " << s.starts
+  if (p.region->kind() == Region::Kind::kWorld) {
+    os << " over " << samples << " admissible samples (margin " << p.region->margin() << ", seed " << seed;
+  } else {
+    os << " over " << samples << " samples of the " << p.region->Describe() << " (seed " << seed;
+  }
+  os << "; sampled max " << s.sampled << "), then projected ascent from the best " << s.starts
      << " (central differences), " << s.evaluations
      << " Jacobian evaluations; a lower bound on the supremum, not certified";
   return os.str();
 }
 
-std::string Region(const SphereWorld& world, double margin) {
-  std::ostringstream os;
-  os.precision(6);
-  os << "the points at clearance >= " << margin << " of the world (workspace ball of radius "
-     << world.workspace_radius() << " at (";
-  const Eigen::VectorXd& c = world.workspace_center();
-  for (Eigen::Index i = 0; i < c.size(); ++i) os << (i ? ", " : "") << c[i];
-  os << "), " << world.obstacles().size() << " obstacle"
-     << (world.obstacles().size() == 1 ? "" : "s") << ")";
-  return os.str();
+// The set an estimate holds on, in words.
+std::string RegionText(const Problem& p) {
+  return p.region->Describe() + (p.m() > 0 ? ", u in the input bounds" : "");
 }
 
 LipschitzConstant Estimate(const Problem& p, const std::vector<Eigen::VectorXd>& starts_z,
@@ -224,7 +191,9 @@ LipschitzConstant Estimate(const Problem& p, const std::vector<Eigen::VectorXd>&
   L.samples = samples;
   L.seed = seed;
   L.argmax = s.best.z;
-  L.margin = p.margin;
+  L.margin = p.region->margin();
+  L.region = RegionText(p);
+  L.domain = *p.region;
   L.method = Method(s, p, samples, seed, Quantity::kLipschitz, what);
   return L;
 }
@@ -241,27 +210,33 @@ OneSidedLipschitzConstant EstimateOneSided(const Problem& p,
   l.samples = samples;
   l.seed = seed;
   l.argmax = s.best.z;
-  l.margin = p.margin;
-  l.region = Region(*p.world, p.margin) + (p.m() > 0 ? ", u in the input bounds" : "");
+  l.margin = p.region->margin();
+  l.region = RegionText(p);
+  l.domain = *p.region;
   l.method = Method(s, p, samples, seed, Quantity::kOneSided, what);
   return l;
 }
 
-void CheckCommon(const char* function, const SphereWorld& world, double margin, int samples,
-                 const LipschitzOptions& options) {
-  std::ostringstream os;
-  os.precision(17);
+void CheckSamples(const char* function, int samples, const LipschitzOptions& options) {
   if (samples < 1) {
+    std::ostringstream os;
     os << "samples = " << samples << " (must be >= 1)";
-    Fail(function, os.str());
-  }
-  if (std::isnan(margin) || margin < 0.0 || margin >= world.workspace_radius()) {
-    os << "margin = " << margin
-       << " (must be in [0, workspace_radius = " << world.workspace_radius() << "))";
     Fail(function, os.str());
   }
   std::string why;
   if (!options.IsValid(&why)) Fail(function, "options: " + why);
+}
+
+// The world overloads' region, with their own message for a bad margin.
+Region WorldRegion(const char* function, const SphereWorld& world, double margin) {
+  if (std::isnan(margin) || margin < 0.0 || margin >= world.workspace_radius()) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "margin = " << margin << " (must be in [0, workspace_radius = " << world.workspace_radius()
+       << "))";
+    Fail(function, os.str());
+  }
+  return Region::Admissible(world, margin);
 }
 
 }  // namespace
@@ -323,22 +298,21 @@ bool LipschitzOptions::IsValid(std::string* why) const {
 
 namespace {
 
-// The problem and the starting points of a field estimate: x admissible at
-// the margin, objective `norm` of dF/dx.
-Problem FieldProblem(const char* function, const DifferentiableMap& field, const SphereWorld& world,
-                     double margin, int samples, const LipschitzOptions& options,
+// The problem of a field estimate: x in the region, objective `norm` of
+// dF/dx.
+Problem FieldProblem(const char* function, const DifferentiableMap& field, const Region& region,
+                     int samples, const LipschitzOptions& options,
                      double (*norm)(const Eigen::MatrixXd&)) {
-  const int n = world.dim();
+  const int n = region.dim();
   if (!field.eval || field.in_dim != n || field.out_dim != n) {
     std::ostringstream os;
     os << "field maps R^" << field.in_dim << " -> R^" << field.out_dim << ", expected R^" << n
        << " -> R^" << n << (field.eval ? "" : " (and it is empty)");
     Fail(function, os.str());
   }
-  CheckCommon(function, world, margin, samples, options);
+  CheckSamples(function, samples, options);
   Problem p;
-  p.world = &world;
-  p.margin = margin;
+  p.region = &region;
   p.objective = [&field, n, norm](const Eigen::VectorXd& z) {
     Eigen::VectorXd out(n);
     Eigen::MatrixXd J(n, n);
@@ -350,27 +324,26 @@ Problem FieldProblem(const char* function, const DifferentiableMap& field, const
 
 // The same for f(x, u) of a system: z = (x, u), u in the input bounds,
 // objective `norm` of df/dx; *zs receives the starting points.
-Problem SystemProblem(const char* function, const System& system, const SphereWorld& world,
-                      double margin, int samples, std::uint64_t seed,
-                      const LipschitzOptions& options, double (*norm)(const Eigen::MatrixXd&),
-                      std::vector<Eigen::VectorXd>* zs) {
-  const int n = world.dim();
+Problem SystemProblem(const char* function, const System& system, const Region& region, int samples,
+                      std::uint64_t seed, const LipschitzOptions& options,
+                      double (*norm)(const Eigen::MatrixXd&), std::vector<Eigen::VectorXd>* zs) {
+  const int n = region.dim();
   const int m = system.input_dim();
   if (system.state_dim() != n) {
     std::ostringstream os;
-    os << "system.state_dim() = " << system.state_dim() << ", but the world has dimension " << n;
+    os << "system.state_dim() = " << system.state_dim() << ", but the "
+       << (region.kind() == Region::Kind::kWorld ? "world" : "region") << " has dimension " << n;
     Fail(function, os.str());
   }
   if (!system.map().eval) Fail(function, "system has no dynamics (default-constructed System)");
-  CheckCommon(function, world, margin, samples, options);
+  CheckSamples(function, samples, options);
   const InputBounds& bounds = system.bounds();
   if (m > 0 && (!bounds.bounded() || !bounds.lower.allFinite() || !bounds.upper.allFinite())) {
     Fail(function, "system \"" + system.name() +
                        "\" has inputs but no finite input bounds (u is sampled uniformly in them)");
   }
   Problem p;
-  p.world = &world;
-  p.margin = margin;
+  p.region = &region;
   if (m > 0) {
     p.u_lower = bounds.lower;
     p.u_upper = bounds.upper;
@@ -382,7 +355,7 @@ Problem SystemProblem(const char* function, const System& system, const SphereWo
     f.eval(z.data(), out.data(), J.data());
     return norm(J.leftCols(n));
   };
-  const std::vector<Eigen::VectorXd> xs = world.SampleAdmissible(samples, margin, seed);
+  const std::vector<Eigen::VectorXd> xs = region.Sample(samples, seed);
   // u from its own stream, so that the x samples equal those of the field
   // overload with the same seed.
   std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
@@ -401,40 +374,61 @@ Problem SystemProblem(const char* function, const System& system, const SphereWo
 
 }  // namespace
 
+LipschitzConstant EstimateLipschitz(const DifferentiableMap& field, const Region& region, int samples,
+                                    std::uint64_t seed, const LipschitzOptions& options) {
+  const Problem p = FieldProblem(kEstimateL, field, region, samples, options, SpectralNorm);
+  return Estimate(p, region.Sample(samples, seed), samples, seed, options, "F");
+}
+
+LipschitzConstant EstimateLipschitz(const System& system, const Region& region, int samples,
+                                    std::uint64_t seed, const LipschitzOptions& options) {
+  std::vector<Eigen::VectorXd> zs;
+  const Problem p = SystemProblem(kEstimateL, system, region, samples, seed, options, SpectralNorm, &zs);
+  return Estimate(p, zs, samples, seed, options, "f");
+}
+
+OneSidedLipschitzConstant EstimateOneSidedLipschitz(const DifferentiableMap& field, const Region& region,
+                                                    int samples, std::uint64_t seed,
+                                                    const LipschitzOptions& options) {
+  const Problem p = FieldProblem(kEstimateOneSided, field, region, samples, options, LogNorm);
+  return EstimateOneSided(p, region.Sample(samples, seed), samples, seed, options, "F");
+}
+
+OneSidedLipschitzConstant EstimateOneSidedLipschitz(const System& system, const Region& region,
+                                                    int samples, std::uint64_t seed,
+                                                    const LipschitzOptions& options) {
+  std::vector<Eigen::VectorXd> zs;
+  const Problem p = SystemProblem(kEstimateOneSided, system, region, samples, seed, options, LogNorm, &zs);
+  return EstimateOneSided(p, zs, samples, seed, options, "f");
+}
+
+// The SphereWorld overloads: the region of the admissible points at the
+// margin (the same samples, projection and step scale).
 LipschitzConstant EstimateLipschitz(const DifferentiableMap& field, const SphereWorld& world,
                                     double margin, int samples, std::uint64_t seed,
                                     const LipschitzOptions& options) {
-  const Problem p = FieldProblem(kEstimateL, field, world, margin, samples, options, SpectralNorm);
-  const std::vector<Eigen::VectorXd> xs = world.SampleAdmissible(samples, margin, seed);
-  return Estimate(p, xs, samples, seed, options, "F");
+  return EstimateLipschitz(field, WorldRegion(kEstimateL, world, margin), samples, seed, options);
 }
 
 LipschitzConstant EstimateLipschitz(const System& system, const SphereWorld& world, double margin,
                                     int samples, std::uint64_t seed,
                                     const LipschitzOptions& options) {
-  std::vector<Eigen::VectorXd> zs;
-  const Problem p =
-      SystemProblem(kEstimateL, system, world, margin, samples, seed, options, SpectralNorm, &zs);
-  return Estimate(p, zs, samples, seed, options, "f");
+  return EstimateLipschitz(system, WorldRegion(kEstimateL, world, margin), samples, seed, options);
 }
 
 OneSidedLipschitzConstant EstimateOneSidedLipschitz(const DifferentiableMap& field,
                                                     const SphereWorld& world, double margin,
                                                     int samples, std::uint64_t seed,
                                                     const LipschitzOptions& options) {
-  const Problem p =
-      FieldProblem(kEstimateOneSided, field, world, margin, samples, options, LogNorm);
-  const std::vector<Eigen::VectorXd> xs = world.SampleAdmissible(samples, margin, seed);
-  return EstimateOneSided(p, xs, samples, seed, options, "F");
+  return EstimateOneSidedLipschitz(field, WorldRegion(kEstimateOneSided, world, margin), samples, seed,
+                                   options);
 }
 
 OneSidedLipschitzConstant EstimateOneSidedLipschitz(const System& system, const SphereWorld& world,
                                                     double margin, int samples, std::uint64_t seed,
                                                     const LipschitzOptions& options) {
-  std::vector<Eigen::VectorXd> zs;
-  const Problem p =
-      SystemProblem(kEstimateOneSided, system, world, margin, samples, seed, options, LogNorm, &zs);
-  return EstimateOneSided(p, zs, samples, seed, options, "f");
+  return EstimateOneSidedLipschitz(system, WorldRegion(kEstimateOneSided, world, margin), samples, seed,
+                                   options);
 }
 
 OneSidedLipschitzConstant OneSidedLipschitzConstant::Given(double value) {

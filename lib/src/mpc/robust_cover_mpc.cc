@@ -85,6 +85,56 @@ struct RobustCoverMpc::Mouth {
 RobustCoverMpc::RobustCoverMpc(const NominalPolicy& policy, RobustCoverMpcOptions options)
     : policy_(policy), options_(std::move(options)), pool_((options_.Validate(), options_.threads)) {
   if (options_.horizon == 0) options_.horizon = options_.delta;
+  if (options_.rate_region && options_.rate_region->dim() != policy_.system().state_dim()) {
+    std::ostringstream os;
+    os << "robust cover MPC: rate_region has dimension " << options_.rate_region->dim() << " ("
+       << options_.rate_region->Describe() << "), but the system's state has dimension "
+       << policy_.system().state_dim();
+    throw InvalidArgumentError(os.str());
+  }
+}
+
+const char* ToString(RegionExitRecord::What what) {
+  switch (what) {
+    case RegionExitRecord::What::kState:
+      return "state";
+    case RegionExitRecord::What::kMouth:
+      return "mouth";
+  }
+  return "?";
+}
+
+double RobustCoverMpc::CheckStateInRegion(double time, const Eigen::VectorXd& x) {
+  if (!options_.rate_region) return 0.0;
+  const double excess = options_.rate_region->Excess(x);
+  // Written so that a NaN excess counts as an exit, never as inside.
+  if (!(excess <= 0.0)) {
+    RegionExitRecord e;
+    e.what = RegionExitRecord::What::kState;
+    e.horizon = k_;
+    e.time = time;
+    e.point = x;
+    e.excess = excess;
+    region_exits_.push_back(std::move(e));
+  }
+  return excess;
+}
+
+bool RobustCoverMpc::CheckMouthInRegion() {
+  if (!options_.rate_region) return false;
+  // B(p, R) lies in the region when p is at least R deep (Region::Depth).
+  const double depth = predicted_.allFinite() ? options_.rate_region->Depth(predicted_)
+                                              : std::numeric_limits<double>::quiet_NaN();
+  if (depth >= radius_) return false;
+  RegionExitRecord e;
+  e.what = RegionExitRecord::What::kMouth;
+  e.horizon = k_;
+  e.time = t_start_ + options_.delta;
+  e.point = predicted_;
+  e.excess = radius_ - depth;
+  e.radius = radius_;
+  region_exits_.push_back(std::move(e));
+  return true;
 }
 
 RobustCoverMpc::~RobustCoverMpc() = default;
@@ -283,6 +333,7 @@ void RobustCoverMpc::Reset(const Eigen::VectorXd& x0, double t0) {
   violations_ = 0;
   exceedances_.clear();
   monitored_ = 0;
+  region_exits_.clear();
   k_ = 0;
   t_start_ = t0;
   start_uncertainty_ = options_.eps0;
@@ -291,9 +342,11 @@ void RobustCoverMpc::Reset(const Eigen::VectorXd& x0, double t0) {
   MouthFor(radius_, &first);
   MouthFor(steady_bound(), &steady);
   setup_seconds_ = first + steady;
+  CheckStateInRegion(t0, x0);
   plan_ = policy_.Plan(x0, options_.horizon, nullptr);
   start_excess_ = 0.0;
   Predict();
+  CheckMouthInRegion();
   Precompute();
 }
 
@@ -362,6 +415,8 @@ InHorizonRecord RobustCoverMpc::Monitor(double t, const Eigen::VectorXd& measure
   // Written so that a NaN deviation or an infinite tolerance is an
   // exceedance, never a pass (as the boundary test).
   rec.exceeded = !(std::isfinite(rec.tolerance) && rec.deviation <= rec.tube_radius + rec.tolerance);
+  rec.region_excess = CheckStateInRegion(t, measured);
+  rec.outside_region = !(rec.region_excess <= 0.0);
   ++monitored_;
   if (rec.exceeded) exceedances_.push_back(rec);
   return rec;
@@ -376,6 +431,9 @@ const BoundaryRecord& RobustCoverMpc::Boundary(const Eigen::VectorXd& measured) 
     throw InvalidArgumentError(os.str());
   }
   BoundaryRecord rec;
+  // The state ends the current horizon k_ (its exit record says so).
+  rec.region_excess = CheckStateInRegion(t_start_ + options_.delta, measured);
+  rec.outside_region = !(rec.region_excess <= 0.0);
   rec.k = ++k_;
   rec.time = t_start_ + options_.delta;
   rec.predicted = predicted_;
@@ -441,6 +499,7 @@ const BoundaryRecord& RobustCoverMpc::Boundary(const Eigen::VectorXd& measured) 
   t_start_ += options_.delta;
   Predict();
   radius_ = TubeRadius(start_uncertainty_, policy_.system().mu(), options_.TubeRate(), options_.delta);
+  rec.next_mouth_outside_region = CheckMouthInRegion();
   Precompute();
   records_.push_back(std::move(rec));
   return records_.back();

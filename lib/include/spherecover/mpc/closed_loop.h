@@ -121,6 +121,17 @@ struct ClosedLoopResult {
   std::string lattice;
   std::string metric = "euclidean";
   ///@}
+  /// The rate region (RobustCoverMpcOptions::rate_region, Region::Describe;
+  /// empty without one) and every state and predicted tube mouth that left
+  /// it (RobustCoverMpc::region_exits()), with the counts of each kind. An
+  /// exit is reported, not a violation: from its time on the bound rests on
+  /// the rate outside the set it was shown or estimated on.
+  ///@{
+  std::string rate_region;
+  std::vector<RegionExitRecord> region_exits;
+  int region_state_exits = 0;
+  int region_mouth_exits = 0;
+  ///@}
 };
 
 /// "completed", "stopped" or "simulation_failed".
@@ -158,10 +169,12 @@ std::string ClosedLoopCsv(const ClosedLoopResult& result, ClosedLoopTable table)
 
 /// A JSON summary (one object): the scalar fields of ClosedLoopResult (with
 /// what the run assumed: lipschitz, lipschitz_kind, tube_rate, eps, eps0,
-/// delta, mu, cover, lattice, metric; and in_horizon_checks,
-/// in_horizon_exceedance_count, in_horizon_exceeded_horizons) and, when
-/// with_boundaries, every BoundaryRecord ("boundaries") and every
-/// InHorizonRecord ("in_horizon_exceedances"). Non-finite numbers are null.
+/// delta, mu, cover, lattice, metric, rate_region (null without one); and
+/// in_horizon_checks, in_horizon_exceedance_count,
+/// in_horizon_exceeded_horizons, region_state_exits, region_mouth_exits)
+/// and, when with_boundaries, every BoundaryRecord ("boundaries"), every
+/// InHorizonRecord ("in_horizon_exceedances") and every RegionExitRecord
+/// ("region_exits"). Non-finite numbers are null.
 std::string ClosedLoopJson(const ClosedLoopResult& result, bool with_boundaries);
 
 }  // namespace spherecover::mpc

@@ -40,8 +40,10 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 
+#include "spherecover/mpc/region.h"
 #include "spherecover/mpc/sphere_world.h"
 #include "spherecover/mpc/system.h"
 
@@ -69,11 +71,18 @@ struct LipschitzConstant {
   /// Estimates: the point attaining `value`: x for a field, (x, u) stacked
   /// for a System.
   Eigen::VectorXd argmax;
-  /// Estimates: the points considered have clearance >= margin from the
-  /// obstacles and the workspace boundary.
+  /// Estimates on a world: the points considered have clearance >= margin
+  /// from the obstacles and the workspace boundary (0 for other regions).
   double margin = 0.0;
   /// How the value was obtained, in words.
   std::string method;
+  /// Estimates: the set the value holds on, in words (Region::Describe,
+  /// and for a System ", u in the input bounds"); empty when given.
+  std::string region;
+  /// Estimates: that set (region.h), for the controller's check that the
+  /// state stays in it (RobustCoverMpcOptions::rate_region); unset when
+  /// given, unless the user sets it.
+  std::optional<Region> domain;
 
   /// Throws InvalidArgumentError if value is not finite or negative, or norm
   /// is not one of "euclidean", "l1", "linf".
@@ -145,12 +154,15 @@ struct OneSidedLipschitzConstant {
   /// Estimates: the points considered have clearance >= margin from the
   /// obstacles and the workspace boundary (the set the estimate holds on).
   double margin = 0.0;
-  /// The set the value holds on, in words: for estimates the world's
-  /// admissible points at clearance >= margin (and, for a System, u in its
-  /// input bounds); "given by the user" otherwise.
+  /// The set the value holds on, in words: for estimates the region
+  /// sampled (Region::Describe, e.g. the world's admissible points at
+  /// clearance >= margin; for a System also ", u in its input bounds");
+  /// "given by the user" otherwise.
   std::string region;
   /// How the value was obtained, in words.
   std::string method;
+  /// Estimates: that set (region.h), as LipschitzConstant::domain.
+  std::optional<Region> domain;
 
   /// Throws InvalidArgumentError if value is not finite (negative is
   /// allowed).
@@ -183,6 +195,30 @@ OneSidedLipschitzConstant EstimateOneSidedLipschitz(const DifferentiableMap& fie
 OneSidedLipschitzConstant EstimateOneSidedLipschitz(const System& system, const SphereWorld& world,
                                                     double margin, int samples, std::uint64_t seed,
                                                     const LipschitzOptions& options = {});
+
+/// The estimators on any region (region.h): a ball, a box, a tube around a
+/// nominal trajectory, or a world's admissible points (the SphereWorld
+/// overloads above are these with Region::Admissible(world, margin), and
+/// give the same values). The samples are region.Sample(samples, seed), the
+/// ascent is projected with region.Project and takes region.Scale() as its
+/// length scale; every point evaluated lies in the region, so the value is
+/// a lower bound on the supremum over it. The result records the region
+/// (`region`, `domain`). Throws InvalidArgumentError (message
+/// "<function>: ...") if the field or system does not have the region's
+/// dimension, samples < 1, or the options are invalid, and as the overloads
+/// above for a System without finite input bounds.
+///@{
+LipschitzConstant EstimateLipschitz(const DifferentiableMap& field, const Region& region, int samples,
+                                    std::uint64_t seed, const LipschitzOptions& options = {});
+LipschitzConstant EstimateLipschitz(const System& system, const Region& region, int samples,
+                                    std::uint64_t seed, const LipschitzOptions& options = {});
+OneSidedLipschitzConstant EstimateOneSidedLipschitz(const DifferentiableMap& field, const Region& region,
+                                                    int samples, std::uint64_t seed,
+                                                    const LipschitzOptions& options = {});
+OneSidedLipschitzConstant EstimateOneSidedLipschitz(const System& system, const Region& region,
+                                                    int samples, std::uint64_t seed,
+                                                    const LipschitzOptions& options = {});
+///@}
 
 }  // namespace spherecover::mpc
 

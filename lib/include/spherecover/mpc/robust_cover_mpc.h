@@ -50,6 +50,18 @@
 /// rate means a smaller mouth and fewer centres N; with l eps + mu <= 0 the
 /// mouth is no larger than eps and one centre suffices.
 ///
+/// Regions. A rate holds on a set (an estimate on the set it was sampled
+/// on, region.h). With RobustCoverMpcOptions::rate_region the controller
+/// checks every measured state against that set (Region::Excess) and every
+/// predicted mouth B(p_{k+1}, R) (inside when Region::Depth(p_{k+1}) >= R,
+/// which is exact for balls, boxes and worlds and conservative for tubes),
+/// and records each that leaves it (region_exits(); the boundary and
+/// in-horizon records carry the flags). It reports and does not act: the
+/// plan, the cover and R stay, since outside the set the rate is unknown
+/// rather than known to be larger. From that point on the bound of Theorem
+/// 1 is not guaranteed by the rate given; a user who must stop can do so
+/// from the records (ClosedLoopOptions::stop).
+///
 /// What is certified: the cover (its certificate), and the bound R given
 /// the rate and mu. What is assumed: |g| <= mu along the true trajectory and
 /// the rate (L or l) valid over the region the tube sweeps. An estimated
@@ -72,6 +84,7 @@
 #include "spherecover/cover/ball_cover.h"
 #include "spherecover/cover/nearest_center.h"
 #include "spherecover/mpc/policy.h"
+#include "spherecover/mpc/region.h"
 
 namespace spherecover::mpc {
 
@@ -95,6 +108,13 @@ struct RobustCoverMpcOptions {
   std::optional<double> tube_rate;
   /// The rate R uses: *tube_rate if set, else lipschitz.
   double TubeRate() const { return tube_rate.has_value() ? *tube_rate : lipschitz; }
+  /// The set on which the rate (L, and l when given) was shown or estimated
+  /// to hold (region.h), e.g. LipschitzConstant::domain of the estimate.
+  /// Set: every state the controller is given (Reset's x0, Monitor,
+  /// Boundary) and every tube mouth B(p, R) it predicts is checked against
+  /// it, and each that leaves it is recorded (RobustCoverMpc::region_exits,
+  /// header comment "Regions"). Its dimension must be the system's.
+  std::optional<Region> rate_region;
   /// The cover of the tube mouth:
   ///  kCentered: the best lattice with a lattice point at the centre (Fig. 2);
   ///  kOptimized: the best lattice with the offset minimising N;
@@ -186,7 +206,38 @@ struct BoundaryRecord {
   /// Always >= integration_error and, for a finite integration_error,
   /// finite.
   double tolerance = 0.0;
+  /// With a rate region (RobustCoverMpcOptions::rate_region): how far the
+  /// measured state lay outside it (Region::Excess; 0 inside or without a
+  /// region), whether it did, and whether the mouth B(p, R) predicted at
+  /// this boundary for the next one is not shown inside it (Region::Depth(p)
+  /// < R; region_exits() has both).
+  ///@{
+  double region_excess = 0.0;
+  bool outside_region = false;
+  bool next_mouth_outside_region = false;
+  ///@}
 };
+
+/// A state or a predicted tube mouth outside the rate region
+/// (RobustCoverMpcOptions::rate_region; RobustCoverMpc header comment,
+/// "Regions").
+struct RegionExitRecord {
+  /// A measured state (Reset's x0, Monitor, Boundary), or a predicted mouth
+  /// B(p, R) not shown inside the region.
+  enum class What { kState, kMouth };
+  What what = What::kState;  ///< see What
+  int horizon = 0;           ///< the horizon [t_k, t_k + delta] it belongs to (k = 0 first)
+  /// The state's time, or for a mouth the boundary time t_k + delta it is
+  /// predicted for.
+  double time = 0.0;
+  Eigen::VectorXd point;  ///< the state, or the mouth's centre p
+  /// A state: Region::Excess (> 0). A mouth: R - Region::Depth(p) (> 0),
+  /// by how much the ball's radius exceeds the depth of its centre.
+  double excess = 0.0;
+  double radius = 0.0;  ///< the mouth's R (0 for a state)
+};
+/// "state" or "mouth"; "?" for an invalid value.
+const char* ToString(RegionExitRecord::What what);
 
 /// One measurement inside a horizon checked against the tube of Theorem 1
 /// (RobustCoverMpc::Monitor): with s = t - t_k in [0, delta], the true state
@@ -225,6 +276,12 @@ struct InHorizonRecord {
   /// infinite integration_error): an assumption (|g| <= mu, the rate) failed
   /// somewhere in [t_k, t].
   bool exceeded = false;
+  /// With a rate region: as BoundaryRecord::region_excess and
+  /// outside_region, for this measurement.
+  ///@{
+  double region_excess = 0.0;
+  bool outside_region = false;
+  ///@}
 };
 
 /// The paper's robust controller (Sec. III, header comment): Reset once,
@@ -306,6 +363,9 @@ class RobustCoverMpc {
   const std::vector<InHorizonRecord>& exceedances() const { return exceedances_; }
   int monitored() const { return monitored_; }
   ///@}
+  /// Every state and predicted mouth since Reset that left the rate region
+  /// (RobustCoverMpcOptions::rate_region), in order; empty without one.
+  const std::vector<RegionExitRecord>& region_exits() const { return region_exits_; }
   /// Time Reset spent computing covers before the loop started.
   double setup_seconds() const { return setup_seconds_; }
   /// The cover of the next tube mouth (translated to predicted()).
@@ -335,6 +395,12 @@ class RobustCoverMpc {
   /// start_excess_ e^{rate s}: the widening of R(s) by a start beyond eps.
   double StartExcessAt(double s) const;
   std::shared_ptr<const Mouth> MouthFor(double radius, double* seconds);
+  /// The rate region's checks (RobustCoverMpcOptions::rate_region): of a
+  /// measured state (returns Region::Excess, 0 without a region) and of the
+  /// mouth B(predicted(), tube_radius()) (returns whether it is not shown
+  /// inside); each exit is appended to region_exits_.
+  double CheckStateInRegion(double time, const Eigen::VectorXd& x);
+  bool CheckMouthInRegion();
 
   const NominalPolicy& policy_;
   RobustCoverMpcOptions options_;
@@ -362,6 +428,7 @@ class RobustCoverMpc {
   int violations_ = 0;
   std::vector<InHorizonRecord> exceedances_;
   int monitored_ = 0;
+  std::vector<RegionExitRecord> region_exits_;
   Track track_;  ///< restarted at each new plan (Predict)
   double setup_seconds_ = 0.0;
 };
