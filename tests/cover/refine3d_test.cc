@@ -309,6 +309,11 @@ TEST(FewerBalls3D, OctahedronAndSimplexRatios) {
 #endif
   for (const auto& [ratio, expected] : {std::pair{1.2, 6}, std::pair{1.06, 4}}) {
     for (bool ellipsoid : {false, true}) {
+#ifdef SPHERECOVER_INSTRUMENTED
+      // Half the cases (the ball at 1.2, the ellipsoid at 1.06): the same
+      // code, in a few seconds instrumented.
+      if (ellipsoid == (ratio > 1.1)) continue;
+#endif
       Ball ball;
       ball.center = Eigen::Vector3d(-0.5, 0.25, 1.0);
       ball.radius = 0.8;
