@@ -35,6 +35,7 @@
 #include "spherecover/mpc/closed_loop.h"
 #include "spherecover/mpc/lipschitz.h"
 #include "spherecover/mpc/policy.h"
+#include "spherecover/mpc/region.h"
 #include "spherecover/mpc/robust_cover_mpc.h"
 #include "spherecover/mpc/simulation.h"
 #include "spherecover/mpc/sphere_world.h"
@@ -254,6 +255,54 @@ spherical obstacles, with a goal (paper Sec. II-A and V).)doc")
         "The paper's law u = -K grad phi as a C++ DifferentiableMap R^n -> R^n (Jacobian -K Hess phi, exact).");
   m.def("navigation_function_map", &NavigationFunctionMap, py::arg("world"), py::arg("kappa"),
         "phi as a C++ DifferentiableMap R^n -> R.");
+
+  py::class_<Region>(m, "Region", R"doc(
+A set of states on which a Lipschitz constant holds (docs/mpc.md,
+"Regions"): a ball, a box, a tube around a polyline (e.g. a plan's nominal
+states), or a world's admissible points. The estimators sample it and
+record it (LipschitzConstant.domain); RobustCoverMpc(rate_region=...)
+reports every state and tube mouth that leaves it.)doc")
+      .def_static(
+          "ball", [](const py::object& c, double r) { return Region::Ball(ToVector(c, "center", -1, false), r); },
+          py::arg("center"), py::arg("radius"), "B(center, radius).")
+      .def_static(
+          "box",
+          [](const py::object& lo, const py::object& hi) {
+            return Region::Box(ToVector(lo, "lower", -1, false), ToVector(hi, "upper", -1, false));
+          },
+          py::arg("lower"), py::arg("upper"), "The box lower <= x <= upper.")
+      .def_static(
+          "tube",
+          [](const py::object& points, double r) {
+            // Rows are points, as everywhere in the Python API.
+            const RowMatrix rows = ToMatrix(points, "points", -1, -1, false);
+            return Region::Tube(Eigen::MatrixXd(rows.transpose()), r);
+          },
+          py::arg("points"), py::arg("radius"),
+          "The points within radius of the polyline through the rows of points, shape (m, n).")
+      .def_static("admissible", &Region::Admissible, py::arg("world"), py::arg("margin") = 0.0,
+                  "The world's admissible points at clearance >= margin.")
+      .def_property_readonly("kind", [](const Region& r) { return std::string(ToString(r.kind())); },
+                             "'ball', 'box', 'tube' or 'world'.")
+      .def_property_readonly("dim", &Region::dim)
+      .def(
+          "excess", [](const Region& r, const py::object& x) { return r.Excess(ToVector(x, "x", r.dim(), false)); },
+          py::arg("x"), "How far x lies outside (0 inside; NaN for a non-finite x).")
+      .def(
+          "contains", [](const Region& r, const py::object& x) { return r.Contains(ToVector(x, "x", r.dim(), false)); },
+          py::arg("x"))
+      .def(
+          "depth", [](const Region& r, const py::object& x) { return r.Depth(ToVector(x, "x", r.dim(), false)); },
+          py::arg("x"), "B(x, depth(x)) lies in the set when depth(x) >= 0 (exact but for tubes, where it is a lower bound).")
+      .def(
+          "project", [](const Region& r, const py::object& x) { return ToNumpy(r.Project(ToVector(x, "x", r.dim()))); },
+          py::arg("x"), "A point of the set near x (the nearest one, except for a world).")
+      .def(
+          "sample",
+          [](const Region& r, int count, std::uint64_t seed) { return StackRows(r.Sample(count, seed), r.dim()); },
+          py::arg("count"), py::arg("seed") = 1, "(count, dim) points of the set (seeded).")
+      .def("describe", &Region::Describe)
+      .def("__repr__", [](const Region& r) { return "<spherecover.Region: " + r.Describe() + ">"; });
 }
 
 // ---------------------------------------------------------------------------
@@ -308,6 +357,8 @@ stated clearance margin, never certified).)doc")
       .def_property_readonly("argmax", [](const LipschitzConstant& l) { return ToNumpy(l.argmax); })
       .def_readonly("margin", &LipschitzConstant::margin)
       .def_readonly("method", &LipschitzConstant::method)
+      .def_readonly("region", &LipschitzConstant::region, "The set the estimate holds on, in words.")
+      .def_readonly("domain", &LipschitzConstant::domain, "That set (a Region; None when given).")
       .def("brief_report", &LipschitzConstant::BriefReport, "'L = ... (estimated, ...)'.")
       .def("__repr__", [](const LipschitzConstant& l) { return "<spherecover." + l.BriefReport() + ">"; });
   m.def(
@@ -332,6 +383,25 @@ Estimated L of a field R^n -> R^n (a DifferentiableMap, e.g.
 FeedbackPolicy.closed_loop(), or a Python callable F(x), differentiated by
 finite differences) or of a System (in x, uniformly in u over its bounds),
 over the free space at clearance >= margin.)doc");
+  m.def(
+      "estimate_lipschitz",
+      [](const py::object& field, const Region& region, int samples, std::uint64_t seed, int ascent_starts,
+         int ascent_iterations) {
+        LipschitzOptions o;
+        o.ascent_starts = ascent_starts;
+        o.ascent_iterations = ascent_iterations;
+        if (py::isinstance<System>(field)) {
+          const System s = field.cast<System>();
+          py::gil_scoped_release release;
+          return EstimateLipschitz(s, region, samples, seed, o);
+        }
+        const DifferentiableMap f = MapArg(field, py::none(), region.dim(), region.dim(), "field");
+        py::gil_scoped_release release;
+        return EstimateLipschitz(f, region, samples, seed, o);
+      },
+      py::arg("field"), py::arg("region"), py::arg("samples") = 4000, py::arg("seed") = 1,
+      py::arg("ascent_starts") = 8, py::arg("ascent_iterations") = 200,
+      "The same over a Region (a ball, a box, a tube, or a world's admissible points).");
 
   py::class_<OneSidedLipschitzConstant>(m, "OneSidedLipschitzConstant", R"doc(
 The one-sided Lipschitz constant l (sup of lambda_max((J + J^T)/2)): the rate
@@ -348,6 +418,7 @@ lower bound on the set named by `region`, never certified).)doc")
       .def_property_readonly("argmax", [](const OneSidedLipschitzConstant& l) { return ToNumpy(l.argmax); })
       .def_readonly("margin", &OneSidedLipschitzConstant::margin)
       .def_readonly("region", &OneSidedLipschitzConstant::region)
+      .def_readonly("domain", &OneSidedLipschitzConstant::domain, "The set as a Region (None when given).")
       .def_readonly("method", &OneSidedLipschitzConstant::method)
       .def("brief_report", &OneSidedLipschitzConstant::BriefReport, "'l = ... (one-sided, estimated, ...)'.")
       .def("__repr__",
@@ -374,6 +445,25 @@ Estimated one-sided Lipschitz constant l of a field R^n -> R^n or of a System
 (in x, uniformly in u over its bounds), over the free space at clearance >=
 margin: the largest lambda_max((J + J^T)/2) found by sampling and local
 ascent, as estimate_lipschitz. May be negative (a contracting field).)doc");
+  m.def(
+      "estimate_one_sided_lipschitz",
+      [](const py::object& field, const Region& region, int samples, std::uint64_t seed, int ascent_starts,
+         int ascent_iterations) {
+        LipschitzOptions o;
+        o.ascent_starts = ascent_starts;
+        o.ascent_iterations = ascent_iterations;
+        if (py::isinstance<System>(field)) {
+          const System s = field.cast<System>();
+          py::gil_scoped_release release;
+          return EstimateOneSidedLipschitz(s, region, samples, seed, o);
+        }
+        const DifferentiableMap f = MapArg(field, py::none(), region.dim(), region.dim(), "field");
+        py::gil_scoped_release release;
+        return EstimateOneSidedLipschitz(f, region, samples, seed, o);
+      },
+      py::arg("field"), py::arg("region"), py::arg("samples") = 4000, py::arg("seed") = 1,
+      py::arg("ascent_starts") = 8, py::arg("ascent_iterations") = 200,
+      "The same over a Region (a ball, a box, a tube, or a world's admissible points).");
 }
 
 // ---------------------------------------------------------------------------
@@ -595,7 +685,24 @@ R/eps, cover kind, lattice and seed). Thread-safe.)doc")
       .def_readonly("compute_seconds", &BoundaryRecord::compute_seconds)
       .def_readonly("fits_in_delta", &BoundaryRecord::fits_in_delta)
       .def_readonly("plans_not_converged", &BoundaryRecord::plans_not_converged)
-      .def_readonly("plan_cost", &BoundaryRecord::plan_cost);
+      .def_readonly("plan_cost", &BoundaryRecord::plan_cost)
+      .def_readonly("region_excess", &BoundaryRecord::region_excess,
+                    "How far the measured state lay outside the rate region (0 inside or without one).")
+      .def_readonly("outside_region", &BoundaryRecord::outside_region)
+      .def_readonly("next_mouth_outside_region", &BoundaryRecord::next_mouth_outside_region,
+                    "The mouth predicted here for the next boundary is not shown inside the rate region.");
+
+  py::class_<RegionExitRecord>(m, "RegionExitRecord",
+                               "A state or a predicted tube mouth outside the rate region (RobustCoverMpc.region_exits).")
+      .def_property_readonly("what", [](const RegionExitRecord& e) { return std::string(ToString(e.what)); },
+                             "'state' or 'mouth'.")
+      .def_readonly("horizon", &RegionExitRecord::horizon)
+      .def_readonly("time", &RegionExitRecord::time, "The state's time, or the boundary a mouth is predicted for.")
+      .def_property_readonly("point", [](const RegionExitRecord& e) { return ToNumpy(e.point); },
+                             "The state, or the mouth's centre.")
+      .def_readonly("excess", &RegionExitRecord::excess,
+                    "A state: its distance outside; a mouth: R - depth of its centre.")
+      .def_readonly("radius", &RegionExitRecord::radius, "The mouth's R (0 for a state).");
 
   py::class_<InHorizonRecord>(m, "InHorizonRecord", R"doc(
 One measurement inside a horizon checked against the tube R(s) of Theorem 1,
@@ -613,7 +720,9 @@ s = t - t_k (RobustCoverMpc.monitor; run_closed_loop's in-horizon check).)doc")
                     "Estimated bound on the nominal state's integration error (step doubling).")
       .def_readonly("tolerance", &InHorizonRecord::tolerance,
                     "The slack: exceeded is excess > tolerance.")
-      .def_readonly("exceeded", &InHorizonRecord::exceeded);
+      .def_readonly("exceeded", &InHorizonRecord::exceeded)
+      .def_readonly("region_excess", &InHorizonRecord::region_excess)
+      .def_readonly("outside_region", &InHorizonRecord::outside_region);
 
   py::class_<RobustCoverMpc>(m, "RobustCoverMpc", R"doc(
 The paper's robust cover MPC (Sec. III): during each horizon it covers the
@@ -623,7 +732,8 @@ to the measured state.)doc")
       .def(py::init([](const NominalPolicy& policy, double delta, double eps, double lipschitz, double eps0,
                        double horizon, const std::string& lipschitz_kind, const std::string& cover,
                        const std::string& lattice, std::uint64_t seed, int threads,
-                       std::shared_ptr<CoverCache> cache, std::optional<double> tube_rate) {
+                       std::shared_ptr<CoverCache> cache, std::optional<double> tube_rate,
+                       std::optional<Region> rate_region) {
              RobustCoverMpcOptions o;
              o.delta = delta;
              o.horizon = horizon;
@@ -637,21 +747,25 @@ to the measured state.)doc")
              o.threads = threads;
              o.cover_cache = std::move(cache);
              o.tube_rate = tube_rate;
+             o.rate_region = std::move(rate_region);
              o.Validate();
              return std::make_unique<RobustCoverMpc>(policy, o);
            }),
            py::keep_alive<1, 2>(), py::arg("policy"), py::arg("delta"), py::arg("eps"), py::arg("lipschitz"),
            py::arg("eps0") = 0.0, py::arg("horizon") = 0.0, py::arg("lipschitz_kind") = "given",
            py::arg("cover") = "best", py::arg("lattice") = "best", py::arg("seed") = 1, py::arg("threads") = 0,
-           py::arg("cover_cache") = nullptr, py::arg("tube_rate") = py::none(), R"doc(
+           py::arg("cover_cache") = nullptr, py::arg("tube_rate") = py::none(),
+           py::arg("rate_region") = py::none(), R"doc(
 delta: control horizon; eps: radius of the cover balls (the reset tube
 radius); lipschitz: L of Theorem 1 for the policy's closed loop; tube_rate:
 the rate of the tube radius, e.g. the one-sided constant l of the closed
 loop (estimate_one_sided_lipschitz; any sign; None: lipschitz); eps0: the
 initial state's uncertainty; horizon: prediction horizon (0: delta); cover:
 'centered', 'optimized', 'refined' or 'best'; lattice: a catalog name or
-'best'; threads: 0 for all cores; cover_cache: a CoverCache to share covers.
-The policy is kept alive by the controller.)doc")
+'best'; threads: 0 for all cores; cover_cache: a CoverCache to share covers;
+rate_region: the Region the rate holds on (e.g. the estimate's domain): every
+state and predicted mouth that leaves it is reported in region_exits (not
+acted on). The policy is kept alive by the controller.)doc")
       .def("reset",
            [](RobustCoverMpc& c, const py::object& x0, double t0) {
              const Eigen::VectorXd x = ToVector(x0, "x0", c.policy().system().state_dim());
@@ -688,6 +802,8 @@ wrong size or not finite.)doc")
       .def_property_readonly("exceedances", &RobustCoverMpc::exceedances,
                              "Every monitored measurement since reset that exceeded the tube.")
       .def_property_readonly("monitored", &RobustCoverMpc::monitored, "Measurements monitor checked since reset.")
+      .def_property_readonly("region_exits", &RobustCoverMpc::region_exits,
+                             "Every state and predicted mouth since reset that left the rate region.")
       .def_property_readonly("current_plan", &RobustCoverMpc::current_plan)
       .def_property_readonly("horizon_start", &RobustCoverMpc::horizon_start)
       .def_property_readonly("predicted", [](const RobustCoverMpc& c) { return ToNumpy(c.predicted()); })
@@ -774,6 +890,10 @@ wrong size or not finite.)doc")
       .def_readonly("cover", &ClosedLoopResult::cover, "The cover kind asked for ('centered', ..., 'best').")
       .def_readonly("lattice", &ClosedLoopResult::lattice, "A catalog name or 'best'.")
       .def_readonly("metric", &ClosedLoopResult::metric, "The norm of the tubes: 'euclidean'.")
+      .def_readonly("rate_region", &ClosedLoopResult::rate_region, "The rate region in words ('' without one).")
+      .def_readonly("region_exits", &ClosedLoopResult::region_exits, "A list of RegionExitRecord.")
+      .def_readonly("region_state_exits", &ClosedLoopResult::region_state_exits)
+      .def_readonly("region_mouth_exits", &ClosedLoopResult::region_mouth_exits)
       .def_property_readonly(
           "trajectory",
           [](const ClosedLoopResult& r) {

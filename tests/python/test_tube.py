@@ -80,5 +80,48 @@ class TubeTest(unittest.TestCase):
             sc.RobustCoverMpc(policy, delta=0.2, eps=0.05, lipschitz=2.0, tube_rate=float("nan"))
 
 
+class RegionTest(unittest.TestCase):
+    def test_regions_estimates_and_exits(self):
+        # F(x) = x^2 / 2 (componentwise): J = diag(x), |J|_2 = max |x_i|.
+        box = sc.Region.box([-1.0, -3.0], [2.0, 1.0])
+        self.assertEqual(box.kind, "box")
+        pts = box.sample(500, seed=3)
+        self.assertEqual(pts.shape, (500, 2))
+        self.assertTrue(all(box.contains(p) for p in pts))
+        self.assertAlmostEqual(box.excess([3.0, 0.0]), 1.0, places=15)
+        np.testing.assert_array_equal(box.project([3.0, 5.0]), [2.0, 1.0])
+        est = sc.estimate_lipschitz(lambda x: 0.5 * x * x, box, samples=200)
+        self.assertLessEqual(est.value, 3.0 + 1e-9)
+        self.assertGreater(est.value, 3.0 - 1e-3)
+        self.assertEqual(est.domain.describe(), box.describe())
+        self.assertEqual(est.region, box.describe())
+        # Rows of the tube's points are points.
+        tube = sc.Region.tube(np.array([[0.0, 0.0], [2.0, 0.0]]), 0.25)
+        self.assertTrue(tube.contains([1.0, 0.2]))
+        self.assertFalse(tube.contains([1.0, 0.3]))
+        l = sc.estimate_one_sided_lipschitz(lambda x: -x - x ** 3, sc.Region.ball([0.0, 0.0], 1.0), samples=200)
+        self.assertLessEqual(l.value, -1.0 + 1e-9)
+        self.assertGreater(l.value, -1.0 - 1e-3)
+        with self.assertRaisesRegex(sc.InvalidArgumentError, "radius = 0"):
+            sc.Region.ball([0.0, 0.0], 0.0)
+
+        # A controller whose rate region is a ball around the start: the run
+        # leaves it, and every boundary's flag agrees with the trajectory.
+        system = sc.single_integrator(2, 0.05)
+        policy = sc.FeedbackPolicy(system, lambda x: -2.0 * x, step=0.01)
+        x0 = np.array([1.0, -0.5])
+        mpc = sc.RobustCoverMpc(policy, delta=0.2, eps=0.05, lipschitz=2.0, cover="optimized",
+                                rate_region=sc.Region.ball(x0, 0.3))
+        g = sc.random_admissible_perturbation(2, 0.05, 1.0, 3)
+        result = sc.run_closed_loop(mpc, g, x0, horizons=6)
+        self.assertGreater(result.region_state_exits, 0)
+        self.assertGreater(result.region_mouth_exits, 0)
+        self.assertEqual(result.rate_region, "ball B((1, -0.5), 0.3)")
+        for b in result.boundaries:
+            self.assertEqual(b.outside_region, np.linalg.norm(b.measured - x0) > 0.3)
+        self.assertEqual(result.region_exits[0].what, "mouth")
+        self.assertEqual(len(mpc.region_exits), len(result.region_exits))
+
+
 if __name__ == "__main__":
     unittest.main()

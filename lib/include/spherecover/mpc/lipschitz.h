@@ -33,6 +33,12 @@
 /// sampled maximum is again a lower bound on the supremum. mu_2(J) <= |J|_2,
 /// and mu_2 can be negative (a contracting field).
 ///
+/// Every estimate holds on the set it sampled: the world's admissible
+/// points at the margin, or any Region (region.h: a ball, a box, a tube
+/// around a nominal trajectory); the result records that set (`region`,
+/// `domain`), so that the controller can report when the state leaves it
+/// (RobustCoverMpcOptions::rate_region).
+///
 /// Thread safety: the functions are reentrant; each call evaluates the map
 /// from the calling thread only.
 #ifndef SPHERECOVER_MPC_LIPSCHITZ_H_

@@ -60,8 +60,11 @@ class Region {
   /// in [0, world.workspace_radius()).
   static Region Admissible(const SphereWorld& world, double margin);
 
+  /// What the set is, and its dimension.
+  ///@{
   Kind kind() const { return kind_; }
   int dim() const { return static_cast<int>(a_.size()); }
+  ///@}
 
   /// How far x lies outside the set: 0 inside, else the distance to a ball,
   /// box or tube, and margin - clearance for a world (the clearance that is
@@ -103,9 +106,11 @@ class Region {
   /// clearance >= 0.02 of the world (...)".
   std::string Describe() const;
 
-  /// The world and margin of a kWorld region (nullopt otherwise).
+  /// The world and margin of a kWorld region (nullopt and 0 otherwise).
+  ///@{
   const std::optional<SphereWorld>& world() const { return world_; }
   double margin() const { return margin_; }
+  ///@}
 
  private:
   Region() = default;
