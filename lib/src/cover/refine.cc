@@ -870,12 +870,14 @@ double Refinement3DExactSeconds(int top, double target, const RefineOptions& opt
 //
 // 3-D: the exact search (Refinement3DExactSeconds) for the removals with at
 // most kExactSearch3DMaxCount centres; above, the sampled minimax's warm
-// starts, one removal each, and its multi-start (in case it fails there).
-// Measured, CPU time on one core, defaults, seed 1 (model in brackets):
-// R/eps = 1.02, 1.1, 1.25, 1.5 and 2, from 8, 10, 12, 15 and 27 lattice
-// centres down to 4, 5, 7, 11 and 21: 0.04, 0.33, 0.53, 6.2 and 17 s [0.05,
-// 1.7, 3.2, 7.9, 60], 1.3 to 5.9 times; the model counts every hop, and the
-// failing round spends a quarter to a half of them.
+// starts, about two starts per removal, whose multi-start is not reached
+// (from 48 centres at R/eps = 2.35 every removal down to 41 took one warm
+// start). Measured, CPU time on one core, defaults, seed 1 (model in
+// brackets): R/eps = 1.02, 1.1, 1.25, 1.5, 2 and 2.35, from 8, 10, 12, 15, 27
+// and 48 lattice centres down to 4, 5, 7, 11, 21 and 32: 0.04, 0.33, 0.53,
+// 6.2, 17 and 144 s [0.05, 1.7, 3.2, 7.9, 60, 470], 1.3 to 5.9 times; the
+// model counts every hop, and the failing round spends a quarter to a half
+// of them.
 double RefinementSeconds(int dim, std::int64_t count, double target, const RefineOptions& options) {
   if (count <= 1) return 0.0;
   if (dim == 3) {
@@ -883,7 +885,7 @@ double RefinementSeconds(int dim, std::int64_t count, double target, const Refin
     std::int64_t top = count;
     if (count - 1 > internal::kExactSearch3DMaxCount) {
       const double n = static_cast<double>(count);
-      seconds += (2.0 * static_cast<double>(count - 1 - internal::kExactSearch3DMaxCount) + options.starts) *
+      seconds += 2.0 * static_cast<double>(count - 1 - internal::kExactSearch3DMaxCount) *
                  StartGenericSeconds(3, n, options.max_iterations);
       top = internal::kExactSearch3DMaxCount + 1;
     }
