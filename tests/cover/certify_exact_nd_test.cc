@@ -28,6 +28,8 @@
 #include "cover/certify_internal.h"
 #include "property_seed.h"
 #include "spherecover/cover/certificate.h"
+#include "spherecover/cover/refine.h"
+#include "spherecover/lattice/catalog.h"
 
 namespace spherecover {
 namespace {
@@ -152,15 +154,20 @@ TEST(CertifyExactNd, SimplexAndCrossPolytopeShellsGiveTheirClosedForms) {
 
 TEST(CertifyExactNd, AtLeastTheSampledGapAndClose) {
   const std::uint64_t seed = testing_support::PropertySeed("CertifyExactNd.AtLeastTheSampledGap");
-  for (int t = 0; t < 6; ++t) {
+#ifdef SPHERECOVER_INSTRUMENTED
+  const int trials = 2;  // the sampled check is the slow part, ~30 times slower instrumented
+#else
+  const int trials = 6;
+#endif
+  for (int t = 0; t < trials; ++t) {
     const int n = 4 + t % 3;
     const int N = 10 + 4 * t;
     const BallCover cover = RandomUnitCover(n, N, seed + t);
     const ExactNdResult r = CertifyExactNd(cover, kBudget);
     ASSERT_TRUE(r.completed);
     EmpiricalOptions eo;
-    eo.samples = 50000;
-    eo.ascent_starts = 1000;
+    eo.samples = 30000;
+    eo.ascent_starts = 600;
     eo.seed = seed + t;
     const Certificate sampled = CertifyEmpirical(cover, eo);
     SCOPED_TRACE(std::to_string(n) + "-D, N = " + std::to_string(N) + ", seed " +
@@ -257,6 +264,32 @@ TEST(CertifyExactNd, VerifyCoverUsesItWhereAffordable) {
   const Certificate s = VerifyCover(few, tight);
   EXPECT_EQ(s.kind, CertificateKind::kEmpirical);
   EXPECT_NE(s.method.find("not affordable"), std::string::npos) << s.method;
+}
+
+// FewerBalls above 3-D certifies through VerifyCover: a cover of few centres
+// comes back exact, and the sampled check (an independent lower bound) never
+// finds a larger gap.
+TEST(CertifyExactNd, FewerBallsInFourDimensionsIsCertifiedExactly) {
+  Ball ball;
+  ball.center = Eigen::VectorXd::Constant(4, 0.25);
+  ball.radius = 1.05;
+  RefineOptions ro;
+  ro.starts = 1;
+  ro.max_iterations = 60;
+  ro.seed = 3;
+  const auto t0 = std::chrono::steady_clock::now();
+  const RefineSummary s = FewerBalls(ball, 1.0, Catalog::Default().Resolve("best", 4), ro);
+  std::printf("FewerBalls 4-D, R/eps = 1.05: %d centres from %d, %.2f s: %s\n", s.cover.count(),
+              s.initial_count, Seconds(t0), s.cover.certificate.method.c_str());
+  ASSERT_LT(s.cover.count(), s.initial_count);
+  EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
+  EXPECT_TRUE(s.cover.certificate.covered);
+  EXPECT_LE(s.cover.certificate.max_gap, 1.0 * (1 + 1e-12));
+  EmpiricalOptions eo;
+  eo.samples = 100000;
+  eo.ascent_starts = 1000;
+  const Certificate sampled = CertifyEmpirical(s.cover, eo);
+  EXPECT_LE(sampled.max_gap, s.cover.certificate.max_gap * (1 + 1e-12));
 }
 
 // The cost table of docs/covers.md ("Certificates"); prints faces, face

@@ -165,7 +165,10 @@ class FaceEnumerator {
     ++faces_;
     ++faces_by_size_[static_cast<std::size_t>(k)];
     const int s0 = (*S)[0];
-    const double err = 64.0 * n_ * kMachineEps * kappa * (R_ + M_);
+    // The candidates' rounding allowance, a first-order estimate: p and w
+    // are a few (n + 1)-term dot products of numbers of size <= R + M per
+    // Gram-Schmidt step, amplified by at most kappa (docs/theory.md, 7a).
+    const double err = 8.0 * (n_ + 1) * kMachineEps * kappa * (R_ + M_);
     if (k == n_) {
       Evaluate(p, err);  // a Voronoi vertex
       return;

@@ -90,9 +90,11 @@
 /// with no claim of reaching published values.
 ///
 /// Certification: the returned radius is ALWAYS the certified largest gap of
-/// the returned centres: CertifyExact in 2-D and 3-D (kExact), and
-/// CertifyEmpirical for n >= 4 (kEmpirical, a lower bound on the true gap;
-/// the summary says so). So a 2-D/3-D cover is genuinely valid at `radius`.
+/// the returned centres, from VerifyCover (certificate.h): CertifyExact in
+/// 2-D and 3-D (kExact); for n >= 4 the exact n-D check where it is
+/// affordable (kExact, few centres) and otherwise CertifyEmpirical
+/// (kEmpirical, a lower bound on the true gap; the summary says so). So a
+/// kExact cover is genuinely valid at `radius`.
 ///
 /// Determinism: results depend only on the arguments and options.seed
 /// (std::mt19937_64, own uniform mapping); no threads are used.
@@ -243,10 +245,11 @@ RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& opt
 /// certified in x with |.|_P. The returned cover has certificate.covered =
 /// true and certificate.max_gap = radius <= eps: kExact in 2-D/3-D (or
 /// kLattice when no centre could be removed). Above 3-D every removal is
-/// decided by a 20,000-sample check, and the cover returned is the fewest
-/// one that also passes a final check of up to 1,000,000 samples (kEmpirical:
-/// no gap above eps was found, which is evidence, not a proof), else the
-/// lattice cover. Throws InvalidArgumentError for an invalid ball, eps
+/// decided by VerifyCover: exactly for covers of few centres (kExact, the
+/// n-D check of certificate.h), else by a 20,000-sample check; the cover
+/// returned is the fewest one that also passes the final check (the exact
+/// one again, or up to 1,000,000 samples: kEmpirical, no gap above eps was
+/// found, which is evidence, not a proof), else the lattice cover. Throws InvalidArgumentError for an invalid ball, eps
 /// not finite and > 0, a lattice of another dimension, invalid options, or
 /// an estimated time beyond options.max_seconds: the offset search's before
 /// it runs, and the refinement's, from the lattice cover's actual size,
