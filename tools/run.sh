@@ -108,11 +108,13 @@ tsan)
   # them that it cannot see synchronised.
   cmake -S . -B "$build" "${sanitizer_build_type[@]}" -DSPHERECOVER_SANITIZE=thread \
         -DSPHERECOVER_WERROR=ON -DSPHERECOVER_BUILD_BENCH=OFF -DSPHERECOVER_BUILD_APPS=OFF >/dev/null
-  cmake --build "$build" -j"$(nproc)" --target core_tests concurrency_tests
+  # mpc_tests for the controller's background plans (AsyncPlansConcurrency:
+  # feedback laws and lattice covers, no Ceres).
+  cmake --build "$build" -j"$(nproc)" --target core_tests concurrency_tests mpc_tests
   logs="$(cd "$build" && pwd)/sanitizer-logs"
   sanitizer_env "$logs"
   status=0
-  ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -R '^ThreadPool\.' --no-tests=error || status=$?
+  ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -R '^(ThreadPool|AsyncPlansConcurrency)\.' --no-tests=error || status=$?
   ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -L '^concurrency$' --no-tests=error || status=$?
   check_sanitizer_logs "$logs" || status=1
   exit $status

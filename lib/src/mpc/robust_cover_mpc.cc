@@ -3,8 +3,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <functional>
 #include <limits>
 #include <cmath>
+#include <mutex>
+#include <thread>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -82,6 +86,81 @@ struct RobustCoverMpc::Mouth {
   std::unique_ptr<NearestCenterIndex> index;
 };
 
+// One job at a time on a thread of its own: ThreadPool::ParallelFor blocks
+// its caller, so the controller's background work needs a caller that is
+// not the controlling thread. The thread waits on a condition variable
+// between horizons and calls the pool, which does the parallel work; it is
+// started once, like the pool's workers, so a horizon pays no start-up.
+class RobustCoverMpc::Background {
+ public:
+  Background() { thread_ = std::thread([this] { Loop(); }); }
+  /// Finishes a pending job first (the job refers to the controller).
+  ~Background() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  Background(const Background&) = delete;
+  Background& operator=(const Background&) = delete;
+
+  /// Starts job; the previous one must have been waited for.
+  void Start(std::function<void()> job) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      job_ = std::move(job);
+      pending_ = true;
+      error_ = nullptr;
+    }
+    wake_.notify_one();
+  }
+  /// Waits for the job started last, if any, and returns what it threw
+  /// (null if nothing). The mutex orders its writes before the caller's
+  /// reads.
+  std::exception_ptr Wait() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    idle_.wait(lock, [this] { return !pending_; });
+    std::exception_ptr e = error_;
+    error_ = nullptr;
+    return e;
+  }
+
+ private:
+  void Loop() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      wake_.wait(lock, [this] { return stop_ || job_; });
+      if (job_) {
+        std::function<void()> job = std::move(job_);
+        job_ = nullptr;
+        lock.unlock();
+        std::exception_ptr e;
+        try {
+          job();
+        } catch (...) {
+          e = std::current_exception();
+        }
+        lock.lock();
+        error_ = e;
+        pending_ = false;
+        idle_.notify_all();
+        continue;
+      }
+      if (stop_) return;
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable wake_, idle_;
+  std::function<void()> job_;
+  bool pending_ = false;  ///< a job was started and has not finished
+  bool stop_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;  ///< last: started once the rest is constructed
+};
+
 RobustCoverMpc::RobustCoverMpc(const NominalPolicy& policy, RobustCoverMpcOptions options)
     : policy_(policy), options_(std::move(options)), pool_((options_.Validate(), options_.threads)) {
   if (options_.horizon == 0) options_.horizon = options_.delta;
@@ -92,6 +171,7 @@ RobustCoverMpc::RobustCoverMpc(const NominalPolicy& policy, RobustCoverMpcOption
        << policy_.system().state_dim();
     throw InvalidArgumentError(os.str());
   }
+  if (options_.asynchronous_plans) background_ = std::make_unique<Background>();
 }
 
 const char* ToString(RegionExitRecord::What what) {
@@ -137,7 +217,18 @@ bool RobustCoverMpc::CheckMouthInRegion() {
   return true;
 }
 
-RobustCoverMpc::~RobustCoverMpc() = default;
+// The background work uses the pool and the members: joined before either
+// goes.
+RobustCoverMpc::~RobustCoverMpc() { background_.reset(); }
+
+double RobustCoverMpc::WaitForPlans() {
+  if (!background_) return 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  if (std::exception_ptr e = background_->Wait()) plans_error_ = e;
+  const double waited = Seconds(start);
+  if (plans_error_) std::rethrow_exception(plans_error_);
+  return waited;
+}
 
 double RobustCoverMpc::steady_bound() const {
   return SteadyStateBound(options_.eps, policy_.system().mu(), options_.TubeRate(), options_.delta);
@@ -267,15 +358,29 @@ std::shared_ptr<const RobustCoverMpc::Mouth> RobustCoverMpc::MouthFor(double rad
 }
 
 void RobustCoverMpc::Precompute() {
+  // The cover stays on the calling thread in both modes: it is a cached
+  // cover translated to predicted_ (microseconds), and next_cover() must be
+  // readable during the horizon without waiting for the plans.
   mouth_ = MouthFor(radius_, &next_cover_seconds_);
   next_cover_ = mouth_->cover;
   next_cover_.ball.center = predicted_;
   next_cover_.centers.colwise() += predicted_;
   if (next_cover_.certificate.witness.size() == predicted_.size()) next_cover_.certificate.witness += predicted_;
-  const int count = next_cover_.count();
-  next_plans_.assign(static_cast<std::size_t>(count), NominalPlan{});
+  next_plans_.assign(static_cast<std::size_t>(next_cover_.count()), NominalPlan{});
+  next_policy_seconds_ = 0.0;
+  if (background_) {
+    // Reads plan_, next_cover_ and options_, which nothing writes until the
+    // next Boundary or Reset has joined it; writes next_plans_ and
+    // next_policy_seconds_, which nothing reads before that.
+    background_->Start([this] { ComputePlans(); });
+  } else {
+    ComputePlans();
+  }
+}
+
+void RobustCoverMpc::ComputePlans() {
   const auto start = std::chrono::steady_clock::now();
-  pool_.ParallelFor(count, [&](std::int64_t i) {
+  pool_.ParallelFor(next_cover_.count(), [&](std::int64_t i) {
     next_plans_[static_cast<std::size_t>(i)] =
         policy_.Plan(next_cover_.centers.col(static_cast<Eigen::Index>(i)), options_.horizon, &plan_);
   });
@@ -329,6 +434,10 @@ void RobustCoverMpc::Reset(const Eigen::VectorXd& x0, double t0) {
     throw InvalidArgumentError(os.str());
   }
   if (!std::isfinite(t0)) Fail("t0", t0, "must be finite");
+  // A restart: the plans still running for the old trajectory, and what
+  // they threw, belong to it.
+  if (background_) background_->Wait();
+  plans_error_ = nullptr;
   records_.clear();
   violations_ = 0;
   exceedances_.clear();
@@ -423,7 +532,10 @@ InHorizonRecord RobustCoverMpc::Monitor(double t, const Eigen::VectorXd& measure
 }
 
 const BoundaryRecord& RobustCoverMpc::Boundary(const Eigen::VectorXd& measured) {
+  const auto entry = std::chrono::steady_clock::now();
   if (!mouth_) throw InvalidArgumentError("robust cover MPC: call Reset before Boundary");
+  // Before anything changes: the plans of this boundary, and their error.
+  const double waited = WaitForPlans();
   if (measured.size() != predicted_.size() || !measured.allFinite()) {
     std::ostringstream os;
     os << "robust cover MPC: measured state has size " << measured.size() << " (expected " << predicted_.size()
@@ -501,6 +613,9 @@ const BoundaryRecord& RobustCoverMpc::Boundary(const Eigen::VectorXd& measured) 
   radius_ = TubeRadius(start_uncertainty_, policy_.system().mu(), options_.TubeRate(), options_.delta);
   rec.next_mouth_outside_region = CheckMouthInRegion();
   Precompute();
+  rec.wait_seconds = waited;
+  rec.asynchronous = background_ != nullptr;
+  rec.boundary_seconds = Seconds(entry);
   records_.push_back(std::move(rec));
   return records_.back();
 }

@@ -62,6 +62,27 @@
 /// 1 is not guaranteed by the rate given; a user who must stop can do so
 /// from the records (ClosedLoopOptions::stop).
 ///
+/// Plans during the horizon. The N plans for the boundary t_{k+1} depend
+/// only on the predicted mouth B(p_{k+1}, R) and on the applied plan (their
+/// warm start), both fixed at t_k, so they can be computed while horizon k
+/// runs, as the paper's scheme does. With
+/// RobustCoverMpcOptions::asynchronous_plans, Reset() and Boundary() install
+/// the applied plan, predict p_{k+1}, translate the mouth's cover (a cached
+/// cover: the radii that occur, R1 and R*, are covered in Reset) and hand
+/// the N plans to a background thread of the controller, which runs them
+/// on the thread pool (with options.threads threads, itself included) and
+/// returns. The next Boundary() first waits for them
+/// (BoundaryRecord::wait_seconds) and then proceeds exactly as without
+/// the option, so every record field other than the timings
+/// (cover_seconds, policy_seconds, compute_seconds, fits_in_delta,
+/// boundary_seconds, wait_seconds, asynchronous) and every plan are the
+/// same as with synchronous plans for the same inputs. An exception thrown
+/// by the policy in the background is kept and rethrown by the next
+/// Boundary() and WaitForPlans(), which leave the controller as it was
+/// (the current plan stays applied); it is rethrown by every later call of
+/// either until Reset(). (With synchronous plans the same exception leaves
+/// the Boundary() or Reset() that computes the plans.)
+///
 /// What is certified: the cover (its certificate), and the bound R given
 /// the rate and mu. What is assumed: |g| <= mu along the true trajectory and
 /// the rate (L or l) valid over the region the tube sweeps. An estimated
@@ -72,6 +93,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <exception>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -127,6 +149,16 @@ struct RobustCoverMpcOptions {
   std::string lattice = "best";  ///< a catalog name or "best" (best_covering(n))
   std::uint64_t seed = 1;        ///< cover search and refinement
   int threads = 0;               ///< 0: all cores
+  /// Compute the next horizon's N plans in the background (RobustCoverMpc
+  /// header comment, "Plans during the horizon"): Boundary() and Reset()
+  /// return once the applied plan, its predicted mouth and that mouth's
+  /// cover are in place, and the plans from the cover's centres run on the
+  /// thread pool while the horizon runs; the next Boundary() (or
+  /// WaitForPlans()) joins them. Off by default, which is the paper's
+  /// sequence as written (all plans before Boundary returns) and keeps the
+  /// controller free of a thread of its own. Records, chosen centres, plans
+  /// and violations are the same in both modes; only the timings differ.
+  bool asynchronous_plans = false;
   /// Covers shared between controllers (may be null: each controller then
   /// keeps its own). See CoverCache.
   std::shared_ptr<CoverCache> cover_cache;
@@ -216,6 +248,21 @@ struct BoundaryRecord {
   bool outside_region = false;
   bool next_mouth_outside_region = false;
   ///@}
+  /// The latency of this Boundary() call, from entry to return (s): with
+  /// synchronous plans it includes the N plans of the next boundary; with
+  /// RobustCoverMpcOptions::asynchronous_plans it is the choice of the
+  /// centre, the prediction of the next mouth, its cover and the start of
+  /// the background plans, plus wait_seconds. The plans' own time,
+  /// computed in the background for this boundary during the previous
+  /// horizon, is policy_seconds.
+  double boundary_seconds = 0.0;
+  /// The part of boundary_seconds spent waiting for this boundary's plans
+  /// to finish in the background (0 with synchronous plans, and when they
+  /// finished within the horizon).
+  double wait_seconds = 0.0;
+  /// The plans of the next boundary were started in the background
+  /// (RobustCoverMpcOptions::asynchronous_plans).
+  bool asynchronous = false;
 };
 
 /// A state or a predicted tube mouth outside the rate region
@@ -289,8 +336,22 @@ struct InHorizonRecord {
 ///
 /// Owns a thread pool that runs the N plans of a horizon in parallel (with
 /// options.threads threads, 0: all cores), so the policy is called from
-/// several threads at once. Reset(), Monitor() and Boundary() modify the
-/// controller and must not run concurrently with any other call on it.
+/// several threads at once. Reset(), Monitor(), Boundary() and
+/// WaitForPlans() modify the controller and must not run concurrently with
+/// any other call on it.
+///
+/// With RobustCoverMpcOptions::asynchronous_plans the controller also owns
+/// one background thread, which runs the next boundary's plans on the pool
+/// between Boundary() (or Reset()) and the next Boundary(). That work reads
+/// the applied plan, the next cover and the options, and writes only
+/// private state that Boundary() reads after joining it. So during a
+/// horizon every call of the controller is safe against it: Control(),
+/// Monitor() and every accessor (current_plan(), predicted(), next_cover(),
+/// records(), exceedances(), region_exits(), ...), under the rule above;
+/// the policy is then called from the caller's thread (Control, Monitor)
+/// and the pool's at once, which NominalPolicy requires anyway. Reset()
+/// and the destructor wait for the background work (and discard its
+/// result and any error).
 class RobustCoverMpc {
  public:
   /// The policy must outlive the controller. Throws InvalidArgumentError
@@ -329,7 +390,18 @@ class RobustCoverMpc {
   /// The boundary t_{k+1}: takes the measured state, chooses the plan for
   /// the next horizon and precomputes the one after. Returns its record
   /// (also appended to records()).
+  /// With asynchronous plans (RobustCoverMpcOptions::asynchronous_plans)
+  /// it first waits for the plans computed during the horizon and rethrows
+  /// what the policy threw there (header comment, "Plans during the
+  /// horizon"), before any change to the controller.
   const BoundaryRecord& Boundary(const Eigen::VectorXd& measured);
+
+  /// Waits until the next boundary's plans are computed (returns at once
+  /// with synchronous plans, or when they are done) and rethrows what the
+  /// policy threw while computing them, until Reset(). Boundary() calls it
+  /// first; a caller may call it to measure, or to learn of an error
+  /// before the boundary. Returns the seconds it waited.
+  double WaitForPlans();
 
   /// The plan applied in the current horizon and that horizon's start t_k.
   ///@{
@@ -378,6 +450,8 @@ class RobustCoverMpc {
 
  private:
   struct Mouth;
+  /// The background thread of asynchronous plans (defined in the .cc).
+  class Background;
   /// The applied plan's nominal state at time s of the horizon from two RK4
   /// rollouts (steps h and h/2), for Monitor.
   struct Track {
@@ -391,7 +465,12 @@ class RobustCoverMpc {
   /// unchanged if the policy throws.
   void AdvanceTrack(double s);
   void Predict();
+  /// The next mouth's cover, translated to predicted_, then its N plans:
+  /// at once, or started in the background (asynchronous_plans).
   void Precompute();
+  /// The N plans from the centres of next_cover_ into next_plans_ (on the
+  /// pool), with their wall time in next_policy_seconds_.
+  void ComputePlans();
   /// start_excess_ e^{rate s}: the widening of R(s) by a start beyond eps.
   double StartExcessAt(double s) const;
   std::shared_ptr<const Mouth> MouthFor(double radius, double* seconds);
@@ -431,6 +510,11 @@ class RobustCoverMpc {
   std::vector<RegionExitRecord> region_exits_;
   Track track_;  ///< restarted at each new plan (Predict)
   double setup_seconds_ = 0.0;
+  /// What the policy threw while computing the plans in the background;
+  /// rethrown by Boundary() and WaitForPlans() until Reset().
+  std::exception_ptr plans_error_;
+  /// Last, so that it is destroyed (and its work joined) first.
+  std::unique_ptr<Background> background_;
 };
 
 }  // namespace spherecover::mpc
