@@ -309,6 +309,37 @@ TEST(CliTest, MethodShellGivesACertifiedCoverThatVerifyAccepts) {
   }
 }
 
+TEST(CliTest, VerifyChecksFewCentresExactlyAboveThreeDimensions) {
+  // 6-D, R/eps = 1.05: the cross-polytope's 12 balls, checked exactly by
+  // verify (its Voronoi faces that meet the ball), at the closed-form gap
+  // R sqrt(1 - 1/n) of docs/theory.md, section 4a; a hand-broken copy (one
+  // centre moved to the ball's centre) is refused with exit 1.
+  const std::string out = ::testing::TempDir() + "/shell_cover_6d.json";
+  std::remove(out.c_str());
+  const CliRun shell = Spherecover("cover --dim 6 --radius 1.05 --eps 1 --method shell --json --out " + out);
+  ASSERT_EQ(shell.code, 0) << shell.out;
+  auto j = nlohmann::json::parse(shell.out);
+  ASSERT_EQ(j["count"], 12);
+  const CliRun exact = Spherecover("verify --json " + out);
+  ASSERT_EQ(exact.code, 0) << exact.out;
+  const auto v = nlohmann::json::parse(exact.out);
+  EXPECT_EQ(v["kind"], "exact");
+  EXPECT_TRUE(v["covered"].get<bool>());
+  EXPECT_NEAR(v["max_gap"].get<double>(), 1.05 * std::sqrt(1.0 - 1.0 / 6), 1e-12);
+  EXPECT_NE(v["method"].get<std::string>().find("voronoi-nd"), std::string::npos) << v["method"];
+  std::ifstream in(out);
+  auto file = nlohmann::json::parse(in);
+  file["centers"][0] = file["ball_center"];
+  const std::string broken = ::testing::TempDir() + "/shell_cover_6d_broken.json";
+  std::ofstream(broken) << file.dump();
+  const CliRun refused = Spherecover("verify --json " + broken);
+  EXPECT_EQ(refused.code, 1) << refused.out;
+  const auto r = nlohmann::json::parse(refused.out);
+  EXPECT_EQ(r["kind"], "exact");
+  EXPECT_FALSE(r["covered"].get<bool>());
+  EXPECT_GT(r["max_gap"].get<double>(), 1.0);
+}
+
 TEST(CliTest, MethodFewestRanksEveryCertifiedMethod) {
   // 24-D, R/eps = 1.02: the cross-polytope's 48 balls against an estimated
   // 1e8 for the best lattice clip (docs/covers.md).
