@@ -12,7 +12,6 @@
 #include <sstream>
 
 #include "commands.h"
-#include "cover/placement_internal.h"
 #include "spherecover/core/data_dir.h"
 #include "spherecover/core/error.h"
 #include "spherecover/cover/certificate.h"
@@ -326,8 +325,8 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         LatticeCoverOptions rank_options = options;
         if (a->refine) rank_options.placement = LatticeCoverOptions::Placement::kOptimized;
         try {
-          RefuseIfTooLong(internal::RankLatticesSeconds(ball, a->eps, Catalog::Default(), rank_options),
-                          internal::kMaxLatticeCoverSeconds,
+          RefuseIfTooLong(RankLatticesSeconds(ball, a->eps, Catalog::Default(), rank_options),
+                          kMaxLatticeCoverSeconds,
                           "cover: --lattice fewest (a count of every certified lattice) of --radius " +
                               Num(a->radius) + " at --eps " + Num(a->eps) + " in --dim " + std::to_string(a->dim) +
                               " with --placement " + ToString(rank_options.placement),
@@ -388,8 +387,8 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
                         std::string("use fewer --starts") + (a->dim == 2 ? " or --hops" : "") +
                             ", a larger --eps, or drop --refine");
       } else {
-        RefuseIfTooLong(internal::LatticeCoverSeconds(ball, a->eps, lattice, options, !a->count_only),
-                        internal::kMaxLatticeCoverSeconds,
+        RefuseIfTooLong(LatticeCoverSeconds(ball, a->eps, lattice, options, !a->count_only),
+                        kMaxLatticeCoverSeconds,
                         "cover: the lattice cover of --radius " + Num(a->radius) + " at --eps " + Num(a->eps) +
                             " in --dim " + std::to_string(a->dim) + " with --placement " + a->placement +
                             " and --max-points " + std::to_string(a->max_points),

@@ -20,7 +20,6 @@
 #include "conversions.h"
 // The lattice covers' cost model, which the library keeps private
 // (lib/src/cover/placement.cc); the bindings refuse with it as the program does.
-#include "../src/cover/placement_internal.h"
 #include "spherecover/core/data_dir.h"
 #include "spherecover/core/error.h"
 #include "spherecover/cover/ball_cover.h"
@@ -473,11 +472,13 @@ LatticeCoverOptions CoverOptions(const std::string& placement, std::uint64_t see
   return o;
 }
 
-// The program's caps on a lattice cover (README.md), which the library
-// leaves to its caller: a cover of at most 5e7 candidates (about 10 GB of
-// centres; a larger max_points ran to MemoryError), and a clip and offset
-// search estimated within an hour (a large optimization_starts, or the
-// optimised placement in 8-D at R/eps = 4, ran for hours).
+// The program's caps on a lattice cover (README.md): a cover of at most 5e7
+// candidates (about 10 GB of centres; a larger max_points ran to
+// MemoryError), which the library leaves to its caller, and a clip and
+// offset search estimated within an hour (a large optimization_starts, or
+// the optimised placement in 8-D at R/eps = 4, ran for hours), which the
+// library also refuses (LatticeCoverOptions::max_seconds); checked here
+// first for a message in the bindings' own terms.
 void CheckLatticeCoverCost(const Ball& ball, double eps, const Lattice& lattice, const LatticeCoverOptions& o,
                            bool builds_cover) {
   constexpr std::int64_t kMaxPoints = 50'000'000;
@@ -485,14 +486,14 @@ void CheckLatticeCoverCost(const Ball& ball, double eps, const Lattice& lattice,
     throw InvalidArgumentError("max_points: at most " + std::to_string(kMaxPoints) +
                                " (about 10 GB of centres), got " + std::to_string(o.max_points));
   }
-  const double seconds = spherecover::internal::LatticeCoverSeconds(ball, eps, lattice, o, builds_cover);
-  if (seconds > spherecover::internal::kMaxLatticeCoverSeconds) {
+  const double seconds = spherecover::LatticeCoverSeconds(ball, eps, lattice, o, builds_cover);
+  if (seconds > spherecover::kMaxLatticeCoverSeconds) {
     std::ostringstream os;
     os.precision(2);
     os << "lattice cover of radius " << ball.radius << " at eps " << eps << " in dimension " << ball.dim()
        << " with placement '" << ToString(o.placement) << "', optimization_starts " << o.optimization_starts
        << " and max_points " << o.max_points << " would take about " << seconds << " s (estimate; the limit is "
-       << spherecover::internal::kMaxLatticeCoverSeconds << " s): use a larger eps, fewer optimization_starts "
+       << spherecover::kMaxLatticeCoverSeconds << " s): use a larger eps, fewer optimization_starts "
        << "or placement 'centered'";
     throw InvalidArgumentError(os.str());
   }

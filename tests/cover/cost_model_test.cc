@@ -147,7 +147,7 @@ TEST(CostModel, LatticeCoverIsWithinTenTimesOfItsTime) {
     CountLatticeCover(UnitBall(dim, 0.5), 1.0, lattice);
     cases.push_back({"lattice cover n = " + std::to_string(dim) + ", R/eps = " + std::to_string(radius).substr(0, 4) +
                          ", " + ToString(placement) + ", " + std::to_string(starts) + " starts",
-                     [=, &lattice] { return internal::LatticeCoverSeconds(ball, 1.0, lattice, o, true); },
+                     [=, &lattice] { return LatticeCoverSeconds(ball, 1.0, lattice, o, true); },
                      [=, &lattice] { MakeLatticeCover(ball, 1.0, lattice, o); }});
   }
   CheckRatios(cases);
@@ -241,12 +241,19 @@ TEST(CostModel, HugeRequestsAreRefusedAtOnceWithTheEstimate) {
                         MinimizeCoveringDensity(Catalog::Default().Get("Z6"), o);
                       },
                       "starts = 10000.*" + about);
-  // The offset search of an 8-D cover at R/eps = 4: the library's estimate,
-  // which the program and the Python bindings refuse.
+  // The offset search of an 8-D cover at R/eps = 4: beyond the limit, so
+  // the library itself refuses it (and so the program and Python, which
+  // also check first with messages of their own).
   LatticeCoverOptions optimized;
   optimized.placement = LatticeCoverOptions::Placement::kOptimized;
-  EXPECT_GT(internal::LatticeCoverSeconds(UnitBall(8, 4.0), 1.0, best_covering(8), optimized, false),
-            internal::kMaxLatticeCoverSeconds);
+  EXPECT_GT(LatticeCoverSeconds(UnitBall(8, 4.0), 1.0, best_covering(8), optimized, false),
+            kMaxLatticeCoverSeconds);
+  ExpectRefusedAtOnce("CountLatticeCover, 8-D, R/eps = 4, optimised",
+                      [&] { CountLatticeCover(UnitBall(8, 4.0), 1.0, best_covering(8), optimized); },
+                      "CountLatticeCover.*optimization_starts = 24.*" + about);
+  ExpectRefusedAtOnce("MakeLatticeCover, 8-D, R/eps = 4, optimised",
+                      [&] { MakeLatticeCover(UnitBall(8, 4.0), 1.0, best_covering(8), optimized); },
+                      "MakeLatticeCover.*" + about);
 }
 
 TEST(CostModel, TheLimitIsAnOptionThatMustBePositive) {
@@ -263,6 +270,10 @@ TEST(CostModel, TheLimitIsAnOptionThatMustBePositive) {
   c.max_seconds = -1.0;
   EXPECT_FALSE(c.IsValid(&why));
   EXPECT_NE(why.find("max_seconds"), std::string::npos) << why;
+  LatticeCoverOptions l;
+  l.max_seconds = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(l.IsValid(&why));
+  EXPECT_NE(why.find("max_seconds = nan"), std::string::npos) << why;
   FewestCoverOptions f;
   f.max_seconds = 0.0;
   EXPECT_FALSE(f.IsValid(&why));
@@ -275,6 +286,13 @@ TEST(CostModel, TheLimitIsAnOptionThatMustBePositive) {
   EXPECT_THROW(MinimalCoveringRadius(2, 5, small), InvalidArgumentError);
   small.max_seconds = RefineOptions{}.max_seconds;
   EXPECT_NO_THROW(MinimalCoveringRadius(2, 5, small));
+  // The same for a lattice cover: a tiny limit refuses a 2-D count that
+  // runs under the default one.
+  LatticeCoverOptions tiny;
+  tiny.max_seconds = 1e-12;
+  EXPECT_THROW(CountLatticeCover(UnitBall(2, 5.0), 1.0, best_covering(2), tiny), InvalidArgumentError);
+  EXPECT_EQ(CountLatticeCover(UnitBall(2, 5.0), 1.0, best_covering(2)).count,
+            MakeLatticeCover(UnitBall(2, 5.0), 1.0, best_covering(2)).count());
 }
 
 }  // namespace

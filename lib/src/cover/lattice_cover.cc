@@ -975,6 +975,24 @@ using internal::ClipStats;
 
 using spherecover::internal::RoundTrip;
 
+// Before any work: the cost model's estimate against options.max_seconds
+// (lattice_cover.h), so that a request of hours is refused at once.
+void RefuseIfTooLong(const Ball& ball, double eps, const Lattice& lattice, const LatticeCoverOptions& options,
+                     bool builds_cover) {
+  if (std::isinf(options.max_seconds)) return;
+  const double seconds = LatticeCoverSeconds(ball, eps, lattice, options, builds_cover);
+  if (!(seconds > options.max_seconds)) return;
+  std::ostringstream os;
+  os.precision(2);
+  os << "lattice cover: " << (builds_cover ? "MakeLatticeCover" : "CountLatticeCover") << " of a ball of radius "
+     << RoundTrip(ball.radius) << " at eps = " << RoundTrip(eps) << " in dimension " << ball.dim()
+     << " with lattice '" << lattice.name() << "', placement " << ToString(options.placement)
+     << ", optimization_starts = " << options.optimization_starts << " and max_points = " << options.max_points
+     << " would take about " << seconds << " s (estimate; options.max_seconds = " << options.max_seconds
+     << " s): use a larger eps, fewer optimization_starts or the centred placement";
+  throw InvalidArgumentError(os.str());
+}
+
 void ValidateInputs(const Ball& ball, double eps, const Lattice& lattice,
                     const LatticeCoverOptions& options) {
   if (!std::isfinite(eps) || !(eps > 0)) {
@@ -1167,6 +1185,8 @@ bool LatticeCoverOptions::IsValid(std::string* why) const {
     os << "estimate_paths = " << estimate_paths << " must be >= 0";
   } else if (max_clips < 0) {
     os << "max_clips = " << max_clips << " must be >= 0";
+  } else if (!(max_seconds > 0)) {
+    os << "max_seconds = " << RoundTrip(max_seconds) << " must be > 0";
   } else if (placement != Placement::kCentered && placement != Placement::kOptimized &&
              placement != Placement::kAnchored) {
     os << "placement = " << static_cast<int>(placement) << " is not a Placement";
@@ -1272,6 +1292,7 @@ std::string ClipRule(const CellGeometry& cell) {
 BallCover MakeLatticeCover(const Ball& ball, double eps, const Lattice& lattice,
                            const LatticeCoverOptions& options) {
   ValidateInputs(ball, eps, lattice, options);
+  RefuseIfTooLong(ball, eps, lattice, options, /*builds_cover=*/true);
   Placed placed{MakeSetup(ball, eps, lattice), 0};
   Setup& s = placed.setup;
   s.problem.cell = s.cell.get();
@@ -1352,6 +1373,7 @@ BallCover MakeLatticeCover(const Ball& ball, double eps, const Lattice& lattice,
 LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice& lattice,
                                     const LatticeCoverOptions& options) {
   ValidateInputs(ball, eps, lattice, options);
+  RefuseIfTooLong(ball, eps, lattice, options, /*builds_cover=*/false);
   Placed placed{MakeSetup(ball, eps, lattice), 0};
   Setup& s = placed.setup;
   s.problem.cell = s.cell.get();

@@ -47,6 +47,11 @@ void NormFrame(const Ball& ball, Eigen::MatrixXd* lt, Eigen::MatrixXd* back) {
   *back = ball.euclidean() ? *lt : Eigen::MatrixXd(lt->inverse());
 }
 
+
+}  // namespace spherecover::internal
+
+namespace spherecover {
+
 // The cost model of the lattice covers. Fitted to CountLatticeCover and
 // MakeLatticeCover on one core of the project's machine (Release, commit
 // 4fcf53b, the cell geometry already cached), with the candidates c =
@@ -77,6 +82,7 @@ void NormFrame(const Ball& ball, Eigen::MatrixXd* lt, Eigen::MatrixXd* back) {
 //  - beyond 4 max_points candidates nothing is clipped: MakeLatticeCover
 //    refuses, and CountLatticeCover samples estimate_paths descents, about
 //    2 us a level (the Leech lattice: 4000 descents, 0.17 s).
+
 double LatticeCoverSeconds(const Ball& ball, double eps, const Lattice& lattice,
                            const LatticeCoverOptions& options, bool builds_cover) {
   const int n = lattice.dim();
@@ -97,7 +103,7 @@ double LatticeCoverSeconds(const Ball& ball, double eps, const Lattice& lattice,
     return 2e-6 * static_cast<double>(options.estimate_paths) * n;
   }
   const double clipped = std::min(std::exp(log_candidates), budget);
-  const std::shared_ptr<const CellGeometry> cell = CachedCellGeometry(lattice);
+  const auto cell = internal::CachedCellGeometry(lattice);
   const double m = static_cast<double>(cell->normals.rows());
   const double shell = 1.0 - std::pow(std::max(0.0, (ratio - 1.0) / (ratio + 1.0)), n);
   const double per_candidate =
@@ -120,4 +126,4 @@ double RankLatticesSeconds(const Ball& ball, double eps, const Catalog& catalog,
   return seconds;
 }
 
-}  // namespace spherecover::internal
+}  // namespace spherecover

@@ -33,29 +33,12 @@ double PlacementEps(const Ball& ball, double eps, const Eigen::MatrixXd& lt, con
 // centre is stored as x = c + back y.
 void NormFrame(const Ball& ball, Eigen::MatrixXd* lt, Eigen::MatrixXd* back);
 
-// The estimated wall time, in seconds on one core of a Release build, of
-// MakeLatticeCover (`builds_cover`) or CountLatticeCover(ball, eps,
-// lattice, options): the clip of the candidates (capped by
-// options.max_points, beyond four times which no clip runs), times the
-// clips of the offset search for kOptimized (options.optimization_starts,
-// options.max_clips), with a cost per candidate that grows with the
-// dimension and the rows of the lattice's cell, and for MakeLatticeCover
-// the storing of the centres. A cost model fitted to measured runs (placement.cc lists the fit
-// and its data), within a factor of 10 of the measured time on the cases of
-// tests/cover/cost_model_test.cc. 0 for arguments the entry points refuse
-// (they say why). Builds the lattice's cell geometry (cached; up to a
-// second in 12-D).
-double LatticeCoverSeconds(const Ball& ball, double eps, const Lattice& lattice,
-                           const LatticeCoverOptions& options, bool builds_cover);
+// The public cost model and limit (lattice_cover.h), under the names the
+// library's own callers use.
+using spherecover::kMaxLatticeCoverSeconds;
+using spherecover::LatticeCoverSeconds;
+using spherecover::RankLatticesSeconds;
 
-// The same for RankLatticesByCount (CountLatticeCover of every certified
-// lattice of the ball's dimension).
-double RankLatticesSeconds(const Ball& ball, double eps, const Catalog& catalog,
-                           const LatticeCoverOptions& options);
-
-// The longest an offset search or clip of the program and of the
-// refinement's starting cover may be estimated to take: an hour (README.md).
-inline constexpr double kMaxLatticeCoverSeconds = 3600.0;
 
 }  // namespace spherecover::internal
 

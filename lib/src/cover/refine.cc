@@ -1009,6 +1009,7 @@ LatticeCoverOptions FewerBallsPlacement(const Ball& ball, double eps, const Refi
   LatticeCoverOptions lo;
   lo.placement = LatticeCoverOptions::Placement::kOptimized;
   lo.seed = options.seed;
+  lo.max_seconds = options.max_seconds;  // one limit for the whole call
   return lo;
 }
 

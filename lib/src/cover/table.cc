@@ -436,6 +436,7 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
                         : std::max<std::int64_t>(1, static_cast<std::int64_t>(w.candidates / 8.0));
     lo.seed = options.seed;
     lo.estimate_paths = options.estimate_paths;
+    lo.max_seconds = std::numeric_limits<double>::infinity();  // the table's budget decides (CoveringTableOptions)
     const LatticeCoverCount c = CountLatticeCover(ball, eps, l, lo);
     TableCount count = FromLatticeCount(c, Seconds(t));
     if (!c.exact) {
@@ -521,6 +522,7 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
       lo.max_points = max_points;
       lo.seed = options.seed;
       lo.estimate_paths = options.estimate_paths;
+      lo.max_seconds = std::numeric_limits<double>::infinity();
       if (affordable >= 0) {
         lo.optimization_starts =
             static_cast<int>(std::min<double>(options.optimization_starts, affordable));

@@ -324,6 +324,9 @@ LatticeCoverOptions BudgetCountOptions(const StudyOptions& options) {
   lo.max_points = options.budget_max_points;
   lo.seed = options.table.seed;
   lo.estimate_paths = options.table.estimate_paths;
+  // The study's budgets decide its work (StudyOptions), not the time limit
+  // of a single call.
+  lo.max_seconds = std::numeric_limits<double>::infinity();
   return lo;
 }
 

@@ -162,10 +162,22 @@ struct LatticeCoverOptions {
   /// coordinates x (size n, finite); empty means the origin. Must be empty
   /// for the other placements, so that it is never silently ignored.
   Eigen::VectorXd anchor;
+  /// The longest a call may be estimated to take, in seconds
+  /// (LatticeCoverSeconds): beyond it MakeLatticeCover and
+  /// CountLatticeCover throw InvalidArgumentError at once, naming the
+  /// options and the estimate, instead of running for hours. An hour
+  /// (kMaxLatticeCoverSeconds, the limit of the program, README.md);
+  /// infinity turns the check off (the covering tables and the study, which
+  /// budget their work themselves, do). Must be > 0.
+  double max_seconds = 3600.0;
   /// False, with *why naming the field, value and rule, if a field is out of
   /// range.
   bool IsValid(std::string* why) const;
 };
+
+/// The default of LatticeCoverOptions::max_seconds and the program's limit
+/// on a lattice cover's estimated time: an hour.
+inline constexpr double kMaxLatticeCoverSeconds = 3600.0;
 /// "centered", "optimized" or "anchored" (as in method strings); "?" if
 /// invalid.
 const char* ToString(LatticeCoverOptions::Placement placement);
@@ -184,7 +196,8 @@ const char* ToString(LatticeCoverOptions::Placement placement);
 /// eps, so the true covering radius is at most eps; a kLowerBound entry is
 /// refused), the options are invalid, or
 /// the candidates exceed options.max_points (the message gives the estimated
-/// count; use CountLatticeCover).
+/// count; use CountLatticeCover), or LatticeCoverSeconds exceeds
+/// options.max_seconds (before any work).
 BallCover MakeLatticeCover(const Ball& ball, double eps, const Lattice& lattice,
                            const LatticeCoverOptions& options = {});
 
@@ -222,9 +235,25 @@ struct LatticeCoverCount {
 /// t = (r_in + eps) / 2 the mean of the cell's in- and circumradius. For
 /// kOptimized the offset search needs exact clips, so the estimate is of the
 /// centred placement, and the method says so. Same argument checks as
-/// MakeLatticeCover except the budget.
+/// MakeLatticeCover (options.max_seconds included) except the budget.
 LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice& lattice,
                                     const LatticeCoverOptions& options = {});
+
+/// The estimated wall time, in seconds on one core of a Release build, of
+/// MakeLatticeCover (`builds_cover`) or CountLatticeCover(ball, eps,
+/// lattice, options): the clip of the candidates (capped by
+/// options.max_points, beyond four times which no clip runs), times the
+/// clips of the offset search for kOptimized (options.optimization_starts,
+/// options.max_clips), with a cost per candidate that grows with the
+/// dimension and the rows of the lattice's cell, and for MakeLatticeCover
+/// the storing of the centres. A cost model fitted to measured runs
+/// (placement.cc lists the fit and its data), within a factor of 10 of the
+/// measured time on the cases of tests/cover/cost_model_test.cc; an
+/// estimate, not a bound. 0 for arguments the entry points refuse (they say
+/// why). Builds the lattice's cell geometry (cached; up to a second in
+/// 12-D).
+double LatticeCoverSeconds(const Ball& ball, double eps, const Lattice& lattice,
+                           const LatticeCoverOptions& options = {}, bool builds_cover = true);
 
 /// The result of EstimateMeanLatticeCoverCount.
 struct MeanLatticeCoverCount {
@@ -300,6 +329,13 @@ struct LatticeCandidate {
 std::vector<LatticeCandidate> RankLatticesByCount(const Ball& ball, double eps,
                                                   const Catalog& catalog,
                                                   const LatticeCoverOptions& options = {});
+
+/// The estimated wall time of RankLatticesByCount: the sum of
+/// LatticeCoverSeconds (without storing centres) over the catalog's
+/// certified lattices of the ball's dimension. Each CountLatticeCover it
+/// makes checks options.max_seconds on its own; this is the whole.
+double RankLatticesSeconds(const Ball& ball, double eps, const Catalog& catalog,
+                           const LatticeCoverOptions& options = {});
 
 }  // namespace spherecover
 
