@@ -130,7 +130,7 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     CLI::Option* sub_starts =
         sub->add_option("--starts", a->starts, "Multi-starts of the refinement")->check(CLI::Range(1, 100000));
     CLI::Option* sub_hops =
-        sub->add_option("--hops", a->hops, "Moves of the refinement's iterated local search (2-D; 0: none)")
+        sub->add_option("--hops", a->hops, "Moves of the refinement's iterated local search (2-D, and 3-D up to 40 centres; 0: none)")
             ->check(CLI::Range(0, 100000));
     sub->add_flag("--json", a->json, "Print JSON");
     runners->emplace_back(sub, [a, sub_out, sub_lattice, sub_placement, sub_seed, sub_max_points, sub_starts,
@@ -254,7 +254,7 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
                           "cover: --method fewest of --radius " + Num(a->radius) + " at --eps " + Num(a->eps) +
                               " in --dim " + std::to_string(a->dim) + " with --placement " + a->placement +
                               (refining ? " (and the refinement with --starts " + std::to_string(a->starts) +
-                                              (a->dim == 2 ? " and --hops " + std::to_string(a->hops) : "") + ")"
+                                              (refining ? " and --hops " + std::to_string(a->hops) : "") + ")"
                                         : ""),
                           std::string("use a larger --eps") + (refining ? " or fewer --starts" : "") +
                               (a->placement == "optimized" ? ", or --placement centered" : ""));
@@ -379,12 +379,14 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         ro.seed = a->seed;
         ro.starts = a->starts;
         ro.hops = a->hops;
+        // The hops run in 2-D and in 3-D (FewerBalls, refine.h).
+        const bool hopping = a->dim == 2 || a->dim == 3;
         RefuseIfTooLong(FewerBallsSeconds(ball, a->eps, lattice, ro), ro.max_seconds,
                         "--refine: refining the lattice cover of --radius " + Num(a->radius) + " at --eps " +
                             Num(a->eps) + " (" + (c.exact ? "" : "about ") + std::to_string(c.count) +
                             " centres) in --dim " + std::to_string(a->dim) + " with --starts " +
-                            std::to_string(a->starts) + (a->dim == 2 ? " and --hops " + std::to_string(a->hops) : ""),
-                        std::string("use fewer --starts") + (a->dim == 2 ? " or --hops" : "") +
+                            std::to_string(a->starts) + (hopping ? " and --hops " + std::to_string(a->hops) : ""),
+                        std::string("use fewer --starts") + (hopping ? " or --hops" : "") +
                             ", a larger --eps, or drop --refine");
       } else {
         RefuseIfTooLong(LatticeCoverSeconds(ball, a->eps, lattice, options, !a->count_only),

@@ -406,7 +406,7 @@ const Row kCover[] = {
     {"cover --dim 2 --radius 1 --eps 0.5 --out ''", kUsage, R"(--out.*'')"},
     // Work that --starts, --hops or the offset search multiplies: refused at once.
     {"cover --dim 2 --radius 3 --eps 1 --refine --starts 100000 --hops 100000", kUsage, R"(--refine: refining .*--starts 100000 and --hops 100000 would take about [0-9.e+]+ s \(estimate)"},
-    {"cover --dim 3 --radius 2 --eps 1 --refine --starts 100000", kUsage, R"(--refine: .*in --dim 3 with --starts 100000 would take about [0-9.e+]+ s)"},
+    {"cover --dim 3 --radius 2 --eps 1 --refine --starts 100000", kUsage, R"(--refine: .*in --dim 3 with --starts 100000 and --hops 200 would take about [0-9.e+]+ s)"},
     {"cover --dim 8 --radius 4 --eps 1 --placement optimized", kUsage, R"(--dim 8 with --placement optimized.*would take about [0-9.e+]+ s \(estimate)"},
     {"cover --dim 8 --radius 4 --eps 1 --placement optimized --count-only", kUsage, R"(--dim 8 with --placement optimized.*would take about [0-9.e+]+ s)"},
     {"cover --dim 8 --radius 4 --eps 1 --lattice fewest --placement optimized --count-only", kUsage, R"(--lattice fewest.*would take about [0-9.e+]+ s)"},

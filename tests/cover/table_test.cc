@@ -468,15 +468,16 @@ TEST(CoveringTableTest, SameOptionsNamesTheDifference) {
   b.seed = 7;
   EXPECT_FALSE(SameTableOptions(a, b, &why));
   EXPECT_NE(why.find("seed 1 != 7"), std::string::npos) << why;
-  // The hops run only in 2-D: elsewhere they cannot change a row.
+  // The hops run only in 2-D and 3-D: elsewhere they cannot change a row.
   CoveringTableOptions c;
   c.refine_hops = 0;
   EXPECT_FALSE(SameTableOptions(a, c, &why));
   EXPECT_FALSE(SameTableOptions(a, c, &why, 2));
   EXPECT_NE(why.find("refine_hops 200 != 0"), std::string::npos) << why;
-  EXPECT_TRUE(SameTableOptions(a, c, &why, 3));
-  c.rank_lattices = false;
   EXPECT_FALSE(SameTableOptions(a, c, &why, 3));
+  EXPECT_TRUE(SameTableOptions(a, c, &why, 4));
+  c.rank_lattices = false;
+  EXPECT_FALSE(SameTableOptions(a, c, &why, 4));
   EXPECT_NE(why.find("rank_lattices true != false"), std::string::npos) << why;
   CoveringTableOptions d;
   d.estimate_paths = 0;

@@ -906,7 +906,7 @@ bool SameTableOptions(const CoveringTableOptions& a, const CoveringTableOptions&
     os << "refine_max_count " << a.refine_max_count << " != " << b.refine_max_count;
   } else if (a.refine_starts != b.refine_starts) {
     os << "refine_starts " << a.refine_starts << " != " << b.refine_starts;
-  } else if (a.refine_hops != b.refine_hops && (dim == 0 || dim == 2)) {
+  } else if (a.refine_hops != b.refine_hops && (dim == 0 || dim == 2 || dim == 3)) {
     os << "refine_hops " << a.refine_hops << " != " << b.refine_hops;
   } else if (a.rank_lattices != b.rank_lattices) {
     os << "rank_lattices " << std::boolalpha << a.rank_lattices << " != " << b.rank_lattices;

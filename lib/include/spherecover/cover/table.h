@@ -151,8 +151,8 @@ struct CoveringTableOptions {
   int refine_max_count = 30;
   /// RefineOptions::starts of the refinement. Must be >= 1.
   int refine_starts = 120;
-  /// RefineOptions::hops of the refinement (2-D rows only; they stop once
-  /// the cover holds). Must be >= 0. A table file written before this
+  /// RefineOptions::hops of the refinement (2-D and 3-D rows; they stop
+  /// once the cover holds). Must be >= 0. A table file written before this
   /// option existed has none, and reads as 0, which is what it ran.
   int refine_hops = 200;
   /// Whether n_fewest is computed: one centred count (the budget above, per
@@ -293,8 +293,9 @@ std::vector<CoveringTableRow> ReadCoveringTableFile(const std::string& path,
 /// methods aside, a row then reproduces exactly); otherwise *why names the
 /// first field that differs and both values. With dim in 1..24, only the
 /// options that can change a row of that dimension are compared: the
-/// refinement's hops run in 2-D only, so refine_hops is ignored for
-/// dim != 2 (dim = 0, the default, compares every field).
+/// refinement's hops run in 2-D and 3-D only (FewerBalls, refine.h), so
+/// refine_hops is ignored for other dims (dim = 0, the default, compares
+/// every field).
 bool SameTableOptions(const CoveringTableOptions& a, const CoveringTableOptions& b,
                       std::string* why, int dim = 0);
 
