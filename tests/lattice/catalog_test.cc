@@ -80,8 +80,9 @@ TEST_P(RegenerateTest, FileMatchesConstruction) {
     ExpectSameJson(json::parse(LatticeToJson(l)), json::parse(stored), e.name);
     return;
   }
-  // A certificate of minutes (A9^5) is rerun by `spherecover generate-lattices
-  // --only NAME`, not here. Everything else is rebuilt and compared, and the
+  // A computation of more than a few seconds (A13^7's cell cut to the Weyl
+  // chamber, 20 s) is rerun by `spherecover generate-lattices --only NAME`,
+  // not here. Everything else is rebuilt and compared, and the
   // stored radius is checked both ways, independently of the certificate:
   // the stored deep hole is at exactly that distance from the lattice (an
   // exact decoder), so rho is at least it, and an adversarial search never
@@ -90,7 +91,7 @@ TEST_P(RegenerateTest, FileMatchesConstruction) {
   ASSERT_TRUE(file.covering_radius().has_value());
   const CoveringRadius& rho = *file.covering_radius();
   EXPECT_EQ(rho.certificate, RadiusCertificate::kComputed);
-  EXPECT_NE(rho.source.find("Delaunay certificate"), std::string::npos) << rho.source;
+  EXPECT_EQ(rho.source.rfind("computed: ", 0), 0u) << rho.source;
   Lattice l = e.build();
   const ShortestVector sv = FindShortestVector(l);
   l.set_min_norm(sv.norm, sv.exact_norm);
@@ -99,7 +100,10 @@ TEST_P(RegenerateTest, FileMatchesConstruction) {
   const auto decoder = MakeDecoder(l);
   ASSERT_EQ(rho.deep_hole.size(), l.dim());
   EXPECT_NEAR((rho.deep_hole - decoder->Closest(rho.deep_hole)).squaredNorm(), rho.squared, 1e-9 * rho.squared);
-  const AdversarialResult adv = AdversarialCoveringSearch(l, *decoder, CertifyOptions{}.adversarial);
+  // The search of the lower-bound entries, 16 starts beyond 12 dimensions.
+  AdversarialOptions ao = CertifyOptions{}.adversarial;
+  if (l.dim() > 12) ao.random_starts = std::min<std::int64_t>(ao.random_starts, 16);
+  const AdversarialResult adv = AdversarialCoveringSearch(l, *decoder, ao);
   EXPECT_LE(adv.max_distance_squared, rho.squared * (1 + 1e-9));
 }
 
@@ -227,6 +231,26 @@ TEST(CatalogTest, ThicknessEqualsTheRecordWhereTheCatalogHasTheRecordLattice) {
     EXPECT_NEAR(*best.thickness() / r.theta, 1.0, 5e-7) << r.holder;
     // The library's own literature table, printed by `lattices`, agrees.
     EXPECT_NEAR(*BestKnownCoveringRecord(r.n).thickness / r.theta, 1.0, 5e-7) << r.holder;
+  }
+}
+
+// The Coxeter records of 11 and 13 dimensions (Schuermann & Vallentin 2006,
+// Table 1: 5.598338 and 7.864060) are the thicknesses of A11^4 and A13^7,
+// certified from their Voronoi cells cut to the Weyl chamber. They are not
+// best_covering(n): the stored tables and study rows of those dimensions
+// use A_n* (CatalogEntry::best_covering_candidate).
+TEST(CatalogTest, TheCoxeterRecordsOf11And13DimensionsAreCertified) {
+  const Catalog c = Catalog::Load(kDir);
+  const struct {
+    const char* name;
+    double theta;
+  } records[] = {{"A11^4", 5.598338}, {"A13^7", 7.864060}};
+  for (const auto& r : records) {
+    const Lattice& l = c.Get(r.name);
+    ASSERT_TRUE(l.thickness().has_value()) << r.name;
+    EXPECT_EQ(l.covering_radius()->certificate, RadiusCertificate::kComputed) << r.name;
+    EXPECT_NEAR(*l.thickness() / r.theta, 1.0, 5e-7) << r.name;
+    EXPECT_EQ(c.BestCovering(l.dim()).name(), "A" + std::to_string(l.dim()) + "*") << r.name;
   }
 }
 

@@ -9,7 +9,9 @@
 // vertices, of which 2160 deep holes; E7: 126 faces, 576 + 56 vertices; E6:
 // 54 vertices, all deep holes; D_n, n >= 4: 2n(n-1) faces from the roots,
 // vertices (+-1/2)^n and +-e_i). Independent brute-force checks on random
-// lattices complete them.
+// lattices complete them. The cut of a cell to the Weyl chamber is checked
+// against the whole cell, the closed forms of A_n and A_n*, and the records
+// of Schuermann & Vallentin (2006, Table 1) that A9^5 and A11^4 attain.
 #include "spherecover/lattice/covering_radius.h"
 
 #include <gtest/gtest.h>
@@ -30,6 +32,7 @@
 #include "lattice/dynkin_grams.h"
 #include "spherecover/core/error.h"
 #include "spherecover/core/rational.h"
+#include "spherecover/lattice/constructions.h"
 #include "spherecover/lattice/enumeration.h"
 #include "spherecover/lattice/lattice.h"
 
@@ -340,8 +343,79 @@ TEST(VoronoiTest, RejectsMisuse) {
   EXPECT_THROW(ComputeVoronoiCell(e8, small), InvalidArgumentError);
   small.max_dim = 0;
   EXPECT_THROW(ComputeVoronoiCell(e8, small), InvalidArgumentError);
-  const Lattice z13("Z13", RationalMatrix::Identity(13));
-  EXPECT_THROW(VoronoiRelevantVectors(z13), InvalidArgumentError);
+  const Lattice z22("Z22", RationalMatrix::Identity(22));
+  EXPECT_THROW(VoronoiRelevantVectors(z22), InvalidArgumentError);
+}
+
+// Theta = V_n rho^n / sqrt(det): the scale-free thickness.
+double ThicknessOf(const Lattice& l, double rho2) {
+  return std::pow(M_PI, l.dim() / 2.0) / std::tgamma(l.dim() / 2.0 + 1) * std::pow(rho2, l.dim() / 2.0) /
+         std::sqrt(l.det());
+}
+
+TEST(VoronoiTest, TheWeylChamberCutAgreesWithTheWholeCell) {
+  // Lattices that the permutations of the coordinates preserve: the cut
+  // gives the whole cell's radius with far fewer vertices.
+  const Lattice lattices[] = {MakeAn(4),         MakeAnStar(6),     MakeCoxeter(5, 2), MakeCoxeter(5, 3),
+                              MakeCoxeter(7, 2), MakeCoxeter(7, 4), MakeCoxeter(8, 3)};
+  for (const Lattice& l : lattices) {
+    SCOPED_TRACE(l.name());
+    const VoronoiCellSummary cut = ComputeVoronoiCellInWeylChamber(l);
+    const VoronoiCellSummary cell = ComputeVoronoiCell(l);
+    ASSERT_TRUE(cut.covering_radius_squared_exact.has_value());
+    EXPECT_EQ(*cut.covering_radius_squared_exact, *cell.covering_radius_squared_exact);
+    EXPECT_EQ(cut.num_relevant_vectors, cell.num_relevant_vectors);
+    EXPECT_LT(cut.num_vertices, cell.num_vertices);
+    EXPECT_NEAR(cut.deep_hole.squaredNorm(), cut.covering_radius_squared, 1e-9 * cut.covering_radius_squared);
+    EXPECT_NE(cut.method.find("Weyl chamber"), std::string::npos) << cut.method;
+    std::printf("[ weyl ] %s: rho^2 = %s, %lld of the cell's %lld vertices, %.3f s (cell %.3f s)\n", l.name().c_str(),
+                cut.covering_radius_squared_exact->ToString().c_str(), static_cast<long long>(cut.num_vertices),
+                static_cast<long long>(cell.num_vertices), cut.seconds, cell.seconds);
+  }
+}
+
+TEST(VoronoiTest, TheWeylChamberCutBeyondEightDimensions) {
+  // Closed forms (SPLAG ch. 4 secs. 6.1, 6.6): A_n* rho^2 = n(n+2)/(12(n+1)),
+  // A_n a(n+1-a)/(n+1) with a = floor((n+1)/2); and the thicknesses of the
+  // records of Schuermann & Vallentin, Discrete Comput. Geom. 35 (2006),
+  // Table 1 (as reprinted in Arman, Bondarenko & Prymak, Canad. Math. Bull. 68
+  // (2025), Table 3), 4.340185 in 9-D and 5.598338 in 11-D, which the Coxeter
+  // lattices A9^5 and A11^4 attain.
+  VoronoiOptions options;
+  options.max_dim = 11;
+  const VoronoiCellSummary a9star = ComputeVoronoiCellInWeylChamber(MakeAnStar(9), options);
+  EXPECT_EQ(*a9star.covering_radius_squared_exact, Rational(9 * 11, 12 * 10));
+  const VoronoiCellSummary a10 = ComputeVoronoiCellInWeylChamber(MakeAn(10), options);
+  EXPECT_EQ(*a10.covering_radius_squared_exact, Rational(5 * 6, 11));
+  const Lattice a95 = MakeCoxeter(9, 5), a114 = MakeCoxeter(11, 4);
+  const VoronoiCellSummary r9 = ComputeVoronoiCellInWeylChamber(a95, options);
+  const VoronoiCellSummary r11 = ComputeVoronoiCellInWeylChamber(a114, options);
+  EXPECT_NEAR(ThicknessOf(a95, r9.covering_radius_squared), 4.340185, 5e-7);
+  EXPECT_NEAR(ThicknessOf(a114, r11.covering_radius_squared), 5.598338, 5e-7);
+  std::printf("[ weyl ] A9^5 rho^2 = %s (%lld vertices, %.2f s), A11^4 rho^2 = %s (%lld vertices, %.2f s)\n",
+              r9.covering_radius_squared_exact->ToString().c_str(), static_cast<long long>(r9.num_vertices),
+              r9.seconds, r11.covering_radius_squared_exact->ToString().c_str(),
+              static_cast<long long>(r11.num_vertices), r11.seconds);
+}
+
+TEST(VoronoiTest, TheWeylChamberCutRefusesOtherLattices) {
+  // No natural basis in R^(n+1), or one the permutations do not preserve.
+  EXPECT_THROW(ComputeVoronoiCellInWeylChamber(MakeDn(4)), InvalidArgumentError);
+  EXPECT_THROW(ComputeVoronoiCellInWeylChamber(Lattice("E8", EnGram(8))), InvalidArgumentError);
+  // The sublattice of A_2 spanned by (1,-1,0) and (1,1,-2): a transposition
+  // of the last two coordinates maps (1,1,-2) to (1,-2,1), not in it.
+  RationalMatrix g(2, 2);
+  g(0, 0) = Rational(2);
+  g(0, 1) = g(1, 0) = Rational(0);
+  g(1, 1) = Rational(6);
+  Lattice l("sub", g);
+  Eigen::MatrixXd m(3, 2);
+  m << 1, 1, -1, 1, 0, -2;
+  l.set_natural_embedding(LatticeFamily::kGeneric, m);
+  EXPECT_THROW(ComputeVoronoiCellInWeylChamber(l), InvalidArgumentError);
+  VoronoiOptions small;
+  small.max_dim = 4;
+  EXPECT_THROW(ComputeVoronoiCellInWeylChamber(MakeCoxeter(5, 2), small), InvalidArgumentError);
 }
 
 }  // namespace

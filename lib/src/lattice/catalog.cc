@@ -168,6 +168,28 @@ Lattice MakeSc8() {
                             "and rounded to integers (docs/lattices.md)");
 }
 
+// Seconds of ComputeVoronoiCellInWeylChamber for the Coxeter lattice A_n^r
+// (Release, one core of a shared two-core machine), 0 where it was not run
+// to the end. The cost grows with the 2^n classes of L/2L whose minima give
+// the relevant vectors, and with the cut's vertices. From 17 dimensions on
+// the 2 x 2^16 or more inequalities exceed the exact pivoting's 65535 rows
+// (PolytopeVerticesByPivoting), and cddlib's double description of cells
+// that size was not tried.
+double WeylChamberCost(int n, int r) {
+  struct Cost {
+    int n, r;
+    double seconds;
+  };
+  static const Cost kCosts[] = {
+      {9, 2, 0.04},  {9, 5, 0.13},  {11, 2, 0.15}, {11, 3, 0.22}, {11, 4, 0.64}, {11, 6, 1.1},
+      {13, 2, 1.3},  {13, 7, 20.5}, {14, 3, 3.5},  {14, 5, 19.2}, {15, 2, 12.8}, {15, 4, 23.0},
+      {15, 8, 334},
+  };
+  for (const Cost& c : kCosts)
+    if (c.n == n && c.r == r) return c.seconds;
+  return 0;
+}
+
 std::vector<CatalogEntry> Define() {
   std::vector<CatalogEntry> e;
   auto voronoi_or = [](int n) { return n <= 8 ? RadiusMethod::kVoronoi : RadiusMethod::kLiterature; };
@@ -220,17 +242,20 @@ std::vector<CatalogEntry> Define() {
                      [n, r] { return MakeCoxeter(n, r); },
                      n <= 8 ? RadiusMethod::kVoronoi : RadiusMethod::kLowerBound, std::nullopt,
                      nullptr, ""};
-      if (n == 9 && r == 5) {
-        // The 9-D record (Schuermann & Vallentin 2006, Table 1: 4.340185).
-        // Its Delaunay cells are not simplices, so the witness is the
-        // triangulation of a perturbed Gram matrix (covering_radius.h):
-        // 165617 simplex classes, about 100 s on one core. A9^2's cells
-        // give no record and are not certified. In 11 and more dimensions
-        // a triangulation has up to n!/2 classes (2e7 in 11-D), beyond this
-        // certificate's memory and time (docs/lattices.md).
-        c.method = RadiusMethod::kDelaunay;
-        c.witness_perturbation = 1e-6;
-        c.long_certificate = true;
+      if (n >= 9 && WeylChamberCost(n, r) > 0) {
+        // The Voronoi cell cut to the Weyl chamber: the symmetric group
+        // S_(n+1) leaves about (n+1)! times fewer vertices
+        // (ComputeVoronoiCellInWeylChamber). A9^5, A11^4 and A13^7 are the
+        // records of 9, 11 and 13 dimensions (Schuermann & Vallentin 2006,
+        // Table 1).
+        c.method = RadiusMethod::kVoronoi;
+        c.weyl_chamber = true;
+        c.long_certificate = WeylChamberCost(n, r) > 5;
+        // The rows of data/tables and data/study of 9 dimensions are
+        // computed with A9^5; those of 11-15, whose recomputation takes
+        // hours, with A_n*, so A11^4, A13^7, A14^5 and A15^8 (thinner than
+        // A_n*) are not best_covering(n) yet (docs/lattices.md).
+        c.best_covering_candidate = n == 9;
       }
       e.push_back(std::move(c));
     }
@@ -363,7 +388,12 @@ Lattice BuildCatalogLattice(const CatalogEntry& entry, const CertifyOptions& opt
     case RadiusMethod::kVoronoi: {
       VoronoiOptions vo;
       vo.max_dim = options.voronoi_max_dim;
-      rho = CoveringRadiusFromCell(ComputeVoronoiCell(l, vo));
+      if (entry.weyl_chamber) {
+        vo.max_dim = 21;  // VoronoiRelevantVectors' limit
+        rho = CoveringRadiusFromCell(ComputeVoronoiCellInWeylChamber(l, vo));
+      } else {
+        rho = CoveringRadiusFromCell(ComputeVoronoiCell(l, vo));
+      }
       break;
     }
     case RadiusMethod::kDelaunay: {
@@ -526,9 +556,14 @@ const Lattice& Catalog::BestCovering(int n) const {
       if (def[i].name == l.name()) return i;
     return def.size();
   };
+  auto candidate = [](const Lattice& l) {
+    for (const CatalogEntry& e : CatalogDefinition())
+      if (e.name == l.name()) return e.best_covering_candidate;
+    return true;
+  };
   const Lattice* best = nullptr;
   for (const auto& l : lattices_) {
-    if (l.dim() != n || !l.thickness()) continue;
+    if (l.dim() != n || !l.thickness() || !candidate(l)) continue;
     if (!best) {
       best = &l;
       continue;

@@ -60,9 +60,10 @@ namespace internal {
 
 namespace {
 
-// Largest dimension for VoronoiRelevantVectors (covering_radius.h): 2^12 - 1
-// classes, and enumerations of a few times 2^12 Theta vectors.
-constexpr int kMaxRelevantDim = 12;
+// Largest dimension for VoronoiRelevantVectors (covering_radius.h): 2^21 - 1
+// classes, the Coxeter lattices' largest dimension in the catalog; 15 is the
+// largest run to the end (A15^8, 32767 classes, minutes).
+constexpr int kMaxRelevantDim = 21;
 
 }  // namespace
 
@@ -877,29 +878,13 @@ CoveringRadius CoveringRadiusFromCell(const VoronoiCellSummary& cell) {
   return rho;
 }
 
-VoronoiCellSummary ComputeVoronoiCell(const Lattice& lattice, const VoronoiOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  if (options.max_dim < 1) {
-    std::ostringstream os;
-    os << "ComputeVoronoiCell: options.max_dim must be >= 1, got " << options.max_dim;
-    throw InvalidArgumentError(os.str());
-  }
-  const int n = lattice.dim();
-  if (n > options.max_dim) {
-    std::ostringstream os;
-    os << "ComputeVoronoiCell: lattice '" << lattice.name() << "' has dimension " << n
-       << ", more than options.max_dim = " << options.max_dim;
-    throw InvalidArgumentError(os.str());
-  }
-  const std::vector<std::vector<mpq_class>> gram = internal::ExactGramOf(lattice);
-  const internal::ExactNorm exact(gram);
-  const std::vector<IntVector> relevant = VoronoiRelevantVectors(lattice);
+namespace {
 
-  // 2 c' G_int v <= v' G_int v for +-v.
-  std::vector<std::vector<mpz_class>> a;
-  std::vector<mpz_class> b;
-  a.reserve(2 * relevant.size());
-  b.reserve(2 * relevant.size());
+// The rows 2 c' G_int v <= v' G_int v for +-v of the relevant vectors: the
+// Voronoi cell in coefficient space, scaled to integers.
+void VoronoiRows(const internal::ExactNorm& exact, const std::vector<IntVector>& relevant,
+                 std::vector<std::vector<mpz_class>>* a, std::vector<mpz_class>* b) {
+  const int n = exact.dim();
   for (const IntVector& v : relevant) {
     std::vector<mpz_class> row(n);
     for (int i = 0; i < n; ++i) {
@@ -910,12 +895,26 @@ VoronoiCellSummary ComputeVoronoiCell(const Lattice& lattice, const VoronoiOptio
     const mpz_class norm = exact.Scaled(v);
     std::vector<mpz_class> neg(n);
     for (int i = 0; i < n; ++i) neg[i] = -row[i];
-    a.push_back(std::move(row));
-    b.push_back(norm);
-    a.push_back(std::move(neg));
-    b.push_back(norm);
+    a->push_back(std::move(row));
+    b->push_back(norm);
+    a->push_back(std::move(neg));
+    b->push_back(norm);
   }
-  std::optional<internal::IntegerPoints> pivoted = internal::PolytopeVerticesByPivoting(a, b);
+}
+
+// The vertex of largest norm c' G c of the polytope {y : a y <= b}, with
+// c = y + shift / shift_denominator (the polytope of c translated so that the
+// origin is interior, which the pivoting needs), exactly.
+VoronoiCellSummary LargestVertex(const Lattice& lattice, const std::vector<std::vector<mpz_class>>& a,
+                                 const std::vector<mpz_class>& b, const IntVector& shift,
+                                 std::int64_t shift_denominator, const VoronoiOptions& options,
+                                 std::int64_t num_relevant) {
+  const int n = lattice.dim();
+  const std::vector<std::vector<mpq_class>> gram = internal::ExactGramOf(lattice);
+  const internal::ExactNorm exact(gram);
+  // The pivoting indexes its rows in 16 bits; beyond, cddlib alone.
+  std::optional<internal::IntegerPoints> pivoted;
+  if (a.size() <= 65535) pivoted = internal::PolytopeVerticesByPivoting(a, b);
   const bool used_cdd = !pivoted.has_value();
   if (used_cdd && !options.allow_cddlib) {
     throw OverflowError("ComputeVoronoiCell: the entries of lattice '" + lattice.name() +
@@ -924,30 +923,37 @@ VoronoiCellSummary ComputeVoronoiCell(const Lattice& lattice, const VoronoiOptio
   std::vector<std::vector<mpq_class>> cdd_vertices;
   if (used_cdd) cdd_vertices = internal::PolytopeVertices(a, b);
   const std::size_t num_vertices = used_cdd ? cdd_vertices.size() : pivoted->size();
+  const mpq_class shift_scale(1, shift_denominator);
 
   // Vertex k as doubles, and its exact norm c' G c.
   auto approx_vertex = [&](std::size_t k) {
     Eigen::VectorXd c(n);
     for (int i = 0; i < n; ++i) {
-      c[i] = used_cdd ? internal::NearestDouble(cdd_vertices[k][i])
-                      : static_cast<double>(pivoted->numerators[k * n + i]) /
-                            static_cast<double>(pivoted->denominators[k]);
+      c[i] = (used_cdd ? internal::NearestDouble(cdd_vertices[k][i])
+                       : static_cast<double>(pivoted->numerators[k * n + i]) /
+                             static_cast<double>(pivoted->denominators[k])) +
+             static_cast<double>(shift[i]) / static_cast<double>(shift_denominator);
     }
     return c;
   };
   auto exact_norm = [&](std::size_t k) {
     if (used_cdd) {
+      std::vector<mpq_class> c(n);
+      for (int i = 0; i < n; ++i) c[i] = cdd_vertices[k][i] + shift_scale * static_cast<long>(shift[i]);
       mpq_class norm = 0;
       for (int i = 0; i < n; ++i) {
         mpq_class row = 0;
-        for (int j = 0; j < n; ++j) row += gram[i][j] * cdd_vertices[k][j];
-        norm += cdd_vertices[k][i] * row;
+        for (int j = 0; j < n; ++j) row += gram[i][j] * c[j];
+        norm += c[i] * row;
       }
       return norm;
     }
-    const IntVector z = Eigen::Map<const IntVector>(&pivoted->numerators[k * n], n);
-    const mpz_class den(static_cast<long>(pivoted->denominators[k]));
-    mpq_class norm(exact.Scaled(z), den * den * exact.denominator());
+    // c = (K num + den shift) / (K den), K = shift_denominator.
+    const IntVector num = Eigen::Map<const IntVector>(&pivoted->numerators[k * n], n);
+    const std::int64_t den = pivoted->denominators[k];
+    const IntVector z = shift_denominator * num + den * shift;
+    const mpz_class d(static_cast<long>(den * shift_denominator));
+    mpq_class norm(exact.Scaled(z), d * d * exact.denominator());
     norm.canonicalize();
     return norm;
   };
@@ -979,7 +985,7 @@ VoronoiCellSummary ComputeVoronoiCell(const Lattice& lattice, const VoronoiOptio
 
   VoronoiCellSummary summary;
   summary.dim = n;
-  summary.num_relevant_vectors = static_cast<std::int64_t>(relevant.size());
+  summary.num_relevant_vectors = num_relevant;
   summary.num_vertices = static_cast<std::int64_t>(num_vertices);
   summary.covering_radius_squared = internal::NearestDouble(best);
   summary.num_deep_hole_vertices = best_count;
@@ -999,6 +1005,193 @@ VoronoiCellSummary ComputeVoronoiCell(const Lattice& lattice, const VoronoiOptio
     summary.method +=
         "; floating Gram matrix taken as the exact rationals of its double entries";
   }
+  return summary;
+}
+
+// num / den in lowest terms (mpq_class's two-argument constructor leaves it
+// uncanonical, and comparisons need canonical values).
+mpq_class Fraction(const mpz_class& num, const mpz_class& den) {
+  mpq_class f(num, den);
+  f.canonicalize();
+  return f;
+}
+
+void CheckDimension(const char* what, const Lattice& lattice, const VoronoiOptions& options) {
+  if (options.max_dim < 1) {
+    std::ostringstream os;
+    os << what << ": options.max_dim must be >= 1, got " << options.max_dim;
+    throw InvalidArgumentError(os.str());
+  }
+  if (lattice.dim() > options.max_dim) {
+    std::ostringstream os;
+    os << what << ": lattice '" << lattice.name() << "' has dimension " << lattice.dim()
+       << ", more than options.max_dim = " << options.max_dim;
+    throw InvalidArgumentError(os.str());
+  }
+}
+
+}  // namespace
+
+VoronoiCellSummary ComputeVoronoiCell(const Lattice& lattice, const VoronoiOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  CheckDimension("ComputeVoronoiCell", lattice, options);
+  const int n = lattice.dim();
+  const internal::ExactNorm exact(internal::ExactGramOf(lattice));
+  const std::vector<IntVector> relevant = VoronoiRelevantVectors(lattice);
+  std::vector<std::vector<mpz_class>> a;
+  std::vector<mpz_class> b;
+  VoronoiRows(exact, relevant, &a, &b);
+  VoronoiCellSummary summary = LargestVertex(lattice, a, b, IntVector::Zero(n), 1, options,
+                                             static_cast<std::int64_t>(relevant.size()));
+  summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+VoronoiCellSummary ComputeVoronoiCellInWeylChamber(const Lattice& lattice, const VoronoiOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  CheckDimension("ComputeVoronoiCellInWeylChamber", lattice, options);
+  const int n = lattice.dim();
+  const Eigen::MatrixXd& m_double = lattice.natural_basis();
+  if (m_double.rows() != n + 1 || m_double.cols() != n || !lattice.exact_gram()) {
+    throw InvalidArgumentError("ComputeVoronoiCellInWeylChamber: lattice '" + lattice.name() +
+                               "' needs an exact Gram matrix and a natural basis in R^(n+1)");
+  }
+  // The natural basis exactly: its coordinates lie in Z / (n+1) (the
+  // lattice must lie in A_n*, SPLAG ch. 4 sec. 6.6), checked by M' M = G
+  // exactly and by the coordinate sums 0.
+  const long q = n + 1;
+  std::vector<std::vector<mpz_class>> m(n + 1, std::vector<mpz_class>(n));  // (n+1) M
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j < n; ++j) m[i][j] = static_cast<long>(std::llround(m_double(i, j) * static_cast<double>(q)));
+  }
+  const std::vector<std::vector<mpq_class>> gram = internal::ExactGramOf(lattice);
+  for (int j = 0; j < n; ++j) {
+    mpz_class sum = 0;
+    for (int i = 0; i <= n; ++i) sum += m[i][j];
+    bool ok = sum == 0;
+    for (int k = 0; k < n && ok; ++k) {
+      mpz_class dot = 0;
+      for (int i = 0; i <= n; ++i) dot += m[i][j] * m[i][k];
+      ok = Fraction(dot, q * q) == gram[j][k];
+    }
+    if (!ok) {
+      throw InvalidArgumentError("ComputeVoronoiCellInWeylChamber: the natural basis of lattice '" +
+                                 lattice.name() + "' is not in A_n* (coordinates in Z/(n+1), sum 0) with M'M = G");
+    }
+  }
+  // Invariance under S_{n+1}: every adjacent transposition maps each basis
+  // vector to a lattice vector, i.e. G^{-1} M' (tau M) is integral.
+  {
+    std::vector<std::vector<mpq_class>> ginv(n, std::vector<mpq_class>(n));
+    // G^{-1} by Gauss-Jordan.
+    std::vector<std::vector<mpq_class>> aug(n, std::vector<mpq_class>(2 * n, mpq_class(0)));
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) aug[i][j] = gram[i][j];
+      aug[i][n + i] = 1;
+    }
+    for (int k = 0; k < n; ++k) {
+      int p = k;
+      while (sgn(aug[p][k]) == 0) ++p;
+      std::swap(aug[p], aug[k]);
+      const mpq_class inv = 1 / aug[k][k];
+      for (int c = 0; c < 2 * n; ++c) aug[k][c] *= inv;
+      for (int r = 0; r < n; ++r) {
+        if (r == k || sgn(aug[r][k]) == 0) continue;
+        const mpq_class f = aug[r][k];
+        for (int c = 0; c < 2 * n; ++c) aug[r][c] -= f * aug[k][c];
+      }
+    }
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) ginv[i][j] = aug[i][n + j];
+    for (int t = 0; t < n; ++t) {  // swap coordinates t, t+1
+      for (int j = 0; j < n; ++j) {
+        std::vector<mpq_class> mt(n);  // M' (tau M e_j) / 1
+        for (int k = 0; k < n; ++k) {
+          mpz_class dot = 0;
+          for (int i = 0; i <= n; ++i) {
+            const int ti = i == t ? t + 1 : i == t + 1 ? t : i;
+            dot += m[i][k] * m[ti][j];
+          }
+          mt[k] = Fraction(dot, q * q);
+        }
+        for (int i = 0; i < n; ++i) {
+          mpq_class coeff = 0;
+          for (int k = 0; k < n; ++k) coeff += ginv[i][k] * mt[k];
+          if (coeff.get_den() != 1) {
+            throw InvalidArgumentError("ComputeVoronoiCellInWeylChamber: lattice '" + lattice.name() +
+                                       "' is not invariant under the permutations of the coordinates");
+          }
+        }
+      }
+    }
+  }
+  const internal::ExactNorm exact(gram);
+  const std::vector<IntVector> relevant = VoronoiRelevantVectors(lattice);
+  std::vector<std::vector<mpz_class>> a;
+  std::vector<mpz_class> b;
+  VoronoiRows(exact, relevant, &a, &b);
+  // The chamber x_t >= x_{t+1}: -(n+1) (e_t - e_{t+1})' M c <= 0.
+  for (int t = 0; t < n; ++t) {
+    std::vector<mpz_class> row(n);
+    for (int j = 0; j < n; ++j) row[j] = m[t + 1][j] - m[t][j];
+    a.push_back(std::move(row));
+    b.push_back(0);
+  }
+  // Translate by u / K, u the coefficients of the Weyl vector w = (n, n-2,
+  // ..., -n) (a vector of A_n, so of the lattice; strictly inside the
+  // chamber), K so large that u / K is strictly inside the cell: then the
+  // origin is interior, as the pivoting needs. |w| / K below half the
+  // shortest relevant vector is enough.
+  IntVector u(n);
+  {
+    std::vector<mpq_class> mw(n);
+    for (int k = 0; k < n; ++k) {
+      mpz_class dot = 0;
+      for (int i = 0; i <= n; ++i) dot += m[i][k] * (n - 2 * i);
+      mw[k] = Fraction(dot, q);
+    }
+    std::vector<std::vector<mpq_class>> aug(n, std::vector<mpq_class>(n + 1));
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) aug[i][j] = gram[i][j];
+      aug[i][n] = mw[i];
+    }
+    for (int k = 0; k < n; ++k) {
+      int p = k;
+      while (sgn(aug[p][k]) == 0) ++p;
+      std::swap(aug[p], aug[k]);
+      for (int r = 0; r < n; ++r) {
+        if (r == k || sgn(aug[r][k]) == 0) continue;
+        const mpq_class f = aug[r][k] / aug[k][k];
+        for (int c = k; c <= n; ++c) aug[r][c] -= f * aug[k][c];
+      }
+    }
+    for (int k = 0; k < n; ++k) {
+      const mpq_class x = aug[k][n] / aug[k][k];
+      if (x.get_den() != 1) throw std::logic_error("ComputeVoronoiCellInWeylChamber: the Weyl vector is not a lattice vector");
+      u[k] = x.get_num().get_si();
+    }
+  }
+  double w2 = 0;
+  for (int i = 0; i <= n; ++i) w2 += static_cast<double>(n - 2 * i) * (n - 2 * i);
+  double min_relevant = std::numeric_limits<double>::infinity();  // shortest |v|^2
+  for (const mpz_class& norm : b) {
+    if (sgn(norm) > 0) min_relevant = std::min(min_relevant, internal::NearestDouble(Fraction(norm, exact.denominator())));
+  }
+  const std::int64_t k_shift =
+      static_cast<std::int64_t>(std::ceil(4.0 * std::sqrt(w2 / std::max(min_relevant, 1e-12)))) + 1;
+  for (std::size_t r = 0; r < a.size(); ++r) {
+    mpz_class au = 0;
+    for (int j = 0; j < n; ++j) au += a[r][j] * static_cast<long>(u[j]);
+    for (int j = 0; j < n; ++j) a[r][j] *= static_cast<long>(k_shift);
+    b[r] = b[r] * static_cast<long>(k_shift) - au;
+    if (sgn(b[r]) <= 0) throw std::logic_error("ComputeVoronoiCellInWeylChamber: the shift is not interior");
+  }
+  VoronoiCellSummary summary = LargestVertex(lattice, a, b, u, k_shift, options,
+                                             static_cast<std::int64_t>(relevant.size()));
+  summary.method += "; the cell cut to the Weyl chamber x_1 >= ... >= x_{n+1} (the lattice is invariant "
+                    "under the permutations of the coordinates, checked exactly; every point of the cell "
+                    "has an image of the same norm in the chamber)";
   summary.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;

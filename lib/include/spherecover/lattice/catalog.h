@@ -39,7 +39,7 @@ CoveringRecord BestKnownCoveringRecord(int n);
 
 /// How a catalog entry's covering radius is established.
 enum class RadiusMethod {
-  kVoronoi,     ///< exact, from the Voronoi cell (n <= 8)
+  kVoronoi,     ///< exact, from the Voronoi cell (n <= 8, or cut to a Weyl chamber)
   kDelaunay,    ///< exact, from a Delaunay certificate (CertifyCoveringRadiusByDelaunay)
   kLiterature,  ///< closed form with citation, checked both ways
   kLowerBound,  ///< unknown: the best lower bound the adversarial search finds
@@ -61,6 +61,18 @@ struct CatalogEntry {
   std::function<Eigen::VectorXd(const Lattice&)> literature_deep_hole;
   std::string source;
   ///@}
+  /// False: certified, but BestCovering never returns it. The covering
+  /// tables and the study (data/tables, data/study) hold counts of
+  /// best_covering(n) per dimension, and making such a lattice the best
+  /// changes every row of its dimension, whose recomputation takes hours
+  /// (13-15 dimensions); until it is rerun the lattice stays an explicit
+  /// choice (`--lattice A11^4`) and a candidate of the `fewest` ranking.
+  bool best_covering_candidate = true;
+  /// For kVoronoi: the cell cut to the Weyl chamber
+  /// (ComputeVoronoiCellInWeylChamber), up to 21 dimensions, for the lattices
+  /// that the permutations of the coordinates preserve (the Coxeter lattices
+  /// A_n^r beyond 8 dimensions).
+  bool weyl_chamber = false;
   /// For kDelaunay: DelaunayCertificateOptions::witness_perturbation, > 0
   /// where the Delaunay cells are not all simplices (the Coxeter lattices
   /// A_n^r of 9 and 10 dimensions); the certificate then runs up to 10
@@ -138,7 +150,8 @@ class Catalog {
   /// valid as long as the catalog.
   const Lattice* Find(const std::string& name) const;
   /// The lattice of dimension n with the smallest certified thickness
-  /// (computed or literature covering radius; never a lower-bound entry).
+  /// (computed or literature covering radius; never a lower-bound entry, nor
+  /// one whose CatalogEntry::best_covering_candidate is false).
   /// Throws InvalidArgumentError for n outside 1..24 or with no entry.
   const Lattice& BestCovering(int n) const;
   /// Name or "best" with a dimension: "best" is BestCovering(dim); a name is

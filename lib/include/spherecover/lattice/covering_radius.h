@@ -29,8 +29,9 @@ namespace spherecover {
 /// Fincke-Pohst enumeration to a growing bound (never beyond 4 rho^2) and
 /// compared exactly: on the exact Gram matrix, or, for a floating one, on the
 /// exact rational values of its doubles (so a symmetry that rounding broke is
-/// not restored). Cost grows as 2^n classes; throws InvalidArgumentError for
-/// n > 12.
+/// not restored). Cost grows as 2^n classes (A15^8: 32767 classes, about 5
+/// minutes with its cell cut to the Weyl chamber); throws
+/// InvalidArgumentError for n > 21.
 std::vector<IntVector> VoronoiRelevantVectors(const Lattice& lattice);
 
 /// Limits of ComputeVoronoiCell.
@@ -85,6 +86,21 @@ struct VoronoiCellSummary {
 /// options.allow_cddlib is false. Safe to call concurrently (the cddlib fallback is
 /// serialised internally).
 VoronoiCellSummary ComputeVoronoiCell(const Lattice& lattice, const VoronoiOptions& options = {});
+
+/// ComputeVoronoiCell for a lattice in the hyperplane sum x = 0 of R^(n+1)
+/// that the permutations of the coordinates map to itself (A_n, A_n* and
+/// the Coxeter lattices A_n^r, SPLAG ch. 4 sec. 6.6): the cell is cut to the
+/// Weyl chamber x_1 >= ... >= x_(n+1), a fundamental domain of S_(n+1), so
+/// that every vertex of the cell has an image of the same norm among the
+/// vertices of the cut (num_vertices counts those), and rho^2 is their
+/// largest norm. The symmetry of A_n^r has order 2 (n+1)! or more, so the
+/// cut has about that many times fewer vertices than the cell. The
+/// invariance is checked exactly (each adjacent transposition maps the
+/// natural basis into the lattice), from the natural basis, whose
+/// coordinates must lie in Z/(n+1) with M'M = G exactly. Throws
+/// InvalidArgumentError if that fails, the Gram matrix is not exact, or the
+/// dimension exceeds options.max_dim; OverflowError as ComputeVoronoiCell.
+VoronoiCellSummary ComputeVoronoiCellInWeylChamber(const Lattice& lattice, const VoronoiOptions& options = {});
 
 /// The certified covering radius that a computed cell gives (certificate
 /// kComputed, the cell's squared radius, exact value and deep hole, and a
