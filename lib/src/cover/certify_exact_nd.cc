@@ -36,6 +36,9 @@ constexpr double kDependent = 1e-10;
 // exceeds R (1 + this): the bound is rigorous up to the row rounding
 // allowance below, and this covers the rounding of the final comparison.
 constexpr double kFaceMargin = 1e-10;
+// The allowance of the cheap flat test (see Visit), relative to R + max |x_i|
+// and scaled by the flat's conditioning.
+constexpr double kFlatMargin = 1e-9;
 // Candidates that rounding put just outside the sphere are projected back
 // when within this relative distance; the projection is added to their
 // rounding allowance.
@@ -219,9 +222,11 @@ class FaceEnumerator {
       const Eigen::VectorXd q = v / rkk;
       const Eigen::VectorXd p2 = p + anew * q;
       const double kappa2 = std::max(kappa, len / rkk);
-      // The flat misses the ball: so does the face (a cheap necessary test,
-      // with the allowance for p's rounding).
-      if (p2.norm() > R_ + 64.0 * n_ * kMachineEps * kappa2 * (R_ + M_) * (k + 2)) {
+      // The flat misses the ball: so does the face. A cheap necessary test,
+      // not a proved one, so its allowance is some 1e4 times p's rounding
+      // (kappa 2^-52 (R + M) per step); flats within it go to the rigorous
+      // least-distance test.
+      if (p2.norm() > R_ + kFlatMargin * kappa2 * (R_ + M_)) {
         ++flat_misses_;
         continue;
       }
