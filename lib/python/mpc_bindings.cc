@@ -579,6 +579,20 @@ differences otherwise).)doc")
 // ---------------------------------------------------------------------------
 // The controller and the closed loop.
 
+// The controller's holder deletes it without the GIL: with asynchronous
+// plans the destructor joins background plans, whose Python callbacks take
+// the GIL (rule 2 above), so deleting with the GIL held could deadlock.
+struct ReleasingDelete {
+  void operator()(RobustCoverMpc* c) const {
+    if (PyGILState_Check()) {
+      py::gil_scoped_release release;
+      delete c;
+    } else {
+      delete c;
+    }
+  }
+};
+
 RobustCoverMpcOptions::CoverKind CoverKindArg(const std::string& s) {
   using K = RobustCoverMpcOptions::CoverKind;
   if (s == "centered" || s == "centred") return K::kCentered;
@@ -689,6 +703,12 @@ R/eps, cover kind, lattice and seed). Thread-safe.)doc")
       .def_readonly("region_excess", &BoundaryRecord::region_excess,
                     "How far the measured state lay outside the rate region (0 inside or without one).")
       .def_readonly("outside_region", &BoundaryRecord::outside_region)
+      .def_readonly("boundary_seconds", &BoundaryRecord::boundary_seconds,
+                    "Latency of the boundary call itself (with synchronous plans it includes the next N plans).")
+      .def_readonly("wait_seconds", &BoundaryRecord::wait_seconds,
+                    "Part of boundary_seconds spent waiting for background plans.")
+      .def_readonly("asynchronous", &BoundaryRecord::asynchronous,
+                    "The next boundary's plans were started in the background.")
       .def_readonly("next_mouth_outside_region", &BoundaryRecord::next_mouth_outside_region,
                     "The mouth predicted here for the next boundary is not shown inside the rate region.");
 
@@ -724,7 +744,7 @@ s = t - t_k (RobustCoverMpc.monitor; run_closed_loop's in-horizon check).)doc")
       .def_readonly("region_excess", &InHorizonRecord::region_excess)
       .def_readonly("outside_region", &InHorizonRecord::outside_region);
 
-  py::class_<RobustCoverMpc>(m, "RobustCoverMpc", R"doc(
+  py::class_<RobustCoverMpc, std::unique_ptr<RobustCoverMpc, ReleasingDelete>>(m, "RobustCoverMpc", R"doc(
 The paper's robust cover MPC (Sec. III): during each horizon it covers the
 predicted tube mouth with balls of radius eps and plans, on a thread pool,
 from every centre; at the boundary it applies the plan of the centre nearest
@@ -733,7 +753,7 @@ to the measured state.)doc")
                        double horizon, const std::string& lipschitz_kind, const std::string& cover,
                        const std::string& lattice, std::uint64_t seed, int threads,
                        std::shared_ptr<CoverCache> cache, std::optional<double> tube_rate,
-                       std::optional<Region> rate_region) {
+                       std::optional<Region> rate_region, bool asynchronous_plans) {
              RobustCoverMpcOptions o;
              o.delta = delta;
              o.horizon = horizon;
@@ -748,14 +768,15 @@ to the measured state.)doc")
              o.cover_cache = std::move(cache);
              o.tube_rate = tube_rate;
              o.rate_region = std::move(rate_region);
+             o.asynchronous_plans = asynchronous_plans;
              o.Validate();
-             return std::make_unique<RobustCoverMpc>(policy, o);
+             return std::unique_ptr<RobustCoverMpc, ReleasingDelete>(new RobustCoverMpc(policy, o));
            }),
            py::keep_alive<1, 2>(), py::arg("policy"), py::arg("delta"), py::arg("eps"), py::arg("lipschitz"),
            py::arg("eps0") = 0.0, py::arg("horizon") = 0.0, py::arg("lipschitz_kind") = "given",
            py::arg("cover") = "best", py::arg("lattice") = "best", py::arg("seed") = 1, py::arg("threads") = 0,
            py::arg("cover_cache") = nullptr, py::arg("tube_rate") = py::none(),
-           py::arg("rate_region") = py::none(), R"doc(
+           py::arg("rate_region") = py::none(), py::arg("asynchronous_plans") = false, R"doc(
 delta: control horizon; eps: radius of the cover balls (the reset tube
 radius); lipschitz: L of Theorem 1 for the policy's closed loop; tube_rate:
 the rate of the tube radius, e.g. the one-sided constant l of the closed
@@ -765,7 +786,11 @@ initial state's uncertainty; horizon: prediction horizon (0: delta); cover:
 'best'; threads: 0 for all cores; cover_cache: a CoverCache to share covers;
 rate_region: the Region the rate holds on (e.g. the estimate's domain): every
 state and predicted mouth that leaves it is reported in region_exits (not
-acted on). The policy is kept alive by the controller.)doc")
+acted on); asynchronous_plans: compute the next horizon's plans in the
+background, so that boundary returns once the chosen plan is applied (the
+next boundary, or wait_for_plans, joins them and raises what the policy
+raised there; the records are the same as without it, apart from the
+timings). The policy is kept alive by the controller.)doc")
       .def("reset",
            [](RobustCoverMpc& c, const py::object& x0, double t0) {
              const Eigen::VectorXd x = ToVector(x0, "x0", c.policy().system().state_dim());
@@ -787,6 +812,13 @@ acted on). The policy is kept alive by the controller.)doc")
              return c.Boundary(x);
            },
            py::arg("measured"), "The boundary t_{k+1}: picks the next plan; returns its BoundaryRecord.")
+      .def("wait_for_plans",
+           [](RobustCoverMpc& c) {
+             py::gil_scoped_release release;
+             return c.WaitForPlans();
+           },
+           "Waits for the next boundary's plans (asynchronous_plans) and raises what the policy raised; returns "
+           "the seconds waited.")
       .def("monitor",
            [](RobustCoverMpc& c, double t, const py::object& measured) {
              const Eigen::VectorXd x = ToVector(measured, "measured", c.policy().system().state_dim());

@@ -5,6 +5,7 @@ The paper's Sec. V: xdot = u + Delta, u = -K grad phi (K = 0.01, kappa = 2.3),
 Delta = 0.1 sin(x0 - x), mu = 0.1, L = 3, delta = 0.1, eps = R1. The same run
 with the C++ system and law is the oracle for the Python one.
 """
+import threading
 import unittest
 
 import numpy as np
@@ -207,6 +208,57 @@ class MpcTest(unittest.TestCase):
             mpc.monitor(1.1, [0.8, float("nan")])
         with self.assertRaisesRegex(sc.InvalidArgumentError, "measured"):
             mpc.monitor(1.1, [0.8, -0.6, 0.0])
+
+    def test_asynchronous_plans_match_synchronous(self):
+        # A Python law planned on a background thread while the loop runs:
+        # the same records as planning before boundary returns (the
+        # synchronous controller is the oracle), and a law that raises in
+        # the background raises at the next boundary, without a deadlock.
+        world = self.world
+        policy = sc.FeedbackPolicy(python_system(), lambda x: -K * nav_gradient(world, KAPPA, x), DELTA / 20)
+        eps = sc.tube_radius(0.0, MU, L, DELTA)
+        results = []
+        for asynchronous in (False, True):
+            mpc = sc.RobustCoverMpc(policy, delta=DELTA, eps=eps, lipschitz=L, cover="optimized", lattice="A2*",
+                                    threads=2, asynchronous_plans=asynchronous)
+            results.append(sc.run_closed_loop(mpc, sc.paper_perturbation(X0, 0.1), X0, horizons=3, world=world))
+        sync, asyn = results
+        self.assertEqual(len(sync.boundaries), 3)
+        for s, a in zip(sync.boundaries, asyn.boundaries):
+            self.assertFalse(s.asynchronous)
+            self.assertTrue(a.asynchronous)
+            self.assertEqual(s.chosen, a.chosen)
+            np.testing.assert_array_equal(s.measured, a.measured)
+            np.testing.assert_array_equal(s.predicted, a.predicted)
+            np.testing.assert_array_equal(s.chosen_center, a.chosen_center)
+            self.assertEqual(s.deviation, a.deviation)
+            self.assertEqual(s.wait_seconds, 0.0)
+            self.assertGreaterEqual(a.boundary_seconds, a.wait_seconds)
+        np.testing.assert_array_equal(sync.final_state, asyn.final_state)
+
+        calls = []
+        main = threading.get_ident()
+
+        class LawError(RuntimeError):
+            pass
+
+        def law(x):
+            # Only the plans off the calling thread fail, after a while:
+            # Control on the calling thread never raises.
+            if threading.get_ident() != main:
+                calls.append(1)
+                if len(calls) > 400:
+                    raise LawError("law failed in the background")
+            return -K * nav_gradient(world, KAPPA, x)
+
+        mpc = sc.RobustCoverMpc(sc.FeedbackPolicy(python_system(), law, DELTA / 20), delta=DELTA, eps=eps,
+                                lipschitz=L, cover="optimized", lattice="A2*", threads=2, asynchronous_plans=True)
+        with self.assertRaises(LawError):
+            sc.run_closed_loop(mpc, sc.paper_perturbation(X0, 0.1), X0, horizons=20)
+        # Then, until reset, a RuntimeError that names it.
+        with self.assertRaisesRegex(RuntimeError, "law failed in the background"):
+            mpc.wait_for_plans()
+        del mpc  # joins its background thread without the GIL
 
 
 if __name__ == "__main__":

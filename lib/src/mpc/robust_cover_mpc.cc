@@ -10,6 +10,7 @@
 #include <mutex>
 #include <thread>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -224,9 +225,25 @@ RobustCoverMpc::~RobustCoverMpc() { background_.reset(); }
 double RobustCoverMpc::WaitForPlans() {
   if (!background_) return 0.0;
   const auto start = std::chrono::steady_clock::now();
-  if (std::exception_ptr e = background_->Wait()) plans_error_ = e;
+  const std::exception_ptr error = background_->Wait();
   const double waited = Seconds(start);
-  if (plans_error_) std::rethrow_exception(plans_error_);
+  if (error) {
+    // The original once (an exception object from a binding, such as a
+    // Python error, may be raised only once), then a runtime_error that
+    // names it.
+    try {
+      std::rethrow_exception(error);
+    } catch (const std::exception& e) {
+      plans_error_ = e.what();
+    } catch (...) {
+      plans_error_ = "an exception that is not a std::exception";
+    }
+    std::rethrow_exception(error);
+  }
+  if (plans_error_) {
+    throw std::runtime_error("robust cover MPC: the policy threw while computing the plans for the next boundary (" +
+                             *plans_error_ + "); call Reset");
+  }
   return waited;
 }
 
@@ -437,7 +454,7 @@ void RobustCoverMpc::Reset(const Eigen::VectorXd& x0, double t0) {
   // A restart: the plans still running for the old trajectory, and what
   // they threw, belong to it.
   if (background_) background_->Wait();
-  plans_error_ = nullptr;
+  plans_error_.reset();
   records_.clear();
   violations_ = 0;
   exceedances_.clear();

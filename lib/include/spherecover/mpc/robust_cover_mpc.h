@@ -78,9 +78,10 @@
 /// boundary_seconds, wait_seconds, asynchronous) and every plan are the
 /// same as with synchronous plans for the same inputs. An exception thrown
 /// by the policy in the background is kept and rethrown by the next
-/// Boundary() and WaitForPlans(), which leave the controller as it was
-/// (the current plan stays applied); it is rethrown by every later call of
-/// either until Reset(). (With synchronous plans the same exception leaves
+/// Boundary() or WaitForPlans(), which leave the controller as it was (the
+/// current plan stays applied); every later call of either throws a
+/// std::runtime_error with its what() until Reset(), since the next
+/// boundary has no plans. (With synchronous plans the same exception leaves
 /// the Boundary() or Reset() that computes the plans.)
 ///
 /// What is certified: the cover (its certificate), and the bound R given
@@ -93,7 +94,6 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <exception>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -398,7 +398,8 @@ class RobustCoverMpc {
 
   /// Waits until the next boundary's plans are computed (returns at once
   /// with synchronous plans, or when they are done) and rethrows what the
-  /// policy threw while computing them, until Reset(). Boundary() calls it
+  /// policy threw while computing them (later calls: a std::runtime_error
+  /// naming it, until Reset()). Boundary() calls it
   /// first; a caller may call it to measure, or to learn of an error
   /// before the boundary. Returns the seconds it waited.
   double WaitForPlans();
@@ -510,9 +511,9 @@ class RobustCoverMpc {
   std::vector<RegionExitRecord> region_exits_;
   Track track_;  ///< restarted at each new plan (Predict)
   double setup_seconds_ = 0.0;
-  /// What the policy threw while computing the plans in the background;
-  /// rethrown by Boundary() and WaitForPlans() until Reset().
-  std::exception_ptr plans_error_;
+  /// The what() of an exception the policy threw while computing the plans
+  /// in the background, once it was rethrown; until Reset().
+  std::optional<std::string> plans_error_;
   /// Last, so that it is destroyed (and its work joined) first.
   std::unique_ptr<Background> background_;
 };
