@@ -27,6 +27,23 @@
 //                        each, OcpPolicy's cold solve timed here too) and
 //                        both costs
 //   mpc/ocp_paper_ipopt_lbfgs  the same with Ipopt's L-BFGS Hessian
+//   mpc/horizon/<feedback|ocp>_4d/<sync|async>  one Boundary() of the
+//                        robust cover MPC (robust_cover_mpc.h) on a 4-D
+//                        system whose mouth needs 51 centres (R*/eps =
+//                        1.63: L = 1, mu = 0.1, eps = 0.02, delta = 0.1;
+//                        optimised lattice cover, 2 threads); the time is
+//                        the call's latency (manual time), with the N
+//                        plans of the next boundary inside it (sync) or
+//                        started in the background (async,
+//                        RobustCoverMpcOptions::asynchronous_plans; the
+//                        horizon is then waited out untimed, as the plant
+//                        would run it). feedback_4d: xdot = 0.5 x + u,
+//                        u = -1.5 x, RK4 plans at step 0.01; ocp_4d: two
+//                        double integrators, OcpPolicy with T = 0.5 s in 5
+//                        intervals, Q = I, R = 0.1 I, |u_j| <= 2. Counters
+//                        centers, plans_ms (the N plans' wall time, the
+//                        whole horizon's compute), wait_ms and
+//                        boundary_over_plans
 //   mpc/ocp_solver/<dense|sparse>/<variables>  one cold solve of a chain
 //                        of n/2 damped masses with m forces (Chain below)
 //                        with K (n + m) variables; counter us_per_iteration,
@@ -48,6 +65,8 @@
 #include "spherecover/lattice/catalog.h"
 #include "spherecover/mpc/autodiff.h"
 #include "spherecover/mpc/ocp.h"
+#include "spherecover/mpc/policy.h"
+#include "spherecover/mpc/robust_cover_mpc.h"
 #include "spherecover/mpc/sphere_world.h"
 
 namespace spherecover {
@@ -364,6 +383,77 @@ double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
+// Boundaries per mpc/horizon run, fixed: the manual time counts only the
+// Boundary calls, so a time-based run of the asynchronous rows would wait
+// out thousands of untimed horizons; 100 is two restarts of 50 horizons.
+constexpr int kHorizonIterations = 100;
+
+// The 4-D systems of mpc/horizon (file header).
+struct Linear4 {
+  template <typename T>
+  void operator()(const T* x, const T* u, T* xdot) const {
+    for (int i = 0; i < 4; ++i) xdot[i] = 0.5 * x[i] + u[i];
+  }
+};
+struct Gain4 {
+  template <typename T>
+  void operator()(const T* x, T* u) const {
+    for (int i = 0; i < 4; ++i) u[i] = -1.5 * x[i];
+  }
+};
+struct DoubleIntegrators {
+  template <typename T>
+  void operator()(const T* x, const T* u, T* xdot) const {
+    xdot[0] = x[1];
+    xdot[1] = u[0];
+    xdot[2] = x[3];
+    xdot[3] = u[1];
+  }
+};
+
+// Boundaries of one controller, each timed alone: the measured state is
+// the predicted centre moved by a fixed offset inside the mouth.
+void HorizonBenchmark(benchmark::State& state, const mpc::NominalPolicy& policy, bool asynchronous) {
+  mpc::RobustCoverMpcOptions o;
+  o.delta = 0.1;
+  o.eps = 0.02;
+  o.lipschitz = 1.0;
+  o.horizon = 0.5;
+  o.cover = mpc::RobustCoverMpcOptions::CoverKind::kOptimized;
+  o.threads = 2;
+  o.asynchronous_plans = asynchronous;
+  mpc::RobustCoverMpc controller(policy, o);
+  const Eigen::Vector4d x0(0.4, -0.3, 0.2, 0.1), offset(0.004, -0.003, 0.002, 0.001);
+  controller.Reset(x0);
+  controller.WaitForPlans();
+  double plans = 0.0, wait = 0.0, latency = 0.0;
+  int centers = 0;
+  for (auto _ : state) {
+    const Eigen::VectorXd measured = controller.predicted() + offset;
+    const auto t0 = std::chrono::steady_clock::now();
+    const mpc::BoundaryRecord& rec = controller.Boundary(measured);
+    const double seconds = Seconds(t0);
+    state.SetIterationTime(seconds);
+    latency += seconds;
+    plans += rec.policy_seconds;
+    wait += rec.wait_seconds;
+    centers = controller.next_cover().count();
+    // The rest of the horizon, untimed: the background plans finish.
+    controller.WaitForPlans();
+    // A long run drifts towards the origin; start again where the plans
+    // are alike.
+    if (rec.k >= 50) {
+      controller.Reset(x0);
+      controller.WaitForPlans();
+    }
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["centers"] = centers;
+  state.counters["plans_ms"] = plans / n * 1e3;
+  state.counters["wait_ms"] = wait / n * 1e3;
+  state.counters["boundary_over_plans"] = plans > 0 ? latency / plans : 0.0;
+}
+
 }  // namespace
 
 void RegisterMpcBenchmarks() {
@@ -423,6 +513,32 @@ void RegisterMpcBenchmarks() {
         benchmark::Counter(static_cast<double>(state.iterations()) * kDelta,
                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   })->Unit(benchmark::kMillisecond);
+
+  for (const bool asynchronous : {false, true}) {
+    const std::string mode = asynchronous ? "async" : "sync";
+    benchmark::RegisterBenchmark(("mpc/horizon/feedback_4d/" + mode).c_str(), [asynchronous](benchmark::State& state) {
+      const mpc::System system = mpc::MakeFixedAutoDiffSystem<4, 4>("linear", Linear4{}, 0.1);
+      const mpc::FeedbackPolicy policy(system, mpc::MakeFixedAutoDiffMap<4, 4>(Gain4{}), 0.01);
+      HorizonBenchmark(state, policy, asynchronous);
+    })->UseManualTime()->Iterations(kHorizonIterations)->Unit(benchmark::kMicrosecond);
+  }
+  for (const bool asynchronous : {false, true}) {
+    const std::string mode = asynchronous ? "async" : "sync";
+    benchmark::RegisterBenchmark(("mpc/horizon/ocp_4d/" + mode).c_str(), [asynchronous](benchmark::State& state) {
+      mpc::InputBounds b;
+      b.lower = Eigen::VectorXd::Constant(2, -2.0);
+      b.upper = Eigen::VectorXd::Constant(2, 2.0);
+      const mpc::System system =
+          mpc::MakeFixedAutoDiffSystem<4, 2>("double integrators", DoubleIntegrators{}, 0.1, b);
+      OcpOptions oo;
+      oo.horizon = 0.5;
+      oo.intervals = 5;
+      oo.state_weight = Eigen::VectorXd::Ones(4);
+      oo.input_weight = Eigen::VectorXd::Constant(2, 0.1);
+      const OcpPolicy policy(system, oo);
+      HorizonBenchmark(state, policy, asynchronous);
+    })->UseManualTime()->Iterations(kHorizonIterations)->Unit(benchmark::kMicrosecond);
+  }
 
   struct Size {
     int n, m, k;
