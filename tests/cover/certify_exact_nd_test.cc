@@ -11,7 +11,10 @@
 //    are the code's deep holes on the sphere, at angle arccos(1/n) and
 //    arccos(1/sqrt(n)) from the nearest vertex; Euler's inequality R >= n r
 //    makes the first optimal);
-//  - the sampled certificate with ascents (a lower bound of the gap);
+//  - the covering radius of a catalog lattice (computed from its Voronoi
+//    cell by the lattice module): a clipped lattice cover's gap;
+//  - the sampled certificate with ascents (a lower bound of the gap), also
+//    for a cover that FewerBalls refined in 4-D;
 //  - the same centres far from the origin at small scales, translated back
 //    in exact rational arithmetic.
 #include <gmpxx.h>
@@ -28,6 +31,7 @@
 #include "cover/certify_internal.h"
 #include "property_seed.h"
 #include "spherecover/cover/certificate.h"
+#include "spherecover/cover/lattice_cover.h"
 #include "spherecover/cover/refine.h"
 #include "spherecover/lattice/catalog.h"
 
@@ -248,6 +252,23 @@ TEST(CertifyExactNd, FarOffsetAndSmallScaleGiveTheCertificateAtTheOrigin) {
     // |c| = 1e7 (2^-29 apart).
     EXPECT_LE((got.certificate.witness - c - want.certificate.witness).norm(),
               4.0 * n * 1e7 * 0x1p-52);
+  }
+}
+
+// A lattice scaled to covering radius eps and clipped to the ball has its
+// deep holes at exactly eps: those inside the ball make the largest gap eps
+// (the covering radius comes from the lattice's Voronoi cell, lattice.md).
+TEST(CertifyExactNd, LatticeCoversHaveTheCoveringRadiusAsTheirGap) {
+  for (const char* name : {"A4*", "D4*"}) {
+    Ball ball;
+    ball.center = Eigen::VectorXd::Constant(4, 0.1);
+    ball.radius = 1.25;
+    const BallCover cover = MakeLatticeCover(ball, 1.0, Catalog::Default().Get(name));
+    const ExactNdResult r = CertifyExactNd(cover, kBudget);
+    SCOPED_TRACE(std::string(name) + ", N = " + std::to_string(cover.count()));
+    ASSERT_TRUE(r.completed);
+    EXPECT_NEAR(r.certificate.max_gap, 1.0, 1e-12);
+    EXPECT_TRUE(r.certificate.covered) << r.certificate.method;
   }
 }
 
