@@ -154,8 +154,9 @@ TEST(Concurrency, NearestCentreIndexGivesTheSingleThreadedAnswers) {
 
 TEST(Concurrency, CoverConstructionAndVerificationGiveTheSingleThreadedAnswers) {
   // Each thread builds covers of a few shared lattices (centred and
-  // optimised placement) and verifies one (exact in 2-D/3-D, empirical in
-  // 4-D) while the others do the same.
+  // optimised placement) and verifies one (exact in 2-D/3-D with CGAL, and
+  // in 4-D, the 49 centres of D4*, by the n-D check) while the others do the
+  // same.
   struct Job {
     const char* lattice;
     int dim;
