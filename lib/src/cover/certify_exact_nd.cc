@@ -291,6 +291,9 @@ ExactNdResult CertifyExactNd(const BallCover& cover, double max_work) {
   out.work = en.work();
   out.candidates = en.candidates();
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Some cell meets the ball, so some candidate is evaluated; were none,
+  // the caller falls back to the sampled check rather than report nothing.
+  if (en.witness().size() == 0) out.completed = false;
   if (!out.completed) return out;
   out.upper = R * en.upper();
   Certificate& cert = out.certificate;
