@@ -143,7 +143,24 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
                    "'<' marks best_covering(n); '<=' a proven upper bound.\n";
       for (const auto& r : rows) {
         if (r["best"].get<bool>() && r["record_status"] == "gap") {
-          std::cout << "n = " << r["dim"].get<int>() << ": the record lattice ("
+          // A certified catalog lattice at the record that is not
+          // best_covering(n) (CatalogEntry::best_covering_candidate).
+          const int n = r["dim"].get<int>();
+          std::string at_record;
+          for (const auto& l : catalog.lattices()) {
+            const CoveringRecord rec = BestKnownCoveringRecord(n);
+            if (l.dim() == n && l.thickness() && rec.thickness &&
+                std::abs(*l.thickness() / *rec.thickness - 1) < 5e-7) {
+              at_record = l.name();
+            }
+          }
+          if (!at_record.empty()) {
+            std::cout << "n = " << n << ": the catalog's " << at_record
+                      << " attains the record, but best_covering(" << n
+                      << ") is not yet it (docs/lattices.md); the gap is the ratio above.\n";
+            continue;
+          }
+          std::cout << "n = " << n << ": the record lattice ("
                     << r["best_known_lattice"].get<std::string>()
                     << ") is not in the catalog; the gap is the ratio above.\n";
         }
