@@ -22,6 +22,7 @@
 #include "commands.h"
 #include "spherecover/core/data_dir.h"
 #include "spherecover/core/error.h"
+#include "spherecover/cover/fewest_cover.h"
 #include "spherecover/cover/lattice_cover.h"
 #include "spherecover/cover/refine.h"
 #include "spherecover/lattice/catalog.h"
@@ -342,6 +343,21 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
     const System system = SingleIntegrator(2, paper.mu);
     FeedbackPolicy law(system, NavigationFeedbackLaw(world, paper.kappa, paper.K), 1e-3);
     json lips = json::array();
+    // For the same margins, the one-sided rate l of the same closed loop
+    // (tube.h): the tube of Theorem 1 may grow at l <= L, and the bound R*
+    // and the count N of its mouth follow from either rate. N is the
+    // fewest certified count without the refinement (lattice clips and
+    // shells, fewest_cover.h), which is cheap for both.
+    json rates = json::array();
+    FewestCoverOptions counts;
+    counts.refine = false;
+    counts.lattice.placement = LatticeCoverOptions::Placement::kOptimized;
+    auto n_for = [&](double bound) {
+      Ball mouth;
+      mouth.center = Eigen::VectorXd::Zero(2);
+      mouth.radius = bound / eps;
+      return CountFewestCover(mouth, 1.0, Catalog::Default(), counts).best().count;
+    };
     for (double margin : {0.0, 0.01, 0.02, 0.05}) {
       const LipschitzConstant l = EstimateLipschitz(law.ClosedLoop(), world, margin, a->lipschitz_samples, 1);
       lips.push_back({{"margin", margin},
@@ -349,8 +365,20 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
                       {"kind", ToString(l.kind)},
                       {"samples", l.samples},
                       {"argmax", Vec(l.argmax)}});
+      const OneSidedLipschitzConstant o =
+          EstimateOneSidedLipschitz(law.ClosedLoop(), world, margin, a->lipschitz_samples, 1);
+      const double bound_L = SteadyStateBound(eps, paper.mu, l.value, paper.delta);
+      const double bound_l = SteadyStateBound(eps, paper.mu, o.value, paper.delta);
+      rates.push_back({{"margin", margin},
+                       {"L", l.value},
+                       {"l", o.value},
+                       {"bound_L", bound_L},
+                       {"bound_l", bound_l},
+                       {"N_L", n_for(bound_L)},
+                       {"N_l", n_for(bound_l)}});
     }
     out["L_estimated"] = lips;
+    out["rates"] = rates;
 
     // The closed loop with the best cover (fewest policies a horizon) and
     // with the paper's own placement.
@@ -586,6 +614,12 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
       for (const auto& l : lips)
         std::cout << "  L estimated at margin " << l["margin"].get<double>() << ": " << l["value"].get<double>()
                   << " (" << l["samples"].get<long long>() << " samples; paper L = 3)\n";
+      std::cout << "  the bound R* and N (lattice or shell, no refinement) at the rate L and at the one-sided l:\n";
+      for (const auto& r : rates)
+        std::cout << "    margin " << r["margin"].get<double>() << ": L = " << r["L"].get<double>() << " -> R* = "
+                  << r["bound_L"].get<double>() << ", N = " << r["N_L"].get<long long>()
+                  << "; l = " << r["l"].get<double>() << " -> R* = " << r["bound_l"].get<double>()
+                  << ", N = " << r["N_l"].get<long long>() << "\n";
       for (const Run* r : {&best, &centred, &variant}) {
         const ClosedLoopResult& l = r->loop;
         std::cout << "  closed loop, " << r->config.label << ", cover " << ToString(r->config.cover) << ":\n"

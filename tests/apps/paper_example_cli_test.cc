@@ -60,6 +60,25 @@ TEST(PaperExampleCli, ReproducesSectionV) {
   for (const auto& l : j["L_estimated"]) EXPECT_EQ(l["kind"], "estimated");
   // The Lipschitz estimate falls as the margin from the obstacles grows.
   EXPECT_GT(j["L_estimated"][0]["value"].get<double>(), j["L_estimated"][3]["value"].get<double>());
+  // Both rates at each margin: l <= L (mu_2(J) <= |J|_2 at every point),
+  // the bounds are (8) with each rate, written out here, and a smaller rate
+  // never needs more centres.
+  ASSERT_EQ(j["rates"].size(), 4u);
+  const double eps = j["eps"].get<double>(), mu = 0.1, delta = 0.1;
+  auto steady = [&](double rate) {
+    const double e = std::exp(rate * delta);
+    return (eps * e + mu * (e - 1.0) / rate);  // (8): R = eps e^{L delta} + mu (e^{L delta} - 1) / L
+  };
+  for (std::size_t i = 0; i < j["rates"].size(); ++i) {
+    const auto& rate = j["rates"][i];
+    SCOPED_TRACE("margin " + std::to_string(rate["margin"].get<double>()));
+    EXPECT_EQ(rate["L"].get<double>(), j["L_estimated"][i]["value"].get<double>());
+    EXPECT_LE(rate["l"].get<double>(), rate["L"].get<double>());
+    EXPECT_NEAR(rate["bound_L"].get<double>(), steady(rate["L"].get<double>()), 1e-12);
+    EXPECT_NEAR(rate["bound_l"].get<double>(), steady(rate["l"].get<double>()), 1e-12);
+    EXPECT_LE(rate["N_l"].get<int>(), rate["N_L"].get<int>());
+    EXPECT_GE(rate["N_l"].get<int>(), 1);
+  }
   EXPECT_EQ(j["variant"]["violations"], 0);
   EXPECT_EQ(j["variant"]["L_kind"], "estimated");
 }
