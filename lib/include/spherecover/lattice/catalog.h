@@ -74,11 +74,13 @@ struct CatalogEntry {
   /// A_n^r beyond 8 dimensions).
   bool weyl_chamber = false;
   /// For kDelaunay: DelaunayCertificateOptions::witness_perturbation, > 0
-  /// where the Delaunay cells are not all simplices (the Coxeter lattices
-  /// A_n^r of 9 and 10 dimensions); the certificate then runs up to 10
-  /// dimensions.
+  /// where the Delaunay cells are not all simplices; the certificate then
+  /// runs up to 10 dimensions. (The Coxeter lattices, whose cells are not,
+  /// use the faster weyl_chamber: A9^5 in 0.13 s against the perturbed
+  /// certificate's 100 s.)
   double witness_perturbation = 0.0;
-  /// The certificate takes minutes (A9^5: 165617 simplex classes): the
+  /// The computation takes more than a few seconds (A13^7's cut to the Weyl
+  /// chamber 20 s, A15^8's 5 minutes): the
   /// regeneration test (tests/lattice/catalog_test.cc) does not rerun it but
   /// checks the stored radius both ways (the stored deep hole at exactly that
   /// distance, an adversarial search never beyond it), and
