@@ -308,6 +308,25 @@ reports every state and tube mouth that leaves it.)doc")
 // ---------------------------------------------------------------------------
 // Tubes and Lipschitz constants.
 
+// The estimators' common body: a System is estimated in x, uniformly in u
+// over its bounds; anything else is a field R^dim -> R^dim (MapArg). The
+// GIL is released for the C++ work. `estimate(F, options)` is called with
+// the System or the DifferentiableMap.
+template <typename Estimate>
+auto EstimateFor(const py::object& field, int dim, int ascent_starts, int ascent_iterations, Estimate&& estimate) {
+  LipschitzOptions o;
+  o.ascent_starts = ascent_starts;
+  o.ascent_iterations = ascent_iterations;
+  if (py::isinstance<System>(field)) {
+    const System s = field.cast<System>();
+    py::gil_scoped_release release;
+    return estimate(s, o);
+  }
+  const DifferentiableMap f = MapArg(field, py::none(), dim, dim, "field");
+  py::gil_scoped_release release;
+  return estimate(f, o);
+}
+
 void BindTubes(py::module_& m) {
   m.def("tube_radius", py::vectorize(&TubeRadius), py::arg("eps"), py::arg("mu"), py::arg("L"), py::arg("t"), R"doc(
 R(t) = eps e^{Lt} + mu (e^{Lt} - 1)/L of Theorem 1 (eps + mu t for L = 0).
@@ -365,17 +384,9 @@ stated clearance margin, never certified).)doc")
       "estimate_lipschitz",
       [](const py::object& field, const SphereWorld& w, double margin, int samples, std::uint64_t seed,
          int ascent_starts, int ascent_iterations) {
-        LipschitzOptions o;
-        o.ascent_starts = ascent_starts;
-        o.ascent_iterations = ascent_iterations;
-        if (py::isinstance<System>(field)) {
-          const System s = field.cast<System>();
-          py::gil_scoped_release release;
-          return EstimateLipschitz(s, w, margin, samples, seed, o);
-        }
-        const DifferentiableMap f = MapArg(field, py::none(), w.dim(), w.dim(), "field");
-        py::gil_scoped_release release;
-        return EstimateLipschitz(f, w, margin, samples, seed, o);
+        return EstimateFor(field, w.dim(), ascent_starts, ascent_iterations, [&](const auto& F, const LipschitzOptions& o) {
+          return EstimateLipschitz(F, w, margin, samples, seed, o);
+        });
       },
       py::arg("field"), py::arg("world"), py::arg("margin"), py::arg("samples") = 4000, py::arg("seed") = 1,
       py::arg("ascent_starts") = 8, py::arg("ascent_iterations") = 200, R"doc(
@@ -387,17 +398,10 @@ over the free space at clearance >= margin.)doc");
       "estimate_lipschitz",
       [](const py::object& field, const Region& region, int samples, std::uint64_t seed, int ascent_starts,
          int ascent_iterations) {
-        LipschitzOptions o;
-        o.ascent_starts = ascent_starts;
-        o.ascent_iterations = ascent_iterations;
-        if (py::isinstance<System>(field)) {
-          const System s = field.cast<System>();
-          py::gil_scoped_release release;
-          return EstimateLipschitz(s, region, samples, seed, o);
-        }
-        const DifferentiableMap f = MapArg(field, py::none(), region.dim(), region.dim(), "field");
-        py::gil_scoped_release release;
-        return EstimateLipschitz(f, region, samples, seed, o);
+        return EstimateFor(field, region.dim(), ascent_starts, ascent_iterations,
+                           [&](const auto& F, const LipschitzOptions& o) {
+                             return EstimateLipschitz(F, region, samples, seed, o);
+                           });
       },
       py::arg("field"), py::arg("region"), py::arg("samples") = 4000, py::arg("seed") = 1,
       py::arg("ascent_starts") = 8, py::arg("ascent_iterations") = 200,
@@ -427,17 +431,9 @@ lower bound on the set named by `region`, never certified).)doc")
       "estimate_one_sided_lipschitz",
       [](const py::object& field, const SphereWorld& w, double margin, int samples, std::uint64_t seed,
          int ascent_starts, int ascent_iterations) {
-        LipschitzOptions o;
-        o.ascent_starts = ascent_starts;
-        o.ascent_iterations = ascent_iterations;
-        if (py::isinstance<System>(field)) {
-          const System s = field.cast<System>();
-          py::gil_scoped_release release;
-          return EstimateOneSidedLipschitz(s, w, margin, samples, seed, o);
-        }
-        const DifferentiableMap f = MapArg(field, py::none(), w.dim(), w.dim(), "field");
-        py::gil_scoped_release release;
-        return EstimateOneSidedLipschitz(f, w, margin, samples, seed, o);
+        return EstimateFor(field, w.dim(), ascent_starts, ascent_iterations, [&](const auto& F, const LipschitzOptions& o) {
+          return EstimateOneSidedLipschitz(F, w, margin, samples, seed, o);
+        });
       },
       py::arg("field"), py::arg("world"), py::arg("margin"), py::arg("samples") = 4000, py::arg("seed") = 1,
       py::arg("ascent_starts") = 8, py::arg("ascent_iterations") = 200, R"doc(
@@ -449,17 +445,10 @@ ascent, as estimate_lipschitz. May be negative (a contracting field).)doc");
       "estimate_one_sided_lipschitz",
       [](const py::object& field, const Region& region, int samples, std::uint64_t seed, int ascent_starts,
          int ascent_iterations) {
-        LipschitzOptions o;
-        o.ascent_starts = ascent_starts;
-        o.ascent_iterations = ascent_iterations;
-        if (py::isinstance<System>(field)) {
-          const System s = field.cast<System>();
-          py::gil_scoped_release release;
-          return EstimateOneSidedLipschitz(s, region, samples, seed, o);
-        }
-        const DifferentiableMap f = MapArg(field, py::none(), region.dim(), region.dim(), "field");
-        py::gil_scoped_release release;
-        return EstimateOneSidedLipschitz(f, region, samples, seed, o);
+        return EstimateFor(field, region.dim(), ascent_starts, ascent_iterations,
+                           [&](const auto& F, const LipschitzOptions& o) {
+                             return EstimateOneSidedLipschitz(F, region, samples, seed, o);
+                           });
       },
       py::arg("field"), py::arg("region"), py::arg("samples") = 4000, py::arg("seed") = 1,
       py::arg("ascent_starts") = 8, py::arg("ascent_iterations") = 200,
