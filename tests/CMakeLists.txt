@@ -14,8 +14,8 @@ endif()
 
 function(spherecover_test_module module)
   file(GLOB _srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cc")
-  # The concurrency test has its own executable (below).
-  list(FILTER _srcs EXCLUDE REGEX "/concurrency_test\\.cc$")
+  # The concurrency tests have their own executables (below).
+  list(FILTER _srcs EXCLUDE REGEX "/(concurrency|async_plans)_test\\.cc$")
   if(NOT _srcs)
     return()
   endif()
@@ -50,6 +50,16 @@ target_link_libraries(concurrency_tests PRIVATE spherecover::cover GTest::gtest_
 target_compile_options(concurrency_tests PRIVATE ${SPHERECOVER_WARNINGS})
 target_include_directories(concurrency_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 gtest_discover_tests(concurrency_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${SPHERECOVER_TEST_TIMEOUT} LABELS concurrency)
+# The controller's background plans (tests/mpc/async_plans_test.cc): its own
+# executable so that the ThreadSanitizer stage builds it and the mpc library
+# alone, not all of mpc_tests. Without the `concurrency` label: its
+# AsyncPlansOcp test calls Ceres, which is not instrumented; the tsan stage
+# selects AsyncPlansConcurrency.* by name.
+add_executable(async_plans_tests mpc/async_plans_test.cc)
+target_link_libraries(async_plans_tests PRIVATE spherecover::mpc GTest::gtest_main)
+target_compile_options(async_plans_tests PRIVATE ${SPHERECOVER_WARNINGS})
+target_include_directories(async_plans_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${PROJECT_SOURCE_DIR}/tests)
+gtest_discover_tests(async_plans_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${SPHERECOVER_TEST_TIMEOUT})
 if(TARGET spherecover)
   spherecover_test_module(apps spherecover::lattice)
   if(TARGET apps_tests)

@@ -108,9 +108,9 @@ tsan)
   # them that it cannot see synchronised.
   cmake -S . -B "$build" "${sanitizer_build_type[@]}" -DSPHERECOVER_SANITIZE=thread \
         -DSPHERECOVER_WERROR=ON -DSPHERECOVER_BUILD_BENCH=OFF -DSPHERECOVER_BUILD_APPS=OFF >/dev/null
-  # mpc_tests for the controller's background plans (AsyncPlansConcurrency:
-  # feedback laws and lattice covers, no Ceres).
-  cmake --build "$build" -j"$(nproc)" --target core_tests concurrency_tests mpc_tests
+  # async_plans_tests for the controller's background plans
+  # (AsyncPlansConcurrency: feedback laws and lattice covers, no Ceres).
+  cmake --build "$build" -j"$(nproc)" --target core_tests concurrency_tests async_plans_tests
   logs="$(cd "$build" && pwd)/sanitizer-logs"
   sanitizer_env "$logs"
   status=0

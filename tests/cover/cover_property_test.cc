@@ -54,8 +54,9 @@ using testing_support::PropertySeed;
 using testing_support::SubSeed;
 
 #ifdef SPHERECOVER_INSTRUMENTED
-// The sanitizer build runs the first 300 of the same draws (93 s for 1000).
-constexpr int kLatticeCases = 300;  // random (n, R, eps, lattice, placement)
+// The sanitizer build runs the first 150 of the same draws (44 s for 300 in
+// the fresh-clone CI of 07093d4).
+constexpr int kLatticeCases = 150;  // random (n, R, eps, lattice, placement)
 #else
 constexpr int kLatticeCases = 1000;  // random (n, R, eps, lattice, placement)
 #endif
