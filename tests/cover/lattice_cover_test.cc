@@ -752,14 +752,15 @@ TEST(RankLatticesByCountTest, CertifiedLatticesLeaveOutLowerBoundEntries) {
       EXPECT_NE(l->covering_radius()->certificate, RadiusCertificate::kLowerBound) << l->name();
     }
   }
-  bool has_coxeter = false;
+  // The catalog still has entries with only a lower bound (Coxeter
+  // lattices whose radius is not certified): none of them is a candidate.
+  int lower_bound_entries = 0;
   for (const Lattice& l : catalog.lattices()) {
-    if (l.dim() == 13 && l.name().find('^') != std::string::npos) has_coxeter = true;
+    if (!l.covering_radius() || l.covering_radius()->certificate != RadiusCertificate::kLowerBound) continue;
+    ++lower_bound_entries;
+    for (const Lattice* c : CertifiedLattices(catalog, l.dim())) EXPECT_NE(c->name(), l.name());
   }
-  EXPECT_TRUE(has_coxeter);
-  for (const Lattice* l : CertifiedLattices(catalog, 13)) {
-    EXPECT_EQ(l->name().find('^'), std::string::npos) << l->name();
-  }
+  EXPECT_GT(lower_bound_entries, 0);
   EXPECT_TRUE(CertifiedLattices(catalog, 30).empty());
 }
 
