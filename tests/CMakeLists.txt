@@ -190,8 +190,12 @@ if(TARGET spherecover_python)
     # its frames (every stack passes through the interpreter). The library
     # functions that the bindings call are leak-checked by the C++ tests;
     # the pybind11 glue gets ASan's memory-error and UBSan's checks only.
+    # SPHERECOVER_INSTRUMENTED: the Python tests then leave out their
+    # longest workloads, whose library code the C++ tests run instrumented
+    # (as the C++ tests' own definition of that name does).
     set_property(TEST ${_sc_python_tests} python_paper_example APPEND PROPERTY ENVIRONMENT_MODIFICATION
                  "LD_PRELOAD=set:${SPHERECOVER_PYTHON_PRELOAD}"
-                 "ASAN_OPTIONS=string_append::detect_leaks=0")
+                 "ASAN_OPTIONS=string_append::detect_leaks=0"
+                 "SPHERECOVER_INSTRUMENTED=set:1")
   endif()
 endif()

@@ -54,14 +54,16 @@ using testing_support::PropertySeed;
 using testing_support::SubSeed;
 
 #ifdef SPHERECOVER_INSTRUMENTED
-// The sanitizer build runs the first 150 of the same draws (44 s for 300 in
-// the fresh-clone CI of 07093d4).
-constexpr int kLatticeCases = 150;  // random (n, R, eps, lattice, placement)
+// The sanitizer build runs a prefix of the same draws (34 s for 150, 12 and
+// 3 in the fresh-clone CI of a0dcce2).
+constexpr int kLatticeCases = 100;  // random (n, R, eps, lattice, placement)
+constexpr int kHighDimCases = 6;    // n in {12, 16, 24}, small R/eps
+constexpr int kRefinedCases = 2;    // FewerBalls in 2-D (Ceres: seconds each)
 #else
 constexpr int kLatticeCases = 1000;  // random (n, R, eps, lattice, placement)
-#endif
 constexpr int kHighDimCases = 12;    // n in {12, 16, 24}, small R/eps
 constexpr int kRefinedCases = 3;     // FewerBalls in 2-D (Ceres: seconds each)
+#endif
 constexpr int kInteriorSamples = 48;
 constexpr int kBoundarySamples = 32;
 constexpr int kHoleSamples = 16;

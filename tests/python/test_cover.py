@@ -97,6 +97,8 @@ class LatticeCoverTest(unittest.TestCase):
         self.assertLessEqual(np.linalg.norm(w), R2 * (1 + 1e-12))
         self.assertAlmostEqual(np.linalg.norm(partial.centers - w, axis=1).min(), cert.max_gap, places=12)
 
+    @unittest.skipIf(os.environ.get("SPHERECOVER_INSTRUMENTED"),
+                     "11 s under the sanitizers; the empirical certificate runs instrumented in the C++ tests")
     def test_higher_dimension_empirical(self):
         cover = sc.lattice_cover(radius=1.0, eps=0.5, dim=4, center=[1.0, 2.0, 3.0, 4.0])
         self.assertTrue(cover.certificate.covered)
@@ -158,6 +160,8 @@ class RefineTest(unittest.TestCase):
         self.assertLessEqual(s.radius, EPS)
         self.assertLessEqual(sampled_gap(s.cover), EPS * (1 + 1e-9))
 
+    @unittest.skipIf(os.environ.get("SPHERECOVER_INSTRUMENTED"),
+                     "13 s under the sanitizers; test_fewer_balls_paper runs the same binding instrumented")
     def test_fewer_balls_ellipsoid(self):
         # An ellipsoidal mouth: gaps in |.|_P, checked here by numpy sampling
         # of the ellipsoid x = c + L'^-1 y, |y| <= R (P = L L').
