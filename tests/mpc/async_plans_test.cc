@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "mpc/test_maps.h"
 #include "spherecover/mpc/autodiff.h"
 #include "spherecover/mpc/closed_loop.h"
 #include "spherecover/mpc/ocp.h"
@@ -36,25 +37,10 @@
 namespace spherecover::mpc {
 namespace {
 
-// xdot = a x + u in R^N.
 template <int N>
-struct Linear {
-  double a;
-  template <typename T>
-  void operator()(const T* x, const T* u, T* xdot) const {
-    for (int i = 0; i < N; ++i) xdot[i] = a * x[i] + u[i];
-  }
-};
-
-// u = -k x.
+using Linear = test_maps::ScalarLinear<N>;
 template <int N>
-struct Gain {
-  double k;
-  template <typename T>
-  void operator()(const T* x, T* u) const {
-    for (int i = 0; i < N; ++i) u[i] = -k * x[i];
-  }
-};
+using Gain = test_maps::ScalarGain<N>;
 
 // Two double integrators: (p1, v1, p2, v2)' = (v1, u1, v2, u2).
 struct DoubleIntegrators {

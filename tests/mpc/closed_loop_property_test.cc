@@ -31,6 +31,7 @@
 #include <random>
 #include <string>
 
+#include "mpc/test_maps.h"
 #include "property_seed.h"
 #include "spherecover/mpc/autodiff.h"
 #include "spherecover/mpc/closed_loop.h"
@@ -47,22 +48,9 @@ constexpr int kRunsPerSystem = 64;  // closed loops per system and property
 constexpr int kHorizons = 8;        // horizons per closed loop
 
 template <int N>
-struct Linear {
-  double a;
-  template <typename T>
-  void operator()(const T* x, const T* u, T* xdot) const {
-    for (int i = 0; i < N; ++i) xdot[i] = a * x[i] + u[i];
-  }
-};
-
+using Linear = test_maps::ScalarLinear<N>;
 template <int N>
-struct Gain {
-  double k;
-  template <typename T>
-  void operator()(const T* x, T* u) const {
-    for (int i = 0; i < N; ++i) u[i] = -k * x[i];
-  }
-};
+using Gain = test_maps::ScalarGain<N>;
 
 // R(delta) of Theorem 1, written out here.
 double Bound(double eps, double mu, double L, double delta) {

@@ -13,6 +13,7 @@
 #include <limits>
 #include <string>
 
+#include "mpc/test_maps.h"
 #include "spherecover/core/error.h"
 #include "spherecover/mpc/autodiff.h"
 #include "spherecover/mpc/closed_loop.h"
@@ -23,23 +24,8 @@
 namespace spherecover::mpc {
 namespace {
 
-// xdot = a x + u in R^3.
-struct Linear {
-  double a;
-  template <typename T>
-  void operator()(const T* x, const T* u, T* xdot) const {
-    for (int i = 0; i < 3; ++i) xdot[i] = a * x[i] + u[i];
-  }
-};
-
-// u = -k x.
-struct Gain {
-  double k;
-  template <typename T>
-  void operator()(const T* x, T* u) const {
-    for (int i = 0; i < 3; ++i) u[i] = -k * x[i];
-  }
-};
+using Linear = test_maps::ScalarLinear<3>;  // xdot = a x + u
+using Gain = test_maps::ScalarGain<3>;      // u = -k x
 
 RobustCoverMpcOptions Options(double L, double eps, double delta) {
   RobustCoverMpcOptions o;

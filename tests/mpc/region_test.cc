@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "mpc/test_maps.h"
 #include "spherecover/core/error.h"
 #include "spherecover/mpc/autodiff.h"
 #include "spherecover/mpc/closed_loop.h"
@@ -203,22 +204,8 @@ TEST(RegionTest, BadInputNamesTheFieldAndValue) {
             std::string::npos);
 }
 
-// The closed loop xdot = a x + u, u = -k x: xdot = (a - k) x, contracting
-// towards the origin.
-struct Linear {
-  double a;
-  template <typename T>
-  void operator()(const T* x, const T* u, T* xdot) const {
-    for (int i = 0; i < 3; ++i) xdot[i] = a * x[i] + u[i];
-  }
-};
-struct Gain {
-  double k;
-  template <typename T>
-  void operator()(const T* x, T* u) const {
-    for (int i = 0; i < 3; ++i) u[i] = -k * x[i];
-  }
-};
+using Linear = test_maps::ScalarLinear<3>;  // xdot = a x + u
+using Gain = test_maps::ScalarGain<3>;      // u = -k x
 
 RobustCoverMpcOptions Options() {
   RobustCoverMpcOptions o;

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "mpc/test_maps.h"
 #include "spherecover/core/error.h"
 #include "spherecover/mpc/autodiff.h"
 #include "spherecover/mpc/closed_loop.h"
@@ -20,23 +21,8 @@
 namespace spherecover::mpc {
 namespace {
 
-// xdot = a x + u.
-struct Linear {
-  double a;
-  template <typename T>
-  void operator()(const T* x, const T* u, T* xdot) const {
-    for (int i = 0; i < 3; ++i) xdot[i] = a * x[i] + u[i];
-  }
-};
-
-// u = -k x.
-struct Gain {
-  double k;
-  template <typename T>
-  void operator()(const T* x, T* u) const {
-    for (int i = 0; i < 3; ++i) u[i] = -k * x[i];
-  }
-};
+using Linear = test_maps::ScalarLinear<3>;  // xdot = a x + u
+using Gain = test_maps::ScalarGain<3>;      // u = -k x
 
 struct Zero {
   template <typename T>

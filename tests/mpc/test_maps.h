@@ -29,6 +29,27 @@ inline System BoxedIntegrator(double bound = 1.0) {
   return MakeFixedAutoDiffSystem<2, 2>("single integrator", SingleIntegrator2{}, 0.1, b);
 }
 
+/// xdot = a x + u in R^N: with ScalarGain, the closed loop (a - k) x, whose
+/// L = |a - k| and one-sided l = a - k are known exactly.
+template <int N>
+struct ScalarLinear {
+  double a;
+  template <typename T>
+  void operator()(const T* x, const T* u, T* xdot) const {
+    for (int i = 0; i < N; ++i) xdot[i] = a * x[i] + u[i];
+  }
+};
+
+/// u = -k x in R^N.
+template <int N>
+struct ScalarGain {
+  double k;
+  template <typename T>
+  void operator()(const T* x, T* u) const {
+    for (int i = 0; i < N; ++i) u[i] = -k * x[i];
+  }
+};
+
 /// V(x) = |x|^2 on R^2, with its gradient as the Jacobian.
 inline DifferentiableMap SquaredNorm() {
   DifferentiableMap V;
