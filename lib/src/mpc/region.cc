@@ -79,6 +79,7 @@ Region Region::Ball(Eigen::VectorXd center, double radius) {
   CheckRadius("Region::Ball", radius);
   Region r;
   r.kind_ = Kind::kBall;
+  r.dim_ = static_cast<int>(center.size());
   r.a_ = std::move(center);
   r.radius_ = radius;
   return r;
@@ -103,6 +104,7 @@ Region Region::Box(Eigen::VectorXd lower, Eigen::VectorXd upper) {
   }
   Region r;
   r.kind_ = Kind::kBox;
+  r.dim_ = static_cast<int>(lower.size());
   r.a_ = std::move(lower);
   r.b_ = std::move(upper);
   return r;
@@ -128,7 +130,7 @@ Region Region::Tube(Eigen::MatrixXd points, double radius) {
   CheckRadius("Region::Tube", radius);
   Region r;
   r.kind_ = Kind::kTube;
-  r.a_ = points.col(0);
+  r.dim_ = static_cast<int>(points.rows());
   r.radius_ = radius;
   r.points_ = std::move(points);
   return r;
@@ -144,7 +146,7 @@ Region Region::Admissible(const SphereWorld& world, double margin) {
   }
   Region r;
   r.kind_ = Kind::kWorld;
-  r.a_ = world.workspace_center();
+  r.dim_ = world.dim();
   r.world_ = world;
   r.margin_ = margin;
   return r;
@@ -160,7 +162,7 @@ void Region::CheckDim(const Eigen::VectorXd& x, const char* function) const {
 }
 
 double Region::PolylineDistance(const Eigen::VectorXd& x) const {
-  double d = (x - a_).norm();
+  double d = (x - points_.col(0)).norm();
   for (Eigen::Index j = 0; j + 1 < points_.cols(); ++j) {
     d = std::min(d, (x - NearestOnSegment(points_.col(j), points_.col(j + 1), x)).norm());
   }
@@ -210,8 +212,8 @@ Eigen::VectorXd Region::Project(const Eigen::VectorXd& x) const {
     case Kind::kBox:
       return x.cwiseMax(a_).cwiseMin(b_);
     case Kind::kTube: {
-      Eigen::VectorXd best = a_;
-      double best_d = (x - a_).norm();
+      Eigen::VectorXd best = points_.col(0);
+      double best_d = (x - best).norm();
       for (Eigen::Index j = 0; j + 1 < points_.cols(); ++j) {
         Eigen::VectorXd p = NearestOnSegment(points_.col(j), points_.col(j + 1), x);
         const double d = (x - p).norm();
@@ -290,7 +292,7 @@ std::vector<Eigen::VectorXd> Region::Sample(int count, std::uint64_t seed) const
         break;
       case Kind::kTube: {
         const double total = cumulative.back();
-        Eigen::VectorXd p = a_;
+        Eigen::VectorXd p = points_.col(0);
         if (total > 0.0) {
           const double at = total * internal::Uniform01(rng);
           const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), at);

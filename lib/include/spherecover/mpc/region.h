@@ -63,7 +63,7 @@ class Region {
   /// What the set is, and its dimension.
   ///@{
   Kind kind() const { return kind_; }
-  int dim() const { return static_cast<int>(a_.size()); }
+  int dim() const { return dim_; }
   ///@}
 
   /// How far x lies outside the set: 0 inside, else the distance to a ball,
@@ -119,8 +119,9 @@ class Region {
   double PolylineDistance(const Eigen::VectorXd& x) const;
 
   Kind kind_ = Kind::kBall;
-  // Ball: centre, radius. Box: lower, upper. Tube: the first point and
-  // radius (the points in points_). World: the workspace centre.
+  int dim_ = 0;
+  // Ball: centre a_, radius_. Box: lower a_, upper b_. Tube: points_,
+  // radius_. World: world_, margin_.
   Eigen::VectorXd a_, b_;
   double radius_ = 0.0;
   Eigen::MatrixXd points_;
