@@ -1190,8 +1190,8 @@ RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
     bool removed = false;
     // At most n balls of radius below 1 never cover the unit n-ball
     // (MinimalCoveringRadius, docs/theory.md): no search is needed to know
-    // that n - 1 <= 3 centres fail when eps < R.
-    if (dim == 3 && n - 1 <= dim && target < 1.0) break;
+    // that n - 1 <= dim centres fail when eps < R, in any dimension.
+    if (dim >= 2 && n - 1 <= dim && target < 1.0) break;
     if (dim == 3 && n - 1 <= internal::kExactSearch3DMaxCount) {
       // The exact 3-D search (refine3d.cc). Warm starts: the removals in
       // RemovalOrder3D's order, at most kWarmStarts3D of them, each
