@@ -22,7 +22,7 @@
 #include "spherecover/lattice/constructions.h"
 
 namespace spherecover {
-namespace {
+namespace certificate_test {
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -471,6 +471,35 @@ TEST_P(BrokenCover, VerifierCatchesIt) {
 
 INSTANTIATE_TEST_SUITE_P(Dims, BrokenCover, ::testing::Values(2, 3, 5));
 
+// A certificate does not depend on the scale: a cover scaled by s in
+// 1e-12..1e12 gets the largest gap s times the unit cover's, to 1e-12
+// relative (the gap is 1-Lipschitz in the centres, and scaling rounds them
+// by 2^-53 relative). The 3-D check once lost a relative R of accuracy in
+// the triple points of the sphere (a solve mixing rows of scale R and R^2):
+// at R = 1.9e10 its gap was 1.7e-7 too small, in the direction that claims
+// too much.
+TEST(VerifyCover, ScaleInvariance) {
+  const std::uint64_t seed = testing_support::PropertySeed("VerifyCover.ScaleInvariance");
+  for (int trial = 0; trial < 36; ++trial) {
+    const int dim = 2 + trial % 3;  // CGAL in 2-D and 3-D, the exact n-D check in 4-D
+    const BallCover unit = RandomCover(dim, 6 + trial % 20, 1.0, seed + trial);
+    const Certificate want = VerifyCover(unit);
+    for (const double s : {1e-12, 1e-6, 1e6, 1.9e10, 1e12}) {
+      BallCover scaled = unit;
+      scaled.ball.center *= s;
+      scaled.ball.radius *= s;
+      scaled.eps *= s;
+      scaled.centers *= s;
+      SCOPED_TRACE("trial " + std::to_string(trial) + ", dim " + std::to_string(dim) + ", scale " +
+                   std::to_string(s) + ", seed " + std::to_string(seed));
+      const Certificate got = VerifyCover(scaled);
+      EXPECT_EQ(got.kind, want.kind);
+      EXPECT_NEAR(got.max_gap / s, want.max_gap, 1e-12 * want.max_gap);
+      EXPECT_EQ(got.covered, want.covered);
+    }
+  }
+}
+
 // A certificate does not depend on where the ball is: a cover translated far
 // from the origin (|c| / R up to 1e15, R from 1e-12 to 1e12) gets the
 // certificate of the same stored centres taken relative to c. The oracle
@@ -530,5 +559,5 @@ TEST(VerifyCover, LatticeKindIsReplacedByTheCheck) {
   EXPECT_EQ(VerifyCover(five).kind, CertificateKind::kEmpirical);
 }
 
-}  // namespace
+}  // namespace certificate_test
 }  // namespace spherecover

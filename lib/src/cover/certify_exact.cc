@@ -130,12 +130,14 @@ class Candidates {
                           b = Eigen::Vector3d(Y_.col(k)) - p;
     const Eigen::Vector3d normal = a.cross(b);
     if (!(normal.norm() > 1e-14 * a.norm() * b.norm())) return;  // collinear
-    Eigen::Matrix3d A;
-    A.row(0) = 2.0 * a.transpose();
-    A.row(1) = 2.0 * b.transpose();
-    A.row(2) = normal.transpose();
-    const Eigen::Vector3d rhs(a.squaredNorm(), b.squaredNorm(), 0.0);
-    const Eigen::Vector3d o = p + A.colPivHouseholderQr().solve(rhs);
+    // The circumcentre in closed form, p + (|a|^2 b - |b|^2 a) x (a x b) /
+    // (2 |a x b|^2): every term scales with the centres, so its relative
+    // error is that of the triangle's shape, whatever R is. A 3x3 solve with
+    // rows 2a, 2b and a x b (scales R, R and R^2) lost a relative R of its
+    // accuracy: at R = 1.9e10 the largest gap came out 1.7e-7 too small
+    // (tests/cover/certificate_test.cc, ScaleInvariance).
+    const Eigen::Vector3d o =
+        p + (a.squaredNorm() * b - b.squaredNorm() * a).cross(normal) / (2.0 * normal.squaredNorm());
     const Eigen::Vector3d w = normal.normalized();
     const Eigen::Vector3d oc = o - Eigen::Vector3d(c_);
     // |oc + s w|^2 = R^2.
