@@ -2,7 +2,8 @@
 // The cover checkers against independent oracles (CONTRIBUTING.md,
 // "Tests"): dense sampling with brute-force nearest centres, the
 // all-subsets candidate method, lattice covers built here from first
-// principles, and deliberately broken covers that the verifier must reject.
+// principles, deliberately broken covers that the verifier must reject, and
+// the largest gap in 256-bit arithmetic (ExtendedGap) at any offset and scale.
 #include "spherecover/cover/certificate.h"
 
 #include <gtest/gtest.h>
@@ -109,6 +110,160 @@ BallCover RandomCover(int dim, int N, double R, std::uint64_t seed) {
     for (int k = 0; k < dim; ++k) cover.centers(k, i) = cover.ball.center[k] + 1.2 * R * u(rng);
   }
   return cover;
+}
+
+// The largest gap of a 2-D or 3-D cover in 256-bit floating point (GMP),
+// from every subset of centres rather than the Delaunay ones: the antipodes
+// of the centres, the extreme points of each pair's bisector on the sphere,
+// the points of the sphere equidistant from each triple (3-D), and the
+// circumcentres of each triple (2-D) or quadruple (3-D) inside the ball
+// (docs/theory.md, section 7, names the same candidate set). Coordinates are
+// taken relative to the ball's centre without rounding (at the tests'
+// offsets, |c| / R <= 1e15, 256 bits hold the difference of two doubles
+// exactly), and systems are solved by Cramer's rule: nothing is shared with
+// the checkers' double arithmetic.
+double ExtendedGap(const BallCover& cover) {
+  constexpr int kBits = 256;
+  using F = mpf_class;
+  using V = std::vector<F>;
+  const int d = cover.ball.dim(), n = cover.count();
+  auto vec = [&]() { return V(d, F(0, kBits)); };
+  std::vector<V> y(n, vec());
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < d; ++k) {
+      y[i][k] = F(cover.centers(k, i), kBits) - F(cover.ball.center[k], kBits);
+    }
+  }
+  const F R(cover.ball.radius, kBits);
+  auto dot = [&](const V& a, const V& b) {
+    F s(0, kBits);
+    for (int k = 0; k < d; ++k) s += a[k] * b[k];
+    return s;
+  };
+  auto comb = [&](const F& ca, const V& a, const F& cb, const V& b) {
+    V r = vec();
+    for (int k = 0; k < d; ++k) r[k] = ca * a[k] + cb * b[k];
+    return r;
+  };
+  const F one(1, kBits), zero(0, kBits);
+  F best(0, kBits);
+  auto add = [&](const V& x) {
+    if (dot(x, x) > R * R * (one + F(1e-40, kBits))) return;
+    F g2(-1, kBits);
+    for (int i = 0; i < n; ++i) {
+      const V e = comb(one, x, -one, y[i]);
+      const F q = dot(e, e);
+      if (g2 < 0 || q < g2) g2 = q;
+    }
+    const F g = sqrt(g2);
+    if (g > best) best = g;
+  };
+  auto det3 = [](const F m[3][3]) {
+    return F(m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+             m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]));
+  };
+  // Solves the d x d system rows * x = rhs by Cramer's rule; false if singular.
+  auto solve = [&](const std::vector<V>& rows, const V& rhs, V* x) {
+    if (d == 2) {
+      const F det = rows[0][0] * rows[1][1] - rows[0][1] * rows[1][0];
+      if (det == 0) return false;
+      (*x)[0] = (rhs[0] * rows[1][1] - rows[0][1] * rhs[1]) / det;
+      (*x)[1] = (rows[0][0] * rhs[1] - rhs[0] * rows[1][0]) / det;
+      return true;
+    }
+    F m[3][3];
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) m[r][c] = rows[r][c];
+    }
+    const F det = det3(m);
+    if (det == 0) return false;
+    for (int c = 0; c < 3; ++c) {
+      F mc[3][3];
+      for (int r = 0; r < 3; ++r) {
+        for (int k = 0; k < 3; ++k) mc[r][k] = k == c ? rhs[r] : m[r][k];
+      }
+      (*x)[c] = det3(mc) / det;
+    }
+    return true;
+  };
+  // The circumcentre of d + 1 centres (a Voronoi vertex).
+  auto circumcentre = [&](const std::vector<int>& idx) {
+    std::vector<V> rows;
+    V rhs = vec(), x = vec();
+    for (int r = 0; r < d; ++r) {
+      const V e = comb(one, y[idx[r + 1]], -one, y[idx[0]]);
+      rows.push_back(comb(F(2, kBits), e, zero, e));
+      rhs[r] = dot(e, e);
+    }
+    if (solve(rows, rhs, &x)) add(comb(one, y[idx[0]], one, x));
+  };
+  for (int i = 0; i < n; ++i) {
+    const F r = sqrt(dot(y[i], y[i]));
+    if (r > 0) add(comb(-R / r, y[i], zero, y[i]));
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      // The bisector plane {x : x.v = t |v|^2}, v = y_j - y_i, meets the
+      // sphere in a circle (3-D) or two points (2-D) around q = t v.
+      const V v = comb(one, y[j], -one, y[i]);
+      const F vv = dot(v, v);
+      if (vv == 0) continue;
+      const F t = dot(v, comb(F(0.5, kBits), y[i], F(0.5, kBits), y[j])) / vv;
+      const F rho2 = R * R - t * t * vv;
+      if (rho2 < 0) continue;
+      const F rho = sqrt(rho2);
+      V u = vec();
+      if (d == 2) {
+        u[0] = -v[1];
+        u[1] = v[0];
+      } else {
+        u = comb(-one, y[i], dot(y[i], v) / vv, v);  // -y_i off the normal
+        if (dot(u, u) == 0) continue;  // the distance is constant on the circle
+      }
+      const F nu = sqrt(dot(u, u));
+      add(comb(t, v, rho / nu, u));
+      add(comb(t, v, -rho / nu, u));
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      for (int k = j + 1; k < n; ++k) {
+        if (d == 2) {
+          circumcentre({i, j, k});
+          continue;
+        }
+        // The line o + s w of points equidistant from y_i, y_j, y_k: o is
+        // the triangle's circumcentre, w its normal.
+        const V a = comb(one, y[j], -one, y[i]), b = comb(one, y[k], -one, y[i]);
+        V w = vec();
+        w[0] = a[1] * b[2] - a[2] * b[1];
+        w[1] = a[2] * b[0] - a[0] * b[2];
+        w[2] = a[0] * b[1] - a[1] * b[0];
+        V o = vec();
+        if (!solve({comb(F(2, kBits), a, zero, a), comb(F(2, kBits), b, zero, b), w},
+                   V{dot(a, a), dot(b, b), zero}, &o)) {
+          continue;
+        }
+        o = comb(one, y[i], one, o);
+        const F ww = dot(w, w), ow = dot(o, w);
+        const F disc = ow * ow - ww * (dot(o, o) - R * R);  // |o + s w|^2 = R^2
+        if (disc < 0) continue;
+        const F sq = sqrt(disc);
+        add(comb(one, o, (-ow + sq) / ww, w));
+        add(comb(one, o, (-ow - sq) / ww, w));
+      }
+    }
+  }
+  if (d == 3) {
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        for (int k = j + 1; k < n; ++k) {
+          for (int l = k + 1; l < n; ++l) circumcentre({i, j, k, l});
+        }
+      }
+    }
+  }
+  return best.get_d();
 }
 
 // Nearest-centre distance in the cover's norm, brute force.
@@ -474,9 +629,10 @@ INSTANTIATE_TEST_SUITE_P(Dims, BrokenCover, ::testing::Values(2, 3, 5));
 // A certificate does not depend on the scale: a cover scaled by s in
 // 1e-12..1e12 gets the largest gap s times the unit cover's, to 1e-12
 // relative (the gap is 1-Lipschitz in the centres, and scaling rounds them
-// by 2^-53 relative). The 3-D check once lost a relative R of accuracy in
-// the triple points of the sphere (a solve mixing rows of scale R and R^2):
-// at R = 1.9e10 its gap was 1.7e-7 too small, in the direction that claims
+// by 2^-53 relative), and in 2-D and 3-D the unit cover's gap is the 256-bit
+// ExtendedGap's. The 3-D check once lost a relative R of accuracy in the
+// triple points of the sphere (a solve mixing rows of scale R and R^2): at
+// R = 1.9e10 a gap came out 1.0e-7 too small, in the direction that claims
 // too much.
 TEST(VerifyCover, ScaleInvariance) {
   const std::uint64_t seed = testing_support::PropertySeed("VerifyCover.ScaleInvariance");
@@ -484,6 +640,10 @@ TEST(VerifyCover, ScaleInvariance) {
     const int dim = 2 + trial % 3;  // CGAL in 2-D and 3-D, the exact n-D check in 4-D
     const BallCover unit = RandomCover(dim, 6 + trial % 20, 1.0, seed + trial);
     const Certificate want = VerifyCover(unit);
+    if (dim <= 3) {
+      SCOPED_TRACE("trial " + std::to_string(trial) + ", dim " + std::to_string(dim) + ", unit scale");
+      EXPECT_NEAR(want.max_gap, ExtendedGap(unit), 1e-12 * want.max_gap);
+    }
     for (const double s : {1e-12, 1e-6, 1e6, 1.9e10, 1e12}) {
       BallCover scaled = unit;
       scaled.ball.center *= s;
@@ -543,6 +703,9 @@ TEST(VerifyCover, AnyOffsetAndScaleGivesTheCertificateOfTheCentresRelativeToTheB
     EXPECT_EQ(got.kind, want.kind);
     EXPECT_NEAR(got.max_gap, want.max_gap, 1e-9 * want.max_gap);
     EXPECT_EQ(got.covered, want.covered);
+    if (dim <= 3) {
+      EXPECT_NEAR(got.max_gap, ExtendedGap(moved), 1e-12 * got.max_gap);
+    }
     // Gaps only: the oracle's largest gap is attained at its witness.
     EXPECT_NEAR(GapAt(oracle, want.witness), want.max_gap, 1e-9 * want.max_gap);
   }

@@ -134,8 +134,9 @@ class Candidates {
     // (2 |a x b|^2): every term scales with the centres, so its relative
     // error is that of the triangle's shape, whatever R is. A 3x3 solve with
     // rows 2a, 2b and a x b (scales R, R and R^2) lost a relative R of its
-    // accuracy: at R = 1.9e10 the largest gap came out 1.7e-7 too small
-    // (tests/cover/certificate_test.cc, ScaleInvariance).
+    // accuracy: at R = 1.9e10 the largest gap came out 1.0e-7 too small, and
+    // that of CertifyExactBruteForce 1.7e-7 (tests/cover/certificate_test.cc,
+    // VerifyCover.ScaleInvariance).
     const Eigen::Vector3d o =
         p + (a.squaredNorm() * b - b.squaredNorm() * a).cross(normal) / (2.0 * normal.squaredNorm());
     const Eigen::Vector3d w = normal.normalized();
