@@ -48,7 +48,7 @@
 
 extern char** environ;
 
-namespace {
+namespace bad_input_test {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -793,4 +793,4 @@ TEST(AtomicWrite, ConcurrentRunsDoNotShareATemporaryFile) {
   fs::remove_all(dir);
 }
 
-}  // namespace
+}  // namespace bad_input_test

@@ -16,7 +16,7 @@
 #include <string>
 #include <utility>
 
-namespace {
+namespace cli_test {
 
 using spherecover::testing::CliRun;
 
@@ -436,4 +436,4 @@ TEST(CliTest, OutRefusesFifosAndDevicesBeforeAnyWork) {
   std::remove(fifo.c_str());
 }
 
-}  // namespace
+}  // namespace cli_test

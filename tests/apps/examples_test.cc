@@ -35,7 +35,7 @@
 #include <string>
 #include <vector>
 
-namespace {
+namespace examples_test {
 
 using Result = spherecover::testing::CliRun;
 using spherecover::testing::Slurp;
@@ -472,4 +472,4 @@ TEST(ExamplesCli, BadFlagsAreUsageErrors) {
   EXPECT_NE(f.out.find("not a directory"), std::string::npos) << f.out;
 }
 
-}  // namespace
+}  // namespace examples_test

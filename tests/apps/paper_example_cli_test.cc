@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-namespace {
+namespace paper_example_cli_test {
 
 using Result = spherecover::testing::CliRun;
 
@@ -181,4 +181,4 @@ TEST(PaperExampleCli, BadInput) {
   }
 }
 
-}  // namespace
+}  // namespace paper_example_cli_test

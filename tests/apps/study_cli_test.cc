@@ -21,7 +21,7 @@
 #include <sstream>
 #include <string>
 
-namespace {
+namespace study_cli_test {
 
 namespace fs = std::filesystem;
 
@@ -185,4 +185,4 @@ TEST(StudyCliTest, BadInputExitsTwoNamingTheFlagAndTheValue) {
   }
 }
 
-}  // namespace
+}  // namespace study_cli_test

@@ -18,7 +18,7 @@
 #include <sstream>
 #include <string>
 
-namespace {
+namespace table_cli_test {
 
 namespace fs = std::filesystem;
 
@@ -217,4 +217,4 @@ TEST(TableCliTest, BadInputExitsTwoNamingTheFlagAndTheValue) {
   fs::remove_all(dir);
 }
 
-}  // namespace
+}  // namespace table_cli_test

@@ -23,7 +23,7 @@
 #include "file_util.h"
 
 namespace spherecover {
-namespace {
+namespace atomic_file_test {
 
 namespace fs = std::filesystem;
 
@@ -169,5 +169,5 @@ TEST(AtomicFile, SigtermDuringAWriteLeavesNoTemporaryFile) {
   fs::remove_all(d);
 }
 
-}  // namespace
+}  // namespace atomic_file_test
 }  // namespace spherecover

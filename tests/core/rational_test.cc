@@ -10,7 +10,7 @@
 #include "spherecover/core/error.h"
 
 namespace spherecover {
-namespace {
+namespace rational_test {
 
 TEST(RationalTest, ParsesFractionsAndDecimalsExactly) {
   EXPECT_EQ(Rational::Parse("-1/3"), Rational(-1, 3));
@@ -113,5 +113,5 @@ TEST(RationalMatrixTest, DeterminantAndDefinitenessMatchLeibniz) {
   }
 }
 
-}  // namespace
+}  // namespace rational_test
 }  // namespace spherecover

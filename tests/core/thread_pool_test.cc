@@ -18,7 +18,7 @@
 #include "child_process.h"
 
 namespace spherecover {
-namespace {
+namespace thread_pool_test {
 
 TEST(ThreadPool, EveryIndexRunsExactlyOnce) {
   for (int threads : {1, 2, 4}) {
@@ -103,5 +103,5 @@ TEST(ThreadPool, AThreadThatCannotStartThrowsCleanly) {
 #endif
 }
 
-}  // namespace
+}  // namespace thread_pool_test
 }  // namespace spherecover

@@ -36,7 +36,7 @@
 #include "spherecover/lattice/catalog.h"
 
 namespace spherecover {
-namespace {
+namespace certify_exact_nd_test {
 
 using internal::CertifyExactNd;
 using internal::ExactNdResult;
@@ -346,5 +346,5 @@ TEST(CertifyExactNd, DISABLED_CostTable) {
   }
 }
 
-}  // namespace
+}  // namespace certify_exact_nd_test
 }  // namespace spherecover

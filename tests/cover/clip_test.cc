@@ -21,7 +21,7 @@
 #include "spherecover/lattice/closest_point.h"
 
 namespace spherecover {
-namespace {
+namespace clip_test {
 
 using internal::CellGeometry;
 using internal::ClipProblem;
@@ -280,5 +280,5 @@ TEST(SampleClipTest, LeechKeptCellsMatchTheThetaSeriesBelowSqrt5Minus1) {
   }
 }
 
-}  // namespace
+}  // namespace clip_test
 }  // namespace spherecover

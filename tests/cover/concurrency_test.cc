@@ -31,7 +31,7 @@
 #include "spherecover/lattice/closest_point.h"
 
 namespace spherecover {
-namespace {
+namespace concurrency_test {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
@@ -207,5 +207,5 @@ TEST(Concurrency, CoverConstructionAndVerificationGiveTheSingleThreadedAnswers) 
   for (int t = 0; t < kThreads; ++t) EXPECT_EQ(mismatches[static_cast<std::size_t>(t)], 0) << "thread " << t;
 }
 
-}  // namespace
+}  // namespace concurrency_test
 }  // namespace spherecover

@@ -46,7 +46,7 @@
 #include "spherecover/lattice/covering_radius.h"
 
 namespace spherecover {
-namespace {
+namespace cost_model_test {
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || defined(SPHERECOVER_INSTRUMENTED) || \
     !defined(NDEBUG)
@@ -295,5 +295,5 @@ TEST(CostModel, TheLimitIsAnOptionThatMustBePositive) {
             MakeLatticeCover(UnitBall(2, 5.0), 1.0, best_covering(2)).count());
 }
 
-}  // namespace
+}  // namespace cost_model_test
 }  // namespace spherecover

@@ -14,7 +14,7 @@
 #include "spherecover/cover/certificate.h"
 
 namespace spherecover {
-namespace {
+namespace cover_io_test {
 
 using nlohmann::json;
 
@@ -277,5 +277,5 @@ TEST(CoverIo, NestingIsCappedAndRepeatedKeysAreRefused) {
     "radius": 1, "eps": 1, "centers": [[0]], "a": {"x": 1}, "b": {"x": 1}})", "x.json"));
 }
 
-}  // namespace
+}  // namespace cover_io_test
 }  // namespace spherecover

@@ -46,7 +46,7 @@
 #include "spherecover/lattice/closest_point.h"
 
 namespace spherecover {
-namespace {
+namespace cover_property_test {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
@@ -393,5 +393,5 @@ TEST(CoverProperty, TheVerifierCatchesAMissingCentre) {
   std::printf("[property] a missing centre caught in %d of %d covers\n", caught, tried);
 }
 
-}  // namespace
+}  // namespace cover_property_test
 }  // namespace spherecover

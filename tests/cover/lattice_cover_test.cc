@@ -25,7 +25,7 @@
 #include "spherecover/lattice/catalog.h"
 
 namespace spherecover {
-namespace {
+namespace lattice_cover_test {
 
 using Placement = LatticeCoverOptions::Placement;
 
@@ -685,11 +685,11 @@ TEST(LatticeCoverTest, BadInput) {
   expect_throw(ball, 0.1, bare, {}, "certified");
 }
 
-}  // namespace
+}  // namespace lattice_cover_test
 }  // namespace spherecover
 
 namespace spherecover {
-namespace {
+namespace lattice_cover_test {
 
 TEST(LatticeCoverTest, AboveTwelveDimensionsConservativeClip) {
   // n > 12: the cell superset from the shortest vectors (see the header).
@@ -886,5 +886,5 @@ TEST(LatticeCoverTest, CoordinatesBeyondInt64FallBackToTheVolumeFormula) {
   }
 }
 
-}  // namespace
+}  // namespace lattice_cover_test
 }  // namespace spherecover

@@ -16,7 +16,7 @@
 #include "spherecover/lattice/catalog.h"
 
 namespace spherecover {
-namespace {
+namespace nearest_center_test {
 
 Eigen::VectorXd RandomInBall(int n, double r, std::mt19937_64& rng) {
   std::normal_distribution<double> g;
@@ -106,5 +106,5 @@ TEST(NearestCenter, OutsideTheBallFallsBackToTheScan) {
   EXPECT_THROW(index.Nearest(Eigen::Vector2d(std::nan(""), 0)), InvalidArgumentError);
 }
 
-}  // namespace
+}  // namespace nearest_center_test
 }  // namespace spherecover

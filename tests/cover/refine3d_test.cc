@@ -66,7 +66,7 @@ namespace internal {
 double Gap3D(const Eigen::Matrix3Xd& x);
 }  // namespace internal
 
-namespace {
+namespace refine3d_test {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
@@ -358,5 +358,5 @@ TEST(Refine3D, DISABLED_DefaultSweepTo30) {
   }
 }
 
-}  // namespace
+}  // namespace refine3d_test
 }  // namespace spherecover

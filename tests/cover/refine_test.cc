@@ -45,7 +45,7 @@
 #include "spherecover/lattice/catalog.h"
 
 namespace spherecover {
-namespace {
+namespace refine_test {
 
 struct Published {
   int n;
@@ -444,5 +444,5 @@ TEST(RefineDisk, DISABLED_SlowSweepTo30) {
   }
 }
 
-}  // namespace
+}  // namespace refine_test
 }  // namespace spherecover

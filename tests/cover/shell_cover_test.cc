@@ -16,7 +16,7 @@
 #include "spherecover/lattice/spherical_code.h"
 
 namespace spherecover {
-namespace {
+namespace shell_cover_test {
 
 Ball UnitBall(int n, double radius = 1.0) {
   Ball b;
@@ -256,5 +256,5 @@ TEST(ShellCoverTest, GapFactorIsTheMinimumOverTheShellRadius) {
   }
 }
 
-}  // namespace
+}  // namespace shell_cover_test
 }  // namespace spherecover

@@ -41,7 +41,7 @@
 #include "spherecover/lattice/lattice.h"
 
 namespace spherecover {
-namespace {
+namespace table_test {
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -573,5 +573,5 @@ TEST(CoveringTableTest, FilesFromBeforeTheRankingStillRead) {
   EXPECT_FALSE(SameTableOptions(rows[0].options, o, &why, 2));
 }
 
-}  // namespace
+}  // namespace table_test
 }  // namespace spherecover

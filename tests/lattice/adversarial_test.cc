@@ -20,7 +20,7 @@
 #include "spherecover/lattice/lattice.h"
 
 namespace spherecover {
-namespace {
+namespace adversarial_test {
 
 using testing_grams::Cartan;
 using testing_grams::Chain;
@@ -100,5 +100,5 @@ TEST(AdversarialTest, RejectsMisuse) {
   EXPECT_THROW(AdversarialCoveringSearch(z3, *decoder3, Options(10, -1, 1)), InvalidArgumentError);
 }
 
-}  // namespace
+}  // namespace adversarial_test
 }  // namespace spherecover

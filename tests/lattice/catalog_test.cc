@@ -23,7 +23,7 @@
 #include "spherecover/lattice/lattice_io.h"
 
 namespace spherecover {
-namespace {
+namespace catalog_test {
 
 using nlohmann::json;
 
@@ -306,5 +306,5 @@ TEST(CatalogTest, ANameOfTwoLatticesIsRefused) {
   fs::remove_all(dir);
 }
 
-}  // namespace
+}  // namespace catalog_test
 }  // namespace spherecover

@@ -15,7 +15,7 @@
 #include "spherecover/lattice/enumeration.h"
 
 namespace spherecover {
-namespace {
+namespace constructions_test {
 
 struct Expect {
   const char* what;
@@ -158,5 +158,5 @@ TEST(ConstructionsTest, UnsupportedArgumentsThrowNamingTheValue) {
   }
 }
 
-}  // namespace
+}  // namespace constructions_test
 }  // namespace spherecover

@@ -23,7 +23,7 @@
 #include "spherecover/lattice/lattice.h"
 
 namespace spherecover {
-namespace {
+namespace covering_optimization_test {
 
 // Gram matrix of A_n* up to scale: the inverse of the Cartan matrix of A_n.
 Eigen::MatrixXd AnStarGram(int n) {
@@ -196,5 +196,5 @@ TEST(CoveringOptimizationTest, MaxKktPolishConstraintsValidation) {
   EXPECT_TRUE(options.IsValid(&why));
 }
 
-}  // namespace
+}  // namespace covering_optimization_test
 }  // namespace spherecover

@@ -46,7 +46,7 @@
 #include "spherecover/lattice/enumeration.h"
 
 namespace spherecover {
-namespace {
+namespace decoder_property_test {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
@@ -267,5 +267,5 @@ TEST(DecoderProperty, TheOracleCatchesAWrongAnswer) {
   EXPECT_LT(bf.MinDistance2(x, d2 * (1 + 1e-9), &visited), d2 - 1e-6);
 }
 
-}  // namespace
+}  // namespace decoder_property_test
 }  // namespace spherecover

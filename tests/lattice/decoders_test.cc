@@ -43,7 +43,7 @@
 #include "spherecover/lattice/lattice.h"
 
 namespace spherecover {
-namespace {
+namespace decoders_test {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
@@ -956,5 +956,5 @@ TEST(DecodersTest, MisuseThrows) {
   EXPECT_THROW(MakeGenericDecoder(z2)->Closest(VectorXd::Zero(3)), InvalidArgumentError);
 }
 
-}  // namespace
+}  // namespace decoders_test
 }  // namespace spherecover

@@ -29,7 +29,7 @@
 #include "spherecover/lattice/lattice.h"
 
 namespace spherecover {
-namespace {
+namespace delaunay_certificate_test {
 
 IntMatrix Rows(int n, std::initializer_list<std::int64_t> v) {
   IntMatrix m(static_cast<Eigen::Index>(v.size()) / n, n);
@@ -334,5 +334,5 @@ TEST(DelaunayCertificateTest, ExactRadiusTakesTheCertificateWhereThePivotingOver
   EXPECT_THROW(ComputeVoronoiCell(bare, no_cdd), OverflowError);
 }
 
-}  // namespace
+}  // namespace delaunay_certificate_test
 }  // namespace spherecover

@@ -24,7 +24,7 @@
 #include "spherecover/lattice/lattice.h"
 
 namespace spherecover {
-namespace {
+namespace enumeration_test {
 
 using testing_grams::AnGram;
 using testing_grams::Cartan;
@@ -291,5 +291,5 @@ TEST(EnumerationTest, RejectsMisuse) {
   }
 }
 
-}  // namespace
+}  // namespace enumeration_test
 }  // namespace spherecover

@@ -12,7 +12,7 @@
 #include "spherecover/lattice/constructions.h"
 
 namespace spherecover {
-namespace {
+namespace lattice_io_test {
 
 using nlohmann::json;
 
@@ -272,5 +272,5 @@ TEST(LatticeIoTest, ExtremeScalesAreRefusedWhenRead) {
   }
 }
 
-}  // namespace
+}  // namespace lattice_io_test
 }  // namespace spherecover

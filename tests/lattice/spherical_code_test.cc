@@ -12,7 +12,7 @@
 #include "spherecover/core/error.h"
 
 namespace spherecover {
-namespace {
+namespace spherical_code_test {
 
 // max_u w.u for a unit w: the cosine of w's angle to its nearest code point.
 double Support(const SphericalCode& code, const Eigen::VectorXd& w) { return (code.points.transpose() * w).maxCoeff(); }
@@ -253,5 +253,5 @@ TEST(SphericalCodeTest, DescriptionsAreTheBuiltCodesWithoutTheirPoints) {
   EXPECT_THROW(MakeCertifiedCode(9, "E8-roots"), InvalidArgumentError);
 }
 
-}  // namespace
+}  // namespace spherical_code_test
 }  // namespace spherecover

@@ -37,7 +37,7 @@
 #include "spherecover/lattice/lattice.h"
 
 namespace spherecover {
-namespace {
+namespace voronoi_test {
 
 using testing_grams::AnGram;
 using testing_grams::DnGram;
@@ -418,5 +418,5 @@ TEST(VoronoiTest, TheWeylChamberCutRefusesOtherLattices) {
   EXPECT_THROW(ComputeVoronoiCellInWeylChamber(MakeCoxeter(5, 2), small), InvalidArgumentError);
 }
 
-}  // namespace
+}  // namespace voronoi_test
 }  // namespace spherecover

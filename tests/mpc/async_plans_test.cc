@@ -35,7 +35,7 @@
 #include "spherecover/mpc/simulation.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace async_plans_test {
 
 template <int N>
 using Linear = test_maps::ScalarLinear<N>;
@@ -396,5 +396,5 @@ TEST(AsyncPlansOcp, ClosedLoopMatchesSynchronousFor4DDoubleIntegrators) {
   EXPECT_EQ(r.violations, 0);
 }
 
-}  // namespace
+}  // namespace async_plans_test
 }  // namespace spherecover::mpc

@@ -41,7 +41,7 @@
 #include "spherecover/mpc/tube.h"
 
 namespace spherecover {
-namespace {
+namespace bad_input_library_test {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
@@ -338,5 +338,5 @@ TEST(BadInputLibrary, PublicEntryPointsThrowTheDocumentedErrorNamingTheArgument)
   std::printf("[bad input] library: %d rows\n", total);
 }
 
-}  // namespace
+}  // namespace bad_input_library_test
 }  // namespace spherecover

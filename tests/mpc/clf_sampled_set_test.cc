@@ -15,7 +15,7 @@
 #include "mpc/test_maps.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace clf_sampled_set_test {
 
 using test_maps::BoxedIntegrator;  // xdot = u, |u_j| <= 1, mu = 0.1
 using test_maps::SquaredNorm;      // V = |x|^2
@@ -178,5 +178,5 @@ TEST(RobustClfSampledSet, RejectsBadSets) {
   EXPECT_NE(message(set).find("samples = 0"), std::string::npos) << message(set);
 }
 
-}  // namespace
+}  // namespace clf_sampled_set_test
 }  // namespace spherecover::mpc

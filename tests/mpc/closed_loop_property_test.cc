@@ -39,7 +39,7 @@
 #include "spherecover/mpc/simulation.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace closed_loop_property_test {
 
 using testing_support::PropertySeed;
 using testing_support::SubSeed;
@@ -197,5 +197,5 @@ TEST(ClosedLoopProperty, AViolatedAssumptionIsAlwaysReported) {
   EXPECT_GT(c.violations, 0) << "no violation was provoked: the check is vacuous";
 }
 
-}  // namespace
+}  // namespace closed_loop_property_test
 }  // namespace spherecover::mpc

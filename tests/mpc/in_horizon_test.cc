@@ -43,7 +43,7 @@
 #include "spherecover/mpc/simulation.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace in_horizon_test {
 
 constexpr double kA = 0.5;  // the true rate: L = l = a for x' = a x
 constexpr double kMu = 0.05;
@@ -500,5 +500,5 @@ TEST(InHorizon, TheResultRecordsWhatTheRunAssumed) {
   EXPECT_EQ(RunClosedLoop(plain, ZeroPerturbation(), Eigen::Vector2d(0.3, 0.4), lo).tube_rate, 0.6);
 }
 
-}  // namespace
+}  // namespace in_horizon_test
 }  // namespace spherecover::mpc

@@ -21,7 +21,7 @@
 #include "spherecover/mpc/sphere_world.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace lipschitz_test {
 
 SphereWorld Ball6() {
   Eigen::VectorXd c0 = Eigen::VectorXd::Zero(6);
@@ -276,5 +276,5 @@ TEST(EstimateLipschitz, PaperExampleThroughFeedbackPolicy) {
   EXPECT_NEAR(a.value, 5.03864, 1e-5);
 }
 
-}  // namespace
+}  // namespace lipschitz_test
 }  // namespace spherecover::mpc

@@ -21,7 +21,7 @@
 #include "mpc/test_maps.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace ocp_obstacle_test {
 
 constexpr double kKappa = 2.3;
 
@@ -376,5 +376,5 @@ TEST(ObstacleAwareOcp, OtherStartsStayFeasibleAndOptimisticIsNotAboveNominal) {
   }
 }
 
-}  // namespace
+}  // namespace ocp_obstacle_test
 }  // namespace spherecover::mpc

@@ -29,7 +29,7 @@
 #include "spherecover/mpc/sphere_world.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace ocp_test {
 
 struct DoubleIntegrator {
   template <typename T>
@@ -806,5 +806,5 @@ TEST(OcpPolicy, ASystemWithoutInputsReturnsItsRollout) {
   EXPECT_NEAR(plan.states.back()[0], std::exp(-1.0), 1e-6);
 }
 
-}  // namespace
+}  // namespace ocp_test
 }  // namespace spherecover::mpc

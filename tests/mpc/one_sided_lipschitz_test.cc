@@ -24,7 +24,7 @@
 #include "spherecover/mpc/sphere_world.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace one_sided_lipschitz_test {
 
 SphereWorld Ball(int n) {
   Eigen::VectorXd c1 = Eigen::VectorXd::Zero(n);
@@ -284,5 +284,5 @@ TEST(OneSidedLipschitz, GivenAndBadArguments) {
   expect_message([&] { EstimateLipschitz(F, w, 0.0, 0, 1); }, "EstimateLipschitz: samples = 0");
 }
 
-}  // namespace
+}  // namespace one_sided_lipschitz_test
 }  // namespace spherecover::mpc

@@ -22,7 +22,7 @@
 #include "spherecover/mpc/tube.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace one_sided_mpc_test {
 
 using Linear = test_maps::ScalarLinear<3>;  // xdot = a x + u
 using Gain = test_maps::ScalarGain<3>;      // u = -k x
@@ -171,5 +171,5 @@ TEST(OneSidedMpc, RejectsANonFiniteRate) {
   EXPECT_THROW(o.Validate(), InvalidArgumentError);
 }
 
-}  // namespace
+}  // namespace one_sided_mpc_test
 }  // namespace spherecover::mpc

@@ -32,7 +32,7 @@
 #include "spherecover/mpc/tube.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace one_sided_tube_test {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -335,5 +335,5 @@ TEST(OneSidedTube, NonNormalContractingSystemStaysInsideTheOneSidedTube) {
   EXPECT_GT(TubeRadius(eps, mu, L, T) / TubeRadius(eps, mu, l, T), 10.0);
 }
 
-}  // namespace
+}  // namespace one_sided_tube_test
 }  // namespace spherecover::mpc

@@ -22,7 +22,7 @@
 #include "spherecover/mpc/simulation.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace region_test {
 
 using Eigen::Vector3d;
 using Eigen::VectorXd;
@@ -293,5 +293,5 @@ TEST(RegionTest, TheControllerReportsStatesAndMouthsThatLeaveTheRateRegion) {
   EXPECT_NE(Message([&] { RobustCoverMpc m(policy, bad); }).find("rate_region has dimension 2"), std::string::npos);
 }
 
-}  // namespace
+}  // namespace region_test
 }  // namespace spherecover::mpc

@@ -19,7 +19,7 @@
 #include "spherecover/mpc/tube.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace robust_cover_mpc_test {
 
 using Linear = test_maps::ScalarLinear<3>;  // xdot = a x + u
 using Gain = test_maps::ScalarGain<3>;      // u = -k x
@@ -177,5 +177,5 @@ TEST(RobustCoverMpc, RejectsBadOptions) {
   EXPECT_THROW(mpc.Reset(Eigen::Vector2d::Zero()), InvalidArgumentError);
 }
 
-}  // namespace
+}  // namespace robust_cover_mpc_test
 }  // namespace spherecover::mpc

@@ -20,7 +20,7 @@
 #include "mpc/test_maps.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace sec4_test {
 
 constexpr double kKappa = 2.3;
 
@@ -337,5 +337,5 @@ TEST(OptimisticCost, OptimisticSystemAddsTheUncertainty) {
   EXPECT_THROW(OptimisticSystem(zero, OptimisticSet::kInscribedBox), InvalidArgumentError);
 }
 
-}  // namespace
+}  // namespace sec4_test
 }  // namespace spherecover::mpc

@@ -17,7 +17,7 @@
 #include "spherecover/mpc/autodiff.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace simulation_test {
 
 // xdot = -x + u (single integrator with decay), n = m = 2.
 System Decay() {
@@ -307,5 +307,5 @@ TEST(Simulate, BadArguments) {
   EXPECT_EQ(r.termination, SimulationResult::Termination::kCompleted);
 }
 
-}  // namespace
+}  // namespace simulation_test
 }  // namespace spherecover::mpc

@@ -19,7 +19,7 @@
 #include "spherecover/core/error.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace sphere_world_test {
 
 constexpr double kKappa = 2.3;
 
@@ -345,5 +345,5 @@ TEST(NavigationMaps, BadArguments) {
   EXPECT_THROW(phi.Value(Eigen::Vector3d(0, 0, 0)), InvalidArgumentError);
 }
 
-}  // namespace
+}  // namespace sphere_world_test
 }  // namespace spherecover::mpc

@@ -29,7 +29,7 @@
 #include "spherecover/mpc/tube.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace study_test {
 
 // Small budgets: every test here runs in well under a second per row.
 StudyOptions Small() {
@@ -461,5 +461,5 @@ TEST(StudyTest, ArgumentsAreValidatedNamingTheField) {
   EXPECT_THROW(MakeStudySystem(0), InvalidArgumentError);
 }
 
-}  // namespace
+}  // namespace study_test
 }  // namespace spherecover::mpc

@@ -16,7 +16,7 @@
 #include "spherecover/mpc/autodiff.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace system_test {
 
 // A unicycle with a nonlinear drag: x = (p_x, p_y, theta), u = (v, w).
 struct Unicycle {
@@ -197,5 +197,5 @@ TEST(System, BadArguments) {
   ExpectInvalid([&] { f.Linearize(Eigen::VectorXd(7), &J); }, "input has size 7, expected 5");
 }
 
-}  // namespace
+}  // namespace system_test
 }  // namespace spherecover::mpc

@@ -23,7 +23,7 @@
 #include "spherecover/mpc/sphere_world.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace tube_test {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -543,5 +543,5 @@ TEST(TubeFeasibility, PaperExampleNominalTube) {
   EXPECT_GT(eps.value, kR1);
 }
 
-}  // namespace
+}  // namespace tube_test
 }  // namespace spherecover::mpc

@@ -36,7 +36,7 @@
 #include "spherecover/mpc/tube.h"
 
 namespace spherecover::mpc {
-namespace {
+namespace tube_tolerance_test {
 
 constexpr int kDim = 4;
 constexpr double kRate = 0.5;  // l = L of the closed loop x' = 0.5 x
@@ -315,5 +315,5 @@ TEST(TubeTolerance, ARealExceedanceIsStillFlagged) {
   }
 }
 
-}  // namespace
+}  // namespace tube_tolerance_test
 }  // namespace spherecover::mpc
