@@ -791,7 +791,24 @@ with gaps in |.|_P) at radius eps with fewer centres than the optimised
 lattice cover: centres are removed one by one while the certified gap stays
 <= eps (paper Sec. V: 9 instead of 12); in 2-D up to ``hops`` moves of the
 iterated local search follow each fresh multi-start. Returns a RefineSummary whose cover
-is certified ('exact' in 2-D/3-D, 'empirical' above).)doc");
+is certified: 'exact' in 2-D/3-D and, above, for covers of few centres (the exact n-D
+check); else 'empirical' after a sampled check of up to 1,000,000 points.)doc");
+  m.def(
+      "fewer_balls_from",
+      [](const BallCover& start, int starts, int max_iterations, std::uint64_t seed, int hops) {
+        const RefineOptions o = MakeRefineOptions(starts, max_iterations, seed, hops);
+        py::gil_scoped_release release;
+        return FewerBalls(start, o);
+      },
+      py::arg("start"), py::arg("starts") = 120, py::arg("max_iterations") = 300, py::arg("seed") = 1,
+      py::arg("hops") = RefineOptions{}.hops,
+      R"doc(
+fewer_balls from ``start``, any cover (a shell cover, a lattice cover, an earlier
+refinement) instead of the optimised lattice cover: the same removal search and
+certificates; ``start`` itself comes back when no centre can be removed. ``start`` must
+be proved to cover (verify_cover gives it a certificate that is covered and not
+'empirical'), else InvalidArgumentError. In 4-D, fewest_cover starts the refinement from
+the shell cover this way.)doc");
 
   m.def("read_cover", [](const std::string& path) { return ReadCoverFile(path); }, py::arg("path"),
         py::call_guard<py::gil_scoped_release>(),

@@ -340,6 +340,29 @@ TEST(CliTest, VerifyChecksFewCentresExactlyAboveThreeDimensions) {
   EXPECT_GT(r["max_gap"].get<double>(), 1.0);
 }
 
+// 4-D, R/eps = 1.05: the refinement of the cross-polytope's 8 balls
+// removes one (docs/covers.md, "Shell covers and the fewest cover"); the
+// cover written is the one ranked first, and `verify` certifies the file
+// exactly on its own.
+TEST(CliTest, MethodFewestRefinesTheShellCoverInFourDimensions) {
+  const std::string out = ::testing::TempDir() + "/fewest_4d.json";
+  std::remove(out.c_str());
+  const CliRun run =
+      Spherecover("cover --dim 4 --radius 1.05 --eps 1 --method fewest --starts 1 --json --out " + out);
+  ASSERT_EQ(run.code, 0) << run.out << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["count"], 7);
+  EXPECT_EQ(j["method"], "refined");
+  EXPECT_EQ(j["certificate"]["kind"], "exact");
+  EXPECT_EQ(j["centers"].size(), 7u);
+  const CliRun ok = Spherecover("verify --json " + out);
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  const auto v = nlohmann::json::parse(ok.out);
+  EXPECT_EQ(v["kind"], "exact");
+  EXPECT_EQ(v["covered"], true);
+  EXPECT_LE(v["max_gap"].get<double>(), 1.0);
+}
+
 TEST(CliTest, MethodFewestRanksEveryCertifiedMethod) {
   // 24-D, R/eps = 1.02: the cross-polytope's 48 balls against an estimated
   // 1e8 for the best lattice clip (docs/covers.md).

@@ -30,9 +30,11 @@
 
 #include "cover/certify_internal.h"
 #include "property_seed.h"
+#include "spherecover/core/error.h"
 #include "spherecover/cover/certificate.h"
 #include "spherecover/cover/lattice_cover.h"
 #include "spherecover/cover/refine.h"
+#include "spherecover/cover/shell_cover.h"
 #include "spherecover/lattice/catalog.h"
 
 namespace spherecover {
@@ -311,6 +313,100 @@ TEST(CertifyExactNd, FewerBallsInFourDimensionsIsCertifiedExactly) {
   eo.ascent_starts = 1000;
   const Certificate sampled = CertifyEmpirical(s.cover, eo);
   EXPECT_LE(sampled.max_gap, s.cover.certificate.max_gap * (1 + 1e-12));
+}
+
+// FewerBalls from a shell cover, the start of `--method fewest` in 4-D: the
+// cross-polytope's 8 balls cover R/eps up to 1/sqrt(1 - 1/4) = 1.1547, and
+// at 1.05 one of them can go. The 7 balls are certified exactly, and the
+// sampled check with ascents (an oracle sharing none of the exact check's
+// code) finds no larger gap.
+TEST(CertifyExactNd, FewerBallsFromTheCrossPolytopeShellIn4D) {
+  Ball ball;
+  ball.center = Eigen::VectorXd::Constant(4, -0.5);
+  ball.radius = 1.05;
+  const BallCover start = MakeShellCover(ball, 1.0);
+  ASSERT_EQ(start.count(), 8);
+  RefineOptions ro;
+  ro.starts = 1;
+  ro.max_iterations = 60;
+  ro.seed = 3;
+  const auto t0 = std::chrono::steady_clock::now();
+  const RefineSummary s = FewerBalls(start, ro);
+  std::printf("FewerBalls 4-D from the cross-polytope, R/eps = 1.05: %d centres from %d, %.2f s: %s\n",
+              s.cover.count(), s.initial_count, Seconds(t0), s.cover.certificate.method.c_str());
+  EXPECT_EQ(s.initial_count, 8);
+  EXPECT_EQ(s.cover.count(), 7);
+  EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
+  EXPECT_TRUE(s.cover.certificate.covered);
+  EXPECT_LE(s.cover.certificate.max_gap, 1.0 * (1 + 1e-12));
+  EmpiricalOptions eo;
+  eo.samples = 100000;
+  eo.ascent_starts = 1000;
+  const Certificate sampled = CertifyEmpirical(s.cover, eo);
+  EXPECT_LE(sampled.max_gap, s.cover.certificate.max_gap * (1 + 1e-12));
+}
+
+// From the 24 roots of D4, which cover R/eps up to sqrt(2): at 1.158 (just
+// beyond the cross-polytope's 1.1547) 10 balls remain, at 1.25 13, each
+// certified exactly and checked by sampling with ascents (docs/covers.md,
+// "Shell covers and the fewest cover", quotes both counts).
+TEST(CertifyExactNd, FewerBallsFromTheD4RootsShell) {
+  for (const auto& [ratio, want] : std::vector<std::pair<double, int>>{{1.158, 10}, {1.25, 13}}) {
+    Ball ball;
+    ball.center = Eigen::VectorXd::Zero(4);
+    ball.radius = ratio;
+    const BallCover start = MakeShellCover(ball, 1.0);
+    ASSERT_EQ(start.count(), 24);
+    RefineOptions ro;
+    ro.starts = 1;
+    ro.max_iterations = 60;
+    ro.seed = 1;
+    const auto t0 = std::chrono::steady_clock::now();
+    const RefineSummary s = FewerBalls(start, ro);
+    std::printf("FewerBalls 4-D from the D4 roots, R/eps = %g: %d centres, %.2f s, gap %.9f\n", ratio,
+                s.cover.count(), Seconds(t0), s.cover.certificate.max_gap);
+    EXPECT_EQ(s.cover.count(), want) << "R/eps = " << ratio;
+    EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
+    EXPECT_TRUE(s.cover.certificate.covered);
+    EmpiricalOptions eo;
+    eo.samples = 100000;
+    eo.ascent_starts = 1000;
+    const Certificate sampled = CertifyEmpirical(s.cover, eo);
+    EXPECT_LE(sampled.max_gap, s.cover.certificate.max_gap * (1 + 1e-12));
+  }
+}
+
+// A start that is not proved to cover is refused before any search: one
+// that does not cover, one with a NaN centre, one of the wrong shape. The
+// simplex's 5 balls (n + 1, the fewest possible) come back unchanged.
+TEST(CertifyExactNd, FewerBallsRefusesAStartThatIsNotCertified) {
+  Ball ball;
+  ball.center = Eigen::VectorXd::Zero(4);
+  ball.radius = 1.05;
+  BallCover start = MakeShellCover(ball, 1.0);
+  BallCover short_eps = start;
+  short_eps.eps = 0.9;  // the cross-polytope's gap at 1.05 is about 0.91
+  try {
+    FewerBalls(short_eps);
+    ADD_FAILURE() << "an uncovering start was accepted";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("not certified"), std::string::npos) << e.what();
+  }
+  BallCover nan = start;
+  nan.centers(2, 3) = std::nan("");
+  EXPECT_THROW(FewerBalls(nan), InvalidArgumentError);
+  BallCover shape = start;
+  shape.centers.conservativeResize(3, Eigen::NoChange);
+  EXPECT_THROW(FewerBalls(shape), InvalidArgumentError);
+
+  ball.radius = 1.02;
+  const BallCover simplex = MakeShellCover(ball, 1.0);
+  ASSERT_EQ(simplex.count(), 5);
+  const RefineSummary s = FewerBalls(simplex);
+  EXPECT_EQ(s.cover.count(), 5);
+  EXPECT_EQ(s.termination, RefineSummary::Termination::kNoImprovement);
+  EXPECT_TRUE(s.cover.certificate.covered);
+  EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
 }
 
 // The cost table of docs/covers.md ("Certificates"); prints faces, face

@@ -161,6 +161,27 @@ class RefineTest(unittest.TestCase):
         self.assertLessEqual(sampled_gap(s.cover), EPS * (1 + 1e-9))
 
     @unittest.skipIf(os.environ.get("SPHERECOVER_INSTRUMENTED"),
+                     "the 4-D refinement is some 40 times slower under the sanitizers; "
+                     "test_fewer_balls_from_refuses_an_uncertified_start runs the binding instrumented")
+    def test_fewer_balls_from_the_cross_polytope_in_4d(self):
+        # The start of fewest_cover in 4-D: the cross-polytope's 8 balls at
+        # R/eps = 1.05, one of which can go (docs/covers.md).
+        start = sc.shell_cover(radius=1.05, eps=1.0, dim=4)
+        self.assertEqual(start.count, 8)
+        s = sc.fewer_balls_from(start, starts=1, max_iterations=60, seed=3)
+        self.assertEqual(s.cover.count, 7)
+        self.assertEqual(s.cover.certificate.kind, "exact")
+        self.assertTrue(s.cover.certificate.covered)
+        self.assertLessEqual(sampled_gap(s.cover), 1.0 + 1e-9)
+
+    def test_fewer_balls_from_refuses_an_uncertified_start(self):
+        start = sc.shell_cover(radius=1.05, eps=1.0, dim=4)
+        # The same centres at eps = 0.9, below their gap of about 0.91.
+        short = sc.BallCover(start.ball, 0.9, start.centers)
+        with self.assertRaisesRegex(sc.InvalidArgumentError, "not certified"):
+            sc.fewer_balls_from(short)
+
+    @unittest.skipIf(os.environ.get("SPHERECOVER_INSTRUMENTED"),
                      "13 s under the sanitizers; test_fewer_balls_paper runs the same binding instrumented")
     def test_fewer_balls_ellipsoid(self):
         # An ellipsoidal mouth: gaps in |.|_P, checked here by numpy sampling

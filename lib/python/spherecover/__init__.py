@@ -8,7 +8,7 @@ compiled extension ``spherecover._spherecover`` and is re-exported here:
   ``Lattice(gram)``; decoders: ``decoder(lattice).closest(points)``;
 - covers: ``Ball``, ``lattice_cover``, ``count_lattice_cover``,
   ``verify_cover``, ``certify_exact``, ``certify_empirical``,
-  ``minimal_covering_radius``, ``fewer_balls``, ``read_cover``/``write_cover``;
+  ``minimal_covering_radius``, ``fewer_balls``, ``fewer_balls_from``, ``read_cover``/``write_cover``;
 - tubes: ``tube_radius``, ``steady_state_bound``, ``uncovered_radius`` (the rate
   may be negative: a one-sided tube), ``estimate_lipschitz``,
   ``estimate_one_sided_lipschitz``;

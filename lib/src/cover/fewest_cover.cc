@@ -24,6 +24,22 @@ void Validate(const Ball& ball, double eps, const FewestCoverOptions& options) {
   if (!options.IsValid(&why)) throw InvalidArgumentError("fewest cover: options." + why);
 }
 
+// Above 3-D the refinement starts from the shell cover (lattice clips have
+// 20-60 centres there at the ratios where a shell cover exists, and the
+// removals' cost grows steeply with the count), when the exact n-D check
+// certifies its results (kMaxShellRefineDim) and it has more than n + 1
+// centres (n + 1 is the fewest possible: MinimalCoveringRadius) and at
+// most MaxRefineCentres(n).
+constexpr int kMaxShellRefineDim = 4;
+
+std::optional<BallCover> ShellStart(const Ball& ball, double eps, const FewestCoverOptions& options) {
+  const int n = ball.dim();
+  if (!options.refine || n < 4 || n > kMaxShellRefineDim) return std::nullopt;
+  const std::optional<ShellCoverDesign> shell = PlanShellCover(ball, eps, options.shell);
+  if (!shell || shell->count() <= n + 1 || shell->count() > MaxRefineCentres(n)) return std::nullopt;
+  return MakeShellCover(ball, eps, options.shell);
+}
+
 // The ranking; *refined receives the refined cover when one competed.
 FewestCoverRanking Rank(const Ball& ball, double eps, const Catalog& catalog, const FewestCoverOptions& options,
                         std::optional<BallCover>* refined) {
@@ -33,7 +49,7 @@ FewestCoverRanking Rank(const Ball& ball, double eps, const Catalog& catalog, co
     os.precision(2);
     os << "fewest cover: the lattice counts (placement " << ToString(options.lattice.placement)
        << ", optimization_starts = " << options.lattice.optimization_starts << ")";
-    if (options.refine && (ball.dim() == 2 || ball.dim() == 3)) {
+    if (options.refine && ball.dim() >= 2 && ball.dim() <= kMaxShellRefineDim) {
       os << " and the refinement (refine_options.starts = " << options.refine_options.starts
          << (ball.dim() == 2 ? ", refine_options.hops = " + std::to_string(options.refine_options.hops) : "")
          << ")";
@@ -55,6 +71,14 @@ FewestCoverRanking Rank(const Ball& ball, double eps, const Catalog& catalog, co
     ranking.candidates.push_back({CoverCandidate::Kind::kShell,
                                   "shell:" + shell->name(), nullptr,
                                   shell->count(), true});
+  }
+  if (const std::optional<BallCover> start = ShellStart(ball, eps, options)) {
+    RefineSummary s = FewerBalls(*start, options.refine_options);
+    if (s.cover.count() < start->count() && s.cover.certificate.kind == CertificateKind::kExact &&
+        s.cover.certificate.covered) {
+      ranking.candidates.push_back({CoverCandidate::Kind::kRefined, "refined", nullptr, s.cover.count(), true});
+      *refined = std::move(s.cover);
+    }
   }
   if (options.refine && (n == 2 || n == 3)) {
     LatticeCoverOptions probe = options.lattice;
@@ -86,6 +110,9 @@ double FewestCoverSeconds(const Ball& ball, double eps, const Catalog& catalog, 
   Validate(ball, eps, options);
   const int n = ball.dim();
   double seconds = internal::RankLatticesSeconds(ball, eps, catalog, options.lattice);
+  if (const std::optional<BallCover> start = ShellStart(ball, eps, options)) {
+    seconds += FewerBallsSeconds(*start, options.refine_options);
+  }
   if (options.refine && (n == 2 || n == 3)) {
     // As Rank: the refinement runs only on a cover of at most
     // MaxRefineCentres(n) centres (of the fewest lattice; best_covering(n)

@@ -1115,39 +1115,15 @@ RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& opt
   return finish(cert);
 }
 
-RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
-                         const RefineOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const LatticeCoverOptions lo = FewerBallsPlacement(ball, eps, options);
+namespace {
+
+// FewerBalls' removal search from the certified cover `lat` (its start:
+// the optimised lattice cover, or any certified cover), timed from t0.
+RefineSummary RemoveCentres(const BallCover& lat, const RefineOptions& options,
+                            std::chrono::steady_clock::time_point t0) {
+  const Ball& ball = lat.ball;
+  const double eps = lat.eps;
   const int dim = ball.dim();
-  // Before the offset search, its own estimate; before the refinement, the
-  // estimate from the lattice cover's actual size.
-  const auto refuse = [&](const std::string& what, double estimate, const std::string& advice) {
-    std::ostringstream os;
-    os << "refine: " << what << " would take about " << Brief(estimate)
-       << " s (estimate; options.max_seconds = " << Brief(options.max_seconds) << " s): " << advice;
-    throw InvalidArgumentError(os.str());
-  };
-  const double place = internal::LatticeCoverSeconds(ball, eps, lattice, lo, /*builds_cover=*/true);
-  if (place > options.max_seconds) {
-    std::ostringstream what;
-    what << "the optimised lattice cover of a ball of radius " << ball.radius << " at eps = " << eps
-         << " in dimension " << dim << " (its offset search)";
-    refuse(what.str(), place, "use a larger eps");
-  }
-  const BallCover lat = MakeLatticeCover(ball, eps, lattice, lo);  // checks the dimension
-  const double refinement = RefinementSeconds(dim, lat.count(), eps / ball.radius, options);
-  if (refinement > options.max_seconds) {
-    std::ostringstream what;
-    what << "FewerBalls from " << lat.count() << " lattice centres in dimension " << dim
-         << " with starts = " << options.starts;
-    // The hops run in 2-D and in the exact 3-D search (at most
-    // kExactSearch3DMaxCount centres, which every 3-D refinement reaches).
-    const bool hopping = dim == 2 || dim == 3;
-    if (hopping) what << ", hops = " << options.hops;
-    what << ", max_iterations = " << options.max_iterations;
-    refuse(what.str(), refinement, std::string("use a larger eps or fewer starts") + (hopping ? " or hops" : ""));
-  }
   const double R = ball.radius, target = eps / R;
   RefineSummary summary;
   summary.initial_count = lat.count();
@@ -1253,9 +1229,9 @@ RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
     }
     if (!removed) break;
   }
-  // Above 3-D each acceptance rested on a 20,000-sample check: the fewest
-  // cover that also passes the final, larger check is returned, else the
-  // lattice cover (certified by construction).
+  // Above 3-D an acceptance may rest on a 20,000-sample check (when the
+  // exact n-D check was not affordable): the fewest cover that also passes
+  // the final, larger check is returned, else the start (certified).
   if (dim >= 4 && !accepted.empty()) {
     summary.cover = lat;
     summary.radius = lat.certificate.max_gap;
@@ -1277,6 +1253,103 @@ RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
   summary.seconds = Seconds(t0);
   summary.message = BriefReport(summary.cover.certificate, eps);
   return summary;
+}
+
+}  // namespace
+
+RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
+                         const RefineOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const LatticeCoverOptions lo = FewerBallsPlacement(ball, eps, options);
+  const int dim = ball.dim();
+  // Before the offset search, its own estimate; before the refinement, the
+  // estimate from the lattice cover's actual size.
+  const auto refuse = [&](const std::string& what, double estimate, const std::string& advice) {
+    std::ostringstream os;
+    os << "refine: " << what << " would take about " << Brief(estimate)
+       << " s (estimate; options.max_seconds = " << Brief(options.max_seconds) << " s): " << advice;
+    throw InvalidArgumentError(os.str());
+  };
+  const double place = internal::LatticeCoverSeconds(ball, eps, lattice, lo, /*builds_cover=*/true);
+  if (place > options.max_seconds) {
+    std::ostringstream what;
+    what << "the optimised lattice cover of a ball of radius " << ball.radius << " at eps = " << eps
+         << " in dimension " << dim << " (its offset search)";
+    refuse(what.str(), place, "use a larger eps");
+  }
+  const BallCover lat = MakeLatticeCover(ball, eps, lattice, lo);  // checks the dimension
+  const double refinement = RefinementSeconds(dim, lat.count(), eps / ball.radius, options);
+  if (refinement > options.max_seconds) {
+    std::ostringstream what;
+    what << "FewerBalls from " << lat.count() << " lattice centres in dimension " << dim
+         << " with starts = " << options.starts;
+    // The hops run in 2-D and in the exact 3-D search (at most
+    // kExactSearch3DMaxCount centres, which every 3-D refinement reaches).
+    const bool hopping = dim == 2 || dim == 3;
+    if (hopping) what << ", hops = " << options.hops;
+    what << ", max_iterations = " << options.max_iterations;
+    refuse(what.str(), refinement, std::string("use a larger eps or fewer starts") + (hopping ? " or hops" : ""));
+  }
+  return RemoveCentres(lat, options, t0);
+}
+
+namespace {
+
+// FewerBalls(start)'s checks: a valid cover, valid options, and a
+// certificate of its own (VerifyCover, which is exact in 1-3 D and for few
+// centres above) that proves it covers: a start certified only by sampling
+// could hand its gaps on to the result.
+Certificate CheckStart(const BallCover& start, const RefineOptions& options) {
+  start.ball.Validate();
+  if (!std::isfinite(start.eps) || start.eps <= 0.0) {
+    std::ostringstream os;
+    os << "refine: the start cover's eps = " << start.eps << " must be finite and > 0";
+    throw InvalidArgumentError(os.str());
+  }
+  CheckOptions(options);
+  if (start.centers.rows() != start.ball.dim() || start.centers.cols() < 1 || !start.centers.allFinite()) {
+    std::ostringstream os;
+    os << "refine: the start cover's centres must be a " << start.ball.dim()
+       << " x N matrix (N >= 1) of finite numbers; got " << start.centers.rows() << " x " << start.centers.cols();
+    throw InvalidArgumentError(os.str());
+  }
+  return VerifyCover(start);
+}
+
+std::string StartRefusal(const BallCover& start, const Certificate& cert) {
+  std::ostringstream os;
+  os << "refine: the start cover (" << start.count() << " centres) is not certified: " << ToString(cert.kind)
+     << (cert.covered ? "" : ", not covered") << ", largest gap " << cert.max_gap << " (eps = " << start.eps
+     << "); FewerBalls starts only from a cover proved to cover";
+  return os.str();
+}
+
+}  // namespace
+
+double FewerBallsSeconds(const BallCover& start, const RefineOptions& options) {
+  start.ball.Validate();
+  CheckOptions(options);
+  return RefinementSeconds(start.ball.dim(), start.count(), start.eps / start.ball.radius, options);
+}
+
+RefineSummary FewerBalls(const BallCover& start, const RefineOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Certificate cert = CheckStart(start, options);
+  if (!cert.covered || cert.kind == CertificateKind::kEmpirical) {
+    throw InvalidArgumentError(StartRefusal(start, cert));
+  }
+  const double refinement = FewerBallsSeconds(start, options);
+  if (refinement > options.max_seconds) {
+    std::ostringstream os;
+    os << "refine: FewerBalls from " << start.count() << " centres in dimension " << start.ball.dim()
+       << " with starts = " << options.starts << " would take about " << Brief(refinement)
+       << " s (estimate; options.max_seconds = " << Brief(options.max_seconds)
+       << " s): use a larger eps or fewer starts";
+    throw InvalidArgumentError(os.str());
+  }
+  BallCover first = start;
+  first.certificate = cert;
+  return RemoveCentres(first, options, t0);
 }
 
 }  // namespace spherecover

@@ -33,7 +33,10 @@ struct FewestCoverOptions {
   LatticeCoverOptions lattice;
   ShellCoverOptions shell;  ///< the codes of the shell covers
   /// Refine the fewest lattice cover in 2-D and 3-D when it has at most
-  /// MaxRefineCentres(n) centres (that refinement takes seconds to a minute).
+  /// MaxRefineCentres(n) centres (that refinement takes seconds to a
+  /// minute), and in 4-6 D the shell cover (FewerBalls from it) when it has
+  /// more than n + 1 and at most MaxRefineCentres(n) centres. A refined
+  /// cover competes only when its certificate is exact (kExact).
   bool refine = true;
   RefineOptions refine_options;  ///< starts, hops and seed of the refinement
   /// The longest the whole call may be estimated to take, in seconds
@@ -46,8 +49,9 @@ struct FewestCoverOptions {
   bool IsValid(std::string* why) const;
 };
 
-/// The largest lattice cover FewestCover and `spherecover cover --refine`
-/// refine in dimension n: 10000 (1-D), 150 (2-D), 60 (3-D), 30 above.
+/// The largest cover FewestCover and `spherecover cover --refine` refine in
+/// dimension n: 10000 (1-D), 150 (2-D), 60 (3-D), 30 above (in 4-D the
+/// shell cover, FewestCoverOptions::refine).
 std::int64_t MaxRefineCentres(int dim);
 
 /// One method's count for the ball.
@@ -80,7 +84,8 @@ struct FewestCoverRanking {
 /// lattice with options.lattice (its placement, offset search and budget;
 /// the cost model of the lattice covers, lib/src/cover/placement.cc) and,
 /// in 2-D and 3-D, the refinement (FewerBallsSeconds) of best_covering(n)'s
-/// cover when it has at most MaxRefineCentres(n) centres. An estimate, not
+/// cover when it has at most MaxRefineCentres(n) centres, and in 4-6 D that
+/// of the shell cover (as FewestCoverOptions::refine says). An estimate, not
 /// a bound. Throws InvalidArgumentError as CountFewestCover does for
 /// invalid arguments.
 double FewestCoverSeconds(const Ball& ball, double eps, const Catalog& catalog,

@@ -257,6 +257,25 @@ RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& opt
 RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
                          const RefineOptions& options = {});
 
+/// FewerBalls from `start`, any cover of start.ball at radius start.eps
+/// (a shell cover, a lattice cover, an earlier refinement), in place of the
+/// optimised lattice cover: the same removal search, the same certificates,
+/// and `start` itself (with the certificate VerifyCover gives it, kept in
+/// summary.cover; termination kNoImprovement) when no centre can be removed.
+/// `start` must be proved to cover: VerifyCover(start) covered and not
+/// kEmpirical (exact in 1-3 D and for few centres above, certificate.h).
+/// Throws InvalidArgumentError for an invalid ball, eps not finite and > 0,
+/// centres that are not a dim x N matrix of finite numbers (N >= 1), invalid
+/// options, a start that is not so certified, or FewerBallsSeconds(start,
+/// options) beyond options.max_seconds (before the removals).
+RefineSummary FewerBalls(const BallCover& start, const RefineOptions& options = {});
+
+/// The estimated wall time of FewerBalls(start, options), in seconds: the
+/// refinement's cost model of FewerBallsSeconds for start.count() centres
+/// (VerifyCover of the start is not included). Throws InvalidArgumentError
+/// for an invalid ball or options.
+double FewerBallsSeconds(const BallCover& start, const RefineOptions& options = {});
+
 }  // namespace spherecover
 
 #endif  // SPHERECOVER_COVER_REFINE_H_
