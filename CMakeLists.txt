@@ -21,7 +21,7 @@ option(SPHERECOVER_BUILD_APPS "Build the spherecover program" ${PROJECT_IS_TOP_L
 # The test files of one module compile in batches of five (a unity build):
 # each batch parses the headers and instantiates the library's templates
 # once, which cut the instrumented compile of four tests/mpc files from 60 s
-# to 41 s (docs/reliability.md, "CI time"). Each test file keeps its helpers
+# to 41 s (docs/reliability.md, "CI's time budget"). Each test file keeps its helpers
 # in a namespace named after the file, so that files of a batch never clash.
 # OFF compiles each file alone (quicker to rebuild after editing one test).
 option(SPHERECOVER_UNITY_TESTS "Compile the test files of a module in batches (unity build)" ON)

@@ -292,19 +292,22 @@ TEST(CertifyExactNd, VerifyCoverUsesItWhereAffordable) {
 // FewerBalls above 3-D certifies through VerifyCover: a cover of few centres
 // comes back exact, and the sampled check (an independent lower bound) never
 // finds a larger gap.
-TEST(CertifyExactNd, FewerBallsInFourDimensionsIsCertifiedExactly) {
-  Ball ball;
-  ball.center = Eigen::VectorXd::Constant(4, 0.25);
-  ball.radius = 1.05;
+// FewerBalls in 4-D with a short search (starts = 1, max_iterations = 60),
+// from `start` when given, else from the best lattice's optimised cover.
+// Its cover must be certified exactly at eps = 1, and the sampled check with
+// ascents (an oracle sharing none of the exact check's code) must find no
+// larger gap.
+RefineSummary ShortRefinementIn4D(const Ball& ball, const BallCover* start, std::uint64_t seed,
+                                  const char* from) {
   RefineOptions ro;
   ro.starts = 1;
   ro.max_iterations = 60;
-  ro.seed = 3;
+  ro.seed = seed;
   const auto t0 = std::chrono::steady_clock::now();
-  const RefineSummary s = FewerBalls(ball, 1.0, Catalog::Default().Resolve("best", 4), ro);
-  std::printf("FewerBalls 4-D, R/eps = 1.05: %d centres from %d, %.2f s: %s\n", s.cover.count(),
-              s.initial_count, Seconds(t0), s.cover.certificate.method.c_str());
-  ASSERT_LT(s.cover.count(), s.initial_count);
+  const RefineSummary s = start != nullptr ? FewerBalls(*start, ro)
+                                           : FewerBalls(ball, 1.0, Catalog::Default().Resolve("best", 4), ro);
+  std::printf("FewerBalls 4-D from %s, R/eps = %g: %d centres from %d, %.2f s: %s\n", from, ball.radius,
+              s.cover.count(), s.initial_count, Seconds(t0), s.cover.certificate.method.c_str());
   EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
   EXPECT_TRUE(s.cover.certificate.covered);
   EXPECT_LE(s.cover.certificate.max_gap, 1.0 * (1 + 1e-12));
@@ -313,43 +316,34 @@ TEST(CertifyExactNd, FewerBallsInFourDimensionsIsCertifiedExactly) {
   eo.ascent_starts = 1000;
   const Certificate sampled = CertifyEmpirical(s.cover, eo);
   EXPECT_LE(sampled.max_gap, s.cover.certificate.max_gap * (1 + 1e-12));
+  return s;
+}
+
+TEST(CertifyExactNd, FewerBallsInFourDimensionsIsCertifiedExactly) {
+  Ball ball;
+  ball.center = Eigen::VectorXd::Constant(4, 0.25);
+  ball.radius = 1.05;
+  const RefineSummary s = ShortRefinementIn4D(ball, nullptr, 3, "the lattice");
+  EXPECT_LT(s.cover.count(), s.initial_count);
 }
 
 // FewerBalls from a shell cover, the start of `--method fewest` in 4-D: the
 // cross-polytope's 8 balls cover R/eps up to 1/sqrt(1 - 1/4) = 1.1547, and
-// at 1.05 one of them can go. The 7 balls are certified exactly, and the
-// sampled check with ascents (an oracle sharing none of the exact check's
-// code) finds no larger gap.
+// at 1.05 one of them can go.
 TEST(CertifyExactNd, FewerBallsFromTheCrossPolytopeShellIn4D) {
   Ball ball;
   ball.center = Eigen::VectorXd::Constant(4, -0.5);
   ball.radius = 1.05;
   const BallCover start = MakeShellCover(ball, 1.0);
   ASSERT_EQ(start.count(), 8);
-  RefineOptions ro;
-  ro.starts = 1;
-  ro.max_iterations = 60;
-  ro.seed = 3;
-  const auto t0 = std::chrono::steady_clock::now();
-  const RefineSummary s = FewerBalls(start, ro);
-  std::printf("FewerBalls 4-D from the cross-polytope, R/eps = 1.05: %d centres from %d, %.2f s: %s\n",
-              s.cover.count(), s.initial_count, Seconds(t0), s.cover.certificate.method.c_str());
+  const RefineSummary s = ShortRefinementIn4D(ball, &start, 3, "the cross-polytope");
   EXPECT_EQ(s.initial_count, 8);
   EXPECT_EQ(s.cover.count(), 7);
-  EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
-  EXPECT_TRUE(s.cover.certificate.covered);
-  EXPECT_LE(s.cover.certificate.max_gap, 1.0 * (1 + 1e-12));
-  EmpiricalOptions eo;
-  eo.samples = 100000;
-  eo.ascent_starts = 1000;
-  const Certificate sampled = CertifyEmpirical(s.cover, eo);
-  EXPECT_LE(sampled.max_gap, s.cover.certificate.max_gap * (1 + 1e-12));
 }
 
 // From the 24 roots of D4, which cover R/eps up to sqrt(2): at 1.158 (just
-// beyond the cross-polytope's 1.1547) 10 balls remain, at 1.25 13, each
-// certified exactly and checked by sampling with ascents (docs/covers.md,
-// "Shell covers and the fewest cover", quotes both counts).
+// beyond the cross-polytope's 1.1547) 10 balls remain, at 1.25 13
+// (docs/covers.md, "Shell covers and the fewest cover", quotes both counts).
 TEST(CertifyExactNd, FewerBallsFromTheD4RootsShell) {
   for (const auto& [ratio, want] : std::vector<std::pair<double, int>>{{1.158, 10}, {1.25, 13}}) {
     Ball ball;
@@ -357,22 +351,7 @@ TEST(CertifyExactNd, FewerBallsFromTheD4RootsShell) {
     ball.radius = ratio;
     const BallCover start = MakeShellCover(ball, 1.0);
     ASSERT_EQ(start.count(), 24);
-    RefineOptions ro;
-    ro.starts = 1;
-    ro.max_iterations = 60;
-    ro.seed = 1;
-    const auto t0 = std::chrono::steady_clock::now();
-    const RefineSummary s = FewerBalls(start, ro);
-    std::printf("FewerBalls 4-D from the D4 roots, R/eps = %g: %d centres, %.2f s, gap %.9f\n", ratio,
-                s.cover.count(), Seconds(t0), s.cover.certificate.max_gap);
-    EXPECT_EQ(s.cover.count(), want) << "R/eps = " << ratio;
-    EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
-    EXPECT_TRUE(s.cover.certificate.covered);
-    EmpiricalOptions eo;
-    eo.samples = 100000;
-    eo.ascent_starts = 1000;
-    const Certificate sampled = CertifyEmpirical(s.cover, eo);
-    EXPECT_LE(sampled.max_gap, s.cover.certificate.max_gap * (1 + 1e-12));
+    EXPECT_EQ(ShortRefinementIn4D(ball, &start, 1, "the D4 roots").cover.count(), want) << "R/eps = " << ratio;
   }
 }
 
