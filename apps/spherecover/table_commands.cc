@@ -120,7 +120,7 @@ void RegisterTableCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
           "UINT"))
       ->capture_default_str();
   sub->add_option("--refine-max-dim", a->options.refine_max_dim,
-                  "Refine only up to this dimension (0-3)")
+                  "Refine only up to this dimension (0-4; 4-D from the shell cover)")
       ->capture_default_str();
   sub->add_option("--refine-max-count", a->options.refine_max_count,
                   "Refine only optimised covers of at most this many centres")

@@ -107,11 +107,14 @@ TEST(TableCliTest, TinyGridResumesAnInterruptedRun) {
   EXPECT_EQ(Rows(Slurp(file)), Rows(full));
 
   // A larger grid adds only the new rows and keeps the others.
-  const CliRun grown = Spherecover(
-      "table --dims 1-3 --ratios 1.5,2.35 --refine-starts 10 --refine-max-dim 2 --out " + dir);
+  const CliRun grown = Spherecover("table --dims 1-3 --ratios 1.5,2.35 --refine-starts 11 --out " + dir);
   EXPECT_EQ(grown.code, 2) << grown.err;  // other options than the stored rows
   EXPECT_NE(grown.err.find("--force"), std::string::npos) << grown.err;
-  EXPECT_NE(grown.err.find("refine_max_dim 3 != 2"), std::string::npos) << grown.err;
+  EXPECT_NE(grown.err.find("refine_starts 10 != 11"), std::string::npos) << grown.err;
+  // refine_max_dim 2 against the stored 4 changes no row of n <= 2: reused.
+  const CliRun same = Spherecover(std::string(kGrid) + " --refine-max-dim 2 --out " + dir);
+  ASSERT_EQ(same.code, 0) << same.err;
+  EXPECT_EQ(RowsComputed(same), 0) << same.err;
   const CliRun wider = Spherecover(
       "table --dims 1,3 --ratios 1.25 --refine-starts 10 --refine-max-dim 2 --out " + dir);
   ASSERT_EQ(wider.code, 0) << wider.err;
@@ -201,7 +204,7 @@ TEST(TableCliTest, BadInputExitsTwoNamingTheFlagAndTheValue) {
       {"--dims x", "--dims", "x"},
       {"--budget 0", "--budget", "0"},
       {"--budget nan", "--budget", "nan"},
-      {"--refine-max-dim 4", "--refine-max-dim", "4"},
+      {"--refine-max-dim 5", "--refine-max-dim", "5"},
       {"--threads 0", "--threads", "0"},
       {"--seed -1", "--seed", "-1"},
       {"--max-points 0", "--max-points", "0"},

@@ -219,8 +219,8 @@ TEST(CoveringTableTest, CountsRespectTheBoundsAndEachOther) {
       } else {
         EXPECT_NE(r.refined.method.find("refine_max_dim"), std::string::npos);
       }
-      if (n >= 4) {
-        EXPECT_NE(r.refined.method.find("empirically"), std::string::npos);
+      if (n >= 5) {
+        EXPECT_NE(r.refined.method.find("above 4 dimensions"), std::string::npos) << r.refined.method;
       }
     }
   }
@@ -301,7 +301,7 @@ TEST(CoveringTableTest, BadInput) {
       {[](CoveringTableOptions* p) { p->work_budget = std::nan(""); }, "work_budget"},
       {[](CoveringTableOptions* p) { p->max_points = 0; }, "max_points"},
       {[](CoveringTableOptions* p) { p->optimization_starts = -1; }, "optimization_starts"},
-      {[](CoveringTableOptions* p) { p->refine_max_dim = 4; }, "refine_max_dim"},
+      {[](CoveringTableOptions* p) { p->refine_max_dim = 5; }, "refine_max_dim"},
       {[](CoveringTableOptions* p) { p->refine_max_count = 0; }, "refine_max_count"},
       {[](CoveringTableOptions* p) { p->refine_starts = 0; }, "refine_starts"},
   };

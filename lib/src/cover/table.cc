@@ -48,6 +48,8 @@ constexpr int kChebyshevNodes = 48;
 constexpr double kCandidateBaseWork = 100.0;
 constexpr double kClipsPerStartPerDim = 40.0;
 constexpr int kMaxTableDim = 24;
+// The largest refine_max_dim (CoveringTableOptions).
+constexpr int kMaxRefineDim = 4;
 constexpr double kMaxRatio = 1e6;  // keeps (R/eps)^n finite for n <= 24
 
 using spherecover::internal::Brief;
@@ -265,9 +267,10 @@ bool CoveringTableOptions::IsValid(std::string* why) const {
     os << "max_points = " << max_points << " must be >= 1";
   } else if (optimization_starts < 0) {
     os << "optimization_starts = " << optimization_starts << " must be >= 0";
-  } else if (refine_max_dim < 0 || refine_max_dim > 3) {
-    os << "refine_max_dim = " << refine_max_dim
-       << " must be in 0..3 (refined covers are certified exactly only up to 3 dimensions)";
+  } else if (refine_max_dim < 0 || refine_max_dim > kMaxRefineDim) {
+    os << "refine_max_dim = " << refine_max_dim << " must be in 0.." << kMaxRefineDim
+       << " (refined covers are certified exactly up to 4 dimensions: CGAL in 2-D and 3-D, the exact n-D"
+          " check of their few centres in 4-D)";
   } else if (refine_max_count < 1) {
     os << "refine_max_count = " << refine_max_count << " must be >= 1";
   } else if (refine_starts < 1) {
@@ -339,7 +342,8 @@ void DeriveCertifiedCounts(CoveringTableRow* row, bool with_shell) {
   // The fewest over the certified counts: an exact one before any estimate,
   // and on a tie the first of lattice, shell, refined (as FewestCover). A
   // refined count above 3-D has a sampled certificate only, so it does not
-  // compete.
+  // compete; the table computes it up to 4-D (kMaxRefineDim), and only
+  // with an exact certificate.
   struct Source {
     const TableCount* count;
     std::string method;
@@ -348,7 +352,7 @@ void DeriveCertifiedCounts(CoveringTableRow* row, bool with_shell) {
                             {&row->optimized, "lattice:" + row->lattice + ":optimized"},
                             {&row->fewest, "lattice:" + row->fewest_lattice + ":centered"},
                             {&row->shell, "shell:" + row->shell_code},
-                            {row->dim <= 3 ? &row->refined : nullptr, "refined"}};
+                            {row->dim <= kMaxRefineDim ? &row->refined : nullptr, "refined"}};
   row->best = TableCount();
   row->best.kind = TableCount::Kind::kNotComputed;
   row->best.method = "no count computed";
@@ -556,20 +560,41 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
   }
 
   // Refined (Ceres), where the result is certified exactly and affordable.
+  // In 4-D it starts from the shell cover when that has fewer centres than
+  // the optimised lattice cover (as FewestCover; the lattice clips have
+  // 20-31 centres there at the ratios a shell code reaches).
+  std::optional<ShellCoverDesign> shell_start;
+  if (dim == 4 && dim <= options.refine_max_dim) {
+    shell_start = PlanShellCover(ball, eps);
+    if (shell_start && row.optimized.kind == TableCount::Kind::kExact &&
+        shell_start->count() >= row.optimized.value) {
+      shell_start.reset();
+    }
+  }
   if (dim > options.refine_max_dim) {
     row.refined = NotComputed(
         "not computed: n = " + std::to_string(dim) +
         " > refine_max_dim = " + std::to_string(options.refine_max_dim) +
-        (dim > 3 ? " (above 3 dimensions a refined cover is certified only empirically)" : ""));
-  } else if (row.optimized.kind != TableCount::Kind::kExact) {
+        (dim > kMaxRefineDim ? " (above 4 dimensions the refinement is not run)" : ""));
+  } else if (shell_start && shell_start->count() <= dim + 1) {
+    // n + 1 balls are the fewest that cover (MinimalCoveringRadius).
+    row.refined.kind = TableCount::Kind::kExact;
+    row.refined.value = shell_start->count();
+    row.refined.seconds = 0.0;
+    row.refined.method = "the shell cover already has the fewest balls possible: " +
+                         std::to_string(shell_start->count()) + " = n + 1 (" + shell_start->name() + ")";
+  } else if (shell_start && shell_start->count() > options.refine_max_count) {
+    row.refined = NotComputed("not computed: the shell cover has " + std::to_string(shell_start->count()) +
+                              " centres > refine_max_count = " + std::to_string(options.refine_max_count));
+  } else if (!shell_start && row.optimized.kind != TableCount::Kind::kExact) {
     row.refined = NotComputed("not computed: no exact optimised count to start from");
-  } else if (row.optimized.value <= row.lower_bound) {
+  } else if (!shell_start && row.optimized.value <= row.lower_bound) {
     // No cover has fewer than lower_bound balls: nothing left to refine.
     row.refined = row.optimized;
     row.refined.seconds = 0.0;
     row.refined.method = "the optimised lattice cover already has the fewest balls possible: " +
                          std::to_string(row.optimized.value) + " = lower_bound (volume)";
-  } else if (row.optimized.value > options.refine_max_count) {
+  } else if (!shell_start && row.optimized.value > options.refine_max_count) {
     row.refined =
         NotComputed("not computed: the optimised cover has " + std::to_string(row.optimized.value) +
                     " centres > refine_max_count = " + std::to_string(options.refine_max_count));
@@ -579,7 +604,7 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
     ro.starts = options.refine_starts;
     ro.hops = options.refine_hops;
     ro.seed = options.seed;
-    const RefineSummary s = FewerBalls(ball, eps, lattice, ro);
+    const RefineSummary s = shell_start ? FewerBalls(MakeShellCover(ball, eps), ro) : FewerBalls(ball, eps, lattice, ro);
     const Certificate& cert = s.cover.certificate;
     const bool certified =
         cert.covered && cert.max_gap <= eps &&
@@ -594,7 +619,8 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
       // BriefReport() without its timing, so that the row is deterministic.
       std::ostringstream os;
       os << "refine (FewerBalls): " << s.cover.count() << " centres from " << s.initial_count
-         << " optimised lattice centres, " << s.starts_run << " starts (seed " << options.seed
+         << (shell_start ? " centres of the shell cover (" + shell_start->name() + ")" : std::string(" optimised lattice centres"))
+         << ", " << s.starts_run << " starts (seed " << options.seed
          << "), " << ToString(s.termination) << "; certificate " << ToString(cert.kind)
          << ", largest gap " << Brief(cert.max_gap) << " <= eps = 1";
       row.refined.method = os.str();
@@ -900,7 +926,11 @@ bool SameTableOptions(const CoveringTableOptions& a, const CoveringTableOptions&
     os << "optimization_starts " << a.optimization_starts << " != " << b.optimization_starts;
   } else if (a.seed != b.seed) {
     os << "seed " << a.seed << " != " << b.seed;
-  } else if (a.refine_max_dim != b.refine_max_dim) {
+  } else if (a.refine_max_dim != b.refine_max_dim &&
+             (dim == 0 || (dim > std::min(a.refine_max_dim, b.refine_max_dim) &&
+                           dim <= std::max(a.refine_max_dim, b.refine_max_dim)))) {
+    // Only a row of a dimension that one value refines and the other not
+    // differs.
     os << "refine_max_dim " << a.refine_max_dim << " != " << b.refine_max_dim;
   } else if (a.refine_max_count != b.refine_max_count) {
     os << "refine_max_count " << a.refine_max_count << " != " << b.refine_max_count;

@@ -140,11 +140,14 @@ struct CoveringTableOptions {
   /// Seed of the offset search and the refinement.
   std::uint64_t seed = 1;
   /// Refined counts are computed for n <= refine_max_dim, where FewerBalls'
-  /// covers are certified exactly (kExact, CGAL; n = 1 exactly too). Above 3
-  /// its certificate is only empirical, so 3 is the largest value allowed.
-  /// Must be in 0..3.
-  int refine_max_dim = 3;
-  /// ... and only when the optimised lattice cover has at most this many
+  /// covers are certified exactly (kExact: CGAL in 2-D and 3-D, the exact
+  /// n-D check of certificate.h in 4-D; n = 1 exactly too). In 4-D the
+  /// refinement starts from the shell cover when it has fewer centres than
+  /// the optimised lattice cover (a shell of n + 1 centres is already the
+  /// fewest possible). Above 4-D it is not run. Must be in 0..4.
+  int refine_max_dim = 4;
+  /// ... and only when the cover it starts from (the optimised lattice
+  /// cover, or the 4-D shell cover) has at most this many
   /// centres: FewerBalls re-optimises all centres for every centre it tries
   /// to remove, so its cost grows steeply (2-D from 28 centres: 16 s; 3-D
   /// from 27 centres: 5 min, one core). Must be >= 1.
@@ -294,8 +297,9 @@ std::vector<CoveringTableRow> ReadCoveringTableFile(const std::string& path,
 /// first field that differs and both values. With dim in 1..24, only the
 /// options that can change a row of that dimension are compared: the
 /// refinement's hops run in 2-D and 3-D only (FewerBalls, refine.h), so
-/// refine_hops is ignored for other dims (dim = 0, the default, compares
-/// every field).
+/// refine_hops is ignored for other dims, and refine_max_dim matters only
+/// for a dim that one of the two values refines and the other does not
+/// (dim = 0, the default, compares every field).
 bool SameTableOptions(const CoveringTableOptions& a, const CoveringTableOptions& b,
                       std::string* why, int dim = 0);
 
