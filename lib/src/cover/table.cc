@@ -340,10 +340,9 @@ void DeriveCertifiedCounts(CoveringTableRow* row, bool with_shell) {
     row->shell.method = "no certified spherical code (shell_cover.h) reaches this ratio";
   }
   // The fewest over the certified counts: an exact one before any estimate,
-  // and on a tie the first of lattice, shell, refined (as FewestCover). A
-  // refined count above 3-D has a sampled certificate only, so it does not
-  // compete; the table computes it up to 4-D (kMaxRefineDim), and only
-  // with an exact certificate.
+  // and on a tie the first of lattice, shell, refined (as FewestCover). The
+  // table computes a refined count up to 4-D (kMaxRefineDim), and only with
+  // an exact certificate; above, a refined count has no part in best.
   struct Source {
     const TableCount* count;
     std::string method;

@@ -34,7 +34,7 @@ struct FewestCoverOptions {
   ShellCoverOptions shell;  ///< the codes of the shell covers
   /// Refine the fewest lattice cover in 2-D and 3-D when it has at most
   /// MaxRefineCentres(n) centres (that refinement takes seconds to a
-  /// minute), and in 4-6 D the shell cover (FewerBalls from it) when it has
+  /// minute), and in 4-D the shell cover (FewerBalls from it) when it has
   /// more than n + 1 and at most MaxRefineCentres(n) centres. A refined
   /// cover competes only when its certificate is exact (kExact).
   bool refine = true;
@@ -84,7 +84,7 @@ struct FewestCoverRanking {
 /// lattice with options.lattice (its placement, offset search and budget;
 /// the cost model of the lattice covers, lib/src/cover/placement.cc) and,
 /// in 2-D and 3-D, the refinement (FewerBallsSeconds) of best_covering(n)'s
-/// cover when it has at most MaxRefineCentres(n) centres, and in 4-6 D that
+/// cover when it has at most MaxRefineCentres(n) centres, and in 4-D that
 /// of the shell cover (as FewestCoverOptions::refine says). An estimate, not
 /// a bound. Throws InvalidArgumentError as CountFewestCover does for
 /// invalid arguments.
