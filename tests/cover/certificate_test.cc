@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <random>
 
 #include "cover/certify_internal.h"
@@ -112,21 +113,28 @@ BallCover RandomCover(int dim, int N, double R, std::uint64_t seed) {
   return cover;
 }
 
-// The largest gap of a 2-D or 3-D cover in 256-bit floating point (GMP),
-// from every subset of centres rather than the Delaunay ones: the antipodes
-// of the centres, the extreme points of each pair's bisector on the sphere,
-// the points of the sphere equidistant from each triple (3-D), and the
-// circumcentres of each triple (2-D) or quadruple (3-D) inside the ball
-// (docs/theory.md, section 7, names the same candidate set). Coordinates are
-// taken relative to the ball's centre without rounding (at the tests'
-// offsets, |c| / R <= 1e15, 256 bits hold the difference of two doubles
-// exactly), and systems are solved by Cramer's rule: nothing is shared with
-// the checkers' double arithmetic.
+// The largest gap of a cover of a Euclidean ball in any dimension d, in
+// 256-bit floating point (GMP), from every subset of centres rather than the
+// Delaunay ones (docs/theory.md, section 7, names the same candidate set).
+// For a subset S = {i_0, ..., i_m} of affinely independent centres the
+// points equidistant from S form the affine subspace o + V^perp, V spanned
+// by y_j - y_{i_0} and o its point nearest the ball's centre. The candidates
+// are, for m < d, the two critical points on the sphere of the distance to
+// y_{i_0} over the (d - m - 1)-sphere (o + V^perp) cut by the sphere
+// (o -/+ rho P y_{i_0} / |P y_{i_0}|, P the projection onto V^perp; any
+// point where P y_{i_0} = 0 and the distance is constant), and for m = d
+// the circumcentre o when it lies in the ball. Coordinates are taken
+// relative to the ball's centre without rounding (at the tests' offsets,
+// |c| / R <= 1e15, 256 bits hold the difference of two doubles exactly).
+// V is orthonormalised by Gram-Schmidt, extended one centre at a time over
+// a depth-first walk of the subsets, so o and P y_{i_0} are updated by one
+// term per level: nothing is shared with the checkers' double arithmetic.
 double ExtendedGap(const BallCover& cover) {
   constexpr int kBits = 256;
   using F = mpf_class;
   using V = std::vector<F>;
   const int d = cover.ball.dim(), n = cover.count();
+  EXPECT_TRUE(cover.ball.euclidean()) << "ExtendedGap takes Euclidean balls";
   auto vec = [&]() { return V(d, F(0, kBits)); };
   std::vector<V> y(n, vec());
   for (int i = 0; i < n; ++i) {
@@ -140,130 +148,134 @@ double ExtendedGap(const BallCover& cover) {
     for (int k = 0; k < d; ++k) s += a[k] * b[k];
     return s;
   };
-  auto comb = [&](const F& ca, const V& a, const F& cb, const V& b) {
-    V r = vec();
-    for (int k = 0; k < d; ++k) r[k] = ca * a[k] + cb * b[k];
-    return r;
+  // a + s b, in place.
+  auto axpy = [&](V* a, const F& s, const V& b) {
+    for (int k = 0; k < d; ++k) (*a)[k] += s * b[k];
   };
-  const F one(1, kBits), zero(0, kBits);
-  F best(0, kBits);
+  const F zero(0, kBits);
+  // A vector whose squared norm is below this fraction of what it was
+  // before orthogonalisation is taken as dependent: 2^-256 relative rounding
+  // leaves far larger residues only for genuinely independent centres.
+  const F dependent(1e-60, kBits);
+  // |x - y_i|^2 = |x|^2 - 2 x.y_i + |y_i|^2 loses about log2(R / gap)
+  // of the 256 bits, and saves a temporary vector per centre.
+  std::vector<F> yy(n, zero);
+  for (int i = 0; i < n; ++i) yy[i] = dot(y[i], y[i]);
+  F best2(0, kBits), xy(0, kBits), term(0, kBits);
   auto add = [&](const V& x) {
-    if (dot(x, x) > R * R * (one + F(1e-40, kBits))) return;
+    const F xx = dot(x, x);
+    if (xx > R * R * (1 + F(1e-40, kBits))) return;
     F g2(-1, kBits);
     for (int i = 0; i < n; ++i) {
-      const V e = comb(one, x, -one, y[i]);
-      const F q = dot(e, e);
-      if (g2 < 0 || q < g2) g2 = q;
-    }
-    const F g = sqrt(g2);
-    if (g > best) best = g;
-  };
-  auto det3 = [](const F m[3][3]) {
-    return F(m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-             m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]));
-  };
-  // Solves the d x d system rows * x = rhs by Cramer's rule; false if singular.
-  auto solve = [&](const std::vector<V>& rows, const V& rhs, V* x) {
-    if (d == 2) {
-      const F det = rows[0][0] * rows[1][1] - rows[0][1] * rows[1][0];
-      if (det == 0) return false;
-      (*x)[0] = (rhs[0] * rows[1][1] - rows[0][1] * rhs[1]) / det;
-      (*x)[1] = (rows[0][0] * rhs[1] - rhs[0] * rows[1][0]) / det;
-      return true;
-    }
-    F m[3][3];
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) m[r][c] = rows[r][c];
-    }
-    const F det = det3(m);
-    if (det == 0) return false;
-    for (int c = 0; c < 3; ++c) {
-      F mc[3][3];
-      for (int r = 0; r < 3; ++r) {
-        for (int k = 0; k < 3; ++k) mc[r][k] = k == c ? rhs[r] : m[r][k];
+      xy = 0;
+      for (int k = 0; k < d; ++k) {
+        term = x[k] * y[i][k];
+        xy += term;
       }
-      (*x)[c] = det3(mc) / det;
+      term = xx - 2 * xy + yy[i];
+      if (g2 < 0 || term < g2) g2 = term;
     }
-    return true;
+    if (g2 > best2) best2 = g2;
   };
-  // The circumcentre of d + 1 centres (a Voronoi vertex).
-  auto circumcentre = [&](const std::vector<int>& idx) {
-    std::vector<V> rows;
-    V rhs = vec(), x = vec();
-    for (int r = 0; r < d; ++r) {
-      const V e = comb(one, y[idx[r + 1]], -one, y[idx[0]]);
-      rows.push_back(comb(F(2, kBits), e, zero, e));
-      rhs[r] = dot(e, e);
-    }
-    if (solve(rows, rhs, &x)) add(comb(one, y[idx[0]], one, x));
-  };
-  for (int i = 0; i < n; ++i) {
-    const F r = sqrt(dot(y[i], y[i]));
-    if (r > 0) add(comb(-R / r, y[i], zero, y[i]));
-  }
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      // The bisector plane {x : x.v = t |v|^2}, v = y_j - y_i, meets the
-      // sphere in a circle (3-D) or two points (2-D) around q = t v.
-      const V v = comb(one, y[j], -one, y[i]);
-      const F vv = dot(v, v);
-      if (vv == 0) continue;
-      const F t = dot(v, comb(F(0.5, kBits), y[i], F(0.5, kBits), y[j])) / vv;
-      const F rho2 = R * R - t * t * vv;
-      if (rho2 < 0) continue;
-      const F rho = sqrt(rho2);
-      V u = vec();
-      if (d == 2) {
-        u[0] = -v[1];
-        u[1] = v[0];
-      } else {
-        u = comb(-one, y[i], dot(y[i], v) / vv, v);  // -y_i off the normal
-        if (dot(u, u) == 0) continue;  // the distance is constant on the circle
+  // A unit vector orthogonal to the orthonormal q (one exists when
+  // q.size() < d): the first coordinate axis with a residue.
+  auto orthogonal = [&](const std::vector<V>& q) {
+    V u = vec();
+    for (int axis = 0; axis < d; ++axis) {
+      u = vec();
+      u[axis] = 1;
+      for (const V& b : q) axpy(&u, -dot(u, b), b);
+      const F uu = dot(u, u);
+      if (uu > F(0.25, kBits)) {
+        for (int k = 0; k < d; ++k) u[k] /= sqrt(uu);
+        return u;
       }
+    }
+    ADD_FAILURE() << "no orthogonal axis";
+    return u;
+  };
+  std::vector<V> q;  // orthonormal basis of V
+  // Visits the subset {i0} + chosen, with o and p = P y_i0 for it, then
+  // extends it by every later centre.
+  std::function<void(int, int, const V&, const V&)> visit = [&](int i0, int last, const V& o,
+                                                                 const V& p) {
+    const int m = static_cast<int>(q.size());
+    if (m == d) {
+      add(o);
+      return;
+    }
+    const F rho2 = R * R - dot(o, o);
+    if (rho2 >= 0) {
+      const F rho = sqrt(rho2), pp = dot(p, p);
+      V u = pp > dependent * dot(y[i0], y[i0]) && pp > 0 ? p : orthogonal(q);
       const F nu = sqrt(dot(u, u));
-      add(comb(t, v, rho / nu, u));
-      add(comb(t, v, -rho / nu, u));
+      V a = o, b = o;
+      axpy(&a, rho / nu, u);
+      axpy(&b, -rho / nu, u);
+      add(a);
+      add(b);
+    } else {
+      return;  // o + V^perp misses the ball, and so does every refinement of it
+    }
+    for (int j = last + 1; j < n; ++j) {
+      V v = y[j];
+      axpy(&v, F(-1, kBits), y[i0]);
+      const F vv0 = dot(v, v);
+      // (y_j - y_i0).x = (|y_j|^2 - |y_i0|^2) / 2 on the bisector.
+      const F rhs = (dot(y[j], y[j]) - dot(y[i0], y[i0])) / 2;
+      F known = rhs - dot(v, o);  // what the new direction must add
+      for (const V& b : q) axpy(&v, -dot(v, b), b);
+      const F vv = dot(v, v);
+      if (vv0 == 0 || vv <= dependent * vv0) continue;
+      const F nv = sqrt(vv);
+      for (int k = 0; k < d; ++k) v[k] /= nv;
+      // o stays in V: o' = o + beta v with v'(o + beta v) = ... ; since o is
+      // orthogonal to the new unit v, beta = known / (y_j - y_i0).v = known / nv.
+      V o2 = o, p2 = p;
+      axpy(&o2, known / nv, v);
+      axpy(&p2, -dot(p, v), v);
+      q.push_back(v);
+      visit(i0, j, o2, p2);
+      q.pop_back();
+    }
+  };
+  for (int i0 = 0; i0 < n; ++i0) visit(i0, i0, vec(), y[i0]);
+  return F(sqrt(best2)).get_d();
+}
+
+// The oracle itself against closed forms (Euler's inequality for the
+// simplex; the cross-polytope's facet centres): a unit ball covered by the
+// n + 1 vertices of a regular simplex inscribed in a sphere of radius 1/n
+// has largest gap sqrt(1 - 1/n^2), by the 2n vertices (+-e_i) / sqrt(n)
+// sqrt(1 - 1/n), randomly rotated so that no coordinate axis is special.
+TEST(ExtendedGapOracle, SimplexAndCrossPolytopeGiveTheirClosedForms) {
+  std::mt19937_64 rng(20261224);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int n = 2; n <= 5; ++n) {
+    Eigen::MatrixXd gauss(n, n);
+    for (int i = 0; i < n * n; ++i) gauss(i) = g(rng);
+    const Eigen::MatrixXd rotation = Eigen::HouseholderQR<Eigen::MatrixXd>(gauss).householderQ();
+    // The simplex: e_1..e_{n+1} less their centroid, in an orthonormal
+    // basis of the hyperplane they span.
+    const Eigen::MatrixXd m = Eigen::MatrixXd::Identity(n + 1, n + 1) -
+                              Eigen::MatrixXd::Constant(n + 1, n + 1, 1.0 / (n + 1));
+    const Eigen::MatrixXd basis = Eigen::HouseholderQR<Eigen::MatrixXd>(m).householderQ();
+    Eigen::MatrixXd simplex = basis.leftCols(n).transpose() * m;
+    simplex.colwise().normalize();
+    Eigen::MatrixXd cross(n, 2 * n);
+    cross << Eigen::MatrixXd::Identity(n, n), -Eigen::MatrixXd::Identity(n, n);
+    const std::vector<std::pair<Eigen::MatrixXd, double>> shells = {
+        {rotation * simplex / n, std::sqrt(1.0 - 1.0 / (n * n))},
+        {rotation * cross / std::sqrt(n), std::sqrt(1.0 - 1.0 / n)}};
+    for (const auto& [centres, want] : shells) {
+      BallCover cover;
+      cover.ball.center = Eigen::VectorXd::Zero(n);
+      cover.ball.radius = 1;
+      cover.eps = 1;
+      cover.centers = centres;
+      EXPECT_NEAR(ExtendedGap(cover), want, 1e-14) << "n = " << n << ", " << centres.cols() << " centres";
     }
   }
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      for (int k = j + 1; k < n; ++k) {
-        if (d == 2) {
-          circumcentre({i, j, k});
-          continue;
-        }
-        // The line o + s w of points equidistant from y_i, y_j, y_k: o is
-        // the triangle's circumcentre, w its normal.
-        const V a = comb(one, y[j], -one, y[i]), b = comb(one, y[k], -one, y[i]);
-        V w = vec();
-        w[0] = a[1] * b[2] - a[2] * b[1];
-        w[1] = a[2] * b[0] - a[0] * b[2];
-        w[2] = a[0] * b[1] - a[1] * b[0];
-        V o = vec();
-        if (!solve({comb(F(2, kBits), a, zero, a), comb(F(2, kBits), b, zero, b), w},
-                   V{dot(a, a), dot(b, b), zero}, &o)) {
-          continue;
-        }
-        o = comb(one, y[i], one, o);
-        const F ww = dot(w, w), ow = dot(o, w);
-        const F disc = ow * ow - ww * (dot(o, o) - R * R);  // |o + s w|^2 = R^2
-        if (disc < 0) continue;
-        const F sq = sqrt(disc);
-        add(comb(one, o, (-ow + sq) / ww, w));
-        add(comb(one, o, (-ow - sq) / ww, w));
-      }
-    }
-  }
-  if (d == 3) {
-    for (int i = 0; i < n; ++i) {
-      for (int j = i + 1; j < n; ++j) {
-        for (int k = j + 1; k < n; ++k) {
-          for (int l = k + 1; l < n; ++l) circumcentre({i, j, k, l});
-        }
-      }
-    }
-  }
-  return best.get_d();
 }
 
 // Nearest-centre distance in the cover's norm, brute force.
@@ -629,7 +641,7 @@ INSTANTIATE_TEST_SUITE_P(Dims, BrokenCover, ::testing::Values(2, 3, 5));
 // A certificate does not depend on the scale: a cover scaled by s in
 // 1e-12..1e12 gets the largest gap s times the unit cover's, to 1e-12
 // relative (the gap is 1-Lipschitz in the centres, and scaling rounds them
-// by 2^-53 relative), and in 2-D and 3-D the unit cover's gap is the 256-bit
+// by 2^-53 relative), and the unit cover's gap is the 256-bit
 // ExtendedGap's. The 3-D check once lost a relative R of accuracy in the
 // triple points of the sphere (a solve mixing rows of scale R and R^2): at
 // R = 1.9e10 a gap came out 1.0e-7 too small, in the direction that claims
@@ -640,7 +652,7 @@ TEST(VerifyCover, ScaleInvariance) {
     const int dim = 2 + trial % 3;  // CGAL in 2-D and 3-D, the exact n-D check in 4-D
     const BallCover unit = RandomCover(dim, 6 + trial % 20, 1.0, seed + trial);
     const Certificate want = VerifyCover(unit);
-    if (dim <= 3) {
+    {
       SCOPED_TRACE("trial " + std::to_string(trial) + ", dim " + std::to_string(dim) + ", unit scale");
       EXPECT_NEAR(want.max_gap, ExtendedGap(unit), 1e-12 * want.max_gap);
     }
@@ -674,7 +686,7 @@ TEST(VerifyCover, AnyOffsetAndScaleGivesTheCertificateOfTheCentresRelativeToTheB
   std::normal_distribution<double> g(0.0, 1.0);
   int far = 0;
   for (int trial = 0; trial < 48; ++trial) {
-    const int dim = 2 + trial % 3;  // exact in 2-D and 3-D, sampled in 4-D
+    const int dim = 2 + trial % 3;  // CGAL in 2-D and 3-D, the exact n-D check in 4-D
     const double R = std::pow(10.0, -12.0 + 24.0 * u(rng));
     const double offset = R * std::pow(10.0, 15.0 * u(rng));
     const BallCover local = RandomCover(dim, 6 + static_cast<int>(20 * u(rng)), R, seed + trial);
@@ -703,9 +715,7 @@ TEST(VerifyCover, AnyOffsetAndScaleGivesTheCertificateOfTheCentresRelativeToTheB
     EXPECT_EQ(got.kind, want.kind);
     EXPECT_NEAR(got.max_gap, want.max_gap, 1e-9 * want.max_gap);
     EXPECT_EQ(got.covered, want.covered);
-    if (dim <= 3) {
-      EXPECT_NEAR(got.max_gap, ExtendedGap(moved), 1e-12 * got.max_gap);
-    }
+    EXPECT_NEAR(got.max_gap, ExtendedGap(moved), 1e-12 * got.max_gap);
     // Gaps only: the oracle's largest gap is attained at its witness.
     EXPECT_NEAR(GapAt(oracle, want.witness), want.max_gap, 1e-9 * want.max_gap);
   }
