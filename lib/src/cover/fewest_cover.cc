@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cover/placement_internal.h"
+#include "cover/shell_start_internal.h"
 #include "spherecover/core/error.h"
 
 namespace spherecover {
@@ -24,32 +25,54 @@ void Validate(const Ball& ball, double eps, const FewestCoverOptions& options) {
   if (!options.IsValid(&why)) throw InvalidArgumentError("fewest cover: options." + why);
 }
 
-// Above 3-D the refinement starts from the shell cover (lattice clips have
-// 20-60 centres there at the ratios where a shell cover exists, and the
-// removals' cost grows steeply with the count), when the exact n-D check
-// certifies its results (kMaxShellRefineDim) and it has more than n + 1
-// centres (n + 1 is the fewest possible: MinimalCoveringRadius) and at
-// most MaxRefineCentres(n).
-constexpr int kMaxShellRefineDim = 4;
-
+// The shell cover FewerBalls starts from in 4-D (internal::
+// PlanShellRefineStart), when it has more than the fewest possible centres
+// and at most MaxRefineCentres(n).
 std::optional<BallCover> ShellStart(const Ball& ball, double eps, const FewestCoverOptions& options) {
+  if (!options.refine) return std::nullopt;
   const int n = ball.dim();
-  if (!options.refine || n < 4 || n > kMaxShellRefineDim) return std::nullopt;
-  const std::optional<ShellCoverDesign> shell = PlanShellCover(ball, eps, options.shell);
-  if (!shell || shell->count() <= n + 1 || shell->count() > MaxRefineCentres(n)) return std::nullopt;
+  const std::optional<ShellCoverDesign> shell = internal::PlanShellRefineStart(ball, eps, options.shell);
+  if (!shell || internal::FewestPossible(shell->count(), n) || shell->count() > MaxRefineCentres(n)) {
+    return std::nullopt;
+  }
   return MakeShellCover(ball, eps, options.shell);
+}
+
+// FewestCoverSeconds for a shell start already built (or none).
+double Seconds(const Ball& ball, double eps, const Catalog& catalog, const FewestCoverOptions& options,
+               const std::optional<BallCover>& start) {
+  const int n = ball.dim();
+  double seconds = internal::RankLatticesSeconds(ball, eps, catalog, options.lattice);
+  if (start) seconds += FewerBallsSeconds(*start, options.refine_options);
+  if (options.refine && (n == 2 || n == 3)) {
+    // As Rank: the refinement runs only on a cover of at most
+    // MaxRefineCentres(n) centres (of the fewest lattice; best_covering(n)
+    // stands in for it, whose cover is within a few centres of it).
+    const Lattice& lattice = catalog.BestCovering(n);
+    LatticeCoverOptions probe = options.lattice;
+    probe.placement = LatticeCoverOptions::Placement::kCentered;
+    probe.anchor.resize(0);
+    probe.max_points = MaxRefineCentres(n);
+    const LatticeCoverCount c = CountLatticeCover(ball, eps, lattice, probe);
+    if (c.exact && c.count <= MaxRefineCentres(n)) {
+      seconds += FewerBallsSeconds(ball, eps, lattice, options.refine_options);
+    }
+  }
+  return seconds;
 }
 
 // The ranking; *refined receives the refined cover when one competed.
 FewestCoverRanking Rank(const Ball& ball, double eps, const Catalog& catalog, const FewestCoverOptions& options,
                         std::optional<BallCover>* refined) {
-  const double estimate = FewestCoverSeconds(ball, eps, catalog, options);  // validates
+  Validate(ball, eps, options);
+  const std::optional<BallCover> start = ShellStart(ball, eps, options);
+  const double estimate = Seconds(ball, eps, catalog, options, start);
   if (estimate > options.max_seconds) {
     std::ostringstream os;
     os.precision(2);
     os << "fewest cover: the lattice counts (placement " << ToString(options.lattice.placement)
        << ", optimization_starts = " << options.lattice.optimization_starts << ")";
-    if (options.refine && ball.dim() >= 2 && ball.dim() <= kMaxShellRefineDim) {
+    if (options.refine && ball.dim() >= 2 && ball.dim() <= internal::kMaxShellRefineDim) {
       os << " and the refinement (refine_options.starts = " << options.refine_options.starts
          << (ball.dim() == 2 ? ", refine_options.hops = " + std::to_string(options.refine_options.hops) : "")
          << ")";
@@ -72,7 +95,7 @@ FewestCoverRanking Rank(const Ball& ball, double eps, const Catalog& catalog, co
                                   "shell:" + shell->name(), nullptr,
                                   shell->count(), true});
   }
-  if (const std::optional<BallCover> start = ShellStart(ball, eps, options)) {
+  if (start) {
     RefineSummary s = FewerBalls(*start, options.refine_options);
     if (s.cover.count() < start->count() && s.cover.certificate.kind == CertificateKind::kExact &&
         s.cover.certificate.covered) {
@@ -104,30 +127,20 @@ FewestCoverRanking Rank(const Ball& ball, double eps, const Catalog& catalog, co
 
 }  // namespace
 
+namespace internal {
+
+std::optional<ShellCoverDesign> PlanShellRefineStart(const Ball& ball, double eps, const ShellCoverOptions& options) {
+  if (ball.dim() < 4 || ball.dim() > kMaxShellRefineDim) return std::nullopt;
+  return PlanShellCover(ball, eps, options);
+}
+
+}  // namespace internal
+
 std::int64_t MaxRefineCentres(int dim) { return dim <= 1 ? 10000 : dim == 2 ? 150 : dim == 3 ? 60 : 30; }
 
 double FewestCoverSeconds(const Ball& ball, double eps, const Catalog& catalog, const FewestCoverOptions& options) {
   Validate(ball, eps, options);
-  const int n = ball.dim();
-  double seconds = internal::RankLatticesSeconds(ball, eps, catalog, options.lattice);
-  if (const std::optional<BallCover> start = ShellStart(ball, eps, options)) {
-    seconds += FewerBallsSeconds(*start, options.refine_options);
-  }
-  if (options.refine && (n == 2 || n == 3)) {
-    // As Rank: the refinement runs only on a cover of at most
-    // MaxRefineCentres(n) centres (of the fewest lattice; best_covering(n)
-    // stands in for it, whose cover is within a few centres of it).
-    const Lattice& lattice = catalog.BestCovering(n);
-    LatticeCoverOptions probe = options.lattice;
-    probe.placement = LatticeCoverOptions::Placement::kCentered;
-    probe.anchor.resize(0);
-    probe.max_points = MaxRefineCentres(n);
-    const LatticeCoverCount c = CountLatticeCover(ball, eps, lattice, probe);
-    if (c.exact && c.count <= MaxRefineCentres(n)) {
-      seconds += FewerBallsSeconds(ball, eps, lattice, options.refine_options);
-    }
-  }
-  return seconds;
+  return Seconds(ball, eps, catalog, options, ShellStart(ball, eps, options));
 }
 
 bool FewestCoverOptions::IsValid(std::string* why) const {

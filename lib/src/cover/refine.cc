@@ -1117,18 +1117,18 @@ RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& opt
 
 namespace {
 
-// FewerBalls' removal search from the certified cover `lat` (its start:
-// the optimised lattice cover, or any certified cover), timed from t0.
-RefineSummary RemoveCentres(const BallCover& lat, const RefineOptions& options,
+// FewerBalls' removal search from the certified cover `start` (the
+// optimised lattice cover, or any certified cover), timed from t0.
+RefineSummary RemoveCentres(const BallCover& start, const RefineOptions& options,
                             std::chrono::steady_clock::time_point t0) {
-  const Ball& ball = lat.ball;
-  const double eps = lat.eps;
+  const Ball& ball = start.ball;
+  const double eps = start.eps;
   const int dim = ball.dim();
   const double R = ball.radius, target = eps / R;
   RefineSummary summary;
-  summary.initial_count = lat.count();
-  summary.cover = lat;
-  summary.radius = lat.certificate.max_gap;
+  summary.initial_count = start.count();
+  summary.cover = start;
+  summary.radius = start.certificate.max_gap;
   summary.termination = RefineSummary::Termination::kNoImprovement;
   // Unit coordinates y = L'(x - c) / R, with P = L L' (identity for a
   // Euclidean ball): they map the ellipsoid onto the unit ball and |.|_P onto
@@ -1159,7 +1159,7 @@ RefineSummary RemoveCentres(const BallCover& lat, const RefineOptions& options,
     return true;
   };
 
-  Eigen::MatrixXd current = lt * (lat.centers.colwise() - ball.center) / R;
+  Eigen::MatrixXd current = lt * (start.centers.colwise() - ball.center) / R;
   std::mt19937_64 rng(options.seed);
   while (current.cols() > 1) {
     const int n = static_cast<int>(current.cols());
@@ -1233,8 +1233,8 @@ RefineSummary RemoveCentres(const BallCover& lat, const RefineOptions& options,
   // exact n-D check was not affordable): the fewest cover that also passes
   // the final, larger check is returned, else the start (certified).
   if (dim >= 4 && !accepted.empty()) {
-    summary.cover = lat;
-    summary.radius = lat.certificate.max_gap;
+    summary.cover = start;
+    summary.radius = start.certificate.max_gap;
     summary.termination = RefineSummary::Termination::kNoImprovement;
     while (!accepted.empty()) {
       BallCover& cover = accepted.back();

@@ -22,6 +22,7 @@
 #include "core/format_internal.h"
 #include "core/json_internal.h"
 #include "cover/lattice_cover_internal.h"
+#include "cover/shell_start_internal.h"
 #include "cover/table_internal.h"
 #include "spherecover/core/data_dir.h"
 #include "spherecover/core/error.h"
@@ -563,8 +564,8 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
   // the optimised lattice cover (as FewestCover; the lattice clips have
   // 20-31 centres there at the ratios a shell code reaches).
   std::optional<ShellCoverDesign> shell_start;
-  if (dim == 4 && dim <= options.refine_max_dim) {
-    shell_start = PlanShellCover(ball, eps);
+  if (dim <= options.refine_max_dim) {
+    shell_start = internal::PlanShellRefineStart(ball, eps);
     if (shell_start && row.optimized.kind == TableCount::Kind::kExact &&
         shell_start->count() >= row.optimized.value) {
       shell_start.reset();
@@ -575,8 +576,7 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
         "not computed: n = " + std::to_string(dim) +
         " > refine_max_dim = " + std::to_string(options.refine_max_dim) +
         (dim > kMaxRefineDim ? " (above 4 dimensions the refinement is not run)" : ""));
-  } else if (shell_start && shell_start->count() <= dim + 1) {
-    // n + 1 balls are the fewest that cover (MinimalCoveringRadius).
+  } else if (shell_start && internal::FewestPossible(shell_start->count(), dim)) {
     row.refined.kind = TableCount::Kind::kExact;
     row.refined.value = shell_start->count();
     row.refined.seconds = 0.0;
