@@ -329,7 +329,7 @@ TEST(CertifyExactNd, FewerBallsInFourDimensionsIsCertifiedExactly) {
 
 // FewerBalls from a shell cover, the start of `--method fewest` in 4-D: the
 // cross-polytope's 8 balls cover R/eps up to 1/sqrt(1 - 1/4) = 1.1547, and
-// at 1.05 one of them can go.
+// at 1.05 two of them can go.
 TEST(CertifyExactNd, FewerBallsFromTheCrossPolytopeShellIn4D) {
   Ball ball;
   ball.center = Eigen::VectorXd::Constant(4, -0.5);
@@ -338,20 +338,50 @@ TEST(CertifyExactNd, FewerBallsFromTheCrossPolytopeShellIn4D) {
   ASSERT_EQ(start.count(), 8);
   const RefineSummary s = ShortRefinementIn4D(ball, &start, 3, "the cross-polytope");
   EXPECT_EQ(s.initial_count, 8);
-  EXPECT_EQ(s.cover.count(), 7);
+  EXPECT_EQ(s.cover.count(), 6);
 }
 
 // From the 24 roots of D4, which cover R/eps up to sqrt(2): at 1.158 (just
-// beyond the cross-polytope's 1.1547) 10 balls remain, at 1.25 13
+// beyond the cross-polytope's 1.1547) 10 balls remain, at 1.25 14
 // (docs/covers.md, "Shell covers and the fewest cover", quotes both counts).
 TEST(CertifyExactNd, FewerBallsFromTheD4RootsShell) {
-  for (const auto& [ratio, want] : std::vector<std::pair<double, int>>{{1.158, 10}, {1.25, 13}}) {
+  for (const auto& [ratio, want] : std::vector<std::pair<double, int>>{{1.158, 10}, {1.25, 14}}) {
     Ball ball;
     ball.center = Eigen::VectorXd::Zero(4);
     ball.radius = ratio;
     const BallCover start = MakeShellCover(ball, 1.0);
     ASSERT_EQ(start.count(), 24);
     EXPECT_EQ(ShortRefinementIn4D(ball, &start, 1, "the D4 roots").cover.count(), want) << "R/eps = " << ratio;
+  }
+}
+
+// More starts never end with more centres (issue rule, refine.h): above
+// 3-D each removal attempt draws from its own generator and the fresh starts
+// stop at the first that holds, so the run with more starts repeats the one
+// with fewer up to the first removal the fewer starts miss. So it ends with
+// no more centres, and with the same centres when it ends with as many.
+TEST(CertifyExactNd, FewerBallsWithMoreStartsNeverEndsWithMoreCentres) {
+  Ball ball;
+  ball.center = Eigen::VectorXd::Zero(4);
+  ball.radius = 1.05;
+  const BallCover start = MakeShellCover(ball, 1.0);
+  std::vector<BallCover> ends;
+  for (const int starts : {1, 4}) {
+    RefineOptions ro;
+    ro.starts = starts;
+    ro.max_iterations = 60;
+    ro.seed = 3;
+    const RefineSummary s = FewerBalls(start, ro);
+    std::printf("FewerBalls 4-D from the cross-polytope, R/eps = 1.05, %d starts: %d centres, %d starts run\n",
+                starts, s.cover.count(), s.starts_run);
+    EXPECT_TRUE(s.cover.certificate.covered);
+    EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
+    ends.push_back(s.cover);
+  }
+  EXPECT_LT(ends[0].count(), start.count());
+  EXPECT_LE(ends[1].count(), ends[0].count());
+  if (ends[1].count() == ends[0].count()) {
+    EXPECT_EQ(ends[1].centers, ends[0].centers);
   }
 }
 

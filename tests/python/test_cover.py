@@ -165,11 +165,11 @@ class RefineTest(unittest.TestCase):
                      "test_fewer_balls_from_refuses_an_uncertified_start runs the binding instrumented")
     def test_fewer_balls_from_the_cross_polytope_in_4d(self):
         # The start of fewest_cover in 4-D: the cross-polytope's 8 balls at
-        # R/eps = 1.05, one of which can go (docs/covers.md).
+        # R/eps = 1.05, two of which can go with seed 3 (docs/covers.md).
         start = sc.shell_cover(radius=1.05, eps=1.0, dim=4)
         self.assertEqual(start.count, 8)
         s = sc.fewer_balls_from(start, starts=1, max_iterations=60, seed=3)
-        self.assertEqual(s.cover.count, 7)
+        self.assertEqual(s.cover.count, 6)
         self.assertEqual(s.cover.certificate.kind, "exact")
         self.assertTrue(s.cover.certificate.covered)
         self.assertLessEqual(sampled_gap(s.cover), 1.0 + 1e-9)

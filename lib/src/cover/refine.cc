@@ -1202,6 +1202,16 @@ RefineSummary RemoveCentres(const BallCover& start, const RefineOptions& options
       if (!removed) break;
       continue;
     }
+    // Above 3-D each attempt draws from a generator of its own, seeded by
+    // the seed, the count it tries and the attempt, and the fresh starts
+    // stop at the first that holds: what an attempt does then depends on
+    // none of the randomness the attempts before it drew, so a run with
+    // more starts repeats a run with fewer up to the first removal the
+    // fewer starts miss, and never ends with more centres.
+    const auto attempt_rng = [&](std::uint64_t attempt) {
+      return std::mt19937_64(options.seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(n - 1)) ^
+                             (0xC2B2AE3D27D4EB4FULL * (attempt + 1)));
+    };
     // Warm starts: drop centre k, re-optimise the rest.
     for (int k = 0; k < n && !removed; ++k) {
       Eigen::MatrixXd y(dim, n - 1);
@@ -1209,14 +1219,27 @@ RefineSummary RemoveCentres(const BallCover& start, const RefineOptions& options
         if (i != k) y.col(c++) = current.col(i);
       }
       double g;
-      Eigen::MatrixXd z = BestConfiguration(dim, n - 1, options, rng, &y, 1, &g,
+      std::mt19937_64 warm_rng = dim >= 4 ? attempt_rng(k) : std::mt19937_64();
+      Eigen::MatrixXd z = BestConfiguration(dim, n - 1, options, dim >= 4 ? warm_rng : rng, &y, 1, &g,
                                             &summary.starts_run);
       if (accept(z, g)) {
         current = z;
         removed = true;
       }
     }
-    if (!removed) {  // fresh multi-start with n - 1 centres
+    if (!removed && dim >= 4) {  // fresh starts with n - 1 centres, until one holds
+      std::mt19937_64 fresh_rng = attempt_rng(static_cast<std::uint64_t>(n));
+      for (int s = 0; s < options.starts && !removed; ++s) {
+        double g;
+        Eigen::MatrixXd z = BestConfiguration(dim, n - 1, options, fresh_rng, nullptr, 1, &g,
+                                              &summary.starts_run);
+        if (accept(z, g)) {
+          current = z;
+          removed = true;
+        }
+      }
+    }
+    if (!removed && dim < 4) {  // fresh multi-start with n - 1 centres
       double g;
       // In 2-D the hops follow, until the cover holds at eps.
       Eigen::MatrixXd z = BestConfiguration(dim, n - 1, options, rng, nullptr, options.starts,

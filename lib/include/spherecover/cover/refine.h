@@ -89,6 +89,16 @@
 /// centre, residuals max(0, |p - x_i| - r)), solved with Ceres, a heuristic
 /// with no claim of reaching published values.
 ///
+/// FewerBalls above 3-D tries, for each removal, the current centres less
+/// one (each centre in turn, re-optimised), then up to `starts` fresh
+/// random starts, and takes the first that VerifyCover certifies at eps.
+/// Each attempt draws from a generator of its own (seeded by options.seed,
+/// the count it tries and the attempt), so a run with more starts repeats
+/// one with fewer up to the first removal the fewer starts miss: more
+/// starts never end with more centres (tests/cover/certify_exact_nd_test.cc).
+/// max_iterations and the seed have no such order (the local searches
+/// end elsewhere).
+///
 /// Certification: the returned radius is ALWAYS the certified largest gap of
 /// the returned centres, from VerifyCover (certificate.h): CertifyExact in
 /// 2-D and 3-D (kExact); for n >= 4 the exact n-D check where it is
