@@ -21,6 +21,8 @@
 #include "cover/certify_internal.h"
 #include "property_seed.h"
 #include "spherecover/core/error.h"
+#include "spherecover/cover/lattice_cover.h"
+#include "spherecover/lattice/catalog.h"
 #include "spherecover/lattice/constructions.h"
 
 namespace spherecover {
@@ -113,8 +115,9 @@ BallCover RandomCover(int dim, int N, double R, std::uint64_t seed) {
   return cover;
 }
 
-// The largest gap of a cover of a Euclidean ball in any dimension d, in
-// 256-bit floating point (GMP), from every subset of centres rather than the
+// The largest gap of a cover of a ball (or an ellipsoid, mapped onto the
+// Euclidean ball below) in any dimension d, in 256-bit floating point
+// (GMP), from every subset of centres rather than the
 // Delaunay ones (docs/theory.md, section 7, names the same candidate set).
 // For a subset S = {i_0, ..., i_m} of affinely independent centres the
 // points equidistant from S form the affine subspace o + V^perp, V spanned
@@ -134,12 +137,34 @@ double ExtendedGap(const BallCover& cover) {
   using F = mpf_class;
   using V = std::vector<F>;
   const int d = cover.ball.dim(), n = cover.count();
-  EXPECT_TRUE(cover.ball.euclidean()) << "ExtendedGap takes Euclidean balls";
   auto vec = [&]() { return V(d, F(0, kBits)); };
   std::vector<V> y(n, vec());
   for (int i = 0; i < n; ++i) {
     for (int k = 0; k < d; ++k) {
       y[i][k] = F(cover.centers(k, i), kBits) - F(cover.ball.center[k], kBits);
+    }
+  }
+  if (!cover.ball.euclidean()) {
+    // An ellipsoid maps onto the Euclidean ball by y = L'(x - c), P = L L',
+    // here with the Cholesky factor of the stored P computed in 256 bits
+    // (the checkers' is in doubles: that is what this oracle tests).
+    std::vector<V> L(d, vec());
+    for (int j = 0; j < d; ++j) {
+      F diag(cover.ball.P(j, j), kBits);
+      for (int k = 0; k < j; ++k) diag -= L[j][k] * L[j][k];
+      L[j][j] = sqrt(diag);
+      for (int i = j + 1; i < d; ++i) {
+        F v(cover.ball.P(i, j), kBits);
+        for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
+        L[i][j] = v / L[j][j];
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      V t = vec();
+      for (int r = 0; r < d; ++r) {
+        for (int k = r; k < d; ++k) t[r] += L[k][r] * y[i][k];  // (L' y)_r
+      }
+      y[i] = t;
     }
   }
   const F R(cover.ball.radius, kBits);
@@ -668,6 +693,106 @@ TEST(VerifyCover, ScaleInvariance) {
       EXPECT_EQ(got.kind, want.kind);
       EXPECT_NEAR(got.max_gap / s, want.max_gap, 1e-12 * want.max_gap);
       EXPECT_EQ(got.covered, want.covered);
+    }
+  }
+}
+
+// Above 4-D the exact n-D check against the 256-bit oracle: random covers
+// of 7-14 centres in 5-D and 6-D (where VerifyCover is exact within its
+// budget), each also moved to |c| / R = 1e9.
+TEST(VerifyCover, FiveAndSixDimensionsAgreeWithTheExtendedOracle) {
+  const std::uint64_t seed = testing_support::PropertySeed("VerifyCover.FiveAndSix");
+  for (int trial = 0; trial < 8; ++trial) {
+    const int dim = 5 + trial % 2;
+    BallCover cover = RandomCover(dim, 7 + trial, 1.0, seed + trial);
+    for (const double offset : {0.0, 1e9}) {
+      BallCover moved = cover;
+      moved.ball.center.array() += offset / std::sqrt(dim);
+      moved.centers.colwise() += moved.ball.center - cover.ball.center;
+      SCOPED_TRACE("trial " + std::to_string(trial) + ", dim " + std::to_string(dim) + ", offset " +
+                   std::to_string(offset) + ", seed " + std::to_string(seed));
+      const Certificate got = VerifyCover(moved);
+      EXPECT_EQ(got.kind, CertificateKind::kExact);
+      EXPECT_NEAR(got.max_gap, ExtendedGap(moved), 1e-12 * got.max_gap);
+    }
+  }
+}
+
+// Ellipsoids with an ill-conditioned P. The checkers and the placements work
+// in the coordinates of P's Cholesky factor computed in doubles, where the
+// P-norm is known only to a relative n (n + 1) u cond(P) or so: lattice
+// covers built at eps without that allowance were certified `lattice` and
+// `exact` while the true gap exceeded eps by 5e-10 relative at cond 1e8, and
+// by 5.4e-4 at 1e14. Now a lattice cover is a cover in the true norm (the
+// 256-bit oracle maps with its own Cholesky factor), VerifyCover's gap is an
+// upper bound of the true one, and a P whose norm doubles cannot certify is
+// refused, naming P.
+TEST(VerifyCover, IllConditionedEllipsoidsCarryTheMetricAllowance) {
+  const std::uint64_t seed = testing_support::PropertySeed("VerifyCover.IllConditioned");
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  auto metric = [&](int n, double cond) {
+    Eigen::MatrixXd gauss(n, n);
+    for (int i = 0; i < n * n; ++i) gauss(i) = g(rng);
+    const Eigen::MatrixXd q = Eigen::HouseholderQR<Eigen::MatrixXd>(gauss).householderQ();
+    Eigen::VectorXd diag(n);
+    for (int i = 0; i < n; ++i) diag[i] = std::pow(cond, n == 1 ? 0.0 : static_cast<double>(i) / (n - 1));
+    const Eigen::MatrixXd P = q * diag.asDiagonal() * q.transpose();
+    return Eigen::MatrixXd((P + P.transpose()) / 2);
+  };
+  for (const int n : {2, 3, 4}) {
+    for (const double cond : {1e4, 1e6, 1e8, 1e9}) {
+      for (const auto placement : {LatticeCoverOptions::Placement::kCentered,
+                                   LatticeCoverOptions::Placement::kOptimized}) {
+        // 4-D: the optimised cover's 24 centres only (the oracle takes 2 s
+        // on the centred one's 31).
+        if (n == 4 && placement == LatticeCoverOptions::Placement::kCentered) continue;
+        Ball ball;
+        ball.center = Eigen::VectorXd::Zero(n);
+        ball.radius = n == 4 ? 1.1 : 1.5;  // 4-D: 20-odd centres, that the oracle affords
+        ball.P = metric(n, cond);
+        LatticeCoverOptions lo;
+        lo.placement = placement;
+        lo.optimization_starts = 2;
+        const BallCover cover = MakeLatticeCover(ball, 1.0, Catalog::Default().BestCovering(n), lo);
+        SCOPED_TRACE("n " + std::to_string(n) + ", cond " + std::to_string(cond) + ", " +
+                     ToString(placement) + ", seed " + std::to_string(seed));
+        ASSERT_EQ(cover.certificate.kind, CertificateKind::kLattice);
+        const auto t0 = std::chrono::steady_clock::now();
+        const double truth = ExtendedGap(cover);
+        std::printf("n = %d, cond %.0e, %s: %d centres, true gap 1 - %.2e, oracle %.2f s\n", n, cond,
+                    ToString(placement), cover.count(), 1.0 - truth,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        EXPECT_LE(truth, 1.0 * (1 + 1e-13)) << "the lattice certificate claims a cover that is not one";
+        const Certificate v = VerifyCover(cover);
+        if (v.kind == CertificateKind::kExact) {
+          EXPECT_TRUE(v.covered) << BriefReport(v, 1.0);
+          EXPECT_GE(v.max_gap, truth * (1 - 1e-13)) << "the exact gap must bound the true one";
+          EXPECT_LE(v.max_gap, truth * (1 + 1e-4));
+        }
+      }
+    }
+  }
+  // cond 1e13 in 3-D: the P-norm is known to 5e-3 only; refused by the
+  // placement and by the checks alike.
+  Ball ball;
+  ball.center = Eigen::VectorXd::Zero(3);
+  ball.radius = 1.5;
+  ball.P = metric(3, 1e13);
+  for (const auto& call : std::vector<std::function<void()>>{
+           [&] { MakeLatticeCover(ball, 1.0, Catalog::Default().BestCovering(3)); },
+           [&] {
+             BallCover c;
+             c.ball = ball;
+             c.eps = 1.0;
+             c.centers = Eigen::MatrixXd::Zero(3, 1);
+             VerifyCover(c);
+           }}) {
+    try {
+      call();
+      ADD_FAILURE() << "an unusable P was accepted";
+    } catch (const InvalidArgumentError& e) {
+      EXPECT_NE(std::string(e.what()).find("P has condition number"), std::string::npos) << e.what();
     }
   }
 }

@@ -60,6 +60,52 @@ EuclideanCover ToEuclidean(const BallCover& cover) {
   return e;
 }
 
+namespace {
+
+// cond_2(P) from its eigenvalues; infinity when the smallest is not
+// resolved from zero at double precision.
+double Condition(const Eigen::MatrixXd& P) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(P, Eigen::EigenvaluesOnly);
+  const double lo = es.eigenvalues().minCoeff(), hi = es.eigenvalues().maxCoeff();
+  const double resolved = 2.0 * P.rows() * std::numeric_limits<double>::epsilon() * hi;
+  return lo > resolved ? hi / lo : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+double MetricAllowance(const Ball& ball) {
+  if (ball.euclidean()) return 0.0;
+  const double n = ball.dim(), u = std::numeric_limits<double>::epsilon() / 2;
+  const double kappa = Condition(ball.P);
+  const double alpha = 2.0 * (n * (n + 1.0) * u * kappa + n * u * std::sqrt(kappa));
+  if (!(alpha <= kMaxMetricAllowance)) {
+    std::ostringstream os;
+    os << std::setprecision(3) << "ball: P has condition number " << kappa
+       << ", so its norm is known in double precision only to a relative " << alpha << " (more than "
+       << kMaxMetricAllowance << "), too coarse to certify a cover: rescale the coordinates so that P "
+       << "is better conditioned";
+    throw InvalidArgumentError(os.str());
+  }
+  return alpha;
+}
+
+double MetricGapBound(const Ball& ball, double gap, double eps, double alpha) {
+  return alpha == 0.0 ? gap : gap * (1.0 + alpha) + alpha * (ball.radius + 2.0 * eps);
+}
+
+void ApplyMetricAllowance(const BallCover& cover, Certificate* certificate) {
+  if (cover.ball.euclidean()) return;
+  const double alpha = MetricAllowance(cover.ball);
+  const double computed = certificate->max_gap;
+  certificate->max_gap = MetricGapBound(cover.ball, computed, cover.eps, alpha);
+  certificate->covered = GapCovered(certificate->max_gap, cover.eps);
+  std::ostringstream os;
+  os << std::setprecision(17) << "; ellipsoid: the largest gap computed in the coordinates of P's Cholesky factor, "
+     << computed << ", raised by the P-norm's rounding allowance alpha = " << std::setprecision(3) << alpha
+     << " (cond(P) = " << Condition(cover.ball.P) << ") to the bound gap (1 + alpha) + alpha (R + 2 eps)";
+  certificate->method += os.str();
+}
+
 Eigen::VectorXd EuclideanCover::ToOriginal(const Eigen::VectorXd& y) const {
   if (y.size() == 0) return y;
   if (Lt.size() == 0) return origin + y;

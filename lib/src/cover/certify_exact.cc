@@ -375,10 +375,15 @@ Certificate CertifyExact(const BallCover& cover) {
     throw InvalidArgumentError("CertifyExact: dim = " + std::to_string(d) +
                                " (supported: 1, 2, 3; use CertifyEmpirical above 3)");
   }
+  const double alpha = internal::MetricAllowance(cover.ball);  // refuses an unusable P first
+  (void)alpha;
   const internal::EuclideanCover e = internal::ToEuclidean(cover);
-  if (d == 1) return internal::Exact1d(cover, e);
-  if (cover.count() <= d) return internal::CertifyExactBruteForce(cover);
-  return d == 2 ? internal::Exact2d(cover, e) : internal::Exact3d(cover, e);
+  Certificate cert = d == 1                ? internal::Exact1d(cover, e)
+                     : cover.count() <= d ? internal::CertifyExactBruteForce(cover)
+                     : d == 2             ? internal::Exact2d(cover, e)
+                                          : internal::Exact3d(cover, e);
+  internal::ApplyMetricAllowance(cover, &cert);
+  return cert;
 }
 
 }  // namespace spherecover

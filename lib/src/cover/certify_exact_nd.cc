@@ -255,6 +255,7 @@ class FaceEnumerator {
 
 ExactNdResult CertifyExactNd(const BallCover& cover, double max_work) {
   ValidateCoverForCheck(cover);
+  MetricAllowance(cover.ball);  // refuses an unusable P before any work
   const auto t0 = std::chrono::steady_clock::now();
   const EuclideanCover e = ToEuclidean(cover);
   // Coincident centres have the same cell: keep one of each (their rows
@@ -314,6 +315,11 @@ ExactNdResult CertifyExactNd(const BallCover& cover, double max_work) {
      << " flats outside the ball, " << en.candidates()
      << " candidates evaluated; largest gap + rounding allowance = " << out.upper;
   cert.method = os.str();
+  if (!cover.ball.euclidean()) {
+    ApplyMetricAllowance(cover, &cert);
+    out.upper = MetricGapBound(cover.ball, out.upper, cover.eps, MetricAllowance(cover.ball));
+    cert.covered = GapCovered(std::max(out.upper, cert.max_gap), cover.eps);
+  }
   return out;
 }
 

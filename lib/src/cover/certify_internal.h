@@ -66,6 +66,30 @@ struct ExactNdResult {
 };
 ExactNdResult CertifyExactNd(const BallCover& cover, double max_work);
 
+// The relative accuracy alpha of the P-norm as the checkers and the
+// placements compute it for an ellipsoid ball (0 for a Euclidean one):
+// they work in the coordinates y = L'x of the computed Cholesky factor,
+// L L' = P + dP with |dP|_2 <= n (n + 1) u |P|_2 (Higham, Accuracy and
+// Stability of Numerical Algorithms, 2nd ed., Theorem 10.3 and (10.11)), so
+// |L'x|^2 is x'Px to a relative n (n + 1) u kappa, kappa = cond_2(P), and
+// forming L'x adds a relative n u sqrt(kappa); alpha is twice their sum
+// (docs/theory.md, section 7b). Throws InvalidArgumentError naming ball.P
+// and its condition number when alpha > kMaxMetricAllowance: doubles then
+// cannot certify a cover in that norm.
+inline constexpr double kMaxMetricAllowance = 1e-4;
+double MetricAllowance(const Ball& ball);
+
+// The largest gap a check that computed `gap` in those coordinates proves
+// for the ball: every distance, and the ball itself, is known to alpha
+// relative, so the true gap is at most gap (1 + alpha) + alpha (R + 2 eps)
+// (a point of the true ball lies within alpha R of the computed one, and
+// centres within R + eps of it move by alpha (R + eps)).
+double MetricGapBound(const Ball& ball, double gap, double eps, double alpha);
+
+// Raises an exact certificate of an ellipsoid cover to MetricGapBound and
+// recomputes covered from it; notes alpha and kappa in the method line.
+void ApplyMetricAllowance(const BallCover& cover, Certificate* certificate);
+
 // covered = max_gap <= eps (1 + kCoverTolerance).
 inline bool GapCovered(double max_gap, double eps) {
   return max_gap <= eps * (1.0 + kCoverTolerance);

@@ -11,6 +11,7 @@
 
 #include "core/data_file_internal.h"
 #include "core/json_internal.h"
+#include "cover/certify_internal.h"
 #include "spherecover/core/atomic_file.h"
 #include "spherecover/core/data_dir.h"
 #include "spherecover/core/error.h"
@@ -160,6 +161,11 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
       } catch (const InvalidArgumentError& e) {
         throw DataFileError(file, "norm.P", std::string("not symmetric positive definite (") +
                                                 e.what() + ")");
+      }
+      try {
+        internal::MetricAllowance(cover.ball);
+      } catch (const InvalidArgumentError& e) {
+        throw DataFileError(file, "norm.P", e.what());
       }
     } else {
       throw DataFileError(

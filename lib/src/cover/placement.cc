@@ -8,13 +8,35 @@
 #include <limits>
 #include <sstream>
 
+#include "cover/certify_internal.h"
 #include "cover/lattice_cover_internal.h"
 #include "cover/placement_internal.h"
 #include "spherecover/core/error.h"
 
 namespace spherecover::internal {
 
-double PlacementEps(const Ball& ball, double eps, const Eigen::MatrixXd& lt, const char* who) {
+double PlacementEps(const Ball& ball, double eps_in, const Eigen::MatrixXd& lt, const char* who) {
+  // An ellipsoid's cover is built in the coordinates of P's computed
+  // Cholesky factor, where the P-norm is known to a relative alpha: built at
+  // eps' with eps' (1 + alpha) + alpha (R + 2 eps) = eps, it covers at eps
+  // in the true norm (MetricGapBound).
+  double eps = eps_in;
+  if (!ball.euclidean()) {
+    double alpha;
+    try {
+      alpha = MetricAllowance(ball);
+    } catch (const InvalidArgumentError& e) {
+      throw InvalidArgumentError(std::string(who) + ": " + e.what());
+    }
+    eps = (eps_in - alpha * (ball.radius + 2.0 * eps_in)) / (1.0 + alpha);
+    if (!(eps >= 0.5 * eps_in)) {
+      std::ostringstream os;
+      os << std::setprecision(3) << who << ": ball.P's rounding allowance " << alpha << " times R / eps = "
+         << ball.radius / eps_in << " leaves no room for eps: rescale the coordinates so that P is better "
+         << "conditioned, or cover a smaller ball";
+      throw InvalidArgumentError(os.str());
+    }
+  }
   const double offset = ball.center.size() == 0 ? 0.0 : ball.center.cwiseAbs().maxCoeff();
   if (offset == 0.0) return eps;
   const int n = ball.dim();

@@ -26,6 +26,9 @@ namespace spherecover::internal {
 // Above 1e-6 eps the coordinates cannot resolve eps (a centre near 1e7 with
 // eps = 1e-8): refused, with an InvalidArgumentError that starts with `who`,
 // rather than certified. `lt` is L' (the identity for a Euclidean ball).
+// For an ellipsoid eps is first lowered to eps' with MetricGapBound(eps')
+// = eps, the allowance for the P-norm's rounding (MetricAllowance in
+// certify_internal.h), and a P too ill-conditioned for that is refused.
 double PlacementEps(const Ball& ball, double eps, const Eigen::MatrixXd& lt, const char* who);
 
 // The frame of a ball's norm: *lt = L' (P = L L'; the identity for a
