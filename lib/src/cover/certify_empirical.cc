@@ -390,6 +390,9 @@ Certificate CertifyEmpirical(const BallCover& cover, const EmpiricalOptions& opt
 
 Certificate VerifyCover(const BallCover& cover, const VerifyOptions& options) {
   internal::ValidateCoverForCheck(cover);
+  // A P whose norm doubles cannot resolve is refused by every path, the
+  // sampled one included.
+  internal::MetricAllowance(cover.ball);
   if (cover.ball.dim() <= 3) return CertifyExact(cover);
   if (!(options.exact_max_work > 0)) return CertifyEmpirical(cover, options.empirical);
   if (cover.count() > options.exact_max_centres) {

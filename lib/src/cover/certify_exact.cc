@@ -375,8 +375,7 @@ Certificate CertifyExact(const BallCover& cover) {
     throw InvalidArgumentError("CertifyExact: dim = " + std::to_string(d) +
                                " (supported: 1, 2, 3; use CertifyEmpirical above 3)");
   }
-  const double alpha = internal::MetricAllowance(cover.ball);  // refuses an unusable P first
-  (void)alpha;
+  internal::MetricAllowance(cover.ball);  // refuses an unusable P before any work
   const internal::EuclideanCover e = internal::ToEuclidean(cover);
   Certificate cert = d == 1                ? internal::Exact1d(cover, e)
                      : cover.count() <= d ? internal::CertifyExactBruteForce(cover)

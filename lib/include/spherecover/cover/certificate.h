@@ -131,6 +131,11 @@ struct VerifyOptions {
 /// by the sphere where the distance to its centres is extremal
 /// (docs/theory.md, section 7a). The cover's own certificate is ignored: a
 /// lattice cover re-checked here gets the kind of the check, not kLattice.
+/// For an ellipsoid the exact checks (here and in CertifyExact) report the
+/// computed gap raised by the P-norm's rounding allowance alpha (about
+/// 2 n (n + 1) 2^-53 cond(P); docs/theory.md, section 7b), an upper bound
+/// of the true gap, and every check refuses, with InvalidArgumentError
+/// naming P, a P whose alpha exceeds 1e-4.
 Certificate VerifyCover(const BallCover& cover, const VerifyOptions& options = {});
 
 /// "exact: covered, max_gap = 0.0123 (eps = 0.0125) at (..)" for logs and apps.
