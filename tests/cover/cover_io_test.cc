@@ -158,6 +158,7 @@ TEST(CoverIo, MalformedFieldsAreNamed) {
       {"norm", [](json& j) { j["norm"] = "manhattan"; }},
       {"norm.P", [](json& j) { j["norm"] = json{{"P", {{1, 2}, {2, 1}}}}; }},  // indefinite
       {"norm.P", [](json& j) { j["norm"] = json{{"P", {{1, 0.5}, {0, 1}}}}; }},  // asymmetric
+      {"norm.P", [](json& j) { j["norm"] = json{{"P", {{1, 0}, {0, 1e15}}}}; }},  // cond 1e15: too ill-conditioned to certify
       {"norm.P", [](json& j) { j["norm"] = json{{"P", {{1, 0}}}}; }},
       {"norm.P[1]", [](json& j) { j["norm"] = json{{"P", {{1, 0}, {0}}}}; }},
       {"centers", [](json& j) { j.erase("centers"); }},
