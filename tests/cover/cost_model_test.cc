@@ -5,8 +5,9 @@
 // estimate exceeds about an hour is refused at once):
 // MinimalCoveringRadiusSeconds and FewerBallsSeconds (refine.h), the
 // lattice covers' LatticeCoverSeconds (lib/src/cover/placement.cc),
-// AdversarialSearchSeconds (covering_radius.h) and
-// MinimizeCoveringDensitySeconds (covering_optimization.h).
+// AdversarialSearchSeconds (covering_radius.h),
+// MinimizeCoveringDensitySeconds (covering_optimization.h) and
+// CertifyEmpiricalSeconds (certificate.h).
 //
 // Oracle: the measured time of the call itself. For a few small cases per
 // operation, with the option that multiplies its work set to different
@@ -37,9 +38,11 @@
 
 #include "cover/placement_internal.h"
 #include "spherecover/core/error.h"
+#include "spherecover/cover/certificate.h"
 #include "spherecover/cover/fewest_cover.h"
 #include "spherecover/cover/lattice_cover.h"
 #include "spherecover/cover/refine.h"
+#include "spherecover/cover/shell_cover.h"
 #include "spherecover/lattice/catalog.h"
 #include "spherecover/lattice/closest_point.h"
 #include "spherecover/lattice/covering_optimization.h"
@@ -201,6 +204,26 @@ void ExpectRefusedAtOnce(const std::string& what, const std::function<void()>& c
   EXPECT_LT(seconds, kOptimisedBuild ? 1.0 : 20.0) << what;
 }
 
+// The sampled check: lattice covers of many centres in 5-D and 8-D (the
+// kd-tree), a shell cover in 12-D and the cross-polytope in 24-D (brute
+// force wins there), at two sample counts.
+TEST(CostModel, CertifyEmpiricalIsWithinTenTimesOfItsTime) {
+  std::vector<Case> cases;
+  for (const auto& [dim, radius, samples] : std::vector<std::tuple<int, double, std::int64_t>>{
+           {5, 4.0, 20000}, {5, 4.0, 200000}, {8, 1.5, 20000}, {12, 1.05, 200000}, {24, 1.02, 20000}}) {
+    const Ball ball = UnitBall(dim, radius);
+    auto cover = std::make_shared<BallCover>(dim <= 8 ? MakeLatticeCover(ball, 1.0, best_covering(dim))
+                                                      : MakeShellCover(ball, 1.0));
+    EmpiricalOptions o;
+    o.samples = samples;
+    cases.push_back({"CertifyEmpirical n = " + std::to_string(dim) + ", N = " + std::to_string(cover->count()) +
+                         ", samples " + std::to_string(samples),
+                     [=] { return CertifyEmpiricalSeconds(*cover, o); },
+                     [=] { CertifyEmpirical(*cover, o); }});
+  }
+  CheckRatios(cases);
+}
+
 TEST(CostModel, HugeRequestsAreRefusedAtOnceWithTheEstimate) {
   const std::string about = R"(would take about [0-9.]+e\+[0-9]+ s \(estimate)";
   ExpectRefusedAtOnce("refine, 2-D, 50 balls, 10^5 starts", [] { MinimalCoveringRadius(2, 50, Refine(100000, 200)); },
@@ -254,6 +277,12 @@ TEST(CostModel, HugeRequestsAreRefusedAtOnceWithTheEstimate) {
   ExpectRefusedAtOnce("MakeLatticeCover, 8-D, R/eps = 4, optimised",
                       [&] { MakeLatticeCover(UnitBall(8, 4.0), 1.0, best_covering(8), optimized); },
                       "MakeLatticeCover.*" + about);
+  // `verify --samples 1e9` of a 6-D cover of 36,979 centres: about 4,500 s.
+  const BallCover six = MakeLatticeCover(UnitBall(6, 4.0), 1.0, best_covering(6));
+  EmpiricalOptions many;
+  many.samples = 1000000000;
+  ExpectRefusedAtOnce("CertifyEmpirical, 6-D, 10^9 samples", [&] { CertifyEmpirical(six, many); },
+                      "1000000000 samples.*" + about + ".*max_seconds");
 }
 
 TEST(CostModel, TheLimitIsAnOptionThatMustBePositive) {

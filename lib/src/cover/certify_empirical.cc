@@ -290,6 +290,8 @@ bool EmpiricalOptions::IsValid(std::string* why) const {
   } else if (ascent_starts > samples) {
     os << "EmpiricalOptions::ascent_starts = " << ascent_starts << " must be <= samples ("
        << samples << ")";
+  } else if (!(max_seconds > 0)) {
+    os << "EmpiricalOptions::max_seconds = " << max_seconds << " must be > 0";
   } else {
     return true;
   }
@@ -297,10 +299,24 @@ bool EmpiricalOptions::IsValid(std::string* why) const {
   return false;
 }
 
+double CertifyEmpiricalSeconds(const BallCover& cover, const EmpiricalOptions& options) {
+  const double n = cover.centers.rows(), N = static_cast<double>(cover.centers.cols());
+  const double query = std::min(2e-9 * std::pow(2.3, n) * std::log2(N + 2.0), 2e-9 * N * n);
+  return (static_cast<double>(options.samples) + 100.0 * options.ascent_starts + N) * query;
+}
+
 Certificate CertifyEmpirical(const BallCover& cover, const EmpiricalOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw InvalidArgumentError(why);
   internal::ValidateCoverForCheck(cover);
+  const double estimate = CertifyEmpiricalSeconds(cover, options);
+  if (estimate > options.max_seconds) {
+    std::ostringstream os;
+    os << std::setprecision(2) << "empirical check: " << options.samples << " samples and " << options.ascent_starts
+       << " ascents over " << cover.count() << " centres in dimension " << cover.ball.dim() << " would take about "
+       << estimate << " s (estimate; max_seconds = " << options.max_seconds << " s): use fewer samples";
+    throw InvalidArgumentError(os.str());
+  }
   const internal::EuclideanCover e = internal::ToEuclidean(cover);
   const Eigen::MatrixXd& Y = e.centers;
   const Eigen::VectorXd& c = e.center;

@@ -81,9 +81,26 @@ struct EmpiricalOptions {
   int ascent_starts = 200;
   /// Seed for std::mt19937_64; the same seed gives the same certificate.
   std::uint64_t seed = 1;
-  /// samples >= 1, ascent_starts >= 0, ascent_starts <= samples.
+  /// The longest the check may be estimated to take, in seconds
+  /// (CertifyEmpiricalSeconds): beyond it CertifyEmpirical throws
+  /// InvalidArgumentError with the estimate, before any work. An hour, the
+  /// limit of the program (README.md); infinity turns the check off.
+  double max_seconds = 3600.0;
+  /// samples >= 1, ascent_starts >= 0, ascent_starts <= samples,
+  /// max_seconds > 0.
   bool IsValid(std::string* why) const;
 };
+
+/// The estimated wall time of CertifyEmpirical(cover, options), in seconds
+/// on one core of a Release build: (samples + 100 ascent_starts + N)
+/// nearest-centre queries of min(2e-9 2.3^n log2(N + 2), 2e-9 N n) s each,
+/// the kd-tree's cost growing about 2.3 times a dimension until it is no
+/// better than brute force. Fitted to `verify --samples 1e6` runs (commit
+/// 88a95bb): 1.9, 4.3 and 26 us a sample for some 2-4e4 centres in 5-D,
+/// 6-D and 8-D, 1.2 us for 180 centres in 10-D and 48 in 24-D; within a
+/// factor of 10 of the measured time on the cases of
+/// tests/cover/cost_model_test.cc. An estimate, not a bound.
+double CertifyEmpiricalSeconds(const BallCover& cover, const EmpiricalOptions& options = {});
 
 /// Lower bound on the largest gap for any dim. kind kEmpirical, samples and
 /// seed recorded; deterministic for a given seed (own 53-bit uniform mapping
