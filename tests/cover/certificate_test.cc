@@ -760,11 +760,12 @@ TEST(VerifyCover, IllConditionedEllipsoidsCarryTheMetricAllowance) {
         ASSERT_EQ(cover.certificate.kind, CertificateKind::kLattice);
         const auto t0 = std::chrono::steady_clock::now();
         const double truth = ExtendedGap(cover);
-        std::printf("n = %d, cond %.0e, %s: %d centres, true gap 1 - %.2e, oracle %.2f s\n", n, cond,
-                    ToString(placement), cover.count(), 1.0 - truth,
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        const double oracle_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         EXPECT_LE(truth, 1.0 * (1 + 1e-13)) << "the lattice certificate claims a cover that is not one";
         const Certificate v = VerifyCover(cover);
+        std::printf("n = %d, cond %.0e, %s: %d centres, true gap 1 - %.2e, VerifyCover (%s) 1 %+.2e, oracle %.2f s\n",
+                    n, cond, ToString(placement), cover.count(), 1.0 - truth, ToString(v.kind), v.max_gap - 1.0,
+                    oracle_seconds);
         if (v.kind == CertificateKind::kExact) {
           EXPECT_TRUE(v.covered) << BriefReport(v, 1.0);
           EXPECT_GE(v.max_gap, truth * (1 - 1e-13)) << "the exact gap must bound the true one";
