@@ -93,8 +93,8 @@ double MetricGapBound(const Ball& ball, double gap, double eps, double alpha) {
   return alpha == 0.0 ? gap : gap * (1.0 + alpha) + alpha * (ball.radius + 2.0 * eps);
 }
 
-void ApplyMetricAllowance(const BallCover& cover, Certificate* certificate) {
-  if (cover.ball.euclidean()) return;
+double ApplyMetricAllowance(const BallCover& cover, Certificate* certificate) {
+  if (cover.ball.euclidean()) return 0.0;
   const double alpha = MetricAllowance(cover.ball);
   const double computed = certificate->max_gap;
   certificate->max_gap = MetricGapBound(cover.ball, computed, cover.eps, alpha);
@@ -104,6 +104,7 @@ void ApplyMetricAllowance(const BallCover& cover, Certificate* certificate) {
      << computed << ", raised by the P-norm's rounding allowance alpha = " << std::setprecision(3) << alpha
      << " (cond(P) = " << Condition(cover.ball.P) << ") to the bound gap (1 + alpha) + alpha (R + 2 eps)";
   certificate->method += os.str();
+  return alpha;
 }
 
 Eigen::VectorXd EuclideanCover::ToOriginal(const Eigen::VectorXd& y) const {

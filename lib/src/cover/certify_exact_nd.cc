@@ -316,8 +316,8 @@ ExactNdResult CertifyExactNd(const BallCover& cover, double max_work) {
      << " candidates evaluated; largest gap + rounding allowance = " << out.upper;
   cert.method = os.str();
   if (!cover.ball.euclidean()) {
-    ApplyMetricAllowance(cover, &cert);
-    out.upper = MetricGapBound(cover.ball, out.upper, cover.eps, MetricAllowance(cover.ball));
+    const double alpha = ApplyMetricAllowance(cover, &cert);
+    out.upper = MetricGapBound(cover.ball, out.upper, cover.eps, alpha);
     cert.covered = GapCovered(std::max(out.upper, cert.max_gap), cover.eps);
   }
   return out;

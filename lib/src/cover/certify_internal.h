@@ -88,7 +88,8 @@ double MetricGapBound(const Ball& ball, double gap, double eps, double alpha);
 
 // Raises an exact certificate of an ellipsoid cover to MetricGapBound and
 // recomputes covered from it; notes alpha and kappa in the method line.
-void ApplyMetricAllowance(const BallCover& cover, Certificate* certificate);
+// Returns alpha (0 for a Euclidean ball, which is left unchanged).
+double ApplyMetricAllowance(const BallCover& cover, Certificate* certificate);
 
 // covered = max_gap <= eps (1 + kCoverTolerance).
 inline bool GapCovered(double max_gap, double eps) {

@@ -49,8 +49,9 @@ constexpr int kChebyshevNodes = 48;
 constexpr double kCandidateBaseWork = 100.0;
 constexpr double kClipsPerStartPerDim = 40.0;
 constexpr int kMaxTableDim = 24;
-// The largest refine_max_dim (CoveringTableOptions).
-constexpr int kMaxRefineDim = 4;
+// The largest refine_max_dim (CoveringTableOptions): the refinement is
+// certified exactly up to the dimension of the shell-start rule.
+constexpr int kMaxRefineDim = internal::kMaxShellRefineDim;
 constexpr double kMaxRatio = 1e6;  // keeps (R/eps)^n finite for n <= 24
 
 using spherecover::internal::Brief;
