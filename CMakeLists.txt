@@ -121,6 +121,8 @@ install(FILES ${PROJECT_BINARY_DIR}/include/spherecover/core/version.h
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/spherecover)
 install(EXPORT spherecoverTargets NAMESPACE spherecover::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/spherecover)
+install(EXPORT spherecoverAutodiffTargets NAMESPACE spherecover::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/spherecover)
 configure_package_config_file(cmake/spherecoverConfig.cmake.in
   ${PROJECT_BINARY_DIR}/spherecoverConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/spherecover)

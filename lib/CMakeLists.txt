@@ -7,8 +7,13 @@ function(spherecover_module name)
   file(GLOB _srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cc")
   add_library(spherecover_${name} ${_srcs})
   add_library(spherecover::${name} ALIAS spherecover_${name})
+  # Versioned SONAMEs: while the major version is 0 every minor version may
+  # change the ABI, so the SONAME carries major.minor (libspherecover_core.so.0.2)
+  # and a program linked against 0.2 never loads a 0.3 library.
   set_target_properties(spherecover_${name} PROPERTIES EXPORT_NAME ${name}
-                        OUTPUT_NAME spherecover_${name} POSITION_INDEPENDENT_CODE ON)
+                        OUTPUT_NAME spherecover_${name} POSITION_INDEPENDENT_CODE ON
+                        VERSION ${PROJECT_VERSION}
+                        SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
   target_include_directories(spherecover_${name}
     PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
            $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
@@ -41,6 +46,8 @@ target_link_libraries(spherecover_lattice PRIVATE Ceres::ceres)
 # Boost.Math (header-only, from CGAL's Boost) gives the incomplete beta
 # function of the sampled count estimate (lattice_cover.cc).
 find_package(CGAL REQUIRED)
+# Where CGAL's headers are, for the test of their licences (tests/licence).
+set(SPHERECOVER_CGAL_INCLUDE_DIRS "${CGAL_INCLUDE_DIRS}" CACHE INTERNAL "CGAL's include directories")
 find_package(Boost 1.74 REQUIRED)
 spherecover_module(cover)
 target_link_libraries(spherecover_cover PUBLIC spherecover::lattice
@@ -53,3 +60,14 @@ target_link_libraries(spherecover_cover PUBLIC spherecover::lattice
 spherecover_module(mpc)
 target_link_libraries(spherecover_mpc PUBLIC spherecover::cover
   PRIVATE Ceres::ceres nlohmann_json::nlohmann_json Threads::Threads Boost::headers)
+
+# autodiff: the public header mpc/autodiff.h includes ceres/jet.h (header-only),
+# so a project that includes it needs Ceres' include directories, which no
+# other public header needs. It is an interface target in an export set of
+# its own, so find_package(spherecover) looks for Ceres only when the
+# autodiff component is asked for (cmake/spherecoverConfig.cmake.in).
+add_library(spherecover_autodiff INTERFACE)
+add_library(spherecover::autodiff ALIAS spherecover_autodiff)
+set_target_properties(spherecover_autodiff PROPERTIES EXPORT_NAME autodiff)
+target_link_libraries(spherecover_autodiff INTERFACE spherecover::mpc Ceres::ceres)
+install(TARGETS spherecover_autodiff EXPORT spherecoverAutodiffTargets)

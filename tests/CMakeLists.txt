@@ -76,6 +76,12 @@ if(TARGET spherecover)
   endif()
 endif()
 
+# The licence fits the CGAL packages the project includes (README.md,
+# "Licence"): reads the SPDX line of each CGAL header, in well under a second.
+add_test(NAME licence_headers
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/licence/licence_headers_test.sh ${PROJECT_SOURCE_DIR}
+                 ${SPHERECOVER_CGAL_INCLUDE_DIRS})
+
 # The installed package: cmake --install into a fresh prefix, then build and
 # run examples/consumer against it (find_package(spherecover COMPONENTS ...)).
 # Not in the sanitizer build: it tests the install rules and the CMake

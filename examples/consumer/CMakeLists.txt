@@ -3,6 +3,8 @@
 #   cmake --build build-consumer && build-consumer/controller4d
 cmake_minimum_required(VERSION 3.22)
 project(spherecover_consumer LANGUAGES CXX)
-find_package(spherecover 0.2 REQUIRED COMPONENTS lattice cover mpc)
+# controller4d.cc includes spherecover/mpc/autodiff.h, which includes Ceres'
+# header-only ceres/jet.h: the autodiff component finds Ceres for it.
+find_package(spherecover 0.2 REQUIRED COMPONENTS lattice cover mpc autodiff)
 add_executable(controller4d controller4d.cc)
-target_link_libraries(controller4d PRIVATE spherecover::mpc)
+target_link_libraries(controller4d PRIVATE spherecover::mpc spherecover::autodiff)

@@ -18,6 +18,37 @@ cmake --install "$build" --prefix "$work/prefix" >/dev/null
 cmake -S "$src/examples/consumer" -B "$work/consumer" -DCMAKE_BUILD_TYPE=Release \
       -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
 cmake --build "$work/consumer" -j2 >/dev/null
+# Versioned SONAMEs (lib/CMakeLists.txt): each installed library names
+# major.minor, and the consumer records those names, not the bare .so.
+soversion=$(sed -n 's/^project(spherecover VERSION \([0-9]*\.[0-9]*\)\..*/\1/p' "$src/CMakeLists.txt")
+[ -n "$soversion" ] || { echo "consumer: no version in CMakeLists.txt"; exit 1; }
+for m in core lattice cover mpc; do
+  lib=$(ls "$work"/prefix/lib*/libspherecover_$m.so 2>/dev/null | head -1)
+  [ -n "$lib" ] || { echo "consumer: libspherecover_$m.so not installed"; exit 1; }
+  soname=$(readelf -d "$lib" | sed -n 's/.*(SONAME).*\[\(.*\)\]/\1/p')
+  [ "$soname" = "libspherecover_$m.so.$soversion" ] ||
+    { echo "consumer: libspherecover_$m.so has SONAME '$soname', not libspherecover_$m.so.$soversion"; exit 1; }
+done
+needed=$(readelf -d "$work/consumer/controller4d" | sed -n 's/.*(NEEDED).*\[\(libspherecover_.*\)\]/\1/p' | sort | tr '\n' ' ')
+echo "controller4d needs: $needed"
+echo "$needed" | grep -q "libspherecover_mpc.so.$soversion" || { echo "consumer: not linked to the versioned mpc library"; exit 1; }
+# The component autodiff alone looks for Ceres (cmake/spherecoverConfig.cmake.in).
+mkdir -p "$work/components"
+cat > "$work/components/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.22)
+project(components LANGUAGES CXX)
+find_package(spherecover REQUIRED COMPONENTS mpc)
+if(TARGET spherecover::autodiff OR DEFINED Ceres_FOUND)
+  message(FATAL_ERROR "without the autodiff component: Ceres looked for, or spherecover::autodiff defined")
+endif()
+find_package(spherecover REQUIRED COMPONENTS mpc autodiff)
+get_target_property(_links spherecover::autodiff INTERFACE_LINK_LIBRARIES)
+if(NOT Ceres_FOUND OR NOT "Ceres::ceres" IN_LIST _links)
+  message(FATAL_ERROR "with the autodiff component: Ceres_FOUND='${Ceres_FOUND}', links '${_links}'")
+endif()
+CMAKE
+cmake -S "$work/components" -B "$work/components/build" -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null ||
+  { echo "consumer: the autodiff component is wrong"; exit 1; }
 out=$("$work/consumer/controller4d")
 echo "$out"
 echo "$out" | grep -q "data in $work/prefix/share/spherecover" || { echo "consumer: data not found in the prefix"; exit 1; }
