@@ -32,6 +32,7 @@
 #include <limits>
 #include <iostream>
 #include <memory>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -409,7 +410,9 @@ int main(int argc, char** argv) {
   // optimised one (127 vs 127 at R / eps = 1.15, 147 vs 143 at 1.25) and
   // costs 0.2 s instead of 5-9 s.
   app.add_option("--cover", cover, "Cover of the tube mouths: centered, optimized")
-      ->check(CLI::IsMember({"centered", "optimized"}));
+      ->transform(CLI::CheckedTransformer(std::map<std::string, std::string>{
+          {"centered", "centered"}, {"centred", "centered"}, {"optimized", "optimized"},
+          {"optimised", "optimized"}}));
   return Main("spherecover-example-double-integrator", app, argc, argv, [&] {
     using K = spherecover::mpc::RobustCoverMpcOptions::CoverKind;
     return Run(a, policy, a_max, k1, k2, mu, eps, delta, intervals, lattice,

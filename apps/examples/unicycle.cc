@@ -26,6 +26,7 @@
 #include <limits>
 #include <iostream>
 #include <memory>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -290,8 +291,11 @@ int main(int argc, char** argv) {
   app.add_option("--delta", delta, "Control horizon (s)")->check(CLI::PositiveNumber);
   app.add_option("--intervals", intervals, "Shooting intervals of the OCP, one per delta")
       ->check(CLI::Range(1, 1000));
+  // centred and optimised: the spellings of the program's own output.
   app.add_option("--cover", cover, "Cover of the tube mouths: centered, optimized, refined, best")
-      ->check(CLI::IsMember({"centered", "optimized", "refined", "best"}));
+      ->transform(CLI::CheckedTransformer(std::map<std::string, std::string>{
+          {"centered", "centered"}, {"centred", "centered"}, {"optimized", "optimized"},
+          {"optimised", "optimized"}, {"refined", "refined"}, {"best", "best"}}));
   return Main("spherecover-example-unicycle", app, argc, argv, [&] {
     using K = spherecover::mpc::RobustCoverMpcOptions::CoverKind;
     const K kind = cover == "centered"  ? K::kCentered

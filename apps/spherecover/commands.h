@@ -51,8 +51,17 @@ std::vector<double> ParseVector(const std::string& flag, const std::string& text
 // Throws InvalidArgumentError naming --out (`flag`) and the path when the
 // path is empty, is a directory, its directory does not exist, it exists
 // and differs without force, or it cannot be written.
+// A `path` of "-" is standard output: the text is written there, whole, and
+// nothing is compared or replaced (force is ignored).
 bool WriteFileSafely(const std::string& path, const std::string& text, bool force,
                      const std::string& flag = "--out");
+
+// "-", as a file to read or write, is standard input or output (the usual
+// command-line habit). InputPath maps a file argument to the path to open:
+// "-" to /dev/stdin (read until the kind's size cap, like any pipe), any
+// other argument unchanged. A file literally named "-" is spelled ./-.
+inline constexpr const char* kStandardStream = "-";
+std::string InputPath(const std::string& argument);
 
 // Checks, before any work, that `path` could be written by WriteFileSafely
 // (not empty, not a directory, its directory exists) and, without force,
@@ -64,7 +73,8 @@ void CheckOutputFile(const std::string& path, bool force, bool allow_existing,
                      const std::string& flag = "--out");
 
 // Checks an output directory before any work: if it exists it must be a
-// directory, and without force none of `names` may exist in it. The
+// directory, and without force none of `names` may exist in it; "-" is
+// refused (standard output holds one file, not a directory's). The
 // directory is not created here.
 void CheckOutputDirectory(const std::string& dir, const std::vector<std::string>& names, bool force,
                           const std::string& flag = "--out");
@@ -109,6 +119,15 @@ void RefuseIfTooLong(double seconds, double limit, const std::string& what, cons
 // gave "--eps is required").
 std::string NearestName(const std::string& word, const std::vector<std::string>& names);
 std::string UnknownFlag(const CLI::App& sub, const std::vector<std::string>& args);
+
+// A value of an enumerated flag: one of `values`, or an alias in `aliases`
+// (alias -> value), which the validator replaces by its value, so the
+// command sees one spelling ("optimised" -> "optimized"). Anything else gets
+// "must be one of a, b or c, got 'x'" with the nearest value or alias as a
+// suggestion. Give it with ->transform(), not ->check(): CLI11 discards
+// what a check writes into the value.
+CLI::Validator OneOf(std::vector<std::string> values,
+                     std::vector<std::pair<std::string, std::string>> aliases = {});
 
 // The exit code after the output: `code`, or kExitFailure (with a line on
 // stderr) when standard output could not be written (a full disk, a closed

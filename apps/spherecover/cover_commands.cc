@@ -103,13 +103,14 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
                     "lattice (a clip of --lattice), shell (centres on a spherical code of certified covering "
                     "angle), refined (the same as --refine) or fewest (the fewest certified cover over every "
                     "lattice clip, the shell covers and, in 2-D and 3-D, the refinement)")
-        ->check(CLI::IsMember({"lattice", "shell", "refined", "fewest"}));
+        ->transform(OneOf({"lattice", "shell", "refined", "fewest"}));
     CLI::Option* sub_lattice = sub->add_option("--lattice", a->lattice,
                     "Catalog lattice name, best (the thinnest) or fewest (the fewest centres for this ball)");
     CLI::Option* sub_placement = sub->add_option("--placement", a->placement,
                     "centered (a lattice point at c), optimized (the offset minimising N) or "
-                    "anchored (a lattice point at --anchor: one fixed lattice for every ball)")
-        ->check(CLI::IsMember({"centered", "optimized", "anchored"}));
+                    "anchored (a lattice point at --anchor: one fixed lattice for every ball); "
+                    "centred and optimised are the same")
+        ->transform(OneOf({"centered", "optimized", "anchored"}, {{"centred", "centered"}, {"optimised", "optimized"}}));
     // Read as text: CLI11's own splitting drops empty items ("1,,2").
     sub->add_option("--center", a->center_text, "Ball centre c (n comma-separated numbers; default the origin)");
     sub->add_option("--anchor", a->anchor_text,
@@ -122,7 +123,7 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     CLI::Option* sub_max_points =
         sub->add_option("--max-points", a->max_points, "Budget of candidate lattice points (at most 5e7, ~10 GB)")
         ->check(CLI::Range(1LL, 50'000'000LL));
-    CLI::Option* sub_out = sub->add_option("--out", a->out, "Write the cover file here");
+    CLI::Option* sub_out = sub->add_option("--out", a->out, "Write the cover file here (- for standard output, instead of the report)");
     sub->add_flag("--force", a->force, "Replace an existing --out file that differs");
     sub->add_flag("--count-only", a->count_only, "Only count (exactly within the budget, else estimate)");
     sub->add_flag("--refine", a->refine,
@@ -226,6 +227,7 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         prov.seed = a->seed;
         const std::string text = (a->json || !a->out.empty()) ? CoverToJson(cover, prov) : std::string();
         if (!a->out.empty()) WriteFileSafely(a->out, text, a->force);
+        if (a->out == kStandardStream) return;  // the cover file is the whole output
         if (a->json) {
           std::cout << text;
         } else {
@@ -468,7 +470,7 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         ->check(CLI::Range(0, 100000));
     sub->add_option("--chains", a->chains, "Best distinct starts the hops are shared among")
         ->check(CLI::Range(1, 1000));
-    sub->add_option("--out", a->out, "Write the cover file here");
+    sub->add_option("--out", a->out, "Write the cover file here (- for standard output, instead of the report)");
     sub->add_flag("--force", a->force, "Replace an existing --out file that differs");
     sub->add_flag("--json", a->json, "Print JSON");
     runners->emplace_back(sub, [a]() {
@@ -494,6 +496,7 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       prov.version = Version();
       prov.seed = a->seed;
       if (!a->out.empty()) WriteFileSafely(a->out, CoverToJson(s.cover, prov), a->force);
+      if (a->out == kStandardStream) return 0;  // the cover file is the whole output
       if (a->json) {
         json centers = json::array();
         for (int i = 0; i < s.cover.count(); ++i) {
@@ -529,14 +532,14 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     auto as_json = std::make_shared<bool>(false);
     auto samples = std::make_shared<long long>(20000);
     auto seed = std::make_shared<std::uint64_t>(1);
-    sub->add_option("file", *file, "Cover file (spherecover-cover/1 JSON)")->required();
+    sub->add_option("file", *file, "Cover file (spherecover-cover/1 JSON; - for standard input)")->required();
     sub->add_flag("--json", *as_json, "Print JSON");
     CLI::Option* sub_samples = sub->add_option("--samples", *samples, "Random samples for the empirical check (n >= 4)")
         ->check(CLI::Range(1LL, 1'000'000'000LL));
     CLI::Option* sub_seed = sub->add_option("--seed", *seed, "Seed of the empirical check (n >= 4)")->check(UnsignedInteger());
     runners->emplace_back(sub, [file, as_json, samples, seed, sub_samples, sub_seed]() {
       if (std::filesystem::is_directory(*file)) throw DataFileError(*file, "", "is a directory, not a cover file");
-      const BallCover cover = ReadCoverFile(*file);
+      const BallCover cover = ReadCoverFile(InputPath(*file));
       // The exact check of 2-D and 3-D covers samples nothing.
       for (const CLI::Option* o : {sub_samples, sub_seed}) {
         if (o->count() > 0 && cover.ball.dim() <= 3) {

@@ -37,6 +37,7 @@ fs::path DirectoryOf(const std::string& path) {
 
 void CheckWritablePath(const std::string& path, const std::string& flag) {
   if (path.empty()) throw InvalidArgumentError(flag + ": '' is not a file name");
+  if (path == kStandardStream) return;  // standard output
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
     throw InvalidArgumentError(flag + ": " + Quote(path) + " is a directory, not a file");
@@ -80,8 +81,13 @@ bool SameContents(const std::string& path, const std::string& text) {
 
 }  // namespace
 
+std::string InputPath(const std::string& argument) {
+  return argument == kStandardStream ? std::string("/dev/stdin") : argument;
+}
+
 void CheckOutputFile(const std::string& path, bool force, bool allow_existing, const std::string& flag) {
   CheckWritablePath(path, flag);
+  if (path == kStandardStream) return;
   std::error_code ec;
   if (!force && !allow_existing && fs::exists(path, ec)) {
     throw InvalidArgumentError(flag + ": " + Quote(path) + " exists; pass --force to replace it");
@@ -91,6 +97,10 @@ void CheckOutputFile(const std::string& path, bool force, bool allow_existing, c
 void CheckOutputDirectory(const std::string& dir, const std::vector<std::string>& names, bool force,
                           const std::string& flag) {
   if (dir.empty()) throw InvalidArgumentError(flag + ": '' is not a directory name");
+  if (dir == kStandardStream) {
+    throw InvalidArgumentError(flag + ": '-' (standard output) cannot hold a directory of files; "
+                               "give a directory name (./- for one named '-')");
+  }
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
     throw InvalidArgumentError(flag + ": " + Quote(dir) + " exists and is not a directory");
@@ -106,6 +116,10 @@ void CheckOutputDirectory(const std::string& dir, const std::vector<std::string>
 
 bool WriteFileSafely(const std::string& path, const std::string& text, bool force, const std::string& flag) {
   CheckWritablePath(path, flag);
+  if (path == kStandardStream) {
+    std::cout << text << std::flush;
+    return true;
+  }
   std::error_code ec;
   const bool existed = fs::exists(path, ec);
   if (existed) {

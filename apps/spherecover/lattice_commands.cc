@@ -78,10 +78,10 @@ void AddExactOption(CLI::App* sub, std::string* exact, const std::string& what) 
   sub->add_option("--exact", *exact,
                   what + ": voronoi (the cell), delaunay (a Delaunay certificate), or auto (the cell by fast "
                          "pivoting; a Delaunay certificate when the entries are too large for it)")
-      ->check(CLI::IsMember({"auto", "voronoi", "delaunay"}));
+      ->transform(OneOf({"auto", "voronoi", "delaunay"}));
 }
 
-// --exact, already checked by CLI11's IsMember.
+// --exact, already checked by OneOf.
 ExactRadiusMethod ParseExact(const std::string& s) {
   return s == "voronoi" ? ExactRadiusMethod::kVoronoi
                         : s == "delaunay" ? ExactRadiusMethod::kDelaunay : ExactRadiusMethod::kAuto;
@@ -177,7 +177,7 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
     auto starts = std::make_shared<long long>(2000);
     auto seed = std::make_shared<unsigned long long>(1);
     auto exact = std::make_shared<std::string>("auto");
-    sub->add_option("lattice", *target, "Catalog name, or a lattice file (JSON or Nebe-Sloane)")->required();
+    sub->add_option("lattice", *target, "Catalog name, or a lattice file (JSON or Nebe-Sloane; - for standard input)")->required();
     AddExactOption(sub, exact.get(), "Exact method for n <= 8");
     sub->add_flag("--json", *as_json, "Print a JSON object");
     sub->add_option("--starts", *starts, "Random starts of the adversarial search")->check(CLI::Range(1LL, 100000000LL));
@@ -188,8 +188,8 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       if (std::filesystem::is_directory(*target)) {
         throw DataFileError(*target, "", "is a directory, not a lattice file");
       }
-      if (std::filesystem::exists(*target)) {
-        owned.emplace(ReadLatticeFile(*target));
+      if (*target == kStandardStream || std::filesystem::exists(*target)) {
+        owned.emplace(ReadLatticeFile(InputPath(*target)));
         l = &*owned;
       } else {
         l = &Catalog::Default().Get(*target);
@@ -281,7 +281,7 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       bool json = false, force = false;
     };
     auto a = std::make_shared<Args>();
-    sub->add_option("lattice", a->start, "Start: a catalog name, or a lattice file (JSON or Nebe-Sloane)")
+    sub->add_option("lattice", a->start, "Start: a catalog name, or a lattice file (JSON or Nebe-Sloane; - for standard input)")
         ->required();
     sub->add_option("--starts", a->starts, "Starts, each a seeded perturbation of the start")
         ->check(CLI::Range(1, 10000));
@@ -303,9 +303,10 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
                     "The Gram matrix at covering radius 1 is scaled by this and rounded to integers (1e2..1e12)")
         ->check(CLI::Range(1e2, 1e12));
     sub->add_option("--name", a->name, "Name of the result (default: the start's name + '-opt')");
-    CLI::Option* out_opt = sub->add_option("--out", a->out, "Write the certified result to this lattice file");
+    CLI::Option* out_opt =
+        sub->add_option("--out", a->out, "Write the certified result to this lattice file (- for standard output, instead of the report)");
     sub->add_option("--format", a->format, "File format of --out: json or nebe-sloane")
-        ->check(CLI::IsMember({"json", "nebe-sloane"}));
+        ->transform(OneOf({"json", "nebe-sloane"}));
     AddExactOption(sub, &a->exact, "How the result is certified");
     sub->add_flag("--force", a->force, "Replace an existing --out file that differs");
     sub->add_flag("--json", a->json, "Print a JSON object");
@@ -320,7 +321,7 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       if (std::filesystem::is_directory(a->start)) {
         throw DataFileError(a->start, "", "is a directory, not a lattice file");
       }
-      const Lattice start = std::filesystem::exists(a->start) ? ReadLatticeFile(a->start)
+      const Lattice start = a->start == kStandardStream || std::filesystem::exists(a->start) ? ReadLatticeFile(InputPath(a->start))
                                                               : Catalog::Default().Get(a->start);
       const int n = start.dim();
       // The result is certified exactly (VoronoiOptions' default limit), as
@@ -398,6 +399,7 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       if (!a->out.empty()) {
         WriteFileSafely(a->out, a->format == "json" ? LatticeToJson(result) : LatticeToNebeSloane(result),
                         a->force);
+        if (a->out == kStandardStream) return 0;  // the lattice file is the whole output
       }
       if (a->json) {
         json gram = json::array();
@@ -464,14 +466,15 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
     auto name = std::make_shared<std::string>();
     auto format = std::make_shared<std::string>("nebe-sloane");
     auto lower = std::make_shared<bool>(false);
-    sub->add_option("lattice", *name, "Catalog name or lattice file")->required();
-    sub->add_option("--format", *format, "nebe-sloane or json")->check(CLI::IsMember({"nebe-sloane", "json"}));
+    sub->add_option("lattice", *name, "Catalog name or lattice file (- for standard input)")->required();
+    sub->add_option("--format", *format, "nebe-sloane or json")->transform(OneOf({"nebe-sloane", "json"}));
     sub->add_flag("--lower", *lower, "Nebe-Sloane lower triangle (%GRAM n 0)");
     runners->emplace_back(sub, [name, format, lower]() {
       if (*lower && *format != "nebe-sloane") {
         throw InvalidArgumentError("--lower applies to --format nebe-sloane only, not --format " + *format);
       }
-      const Lattice l = std::filesystem::exists(*name) ? ReadLatticeFile(*name) : Catalog::Default().Get(*name);
+      const Lattice l = *name == kStandardStream || std::filesystem::exists(*name) ? ReadLatticeFile(InputPath(*name))
+                                                                                 : Catalog::Default().Get(*name);
       std::cout << (*format == "json" ? LatticeToJson(l) : LatticeToNebeSloane(l, *lower));
       return 0;
     });

@@ -64,4 +64,27 @@ std::string UnknownFlag(const CLI::App& sub, const std::vector<std::string>& arg
   return "";
 }
 
+CLI::Validator OneOf(std::vector<std::string> values, std::vector<std::pair<std::string, std::string>> aliases) {
+  std::string list;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    list += (i == 0 ? "" : i + 1 == values.size() ? " or " : ", ") + values[i];
+  }
+  return CLI::Validator(
+      [values, aliases, list](std::string& s) {
+        if (std::find(values.begin(), values.end(), s) != values.end()) return std::string();
+        for (const auto& [alias, value] : aliases) {
+          if (s == alias) {
+            s = value;
+            return std::string();
+          }
+        }
+        std::vector<std::string> known = values;
+        for (const auto& alias : aliases) known.push_back(alias.first);
+        const std::string near = NearestName(s, known);
+        return "must be one of " + list + ", got '" + s + "'" +
+               (near.empty() ? std::string() : " (did you mean " + near + "?)");
+      },
+      "{" + list + "}");
+}
+
 }  // namespace spherecover::app

@@ -436,6 +436,8 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     if (!options.IsValid(&why)) throw InvalidArgumentError(why);
     const int local_cores = std::max(1u, std::thread::hardware_concurrency());
 
+    // On every rank, before the runner starts (refuses -, standard output).
+    if (!a->out.empty()) CheckOutputDirectory(a->out, {}, /*force=*/true);
     std::unique_ptr<GridRunner> runner = MakeGridRunner(a->threads);
     const bool root = runner->is_root();
     namespace fs = std::filesystem;

@@ -163,6 +163,9 @@ void RegisterTableCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       }
       throw InvalidArgumentError(why);
     }
+    // On every rank, before the runner starts: a root that failed alone would
+    // leave the other MPI ranks waiting.
+    CheckOutputDirectory(a->out, {}, /*force=*/true);  // refuses - (standard output)
     const std::unique_ptr<GridRunner> runner_owner = MakeGridRunner(a->threads);
     GridRunner& runner = *runner_owner;
     const GridRunner::Compute compute = [&options](const std::string& task) {

@@ -459,4 +459,61 @@ TEST(CliTest, OutRefusesFifosAndDevicesBeforeAnyWork) {
   std::remove(fifo.c_str());
 }
 
+// "-" is standard input or output wherever a file is read or written, and
+// the placements take both spellings that the program's own output uses.
+TEST(CliTest, DashIsStandardInputOrOutputAndPlacementsTakeBothSpellings) {
+  using spherecover::testing::RunProgram;
+  using spherecover::testing::Spherecover;
+  // --out - prints the cover file, and nothing else, on stdout: the same
+  // text as --json, and what verify then reads from stdin.
+  const std::string args = "cover --dim 3 --radius 1.5 --eps 0.7";
+  const CliRun json = Spherecover(args + " --json");
+  const CliRun dash = Spherecover(args + " --out -");
+  ASSERT_EQ(json.code, 0) << json.err;
+  ASSERT_EQ(dash.code, 0) << dash.err;
+  EXPECT_EQ(dash.out, json.out);
+  EXPECT_FALSE(std::ifstream("-").good()) << "a file named '-' was written";
+  EXPECT_EQ(Spherecover(args + " --out - --json").out, json.out);  // once, not twice
+  const std::string file = ::testing::TempDir() + "/dash_cover.json";
+  std::ofstream(file) << dash.out;
+  const CliRun verified = Spherecover("verify --json - < " + file);
+  ASSERT_EQ(verified.code, 0) << verified.err;
+  const auto v = nlohmann::json::parse(verified.out);
+  EXPECT_TRUE(v["covered"].get<bool>());
+  EXPECT_EQ(v["kind"], "exact");
+  EXPECT_EQ(v["count"], nlohmann::json::parse(json.out)["count"]);
+  const CliRun piped = RunProgram(std::string(SPHERECOVER_BINARY) + " " + args + " --out - | " +
+                                  SPHERECOVER_BINARY, "verify -");
+  EXPECT_EQ(piped.code, 0) << piped.err;
+  EXPECT_NE(piped.out.find("covered"), std::string::npos) << piped.out;
+  // A lattice file from stdin, named after the stream (A2 at min norm 2,
+  // covering radius sqrt(2/3): SPLAG ch. 4 sec. 6.1).
+  const CliRun lattice = RunProgram("printf '%%GRAM 2 0\\n2\\n-1 2\\n' |",
+                                    std::string(SPHERECOVER_BINARY) + " lattice-check - --json --starts 50");
+  ASSERT_EQ(lattice.code, 0) << lattice.err;
+  EXPECT_NEAR(nlohmann::json::parse(lattice.out)["covering_radius"].get<double>(), std::sqrt(2.0 / 3), 1e-12);
+  // Directories cannot be standard output.
+  for (const std::string& cmd : {std::string("table --dims 1 --ratios 2 --out -"),
+                                 std::string("study --dims 2 --no-plots --out -")}) {
+    const CliRun r = Spherecover(cmd);
+    EXPECT_EQ(r.code, 2) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find("standard output"), std::string::npos) << cmd << ": " << r.err;
+  }
+  // centred / optimised are centered / optimized; the file records one
+  // spelling, so the outputs are identical.
+  EXPECT_EQ(Spherecover(args + " --placement centred --json").out, json.out);
+  const CliRun optimised = Spherecover(args + " --placement optimised --seed 3 --json");
+  ASSERT_EQ(optimised.code, 0) << optimised.err;
+  EXPECT_EQ(optimised.out, Spherecover(args + " --placement optimized --seed 3 --json").out);
+  // Any other value is named, with the nearest one.
+  const CliRun typo = Spherecover(args + " --placement optimzed");
+  EXPECT_EQ(typo.code, 2);
+  EXPECT_NE(typo.err.find("'optimzed'"), std::string::npos) << typo.err;
+  EXPECT_NE(typo.err.find("did you mean optimized?"), std::string::npos) << typo.err;
+  const CliRun method = Spherecover(args + " --method fewst");
+  EXPECT_EQ(method.code, 2);
+  EXPECT_NE(method.err.find("did you mean fewest?"), std::string::npos) << method.err;
+  std::remove(file.c_str());
+}
+
 }  // namespace cli_test

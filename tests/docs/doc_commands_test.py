@@ -24,6 +24,11 @@ the test prints every such change with its reason:
   <!-- doc-test: setup COMMAND -->      COMMAND runs first (a file that the
                                         block expects the user to have)
   <!-- doc-test: expect CODE -->        the commands must exit with CODE
+  <!-- doc-test: output TEXT -->        the block's output (all its commands'
+                                        stdout and stderr) must contain TEXT,
+                                        the number that the prose beside the
+                                        block quotes; not checked where
+                                        instrumented-set changed the command
 
 Several directives may be given in one comment, separated by " ; ".
 
@@ -54,7 +59,7 @@ import sys
 import tempfile
 import time
 
-KNOWN = {"skip", "append", "setup", "expect", "instrumented-skip", "instrumented-set",
+KNOWN = {"skip", "append", "setup", "expect", "output", "instrumented-skip", "instrumented-set",
          "instrumented-python", "instrumented-no-leaks"}
 FENCE = re.compile(r"^```(\S*)\s*$")
 DIRECTIVE = re.compile(r"^<!--\s*doc-test:\s*(.*?)\s*-->\s*$")
@@ -219,6 +224,8 @@ def main():
                         command, _ = with_values(command, values)
                     print(f"{where}: {command}")
                 continue
+            outputs = [r for w, r in directives if w == "output"]
+            block_output, values_changed = "", False
             cwd = os.path.join(scratch_root, f"{os.path.basename(path)}-{n}")
             os.makedirs(cwd)
             os.symlink(build, os.path.join(cwd, "build"))
@@ -231,6 +238,7 @@ def main():
                 command, added = with_options(strip_comment(c), append)
                 if values:
                     command, set_here = with_values(command, values)
+                    values_changed = values_changed or bool(set_here)
                     added = "; ".join(x for x in (added, "instrumented build: " + set_here) if x)
                 t0 = time.time()
                 # No __pycache__ in the source tree from a documented python run.
@@ -246,9 +254,19 @@ def main():
                 note = f" (appended: {added})" if added else ""
                 print(f"{'ok  ' if ok else 'FAIL'} {where}: {command} -> exit {proc.returncode}"
                       f" in {time.time() - t0:.1f} s{note}")
+                block_output += proc.stdout
                 if not ok:
                     failures.append(where)
                     print("\n".join("    " + l for l in proc.stdout.splitlines()[-30:]))
+            for text in outputs:
+                if values_changed:
+                    print(f"note {where}: instrumented build: output '{text}' not checked (values changed)")
+                elif text in block_output:
+                    print(f"ok   {where}: the output contains '{text}'")
+                else:
+                    failures.append(where)
+                    print(f"FAIL {where}: the output does not contain '{text}' (the prose quotes it):")
+                    print("\n".join("    " + l for l in block_output.splitlines()[-30:]))
     print(f"doc_commands: {ran} run, {skipped} skipped with a reason, {len(failures)} failed")
     return 1 if failures else 0
 
