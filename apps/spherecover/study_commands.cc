@@ -138,7 +138,10 @@ Grid QuickGrid() {
   g.options.table.work_budget = 1e7;
   g.options.table.max_points = 200'000;
   g.options.table.optimization_starts = 4;
-  g.options.table.refine_max_dim = 2;
+  // Refined up to 4-D (the table's default), from at most 10 centres: in
+  // 3-D the optimised clips of the smaller ratios, in 4-D the cross-polytope
+  // (R/eps up to 1.1547), each in about a second (3-D) or 5 s (4-D).
+  g.options.table.refine_max_dim = 4;
   g.options.table.refine_max_count = 10;
   g.options.table.refine_starts = 20;
   g.options.budget_max_points = 2'000;
@@ -467,9 +470,21 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
           }
         }
       }
-      auto reuse = [&](const json* stored, const json& want, const std::string& what) {
+      // A row's options are compared with table.refine_max_dim reduced to
+      // what it means for the row's dimension, whether the row is refined
+      // (as SameTableOptions compares the covering table's rows): a 5-D row
+      // is the same whether 2 or 4 dimensions are refined. Other results
+      // (dim 0) are compared whole.
+      const auto for_dim = [](json o, int dim) {
+        if (dim > 0 && o.contains("table") && o["table"].contains("refine_max_dim")) {
+          json& r = o["table"]["refine_max_dim"];
+          r = r.is_number_integer() && dim <= r.get<int>() ? "refined" : "not refined";
+        }
+        return o;
+      };
+      auto reuse = [&](const json* stored, const json& want, const std::string& what, int dim = 0) {
         if (!stored || a->force) return false;
-        if (stored->at("options") != want) {
+        if (for_dim(stored->at("options"), dim) != for_dim(want, dim)) {
           throw InvalidArgumentError("the " + what + " in " + path +
                                      " was computed with other options (" +
                                      stored->at("options").dump() + " != " + want.dump() +
@@ -491,7 +506,8 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
             const auto it = store.rows.find({*n, *l, *m});
             if (!reuse(it == store.rows.end() ? nullptr : &it->second, row_options,
                        "row n = " + std::to_string(*n) + ", L delta = " + Fixed(*l, 17) +
-                           ", mu/(L eps) = " + Fixed(*m, 17)))
+                           ", mu/(L eps) = " + Fixed(*m, 17),
+                       *n))
               tasks.push_back(PointTask(*n, *l, *m));
           }
         }

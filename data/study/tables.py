@@ -59,7 +59,7 @@ def main(path, only=None):
     by = {(r["dim"], r["l_delta"], r["mu_ratio"]): r for r in rows}
 
     print("### N per horizon (the fewest certified: centred / optimised / fewest lattice / shell / "
-          "refined in 2-D; ~ estimate; (X): from lattice or shell code X, not best_covering(n))\n")
+          "refined in 2-D to 4-D; ~ estimate; (X): from lattice or shell code X, not best_covering(n))\n")
     head = ["n", "lattice"] + ["a=%g, m=%g (r=%.4g)" % (a, m, by[(dims[0], a, m)]["ratio"]) for a, m in points]
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))

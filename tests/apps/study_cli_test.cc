@@ -128,6 +128,59 @@ TEST(StudyCliTest, EveryDimensionHasARowAndTheRunResumes) {
   fs::remove_all(dir);
 }
 
+// The quick grid refines up to 4-D (in 4-D from the shell cover), and the
+// refined count names what it started from. Both rows checked are optimal,
+// by independent results:
+//   3-D, r = e^0.05 + (e^0.05 - 1) = 1.1025: four balls cover at most
+//   r = 1/sqrt(8/9) = 1.0607 (the regular simplex is the optimal 4-ball
+//   cover), five cover up to sqrt(5)/2 = 1.118 (r_5(B^3) = sin theta_5,
+//   theta_5 = arctan 2, Schuette's optimal 5-cap covering of S^2), so 5;
+//   4-D, r = e^0.02 + (e^0.02 - 1) = 1.0404: n + 1 = 5 balls cover at most
+//   1/sqrt(1 - 1/n^2) = 1.0328 (Euler's inequality for the simplex), so at
+//   least 6, which is what the refinement of the cross-polytope (8) finds.
+TEST(StudyCliTest, RowsUpToFourDimensionsAreRefinedAndNameTheirStart) {
+  const std::string dir = FreshDir("study_cli_refined");
+  const CliRun r = Spherecover(
+      "study --dims 3,4 --l-delta 0.02,0.05 --mu-ratio 1 --budgets 10 --timing-samples 1 "
+      "--estimate-paths 100 --no-plots --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rows = nlohmann::json::parse(Slurp(dir + "/study.json"))["rows"];
+  auto row = [&](int n, double a) {
+    for (const auto& x : rows) {
+      if (x["dim"] == n && x["l_delta"] == a) return x;
+    }
+    ADD_FAILURE() << "no row n = " << n << ", L delta = " << a;
+    return nlohmann::json();
+  };
+  const auto three = row(3, 0.05), four = row(4, 0.02);
+  EXPECT_NEAR(three["ratio"].get<double>(), 1.1025, 1e-4);
+  EXPECT_EQ(three["n_centers"], 5) << three.dump(1);
+  EXPECT_EQ(three["n_centers_from"], "refined");
+  EXPECT_EQ(three["n_centers_lattice"], "A3*");  // from the optimised lattice cover
+  EXPECT_EQ(three["n_shell"], 6);                // the octahedron, beaten
+  EXPECT_NEAR(four["ratio"].get<double>(), 1.0404, 1e-4);
+  EXPECT_EQ(four["n_centers"], 6) << four.dump(1);
+  EXPECT_EQ(four["n_centers_from"], "refined");
+  EXPECT_EQ(four["n_centers_lattice"], "cross-polytope");  // the shell it started from
+  EXPECT_EQ(four["n_shell"], 8);
+  fs::remove_all(dir);
+}
+
+// A stored row computed with refinement in 2-D only is still reused where
+// that makes no difference: the file of data/study (2-D and 5-D rows of
+// refine_max_dim 2, 3-D rows of 4) is rerun with nothing to compute.
+TEST(StudyCliTest, StoredRowsAreReusedWhereTheRefinedDimensionsMakeNoDifference) {
+  const std::string stored = FreshDir("study_cli_stored");
+  fs::create_directories(stored);
+  fs::copy_file(std::string(SPHERECOVER_TEST_DATA_DIR) + "/study/study.json", stored + "/study.json");
+  const CliRun again = Spherecover(
+      "study --dims 2,3,5 --l-delta 0.01,0.02,0.05,0.1,0.2,0.3,0.5,1 --mu-ratio 0.25,0.5,1,2 "
+      "--budgets 10,100,1000,10000,100000 --work-budget 3e7 --timing-samples 5 --no-plots --out " + stored);
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(ResultsComputed(again), 0) << again.err;
+  fs::remove_all(stored);
+}
+
 TEST(StudyCliTest, RowsDoNotDependOnTheThreadCount) {
   const std::string one = FreshDir("study_cli_one"), two = FreshDir("study_cli_two");
   const std::string grid =

@@ -316,9 +316,37 @@ std::string CoveringTableRow::BriefReport() const {
   return os.str();
 }
 
+namespace {
+
+// The shell cover the row's refinement starts from, or nullopt when it
+// starts from the optimised lattice cover: in 4-D (PlanShellRefineStart)
+// when the shell cover has fewer centres than the optimised lattice cover
+// (whose clips have 20-31 centres there at the ratios a shell code
+// reaches). A function of the row alone, so that a row read from a file
+// names its start as the run that computed it did.
+std::optional<ShellCoverDesign> RefineShellStart(const CoveringTableRow& row) {
+  if (row.dim > row.options.refine_max_dim) return std::nullopt;
+  Ball ball;
+  ball.center = Eigen::VectorXd::Zero(row.dim);
+  ball.radius = row.ratio;
+  std::optional<ShellCoverDesign> start = internal::PlanShellRefineStart(ball, 1.0);
+  if (start && row.optimized.kind == TableCount::Kind::kExact && start->count() >= row.optimized.value) {
+    start.reset();
+  }
+  return start;
+}
+
+}  // namespace
+
 namespace internal {
 
 void DeriveCertifiedCounts(CoveringTableRow* row, bool with_shell) {
+  // What the refinement started from (table.h, refined_shell_start).
+  row->refined_shell_start.clear();
+  if (row->refined.computed()) {
+    const std::optional<ShellCoverDesign> start = RefineShellStart(*row);
+    if (start) row->refined_shell_start = start->name();
+  }
   // The shell cover: a closed form of (dim, ratio) and the codes.
   row->shell = TableCount();
   row->shell_code.clear();
@@ -564,14 +592,7 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
   // In 4-D it starts from the shell cover when that has fewer centres than
   // the optimised lattice cover (as FewestCover; the lattice clips have
   // 20-31 centres there at the ratios a shell code reaches).
-  std::optional<ShellCoverDesign> shell_start;
-  if (dim <= options.refine_max_dim) {
-    shell_start = internal::PlanShellRefineStart(ball, eps);
-    if (shell_start && row.optimized.kind == TableCount::Kind::kExact &&
-        shell_start->count() >= row.optimized.value) {
-      shell_start.reset();
-    }
-  }
+  const std::optional<ShellCoverDesign> shell_start = RefineShellStart(row);
   if (dim > options.refine_max_dim) {
     row.refined = NotComputed(
         "not computed: n = " + std::to_string(dim) +
@@ -663,6 +684,7 @@ json RowJson(const CoveringTableRow& r) {
   internal::PutTableCount(&j, "n_fewest", r.fewest);
   j["shell_code"] = r.shell_code;
   internal::PutTableCount(&j, "n_shell", r.shell);
+  j["refined_shell_start"] = r.refined_shell_start;
   j["best_method"] = r.best_method;
   internal::PutTableCount(&j, "n_best", r.best);
   j["lower_bound"] = r.lower_bound;

@@ -242,11 +242,13 @@ void SetCenterCount(const CoveringTableRow& table_row, bool shell_covers, StudyR
     const char* from;
     const std::string* lattice;
   };
+  // A refined count names its start: the shell code in 4-D, else the lattice.
+  const std::string& refined_from = t->refined_shell_start.empty() ? t->lattice : t->refined_shell_start;
   const Source sources[] = {{"lattice:" + t->lattice + ":centered", "centered", &t->lattice},
                             {"lattice:" + t->lattice + ":optimized", "optimized", &t->lattice},
                             {"lattice:" + t->fewest_lattice + ":centered", "fewest", &t->fewest_lattice},
                             {"shell:" + t->shell_code, "shell", &t->shell_code},
-                            {"refined", "refined", &t->lattice}};
+                            {"refined", "refined", &refined_from}};
   for (const Source& c : sources) {
     if (t->best_method != c.method) continue;
     row->n_centers = t->best.value;

@@ -14,8 +14,9 @@
 ///    thinnest lattice, is not the one with the smallest cover at every
 ///    ratio (8-D: A8* has 1087 centres at R/eps = 1.25, SC8 2389), and a
 ///    controller wants the smallest N;
-///  - n_refined: FewerBalls (refine.h), where feasible: n <= 3, where the
-///    refined cover is certified exactly, and a small optimised count (when
+///  - n_refined: FewerBalls (refine.h), where feasible: n <= 4, where the
+///    refined cover is certified exactly (in 4-D from the shell cover when
+///    it has fewer centres: refined_shell_start), and a small count (when
 ///    the optimised count already equals lower_bound it is optimal and is
 ///    taken as the refined count, as always in 1-D);
 ///  - n_shell: the shell cover (shell_cover.h) with the fewest centres, and
@@ -217,6 +218,11 @@ struct CoveringTableRow {
   /// or not computed where no certified code reaches the ratio.
   TableCount shell;
   std::string shell_code;  ///< its code, "+centre" with a central ball; "" if none
+  /// The shell code `refined` started from (in 4-D, the shell cover when it
+  /// has fewer centres than the optimised lattice cover); "" when it
+  /// started from the optimised lattice cover of `lattice` or is not
+  /// computed. Derived from the other fields, like `shell` and `best`.
+  std::string refined_shell_start;
   /// The fewest centres of a certified cover over every count of the row:
   /// the smallest exact count of centered, optimized, fewest, refined (n <=
   /// 3, where its certificate is exact) and shell; when none is exact the

@@ -39,8 +39,8 @@
 ///
 /// Counts. A row's counts are a covering-table row (ComputeCoveringTableRow,
 /// cover/table.h) for (n, r) with StudyOptions::table: the centred and the
-/// optimised lattice cover of best_covering(n), where feasible (n <= 3,
-/// small covers) the refined cover, the fewest centred count over all
+/// optimised lattice cover of best_covering(n), where feasible (n <= 4,
+/// small covers; in 4-D from the shell cover) the refined cover, the fewest centred count over all
 /// certified catalog lattices of dimension n (n_fewest), and the shell
 /// cover with the fewest centres (n_shell, shell_cover.h: a certified
 /// spherical code on one shell, perhaps with a central ball; exact and
@@ -48,7 +48,7 @@
 /// estimated or not computed, with its method. n_centers is the table
 /// row's n_best (CoveringTableRow::best and best_method, whose rule it
 /// follows: the fewest centres among the certified counts, an exact count
-/// before any estimate, the refined count only for n <= 3, ties in the
+/// before any estimate, the refined count only for n <= 4, ties in the
 /// table's order), exact iff that count is. Only the shell toggle is the
 /// study's: with StudyOptions::shell_covers off, n_centers is the best of
 /// the row's counts other than the shell's, by the same rule.
@@ -178,7 +178,9 @@ struct StudyRow {
   /// any estimate; see the header comment), its kind, which count it is
   /// ("centered", "optimized", "fewest", "shell" or "refined") and what it
   /// comes from: the lattice (`lattice`, or `fewest_lattice` for "fewest"),
-  /// or for "shell" the design (`shell_code`). These name the table's
+  /// for "shell" the design (`shell_code`), and for "refined" what the
+  /// refinement started from (`lattice`, or in 4-D the shell code,
+  /// CoveringTableRow::refined_shell_start). These name the table's
   /// best_method ("lattice:A8*:centered" is "centered" when A8* is
   /// `lattice` and "fewest" otherwise: the fewest count of `lattice` itself
   /// is its centred count, which comes first); not computed, 0 and "" when
