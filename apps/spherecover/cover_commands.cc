@@ -3,6 +3,8 @@
 // `cover` and `verify`: lattice covers of a ball (the mouth of an MPC tube,
 // paper Sec. III-B) and the independent verifier of any cover file.
 #include <algorithm>
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -33,11 +35,20 @@ std::string Num(double x) {
   return os.str();
 }
 
-// Writes a comma-separated vector flag at full precision.
+// x as the shortest text that reads back as x (std::to_chars): a flag
+// given as 0.027404 is recorded as 0.027404, not 0.027404000000000001, and
+// the recorded command still reproduces the cover exactly.
+std::string Shortest(double x) {
+  std::array<char, 32> buf{};
+  const auto end = std::to_chars(buf.data(), buf.data() + buf.size(), x).ptr;
+  return std::string(buf.data(), end);
+}
+
+// Writes a comma-separated vector flag, each value as Shortest.
 void PutVector(std::ostream& os, const char* flag, const std::vector<double>& v) {
   if (v.empty()) return;
   os << " " << flag << " ";
-  for (std::size_t i = 0; i < v.size(); ++i) os << (i ? "," : "") << v[i];
+  for (std::size_t i = 0; i < v.size(); ++i) os << (i ? "," : "") << Shortest(v[i]);
 }
 
 // The command that reproduces a cover, with every flag that shapes it.
@@ -45,8 +56,7 @@ std::string CommandLine(int dim, double radius, double eps, const std::string& m
                         const std::string& placement, std::uint64_t seed, bool seeded,
                         const std::vector<double>& center, const std::vector<double>& anchor) {
   std::ostringstream os;
-  os.precision(17);
-  os << "spherecover cover --dim " << dim << " --radius " << radius << " --eps " << eps;
+  os << "spherecover cover --dim " << dim << " --radius " << Shortest(radius) << " --eps " << Shortest(eps);
   if (method == "shell") {
     os << " --method shell";
   } else {
@@ -503,7 +513,8 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
           const Eigen::VectorXd c = s.cover.centers.col(i);
           centers.push_back(std::vector<double>(c.data(), c.data() + c.size()));
         }
-        std::cout << json{{"dim", a->dim},
+        std::cout << json{{"format", kRefineFormat},
+                          {"dim", a->dim},
                           {"count", a->count},
                           {"radius", s.radius},
                           {"centers", centers},
@@ -514,6 +525,8 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
                             {"witness", WitnessJson(s.cover.certificate.witness)},
                             {"samples", s.cover.certificate.samples},
                             {"seed", s.cover.certificate.seed}}},
+                          {"method", s.cover.method},
+                          {"provenance", {{"command", prov.command}, {"version", prov.version}, {"seed", prov.seed}}},
                           {"termination", ToString(s.termination)},
                           {"starts", s.starts_run},
                           {"hops", s.hops_run},

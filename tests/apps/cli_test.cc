@@ -169,8 +169,9 @@ TEST(CliTest, AnchoredCoversShareOneLatticeAndRecordTheirCommand) {
   const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
   EXPECT_EQ(ja["certificate"]["kind"], "lattice");
   const std::string command = ja["provenance"]["command"];
-  EXPECT_NE(command.find("--center 0.29999999999999999,-0.20000000000000001"), std::string::npos) << command;
-  EXPECT_NE(command.find("--anchor 0.01"), std::string::npos) << command;
+  EXPECT_NE(command.find("--center 0.3,-0.2"), std::string::npos) << command;  // as given, no float noise
+  EXPECT_NE(command.find("--anchor 0.01,-0.02"), std::string::npos) << command;
+  EXPECT_NE(command.find("--radius 0.027404 --eps 0.011662 "), std::string::npos) << command;
   const CliRun again = Spherecover(command.substr(std::string("spherecover ").size()) + " --json");
   ASSERT_EQ(again.code, 0) << again.out;
   EXPECT_EQ(nlohmann::json::parse(again.out)["centers"], ja["centers"]);
@@ -513,6 +514,40 @@ TEST(CliTest, DashIsStandardInputOrOutputAndPlacementsTakeBothSpellings) {
   const CliRun method = Spherecover(args + " --method fewst");
   EXPECT_EQ(method.code, 2);
   EXPECT_NE(method.err.find("did you mean fewest?"), std::string::npos) << method.err;
+  std::remove(file.c_str());
+}
+
+// `refine --json` is read by verify (format spherecover-refine/1: the unit
+// ball covered at `radius`), as the command-line contract says; so are its
+// edits, checked like a cover file's.
+TEST(CliTest, VerifyAcceptsRefineJsonAsTheCoverOfTheUnitBall) {
+  using spherecover::testing::RunProgram;
+  for (const char* dim : {"2", "3", "4"}) {
+    const CliRun r = RunProgram(std::string(SPHERECOVER_BINARY) + " refine --dim " + dim +
+                                    " --count 6 --starts 4 --json | " + SPHERECOVER_BINARY,
+                                "verify --json -");
+    ASSERT_EQ(r.code, 0) << dim << ": " << r.err;
+    const auto v = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(v["covered"].get<bool>()) << dim;
+    EXPECT_EQ(v["kind"], "exact") << dim;
+    EXPECT_EQ(v["count"], 6) << dim;
+  }
+  // 3-D, 6 balls: the octahedron's sqrt(2/3) (docs/covers.md's 3-D table).
+  const CliRun refine = spherecover::testing::Spherecover("refine --dim 3 --count 6 --starts 4 --json");
+  ASSERT_EQ(refine.code, 0) << refine.err;
+  auto j = nlohmann::json::parse(refine.out);
+  EXPECT_NEAR(j["radius"].get<double>(), std::sqrt(2.0 / 3.0), 1e-6);
+  const std::string file = ::testing::TempDir() + "/refine_edit.json";
+  j["radius"] = j["radius"].get<double>() * 0.99;  // too small: not a cover
+  std::ofstream(file) << j.dump();
+  const CliRun shrunk = spherecover::testing::Spherecover("verify " + file);
+  EXPECT_EQ(shrunk.code, 1) << shrunk.out << shrunk.err;
+  EXPECT_NE(shrunk.out.find("NOT covered"), std::string::npos) << shrunk.out;
+  j["eps"] = 1.0;  // not a field of a refine result
+  std::ofstream(file) << j.dump();
+  const CliRun bad = spherecover::testing::Spherecover("verify " + file);
+  EXPECT_EQ(bad.code, 3);
+  EXPECT_NE(bad.err.find("eps"), std::string::npos) << bad.err;
   std::remove(file.c_str());
 }
 

@@ -111,10 +111,14 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
   const json j = internal::ParseJson(text, file);
   if (!j.is_object()) throw DataFileError(file, "", "expected a JSON object");
   const std::string format = String(Field(j, "format", file), "format", file);
-  if (format != kCoverFormat) {
+  if (format != kCoverFormat && format != kRefineFormat) {
     throw DataFileError(file, "format",
-                        "'" + format + "' is not supported (expected " + kCoverFormat + ")");
+                        "'" + format + "' is not supported (expected " + kCoverFormat + " or " +
+                            kRefineFormat + ")");
   }
+  // A refine result covers the unit ball at the origin with balls of its
+  // `radius` (cover_io.h).
+  const bool refine = format == kRefineFormat;
   const json& jdim = Field(j, "dim", file);
   if (!jdim.is_number_integer() || jdim.get<std::int64_t>() < 1 ||
       jdim.get<std::int64_t>() > 1000000) {
@@ -123,14 +127,29 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
   const int dim = jdim.get<int>();
 
   BallCover cover;
-  cover.ball.center = Vector(Field(j, "ball_center", file), dim, "ball_center", file);
-  cover.ball.radius = Number(Field(j, "radius", file), "radius", file);
-  if (!(cover.ball.radius > 0)) {
-    throw DataFileError(file, "radius", "must be > 0, got " + internal::Shown(j.at("radius")));
+  if (refine) {
+    cover.ball.center = Eigen::VectorXd::Zero(dim);
+    cover.ball.radius = 1.0;
+    cover.eps = Number(Field(j, "radius", file), "radius", file);
+    if (!(cover.eps > 0)) {
+      throw DataFileError(file, "radius", "must be > 0, got " + internal::Shown(j.at("radius")));
+    }
+    for (const char* f : {"ball_center", "eps", "norm"}) {
+      if (j.contains(f)) {
+        throw DataFileError(file, f, std::string("is not a field of ") + kRefineFormat +
+                                         " (the unit ball at the origin, covered at `radius`)");
+      }
+    }
+  } else {
+    cover.ball.center = Vector(Field(j, "ball_center", file), dim, "ball_center", file);
+    cover.ball.radius = Number(Field(j, "radius", file), "radius", file);
+    if (!(cover.ball.radius > 0)) {
+      throw DataFileError(file, "radius", "must be > 0, got " + internal::Shown(j.at("radius")));
+    }
+    cover.eps = Number(Field(j, "eps", file), "eps", file);
+    if (!(cover.eps > 0))
+      throw DataFileError(file, "eps", "must be > 0, got " + internal::Shown(j.at("eps")));
   }
-  cover.eps = Number(Field(j, "eps", file), "eps", file);
-  if (!(cover.eps > 0))
-    throw DataFileError(file, "eps", "must be > 0, got " + internal::Shown(j.at("eps")));
 
   if (j.contains("norm")) {
     const json& norm = j.at("norm");

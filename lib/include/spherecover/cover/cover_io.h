@@ -30,6 +30,14 @@
 /// version; missing fields; types; NaN or infinite numbers; dim >= 1;
 /// radius > 0; eps > 0; ball_center and every centre (and the witness) of
 /// length dim; centers non-empty; count; P symmetric positive definite.
+///
+/// The readers also take the output of `spherecover refine --json`, format
+/// "spherecover-refine/1": {dim, count, radius, centers, certificate, ...},
+/// the smallest radius at which count balls cover the unit ball
+/// (MinimalCoveringRadius, refine.h). It is read as the cover of the unit
+/// ball at the origin (radius 1, Euclidean) by balls of radius eps =
+/// `radius`; ball_center and eps are not in it, and the other fields are
+/// checked as above.
 #ifndef SPHERECOVER_COVER_COVER_IO_H_
 #define SPHERECOVER_COVER_COVER_IO_H_
 
@@ -43,6 +51,9 @@ namespace spherecover {
 /// The format tag ("format" field) of the cover files this version reads
 /// and writes.
 inline constexpr const char* kCoverFormat = "spherecover-cover/1";
+/// The format tag of `refine --json` output, which the readers take as the
+/// cover of the unit ball (the file comment).
+inline constexpr const char* kRefineFormat = "spherecover-refine/1";
 
 /// Where a cover file came from (data files carry their provenance:
 /// CONTRIBUTING.md, "Data and provenance").
