@@ -9,9 +9,13 @@
 #include <iomanip>
 #include <limits>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
+
+#include <unistd.h>
 
 #include "commands.h"
 #include "spherecover/core/data_dir.h"
@@ -73,6 +77,55 @@ std::string CommandLine(int dim, double radius, double eps, const std::string& m
 
 json WitnessJson(const Eigen::VectorXd& w) { return std::vector<double>(w.data(), w.data() + w.size()); }
 
+// --plot, before any work: a 2-D or 3-D cover that is built (not only
+// counted), drawn into a new .svg or .png file (an existing one only with
+// --force: a figure is a file the user may have made).
+void CheckPlotFile(const std::string& plot, int dim, bool count_only, bool force) {
+  if (count_only) throw InvalidArgumentError("--plot and --count-only cannot be combined (--count-only builds no cover)");
+  if (dim != 2 && dim != 3) {
+    throw InvalidArgumentError("--plot draws 2-D and 3-D covers; --dim is " + std::to_string(dim));
+  }
+  const std::string ext = std::filesystem::path(plot).extension().string();
+  if (ext != ".svg" && ext != ".png") {
+    throw InvalidArgumentError("--plot: '" + plot + "' must end in .svg or .png (the figure's format)");
+  }
+  CheckOutputFile(plot, force, /*allow_existing=*/false, "--plot");
+}
+
+// Draws the cover file `cover_json` into `plot` with data/plots/cover.py:
+// the cover goes to a temporary file, the figure to a temporary name in
+// plot's directory (with plot's extension, which sets the format), renamed
+// onto plot when the script succeeds. A failed drawing is exit 1 (the cover
+// itself was already printed or written).
+void DrawCover(const std::string& cover_json, const std::string& plot) {
+  namespace fs = std::filesystem;
+  const fs::path target(plot);
+  const std::string tag = ".tmp." + std::to_string(::getpid());
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const fs::path figure = dir / ("." + target.stem().string() + tag + target.extension().string());
+  const fs::path data = dir / ("." + target.stem().string() + tag + ".cover.json");
+  {
+    std::ofstream f(data, std::ios::binary);
+    f << cover_json;
+    if (!f.flush()) {
+      std::error_code ec;
+      fs::remove(data, ec);
+      throw std::runtime_error("--plot: cannot write the temporary file '" + data.string() + "'");
+    }
+  }
+  const bool drawn = RunPlotScript("spherecover cover --plot", "cover.py", {data.string(), figure.string()});
+  std::error_code ec;
+  fs::remove(data, ec);
+  if (drawn) fs::rename(figure, target, ec);
+  if (!drawn || ec) {
+    fs::remove(figure, ec);
+    throw std::runtime_error("--plot: the figure '" + plot + "' was not drawn (" +
+                             (drawn ? "cannot rename it: " + ec.message()
+                                    : std::string("data/plots/cover.py failed; it needs python3-matplotlib")) +
+                             ")");
+  }
+}
+
 
 // The library names its fields (options.max_points); the command names
 // its flags. Rethrows a budget error with the flags and values.
@@ -97,7 +150,7 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     struct Args {
       int dim = 0;
       double radius = 0, eps = 0;
-      std::string method = "lattice", lattice = "best", placement = "centered", out;
+      std::string method = "lattice", lattice = "best", placement = "centered", out, plot;
       std::vector<double> center, anchor;  // from center_text, anchor_text
       std::string center_text, anchor_text;
       std::uint64_t seed = 1;
@@ -134,7 +187,10 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         sub->add_option("--max-points", a->max_points, "Budget of candidate lattice points (at most 5e7, ~10 GB)")
         ->check(CLI::Range(1LL, 50'000'000LL));
     CLI::Option* sub_out = sub->add_option("--out", a->out, "Write the cover file here (- for standard output, instead of the report)");
-    sub->add_flag("--force", a->force, "Replace an existing --out file that differs");
+    CLI::Option* sub_plot = sub->add_option(
+        "--plot", a->plot,
+        "Draw the cover into this .svg or .png file (2-D and 3-D; 3-D as three coordinate projections)");
+    sub->add_flag("--force", a->force, "Replace an existing --out file that differs, or --plot file");
     sub->add_flag("--count-only", a->count_only, "Only count (exactly within the budget, else estimate)");
     sub->add_flag("--refine", a->refine,
                   "Refine with Ceres: remove centres and re-optimise while the cover holds");
@@ -144,8 +200,8 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         sub->add_option("--hops", a->hops, "Moves of the refinement's iterated local search (2-D, and 3-D up to 40 centres; 0: none)")
             ->check(CLI::Range(0, 100000));
     sub->add_flag("--json", a->json, "Print JSON");
-    runners->emplace_back(sub, [a, sub_out, sub_lattice, sub_placement, sub_seed, sub_max_points, sub_starts,
-                                sub_hops]() {
+    runners->emplace_back(sub, [a, sub_out, sub_plot, sub_lattice, sub_placement, sub_seed, sub_max_points,
+                                sub_starts, sub_hops]() {
       if (a->method == "refined") {  // the same as --refine
         a->method = "lattice";
         a->refine = true;
@@ -185,6 +241,7 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       }
       // --out '' is an error, not "no output": CLI11 tells them apart.
       if (sub_out->count() > 0) CheckOutputFile(a->out, a->force, /*allow_existing=*/true);
+      if (sub_plot->count() > 0) CheckPlotFile(a->plot, a->dim, a->count_only, a->force);
       if (!a->center_text.empty()) a->center = ParseVector("--center", a->center_text);
       if (!a->anchor_text.empty()) a->anchor = ParseVector("--anchor", a->anchor_text);
       if (!a->anchor.empty() && a->placement != "anchored") {
@@ -235,8 +292,10 @@ void RegisterCoverCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
                        extra_flags;
         prov.version = Version();
         prov.seed = a->seed;
-        const std::string text = (a->json || !a->out.empty()) ? CoverToJson(cover, prov) : std::string();
+        const std::string text =
+            (a->json || !a->out.empty() || !a->plot.empty()) ? CoverToJson(cover, prov) : std::string();
         if (!a->out.empty()) WriteFileSafely(a->out, text, a->force);
+        if (!a->plot.empty()) DrawCover(text, a->plot);
         if (a->out == kStandardStream) return;  // the cover file is the whole output
         if (a->json) {
           std::cout << text;

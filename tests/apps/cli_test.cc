@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -549,6 +550,56 @@ TEST(CliTest, VerifyAcceptsRefineJsonAsTheCoverOfTheUnitBall) {
   EXPECT_EQ(bad.code, 3);
   EXPECT_NE(bad.err.find("eps"), std::string::npos) << bad.err;
   std::remove(file.c_str());
+}
+
+// cover --plot draws 2-D and 3-D covers (data/plots/cover.py, with Debian's
+// python3-matplotlib, which tools/run.sh installs), refuses what it cannot
+// draw before any work, and never replaces a figure without --force.
+TEST(CliTest, CoverPlotDrawsTwoAndThreeDimensionalCovers) {
+  using spherecover::testing::Slurp;
+  const std::string dir = ::testing::TempDir() + "/cover_plot_" + std::to_string(getpid());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::pair<std::string, std::string> cases[] = {
+      {"cover --dim 2 --radius 0.027404 --eps 0.011662 --lattice hexagonal", dir + "/fig4.svg"},
+      {"cover --dim 3 --radius 1.2 --eps 1 --method shell", dir + "/octahedron.png"},
+  };
+  for (const auto& [args, plot] : cases) {
+    const CliRun r = spherecover::testing::Spherecover(args + " --plot " + plot);
+    ASSERT_EQ(r.code, 0) << args << ": " << r.err;
+    ASSERT_TRUE(std::filesystem::exists(plot)) << plot;
+    const std::string figure = Slurp(plot);
+    if (plot.size() > 4 && plot.compare(plot.size() - 4, 4, ".svg") == 0) {
+      EXPECT_NE(figure.find("<svg"), std::string::npos);
+      EXPECT_NE(figure.find("13 balls"), std::string::npos) << "the title names the count";
+    } else {
+      EXPECT_EQ(figure.compare(0, 8, "\x89PNG\r\n\x1a\n"), 0) << "not a PNG";
+    }
+    // Again: the figure exists, so it is refused before any work, and kept.
+    const CliRun again = spherecover::testing::Spherecover(args + " --plot " + plot);
+    EXPECT_EQ(again.code, 2) << again.err;
+    EXPECT_NE(again.err.find("--force"), std::string::npos) << again.err;
+    EXPECT_EQ(Slurp(plot), figure);
+    EXPECT_EQ(spherecover::testing::Spherecover(args + " --plot " + plot + " --force").code, 0);
+  }
+  const std::pair<std::string, std::string> refused[] = {
+      {"cover --dim 4 --radius 1.2 --eps 1 --plot " + dir + "/x.svg", "--dim is 4"},
+      {"cover --dim 2 --radius 1.2 --eps 1 --plot " + dir + "/x.pdf", "must end in .svg or .png"},
+      {"cover --dim 2 --radius 1.2 --eps 1 --count-only --plot " + dir + "/x.svg", "--count-only"},
+  };
+  for (const auto& [args, mention] : refused) {
+    const CliRun r = spherecover::testing::Spherecover(args);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(mention), std::string::npos) << args << ": " << r.err;
+  }
+  // Only the figures are left in the directory: no temporary file.
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    ++files;
+    EXPECT_TRUE(e.path().filename() == "fig4.svg" || e.path().filename() == "octahedron.png") << e.path();
+  }
+  EXPECT_EQ(files, 2);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace cli_test
