@@ -525,7 +525,7 @@ TEST(CliTest, VerifyAcceptsRefineJsonAsTheCoverOfTheUnitBall) {
   using spherecover::testing::RunProgram;
   for (const char* dim : {"2", "3", "4"}) {
     const CliRun r = RunProgram(std::string(SPHERECOVER_BINARY) + " refine --dim " + dim +
-                                    " --count 6 --starts 4 --json | " + SPHERECOVER_BINARY,
+                                    " --count 6 --starts 4 --hops 0 --json | " + SPHERECOVER_BINARY,
                                 "verify --json -");
     ASSERT_EQ(r.code, 0) << dim << ": " << r.err;
     const auto v = nlohmann::json::parse(r.out);
@@ -534,7 +534,7 @@ TEST(CliTest, VerifyAcceptsRefineJsonAsTheCoverOfTheUnitBall) {
     EXPECT_EQ(v["count"], 6) << dim;
   }
   // 3-D, 6 balls: the octahedron's sqrt(2/3) (docs/covers.md's 3-D table).
-  const CliRun refine = spherecover::testing::Spherecover("refine --dim 3 --count 6 --starts 4 --json");
+  const CliRun refine = spherecover::testing::Spherecover("refine --dim 3 --count 6 --starts 4 --hops 0 --json");
   ASSERT_EQ(refine.code, 0) << refine.err;
   auto j = nlohmann::json::parse(refine.out);
   EXPECT_NEAR(j["radius"].get<double>(), std::sqrt(2.0 / 3.0), 1e-6);
