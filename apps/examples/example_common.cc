@@ -194,7 +194,8 @@ void AddCommonFlags(CLI::App& app, CommonArgs* a) {
          "--true-mu", a->true_mu,
          "Bound of the simulated g (default: the mu the controller is told); larger shows that a "
          "violated (6) is reported")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::NonNegativeNumber)
+      ->default_str("the told mu");  // not the variable's -1 (Main captures the other defaults)
   app.add_option("--g-modes", a->g_modes,
                  "Modes of each random g (fewer: larger excursions toward mu)")
       ->check(CLI::Range(1, 1000));
@@ -397,6 +398,11 @@ int ExitCode(const json& j) {
 
 int Main(const std::string& program, CLI::App& app, int argc, char** argv,
          const std::function<int()>& body) {
+  // Help shows every option's default: the value its variable holds now,
+  // before parsing (a required option has none to show).
+  for (CLI::Option* o : app.get_options()) {
+    if (!o->get_required() && o->get_default_str().empty()) o->capture_default_str();
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

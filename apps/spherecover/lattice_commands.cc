@@ -96,7 +96,9 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
     auto dim = std::make_shared<int>(0);
     auto as_json = std::make_shared<bool>(false);
     auto all = std::make_shared<bool>(false);
-    sub->add_option("--dim", *dim, "Only this dimension (1-24)")->check(CLI::Range(1, 24));
+    sub->add_option("--dim", *dim, "Only this dimension (1-24; default: every dimension)")
+        ->check(CLI::Range(1, 24))
+        ->default_str("");  // not the variable's 0 (main.cc captures the other defaults)
     sub->add_flag("--json", *as_json, "Print a JSON array");
     sub->add_flag("--all", *all, "List every catalog lattice, not only the best per dimension");
     runners->emplace_back(sub, [dim, as_json, all]() {

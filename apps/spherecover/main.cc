@@ -24,12 +24,22 @@ int main(int argc, char** argv) {
   }
   app.set_version_flag("--version", std::string("spherecover ") + Version() + " (data: " + data + ")");
   app.require_subcommand(1);
+  // Help shows every option's default: the value its variable holds when
+  // the option is added (subcommands inherit this from the app).
+  app.option_defaults()->always_capture_default();
   std::vector<std::pair<CLI::App*, app::Runner>> runners;
   app::RegisterLatticeCommands(app, &runners);
   app::RegisterCoverCommands(app, &runners);
   app::RegisterMpcCommands(app, &runners);
   app::RegisterTableCommands(app, &runners);
   app::RegisterStudyCommands(app, &runners);
+  // A required option has no default to show (its variable's initial value
+  // is never used).
+  for (CLI::App* sub : app.get_subcommands({})) {
+    for (CLI::Option* o : sub->get_options()) {
+      if (o->get_required()) o->default_str("");
+    }
+  }
   // CLI11 reports an unknown subcommand only as "a subcommand is required";
   // name the word the user typed instead.
   // An option before any subcommand: CLI11 would only say that a

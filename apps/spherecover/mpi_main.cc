@@ -37,9 +37,19 @@ int RunCommands(int argc, char** argv, int rank) {
   CLI::App app{"spherecover-mpi: the grid commands of spherecover over MPI ranks"};
   app.set_version_flag("--version", std::string("spherecover-mpi ") + Version());
   app.require_subcommand(1);
+  // Help shows every option's default: the value its variable holds when
+  // the option is added (subcommands inherit this from the app).
+  app.option_defaults()->always_capture_default();
   std::vector<std::pair<CLI::App*, app::Runner>> runners;
   app::RegisterTableCommands(app, &runners);
   app::RegisterStudyCommands(app, &runners);
+  // A required option has no default to show (its variable's initial value
+  // is never used).
+  for (CLI::App* sub : app.get_subcommands({})) {
+    for (CLI::Option* o : sub->get_options()) {
+      if (o->get_required()) o->default_str("");
+    }
+  }
   std::ostream null_stream(nullptr);  // other ranks stay quiet
   std::ostream& err = rank == 0 ? std::cerr : null_stream;
   try {

@@ -376,16 +376,22 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
                 "(rows still report n_shell)");
   // Whether --work-budget and --timing-samples were given is CLI11's count,
   // not a sentinel value: an explicit 0 is refused, never read as "default".
+  // The defaults these name are not values of their variables, so the help
+  // shows none (main.cc captures every other default).
   sub->add_option("--threads", a->threads, "Worker threads (default: the hardware's cores)")
-      ->check(CLI::Range(1, 1024));
+      ->check(CLI::Range(1, 1024))
+      ->default_str("");
   CLI::Option* work_budget = sub->add_option("--work-budget", a->work_budget,
-                                             "Work allowed per count (table.h; default: the grid's)");
+                                             "Work allowed per count (table.h; default: the grid's)")
+                                    ->default_str("");
   CLI::Option* timing_samples = sub->add_option("--timing-samples", a->timing_samples,
-                                                "Solves per policy timing (1-1000; default: the grid's)");
+                                                "Solves per policy timing (1-1000; default: the grid's)")
+                                       ->default_str("");
   CLI::Option* estimate_paths = sub->add_option(
       "--estimate-paths", a->estimate_paths,
       "Random descents of the sampled estimate beyond the budget (0: the volume formula; "
-      "default: the grid's, 4000)");
+      "default: the grid's, 4000)")
+                                       ->default_str("");
   runners->emplace_back(sub, [a, work_budget, timing_samples, estimate_paths]() {
     // Parsed identically on every rank.
     if (a->cores < 1 || a->cores > 1'000'000) {

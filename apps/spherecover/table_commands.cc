@@ -101,7 +101,8 @@ void RegisterTableCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
   sub->add_option("--out", a->out, "Output directory (the table is <DIR>/covering_table.json)")
       ->capture_default_str();
   sub->add_option("--threads", a->threads, "Worker threads (default: the hardware's cores)")
-      ->check(CLI::Range(1, 1024));
+      ->check(CLI::Range(1, 1024))
+      ->default_str("");  // not the variable's 0 (main.cc captures the other defaults)
   sub->add_option("--budget", a->options.work_budget,
                   "Work allowed per count (candidates x (cell facet pairs + 100); table.h)")
       ->capture_default_str();

@@ -14,8 +14,10 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace cli_test {
 
@@ -600,6 +602,37 @@ TEST(CliTest, CoverPlotDrawsTwoAndThreeDimensionalCovers) {
   }
   EXPECT_EQ(files, 2);
   std::filesystem::remove_all(dir);
+}
+
+// Help shows every default (the value a flag has when it is not given), and
+// none for a required flag or one whose default is not a value (--threads:
+// the hardware's cores).
+TEST(CliTest, HelpShowsEveryDefault) {
+  const std::pair<std::string, std::vector<std::string>> cases[] = {
+      {"cover", {"--method TEXT:{lattice, shell, refined or fewest}=lattice", "--lattice TEXT=best",
+                 "=centered", "--seed UINT:UINT=1", "=5000000", "=120", "=200"}},
+      {"refine", {"=120", "=200", "--chains INT:INT in [1 - 1000]=4"}},
+      {"verify", {"=20000", "--seed UINT:UINT=1"}},
+      {"lattice-check", {"=2000", "=auto"}},
+      {"table", {"--dims TEXT=1-24", "--refine-max-dim INT=4"}},
+  };
+  for (const auto& [sub, shown] : cases) {
+    const CliRun r = spherecover::testing::Spherecover(sub + " --help");
+    ASSERT_EQ(r.code, 0) << sub;
+    for (const std::string& s : shown) EXPECT_NE(r.out.find(s), std::string::npos) << sub << ": " << s << "\n" << r.out;
+  }
+  for (const char* sub : {"lattices", "cover", "refine", "verify", "table", "study", "paper-example", "optimize-lattice"}) {
+    const std::string help = spherecover::testing::Spherecover(std::string(sub) + " --help").out;
+    std::istringstream lines(help);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.find("REQUIRED") != std::string::npos) {
+        EXPECT_EQ(line.find('='), std::string::npos) << sub << ": " << line;
+      }
+      if (line.find("--threads") != std::string::npos) {
+        EXPECT_EQ(line.find("=0"), std::string::npos) << sub << ": " << line;
+      }
+    }
+  }
 }
 
 }  // namespace cli_test
