@@ -168,6 +168,8 @@ int Run(const CommonArgs& a, const std::string& policy_kind, double a_max, doubl
   std::unique_ptr<NominalPolicy> policy;
   LipschitzConstant L;
   LipschitzConstant L_check;
+  OneSidedLipschitzConstant l;  // the one-sided rate, reported beside L
+  double l_exact = 0.5;
   std::string L_derivation;
   // The sampled checks range over a ball of R^6 (f and the PD closed loop
   // do not depend on where the obstacles are).
@@ -180,6 +182,8 @@ int Run(const CommonArgs& a, const std::string& policy_kind, double a_max, doubl
     L = LipschitzConstant::Given(1.0);
     L_derivation = "f = (v, a): df/dx = [0 I; 0 0], |df/dx|_2 = 1 for every u";
     L_check = EstimateLipschitz(system, state_ball, 0.0, a.lipschitz_samples, a.seed);
+    // The symmetric part of [0 I; 0 0] has the eigenvalues +-1/2: l = 1/2.
+    l = EstimateOneSidedLipschitz(system, state_ball, 0.0, a.lipschitz_samples, a.seed);
     policy = std::make_unique<OcpPolicy>(system, o, "OCP (3), multiple shooting");
   } else {
     L = LipschitzConstant::Given(LipschitzOfPd(k1, k2));
@@ -191,6 +195,12 @@ int Run(const CommonArgs& a, const std::string& policy_kind, double a_max, doubl
         "saturated PD feedback");
     L_check =
         EstimateLipschitz(feedback->ClosedLoop(), state_ball, 0.0, a.lipschitz_samples, a.seed);
+    // Per axis the Jacobian is [0 1; -k1 s -k2 s], s = 1 where the axis's
+    // input is not saturated and 0 where it is; the largest eigenvalue of
+    // its symmetric part, (-k2 s + sqrt(k2^2 s^2 + (1 - k1 s)^2)) / 2, is
+    // convex in s, so over s in [0, 1] its largest value is at s = 0 or 1.
+    l_exact = std::max(0.5, (-k2 + std::sqrt(k2 * k2 + (1.0 - k1) * (1.0 - k1))) / 2.0);
+    l = EstimateOneSidedLipschitz(feedback->ClosedLoop(), state_ball, 0.0, a.lipschitz_samples, a.seed);
     policy = std::move(feedback);
   }
 
@@ -235,7 +245,7 @@ int Run(const CommonArgs& a, const std::string& policy_kind, double a_max, doubl
   mpc::ClosedLoopResult representative;
   mo.representative = &representative;
   const MonteCarloResult r = RunMonteCarlo(p, mo);
-  nlohmann::json j = ReportJson(p, r, L, L_check, lattice, eps);
+  nlohmann::json j = ReportJson(p, r, L, L_check, l, l_exact, lattice, eps);
 
   // Sec. IV (issue 7) on run 0 (seed a.seed). Definition 2: the margins of
   // its nominal, tube and true trajectories, in position space (R^3).

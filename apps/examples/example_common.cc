@@ -18,8 +18,11 @@
 #include "commands.h"  // WriteFileSafely, CheckOutputDirectory (apps/spherecover)
 #include "spherecover/core/data_dir.h"
 #include "spherecover/core/error.h"
+#include "spherecover/cover/fewest_cover.h"
+#include "spherecover/lattice/catalog.h"
 #include "spherecover/mpc/closed_loop.h"
 #include "spherecover/mpc/simulation.h"
+#include "spherecover/mpc/tube.h"
 
 namespace spherecover::examples {
 
@@ -250,8 +253,25 @@ bool WriteOutputs(const CommonArgs& a, const std::string& stem, const json& repo
   return app::RunPlotScript(stem, "examples.py", {dir, stem});
 }
 
+namespace {
+
+// The fewest certified count of a mouth of radius `bound` at `eps`: lattice
+// clips (centred) and shells, no refinement (fewest_cover.h), which is
+// cheap in every dimension of the examples (the paper example's rule).
+std::int64_t FewestCount(int dim, double bound, double eps) {
+  FewestCoverOptions counts;
+  counts.refine = false;
+  Ball mouth;
+  mouth.center = Eigen::VectorXd::Zero(dim);
+  mouth.radius = bound / eps;
+  return CountFewestCover(mouth, 1.0, Catalog::Default(), counts).best().count;
+}
+
+}  // namespace
+
 json ReportJson(const MonteCarloProblem& p, const MonteCarloResult& r, const LipschitzConstant& L,
-                const LipschitzConstant& L_check, const std::string& lattice, double eps) {
+                const LipschitzConstant& L_check, const OneSidedLipschitzConstant& l, double l_exact,
+                const std::string& lattice, double eps) {
   json j;
   j["example"] = p.name;
   j["runs"] = r.runs;
@@ -282,6 +302,24 @@ json ReportJson(const MonteCarloProblem& p, const MonteCarloResult& r, const Lip
       {"samples", L_check.samples},
       {"seed", L_check.seed},
       {"agrees", L_check.value <= L.value * (1 + 1e-9) && L_check.value >= 0.99 * L.value}};
+  // Theorem 1 holds with the one-sided rate l <= L too (docs/theory.md):
+  // the bound and the count at each rate, side by side.
+  {
+    const int dim = p.policy->system().state_dim();
+    const double mu = p.policy->system().mu();
+    const double bound_L = SteadyStateBound(eps, mu, L.value, p.mpc.delta);
+    const double bound_l = SteadyStateBound(eps, mu, l.value, p.mpc.delta);
+    j["rates"] = {{"L", L.value},
+                  {"l", l.value},
+                  {"l_kind", ToString(l.kind)},
+                  {"l_samples", l.samples},
+                  {"l_exact", std::isfinite(l_exact) ? json(l_exact) : json(nullptr)},
+                  {"bound_L", bound_L},
+                  {"bound_l", bound_l},
+                  {"N_L", FewestCount(dim, bound_L, eps)},
+                  {"N_l", FewestCount(dim, bound_l, eps)},
+                  {"counts", "fewest certified: centred lattice clips and shells, no refinement"}};
+  }
   j["policy"] = p.policy->name();
   j["bound"] = r.bound;
   j["first_bound"] = r.first_bound;
@@ -331,6 +369,10 @@ void PrintReport(const json& j) {
             << j["L_kind"].get<std::string>() << "; sampled check "
             << j["L_check"]["value"].get<double>() << ", " << j["L_check"]["samples"]
             << " samples)\n"
+            << "  one-sided rate l = " << j["rates"]["l"].get<double>() << " ("
+            << j["rates"]["l_kind"].get<std::string>() << "): R* = " << j["rates"]["bound_l"].get<double>()
+            << " and N = " << j["rates"]["N_l"] << ", against R* = " << j["rates"]["bound_L"].get<double>()
+            << " and N = " << j["rates"]["N_L"] << " at L (fewest certified counts, no refinement)\n"
             << "  cover of the mouth: " << j["lattice"].get<std::string>() << " "
             << j["cover"].get<std::string>() << " (" << j["cover_method"].get<std::string>()
             << "), N = " << j["n_centers"] << " (first mouth " << j["n_centers_first"] << "), "

@@ -170,9 +170,14 @@ void CheckOutputs(const CommonArgs& a, const std::vector<std::string>& files);
 bool WriteOutputs(const CommonArgs& a, const std::string& stem, const nlohmann::json& report,
                   const mpc::ClosedLoopResult& representative);
 
-// The report of the examples: the fields of docs/examples.md.
+// The report of the examples: the fields of docs/examples.md. `l` is the
+// sampled one-sided rate of the same dynamics as L (lipschitz.h); the
+// report's "rates" give the bound R* and the count N of its mouth at both
+// rates (the controller runs at L), with l's closed form `l_exact` where
+// the example derives one (NaN: none).
 nlohmann::json ReportJson(const MonteCarloProblem& problem, const MonteCarloResult& r,
                           const mpc::LipschitzConstant& L, const mpc::LipschitzConstant& L_check,
+                          const mpc::OneSidedLipschitzConstant& l, double l_exact,
                           const std::string& lattice, double eps);
 
 // The readable report.

@@ -124,6 +124,12 @@ int Run(const CommonArgs& a, double v_max, double omega_max, double mu, double e
   const SphereWorld state_ball(Eigen::Vector3d::Zero(), 4.0, {});
   const LipschitzConstant L_check =
       EstimateLipschitz(system, state_ball, 0.0, a.lipschitz_samples, a.seed);
+  // The one-sided rate of the same f (reported beside L, lipschitz.h): the
+  // symmetric part of df/dx has the eigenvalues 0 and +-|v|/2, so
+  // l = v_max / 2 exactly, half of L.
+  const OneSidedLipschitzConstant l =
+      EstimateOneSidedLipschitz(system, state_ball, 0.0, a.lipschitz_samples, a.seed);
+  const double l_exact = v_max / 2.0;
 
   OcpOptions o;
   o.horizon = intervals * delta;  // one shooting interval per control horizon
@@ -182,7 +188,7 @@ int Run(const CommonArgs& a, double v_max, double omega_max, double mu, double e
   mpc::ClosedLoopResult representative;
   mo.representative = &representative;
   const MonteCarloResult r = RunMonteCarlo(p, mo);
-  nlohmann::json j = ReportJson(p, r, L, L_check, "A3*", eps);
+  nlohmann::json j = ReportJson(p, r, L, L_check, l, l_exact, "A3*", eps);
 
   // Sec. IV (issue 7) on run 0 (seed a.seed). Definition 2: the margins of
   // its nominal, tube and true trajectories, in the x-y plane.

@@ -21,6 +21,8 @@
 // unicycle run serves the Monte Carlo, Sec. IV and --out checks.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include "apps/cli_run.h"
 
 #include <algorithm>
@@ -91,6 +93,20 @@ void ExpectDefaultsHold(const nlohmann::json& j, int dim, const std::string& lat
   EXPECT_LE(j["L_check"]["value"].get<double>(), j["L"].get<double>() * (1 + 1e-9));
   EXPECT_GE(j["L_check"]["value"].get<double>(), 0.99 * j["L"].get<double>());
   EXPECT_TRUE(j["L_check"]["agrees"].get<bool>());
+  // The one-sided rate beside L: its sampled estimate is a lower bound of
+  // the closed form each example derives (within 1 %), l <= L (mu_2(J) <=
+  // |J|_2), and the bound and the count at l are no larger than at L, whose
+  // bound is the controller's (Theorem 1 at either rate).
+  const auto& rates = j["rates"];
+  const double l = rates["l"].get<double>(), l_exact = rates["l_exact"].get<double>();
+  EXPECT_EQ(rates["l_kind"], "estimated");
+  EXPECT_LE(l, l_exact * (1 + 1e-9));
+  EXPECT_GE(l, 0.99 * l_exact);
+  EXPECT_LE(l, j["L"].get<double>());
+  EXPECT_NEAR(rates["bound_L"].get<double>(), j["bound"].get<double>(), 1e-12 * j["bound"].get<double>());
+  EXPECT_LE(rates["bound_l"].get<double>(), rates["bound_L"].get<double>());
+  EXPECT_LE(rates["N_l"].get<std::int64_t>(), rates["N_L"].get<std::int64_t>());
+  EXPECT_GE(rates["N_l"].get<std::int64_t>(), dim + 1);  // n or fewer balls never cover
   // Compute time is reported against delta (whether it fits is measured,
   // not asserted: it depends on the machine).
   EXPECT_GT(j["compute_seconds_per_horizon"]["mean"].get<double>(), 0.0);
@@ -284,8 +300,10 @@ TEST(ExamplesCli, UnicycleMonteCarloSectionIvAndFiles) {
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   ExpectDefaultsHold(j, 3, "A3*", kUnicycleRuns);
-  // L = v_max exactly (|df/dx|_2 = |v|).
+  // L = v_max exactly (|df/dx|_2 = |v|), and l = v_max / 2 (the symmetric
+  // part of df/dx has the eigenvalues 0 and +-|v|/2).
   EXPECT_EQ(j["L"].get<double>(), j["v_max"].get<double>());
+  EXPECT_DOUBLE_EQ(j["rates"]["l_exact"].get<double>(), j["v_max"].get<double>() / 2);
   EXPECT_EQ(j["position_dim"], 2);
   ExpectOutputs(j, dir, "unicycle", {"unicycle", "unicycle_cover"});
   ExpectFeasibilityAgrees(j, dir, 2);
@@ -355,6 +373,11 @@ TEST(ExamplesCli, DoubleIntegratorMonteCarloSectionIvAndFiles) {
   const double k1 = j["feedback"]["k1"].get<double>(), k2 = j["feedback"]["k2"].get<double>();
   const double s = 1 + k1 * k1 + k2 * k2;
   EXPECT_NEAR(j["L"].get<double>(), std::sqrt((s + std::sqrt(s * s - 4 * k1 * k1)) / 2), 1e-12);
+  // l: the larger of 1/2 (an axis whose input saturates: [0 1; 0 0]) and
+  // the largest eigenvalue of the symmetric part of [0 1; -k1 -k2].
+  const Eigen::Matrix2d m = (Eigen::Matrix2d() << 0, (1 - k1) / 2, (1 - k1) / 2, -k2).finished();
+  EXPECT_NEAR(j["rates"]["l_exact"].get<double>(),
+              std::max(0.5, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(m).eigenvalues()[1]), 1e-12);
   // Every plan of every horizon was computed: N of the steady mouth per
   // horizon after the first (whose mouth R1 < eps is one ball).
   EXPECT_EQ(j["n_centers_first"], 1);
