@@ -27,7 +27,8 @@ inline std::uint64_t PropertySeed(const char* test_name) {
     if (s.find_first_not_of("0123456789") == std::string::npos && s.size() <= 19) {
       seed = std::strtoull(env, nullptr, 10);
     } else {
-      std::printf("[property] ignoring SPHERECOVER_PROPERTY_SEED='%s' (not an unsigned integer)\n", env);
+      std::printf("[property] ignoring SPHERECOVER_PROPERTY_SEED='%s' (not an unsigned integer)\n",
+                  env);
     }
   }
   std::printf("[property] %s: seed %llu (set SPHERECOVER_PROPERTY_SEED to change)\n", test_name,

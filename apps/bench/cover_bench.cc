@@ -80,7 +80,8 @@ std::vector<std::vector<std::int64_t>> DnRoots(int n) {
 
 void RegisterShellBenchmarks() {
   for (int n : {4, 8, 12, 16, 24}) {
-    const std::pair<const char*, double> ratios[] = {{"cross", CrossRatio(n)}, {"reach", ShellReach(n)}};
+    const std::pair<const char*, double> ratios[] = {{"cross", CrossRatio(n)},
+                                                     {"reach", ShellReach(n)}};
     for (const auto& [which, ratio] : ratios) {
       const std::string name = "cover/shell/make/" + std::to_string(n) + "/" + which;
       benchmark::RegisterBenchmark(name.c_str(), [n, ratio = ratio](benchmark::State& state) {
@@ -95,7 +96,8 @@ void RegisterShellBenchmarks() {
         }
         state.SetItemsProcessed(centres);
         state.SetLabel(method + " R/eps=" + std::to_string(ratio));
-        state.counters["centres"] = static_cast<double>(centres) / static_cast<double>(state.iterations());
+        state.counters["centres"] =
+            static_cast<double>(centres) / static_cast<double>(state.iterations());
       })->Unit(benchmark::kMicrosecond);
     }
     const std::string plan = "cover/shell/plan/" + std::to_string(n);
@@ -163,14 +165,20 @@ void RegisterShellBenchmarks() {
   const std::pair<const char*, bool> exact[] = {{"E8-roots", true}, {"D8-roots", false}};
   for (const auto& [code, e8] : exact) {
     const std::string name = std::string("cover/shell/exact_angle/") + code;
-    benchmark::RegisterBenchmark(name.c_str(), [e8 = e8](benchmark::State& state) {
-      const std::vector<std::vector<std::int64_t>> points = e8 ? E8RootsDoubled() : DnRoots(8);
-      ExactCosSquared e;
-      for (auto _ : state) e = ExactCoveringCosSquared(points);
-      state.SetLabel("cos^2 = " + std::to_string(e.numerator) + "/" + std::to_string(e.denominator));
-      state.counters["points"] = static_cast<double>(points.size());
-      state.counters["facets"] = static_cast<double>(e.facets);
-    })->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(1);
+    benchmark::RegisterBenchmark(name.c_str(),
+                                 [e8 = e8](benchmark::State& state) {
+                                   const std::vector<std::vector<std::int64_t>> points =
+                                       e8 ? E8RootsDoubled() : DnRoots(8);
+                                   ExactCosSquared e;
+                                   for (auto _ : state) e = ExactCoveringCosSquared(points);
+                                   state.SetLabel("cos^2 = " + std::to_string(e.numerator) + "/" +
+                                                  std::to_string(e.denominator));
+                                   state.counters["points"] = static_cast<double>(points.size());
+                                   state.counters["facets"] = static_cast<double>(e.facets);
+                                 })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1)
+        ->Repetitions(1);
   }
 }
 
@@ -184,43 +192,51 @@ void RegisterCoverBenchmarks() {
   const std::pair<int, double> cases[] = {{2, 60.0}, {4, 10.0}, {8, 3.0}, {16, 0.7}};
   for (const auto& [n, ratio] : cases) {
     const std::string name = "cover/clip/best/" + std::to_string(n);
-    benchmark::RegisterBenchmark(name.c_str(), [n = n, ratio = ratio](benchmark::State& state) {
-      const Lattice& lattice = best_covering(n);
-      Ball ball;
-      ball.center = Eigen::VectorXd::Zero(n);
-      ball.radius = ratio;
-      std::int64_t kept = 0;
-      for (auto _ : state) {
-        const BallCover cover = MakeLatticeCover(ball, 1.0, lattice);
-        kept += cover.count();
-        benchmark::DoNotOptimize(cover.centers.data());
-      }
-      state.SetItemsProcessed(kept);
-      state.counters["kept"] = static_cast<double>(kept) / static_cast<double>(state.iterations());
-    })->Unit(benchmark::kMillisecond)->MinTime(0.5);
+    benchmark::RegisterBenchmark(name.c_str(),
+                                 [n = n, ratio = ratio](benchmark::State& state) {
+                                   const Lattice& lattice = best_covering(n);
+                                   Ball ball;
+                                   ball.center = Eigen::VectorXd::Zero(n);
+                                   ball.radius = ratio;
+                                   std::int64_t kept = 0;
+                                   for (auto _ : state) {
+                                     const BallCover cover = MakeLatticeCover(ball, 1.0, lattice);
+                                     kept += cover.count();
+                                     benchmark::DoNotOptimize(cover.centers.data());
+                                   }
+                                   state.SetItemsProcessed(kept);
+                                   state.counters["kept"] = static_cast<double>(kept) /
+                                                            static_cast<double>(state.iterations());
+                                 })
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(0.5);
   }
-  benchmark::RegisterBenchmark("cover/clip_offset/best/24", [](benchmark::State& state) {
-    const Lattice& lattice = best_covering(24);
-    const internal::CellGeometry cell = internal::MakeCellGeometry(lattice);
-    internal::ClipProblem problem;
-    problem.cell = &cell;
-    problem.radius = 0.4 * cell.rho;
-    problem.want_slack = false;
-    std::mt19937_64 rng(24);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    problem.offset.resize(24);
-    for (int i = 0; i < 24; ++i) problem.offset[i] = u(rng);
-    std::int64_t kept = 0, candidates = 0;
-    for (auto _ : state) {
-      const internal::ClipStats stats =
-          internal::Clip(problem, 10'000'000, [&](const IntVector&) { ++kept; });
-      candidates += stats.candidates;
-    }
-    state.SetItemsProcessed(kept);
-    const auto iters = static_cast<double>(state.iterations());
-    state.counters["kept"] = static_cast<double>(kept) / iters;
-    state.counters["candidates"] = static_cast<double>(candidates) / iters;
-  })->Unit(benchmark::kMillisecond)->MinTime(0.5);
+  benchmark::RegisterBenchmark(
+      "cover/clip_offset/best/24",
+      [](benchmark::State& state) {
+        const Lattice& lattice = best_covering(24);
+        const internal::CellGeometry cell = internal::MakeCellGeometry(lattice);
+        internal::ClipProblem problem;
+        problem.cell = &cell;
+        problem.radius = 0.4 * cell.rho;
+        problem.want_slack = false;
+        std::mt19937_64 rng(24);
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        problem.offset.resize(24);
+        for (int i = 0; i < 24; ++i) problem.offset[i] = u(rng);
+        std::int64_t kept = 0, candidates = 0;
+        for (auto _ : state) {
+          const internal::ClipStats stats =
+              internal::Clip(problem, 10'000'000, [&](const IntVector&) { ++kept; });
+          candidates += stats.candidates;
+        }
+        state.SetItemsProcessed(kept);
+        const auto iters = static_cast<double>(state.iterations());
+        state.counters["kept"] = static_cast<double>(kept) / iters;
+        state.counters["candidates"] = static_cast<double>(candidates) / iters;
+      })
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(0.5);
   benchmark::RegisterBenchmark("cover/certify_exact/random/2", [](benchmark::State& state) {
     // 10^4 centres: a hexagonal cover of B(0, 50) at eps = 1 is ~1.2 * 50^2
     // ~ 3000 points; use a finer one for 10^4.

@@ -413,7 +413,8 @@ struct DoubleIntegrators {
 
 // Boundaries of one controller, each timed alone: the measured state is
 // the predicted centre moved by a fixed offset inside the mouth.
-void HorizonBenchmark(benchmark::State& state, const mpc::NominalPolicy& policy, bool asynchronous) {
+void HorizonBenchmark(benchmark::State& state, const mpc::NominalPolicy& policy,
+                      bool asynchronous) {
   mpc::RobustCoverMpcOptions o;
   o.delta = 0.1;
   o.eps = 0.02;
@@ -516,28 +517,37 @@ void RegisterMpcBenchmarks() {
 
   for (const bool asynchronous : {false, true}) {
     const std::string mode = asynchronous ? "async" : "sync";
-    benchmark::RegisterBenchmark(("mpc/horizon/feedback_4d/" + mode).c_str(), [asynchronous](benchmark::State& state) {
-      const mpc::System system = mpc::MakeFixedAutoDiffSystem<4, 4>("linear", Linear4{}, 0.1);
-      const mpc::FeedbackPolicy policy(system, mpc::MakeFixedAutoDiffMap<4, 4>(Gain4{}), 0.01);
-      HorizonBenchmark(state, policy, asynchronous);
-    })->UseManualTime()->Iterations(kHorizonIterations)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(
+        ("mpc/horizon/feedback_4d/" + mode).c_str(),
+        [asynchronous](benchmark::State& state) {
+          const mpc::System system = mpc::MakeFixedAutoDiffSystem<4, 4>("linear", Linear4{}, 0.1);
+          const mpc::FeedbackPolicy policy(system, mpc::MakeFixedAutoDiffMap<4, 4>(Gain4{}), 0.01);
+          HorizonBenchmark(state, policy, asynchronous);
+        })
+        ->UseManualTime()
+        ->Iterations(kHorizonIterations)
+        ->Unit(benchmark::kMicrosecond);
   }
   for (const bool asynchronous : {false, true}) {
     const std::string mode = asynchronous ? "async" : "sync";
-    benchmark::RegisterBenchmark(("mpc/horizon/ocp_4d/" + mode).c_str(), [asynchronous](benchmark::State& state) {
-      mpc::InputBounds b;
-      b.lower = Eigen::VectorXd::Constant(2, -2.0);
-      b.upper = Eigen::VectorXd::Constant(2, 2.0);
-      const mpc::System system =
-          mpc::MakeFixedAutoDiffSystem<4, 2>("double integrators", DoubleIntegrators{}, 0.1, b);
-      OcpOptions oo;
-      oo.horizon = 0.5;
-      oo.intervals = 5;
-      oo.state_weight = Eigen::VectorXd::Ones(4);
-      oo.input_weight = Eigen::VectorXd::Constant(2, 0.1);
-      const OcpPolicy policy(system, oo);
-      HorizonBenchmark(state, policy, asynchronous);
-    })->UseManualTime()->Iterations(kHorizonIterations)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("mpc/horizon/ocp_4d/" + mode).c_str(),
+                                 [asynchronous](benchmark::State& state) {
+                                   mpc::InputBounds b;
+                                   b.lower = Eigen::VectorXd::Constant(2, -2.0);
+                                   b.upper = Eigen::VectorXd::Constant(2, 2.0);
+                                   const mpc::System system = mpc::MakeFixedAutoDiffSystem<4, 2>(
+                                       "double integrators", DoubleIntegrators{}, 0.1, b);
+                                   OcpOptions oo;
+                                   oo.horizon = 0.5;
+                                   oo.intervals = 5;
+                                   oo.state_weight = Eigen::VectorXd::Ones(4);
+                                   oo.input_weight = Eigen::VectorXd::Constant(2, 0.1);
+                                   const OcpPolicy policy(system, oo);
+                                   HorizonBenchmark(state, policy, asynchronous);
+                                 })
+        ->UseManualTime()
+        ->Iterations(kHorizonIterations)
+        ->Unit(benchmark::kMicrosecond);
   }
 
   struct Size {

@@ -29,10 +29,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <iostream>
-#include <memory>
+#include <limits>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -200,7 +200,8 @@ int Run(const CommonArgs& a, const std::string& policy_kind, double a_max, doubl
     // its symmetric part, (-k2 s + sqrt(k2^2 s^2 + (1 - k1 s)^2)) / 2, is
     // convex in s, so over s in [0, 1] its largest value is at s = 0 or 1.
     l_exact = std::max(0.5, (-k2 + std::sqrt(k2 * k2 + (1.0 - k1) * (1.0 - k1))) / 2.0);
-    l = EstimateOneSidedLipschitz(feedback->ClosedLoop(), state_ball, 0.0, a.lipschitz_samples, a.seed);
+    l = EstimateOneSidedLipschitz(feedback->ClosedLoop(), state_ball, 0.0, a.lipschitz_samples,
+                                  a.seed);
     policy = std::move(feedback);
   }
 
@@ -313,10 +314,12 @@ int Run(const CommonArgs& a, const std::string& policy_kind, double a_max, doubl
     near.lower = Eigen::VectorXd::Constant(3, -0.2);
     near.upper = Eigen::VectorXd::Constant(3, 0.2);
     double near_fail_max_d = 0.0;
-    const ClfCheck clf_near = CheckRobustClfOnProduct(
-        system, V, q, near, a.clf_samples, a.seed, 8, 100, [&](const Eigen::VectorXd& x, double cx) {
-          if (cx > 0.0) near_fail_max_d = std::max(near_fail_max_d, (x - goal6).norm());
-        });
+    const ClfCheck clf_near =
+        CheckRobustClfOnProduct(system, V, q, near, a.clf_samples, a.seed, 8, 100,
+                                [&](const Eigen::VectorXd& x, double cx) {
+                                  if (cx > 0.0)
+                                    near_fail_max_d = std::max(near_fail_max_d, (x - goal6).norm());
+                                });
     j["clf_worst"] = clf.worst;
     j["clf_samples"] = clf.samples;
     j["clf"] = ClfJson(clf);
@@ -420,9 +423,11 @@ int main(int argc, char** argv) {
   // optimised one (127 vs 127 at R / eps = 1.15, 147 vs 143 at 1.25) and
   // costs 0.2 s instead of 5-9 s.
   app.add_option("--cover", cover, "Cover of the tube mouths: centered, optimized")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, std::string>{
-          {"centered", "centered"}, {"centred", "centered"}, {"optimized", "optimized"},
-          {"optimised", "optimized"}}));
+      ->transform(
+          CLI::CheckedTransformer(std::map<std::string, std::string>{{"centered", "centered"},
+                                                                     {"centred", "centered"},
+                                                                     {"optimized", "optimized"},
+                                                                     {"optimised", "optimized"}}));
   return Main("spherecover-example-double-integrator", app, argc, argv, [&] {
     using K = spherecover::mpc::RobustCoverMpcOptions::CoverKind;
     return Run(a, policy, a_max, k1, k2, mu, eps, delta, intervals, lattice,

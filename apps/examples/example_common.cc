@@ -215,8 +215,8 @@ void AddCommonFlags(CLI::App& app, CommonArgs* a) {
 }
 
 std::vector<std::string> OutputFiles(const std::string& stem, bool plots) {
-  std::vector<std::string> f{stem + ".json",  "closed_loop.json", "trajectory.csv",
-                             "nominal.csv",   "boundaries.csv",   "covers.csv"};
+  std::vector<std::string> f{stem + ".json", "closed_loop.json", "trajectory.csv",
+                             "nominal.csv",  "boundaries.csv",   "covers.csv"};
   if (plots) {
     for (const char* ext : {".png", ".svg"}) {
       f.push_back(stem + ext);
@@ -237,8 +237,8 @@ bool WriteOutputs(const CommonArgs& a, const std::string& stem, const json& repo
   std::error_code ec;
   fs::create_directories(a.out, ec);
   if (ec)
-    throw InvalidArgumentError("--out: cannot create the directory '" + a.out + "': " +
-                               ec.message());
+    throw InvalidArgumentError("--out: cannot create the directory '" + a.out +
+                               "': " + ec.message());
   const std::string dir = a.out;
   app::WriteFileSafely(dir + "/" + stem + ".json", report.dump(1) + "\n", a.force);
   app::WriteFileSafely(dir + "/closed_loop.json", ClosedLoopJson(loop, true) + "\n", a.force);
@@ -270,8 +270,8 @@ std::int64_t FewestCount(int dim, double bound, double eps) {
 }  // namespace
 
 json ReportJson(const MonteCarloProblem& p, const MonteCarloResult& r, const LipschitzConstant& L,
-                const LipschitzConstant& L_check, const OneSidedLipschitzConstant& l, double l_exact,
-                const std::string& lattice, double eps) {
+                const LipschitzConstant& L_check, const OneSidedLipschitzConstant& l,
+                double l_exact, const std::string& lattice, double eps) {
   json j;
   j["example"] = p.name;
   j["runs"] = r.runs;
@@ -370,9 +370,11 @@ void PrintReport(const json& j) {
             << j["L_check"]["value"].get<double>() << ", " << j["L_check"]["samples"]
             << " samples)\n"
             << "  one-sided rate l = " << j["rates"]["l"].get<double>() << " ("
-            << j["rates"]["l_kind"].get<std::string>() << "): R* = " << j["rates"]["bound_l"].get<double>()
-            << " and N = " << j["rates"]["N_l"] << ", against R* = " << j["rates"]["bound_L"].get<double>()
-            << " and N = " << j["rates"]["N_L"] << " at L (fewest certified counts, no refinement)\n"
+            << j["rates"]["l_kind"].get<std::string>()
+            << "): R* = " << j["rates"]["bound_l"].get<double>() << " and N = " << j["rates"]["N_l"]
+            << ", against R* = " << j["rates"]["bound_L"].get<double>()
+            << " and N = " << j["rates"]["N_L"]
+            << " at L (fewest certified counts, no refinement)\n"
             << "  cover of the mouth: " << j["lattice"].get<std::string>() << " "
             << j["cover"].get<std::string>() << " (" << j["cover_method"].get<std::string>()
             << "), N = " << j["n_centers"] << " (first mouth " << j["n_centers_first"] << "), "
@@ -411,22 +413,24 @@ void PrintSection4(const json& j, const std::string& optimistic_brief) {
             << f["tube"]["margin"].get<double>() << " (horizon " << f["tube"]["horizon"]
             << "), true " << f["true"]["margin"].get<double>() << " ("
             << f["true"]["nearest"].get<std::string>() << ")\n"
-            << "    robust CLF (10), " << c["kind"].get<std::string>() << ", V = "
-            << c["V"].get<std::string>() << ", q = " << c["q"].get<std::string>() << ": "
-            << (c["holds"].get<bool>() ? "holds" : "fails") << "; worst c = "
-            << c["worst"].get<double>() << " at " << c["worst_state"].dump() << ", "
-            << c["samples"] << " samples (seed " << c["seed"] << "), " << c["failing"]
+            << "    robust CLF (10), " << c["kind"].get<std::string>()
+            << ", V = " << c["V"].get<std::string>() << ", q = " << c["q"].get<std::string>()
+            << ": " << (c["holds"].get<bool>() ? "holds" : "fails")
+            << "; worst c = " << c["worst"].get<double>() << " at " << c["worst_state"].dump()
+            << ", " << c["samples"] << " samples (seed " << c["seed"] << "), " << c["failing"]
             << " failing (" << 100.0 * c["failing_fraction"].get<double>() << " %)\n"
             << (c.contains("near_goal")
                     ? "      near the goal (" + c["near_goal"]["set"].get<std::string>() +
                           "): worst c = " + std::to_string(c["near_goal"]["worst"].get<double>()) +
-                          ", " + std::to_string(c["near_goal"]["failing"].get<long long>()) + " of " +
-                          std::to_string(c["near_goal"]["samples"].get<long long>()) + " failing\n"
+                          ", " + std::to_string(c["near_goal"]["failing"].get<long long>()) +
+                          " of " + std::to_string(c["near_goal"]["samples"].get<long long>()) +
+                          " failing\n"
                     : std::string())
             << "      along the true trajectory of run 0: worst c = "
-            << c["along_run0"]["worst"].get<double>() << " at t = "
-            << c["along_run0"]["time"].get<double>() << ", " << c["along_run0"]["failing"]
-            << " of " << c["along_run0"]["points"] << " states with c > 0\n"
+            << c["along_run0"]["worst"].get<double>()
+            << " at t = " << c["along_run0"]["time"].get<double>() << ", "
+            << c["along_run0"]["failing"] << " of " << c["along_run0"]["points"]
+            << " states with c > 0\n"
             << "    optimistic cost (11) over T = " << o["horizon"].get<double>()
             << " s: " << optimistic_brief << "\n";
 }

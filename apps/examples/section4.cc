@@ -90,8 +90,8 @@ ClosedLoopFeasibility CheckRepresentativeFeasibility(const MonteCarloProblem& p,
   TubeFeasibilityOptions fo;
   fo.speed_bound = speed;
   return CheckClosedLoopFeasibility(ProjectClosedLoop(loop, p.projection), *p.world, delta,
-                                    p.mpc.eps, p.mpc.eps0, p.policy->system().mu(),
-                                    p.mpc.lipschitz, fo);
+                                    p.mpc.eps, p.mpc.eps0, p.policy->system().mu(), p.mpc.lipschitz,
+                                    fo);
 }
 
 bool ProductSet::Contains(const Eigen::VectorXd& x) const {
@@ -120,11 +120,13 @@ ClfCheck CheckRobustClfOnProduct(const System& system, const DifferentiableMap& 
        << n << " or do not match the world (dimension " << set.world->dim() << ") and the box";
     throw InvalidArgumentError(os.str());
   }
-  if (samples < 1) throw InvalidArgumentError("--clf-samples = " + std::to_string(samples) + " (must be >= 1)");
+  if (samples < 1)
+    throw InvalidArgumentError("--clf-samples = " + std::to_string(samples) + " (must be >= 1)");
   ClfSampledSet sampled;
   sampled.contains = [&set](const Eigen::VectorXd& x) { return set.Contains(x); };
   sampled.sample = [&set, n](int count, std::uint64_t sample_seed) {
-    const std::vector<Eigen::VectorXd> positions = set.world->SampleAdmissible(count, set.margin, sample_seed);
+    const std::vector<Eigen::VectorXd> positions =
+        set.world->SampleAdmissible(count, set.margin, sample_seed);
     // A generator of its own for the free coordinates (the positions' seed
     // xor a constant, so that both stay reproducible from one seed).
     std::mt19937_64 rng(sample_seed ^ 0xC2B2AE3D27D4EB4FULL);
@@ -152,13 +154,14 @@ ClfCheck CheckRobustClfOnProduct(const System& system, const DifferentiableMap& 
   ClfCheck out = CheckRobustClf(system, V, q, sampled, options, visit);
   out.method =
       "c(x) by RobustClfValue (clf.h: max over |g| <= mu in closed form, min over the input box by "
-      "projected gradient descent); positions from SampleAdmissible, the other coordinates uniform in "
+      "projected gradient descent); positions from SampleAdmissible, the other coordinates uniform "
+      "in "
       "their box; then a local ascent from the worst samples";
   return out;
 }
 
-json ClfAlongTrajectory(const System& system, const DifferentiableMap& V, const DifferentiableMap& q,
-                        const ClosedLoopResult& loop) {
+json ClfAlongTrajectory(const System& system, const DifferentiableMap& V,
+                        const DifferentiableMap& q, const ClosedLoopResult& loop) {
   double worst = -kInf, worst_t = 0.0, first = -1.0, last = -1.0;
   Eigen::VectorXd worst_x;
   std::int64_t points = 0, failing = 0;
@@ -178,7 +181,10 @@ json ClfAlongTrajectory(const System& system, const DifferentiableMap& V, const 
       }
     }
   }
-  json j{{"worst", worst}, {"time", worst_t}, {"state", Vec(worst_x)}, {"points", points},
+  json j{{"worst", worst},
+         {"time", worst_t},
+         {"state", Vec(worst_x)},
+         {"points", points},
          {"failing", failing}};
   if (failing > 0) j["failing_times"] = {first, last};
   return j;
@@ -216,15 +222,15 @@ json OptimisticJson(const System& system, const OcpOptions& options, const Eigen
     return p;
   };
   for (const OptimisticSet set : {OptimisticSet::kInscribedBox, OptimisticSet::kSmoothBall,
-                                 OptimisticSet::kCircumscribedBox}) {
+                                  OptimisticSet::kCircumscribedBox}) {
     const OptimisticComparison c =
         CompareOptimisticCost(system, options, x0, options.horizon, g, set, nullptr);
     // Definition 2 along the three trajectories, in position space (the
     // library's world argument must have the state's dimension).
     const FeasibilityMargin nominal =
         CheckTrajectoryFeasibility(c.nominal_plan.times, positions(c.nominal_plan.states), world);
-    const FeasibilityMargin optimistic =
-        CheckTrajectoryFeasibility(c.optimistic_plan.times, positions(c.optimistic_plan.states), world);
+    const FeasibilityMargin optimistic = CheckTrajectoryFeasibility(
+        c.optimistic_plan.times, positions(c.optimistic_plan.states), world);
     const FeasibilityMargin truth =
         CheckTrajectoryFeasibility(c.nominal_plan.times, positions(c.true_states), world);
     const std::string key = set == OptimisticSet::kInscribedBox ? "inscribed_box"

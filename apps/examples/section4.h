@@ -73,18 +73,19 @@ struct ProductSet {
 // `visit`, if set, sees every random sample and its c(x) (for
 // example-specific statistics of where (10) fails). The result's failing_*
 // fields describe the failing random samples; kind is "empirical".
-mpc::ClfCheck CheckRobustClfOnProduct(const mpc::System& system, const mpc::DifferentiableMap& V,
-                                      const mpc::DifferentiableMap& q, const ProductSet& set,
-                                      int samples, std::uint64_t seed, int ascent_starts = 8,
-                                      int ascent_iterations = 100,
-                                      const std::function<void(const Eigen::VectorXd&, double)>& visit = {});
+mpc::ClfCheck CheckRobustClfOnProduct(
+    const mpc::System& system, const mpc::DifferentiableMap& V, const mpc::DifferentiableMap& q,
+    const ProductSet& set, int samples, std::uint64_t seed, int ascent_starts = 8,
+    int ascent_iterations = 100,
+    const std::function<void(const Eigen::VectorXd&, double)>& visit = {});
 
 // c(x) of (10) (RobustClfValue) at every logged true state of a closed
 // loop: the largest value, its time and state, the number of states and of
 // those with c > 0, and the first and last time with c > 0. This is where
 // the condition matters to the run, beside the sampled set.
 nlohmann::json ClfAlongTrajectory(const mpc::System& system, const mpc::DifferentiableMap& V,
-                                  const mpc::DifferentiableMap& q, const mpc::ClosedLoopResult& loop);
+                                  const mpc::DifferentiableMap& q,
+                                  const mpc::ClosedLoopResult& loop);
 
 // The ClfCheck as JSON (worst, worst_state, worst_input, samples, seed,
 // holds, kind, failing count, fraction, box, centroid, radius).

@@ -23,10 +23,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <iostream>
-#include <memory>
+#include <limits>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -193,8 +193,8 @@ int Run(const CommonArgs& a, double v_max, double omega_max, double mu, double e
   // Sec. IV (issue 7) on run 0 (seed a.seed). Definition 2: the margins of
   // its nominal, tube and true trajectories, in the x-y plane.
   const ClosedLoopFeasibility feas = CheckRepresentativeFeasibility(p, representative);
-  j["feasibility_margin"] = std::min(
-      {feas.nominal.margin, feas.true_trajectory.margin, feas.tube.margin});
+  j["feasibility_margin"] =
+      std::min({feas.nominal.margin, feas.true_trajectory.margin, feas.tube.margin});
   j["feasibility"] = FeasibilityJson(feas);
   j["feasibility"]["run"] = {{"index", 0}, {"seed", a.seed}};
   // (10) with V = the OCP's terminal cost 5 |p - p*|^2 and q = 0.1 V (as the
@@ -216,21 +216,20 @@ int Run(const CommonArgs& a, double v_max, double omega_max, double mu, double e
     set.free_coords = {2};
     set.lower = Eigen::VectorXd::Constant(1, -kPi);
     set.upper = Eigen::VectorXd::Constant(1, kPi);
-    double fail_max_cos = 0.0, fail_max_e = 0.0, fail_min_e = std::numeric_limits<double>::infinity();
+    double fail_max_cos = 0.0, fail_max_e = 0.0,
+           fail_min_e = std::numeric_limits<double>::infinity();
     std::int64_t fail_near_goal = 0;
-    const ClfCheck clf =
-        CheckRobustClfOnProduct(system, V, q, set, a.clf_samples, a.seed, 8, 100,
-                                [&](const Eigen::VectorXd& x, double c) {
-                                  if (c <= 0.0) return;
-                                  const Eigen::Vector2d e = x.head<2>() - world.goal();
-                                  const double cosa =
-                                      std::abs(e.dot(Eigen::Vector2d(std::cos(x[2]), std::sin(x[2])))) /
-                                      e.norm();
-                                  fail_max_cos = std::max(fail_max_cos, cosa);
-                                  fail_max_e = std::max(fail_max_e, e.norm());
-                                  fail_min_e = std::min(fail_min_e, e.norm());
-                                  fail_near_goal += e.norm() < 0.1 ? 1 : 0;
-                                });
+    const ClfCheck clf = CheckRobustClfOnProduct(
+        system, V, q, set, a.clf_samples, a.seed, 8, 100, [&](const Eigen::VectorXd& x, double c) {
+          if (c <= 0.0) return;
+          const Eigen::Vector2d e = x.head<2>() - world.goal();
+          const double cosa =
+              std::abs(e.dot(Eigen::Vector2d(std::cos(x[2]), std::sin(x[2])))) / e.norm();
+          fail_max_cos = std::max(fail_max_cos, cosa);
+          fail_max_e = std::max(fail_max_e, e.norm());
+          fail_min_e = std::min(fail_min_e, e.norm());
+          fail_near_goal += e.norm() < 0.1 ? 1 : 0;
+        });
     j["clf_worst"] = clf.worst;
     j["clf_samples"] = clf.samples;
     j["clf"] = ClfJson(clf);
@@ -249,7 +248,8 @@ int Run(const CommonArgs& a, double v_max, double omega_max, double mu, double e
   // (11): the example's OCP from the start, g the perturbation of run 0.
   std::string optimistic_brief;
   {
-    Perturbation g0 = RandomAdmissiblePerturbation(3, mo.true_mu, mo.g_lipschitz, a.seed, mo.g_modes);
+    Perturbation g0 =
+        RandomAdmissiblePerturbation(3, mo.true_mu, mo.g_lipschitz, a.seed, mo.g_modes);
     g0.bound = mu;
     j["optimistic"] = OptimisticJson(system, o, x0, g0, world, p.projection, &optimistic_brief);
     j["optimistic_cost"] = j["optimistic"]["optimistic_cost"];
@@ -299,9 +299,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000));
   // centred and optimised: the spellings of the program's own output.
   app.add_option("--cover", cover, "Cover of the tube mouths: centered, optimized, refined, best")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, std::string>{
-          {"centered", "centered"}, {"centred", "centered"}, {"optimized", "optimized"},
-          {"optimised", "optimized"}, {"refined", "refined"}, {"best", "best"}}));
+      ->transform(
+          CLI::CheckedTransformer(std::map<std::string, std::string>{{"centered", "centered"},
+                                                                     {"centred", "centered"},
+                                                                     {"optimized", "optimized"},
+                                                                     {"optimised", "optimized"},
+                                                                     {"refined", "refined"},
+                                                                     {"best", "best"}}));
   return Main("spherecover-example-unicycle", app, argc, argv, [&] {
     using K = spherecover::mpc::RobustCoverMpcOptions::CoverKind;
     const K kind = cover == "centered"  ? K::kCentered

@@ -109,7 +109,8 @@ inline constexpr int kExitData = 3;
 // lib/src/cover/placement.cc) exceeds `limit`, before any work:
 // InvalidArgumentError "<what> would take about <seconds> s (estimate; the
 // limit is <limit> s): <advice>".
-void RefuseIfTooLong(double seconds, double limit, const std::string& what, const std::string& advice);
+void RefuseIfTooLong(double seconds, double limit, const std::string& what,
+                     const std::string& advice);
 
 // Mistyped names (names.cc). NearestName: the name of `names` nearest to
 // `word` in edit distance, or "" when none is near enough to suggest.

@@ -1,10 +1,14 @@
 // Copyright 2026 The spherecover Authors.
 // Atomic output files and argument validators shared by the subcommands.
 
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <array>
 #include <cerrno>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -13,10 +17,6 @@
 #include <sstream>
 #include <system_error>
 #include <vector>
-
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "commands.h"
 #include "spherecover/core/atomic_file.h"
@@ -43,8 +43,8 @@ void CheckWritablePath(const std::string& path, const std::string& flag) {
     throw InvalidArgumentError(flag + ": " + Quote(path) + " is a directory, not a file");
   }
   if (!fs::is_directory(DirectoryOf(path), ec)) {
-    throw InvalidArgumentError(flag + ": the directory " + Quote(DirectoryOf(path).string()) + " of " +
-                               Quote(path) + " does not exist");
+    throw InvalidArgumentError(flag + ": the directory " + Quote(DirectoryOf(path).string()) +
+                               " of " + Quote(path) + " does not exist");
   }
   // Only regular files are written (by rename, which would put a file where
   // a FIFO or device node was: as root, --out /dev/null --force would
@@ -85,7 +85,8 @@ std::string InputPath(const std::string& argument) {
   return argument == kStandardStream ? std::string("/dev/stdin") : argument;
 }
 
-void CheckOutputFile(const std::string& path, bool force, bool allow_existing, const std::string& flag) {
+void CheckOutputFile(const std::string& path, bool force, bool allow_existing,
+                     const std::string& flag) {
   CheckWritablePath(path, flag);
   if (path == kStandardStream) return;
   std::error_code ec;
@@ -98,7 +99,8 @@ void CheckOutputDirectory(const std::string& dir, const std::vector<std::string>
                           const std::string& flag) {
   if (dir.empty()) throw InvalidArgumentError(flag + ": '' is not a directory name");
   if (dir == kStandardStream) {
-    throw InvalidArgumentError(flag + ": '-' (standard output) cannot hold a directory of files; "
+    throw InvalidArgumentError(flag +
+                               ": '-' (standard output) cannot hold a directory of files; "
                                "give a directory name (./- for one named '-')");
   }
   std::error_code ec;
@@ -114,7 +116,8 @@ void CheckOutputDirectory(const std::string& dir, const std::vector<std::string>
   }
 }
 
-bool WriteFileSafely(const std::string& path, const std::string& text, bool force, const std::string& flag) {
+bool WriteFileSafely(const std::string& path, const std::string& text, bool force,
+                     const std::string& flag) {
   CheckWritablePath(path, flag);
   if (path == kStandardStream) {
     std::cout << text << std::flush;
@@ -125,7 +128,8 @@ bool WriteFileSafely(const std::string& path, const std::string& text, bool forc
   if (existed) {
     if (SameContents(path, text)) return false;
     if (!force) {
-      throw InvalidArgumentError(flag + ": " + Quote(path) + " exists and differs; pass --force to replace it");
+      throw InvalidArgumentError(flag + ": " + Quote(path) +
+                                 " exists and differs; pass --force to replace it");
     }
   }
   // Replacing needs force (an existing file that differs was refused above);
@@ -133,8 +137,9 @@ bool WriteFileSafely(const std::string& path, const std::string& text, bool forc
   // created `path` since the check.
   try {
     if (WriteFileAtomically(path, text, /*replace=*/force) == AtomicWriteResult::kExists) {
-      throw InvalidArgumentError(flag + ": " + Quote(path) +
-                                 " was created by another process meanwhile; pass --force to replace it");
+      throw InvalidArgumentError(
+          flag + ": " + Quote(path) +
+          " was created by another process meanwhile; pass --force to replace it");
     }
   } catch (const std::system_error& e) {
     CannotWrite(flag, path, e.code().value());
@@ -162,10 +167,13 @@ CLI::Validator FiniteNumber(bool allow_zero) {
         char* end = nullptr;
         const double x = s.empty() ? 0.0 : std::strtod(s.c_str(), &end);
         const std::string rule = allow_zero ? "a finite number >= 0" : "a finite number > 0";
-        if (s.empty() || end != s.c_str() + s.size()) return "must be " + rule + ", got '" + s + "'";
-        if (!std::isfinite(x) || x < 0 || (!allow_zero && x == 0)) return "must be " + rule + ", got '" + s + "'";
+        if (s.empty() || end != s.c_str() + s.size())
+          return "must be " + rule + ", got '" + s + "'";
+        if (!std::isfinite(x) || x < 0 || (!allow_zero && x == 0))
+          return "must be " + rule + ", got '" + s + "'";
         // A subnormal value has lost its precision (and 1/x overflows).
-        if (x != 0 && !std::isnormal(x)) return "must be " + rule + " of at least 2.2e-308, got '" + s + "'";
+        if (x != 0 && !std::isnormal(x))
+          return "must be " + rule + " of at least 2.2e-308, got '" + s + "'";
         return std::string();
       },
       allow_zero ? "NONNEGATIVE" : "POSITIVE");
@@ -196,7 +204,8 @@ bool RunPlotScript(const std::string& who, const std::string& script,
   posix_spawn_file_actions_destroy(&actions);
   int status = 0;
   if (err != 0) {
-    std::cerr << who << ": drawing the figures failed (" << shown << "): " << std::strerror(err) << "\n";
+    std::cerr << who << ": drawing the figures failed (" << shown << "): " << std::strerror(err)
+              << "\n";
     return false;
   }
   while (waitpid(pid, &status, 0) < 0) {
@@ -218,11 +227,13 @@ int FlushStandardOutput(int code) {
   return code != 0 ? code : kExitFailure;
 }
 
-void RefuseIfTooLong(double seconds, double limit, const std::string& what, const std::string& advice) {
+void RefuseIfTooLong(double seconds, double limit, const std::string& what,
+                     const std::string& advice) {
   if (!(seconds > limit)) return;
   std::ostringstream os;
   os.precision(2);
-  os << what << " would take about " << seconds << " s (estimate; the limit is " << limit << " s): " << advice;
+  os << what << " would take about " << seconds << " s (estimate; the limit is " << limit
+     << " s): " << advice;
   throw InvalidArgumentError(os.str());
 }
 

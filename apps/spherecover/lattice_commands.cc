@@ -4,14 +4,14 @@
 // `optimize-lattice`: the lattice catalog (docs/lattices.md), and
 // the local search for thinner coverings (issue 2's rediscovery).
 #include <cmath>
-#include <limits>
-#include <memory>
-#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "commands.h"
@@ -43,7 +43,7 @@ json LatticeRow(const Lattice& l) {
   j["normalized_thickness"] = certified ? json(*l.normalized_thickness()) : json(nullptr);
   // With an upper-bound certificate the radius and thickness are what the
   // lattice is certified to achieve, not necessarily its true values.
-  j["bound"] = !rho                                             ? "none"
+  j["bound"] = !rho                                                 ? "none"
                : rho->certificate == RadiusCertificate::kUpperBound ? "upper"
                : rho->certificate == RadiusCertificate::kLowerBound ? "lower"
                                                                     : "exact";
@@ -58,7 +58,7 @@ json LatticeRow(const Lattice& l) {
   j["ratio"] = (certified && rec.thickness) ? json(*l.thickness() / *rec.thickness) : json(nullptr);
   // "record" (equal to 6 significant figures), "gap" (thicker than the
   // record: the catalog lacks the record lattice), or "unknown".
-  j["record_status"] = !(certified && rec.thickness) ? "unknown"
+  j["record_status"] = !(certified && rec.thickness)                          ? "unknown"
                        : std::abs(*l.thickness() / *rec.thickness - 1) < 5e-7 ? "record"
                                                                               : "gap";
   j["source"] = rho ? rho->source : "";
@@ -69,22 +69,26 @@ json LatticeRow(const Lattice& l) {
 
 std::string FileName(const std::string& lattice_name) {
   std::string f;
-  for (char c : lattice_name) f += c == '*' ? std::string("_dual") : c == '^' ? std::string("_r") : std::string(1, c);
+  for (char c : lattice_name)
+    f += c == '*' ? std::string("_dual") : c == '^' ? std::string("_r") : std::string(1, c);
   return f + ".json";
 }
 
 // --exact of lattice-check and optimize-lattice (ComputeCoveringRadiusExactly).
 void AddExactOption(CLI::App* sub, std::string* exact, const std::string& what) {
-  sub->add_option("--exact", *exact,
-                  what + ": voronoi (the cell), delaunay (a Delaunay certificate), or auto (the cell by fast "
-                         "pivoting; a Delaunay certificate when the entries are too large for it)")
+  sub->add_option(
+         "--exact", *exact,
+         what +
+             ": voronoi (the cell), delaunay (a Delaunay certificate), or auto (the cell by fast "
+             "pivoting; a Delaunay certificate when the entries are too large for it)")
       ->transform(OneOf({"auto", "voronoi", "delaunay"}));
 }
 
 // --exact, already checked by OneOf.
 ExactRadiusMethod ParseExact(const std::string& s) {
-  return s == "voronoi" ? ExactRadiusMethod::kVoronoi
-                        : s == "delaunay" ? ExactRadiusMethod::kDelaunay : ExactRadiusMethod::kAuto;
+  return s == "voronoi"    ? ExactRadiusMethod::kVoronoi
+         : s == "delaunay" ? ExactRadiusMethod::kDelaunay
+                           : ExactRadiusMethod::kAuto;
 }
 
 }  // namespace
@@ -92,7 +96,8 @@ ExactRadiusMethod ParseExact(const std::string& s) {
 void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>>* runners) {
   // --- lattices ---------------------------------------------------------
   {
-    auto* sub = app.add_subcommand("lattices", "List the lattice catalog and the best covering per dimension");
+    auto* sub = app.add_subcommand("lattices",
+                                   "List the lattice catalog and the best covering per dimension");
     auto dim = std::make_shared<int>(0);
     auto as_json = std::make_shared<bool>(false);
     auto all = std::make_shared<bool>(false);
@@ -126,7 +131,8 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       }
       std::cout << std::left << std::setw(11) << "lattice" << std::setw(4) << "n" << std::setw(13)
                 << "cov.radius" << std::setw(12) << "thickness" << std::setw(12) << "record"
-                << std::setw(9) << "ratio" << "certificate\n";
+                << std::setw(9) << "ratio"
+                << "certificate\n";
       for (const auto& r : rows) {
         auto num = [](const json& v, int prec) {
           if (v.is_null()) return std::string("-");
@@ -134,7 +140,9 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
           os << std::setprecision(prec) << v.get<double>();
           return os.str();
         };
-        std::cout << std::setw(11) << (r["name"].get<std::string>() + (r["best"].get<bool>() && (*all || *dim) ? " <" : ""))
+        std::cout << std::setw(11)
+                  << (r["name"].get<std::string>() +
+                      (r["best"].get<bool>() && (*all || *dim) ? " <" : ""))
                   << std::setw(4) << r["dim"].get<int>() << std::setw(13)
                   << (r["bound"] == "upper" ? "<=" : "") + num(r["covering_radius"], 7)
                   << std::setw(12) << (r["bound"] == "upper" ? "<=" : "") + num(r["thickness"], 7)
@@ -172,17 +180,20 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
   }
   // --- lattice-check ------------------------------------------------------
   {
-    auto* sub = app.add_subcommand("lattice-check",
-                                   "Recompute and certify a lattice's covering radius");
+    auto* sub =
+        app.add_subcommand("lattice-check", "Recompute and certify a lattice's covering radius");
     auto target = std::make_shared<std::string>();
     auto as_json = std::make_shared<bool>(false);
     auto starts = std::make_shared<long long>(2000);
     auto seed = std::make_shared<unsigned long long>(1);
     auto exact = std::make_shared<std::string>("auto");
-    sub->add_option("lattice", *target, "Catalog name, or a lattice file (JSON or Nebe-Sloane; - for standard input)")->required();
+    sub->add_option("lattice", *target,
+                    "Catalog name, or a lattice file (JSON or Nebe-Sloane; - for standard input)")
+        ->required();
     AddExactOption(sub, exact.get(), "Exact method for n <= 8");
     sub->add_flag("--json", *as_json, "Print a JSON object");
-    sub->add_option("--starts", *starts, "Random starts of the adversarial search")->check(CLI::Range(1LL, 100000000LL));
+    sub->add_option("--starts", *starts, "Random starts of the adversarial search")
+        ->check(CLI::Range(1LL, 100000000LL));
     sub->add_option("--seed", *seed, "Seed of the adversarial search")->check(UnsignedInteger());
     runners->emplace_back(sub, [target, as_json, starts, seed, exact]() {
       std::optional<Lattice> owned;
@@ -201,10 +212,12 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       options.adversarial.seed = *seed;
       {
         const std::unique_ptr<ClosestPointDecoder> decoder = MakeDecoder(*l);
-        const std::string where = "lattice-check: '" + *target + "' (dimension " + std::to_string(l->dim()) + ")" +
-                                  (decoder->name() == "generic" ? " has no fast decoder;"
-                                                                : ", decoder " + decoder->name() + ":");
-        RefuseIfTooLong(AdversarialSearchSeconds(*l, *decoder, options.adversarial), kMaxAdversarialSeconds,
+        const std::string where =
+            "lattice-check: '" + *target + "' (dimension " + std::to_string(l->dim()) + ")" +
+            (decoder->name() == "generic" ? " has no fast decoder;"
+                                          : ", decoder " + decoder->name() + ":");
+        RefuseIfTooLong(AdversarialSearchSeconds(*l, *decoder, options.adversarial),
+                        kMaxAdversarialSeconds,
                         where + " the adversarial search with --starts " + std::to_string(*starts),
                         "use fewer --starts");
       }
@@ -236,8 +249,9 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
   }
   // --- generate-lattices ----------------------------------------------------
   {
-    auto* sub = app.add_subcommand("generate-lattices",
-                                   "Build every catalog lattice from its construction and write data/lattices");
+    auto* sub = app.add_subcommand(
+        "generate-lattices",
+        "Build every catalog lattice from its construction and write data/lattices");
     auto out = std::make_shared<std::string>();
     auto force = std::make_shared<bool>(false);
     auto only = std::make_shared<std::string>();
@@ -254,7 +268,9 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       CheckOutputDirectory(dir, {}, /*force=*/true);
       std::error_code ec;
       std::filesystem::create_directories(dir, ec);
-      if (ec) throw InvalidArgumentError("--out: cannot create the directory '" + dir + "': " + ec.message());
+      if (ec)
+        throw InvalidArgumentError("--out: cannot create the directory '" + dir +
+                                   "': " + ec.message());
       int written = 0, same = 0;
       for (const CatalogEntry& e : CatalogDefinition()) {
         if (!only->empty() && e.name != *only) continue;
@@ -266,7 +282,8 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
           ++same;
         }
       }
-      std::cerr << "generate-lattices: " << written << " written, " << same << " unchanged in " << dir << "\n";
+      std::cerr << "generate-lattices: " << written << " written, " << same << " unchanged in "
+                << dir << "\n";
       return 0;
     });
   }
@@ -283,30 +300,37 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       bool json = false, force = false;
     };
     auto a = std::make_shared<Args>();
-    sub->add_option("lattice", a->start, "Start: a catalog name, or a lattice file (JSON or Nebe-Sloane; - for standard input)")
+    sub->add_option(
+           "lattice", a->start,
+           "Start: a catalog name, or a lattice file (JSON or Nebe-Sloane; - for standard input)")
         ->required();
     sub->add_option("--starts", a->starts, "Starts, each a seeded perturbation of the start")
         ->check(CLI::Range(1, 10000));
     sub->add_option("--seed", a->seed, "Seed of the perturbations")->check(UnsignedInteger());
-    sub->add_option("--perturbation", a->perturbation,
-                    "Size of the random symmetric perturbation of each start (trace-n Gram matrix), >= 0")
+    sub->add_option(
+           "--perturbation", a->perturbation,
+           "Size of the random symmetric perturbation of each start (trace-n Gram matrix), >= 0")
         ->check(CLI::Range(0.0, 1.0));
     sub->add_option("--max-outer", a->max_outer, "L-type moves (wall crossings) per start")
         ->check(CLI::Range(0, 100000));
     sub->add_option("--barrier-final", a->barrier_final,
-                    "Final barrier parameter of the BFGS barrier, in (0, 1e-3]; its active set is then polished "
+                    "Final barrier parameter of the BFGS barrier, in (0, 1e-3]; its active set is "
+                    "then polished "
                     "(--max-kkt)")
         ->check(CLI::Range(1e-15, 1e-3));
     sub->add_option("--max-kkt", a->max_kkt,
-                    "Active sets of at most this many constraints get the exact KKT polish, larger ones Newton "
+                    "Active sets of at most this many constraints get the exact KKT polish, larger "
+                    "ones Newton "
                     "steps in the Gram parameters (0: always Newton)")
         ->check(CLI::Range(0, 100000000));
     sub->add_option("--scale", a->scale,
-                    "The Gram matrix at covering radius 1 is scaled by this and rounded to integers (1e2..1e12)")
+                    "The Gram matrix at covering radius 1 is scaled by this and rounded to "
+                    "integers (1e2..1e12)")
         ->check(CLI::Range(1e2, 1e12));
     sub->add_option("--name", a->name, "Name of the result (default: the start's name + '-opt')");
-    CLI::Option* out_opt =
-        sub->add_option("--out", a->out, "Write the certified result to this lattice file (- for standard output, instead of the report)");
+    CLI::Option* out_opt = sub->add_option("--out", a->out,
+                                           "Write the certified result to this lattice file (- for "
+                                           "standard output, instead of the report)");
     sub->add_option("--format", a->format, "File format of --out: json or nebe-sloane")
         ->transform(OneOf({"json", "nebe-sloane"}));
     AddExactOption(sub, &a->exact, "How the result is certified");
@@ -314,25 +338,30 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
     sub->add_flag("--json", a->json, "Print a JSON object");
     runners->emplace_back(sub, [a, out_opt]() {
       if (!std::isfinite(a->perturbation)) {
-        throw InvalidArgumentError("--perturbation " + std::to_string(a->perturbation) + " must be finite and >= 0");
+        throw InvalidArgumentError("--perturbation " + std::to_string(a->perturbation) +
+                                   " must be finite and >= 0");
       }
       if (!std::isfinite(a->scale)) {
-        throw InvalidArgumentError("--scale " + std::to_string(a->scale) + " must be finite, in [1e2, 1e12]");
+        throw InvalidArgumentError("--scale " + std::to_string(a->scale) +
+                                   " must be finite, in [1e2, 1e12]");
       }
       if (out_opt->count() > 0) CheckOutputFile(a->out, a->force, /*allow_existing=*/true);
       if (std::filesystem::is_directory(a->start)) {
         throw DataFileError(a->start, "", "is a directory, not a lattice file");
       }
-      const Lattice start = a->start == kStandardStream || std::filesystem::exists(a->start) ? ReadLatticeFile(InputPath(a->start))
-                                                              : Catalog::Default().Get(a->start);
+      const Lattice start = a->start == kStandardStream || std::filesystem::exists(a->start)
+                                ? ReadLatticeFile(InputPath(a->start))
+                                : Catalog::Default().Get(a->start);
       const int n = start.dim();
       // The result is certified exactly (VoronoiOptions' default limit), as
       // the catalog's computed entries are.
       constexpr int kMaxCertifiedDim = 8;
       if (n > kMaxCertifiedDim) {
-        throw InvalidArgumentError("optimize-lattice: '" + a->start + "' has dimension " + std::to_string(n) +
-                                   "; the result is certified exactly (Voronoi cell or Delaunay certificate), "
-                                   "which is done for dimensions up to " + std::to_string(kMaxCertifiedDim));
+        throw InvalidArgumentError(
+            "optimize-lattice: '" + a->start + "' has dimension " + std::to_string(n) +
+            "; the result is certified exactly (Voronoi cell or Delaunay certificate), "
+            "which is done for dimensions up to " +
+            std::to_string(kMaxCertifiedDim));
       }
       CoveringOptimizationOptions o;
       o.starts = a->starts;
@@ -342,14 +371,16 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       o.barrier_final = a->barrier_final;
       o.max_kkt_polish_constraints = a->max_kkt;
       RefuseIfTooLong(MinimizeCoveringDensitySeconds(start, o), o.max_seconds,
-                      "optimize-lattice: '" + a->start + "' (dimension " + std::to_string(n) + ") with --starts " +
-                          std::to_string(a->starts) + " and --max-outer " + std::to_string(a->max_outer),
+                      "optimize-lattice: '" + a->start + "' (dimension " + std::to_string(n) +
+                          ") with --starts " + std::to_string(a->starts) + " and --max-outer " +
+                          std::to_string(a->max_outer),
                       "use fewer --starts");
       const CoveringOptimizationSummary s = MinimizeCoveringDensity(start, o);
       if (!std::isfinite(s.thickness)) {
-        throw InvalidArgumentError("optimize-lattice: no start of '" + a->start +
-                                   "' gave a positive definite Gram matrix with a Delaunay triangulation "
-                                   "(a degenerate start needs --perturbation > 0)");
+        throw InvalidArgumentError(
+            "optimize-lattice: no start of '" + a->start +
+            "' gave a positive definite Gram matrix with a Delaunay triangulation "
+            "(a degenerate start needs --perturbation > 0)");
       }
       // Integer Gram matrix (exact arithmetic for the certificate), as the
       // catalog stores SC6.
@@ -370,24 +401,27 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       try {
         made.emplace(name, gi);  // checks positive definiteness exactly
       } catch (const InvalidArgumentError& e) {
-        throw InvalidArgumentError("optimize-lattice: rounding at --scale " + std::to_string(a->scale) + ": " +
-                                   e.what() + "; use a larger --scale");
+        throw InvalidArgumentError("optimize-lattice: rounding at --scale " +
+                                   std::to_string(a->scale) + ": " + e.what() +
+                                   "; use a larger --scale");
       }
       Lattice& result = *made;
       std::ostringstream construction;
-      construction << "spherecover optimize-lattice " << a->start << " --starts " << a->starts << " --seed "
-                   << a->seed << " --perturbation " << a->perturbation << " --max-outer " << a->max_outer
-                   << " --barrier-final " << a->barrier_final;
+      construction << "spherecover optimize-lattice " << a->start << " --starts " << a->starts
+                   << " --seed " << a->seed << " --perturbation " << a->perturbation
+                   << " --max-outer " << a->max_outer << " --barrier-final " << a->barrier_final;
       if (a->max_kkt != 1000) construction << " --max-kkt " << a->max_kkt;
-      construction << " --scale " << a->scale << ": the local optimum's Gram matrix at covering radius 1, "
+      construction << " --scale " << a->scale
+                   << ": the local optimum's Gram matrix at covering radius 1, "
                    << "scaled and rounded to integers";
       result.set_construction(construction.str());
       const ShortestVector sv = FindShortestVector(result);
       result.set_min_norm(sv.norm, sv.exact_norm);
       const ExactRadiusResult exact = ComputeCoveringRadiusExactly(result, ParseExact(a->exact));
       if (!exact.certified) {
-        throw InvalidArgumentError("optimize-lattice: the Delaunay certificate of the result failed (" +
-                                   exact.delaunay->failure + "); use --exact voronoi or auto");
+        throw InvalidArgumentError(
+            "optimize-lattice: the Delaunay certificate of the result failed (" +
+            exact.delaunay->failure + "); use --exact voronoi or auto");
       }
       const std::optional<VoronoiCellSummary>& cell = exact.cell;
       const std::optional<DelaunayCertificate> cert =
@@ -396,10 +430,12 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
       result.set_covering_radius(rho);
       const double thickness = *result.thickness();
       const Lattice& best = best_covering(n);
-      const double best_thickness = best.thickness().value_or(std::numeric_limits<double>::infinity());
+      const double best_thickness =
+          best.thickness().value_or(std::numeric_limits<double>::infinity());
       const CoveringRecord rec = BestKnownCoveringRecord(n);
       if (!a->out.empty()) {
-        WriteFileSafely(a->out, a->format == "json" ? LatticeToJson(result) : LatticeToNebeSloane(result),
+        WriteFileSafely(a->out,
+                        a->format == "json" ? LatticeToJson(result) : LatticeToNebeSloane(result),
                         a->force);
         if (a->out == kStandardStream) return 0;  // the lattice file is the whole output
       }
@@ -429,8 +465,9 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
                   {"certificate", cert ? "delaunay" : "voronoi"},
                   {"covering_radius_squared_exact",
                    cert ? cert->covering_radius_squared_text
-                        : (cell->covering_radius_squared_exact ? cell->covering_radius_squared_exact->ToString()
-                                                               : std::string())},
+                        : (cell->covering_radius_squared_exact
+                               ? cell->covering_radius_squared_exact->ToString()
+                               : std::string())},
                   {"voronoi_vertices", cell ? cell->num_vertices : 0},
                   {"relevant_vectors", cell ? cell->num_relevant_vectors : 0},
                   {"delaunay_simplices", cert ? cert->num_simplex_classes : 0},
@@ -445,16 +482,17 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
         std::cout << std::setprecision(7) << s.BriefReport() << "\n"
                   << name << ": thickness " << thickness << ", exact ";
         if (cert) {
-          std::cout << "from a Delaunay certificate of the integer Gram matrix (scale " << a->scale << "; "
-                    << cert->num_simplex_classes << " simplex classes, rho^2 = " << cert->covering_radius_squared_text
-                    << ")\n";
+          std::cout << "from a Delaunay certificate of the integer Gram matrix (scale " << a->scale
+                    << "; " << cert->num_simplex_classes
+                    << " simplex classes, rho^2 = " << cert->covering_radius_squared_text << ")\n";
         } else {
-          std::cout << "from the Voronoi cell of the integer Gram matrix (scale " << a->scale << "; "
-                    << cell->num_vertices << " vertices, " << cell->num_relevant_vectors << " relevant vector pairs)\n";
+          std::cout << "from the Voronoi cell of the integer Gram matrix (scale " << a->scale
+                    << "; " << cell->num_vertices << " vertices, " << cell->num_relevant_vectors
+                    << " relevant vector pairs)\n";
         }
-        std::cout
-                  << "start " << start.name() << ": "
-                  << (start.thickness() ? std::to_string(*start.thickness()) : std::string("uncertified"))
+        std::cout << "start " << start.name() << ": "
+                  << (start.thickness() ? std::to_string(*start.thickness())
+                                        : std::string("uncertified"))
                   << "; best_covering(" << n << ") = " << best.name() << ": " << best_thickness;
         if (rec.thickness) std::cout << "; record " << *rec.thickness << ", " << rec.lattice;
         std::cout << "\n";
@@ -464,19 +502,24 @@ void RegisterLatticeCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Run
   }
   // --- export-lattice -------------------------------------------------------
   {
-    auto* sub = app.add_subcommand("export-lattice", "Print a catalog lattice in Nebe-Sloane or JSON format");
+    auto* sub = app.add_subcommand("export-lattice",
+                                   "Print a catalog lattice in Nebe-Sloane or JSON format");
     auto name = std::make_shared<std::string>();
     auto format = std::make_shared<std::string>("nebe-sloane");
     auto lower = std::make_shared<bool>(false);
-    sub->add_option("lattice", *name, "Catalog name or lattice file (- for standard input)")->required();
-    sub->add_option("--format", *format, "nebe-sloane or json")->transform(OneOf({"nebe-sloane", "json"}));
+    sub->add_option("lattice", *name, "Catalog name or lattice file (- for standard input)")
+        ->required();
+    sub->add_option("--format", *format, "nebe-sloane or json")
+        ->transform(OneOf({"nebe-sloane", "json"}));
     sub->add_flag("--lower", *lower, "Nebe-Sloane lower triangle (%GRAM n 0)");
     runners->emplace_back(sub, [name, format, lower]() {
       if (*lower && *format != "nebe-sloane") {
-        throw InvalidArgumentError("--lower applies to --format nebe-sloane only, not --format " + *format);
+        throw InvalidArgumentError("--lower applies to --format nebe-sloane only, not --format " +
+                                   *format);
       }
-      const Lattice l = *name == kStandardStream || std::filesystem::exists(*name) ? ReadLatticeFile(InputPath(*name))
-                                                                                 : Catalog::Default().Get(*name);
+      const Lattice l = *name == kStandardStream || std::filesystem::exists(*name)
+                            ? ReadLatticeFile(InputPath(*name))
+                            : Catalog::Default().Get(*name);
       std::cout << (*format == "json" ? LatticeToJson(l) : LatticeToNebeSloane(l, *lower));
       return 0;
     });

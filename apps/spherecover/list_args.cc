@@ -82,8 +82,9 @@ std::vector<double> ParseNumberList(const std::string& flag, const std::string& 
       throw InvalidArgumentError(flag + ": '" + item + "' is not a number");
     }
     if (!std::isfinite(v) || (lo_included ? v < lo : !(v > lo)) || v > hi) {
-      throw InvalidArgumentError(flag + ": " + item + " must be finite, " + (lo_included ? ">= " : "> ") +
-                                 BoundText(lo) + " and <= " + BoundText(hi));
+      throw InvalidArgumentError(flag + ": " + item + " must be finite, " +
+                                 (lo_included ? ">= " : "> ") + BoundText(lo) +
+                                 " and <= " + BoundText(hi));
     }
     values.insert(v);
   }

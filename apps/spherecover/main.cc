@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     data = e.what();
   }
-  app.set_version_flag("--version", std::string("spherecover ") + Version() + " (data: " + data + ")");
+  app.set_version_flag("--version",
+                       std::string("spherecover ") + Version() + " (data: " + data + ")");
   app.require_subcommand(1);
   // Help shows every option's default: the value its variable holds when
   // the option is added (subcommands inherit this from the app).
@@ -47,7 +48,8 @@ int main(int argc, char** argv) {
   if (argc > 1 && argv[1][0] == '-') {
     const std::string first = argv[1];
     if (first != "-h" && first != "--help" && first != "--version") {
-      std::cerr << "spherecover: unknown option '" << first << "' (a subcommand must come first; see --help)\n";
+      std::cerr << "spherecover: unknown option '" << first
+                << "' (a subcommand must come first; see --help)\n";
       return app::kExitUsage;
     }
   }
@@ -72,7 +74,8 @@ int main(int argc, char** argv) {
       if (sub->get_name() == argv[1]) chosen = sub;
       names.push_back(sub->get_name());
     }
-    const std::string word = argc > 1 && std::string(argv[1]) == "help" && argc > 2 ? argv[2] : argv[1];
+    const std::string word =
+        argc > 1 && std::string(argv[1]) == "help" && argc > 2 ? argv[2] : argv[1];
     if (chosen == nullptr) {
       std::string known;
       for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
@@ -82,7 +85,8 @@ int main(int argc, char** argv) {
                 << ")\n";
       return app::kExitUsage;
     }
-    const std::string unknown = app::UnknownFlag(*chosen, std::vector<std::string>(argv + 2, argv + argc));
+    const std::string unknown =
+        app::UnknownFlag(*chosen, std::vector<std::string>(argv + 2, argv + argc));
     if (!unknown.empty()) {
       std::cerr << "spherecover: " << unknown << "\n";
       return app::kExitUsage;

@@ -21,6 +21,8 @@
 // The main threads poll (MPI_Iprobe, then a short sleep) instead of
 // blocking, because Open MPI's blocking receive spins a core that the
 // compute threads of the same rank need.
+#include "mpi_grid_runner.h"
+
 #include <mpi.h>
 
 #include <atomic>
@@ -37,7 +39,6 @@
 #include <vector>
 
 #include "grid_runner.h"
-#include "mpi_grid_runner.h"
 
 namespace spherecover::app {
 namespace {
@@ -154,7 +155,8 @@ class MpiGridRunner final : public GridRunner {
         if (status.MPI_TAG == kResult) {
           on_result(static_cast<std::size_t>(i), text);
         } else {
-          record_error(static_cast<std::size_t>(i), "(rank " + std::to_string(source) + ") " + text);
+          record_error(static_cast<std::size_t>(i),
+                       "(rank " + std::to_string(source) + ") " + text);
         }
       }
       if (next < tasks.size()) {

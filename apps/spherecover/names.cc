@@ -64,7 +64,8 @@ std::string UnknownFlag(const CLI::App& sub, const std::vector<std::string>& arg
   return "";
 }
 
-CLI::Validator OneOf(std::vector<std::string> values, std::vector<std::pair<std::string, std::string>> aliases) {
+CLI::Validator OneOf(std::vector<std::string> values,
+                     std::vector<std::pair<std::string, std::string>> aliases) {
   std::string list;
   for (std::size_t i = 0; i < values.size(); ++i) {
     list += (i == 0 ? "" : i + 1 == values.size() ? " or " : ", ") + values[i];

@@ -29,9 +29,9 @@
 #include "spherecover/mpc/clf.h"
 #include "spherecover/mpc/closed_loop.h"
 #include "spherecover/mpc/feasibility.h"
+#include "spherecover/mpc/lipschitz.h"
 #include "spherecover/mpc/ocp.h"
 #include "spherecover/mpc/optimistic.h"
-#include "spherecover/mpc/lipschitz.h"
 #include "spherecover/mpc/policy.h"
 #include "spherecover/mpc/robust_cover_mpc.h"
 #include "spherecover/mpc/simulation.h"
@@ -89,7 +89,8 @@ Run RunExample(const Config& c, const SphereWorld& world, const Eigen::VectorXd&
   RobustCoverMpc mpc(policy, o);
   ClosedLoopOptions lo;
   lo.horizons = c.horizons;
-  if (c.goal_radius > 0) lo.stop = [r = c.goal_radius](const Eigen::VectorXd& x) { return x.norm() < r; };
+  if (c.goal_radius > 0)
+    lo.stop = [r = c.goal_radius](const Eigen::VectorXd& x) { return x.norm() < r; };
   run.loop = RunClosedLoop(mpc, PaperPerturbation(x0, c.mu), x0, lo, &world);
   return run;
 }
@@ -115,7 +116,8 @@ json RunJson(const Run& r) {
   j["perturbation_bound_exceeded"] = l.perturbation_bound_exceeded;
   j["min_clearance"] = l.min_clearance;
   j["collisions"] = l.collisions;
-  j["compute_seconds_per_horizon"] = {{"mean", l.mean_compute_seconds}, {"max", l.max_compute_seconds}};
+  j["compute_seconds_per_horizon"] = {{"mean", l.mean_compute_seconds},
+                                      {"max", l.max_compute_seconds}};
   j["horizons_over_delta"] = l.horizons_over_delta;
   j["cover_setup_seconds"] = l.setup_seconds;
   j["final_state"] = Vec(l.final_state);
@@ -181,8 +183,10 @@ std::string PhiGrid(const SphereWorld& world, double kappa) {
 // homotopy class, and the lower optimistic cost is kept. One blocking obstacle is
 // all the paper's world has; with several, later ones are left to the
 // penalty.
-std::vector<std::pair<std::string, NominalPlan>> DetourGuesses(const SphereWorld& world, const Eigen::VectorXd& x0,
-                                                               double ring, double horizon, int intervals,
+std::vector<std::pair<std::string, NominalPlan>> DetourGuesses(const SphereWorld& world,
+                                                               const Eigen::VectorXd& x0,
+                                                               double ring, double horizon,
+                                                               int intervals,
                                                                const InputBounds& bounds) {
   const Eigen::VectorXd goal = world.goal();
   const Eigen::VectorXd d = goal - x0;
@@ -212,21 +216,30 @@ std::vector<std::pair<std::string, NominalPlan>> DetourGuesses(const SphereWorld
 }
 
 json SummaryJson(const OcpSummary& s) {
-  return json{{"termination", ToString(s.termination)}, {"converged", s.termination == OcpSummary::Termination::kConverged},
-              {"rounds", s.outer_iterations}, {"iterations", s.iterations}, {"max_defect", s.max_defect},
-              {"seconds", s.solve_seconds}, {"warm_started", s.warm_started}};
+  return json{{"termination", ToString(s.termination)},
+              {"converged", s.termination == OcpSummary::Termination::kConverged},
+              {"rounds", s.outer_iterations},
+              {"iterations", s.iterations},
+              {"max_defect", s.max_defect},
+              {"seconds", s.solve_seconds},
+              {"warm_started", s.warm_started}};
 }
 
 json DecreaseJson(const DecreaseCheck& c) {
-  return json{{"decreasing", c.decreasing}, {"max_increase", c.max_increase}, {"max_increase_time", c.max_increase_time},
-              {"max_above_start", c.max_above_start}, {"start", c.start_value}, {"end", c.end_value},
+  return json{{"decreasing", c.decreasing},
+              {"max_increase", c.max_increase},
+              {"max_increase_time", c.max_increase_time},
+              {"max_above_start", c.max_above_start},
+              {"start", c.start_value},
+              {"end", c.end_value},
               {"points", c.points}};
 }
 
 }  // namespace
 
 void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>>* runners) {
-  auto* sub = app.add_subcommand("paper-example", "The paper's Sec. V end to end: tubes, covers, closed loop, figures");
+  auto* sub = app.add_subcommand(
+      "paper-example", "The paper's Sec. V end to end: tubes, covers, closed loop, figures");
   struct Args {
     std::string out;
     bool json = false, force = false, no_plots = false;
@@ -239,13 +252,16 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
     std::string start_text;
   };
   auto a = std::make_shared<Args>();
-  sub->add_option("--out", a->out, "Write JSON, CSV logs and figures (PNG, SVG) into this directory");
+  sub->add_option("--out", a->out,
+                  "Write JSON, CSV logs and figures (PNG, SVG) into this directory");
   sub->add_flag("--force", a->force, "Replace files in --out that differ");
   sub->add_flag("--json", a->json, "Print JSON");
   sub->add_flag("--no-plots", a->no_plots, "Do not draw the figures");
-  sub->add_option("--horizons", a->horizons, "Control horizons to run (>= 2)")->check(CLI::Range(2, 100000));
+  sub->add_option("--horizons", a->horizons, "Control horizons to run (>= 2)")
+      ->check(CLI::Range(2, 100000));
   // Read as text: CLI11's own splitting drops empty items ("0.4,,0.6").
-  sub->add_option("--start", a->start_text, "Start state x0 (2 comma-separated numbers; default 0.4,0.6)");
+  sub->add_option("--start", a->start_text,
+                  "Start state x0 (2 comma-separated numbers; default 0.4,0.6)");
   sub->add_option("--lipschitz-samples", a->lipschitz_samples, "Samples of the Lipschitz estimate")
       ->check(CLI::Range(1, 10'000'000));
   sub->add_option("--variant-gain", a->variant_gain, "Gain K of the variant that reaches the goal")
@@ -255,7 +271,8 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
       ->check(FiniteNonNegative());
   sub->add_option("--variant-horizons", a->variant_horizons, "Most horizons of the variant")
       ->check(CLI::Range(1, 10'000'000));
-  sub->add_option("--goal-radius", a->goal_radius, "The variant stops inside this distance of the goal")
+  sub->add_option("--goal-radius", a->goal_radius,
+                  "The variant stops inside this distance of the goal")
       ->check(FinitePositive());
   sub->add_option("--obstacle-ring", a->obstacle_ring,
                   "Clearance s below which the Sec. IV obstacle-aware OCP pays its penalty")
@@ -278,7 +295,8 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
       outputs.push_back(what + ".csv");
       outputs.push_back("paper_placement_" + what + ".csv");
     }
-    for (const char* f : {"variant_boundaries.csv", "phi_grid.csv", "paper_example.json", "closed_loop.json"})
+    for (const char* f :
+         {"variant_boundaries.csv", "phi_grid.csv", "paper_example.json", "closed_loop.json"})
       outputs.push_back(f);
     if (!a->no_plots) {
       for (const char* f : {"fig3.png", "fig3.svg", "fig4.png", "fig4.svg"}) outputs.push_back(f);
@@ -304,11 +322,13 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
     out["R2"] = R2;
     out["eps"] = eps;
     out["bound"] = R2;
-    out["paper"] = {{"R1", 0.0117}, {"R2", 0.0275}, {"N", 13}, {"L", 3.0}, {"K", 0.01}, {"delta", 0.1}, {"mu", 0.1}};
+    out["paper"] = {{"R1", 0.0117}, {"R2", 0.0275}, {"N", 13},  {"L", 3.0},
+                    {"K", 0.01},    {"delta", 0.1}, {"mu", 0.1}};
     out["start"] = Vec(x0);
     {
       json obstacles = json::array();
-      for (const Sphere& o : world.obstacles()) obstacles.push_back({{"center", Vec(o.center)}, {"radius", o.radius}});
+      for (const Sphere& o : world.obstacles())
+        obstacles.push_back({{"center", Vec(o.center)}, {"radius", o.radius}});
       out["world"] = {{"workspace_center", Vec(world.workspace_center())},
                       {"workspace_radius", world.workspace_radius()},
                       {"obstacles", obstacles},
@@ -359,7 +379,8 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
       return CountFewestCover(mouth, 1.0, Catalog::Default(), counts).best().count;
     };
     for (double margin : {0.0, 0.01, 0.02, 0.05}) {
-      const LipschitzConstant l = EstimateLipschitz(law.ClosedLoop(), world, margin, a->lipschitz_samples, 1);
+      const LipschitzConstant l =
+          EstimateLipschitz(law.ClosedLoop(), world, margin, a->lipschitz_samples, 1);
       lips.push_back({{"margin", margin},
                       {"value", l.value},
                       {"kind", ToString(l.kind)},
@@ -423,7 +444,8 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
     fast.goal_radius = a->goal_radius;
     {
       std::ostringstream label;
-      label << "variant: K = " << fast.K << ", L estimated at margin " << a->variant_margin << ", delta = 0.3 / L";
+      label << "variant: K = " << fast.K << ", L estimated at margin " << a->variant_margin
+            << ", delta = 0.3 / L";
       fast.label = label.str();
     }
     const Run variant = RunExample(fast, world, x0);
@@ -442,17 +464,26 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
       const ClosedLoopFeasibility f =
           CheckClosedLoopFeasibility(best.loop, world, paper.delta, eps, 0.0, paper.mu, paper.L);
       auto margin = [](const FeasibilityMargin& m) {
-        return json{{"margin", m.margin}, {"feasible", m.feasible},
-                    {"nearest", m.nearest < 0 ? std::string("workspace boundary") : "obstacle " + std::to_string(m.nearest)},
-                    {"where", Vec(m.where)}, {"time", m.time}, {"obstacle_margin", m.obstacle_margin},
-                    {"boundary_margin", m.boundary_margin}, {"points", m.points}};
+        return json{{"margin", m.margin},
+                    {"feasible", m.feasible},
+                    {"nearest", m.nearest < 0 ? std::string("workspace boundary")
+                                              : "obstacle " + std::to_string(m.nearest)},
+                    {"where", Vec(m.where)},
+                    {"time", m.time},
+                    {"obstacle_margin", m.obstacle_margin},
+                    {"boundary_margin", m.boundary_margin},
+                    {"points", m.points}};
       };
-      out["feasibility_margin"] = std::min({f.nominal.margin, f.true_trajectory.margin, f.tube.margin});
+      out["feasibility_margin"] =
+          std::min({f.nominal.margin, f.true_trajectory.margin, f.tube.margin});
       out["feasibility"] = {{"nominal", margin(f.nominal)},
                             {"true", margin(f.true_trajectory)},
-                            {"tube", {{"margin", f.tube.margin}, {"horizon", f.tube_horizon},
-                                      {"time_in_horizon", f.tube.time}, {"infeasible_tubes", f.infeasible_tubes},
-                                      {"horizons", f.horizons}}}};
+                            {"tube",
+                             {{"margin", f.tube.margin},
+                              {"horizon", f.tube_horizon},
+                              {"time_in_horizon", f.tube.time},
+                              {"infeasible_tubes", f.infeasible_tubes},
+                              {"horizons", f.horizons}}}};
       // (10) with V = phi, f = u in the box |u_j| <= 1, mu = 0.1 and
       // q = 0.1 phi(x), over the free space; the saddle of phi found
       // numerically, then excluded (Sec. II-A).
@@ -462,7 +493,8 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
       const System boxed("single integrator, |u_j| <= 1", 2, 2, system.map(), paper.mu, box);
       const DifferentiableMap V = NavigationFunctionMap(world, paper.kappa);
       const DifferentiableMap q = StateOnlyCost(V, 2, 0.1);
-      const std::vector<CriticalPoint> saddles = FindCriticalPoints(V, NavigationGradientMap(world, paper.kappa), world);
+      const std::vector<CriticalPoint> saddles =
+          FindCriticalPoints(V, NavigationGradientMap(world, paper.kappa), world);
       ClfCheckOptions co;
       const ClfCheck whole = CheckRobustClf(boxed, V, q, world, co);
       const double excluded_radius = 0.05;
@@ -472,16 +504,27 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
       out["clf_samples"] = clf.samples;
       json crit = json::array();
       for (const CriticalPoint& c : saddles)
-        crit.push_back({{"x", Vec(c.x)}, {"phi", c.value}, {"negative_eigenvalues", c.negative_eigenvalues}});
-      out["clf"] = {{"kind", clf.kind}, {"V", "phi"}, {"q", "0.1 phi(x)"}, {"input_box", 1.0}, {"mu", paper.mu},
-                    {"critical_points", crit}, {"excluded_radius", excluded_radius},
-                    {"holds", clf.holds}, {"worst_state", Vec(clf.worst_state)}, {"seed", clf.seed},
-                    {"without_exclusion", {{"worst", whole.worst}, {"worst_state", Vec(whole.worst_state)},
-                                           {"holds", whole.holds}, {"failing", whole.failing},
-                                           {"failing_lower", Vec(whole.failing_lower)},
-                                           {"failing_upper", Vec(whole.failing_upper)},
-                                           {"failing_centroid", Vec(whole.failing_centroid)},
-                                           {"failing_radius", whole.failing_radius}}}};
+        crit.push_back(
+            {{"x", Vec(c.x)}, {"phi", c.value}, {"negative_eigenvalues", c.negative_eigenvalues}});
+      out["clf"] = {{"kind", clf.kind},
+                    {"V", "phi"},
+                    {"q", "0.1 phi(x)"},
+                    {"input_box", 1.0},
+                    {"mu", paper.mu},
+                    {"critical_points", crit},
+                    {"excluded_radius", excluded_radius},
+                    {"holds", clf.holds},
+                    {"worst_state", Vec(clf.worst_state)},
+                    {"seed", clf.seed},
+                    {"without_exclusion",
+                     {{"worst", whole.worst},
+                      {"worst_state", Vec(whole.worst_state)},
+                      {"holds", whole.holds},
+                      {"failing", whole.failing},
+                      {"failing_lower", Vec(whole.failing_lower)},
+                      {"failing_upper", Vec(whole.failing_upper)},
+                      {"failing_centroid", Vec(whole.failing_centroid)},
+                      {"failing_radius", whole.failing_radius}}}};
       // (11) with the OCP of docs/mpc.md (T = 1 s, ten intervals, q = 0.1
       // |u|^2, V = phi only as terminal cost, |u_j| <= 1), g a second input in
       // the inscribed box. Kept as the contrast: its plans run through the
@@ -491,12 +534,16 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
       oo.intervals = 10;
       oo.input_weight = Eigen::Vector2d::Constant(0.1);
       oo.terminal_cost = V;
-      const OptimisticComparison terminal_only = CompareOptimisticCost(
-          boxed, oo, x0, oo.horizon, PaperPerturbation(x0, paper.mu), OptimisticSet::kInscribedBox, &world);
+      const OptimisticComparison terminal_only =
+          CompareOptimisticCost(boxed, oo, x0, oo.horizon, PaperPerturbation(x0, paper.mu),
+                                OptimisticSet::kInscribedBox, &world);
       out["optimistic_terminal_only"] = {
-          {"ocp", "q = 0.1 |u|^2, V = phi terminal only (the obstacles are not in the running cost)"},
-          {"set", ToString(terminal_only.set)}, {"optimistic_cost", terminal_only.optimistic_cost},
-          {"nominal_cost", terminal_only.nominal_cost}, {"true_cost", terminal_only.true_cost},
+          {"ocp",
+           "q = 0.1 |u|^2, V = phi terminal only (the obstacles are not in the running cost)"},
+          {"set", ToString(terminal_only.set)},
+          {"optimistic_cost", terminal_only.optimistic_cost},
+          {"nominal_cost", terminal_only.nominal_cost},
+          {"true_cost", terminal_only.true_cost},
           {"optimistic_converged", terminal_only.optimistic_plan.converged},
           {"lemma1_optimistic_feasible", terminal_only.optimistic_feasibility.feasible},
           {"optimistic_margin", terminal_only.optimistic_feasibility.margin},
@@ -516,8 +563,9 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
       OcpOptions ao;
       ao.horizon = 1.0;
       ao.intervals = 10;
-      ao.running_residual = StackedRunningResidual({ClearancePenaltyResidual(world, a->obstacle_ring, a->obstacle_weight)},
-                                                   2, Eigen::Vector2d::Constant(0.1));
+      ao.running_residual = StackedRunningResidual(
+          {ClearancePenaltyResidual(world, a->obstacle_ring, a->obstacle_weight)}, 2,
+          Eigen::Vector2d::Constant(0.1));
       ao.terminal_residual = RadialResidual(V, world.goal());
       ao.warm_shift = 0.0;  // the guesses start at x0
       // Ceres tolerances of 1e-10 instead of the library's 1e-12 (still far
@@ -525,15 +573,18 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
       // took 255 iterations at 1e-12 and 48 at 1e-10, the left one 51 and
       // 38, at the same costs (measured; the nominal solves 24 and 19).
       ao.function_tolerance = ao.gradient_tolerance = ao.parameter_tolerance = 1e-10;
-      const auto guesses = DetourGuesses(world, x0, a->obstacle_ring, ao.horizon, ao.intervals, box);
+      const auto guesses =
+          DetourGuesses(world, x0, a->obstacle_ring, ao.horizon, ao.intervals, box);
       json candidates = json::array();
       std::size_t best_index = 0;
       std::vector<OptimisticComparison> solved;
       for (std::size_t i = 0; i < guesses.size(); ++i) {
-        solved.push_back(CompareOptimisticCost(boxed, ao, x0, ao.horizon, PaperPerturbation(x0, paper.mu),
-                                               OptimisticSet::kInscribedBox, &world, &guesses[i].second));
+        solved.push_back(
+            CompareOptimisticCost(boxed, ao, x0, ao.horizon, PaperPerturbation(x0, paper.mu),
+                                  OptimisticSet::kInscribedBox, &world, &guesses[i].second));
         const OptimisticComparison& c = solved.back();
-        candidates.push_back({{"guess", guesses[i].first}, {"nominal_cost", c.nominal_cost},
+        candidates.push_back({{"guess", guesses[i].first},
+                              {"nominal_cost", c.nominal_cost},
                               {"nominal_converged", c.nominal_plan.converged},
                               {"nominal_margin", c.nominal_feasibility.margin},
                               {"optimistic_cost", c.optimistic_cost},
@@ -557,21 +608,31 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
       const DecreaseCheck v_optimistic = CheckDecreaseAlong(oc.optimistic_plan, V);
       out["optimistic_cost"] = oc.optimistic_cost;
       out["optimistic"] = {
-          {"ocp", {{"running_cost", "0.1 |u|^2 + w sum_i max(0, s - d_i(x))^2 (d_i: clearance to obstacle i / the "
-                                    "workspace boundary)"},
-                   {"terminal_cost", "phi (radial residual)"}, {"ring", a->obstacle_ring},
-                   {"weight", a->obstacle_weight}, {"horizon", ao.horizon}, {"intervals", ao.intervals},
-                   {"input_box", 1.0}}},
-          {"guess", guesses[best_index].first}, {"candidates", candidates},
-          {"set", ToString(oc.set)}, {"optimistic_cost", oc.optimistic_cost},
-          {"nominal_cost", oc.nominal_cost}, {"true_cost", oc.true_cost},
+          {"ocp",
+           {{"running_cost",
+             "0.1 |u|^2 + w sum_i max(0, s - d_i(x))^2 (d_i: clearance to obstacle i / the "
+             "workspace boundary)"},
+            {"terminal_cost", "phi (radial residual)"},
+            {"ring", a->obstacle_ring},
+            {"weight", a->obstacle_weight},
+            {"horizon", ao.horizon},
+            {"intervals", ao.intervals},
+            {"input_box", 1.0}}},
+          {"guess", guesses[best_index].first},
+          {"candidates", candidates},
+          {"set", ToString(oc.set)},
+          {"optimistic_cost", oc.optimistic_cost},
+          {"nominal_cost", oc.nominal_cost},
+          {"true_cost", oc.true_cost},
           {"optimistic_not_above_nominal", oc.optimistic_cost <= oc.nominal_cost},
           {"max_uncertainty", oc.max_uncertainty},
           {"optimistic_converged", oc.optimistic_plan.converged},
           {"nominal_solve", SummaryJson(oc.nominal_summary)},
           {"optimistic_solve", SummaryJson(oc.optimistic_summary)},
-          {"cold_start", {{"solve", SummaryJson(cold)}, {"cost", cold.cost},
-                          {"margin", CheckTrajectoryFeasibility(cold_plan, world).margin}}},
+          {"cold_start",
+           {{"solve", SummaryJson(cold)},
+            {"cost", cold.cost},
+            {"margin", CheckTrajectoryFeasibility(cold_plan, world).margin}}},
           {"lemma1_optimistic_feasible", oc.optimistic_feasibility.feasible},
           {"optimistic_margin", oc.optimistic_feasibility.margin},
           {"nominal_margin", oc.nominal_feasibility.margin},
@@ -580,7 +641,8 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
           {"lemma1_premise_V_decreasing", v_optimistic.decreasing},
           {"V_along_optimistic", DecreaseJson(v_optimistic)},
           {"V_along_nominal", DecreaseJson(v_nominal)},
-          {"optimistic_states", [&] {
+          {"optimistic_states",
+           [&] {
              json st = json::array();
              for (const Eigen::VectorXd& x : oc.optimistic_plan.states) st.push_back(Vec(x));
              return st;
@@ -591,52 +653,62 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
              return st;
            }()}};
       if (!a->json)
-        std::cout << "paper-example Sec. IV:\n  " << f.BriefReport() << "\n  " << whole.BriefReport()
-                  << "\n  saddle excluded: " << clf.BriefReport() << "\n  terminal-only OCP: " << terminal_only.BriefReport()
-                  << "\n  obstacle-aware OCP (" << guesses[best_index].first << " detour): " << oc.BriefReport()
-                  << "\n    nominal " << oc.nominal_summary.BriefReport() << "\n    optimistic "
-                  << oc.optimistic_summary.BriefReport() << "\n    along the optimistic plan: "
-                  << v_optimistic.BriefReport() << "\n";
+        std::cout << "paper-example Sec. IV:\n  " << f.BriefReport() << "\n  "
+                  << whole.BriefReport() << "\n  saddle excluded: " << clf.BriefReport()
+                  << "\n  terminal-only OCP: " << terminal_only.BriefReport()
+                  << "\n  obstacle-aware OCP (" << guesses[best_index].first
+                  << " detour): " << oc.BriefReport() << "\n    nominal "
+                  << oc.nominal_summary.BriefReport() << "\n    optimistic "
+                  << oc.optimistic_summary.BriefReport()
+                  << "\n    along the optimistic plan: " << v_optimistic.BriefReport() << "\n";
     }
 
     std::cout.precision(6);
     if (!a->json) {
       std::cout << "paper-example (Sec. V): start (" << x0[0] << ", " << x0[1] << ")\n"
-                << "  R1 = " << R1 << " (paper 0.0117), eps = R1, R2 = " << R2 << " (paper 0.0275)\n"
+                << "  R1 = " << R1 << " (paper 0.0117), eps = R1, R2 = " << R2
+                << " (paper 0.0275)\n"
                 << "  covers of the mouth B(p, R2) by balls of radius eps:\n"
-                << "    centred hexagonal (paper's Fig. 4): " << c_centered.count() << " (paper 13), "
-                << ToString(c_centered.certificate.kind) << "\n"
+                << "    centred hexagonal (paper's Fig. 4): " << c_centered.count()
+                << " (paper 13), " << ToString(c_centered.certificate.kind) << "\n"
                 << "    optimised hexagonal placement:      " << c_optimized.count() << ", "
                 << ToString(c_optimized.certificate.kind) << "\n"
                 << "    refined (Ceres):                    " << c_refined.count() << ", "
-                << ToString(c_refined.certificate.kind) << ", gap " << c_refined.certificate.max_gap * eps
-                << " <= eps\n";
+                << ToString(c_refined.certificate.kind) << ", gap "
+                << c_refined.certificate.max_gap * eps << " <= eps\n";
       for (const auto& l : lips)
-        std::cout << "  L estimated at margin " << l["margin"].get<double>() << ": " << l["value"].get<double>()
-                  << " (" << l["samples"].get<long long>() << " samples; paper L = 3)\n";
-      std::cout << "  the bound R* and N (lattice or shell, no refinement) at the rate L and at the one-sided l:\n";
+        std::cout << "  L estimated at margin " << l["margin"].get<double>() << ": "
+                  << l["value"].get<double>() << " (" << l["samples"].get<long long>()
+                  << " samples; paper L = 3)\n";
+      std::cout << "  the bound R* and N (lattice or shell, no refinement) at the rate L and at "
+                   "the one-sided l:\n";
       for (const auto& r : rates)
-        std::cout << "    margin " << r["margin"].get<double>() << ": L = " << r["L"].get<double>() << " -> R* = "
-                  << r["bound_L"].get<double>() << ", N = " << r["N_L"].get<long long>()
-                  << "; l = " << r["l"].get<double>() << " -> R* = " << r["bound_l"].get<double>()
+        std::cout << "    margin " << r["margin"].get<double>() << ": L = " << r["L"].get<double>()
+                  << " -> R* = " << r["bound_L"].get<double>()
+                  << ", N = " << r["N_L"].get<long long>() << "; l = " << r["l"].get<double>()
+                  << " -> R* = " << r["bound_l"].get<double>()
                   << ", N = " << r["N_l"].get<long long>() << "\n";
       for (const Run* r : {&best, &centred, &variant}) {
         const ClosedLoopResult& l = r->loop;
-        std::cout << "  closed loop, " << r->config.label << ", cover " << ToString(r->config.cover) << ":\n"
-                  << "    " << l.boundaries.size() << " horizons, max boundary deviation " << l.max_boundary_deviation
-                  << " <= bound " << l.steady_bound << ": "
-                  << (l.max_boundary_deviation <= l.steady_bound ? "yes" : "NO") << ", violations " << l.violations
-                  << ", collisions " << l.collisions << "\n"
-                  << "    final state (" << l.final_state[0] << ", " << l.final_state[1] << "), |x| = "
-                  << l.final_state.norm() << "; compute per horizon mean " << l.mean_compute_seconds << " s, max "
-                  << l.max_compute_seconds << " s (delta " << r->config.delta << ")\n";
+        std::cout << "  closed loop, " << r->config.label << ", cover " << ToString(r->config.cover)
+                  << ":\n"
+                  << "    " << l.boundaries.size() << " horizons, max boundary deviation "
+                  << l.max_boundary_deviation << " <= bound " << l.steady_bound << ": "
+                  << (l.max_boundary_deviation <= l.steady_bound ? "yes" : "NO") << ", violations "
+                  << l.violations << ", collisions " << l.collisions << "\n"
+                  << "    final state (" << l.final_state[0] << ", " << l.final_state[1]
+                  << "), |x| = " << l.final_state.norm() << "; compute per horizon mean "
+                  << l.mean_compute_seconds << " s, max " << l.max_compute_seconds << " s (delta "
+                  << r->config.delta << ")\n";
       }
     }
     if (!a->out.empty()) {
       namespace fs = std::filesystem;
       std::error_code ec;
       fs::create_directories(a->out, ec);
-      if (ec) throw InvalidArgumentError("--out: cannot create the directory '" + a->out + "': " + ec.message());
+      if (ec)
+        throw InvalidArgumentError("--out: cannot create the directory '" + a->out +
+                                   "': " + ec.message());
       const std::string dir = a->out;
       for (const std::string what : {"trajectory", "nominal", "boundaries", "covers"}) {
         WriteFileSafely(dir + "/" + what + ".csv", Csv(best, what), a->force);
@@ -651,7 +723,8 @@ void RegisterMpcCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>
       }
     }
     if (a->json) std::cout << out.dump(1) << "\n";
-    const bool ok = best.loop.violations == 0 && best.loop.max_boundary_deviation <= best.loop.steady_bound &&
+    const bool ok = best.loop.violations == 0 &&
+                    best.loop.max_boundary_deviation <= best.loop.steady_bound &&
                     centred.loop.violations == 0;
     return ok ? 0 : kExitFailure;
   });

@@ -119,9 +119,9 @@ struct Args {
   std::string out;
   bool json = false, force = false, no_plots = false;
   bool lattice_only = false;
-  int threads = 0;           // not given: all cores
-  double work_budget = 0.0;  // used only when --work-budget is given
-  int timing_samples = 0;    // used only when --timing-samples is given
+  int threads = 0;                  // not given: all cores
+  double work_budget = 0.0;         // used only when --work-budget is given
+  int timing_samples = 0;           // used only when --timing-samples is given
   std::int64_t estimate_paths = 0;  // used only when --estimate-paths is given
 };
 
@@ -225,8 +225,8 @@ Store ReadStore(const std::string& path) {
 // per budget. All measured values end in _seconds; the "timings" section
 // is measured as a whole.
 void AddTimingToRow(json* row, const json* timing, int local_cores, int cores) {
-  for (const char* f : {"policy_seconds", "feedback_policy_seconds", "horizon_seconds",
-                        "horizon_at_cores_seconds"})
+  for (const char* f :
+       {"policy_seconds", "feedback_policy_seconds", "horizon_seconds", "horizon_at_cores_seconds"})
     (*row)[f] = nullptr;
   const double L = timing ? timing->at("lipschitz").get<double>() : 1.0;
   (*row)["delta_seconds"] = row->at("l_delta").get<double>() / L;
@@ -281,20 +281,20 @@ void PrintReport(const std::vector<json>& rows, const std::vector<json>& budgets
   os << "Grid (eps = 1, L = 1: R*/eps = steady_bound; delta = L delta / L with L = 1 of the "
         "timing system)\n";
   os << std::left << std::setw(4) << "n" << std::setw(8) << "Ldelta" << std::setw(8) << "mu/Leps"
-     << std::setw(9) << "R*/eps" << std::setw(10) << "lattice" << std::right << std::setw(14)
-     << "N" << std::setw(10) << "from" << std::setw(14) << "uncov(k)" << std::setw(11)
-     << "t_pol[s]" << std::setw(13) << "hor@" + std::to_string(local_cores) + "[s]" << std::setw(5)
-     << "fit" << std::setw(13) << "hor@" + std::to_string(cores) + "[s]" << std::setw(5) << "fit"
+     << std::setw(9) << "R*/eps" << std::setw(10) << "lattice" << std::right << std::setw(14) << "N"
+     << std::setw(10) << "from" << std::setw(14) << "uncov(k)" << std::setw(11) << "t_pol[s]"
+     << std::setw(13) << "hor@" + std::to_string(local_cores) + "[s]" << std::setw(5) << "fit"
+     << std::setw(13) << "hor@" + std::to_string(cores) + "[s]" << std::setw(5) << "fit"
      << "\n";
   auto fits = [](const json& r, const char* f) -> std::string {
     if (r[f].is_null()) return "-";
     return r[f].get<double>() <= r["delta_seconds"].get<double>() ? "yes" : "no";
   };
   for (const json& r : rows) {
-    os << std::left << std::setw(4) << r["dim"].get<int>() << std::setw(8)
-       << Fixed(r["l_delta"], 4) << std::setw(8) << Fixed(r["mu_ratio"], 4) << std::setw(9)
-       << Fixed(r["ratio"], 5) << std::setw(10) << CountLattice(r) << std::right
-       << std::setw(14) << CountCell(r["n_centers"], r["exact"]) << std::setw(10)
+    os << std::left << std::setw(4) << r["dim"].get<int>() << std::setw(8) << Fixed(r["l_delta"], 4)
+       << std::setw(8) << Fixed(r["mu_ratio"], 4) << std::setw(9) << Fixed(r["ratio"], 5)
+       << std::setw(10) << CountLattice(r) << std::right << std::setw(14)
+       << CountCell(r["n_centers"], r["exact"]) << std::setw(10)
        << r["n_centers_from"].get<std::string>() << std::setw(14)
        << Fixed(r["uncovered_bound_after_k"], 5) << std::setw(11)
        << (r["policy_seconds"].is_null() ? "-" : Fixed(r["policy_seconds"], 3)) << std::setw(13)
@@ -324,7 +324,7 @@ void PrintReport(const std::vector<json>& rows, const std::vector<json>& budgets
     for (const json& p : b["by_l_delta"]) {
       os << std::setw(12)
          << (p["min_steady_bound_over_mu_L"].is_null() ? "-"
-                                                      : Fixed(p["min_steady_bound_over_mu_L"], 4));
+                                                       : Fixed(p["min_steady_bound_over_mu_L"], 4));
     }
     os << "\n";
   }
@@ -337,7 +337,7 @@ void PrintReport(const std::vector<json>& rows, const std::vector<json>& budgets
     for (const json& p : t["timed_budgets"]) {
       os << " B=" << p["budget"].get<std::int64_t>() << "@" << p["cores"].get<int>() << ": "
          << (p["min_steady_bound_over_mu_L"].is_null() ? "-"
-                                                      : Fixed(p["min_steady_bound_over_mu_L"], 3));
+                                                       : Fixed(p["min_steady_bound_over_mu_L"], 3));
     }
     os << "\n";
   }
@@ -347,8 +347,9 @@ void PrintReport(const std::vector<json>& rows, const std::vector<json>& budgets
 
 void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runner>>* runners) {
   auto* sub = app.add_subcommand(
-      "study", "The dimension / overhead trade-off: cover counts, bounds, budgets and measured "
-               "policy times for n = 2..24 (docs/study.md)");
+      "study",
+      "The dimension / overhead trade-off: cover counts, bounds, budgets and measured "
+      "policy times for n = 2..24 (docs/study.md)");
   auto a = std::make_shared<Args>();
   sub->add_option("--dims", a->dims, "Dimensions: a list and ranges within 1-24")
       ->capture_default_str();
@@ -381,30 +382,32 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
   sub->add_option("--threads", a->threads, "Worker threads (default: the hardware's cores)")
       ->check(CLI::Range(1, 1024))
       ->default_str("");
-  CLI::Option* work_budget = sub->add_option("--work-budget", a->work_budget,
-                                             "Work allowed per count (table.h; default: the grid's)")
-                                    ->default_str("");
-  CLI::Option* timing_samples = sub->add_option("--timing-samples", a->timing_samples,
-                                                "Solves per policy timing (1-1000; default: the grid's)")
-                                       ->default_str("");
-  CLI::Option* estimate_paths = sub->add_option(
-      "--estimate-paths", a->estimate_paths,
-      "Random descents of the sampled estimate beyond the budget (0: the volume formula; "
-      "default: the grid's, 4000)")
-                                       ->default_str("");
+  CLI::Option* work_budget =
+      sub->add_option("--work-budget", a->work_budget,
+                      "Work allowed per count (table.h; default: the grid's)")
+          ->default_str("");
+  CLI::Option* timing_samples =
+      sub->add_option("--timing-samples", a->timing_samples,
+                      "Solves per policy timing (1-1000; default: the grid's)")
+          ->default_str("");
+  CLI::Option* estimate_paths =
+      sub->add_option(
+             "--estimate-paths", a->estimate_paths,
+             "Random descents of the sampled estimate beyond the budget (0: the volume formula; "
+             "default: the grid's, 4000)")
+          ->default_str("");
   runners->emplace_back(sub, [a, work_budget, timing_samples, estimate_paths]() {
     // Parsed identically on every rank.
     if (a->cores < 1 || a->cores > 1'000'000) {
-      throw InvalidArgumentError("--cores: " + std::to_string(a->cores) +
-                                 " must be in 1..1000000");
+      throw InvalidArgumentError("--cores: " + std::to_string(a->cores) + " must be in 1..1000000");
     }
     if (a->k < 1 || a->k > 1000) {
       throw InvalidArgumentError("--k: " + std::to_string(a->k) + " must be in 1..1000");
     }
     Grid grid = a->full ? FullGrid() : QuickGrid();
     const std::vector<int> dims = ParseDims(a->dims);
-    const std::vector<double> l_deltas =
-        ParseNumberList("--l-delta", a->l_delta.empty() ? grid.l_delta : a->l_delta, 0.0, false, 10.0);
+    const std::vector<double> l_deltas = ParseNumberList(
+        "--l-delta", a->l_delta.empty() ? grid.l_delta : a->l_delta, 0.0, false, 10.0);
     const std::vector<double> mu_ratios = ParseNumberList(
         "--mu-ratio", a->mu_ratio.empty() ? grid.mu_ratio : a->mu_ratio, 0.0, true, 1000.0);
     const std::vector<std::int64_t> budgets =
@@ -548,15 +551,13 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       out["provenance"] = {{"command", command.str()}, {"version", Version()}};
       out["local_cores"] = local_cores;
       out["cores"] = a->cores;
-      out["timing_dependent"] =
-          "every field ending in _seconds, and the whole 'timings' section";
+      out["timing_dependent"] = "every field ending in _seconds, and the whole 'timings' section";
       std::set<int> dim_set(dims.begin(), dims.end());
       json rows = json::array(), bud = json::array(), tim = json::array();
       for (const auto& [key, r] : store.rows) {
-        if (requested_only &&
-            (!dim_set.count(std::get<0>(key)) ||
-             !std::count(l_deltas.begin(), l_deltas.end(), std::get<1>(key)) ||
-             !std::count(mu_ratios.begin(), mu_ratios.end(), std::get<2>(key))))
+        if (requested_only && (!dim_set.count(std::get<0>(key)) ||
+                               !std::count(l_deltas.begin(), l_deltas.end(), std::get<1>(key)) ||
+                               !std::count(mu_ratios.begin(), mu_ratios.end(), std::get<2>(key))))
           continue;
         json row = r;
         const auto t = store.timings.find(std::get<0>(key));
@@ -565,8 +566,8 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         rows.push_back(row);
       }
       for (const auto& [key, b] : store.budgets) {
-        if (requested_only && (!dim_set.count(key.first) ||
-                               !std::count(budgets.begin(), budgets.end(), key.second)))
+        if (requested_only &&
+            (!dim_set.count(key.first) || !std::count(budgets.begin(), budgets.end(), key.second)))
           continue;
         json row = b;
         AddLDeltaToBudget(&row, l_deltas);
@@ -609,9 +610,9 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         store.budgets[KeyOfBudget(r)] = r;
       } else {
         line << "n = " << r["dim"].get<int>() << ", L delta = " << Fixed(r["l_delta"], 6)
-             << ", mu/(L eps) = " << Fixed(r["mu_ratio"], 6) << ": R*/eps = "
-             << Fixed(r["ratio"], 6) << ", N = " << CountCell(r["n_centers"], r["exact"]) << " ("
-             << CountLattice(r) << ")";
+             << ", mu/(L eps) = " << Fixed(r["mu_ratio"], 6)
+             << ": R*/eps = " << Fixed(r["ratio"], 6)
+             << ", N = " << CountCell(r["n_centers"], r["exact"]) << " (" << CountLattice(r) << ")";
         store.rows[KeyOfPoint(r)] = r;
       }
       ++done;
@@ -639,41 +640,66 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         r["fits_in_delta"] = fit("horizon_seconds");
         r["fits_in_delta_at_cores"] = fit("horizon_at_cores_seconds");
       }
-      WriteFileSafely(
-          (fs::path(a->out) / "study.csv").string(),
-          Csv(rows, {"dim", "l_delta", "mu_ratio", "ratio", "lattice", "n_centers", "exact",
-                     "n_centers_from", "n_centers_lattice", "n_centered", "n_centered_exact",
-                     "n_optimized", "n_optimized_exact", "n_refined", "n_refined_exact",
-                     "fewest_lattice", "n_fewest", "n_fewest_exact", "shell_code", "n_shell",
-                     "n_shell_exact", "lower_bound",
-                     "cfr_bound", "cfr_excess", "steady_bound", "horizons",
-                     "uncovered_bound_after_k", "delta_seconds", "policy_seconds",
-                     "feedback_policy_seconds", "horizon_seconds", "fits_in_delta",
-                     "horizon_at_cores_seconds", "fits_in_delta_at_cores"}),
-          true);
+      WriteFileSafely((fs::path(a->out) / "study.csv").string(),
+                      Csv(rows, {"dim",
+                                 "l_delta",
+                                 "mu_ratio",
+                                 "ratio",
+                                 "lattice",
+                                 "n_centers",
+                                 "exact",
+                                 "n_centers_from",
+                                 "n_centers_lattice",
+                                 "n_centered",
+                                 "n_centered_exact",
+                                 "n_optimized",
+                                 "n_optimized_exact",
+                                 "n_refined",
+                                 "n_refined_exact",
+                                 "fewest_lattice",
+                                 "n_fewest",
+                                 "n_fewest_exact",
+                                 "shell_code",
+                                 "n_shell",
+                                 "n_shell_exact",
+                                 "lower_bound",
+                                 "cfr_bound",
+                                 "cfr_excess",
+                                 "steady_bound",
+                                 "horizons",
+                                 "uncovered_bound_after_k",
+                                 "delta_seconds",
+                                 "policy_seconds",
+                                 "feedback_policy_seconds",
+                                 "horizon_seconds",
+                                 "fits_in_delta",
+                                 "horizon_at_cores_seconds",
+                                 "fits_in_delta_at_cores"}),
+                      true);
       std::vector<json> brows;
       for (const json& b : all["budgets"]) {
         for (const json& p : b["by_l_delta"]) {
-          json r = {{"dim", b["dim"]},
-                    {"budget", b["budget"]},
-                    {"from", b.value("from", "lattice")},
-                    {"lattice", b["lattice"]},
-                    {"lattice_max_ratio", b.value("lattice_max_ratio", b["max_ratio"].get<double>())},
-                    {"shell_code", b.value("shell_code", "")},
-                    {"shell_max_ratio", b.value("shell_max_ratio", 0.0)},
-                    {"max_ratio", b["max_ratio"]},
-                    {"count_at_max_ratio", b["count_at_max_ratio"]},
-                    {"exact", b["exact"]}};
+          json r = {
+              {"dim", b["dim"]},
+              {"budget", b["budget"]},
+              {"from", b.value("from", "lattice")},
+              {"lattice", b["lattice"]},
+              {"lattice_max_ratio", b.value("lattice_max_ratio", b["max_ratio"].get<double>())},
+              {"shell_code", b.value("shell_code", "")},
+              {"shell_max_ratio", b.value("shell_max_ratio", 0.0)},
+              {"max_ratio", b["max_ratio"]},
+              {"count_at_max_ratio", b["count_at_max_ratio"]},
+              {"exact", b["exact"]}};
           r.update(p);
           brows.push_back(r);
         }
       }
-      WriteFileSafely((fs::path(a->out) / "study_budgets.csv").string(),
-                      Csv(brows, {"dim", "budget", "from", "lattice", "lattice_max_ratio", "shell_code",
-                                  "shell_max_ratio", "max_ratio", "count_at_max_ratio",
-                                  "exact", "l_delta", "min_steady_bound_over_mu_L",
-                                  "eps_over_mu_L"}),
-                      true);
+      WriteFileSafely(
+          (fs::path(a->out) / "study_budgets.csv").string(),
+          Csv(brows, {"dim", "budget", "from", "lattice", "lattice_max_ratio", "shell_code",
+                      "shell_max_ratio", "max_ratio", "count_at_max_ratio", "exact", "l_delta",
+                      "min_steady_bound_over_mu_L", "eps_over_mu_L"}),
+          true);
       std::vector<json> trows;
       for (const json& t : all["timings"]) {
         for (const json& p : t["timed_budgets"]) {
@@ -684,17 +710,16 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
           trows.push_back(r);
         }
       }
-      WriteFileSafely((fs::path(a->out) / "study_timing.csv").string(),
-                      Csv(trows, {"dim", "ocp_seconds", "feedback_seconds", "budget", "cores",
-                                  "l_delta", "delta_seconds", "min_steady_bound_over_mu_L",
-                                  "exact"}),
-                      true);
+      WriteFileSafely(
+          (fs::path(a->out) / "study_timing.csv").string(),
+          Csv(trows, {"dim", "ocp_seconds", "feedback_seconds", "budget", "cores", "l_delta",
+                      "delta_seconds", "min_steady_bound_over_mu_L", "exact"}),
+          true);
       if (!a->no_plots) {
         RunPlotScript("study", "study.py", {a->out});
       }
       std::cerr << "study: " << path << " holds " << store.rows.size() << " rows, "
-                << store.budgets.size() << " budget rows, " << store.timings.size()
-                << " timings\n";
+                << store.budgets.size() << " budget rows, " << store.timings.size() << " timings\n";
     }
     const json requested = assemble(true);
     if (a->json) {

@@ -25,11 +25,10 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <thread>
-
-#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "grid_runner.h"
@@ -61,14 +60,16 @@ void PrintTable(const std::vector<CoveringTableRow>& rows, std::ostream& os) {
   os << std::left << std::setw(4) << "n" << std::setw(8) << "R/eps" << std::setw(8) << "lattice"
      << std::right << std::setw(14) << "centered" << std::setw(14) << "optimized" << std::setw(10)
      << "refined" << std::setw(14) << "fewest" << std::setw(9) << "shell" << std::setw(14) << "best"
-     << "  " << std::left << std::setw(24) << "best from" << std::right << std::setw(16) << "lower bound"
-     << std::setw(14) << "CFR (9)" << "\n";
+     << "  " << std::left << std::setw(24) << "best from" << std::right << std::setw(16)
+     << "lower bound" << std::setw(14) << "CFR (9)"
+     << "\n";
   for (const CoveringTableRow& r : rows) {
     os << std::left << std::setw(4) << r.dim << std::setw(8) << Fixed(r.ratio, 6) << std::setw(8)
        << r.lattice << std::right << std::setw(14) << CountText(r.centered) << std::setw(14)
-       << CountText(r.optimized) << std::setw(10) << CountText(r.refined) << std::setw(14) << CountText(r.fewest)
-       << std::setw(9) << CountText(r.shell) << std::setw(14) << CountText(r.best) << "  " << std::left
-       << std::setw(24) << (r.best_method.empty() ? "-" : r.best_method) << std::right << std::setw(16)
+       << CountText(r.optimized) << std::setw(10) << CountText(r.refined) << std::setw(14)
+       << CountText(r.fewest) << std::setw(9) << CountText(r.shell) << std::setw(14)
+       << CountText(r.best) << "  " << std::left << std::setw(24)
+       << (r.best_method.empty() ? "-" : r.best_method) << std::right << std::setw(16)
        << r.lower_bound << std::setw(14) << Fixed(r.cfr_bound, 6) << "\n";
   }
   os << "~ an estimate (sampled beyond the budget, its standard error in the file's n_*_method; "

@@ -41,8 +41,8 @@ struct Damping {
 
 int main() {
   using namespace spherecover::mpc;
-  std::printf("spherecover %s (header %s), data in %s\n", spherecover::Version(), SPHERECOVER_VERSION_STRING,
-              spherecover::DataDirectory().c_str());
+  std::printf("spherecover %s (header %s), data in %s\n", spherecover::Version(),
+              SPHERECOVER_VERSION_STRING, spherecover::DataDirectory().c_str());
   const double mu = 0.05;
   const System system = MakeFixedAutoDiffSystem<4, 2>("coupled oscillators", Oscillators{}, mu);
   FeedbackPolicy policy(system, MakeFixedAutoDiffMap<4, 2>(Damping{}), 1e-3);
@@ -62,9 +62,11 @@ int main() {
   lo.horizons = 20;
   const Perturbation g = RandomAdmissiblePerturbation(4, mu, 1.0, /*seed=*/42);
   const ClosedLoopResult r = RunClosedLoop(mpc, g, Eigen::Vector4d(1.0, -0.5, 0.0, 0.3), lo);
-  std::printf("L = %.4f (exact), N = %d centres (%s), bound R* = %.5f\n", L, r.boundaries.back().n_centers,
-              r.boundaries.back().cover_method.c_str(), r.steady_bound);
-  std::printf("%zu horizons: max boundary deviation %.5f, violations %d, compute per horizon %.2e s\n",
-              r.boundaries.size(), r.max_boundary_deviation, r.violations, r.mean_compute_seconds);
+  std::printf("L = %.4f (exact), N = %d centres (%s), bound R* = %.5f\n", L,
+              r.boundaries.back().n_centers, r.boundaries.back().cover_method.c_str(),
+              r.steady_bound);
+  std::printf(
+      "%zu horizons: max boundary deviation %.5f, violations %d, compute per horizon %.2e s\n",
+      r.boundaries.size(), r.max_boundary_deviation, r.violations, r.mean_compute_seconds);
   return r.violations == 0 && r.max_boundary_deviation <= r.steady_bound ? 0 : 1;
 }

@@ -46,7 +46,8 @@ inline std::string ShapeString(const py::array& a) {
 // InvalidArgumentError naming `name` for None, strings, complex numbers and
 // objects numpy cannot convert.
 inline DoubleArray AsArray(const py::handle& obj, const std::string& name) {
-  if (obj.is_none()) throw InvalidArgumentError(name + ": expected an array of real numbers, got None");
+  if (obj.is_none())
+    throw InvalidArgumentError(name + ": expected an array of real numbers, got None");
   if (py::isinstance<py::str>(obj) || py::isinstance<py::bytes>(obj))
     throw InvalidArgumentError(name + ": expected an array of real numbers, got a string");
   py::array raw = py::array::ensure(obj);
@@ -67,8 +68,8 @@ inline DoubleArray AsArray(const py::handle& obj, const std::string& name) {
   return a;
 }
 
-inline void CheckFinite(const double* data, py::ssize_t count, py::ssize_t cols, const std::string& name,
-                        bool two_d) {
+inline void CheckFinite(const double* data, py::ssize_t count, py::ssize_t cols,
+                        const std::string& name, bool two_d) {
   for (py::ssize_t i = 0; i < count; ++i) {
     if (std::isfinite(data[i])) continue;
     std::ostringstream os;
@@ -84,8 +85,8 @@ inline void CheckFinite(const double* data, py::ssize_t count, py::ssize_t cols,
 
 // A vector of `size` entries (-1: any size >= 0). A 0-d array (a scalar) is
 // accepted as a vector of one entry.
-inline Eigen::VectorXd ToVector(const py::handle& obj, const std::string& name, Eigen::Index size = -1,
-                                bool finite = true) {
+inline Eigen::VectorXd ToVector(const py::handle& obj, const std::string& name,
+                                Eigen::Index size = -1, bool finite = true) {
   DoubleArray a = AsArray(obj, name);
   if (a.ndim() > 1 || (a.ndim() == 0 && size != 1 && size != -1)) {
     std::ostringstream os;
@@ -110,8 +111,8 @@ inline RowMatrix ToMatrix(const py::handle& obj, const std::string& name, Eigen:
   DoubleArray a = AsArray(obj, name);
   if (a.ndim() != 2 || (rows >= 0 && a.shape(0) != rows) || (cols >= 0 && a.shape(1) != cols)) {
     std::ostringstream os;
-    os << name << ": expected a 2-D array of shape (" << (rows >= 0 ? std::to_string(rows) : "m") << ", "
-       << (cols >= 0 ? std::to_string(cols) : "n") << "), got shape " << ShapeString(a);
+    os << name << ": expected a 2-D array of shape (" << (rows >= 0 ? std::to_string(rows) : "m")
+       << ", " << (cols >= 0 ? std::to_string(cols) : "n") << "), got shape " << ShapeString(a);
     throw InvalidArgumentError(os.str());
   }
   if (finite) CheckFinite(a.data(), a.size(), a.shape(1), name, true);
@@ -119,7 +120,8 @@ inline RowMatrix ToMatrix(const py::handle& obj, const std::string& name, Eigen:
 }
 
 // A batch of points: (count, dim), or one point (dim,) when *one_d is set.
-inline RowMatrix ToPoints(const py::handle& obj, const std::string& name, Eigen::Index dim, bool* one_d) {
+inline RowMatrix ToPoints(const py::handle& obj, const std::string& name, Eigen::Index dim,
+                          bool* one_d) {
   DoubleArray a = AsArray(obj, name);
   if (!((a.ndim() == 1 && a.shape(0) == dim) || (a.ndim() == 2 && a.shape(1) == dim))) {
     std::ostringstream os;
@@ -161,7 +163,8 @@ inline py::array_t<double> ColumnsToRows(const Eigen::MatrixXd& columns) {
 inline py::array_t<double> StackRows(const std::vector<Eigen::VectorXd>& rows, Eigen::Index dim) {
   const Eigen::Index d = rows.empty() ? dim : rows.front().size();
   RowMatrix m(static_cast<Eigen::Index>(rows.size()), d);
-  for (std::size_t i = 0; i < rows.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    m.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
   return ToNumpy(m);
 }
 

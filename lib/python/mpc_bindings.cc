@@ -66,7 +66,8 @@ struct PyFunction {
 };
 
 py::object CallValue(const PyFunction& f, const double* in) {
-  if (f.split < 0) return f.value->obj(ToNumpy(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(in, f.in_dim))));
+  if (f.split < 0)
+    return f.value->obj(ToNumpy(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(in, f.in_dim))));
   const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(in, f.split);
   const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(in + f.split, f.in_dim - f.split);
   return f.value->obj(ToNumpy(x), ToNumpy(u));
@@ -84,7 +85,8 @@ void EvalPython(const PyFunction& f, const double* in, double* out, double* jac)
   Eigen::Map<Eigen::MatrixXd> J(jac, f.out_dim, f.in_dim);
   if (f.jacobian) {
     if (f.split < 0) {
-      J = ToMatrix(f.jacobian->obj(ToNumpy(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(in, f.in_dim)))),
+      J = ToMatrix(f.jacobian->obj(
+                       ToNumpy(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(in, f.in_dim)))),
                    f.what + " jacobian", f.out_dim, f.in_dim, false);
       return;
     }
@@ -115,8 +117,8 @@ void EvalPython(const PyFunction& f, const double* in, double* out, double* jac)
   }
 }
 
-DifferentiableMap PythonMap(const py::object& value, const py::object& jacobian, int in_dim, int out_dim, int split,
-                            std::string what) {
+DifferentiableMap PythonMap(const py::object& value, const py::object& jacobian, int in_dim,
+                            int out_dim, int split, std::string what) {
   if (!PyCallable_Check(value.ptr())) throw InvalidArgumentError(what + ": expected a callable");
   if (!jacobian.is_none() && !PyCallable_Check(jacobian.ptr()))
     throw InvalidArgumentError(what + " jacobian: expected a callable or None");
@@ -142,8 +144,8 @@ DifferentiableMap MapArg(const py::object& obj, const py::object& jacobian, int 
     DifferentiableMap m = obj.cast<DifferentiableMap>();
     if (m.in_dim != in_dim || m.out_dim != out_dim) {
       std::ostringstream os;
-      os << what << ": map is R^" << m.in_dim << " -> R^" << m.out_dim << ", expected R^" << in_dim << " -> R^"
-         << out_dim;
+      os << what << ": map is R^" << m.in_dim << " -> R^" << m.out_dim << ", expected R^" << in_dim
+         << " -> R^" << out_dim;
       throw InvalidArgumentError(os.str());
     }
     return m;
@@ -153,19 +155,22 @@ DifferentiableMap MapArg(const py::object& obj, const py::object& jacobian, int 
 
 InputBounds Bounds(const py::object& lower, const py::object& upper, int m) {
   InputBounds b;
-  if (lower.is_none() != upper.is_none()) throw InvalidArgumentError("lower, upper: give both or neither");
+  if (lower.is_none() != upper.is_none())
+    throw InvalidArgumentError("lower, upper: give both or neither");
   if (lower.is_none()) return b;
   b.lower = ToVector(lower, "lower", m, false);
   b.upper = ToVector(upper, "upper", m, false);
   for (int i = 0; i < m; ++i)
-    if (std::isnan(b.lower[i]) || std::isnan(b.upper[i])) throw InvalidArgumentError("lower, upper: NaN bound");
+    if (std::isnan(b.lower[i]) || std::isnan(b.upper[i]))
+      throw InvalidArgumentError("lower, upper: NaN bound");
   return b;
 }
 
 // ---------------------------------------------------------------------------
 // Sphere worlds.
 
-SphereWorld MakeWorld(const py::object& center, double radius, const py::object& obstacles, const py::object& goal) {
+SphereWorld MakeWorld(const py::object& center, double radius, const py::object& obstacles,
+                      const py::object& goal) {
   const Eigen::VectorXd c = ToVector(center, "workspace_center");
   std::vector<Sphere> obs;
   std::size_t i = 0;
@@ -176,7 +181,8 @@ SphereWorld MakeWorld(const py::object& center, double radius, const py::object&
     py::sequence t = py::reinterpret_borrow<py::sequence>(item);
     obs.push_back(Sphere{ToVector(t[0], name + " center", c.size()), t[1].cast<double>()});
   }
-  return SphereWorld(c, radius, obs, goal.is_none() ? Eigen::VectorXd() : ToVector(goal, "goal", c.size()));
+  return SphereWorld(c, radius, obs,
+                     goal.is_none() ? Eigen::VectorXd() : ToVector(goal, "goal", c.size()));
 }
 
 // Applies a scalar or vector function of a point to a batch.
@@ -201,17 +207,21 @@ spherical obstacles, with a goal (paper Sec. II-A and V).)doc")
            py::arg("obstacles") = py::tuple(), py::arg("goal") = py::none(),
            "obstacles: list of (center, radius); goal defaults to the origin. Validated.")
       .def_static("paper_example", &SphereWorld::PaperExample,
-                  "The paper's Sec. V world: unit disk, obstacle of radius 0.1 at (0.2, 0.3), goal the origin.")
+                  "The paper's Sec. V world: unit disk, obstacle of radius 0.1 at (0.2, 0.3), goal "
+                  "the origin.")
       .def_property_readonly("dim", &SphereWorld::dim)
-      .def_property_readonly("workspace_center", [](const SphereWorld& w) { return ToNumpy(w.workspace_center()); })
+      .def_property_readonly("workspace_center",
+                             [](const SphereWorld& w) { return ToNumpy(w.workspace_center()); })
       .def_property_readonly("workspace_radius", &SphereWorld::workspace_radius)
-      .def_property_readonly("obstacles",
-                             [](const SphereWorld& w) {
-                               py::list l;
-                               for (const Sphere& s : w.obstacles()) l.append(py::make_tuple(ToNumpy(s.center), s.radius));
-                               return l;
-                             },
-                             "List of (center, radius).")
+      .def_property_readonly(
+          "obstacles",
+          [](const SphereWorld& w) {
+            py::list l;
+            for (const Sphere& s : w.obstacles())
+              l.append(py::make_tuple(ToNumpy(s.center), s.radius));
+            return l;
+          },
+          "List of (center, radius).")
       .def_property_readonly("goal", [](const SphereWorld& w) { return ToNumpy(w.goal()); })
       .def(
           "clearance",
@@ -219,7 +229,9 @@ spherical obstacles, with a goal (paper Sec. II-A and V).)doc")
             const WorldClearance c = w.Clearance(ToVector(x, "x", w.dim()));
             return py::make_tuple(c.distance, c.nearest);
           },
-          py::arg("x"), "(signed distance to the free space's boundary, nearest: -1 workspace or obstacle index).")
+          py::arg("x"),
+          "(signed distance to the free space's boundary, nearest: -1 workspace or obstacle "
+          "index).")
       .def(
           "is_admissible",
           [](const SphereWorld& w, const py::object& x, double margin) {
@@ -234,13 +246,16 @@ spherical obstacles, with a goal (paper Sec. II-A and V).)doc")
           py::arg("count"), py::arg("margin") = 0.0, py::arg("seed") = 1,
           "(count, dim) uniform points of the free space at clearance >= margin (seeded).")
       .def("brief_report", &SphereWorld::BriefReport, "One line describing the world.")
-      .def("__repr__", [](const SphereWorld& w) { return "<spherecover." + w.BriefReport() + ">"; });
+      .def("__repr__",
+           [](const SphereWorld& w) { return "<spherecover." + w.BriefReport() + ">"; });
 
   m.def(
       "navigation_function",
       [](const SphereWorld& w, double kappa, const py::object& x) {
         ValidateKappa(kappa);
-        return Batched(x, w.dim(), 1, [&](const double* p, double* out) { *out = NavigationFunction(w, kappa, p); });
+        return Batched(x, w.dim(), 1, [&](const double* p, double* out) {
+          *out = NavigationFunction(w, kappa, p);
+        });
       },
       py::arg("world"), py::arg("kappa"), py::arg("x"),
       "phi(x) of Rimon & Koditschek (1992), for one point (float) or a (m, n) batch ((m,) array).");
@@ -248,11 +263,14 @@ spherical obstacles, with a goal (paper Sec. II-A and V).)doc")
       "navigation_gradient",
       [](const SphereWorld& w, double kappa, const py::object& x) {
         ValidateKappa(kappa);
-        return Batched(x, w.dim(), w.dim(), [&](const double* p, double* out) { NavigationGradient(w, kappa, p, out); });
+        return Batched(x, w.dim(), w.dim(),
+                       [&](const double* p, double* out) { NavigationGradient(w, kappa, p, out); });
       },
       py::arg("world"), py::arg("kappa"), py::arg("x"), "grad phi at one point or a (m, n) batch.");
-  m.def("navigation_feedback_law", &NavigationFeedbackLaw, py::arg("world"), py::arg("kappa"), py::arg("K"),
-        "The paper's law u = -K grad phi as a C++ DifferentiableMap R^n -> R^n (Jacobian -K Hess phi, exact).");
+  m.def("navigation_feedback_law", &NavigationFeedbackLaw, py::arg("world"), py::arg("kappa"),
+        py::arg("K"),
+        "The paper's law u = -K grad phi as a C++ DifferentiableMap R^n -> R^n (Jacobian -K Hess "
+        "phi, exact).");
   m.def("navigation_function_map", &NavigationFunctionMap, py::arg("world"), py::arg("kappa"),
         "phi as a C++ DifferentiableMap R^n -> R.");
 
@@ -263,7 +281,10 @@ states), or a world's admissible points. The estimators sample it and
 record it (LipschitzConstant.domain); RobustCoverMpc(rate_region=...)
 reports every state and tube mouth that leaves it.)doc")
       .def_static(
-          "ball", [](const py::object& c, double r) { return Region::Ball(ToVector(c, "center", -1, false), r); },
+          "ball",
+          [](const py::object& c, double r) {
+            return Region::Ball(ToVector(c, "center", -1, false), r);
+          },
           py::arg("center"), py::arg("radius"), "B(center, radius).")
       .def_static(
           "box",
@@ -282,27 +303,45 @@ reports every state and tube mouth that leaves it.)doc")
           "The points within radius of the polyline through the rows of points, shape (m, n).")
       .def_static("admissible", &Region::Admissible, py::arg("world"), py::arg("margin") = 0.0,
                   "The world's admissible points at clearance >= margin.")
-      .def_property_readonly("kind", [](const Region& r) { return std::string(ToString(r.kind())); },
-                             "'ball', 'box', 'tube' or 'world'.")
+      .def_property_readonly(
+          "kind", [](const Region& r) { return std::string(ToString(r.kind())); },
+          "'ball', 'box', 'tube' or 'world'.")
       .def_property_readonly("dim", &Region::dim)
       .def(
-          "excess", [](const Region& r, const py::object& x) { return r.Excess(ToVector(x, "x", r.dim(), false)); },
+          "excess",
+          [](const Region& r, const py::object& x) {
+            return r.Excess(ToVector(x, "x", r.dim(), false));
+          },
           py::arg("x"), "How far x lies outside (0 inside; NaN for a non-finite x).")
       .def(
-          "contains", [](const Region& r, const py::object& x) { return r.Contains(ToVector(x, "x", r.dim(), false)); },
+          "contains",
+          [](const Region& r, const py::object& x) {
+            return r.Contains(ToVector(x, "x", r.dim(), false));
+          },
           py::arg("x"))
       .def(
-          "depth", [](const Region& r, const py::object& x) { return r.Depth(ToVector(x, "x", r.dim(), false)); },
-          py::arg("x"), "B(x, depth(x)) lies in the set when depth(x) >= 0 (exact but for tubes, where it is a lower bound).")
+          "depth",
+          [](const Region& r, const py::object& x) {
+            return r.Depth(ToVector(x, "x", r.dim(), false));
+          },
+          py::arg("x"),
+          "B(x, depth(x)) lies in the set when depth(x) >= 0 (exact but for tubes, where it is a "
+          "lower bound).")
       .def(
-          "project", [](const Region& r, const py::object& x) { return ToNumpy(r.Project(ToVector(x, "x", r.dim()))); },
+          "project",
+          [](const Region& r, const py::object& x) {
+            return ToNumpy(r.Project(ToVector(x, "x", r.dim())));
+          },
           py::arg("x"), "A point of the set near x (the nearest one, except for a world).")
       .def(
           "sample",
-          [](const Region& r, int count, std::uint64_t seed) { return StackRows(r.Sample(count, seed), r.dim()); },
+          [](const Region& r, int count, std::uint64_t seed) {
+            return StackRows(r.Sample(count, seed), r.dim());
+          },
           py::arg("count"), py::arg("seed") = 1, "(count, dim) points of the set (seeded).")
       .def("describe", &Region::Describe)
-      .def("__repr__", [](const Region& r) { return "<spherecover.Region: " + r.Describe() + ">"; });
+      .def("__repr__",
+           [](const Region& r) { return "<spherecover.Region: " + r.Describe() + ">"; });
 }
 
 // ---------------------------------------------------------------------------
@@ -313,7 +352,8 @@ reports every state and tube mouth that leaves it.)doc")
 // GIL is released for the C++ work. `estimate(F, options)` is called with
 // the System or the DifferentiableMap.
 template <typename Estimate>
-auto EstimateFor(const py::object& field, int dim, int ascent_starts, int ascent_iterations, Estimate&& estimate) {
+auto EstimateFor(const py::object& field, int dim, int ascent_starts, int ascent_iterations,
+                 Estimate&& estimate) {
   LipschitzOptions o;
   o.ascent_starts = ascent_starts;
   o.ascent_iterations = ascent_iterations;
@@ -328,16 +368,19 @@ auto EstimateFor(const py::object& field, int dim, int ascent_starts, int ascent
 }
 
 void BindTubes(py::module_& m) {
-  m.def("tube_radius", py::vectorize(&TubeRadius), py::arg("eps"), py::arg("mu"), py::arg("L"), py::arg("t"), R"doc(
+  m.def("tube_radius", py::vectorize(&TubeRadius), py::arg("eps"), py::arg("mu"), py::arg("L"),
+        py::arg("t"), R"doc(
 R(t) = eps e^{Lt} + mu (e^{Lt} - 1)/L of Theorem 1 (eps + mu t for L = 0).
 L is the rate: the Lipschitz constant, or a one-sided Lipschitz constant l
 of either sign (a negative l is a contracting loop; R then tends to mu/|l|).
 Vectorised: any argument may be a numpy array (broadcast). Raises
 InvalidArgumentError for NaN or inf arguments, or negative eps, mu or t.)doc");
-  m.def("steady_state_bound", &SteadyStateBound, py::arg("eps"), py::arg("mu"), py::arg("L"), py::arg("delta"),
+  m.def("steady_state_bound", &SteadyStateBound, py::arg("eps"), py::arg("mu"), py::arg("L"),
+        py::arg("delta"),
         "R of (8): the constant worst-case deviation at the horizon boundaries with covering.");
-  m.def("uncovered_radius", &UncoveredRadius, py::arg("eps0"), py::arg("mu"), py::arg("L"), py::arg("delta"),
-        py::arg("k"), "The tube after k horizons without covering: tube_radius(eps0, mu, L, k delta).");
+  m.def("uncovered_radius", &UncoveredRadius, py::arg("eps0"), py::arg("mu"), py::arg("L"),
+        py::arg("delta"), py::arg("k"),
+        "The tube after k horizons without covering: tube_radius(eps0, mu, L, k delta).");
 
   py::class_<TubeFeasibility>(m, "TubeFeasibility", "The Sec. III-C check of one horizon's tube.")
       .def_readonly("feasible", &TubeFeasibility::feasible)
@@ -347,18 +390,20 @@ InvalidArgumentError for NaN or inf arguments, or negative eps, mu or t.)doc");
       .def_readonly("interval", &TubeFeasibility::interval)
       .def_readonly("max_radius", &TubeFeasibility::max_radius)
       .def_readonly("deviation_bound", &TubeFeasibility::deviation_bound)
-      .def("brief_report", &TubeFeasibility::BriefReport, "'tube feasible: margin ... at t = ...'.");
+      .def("brief_report", &TubeFeasibility::BriefReport,
+           "'tube feasible: margin ... at t = ...'.");
   m.def(
       "check_tube_feasibility",
-      [](const NominalPlan& plan, double delta, double eps, double mu, double L, const SphereWorld& w,
-         double speed_bound, std::optional<double> tube_rate) {
+      [](const NominalPlan& plan, double delta, double eps, double mu, double L,
+         const SphereWorld& w, double speed_bound, std::optional<double> tube_rate) {
         TubeFeasibilityOptions o;
         o.speed_bound = speed_bound;
         o.tube_rate = tube_rate;
         return CheckTubeFeasibility(plan, delta, eps, mu, L, w, o);
       },
-      py::arg("plan"), py::arg("delta"), py::arg("eps"), py::arg("mu"), py::arg("L"), py::arg("world"),
-      py::arg("speed_bound") = std::numeric_limits<double>::infinity(), py::arg("tube_rate") = py::none(),
+      py::arg("plan"), py::arg("delta"), py::arg("eps"), py::arg("mu"), py::arg("L"),
+      py::arg("world"), py::arg("speed_bound") = std::numeric_limits<double>::infinity(),
+      py::arg("tube_rate") = py::none(),
       R"doc(Does every tube ball B(xhat(t), R(t)), t in [0, delta], lie in the free space? (Sec. III-C)
 L: the Lipschitz constant (>= 0; it bounds the motion between knots);
 tube_rate: the rate of R, e.g. a one-sided constant l (None: L).)doc");
@@ -366,38 +411,43 @@ tube_rate: the rate of R, e.g. a one-sided constant l (None: L).)doc");
   py::class_<LipschitzConstant>(m, "LipschitzConstant", R"doc(
 L of Assumption 1: given (your proof) or estimated (a sampled lower bound at a
 stated clearance margin, never certified).)doc")
-      .def_static("given", &LipschitzConstant::Given, py::arg("value"), py::arg("norm") = "euclidean",
+      .def_static("given", &LipschitzConstant::Given, py::arg("value"),
+                  py::arg("norm") = "euclidean",
                   "A user-given L (norm 'euclidean', 'l1' or 'linf'); the proof is yours.")
       .def_readonly("value", &LipschitzConstant::value)
       .def_readonly("norm", &LipschitzConstant::norm)
-      .def_property_readonly("kind", [](const LipschitzConstant& l) { return std::string(ToString(l.kind)); })
+      .def_property_readonly(
+          "kind", [](const LipschitzConstant& l) { return std::string(ToString(l.kind)); })
       .def_readonly("samples", &LipschitzConstant::samples)
       .def_readonly("seed", &LipschitzConstant::seed)
       .def_property_readonly("argmax", [](const LipschitzConstant& l) { return ToNumpy(l.argmax); })
       .def_readonly("margin", &LipschitzConstant::margin)
       .def_readonly("method", &LipschitzConstant::method)
-      .def_readonly("region", &LipschitzConstant::region, "The set the estimate holds on, in words.")
+      .def_readonly("region", &LipschitzConstant::region,
+                    "The set the estimate holds on, in words.")
       .def_readonly("domain", &LipschitzConstant::domain, "That set (a Region; None when given).")
       .def("brief_report", &LipschitzConstant::BriefReport, "'L = ... (estimated, ...)'.")
-      .def("__repr__", [](const LipschitzConstant& l) { return "<spherecover." + l.BriefReport() + ">"; });
+      .def("__repr__",
+           [](const LipschitzConstant& l) { return "<spherecover." + l.BriefReport() + ">"; });
   m.def(
       "estimate_lipschitz",
-      [](const py::object& field, const SphereWorld& w, double margin, int samples, std::uint64_t seed,
-         int ascent_starts, int ascent_iterations) {
-        return EstimateFor(field, w.dim(), ascent_starts, ascent_iterations, [&](const auto& F, const LipschitzOptions& o) {
-          return EstimateLipschitz(F, w, margin, samples, seed, o);
-        });
+      [](const py::object& field, const SphereWorld& w, double margin, int samples,
+         std::uint64_t seed, int ascent_starts, int ascent_iterations) {
+        return EstimateFor(field, w.dim(), ascent_starts, ascent_iterations,
+                           [&](const auto& F, const LipschitzOptions& o) {
+                             return EstimateLipschitz(F, w, margin, samples, seed, o);
+                           });
       },
-      py::arg("field"), py::arg("world"), py::arg("margin"), py::arg("samples") = 4000, py::arg("seed") = 1,
-      py::arg("ascent_starts") = 8, py::arg("ascent_iterations") = 200, R"doc(
+      py::arg("field"), py::arg("world"), py::arg("margin"), py::arg("samples") = 4000,
+      py::arg("seed") = 1, py::arg("ascent_starts") = 8, py::arg("ascent_iterations") = 200, R"doc(
 Estimated L of a field R^n -> R^n (a DifferentiableMap, e.g.
 FeedbackPolicy.closed_loop(), or a Python callable F(x), differentiated by
 finite differences) or of a System (in x, uniformly in u over its bounds),
 over the free space at clearance >= margin.)doc");
   m.def(
       "estimate_lipschitz",
-      [](const py::object& field, const Region& region, int samples, std::uint64_t seed, int ascent_starts,
-         int ascent_iterations) {
+      [](const py::object& field, const Region& region, int samples, std::uint64_t seed,
+         int ascent_starts, int ascent_iterations) {
         return EstimateFor(field, region.dim(), ascent_starts, ascent_iterations,
                            [&](const auto& F, const LipschitzOptions& o) {
                              return EstimateLipschitz(F, region, samples, seed, o);
@@ -415,36 +465,41 @@ lower bound on the set named by `region`, never certified).)doc")
                   "A user-given l (finite, any sign); the proof is yours.")
       .def_readonly("value", &OneSidedLipschitzConstant::value)
       .def_readonly("norm", &OneSidedLipschitzConstant::norm)
-      .def_property_readonly("kind",
-                             [](const OneSidedLipschitzConstant& l) { return std::string(ToString(l.kind)); })
+      .def_property_readonly(
+          "kind", [](const OneSidedLipschitzConstant& l) { return std::string(ToString(l.kind)); })
       .def_readonly("samples", &OneSidedLipschitzConstant::samples)
       .def_readonly("seed", &OneSidedLipschitzConstant::seed)
-      .def_property_readonly("argmax", [](const OneSidedLipschitzConstant& l) { return ToNumpy(l.argmax); })
+      .def_property_readonly("argmax",
+                             [](const OneSidedLipschitzConstant& l) { return ToNumpy(l.argmax); })
       .def_readonly("margin", &OneSidedLipschitzConstant::margin)
       .def_readonly("region", &OneSidedLipschitzConstant::region)
-      .def_readonly("domain", &OneSidedLipschitzConstant::domain, "The set as a Region (None when given).")
+      .def_readonly("domain", &OneSidedLipschitzConstant::domain,
+                    "The set as a Region (None when given).")
       .def_readonly("method", &OneSidedLipschitzConstant::method)
-      .def("brief_report", &OneSidedLipschitzConstant::BriefReport, "'l = ... (one-sided, estimated, ...)'.")
-      .def("__repr__",
-           [](const OneSidedLipschitzConstant& l) { return "<spherecover." + l.BriefReport() + ">"; });
+      .def("brief_report", &OneSidedLipschitzConstant::BriefReport,
+           "'l = ... (one-sided, estimated, ...)'.")
+      .def("__repr__", [](const OneSidedLipschitzConstant& l) {
+        return "<spherecover." + l.BriefReport() + ">";
+      });
   m.def(
       "estimate_one_sided_lipschitz",
-      [](const py::object& field, const SphereWorld& w, double margin, int samples, std::uint64_t seed,
-         int ascent_starts, int ascent_iterations) {
-        return EstimateFor(field, w.dim(), ascent_starts, ascent_iterations, [&](const auto& F, const LipschitzOptions& o) {
-          return EstimateOneSidedLipschitz(F, w, margin, samples, seed, o);
-        });
+      [](const py::object& field, const SphereWorld& w, double margin, int samples,
+         std::uint64_t seed, int ascent_starts, int ascent_iterations) {
+        return EstimateFor(field, w.dim(), ascent_starts, ascent_iterations,
+                           [&](const auto& F, const LipschitzOptions& o) {
+                             return EstimateOneSidedLipschitz(F, w, margin, samples, seed, o);
+                           });
       },
-      py::arg("field"), py::arg("world"), py::arg("margin"), py::arg("samples") = 4000, py::arg("seed") = 1,
-      py::arg("ascent_starts") = 8, py::arg("ascent_iterations") = 200, R"doc(
+      py::arg("field"), py::arg("world"), py::arg("margin"), py::arg("samples") = 4000,
+      py::arg("seed") = 1, py::arg("ascent_starts") = 8, py::arg("ascent_iterations") = 200, R"doc(
 Estimated one-sided Lipschitz constant l of a field R^n -> R^n or of a System
 (in x, uniformly in u over its bounds), over the free space at clearance >=
 margin: the largest lambda_max((J + J^T)/2) found by sampling and local
 ascent, as estimate_lipschitz. May be negative (a contracting field).)doc");
   m.def(
       "estimate_one_sided_lipschitz",
-      [](const py::object& field, const Region& region, int samples, std::uint64_t seed, int ascent_starts,
-         int ascent_iterations) {
+      [](const py::object& field, const Region& region, int samples, std::uint64_t seed,
+         int ascent_starts, int ascent_iterations) {
         return EstimateFor(field, region.dim(), ascent_starts, ascent_iterations,
                            [&](const auto& F, const LipschitzOptions& o) {
                              return EstimateOneSidedLipschitz(F, region, samples, seed, o);
@@ -464,37 +519,49 @@ A map R^in -> R^out with its Jacobian, evaluated by C++ code (a C++ map such
 as navigation_feedback_law, or a Python function wrapped here). Call it:
 ``F(z)``; ``F.linearize(z)`` gives ``(value, jacobian)``.)doc")
       .def(py::init([](int in_dim, int out_dim, const py::object& f, const py::object& jacobian) {
-             if (in_dim < 1 || out_dim < 1) throw InvalidArgumentError("in_dim, out_dim: must be >= 1");
+             if (in_dim < 1 || out_dim < 1)
+               throw InvalidArgumentError("in_dim, out_dim: must be >= 1");
              return PythonMap(f, jacobian, in_dim, out_dim, -1, "map");
            }),
-           py::arg("in_dim"), py::arg("out_dim"), py::arg("f"), py::arg("jacobian") = py::none(), R"doc(
+           py::arg("in_dim"), py::arg("out_dim"), py::arg("f"), py::arg("jacobian") = py::none(),
+           R"doc(
 A Python function f(z) -> (out_dim,) array; jacobian(z) -> (out_dim, in_dim)
 array, or None for central finite differences computed by the binding.)doc")
       .def_readonly("in_dim", &DifferentiableMap::in_dim)
       .def_readonly("out_dim", &DifferentiableMap::out_dim)
-      .def("__call__", [](const DifferentiableMap& f, const py::object& z) {
-        return ToNumpy(f.Value(ToVector(z, "z", f.in_dim)));
-      }, py::arg("z"), "The value at z ((in_dim,) array).")
-      .def("linearize", [](const DifferentiableMap& f, const py::object& z) {
-        Eigen::MatrixXd J;
-        const Eigen::VectorXd v = f.Linearize(ToVector(z, "z", f.in_dim), &J);
-        return py::make_tuple(ToNumpy(v), ToNumpy(RowMatrix(J)));
-      }, py::arg("z"), "(value, jacobian (out_dim, in_dim)) at z.");
+      .def(
+          "__call__",
+          [](const DifferentiableMap& f, const py::object& z) {
+            return ToNumpy(f.Value(ToVector(z, "z", f.in_dim)));
+          },
+          py::arg("z"), "The value at z ((in_dim,) array).")
+      .def(
+          "linearize",
+          [](const DifferentiableMap& f, const py::object& z) {
+            Eigen::MatrixXd J;
+            const Eigen::VectorXd v = f.Linearize(ToVector(z, "z", f.in_dim), &J);
+            return py::make_tuple(ToNumpy(v), ToNumpy(RowMatrix(J)));
+          },
+          py::arg("z"), "(value, jacobian (out_dim, in_dim)) at z.");
 
   py::class_<System>(m, "System", R"doc(
 The nominal dynamics xdot = f(x, u) of (1), with input bounds and the
 uncertainty bound mu of (6).)doc")
       .def(py::init([](const std::string& name, int n, int mi, const py::object& f, double mu,
-                       const py::object& jacobian, const py::object& lower, const py::object& upper) {
-             if (n < 1) throw InvalidArgumentError("state_dim: must be >= 1, got " + std::to_string(n));
-             if (mi < 0) throw InvalidArgumentError("input_dim: must be >= 0, got " + std::to_string(mi));
+                       const py::object& jacobian, const py::object& lower,
+                       const py::object& upper) {
+             if (n < 1)
+               throw InvalidArgumentError("state_dim: must be >= 1, got " + std::to_string(n));
+             if (mi < 0)
+               throw InvalidArgumentError("input_dim: must be >= 0, got " + std::to_string(mi));
              DifferentiableMap map = py::isinstance<DifferentiableMap>(f)
                                          ? MapArg(f, py::none(), n + mi, n, "f")
                                          : PythonMap(f, jacobian, n + mi, n, n, "system f(x, u)");
              return System(name, n, mi, map, mu, Bounds(lower, upper, mi));
            }),
            py::arg("name"), py::arg("state_dim"), py::arg("input_dim"), py::arg("f"), py::arg("mu"),
-           py::arg("jacobian") = py::none(), py::arg("lower") = py::none(), py::arg("upper") = py::none(), R"doc(
+           py::arg("jacobian") = py::none(), py::arg("lower") = py::none(),
+           py::arg("upper") = py::none(), R"doc(
 ``f`` is a Python function f(x, u) -> xdot ((state_dim,) arrays in and out),
 or a DifferentiableMap of the stacked (x, u). ``jacobian(x, u)`` returns
 (A, B) = (df/dx, df/du); without it the binding differentiates f by central
@@ -508,35 +575,44 @@ called under the GIL, one at a time, from the controller's threads.)doc")
       .def(
           "evaluate",
           [](const System& s, const py::object& x, const py::object& u) {
-            return ToNumpy(s.Evaluate(ToVector(x, "x", s.state_dim()), ToVector(u, "u", s.input_dim())));
+            return ToNumpy(
+                s.Evaluate(ToVector(x, "x", s.state_dim()), ToVector(u, "u", s.input_dim())));
           },
           py::arg("x"), py::arg("u"), "f(x, u).")
       .def(
           "linearize",
           [](const System& s, const py::object& x, const py::object& u) {
             Eigen::MatrixXd A, B;
-            const Eigen::VectorXd v =
-                s.Linearize(ToVector(x, "x", s.state_dim()), ToVector(u, "u", s.input_dim()), &A, &B);
+            const Eigen::VectorXd v = s.Linearize(ToVector(x, "x", s.state_dim()),
+                                                  ToVector(u, "u", s.input_dim()), &A, &B);
             return py::make_tuple(ToNumpy(v), ToNumpy(RowMatrix(A)), ToNumpy(RowMatrix(B)));
           },
           py::arg("x"), py::arg("u"), "(f, A, B).");
-  m.def("single_integrator", [](int n, double mu) { return SingleIntegrator(n, mu, "single integrator (C++)"); },
-        py::arg("n"), py::arg("mu"),
-        "The paper's xdot = u in R^n, compiled in C++ (for comparison with a Python-defined system).");
+  m.def(
+      "single_integrator",
+      [](int n, double mu) { return SingleIntegrator(n, mu, "single integrator (C++)"); },
+      py::arg("n"), py::arg("mu"),
+      "The paper's xdot = u in R^n, compiled in C++ (for comparison with a Python-defined "
+      "system).");
 
-  py::class_<NominalPlan>(m, "NominalPlan", "A nominal trajectory xhat over [0, horizon] and its inputs.")
+  py::class_<NominalPlan>(m, "NominalPlan",
+                          "A nominal trajectory xhat over [0, horizon] and its inputs.")
       .def_property_readonly("start", [](const NominalPlan& p) { return ToNumpy(p.start); })
       .def_readonly("horizon", &NominalPlan::horizon)
       .def_property_readonly("times", [](const NominalPlan& p) { return ToNumpy(p.times); })
-      .def_property_readonly("states", [](const NominalPlan& p) { return StackRows(p.states, p.start.size()); },
-                             "(knots, n).")
-      .def_property_readonly("inputs", [](const NominalPlan& p) { return StackRows(p.inputs, 0); }, "(knots, m).")
+      .def_property_readonly(
+          "states", [](const NominalPlan& p) { return StackRows(p.states, p.start.size()); },
+          "(knots, n).")
+      .def_property_readonly(
+          "inputs", [](const NominalPlan& p) { return StackRows(p.inputs, 0); }, "(knots, m).")
       .def_readonly("cost", &NominalPlan::cost)
       .def_readonly("converged", &NominalPlan::converged)
       .def_readonly("termination", &NominalPlan::termination)
       .def_readonly("solve_seconds", &NominalPlan::solve_seconds)
-      .def("state_at", [](const NominalPlan& p, double t) { return ToNumpy(p.StateAt(t)); }, py::arg("t"),
-           "xhat(t), interpolated linearly between knots (t clamped to [0, horizon]).");
+      .def(
+          "state_at", [](const NominalPlan& p, double t) { return ToNumpy(p.StateAt(t)); },
+          py::arg("t"),
+          "xhat(t), interpolated linearly between knots (t clamped to [0, horizon]).");
 
   py::class_<NominalPolicy>(m, "NominalPolicy", "A nominal receding-horizon policy (abstract).");
   py::class_<FeedbackPolicy, NominalPolicy>(m, "FeedbackPolicy", R"doc(
@@ -544,7 +620,8 @@ A state feedback law u = k(x) as the nominal policy; plans integrate the
 nominal closed loop with RK4 at ``step``.)doc")
       .def(py::init([](const System& s, const py::object& law, double step, const std::string& name,
                        const py::object& jacobian) {
-             const DifferentiableMap k = MapArg(law, jacobian, s.state_dim(), s.input_dim(), "feedback law k(x)");
+             const DifferentiableMap k =
+                 MapArg(law, jacobian, s.state_dim(), s.input_dim(), "feedback law k(x)");
              return std::make_unique<FeedbackPolicy>(s, k, step, name);
            }),
            py::arg("system"), py::arg("law"), py::arg("step"), py::arg("name") = "feedback",
@@ -554,15 +631,17 @@ Python function k(x) -> u (its ``jacobian(x)`` -> dk/dx optional; finite
 differences otherwise).)doc")
       .def_property_readonly("name", &FeedbackPolicy::name)
       .def_property_readonly("system", &FeedbackPolicy::system)
-      .def("plan",
-           [](const FeedbackPolicy& p, const py::object& x0, double horizon) {
-             const Eigen::VectorXd x = ToVector(x0, "x0", p.system().state_dim());
-             py::gil_scoped_release release;
-             return p.Plan(x, horizon, nullptr);
-           },
-           py::arg("x0"), py::arg("horizon"), "The nominal plan from x0 over [0, horizon].")
-      .def("closed_loop", &FeedbackPolicy::ClosedLoop,
-           "x -> f(x, k(x)) with its Jacobian: the field whose Lipschitz constant Theorem 1 needs.");
+      .def(
+          "plan",
+          [](const FeedbackPolicy& p, const py::object& x0, double horizon) {
+            const Eigen::VectorXd x = ToVector(x0, "x0", p.system().state_dim());
+            py::gil_scoped_release release;
+            return p.Plan(x, horizon, nullptr);
+          },
+          py::arg("x0"), py::arg("horizon"), "The nominal plan from x0 over [0, horizon].")
+      .def(
+          "closed_loop", &FeedbackPolicy::ClosedLoop,
+          "x -> f(x, k(x)) with its Jacobian: the field whose Lipschitz constant Theorem 1 needs.");
 }
 
 // ---------------------------------------------------------------------------
@@ -588,10 +667,12 @@ RobustCoverMpcOptions::CoverKind CoverKindArg(const std::string& s) {
   if (s == "optimized" || s == "optimised") return K::kOptimized;
   if (s == "refined") return K::kRefined;
   if (s == "best") return K::kBest;
-  throw InvalidArgumentError("cover: expected 'centered', 'optimized', 'refined' or 'best', got '" + s + "'");
+  throw InvalidArgumentError("cover: expected 'centered', 'optimized', 'refined' or 'best', got '" +
+                             s + "'");
 }
 
-Perturbation MakePythonPerturbation(const py::object& g, double bound, const std::string& name, double lipschitz) {
+Perturbation MakePythonPerturbation(const py::object& g, double bound, const std::string& name,
+                                    double lipschitz) {
   if (!PyCallable_Check(g.ptr())) throw InvalidArgumentError("g: expected a callable g(t, x, u)");
   // NaN would compare false in every check of the bound (docs/python.md).
   if (!std::isfinite(bound) || bound < 0.0) {
@@ -611,7 +692,8 @@ Perturbation MakePythonPerturbation(const py::object& g, double bound, const std
   p.lipschitz = lipschitz;
   p.g = [ref](double t, const Eigen::VectorXd& x, const Eigen::VectorXd& u) {
     py::gil_scoped_acquire gil;
-    Eigen::VectorXd v = ToVector(ref->obj(t, ToNumpy(x), ToNumpy(u)), "perturbation g (returned value)", x.size(), false);
+    Eigen::VectorXd v = ToVector(ref->obj(t, ToNumpy(x), ToNumpy(u)),
+                                 "perturbation g (returned value)", x.size(), false);
     return v;
   };
   return p;
@@ -624,7 +706,8 @@ PyObject* g_simulation_error = nullptr;
 
 void CheckOnFailure(const std::string& on_failure) {
   if (on_failure != "raise" && on_failure != "return") {
-    throw InvalidArgumentError("on_failure: expected 'raise' or 'return', got '" + on_failure + "'");
+    throw InvalidArgumentError("on_failure: expected 'raise' or 'return', got '" + on_failure +
+                               "'");
   }
 }
 
@@ -655,8 +738,8 @@ R/eps, cover kind, lattice and seed). Thread-safe.)doc")
       .def("__len__", &CoverCache::size, "Number of cached covers.")
       .def(
           "get",
-          [](CoverCache& c, int dim, double ratio, const std::string& kind, const std::string& lattice,
-             std::uint64_t seed) {
+          [](CoverCache& c, int dim, double ratio, const std::string& kind,
+             const std::string& lattice, std::uint64_t seed) {
             const auto k = CoverKindArg(kind);
             py::gil_scoped_release release;
             return c.Get(dim, ratio, k, lattice, seed)->cover;
@@ -664,12 +747,15 @@ R/eps, cover kind, lattice and seed). Thread-safe.)doc")
           py::arg("dim"), py::arg("ratio"), py::arg("cover") = "best", py::arg("lattice") = "best",
           py::arg("seed") = 1, "The cover of B(0, ratio) at eps = 1 (computed once, then cached).");
 
-  py::class_<BoundaryRecord>(m, "BoundaryRecord", "One horizon boundary t_k: the tube mouth and the chosen centre.")
+  py::class_<BoundaryRecord>(m, "BoundaryRecord",
+                             "One horizon boundary t_k: the tube mouth and the chosen centre.")
       .def_readonly("k", &BoundaryRecord::k)
       .def_readonly("time", &BoundaryRecord::time)
-      .def_property_readonly("predicted", [](const BoundaryRecord& b) { return ToNumpy(b.predicted); })
+      .def_property_readonly("predicted",
+                             [](const BoundaryRecord& b) { return ToNumpy(b.predicted); })
       .def_readonly("tube_radius", &BoundaryRecord::tube_radius)
-      .def_property_readonly("measured", [](const BoundaryRecord& b) { return ToNumpy(b.measured); })
+      .def_property_readonly("measured",
+                             [](const BoundaryRecord& b) { return ToNumpy(b.measured); })
       .def_readonly("deviation", &BoundaryRecord::deviation)
       .def_readonly("integration_error", &BoundaryRecord::integration_error,
                     "Estimated bound on the predicted centre's integration error (step doubling).")
@@ -680,7 +766,8 @@ R/eps, cover kind, lattice and seed). Thread-safe.)doc")
       .def_readonly("cover_method", &BoundaryRecord::cover_method)
       .def_readonly("certificate", &BoundaryRecord::certificate)
       .def_readonly("chosen", &BoundaryRecord::chosen)
-      .def_property_readonly("chosen_center", [](const BoundaryRecord& b) { return ToNumpy(b.chosen_center); })
+      .def_property_readonly("chosen_center",
+                             [](const BoundaryRecord& b) { return ToNumpy(b.chosen_center); })
       .def_readonly("chosen_distance", &BoundaryRecord::chosen_distance)
       .def_readonly("decoded", &BoundaryRecord::decoded)
       .def_readonly("cover_seconds", &BoundaryRecord::cover_seconds)
@@ -689,26 +776,33 @@ R/eps, cover kind, lattice and seed). Thread-safe.)doc")
       .def_readonly("fits_in_delta", &BoundaryRecord::fits_in_delta)
       .def_readonly("plans_not_converged", &BoundaryRecord::plans_not_converged)
       .def_readonly("plan_cost", &BoundaryRecord::plan_cost)
-      .def_readonly("region_excess", &BoundaryRecord::region_excess,
-                    "How far the measured state lay outside the rate region (0 inside or without one).")
+      .def_readonly(
+          "region_excess", &BoundaryRecord::region_excess,
+          "How far the measured state lay outside the rate region (0 inside or without one).")
       .def_readonly("outside_region", &BoundaryRecord::outside_region)
       .def_readonly("boundary_seconds", &BoundaryRecord::boundary_seconds,
-                    "Latency of the boundary call itself (with synchronous plans it includes the next N plans).")
+                    "Latency of the boundary call itself (with synchronous plans it includes the "
+                    "next N plans).")
       .def_readonly("wait_seconds", &BoundaryRecord::wait_seconds,
                     "Part of boundary_seconds spent waiting for background plans.")
       .def_readonly("asynchronous", &BoundaryRecord::asynchronous,
                     "The next boundary's plans were started in the background.")
-      .def_readonly("next_mouth_outside_region", &BoundaryRecord::next_mouth_outside_region,
-                    "The mouth predicted here for the next boundary is not shown inside the rate region.");
+      .def_readonly(
+          "next_mouth_outside_region", &BoundaryRecord::next_mouth_outside_region,
+          "The mouth predicted here for the next boundary is not shown inside the rate region.");
 
-  py::class_<RegionExitRecord>(m, "RegionExitRecord",
-                               "A state or a predicted tube mouth outside the rate region (RobustCoverMpc.region_exits).")
-      .def_property_readonly("what", [](const RegionExitRecord& e) { return std::string(ToString(e.what)); },
-                             "'state' or 'mouth'.")
+  py::class_<RegionExitRecord>(
+      m, "RegionExitRecord",
+      "A state or a predicted tube mouth outside the rate region (RobustCoverMpc.region_exits).")
+      .def_property_readonly(
+          "what", [](const RegionExitRecord& e) { return std::string(ToString(e.what)); },
+          "'state' or 'mouth'.")
       .def_readonly("horizon", &RegionExitRecord::horizon)
-      .def_readonly("time", &RegionExitRecord::time, "The state's time, or the boundary a mouth is predicted for.")
-      .def_property_readonly("point", [](const RegionExitRecord& e) { return ToNumpy(e.point); },
-                             "The state, or the mouth's centre.")
+      .def_readonly("time", &RegionExitRecord::time,
+                    "The state's time, or the boundary a mouth is predicted for.")
+      .def_property_readonly(
+          "point", [](const RegionExitRecord& e) { return ToNumpy(e.point); },
+          "The state, or the mouth's centre.")
       .def_readonly("excess", &RegionExitRecord::excess,
                     "A state: its distance outside; a mouth: R - depth of its centre.")
       .def_readonly("radius", &RegionExitRecord::radius, "The mouth's R (0 for a state).");
@@ -716,15 +810,19 @@ R/eps, cover kind, lattice and seed). Thread-safe.)doc")
   py::class_<InHorizonRecord>(m, "InHorizonRecord", R"doc(
 One measurement inside a horizon checked against the tube R(s) of Theorem 1,
 s = t - t_k (RobustCoverMpc.monitor; run_closed_loop's in-horizon check).)doc")
-      .def_readonly("horizon", &InHorizonRecord::horizon, "k of the horizon [t_k, t_k + delta], from 0.")
+      .def_readonly("horizon", &InHorizonRecord::horizon,
+                    "k of the horizon [t_k, t_k + delta], from 0.")
       .def_readonly("time", &InHorizonRecord::time, "t (absolute).")
       .def_readonly("elapsed", &InHorizonRecord::elapsed, "s = t - t_k, in [0, delta].")
-      .def_property_readonly("measured", [](const InHorizonRecord& r) { return ToNumpy(r.measured); })
-      .def_property_readonly("nominal", [](const InHorizonRecord& r) { return ToNumpy(r.nominal); },
-                             "xhat(s): the applied plan integrated to s.")
+      .def_property_readonly("measured",
+                             [](const InHorizonRecord& r) { return ToNumpy(r.measured); })
+      .def_property_readonly(
+          "nominal", [](const InHorizonRecord& r) { return ToNumpy(r.nominal); },
+          "xhat(s): the applied plan integrated to s.")
       .def_readonly("deviation", &InHorizonRecord::deviation, "|measured - nominal|.")
       .def_readonly("tube_radius", &InHorizonRecord::tube_radius, "R(s) at the tube rate.")
-      .def_readonly("excess", &InHorizonRecord::excess, "deviation - tube_radius (negative inside).")
+      .def_readonly("excess", &InHorizonRecord::excess,
+                    "deviation - tube_radius (negative inside).")
       .def_readonly("integration_error", &InHorizonRecord::integration_error,
                     "Estimated bound on the nominal state's integration error (step doubling).")
       .def_readonly("tolerance", &InHorizonRecord::tolerance,
@@ -733,16 +831,18 @@ s = t - t_k (RobustCoverMpc.monitor; run_closed_loop's in-horizon check).)doc")
       .def_readonly("region_excess", &InHorizonRecord::region_excess)
       .def_readonly("outside_region", &InHorizonRecord::outside_region);
 
-  py::class_<RobustCoverMpc, std::unique_ptr<RobustCoverMpc, ReleasingDelete>>(m, "RobustCoverMpc", R"doc(
+  py::class_<RobustCoverMpc, std::unique_ptr<RobustCoverMpc, ReleasingDelete>>(m, "RobustCoverMpc",
+                                                                               R"doc(
 The paper's robust cover MPC (Sec. III): during each horizon it covers the
 predicted tube mouth with balls of radius eps and plans, on a thread pool,
 from every centre; at the boundary it applies the plan of the centre nearest
 to the measured state.)doc")
-      .def(py::init([](const NominalPolicy& policy, double delta, double eps, double lipschitz, double eps0,
-                       double horizon, const std::string& lipschitz_kind, const std::string& cover,
-                       const std::string& lattice, std::uint64_t seed, int threads,
-                       std::shared_ptr<CoverCache> cache, std::optional<double> tube_rate,
-                       std::optional<Region> rate_region, bool asynchronous_plans) {
+      .def(py::init([](const NominalPolicy& policy, double delta, double eps, double lipschitz,
+                       double eps0, double horizon, const std::string& lipschitz_kind,
+                       const std::string& cover, const std::string& lattice, std::uint64_t seed,
+                       int threads, std::shared_ptr<CoverCache> cache,
+                       std::optional<double> tube_rate, std::optional<Region> rate_region,
+                       bool asynchronous_plans) {
              RobustCoverMpcOptions o;
              o.delta = delta;
              o.horizon = horizon;
@@ -761,9 +861,10 @@ to the measured state.)doc")
              o.Validate();
              return std::unique_ptr<RobustCoverMpc, ReleasingDelete>(new RobustCoverMpc(policy, o));
            }),
-           py::keep_alive<1, 2>(), py::arg("policy"), py::arg("delta"), py::arg("eps"), py::arg("lipschitz"),
-           py::arg("eps0") = 0.0, py::arg("horizon") = 0.0, py::arg("lipschitz_kind") = "given",
-           py::arg("cover") = "best", py::arg("lattice") = "best", py::arg("seed") = 1, py::arg("threads") = 0,
+           py::keep_alive<1, 2>(), py::arg("policy"), py::arg("delta"), py::arg("eps"),
+           py::arg("lipschitz"), py::arg("eps0") = 0.0, py::arg("horizon") = 0.0,
+           py::arg("lipschitz_kind") = "given", py::arg("cover") = "best",
+           py::arg("lattice") = "best", py::arg("seed") = 1, py::arg("threads") = 0,
            py::arg("cover_cache") = nullptr, py::arg("tube_rate") = py::none(),
            py::arg("rate_region") = py::none(), py::arg("asynchronous_plans") = false, R"doc(
 delta: control horizon; eps: radius of the cover balls (the reset tube
@@ -780,41 +881,52 @@ background, so that boundary returns once the chosen plan is applied (the
 next boundary, or wait_for_plans, joins them and raises what the policy
 raised there; the records are the same as without it, apart from the
 timings). The policy is kept alive by the controller.)doc")
-      .def("reset",
-           [](RobustCoverMpc& c, const py::object& x0, double t0) {
-             const Eigen::VectorXd x = ToVector(x0, "x0", c.policy().system().state_dim());
-             py::gil_scoped_release release;
-             c.Reset(x, t0);
-           },
-           py::arg("x0"), py::arg("t0") = 0.0, "Starts at x0: computes the covers, plans, precomputes.")
-      .def("control",
-           [](const RobustCoverMpc& c, double t, const py::object& x) {
-             const Eigen::VectorXd xv = ToVector(x, "x", c.policy().system().state_dim());
-             py::gil_scoped_release release;
-             return c.Control(t, xv);
-           },
-           py::arg("t"), py::arg("x"), "The input at time t of the current horizon for the true state x.")
-      .def("boundary",
-           [](RobustCoverMpc& c, const py::object& measured) {
-             const Eigen::VectorXd x = ToVector(measured, "measured", c.policy().system().state_dim());
-             py::gil_scoped_release release;
-             return c.Boundary(x);
-           },
-           py::arg("measured"), "The boundary t_{k+1}: picks the next plan; returns its BoundaryRecord.")
-      .def("wait_for_plans",
-           [](RobustCoverMpc& c) {
-             py::gil_scoped_release release;
-             return c.WaitForPlans();
-           },
-           "Waits for the next boundary's plans (asynchronous_plans) and raises what the policy raised; returns "
-           "the seconds waited.")
-      .def("monitor",
-           [](RobustCoverMpc& c, double t, const py::object& measured) {
-             const Eigen::VectorXd x = ToVector(measured, "measured", c.policy().system().state_dim());
-             py::gil_scoped_release release;
-             return c.Monitor(t, x);
-           },
-           py::arg("t"), py::arg("measured"), R"doc(
+      .def(
+          "reset",
+          [](RobustCoverMpc& c, const py::object& x0, double t0) {
+            const Eigen::VectorXd x = ToVector(x0, "x0", c.policy().system().state_dim());
+            py::gil_scoped_release release;
+            c.Reset(x, t0);
+          },
+          py::arg("x0"), py::arg("t0") = 0.0,
+          "Starts at x0: computes the covers, plans, precomputes.")
+      .def(
+          "control",
+          [](const RobustCoverMpc& c, double t, const py::object& x) {
+            const Eigen::VectorXd xv = ToVector(x, "x", c.policy().system().state_dim());
+            py::gil_scoped_release release;
+            return c.Control(t, xv);
+          },
+          py::arg("t"), py::arg("x"),
+          "The input at time t of the current horizon for the true state x.")
+      .def(
+          "boundary",
+          [](RobustCoverMpc& c, const py::object& measured) {
+            const Eigen::VectorXd x =
+                ToVector(measured, "measured", c.policy().system().state_dim());
+            py::gil_scoped_release release;
+            return c.Boundary(x);
+          },
+          py::arg("measured"),
+          "The boundary t_{k+1}: picks the next plan; returns its BoundaryRecord.")
+      .def(
+          "wait_for_plans",
+          [](RobustCoverMpc& c) {
+            py::gil_scoped_release release;
+            return c.WaitForPlans();
+          },
+          "Waits for the next boundary's plans (asynchronous_plans) and raises what the policy "
+          "raised; returns "
+          "the seconds waited.")
+      .def(
+          "monitor",
+          [](RobustCoverMpc& c, double t, const py::object& measured) {
+            const Eigen::VectorXd x =
+                ToVector(measured, "measured", c.policy().system().state_dim());
+            py::gil_scoped_release release;
+            return c.Monitor(t, x);
+          },
+          py::arg("t"), py::arg("measured"), R"doc(
 A measurement at time t in the current horizon [t_k, t_k + delta]: checks
 |measured - xhat(t - t_k)| against R(t - t_k) and returns the
 InHorizonRecord; an exceedance is also kept in ``exceedances``. Raises
@@ -822,26 +934,34 @@ InvalidArgumentError for a t outside the horizon or a measured state of the
 wrong size or not finite.)doc")
       .def_property_readonly("exceedances", &RobustCoverMpc::exceedances,
                              "Every monitored measurement since reset that exceeded the tube.")
-      .def_property_readonly("monitored", &RobustCoverMpc::monitored, "Measurements monitor checked since reset.")
-      .def_property_readonly("region_exits", &RobustCoverMpc::region_exits,
-                             "Every state and predicted mouth since reset that left the rate region.")
+      .def_property_readonly("monitored", &RobustCoverMpc::monitored,
+                             "Measurements monitor checked since reset.")
+      .def_property_readonly(
+          "region_exits", &RobustCoverMpc::region_exits,
+          "Every state and predicted mouth since reset that left the rate region.")
       .def_property_readonly("current_plan", &RobustCoverMpc::current_plan)
       .def_property_readonly("horizon_start", &RobustCoverMpc::horizon_start)
-      .def_property_readonly("predicted", [](const RobustCoverMpc& c) { return ToNumpy(c.predicted()); })
+      .def_property_readonly("predicted",
+                             [](const RobustCoverMpc& c) { return ToNumpy(c.predicted()); })
       .def_property_readonly("predicted_error", &RobustCoverMpc::predicted_error,
                              "Estimated bound on the integration error of predicted.")
       .def_property_readonly("tube_radius", &RobustCoverMpc::tube_radius)
-      .def_property_readonly("steady_bound", &RobustCoverMpc::steady_bound, "R* of (8), at the tube rate.")
-      .def_property_readonly("first_bound", &RobustCoverMpc::first_bound, "R1 from eps0, at the tube rate.")
-      .def_property_readonly("tube_rate", [](const RobustCoverMpc& c) { return c.options().TubeRate(); },
-                             "The rate of R: tube_rate if given, else lipschitz.")
+      .def_property_readonly("steady_bound", &RobustCoverMpc::steady_bound,
+                             "R* of (8), at the tube rate.")
+      .def_property_readonly("first_bound", &RobustCoverMpc::first_bound,
+                             "R1 from eps0, at the tube rate.")
+      .def_property_readonly(
+          "tube_rate", [](const RobustCoverMpc& c) { return c.options().TubeRate(); },
+          "The rate of R: tube_rate if given, else lipschitz.")
       .def_property_readonly("records", &RobustCoverMpc::records)
       .def_property_readonly("violations", &RobustCoverMpc::violations)
       .def_property_readonly("setup_seconds", &RobustCoverMpc::setup_seconds)
       .def_property_readonly("next_cover", &RobustCoverMpc::next_cover);
 
-  py::class_<Perturbation>(m, "Perturbation", "An additive uncertainty g(t, x, u) of (5) with its claimed bound mu.")
-      .def(py::init(&MakePythonPerturbation), py::arg("g"), py::arg("bound"), py::arg("name") = "python",
+  py::class_<Perturbation>(m, "Perturbation",
+                           "An additive uncertainty g(t, x, u) of (5) with its claimed bound mu.")
+      .def(py::init(&MakePythonPerturbation), py::arg("g"), py::arg("bound"),
+           py::arg("name") = "python",
            py::arg("lipschitz") = std::numeric_limits<double>::quiet_NaN(),
            "g(t, x, u) -> (n,) array, a Python function (called under the GIL).")
       .def_readonly("name", &Perturbation::name)
@@ -855,27 +975,36 @@ wrong size or not finite.)doc")
             if (!p.g) return ToNumpy(Eigen::VectorXd(Eigen::VectorXd::Zero(xv.size())));
             return ToNumpy(p.g(t, xv, uv));
           },
-          py::arg("t"), py::arg("x"), py::arg("u"), "g(t, x, u) (zeros for the zero perturbation).");
+          py::arg("t"), py::arg("x"), py::arg("u"),
+          "g(t, x, u) (zeros for the zero perturbation).");
   m.def("zero_perturbation", &ZeroPerturbation, "g = 0 (bound 0).");
   m.def(
       "paper_perturbation",
-      [](const py::object& x0, double amplitude) { return PaperPerturbation(ToVector(x0, "x0"), amplitude); },
+      [](const py::object& x0, double amplitude) {
+        return PaperPerturbation(ToVector(x0, "x0"), amplitude);
+      },
       py::arg("x0"), py::arg("amplitude") = 0.1,
-      "The paper's Delta = amplitude sin(x0 - x) (Sec. V), bound amplitude (holds while |x - x0| <= 1).");
-  m.def("random_admissible_perturbation", &RandomAdmissiblePerturbation, py::arg("dim"), py::arg("mu"),
-        py::arg("lipschitz"), py::arg("seed"), py::arg("modes") = 6,
-        "A seeded random smooth field with |g| <= mu everywhere and Lipschitz constant <= lipschitz.");
+      "The paper's Delta = amplitude sin(x0 - x) (Sec. V), bound amplitude (holds while |x - x0| "
+      "<= 1).");
+  m.def("random_admissible_perturbation", &RandomAdmissiblePerturbation, py::arg("dim"),
+        py::arg("mu"), py::arg("lipschitz"), py::arg("seed"), py::arg("modes") = 6,
+        "A seeded random smooth field with |g| <= mu everywhere and Lipschitz constant <= "
+        "lipschitz.");
 
   py::class_<HorizonLog>(m, "HorizonLog", "One horizon of the closed loop.")
       .def_readonly("t0", &HorizonLog::t0)
       .def_property_readonly("times", [](const HorizonLog& h) { return ToNumpy(h.times); })
-      .def_property_readonly("states", [](const HorizonLog& h) { return StackRows(h.states, 0); }, "(steps, n).")
+      .def_property_readonly(
+          "states", [](const HorizonLog& h) { return StackRows(h.states, 0); }, "(steps, n).")
       .def_property_readonly("nominal", [](const HorizonLog& h) { return StackRows(h.nominal, 0); })
-      .def_property_readonly("nominal_times", [](const HorizonLog& h) { return ToNumpy(h.nominal_times); })
-      .def_property_readonly("cover_centers", [](const HorizonLog& h) { return ColumnsToRows(h.cover_centers); },
-                             "(N, n) centres of this horizon's mouth cover.");
+      .def_property_readonly("nominal_times",
+                             [](const HorizonLog& h) { return ToNumpy(h.nominal_times); })
+      .def_property_readonly(
+          "cover_centers", [](const HorizonLog& h) { return ColumnsToRows(h.cover_centers); },
+          "(N, n) centres of this horizon's mouth cover.");
 
-  py::class_<ClosedLoopResult>(m, "ClosedLoopResult", "The logs of run_closed_loop (paper Figs. 3 and 4).")
+  py::class_<ClosedLoopResult>(m, "ClosedLoopResult",
+                               "The logs of run_closed_loop (paper Figs. 3 and 4).")
       .def_readonly("horizons", &ClosedLoopResult::horizons)
       .def_readonly("boundaries", &ClosedLoopResult::boundaries)
       .def_readonly("max_boundary_deviation", &ClosedLoopResult::max_boundary_deviation)
@@ -890,9 +1019,11 @@ wrong size or not finite.)doc")
       .def_readonly("max_compute_seconds", &ClosedLoopResult::max_compute_seconds)
       .def_readonly("mean_compute_seconds", &ClosedLoopResult::mean_compute_seconds)
       .def_readonly("horizons_over_delta", &ClosedLoopResult::horizons_over_delta)
-      .def_property_readonly("final_state", [](const ClosedLoopResult& r) { return ToNumpy(r.final_state); })
-      .def_property_readonly("ending", [](const ClosedLoopResult& r) { return std::string(ToString(r.ending)); },
-                             "'completed', 'stopped' (by stop(x)) or 'simulation_failed'.")
+      .def_property_readonly("final_state",
+                             [](const ClosedLoopResult& r) { return ToNumpy(r.final_state); })
+      .def_property_readonly(
+          "ending", [](const ClosedLoopResult& r) { return std::string(ToString(r.ending)); },
+          "'completed', 'stopped' (by stop(x)) or 'simulation_failed'.")
       .def_readonly("termination", &ClosedLoopResult::termination)
       .def_readonly("in_horizon_checks", &ClosedLoopResult::in_horizon_checks,
                     "Points of the true trajectory inside the horizons checked against R(t).")
@@ -903,15 +1034,18 @@ wrong size or not finite.)doc")
                     "Horizons with at least one in-horizon exceedance.")
       .def_readonly("lipschitz", &ClosedLoopResult::lipschitz, "L the controller was given.")
       .def_readonly("lipschitz_kind", &ClosedLoopResult::lipschitz_kind, "'given' or 'estimated'.")
-      .def_readonly("tube_rate", &ClosedLoopResult::tube_rate, "The rate l of R (L unless a one-sided rate was given).")
+      .def_readonly("tube_rate", &ClosedLoopResult::tube_rate,
+                    "The rate l of R (L unless a one-sided rate was given).")
       .def_readonly("eps", &ClosedLoopResult::eps)
       .def_readonly("eps0", &ClosedLoopResult::eps0)
       .def_readonly("delta", &ClosedLoopResult::delta)
       .def_readonly("mu", &ClosedLoopResult::mu, "mu of (6), the system's.")
-      .def_readonly("cover", &ClosedLoopResult::cover, "The cover kind asked for ('centered', ..., 'best').")
+      .def_readonly("cover", &ClosedLoopResult::cover,
+                    "The cover kind asked for ('centered', ..., 'best').")
       .def_readonly("lattice", &ClosedLoopResult::lattice, "A catalog name or 'best'.")
       .def_readonly("metric", &ClosedLoopResult::metric, "The norm of the tubes: 'euclidean'.")
-      .def_readonly("rate_region", &ClosedLoopResult::rate_region, "The rate region in words ('' without one).")
+      .def_readonly("rate_region", &ClosedLoopResult::rate_region,
+                    "The rate region in words ('' without one).")
       .def_readonly("region_exits", &ClosedLoopResult::region_exits, "A list of RegionExitRecord.")
       .def_readonly("region_state_exits", &ClosedLoopResult::region_state_exits)
       .def_readonly("region_mouth_exits", &ClosedLoopResult::region_mouth_exits)
@@ -931,22 +1065,32 @@ wrong size or not finite.)doc")
           "csv",
           [](const ClosedLoopResult& r, const std::string& table) {
             ClosedLoopTable t;
-            if (table == "trajectory") t = ClosedLoopTable::kTrajectory;
-            else if (table == "nominal") t = ClosedLoopTable::kNominal;
-            else if (table == "boundaries") t = ClosedLoopTable::kBoundaries;
-            else if (table == "covers") t = ClosedLoopTable::kCovers;
-            else if (table == "exceedances") t = ClosedLoopTable::kExceedances;
-            else throw InvalidArgumentError("table: expected trajectory, nominal, boundaries, covers or exceedances, got '" + table + "'");
+            if (table == "trajectory")
+              t = ClosedLoopTable::kTrajectory;
+            else if (table == "nominal")
+              t = ClosedLoopTable::kNominal;
+            else if (table == "boundaries")
+              t = ClosedLoopTable::kBoundaries;
+            else if (table == "covers")
+              t = ClosedLoopTable::kCovers;
+            else if (table == "exceedances")
+              t = ClosedLoopTable::kExceedances;
+            else
+              throw InvalidArgumentError(
+                  "table: expected trajectory, nominal, boundaries, covers or exceedances, got '" +
+                  table + "'");
             return ClosedLoopCsv(r, t);
           },
-          py::arg("table"), "The log as CSV text: 'trajectory', 'nominal', 'boundaries', 'covers' or 'exceedances'.")
+          py::arg("table"),
+          "The log as CSV text: 'trajectory', 'nominal', 'boundaries', 'covers' or 'exceedances'.")
       .def("json", &ClosedLoopJson, py::arg("with_boundaries") = false, "A JSON summary.");
 
   m.def(
       "run_closed_loop",
-      [](RobustCoverMpc& mpc, const Perturbation& g, const py::object& x0, int horizons, const SphereWorld* world,
-         bool log_covers, const py::object& stop, double abs_tol, double rel_tol, double max_step,
-         const std::string& on_failure, bool monitor, int monitor_points_per_horizon) {
+      [](RobustCoverMpc& mpc, const Perturbation& g, const py::object& x0, int horizons,
+         const SphereWorld* world, bool log_covers, const py::object& stop, double abs_tol,
+         double rel_tol, double max_step, const std::string& on_failure, bool monitor,
+         int monitor_points_per_horizon) {
         CheckOnFailure(on_failure);
         ClosedLoopOptions o;
         o.horizons = horizons;
@@ -978,8 +1122,9 @@ wrong size or not finite.)doc")
       py::arg("mpc"), py::arg("perturbation"), py::arg("x0"), py::arg("horizons") = 100,
       py::arg("world") = nullptr, py::arg("log_covers") = true, py::arg("stop") = py::none(),
       py::arg("abs_tol") = 1e-9, py::arg("rel_tol") = 1e-9,
-      py::arg("max_step") = std::numeric_limits<double>::infinity(), py::arg("on_failure") = "raise",
-      py::arg("monitor") = true, py::arg("monitor_points_per_horizon") = 0,
+      py::arg("max_step") = std::numeric_limits<double>::infinity(),
+      py::arg("on_failure") = "raise", py::arg("monitor") = true,
+      py::arg("monitor_points_per_horizon") = 0,
       R"doc(
 Runs the controller from x0 for ``horizons`` horizons against the true plant
 f + g (Dormand-Prince, tolerances abs_tol/rel_tol); ``world`` (optional)
@@ -994,30 +1139,38 @@ raises SimulationError, whose .result is the partial result;
 'simulation_failed'). The GIL is released; Python callbacks take it.)doc");
 
   py::class_<SimulationResult>(m, "SimulationResult", "The result of simulate.")
-      .def_property_readonly("termination", [](const SimulationResult& r) { return std::string(ToString(r.termination)); })
+      .def_property_readonly(
+          "termination",
+          [](const SimulationResult& r) { return std::string(ToString(r.termination)); })
       .def_readonly("message", &SimulationResult::message)
       .def_property_readonly("times", [](const SimulationResult& r) { return ToNumpy(r.times); })
-      .def_property_readonly("states", [](const SimulationResult& r) { return StackRows(r.states, 0); })
-      .def_property_readonly("inputs", [](const SimulationResult& r) { return StackRows(r.inputs, 0); })
+      .def_property_readonly("states",
+                             [](const SimulationResult& r) { return StackRows(r.states, 0); })
+      .def_property_readonly("inputs",
+                             [](const SimulationResult& r) { return StackRows(r.inputs, 0); })
       .def_readonly("max_perturbation", &SimulationResult::max_perturbation)
       .def_readonly("bound_exceeded", &SimulationResult::bound_exceeded)
       .def_readonly("steps", &SimulationResult::steps)
       .def_readonly("evaluations", &SimulationResult::evaluations)
       .def_readonly("seconds", &SimulationResult::seconds)
-      .def("brief_report", &SimulationResult::BriefReport, "'simulate: completed to t = ..., ... steps'.");
+      .def("brief_report", &SimulationResult::BriefReport,
+           "'simulate: completed to t = ..., ... steps'.");
   m.def(
       "simulate",
-      [](const System& s, const py::object& control, const Perturbation& g, const py::object& x0, double t0, double t1,
-         double abs_tol, double rel_tol, double max_step, const std::string& on_failure) {
+      [](const System& s, const py::object& control, const Perturbation& g, const py::object& x0,
+         double t0, double t1, double abs_tol, double rel_tol, double max_step,
+         const std::string& on_failure) {
         CheckOnFailure(on_failure);
         ControlLaw law;
         if (!control.is_none()) {
-          if (!PyCallable_Check(control.ptr())) throw InvalidArgumentError("control: expected a callable u(t, x)");
+          if (!PyCallable_Check(control.ptr()))
+            throw InvalidArgumentError("control: expected a callable u(t, x)");
           auto ref = std::make_shared<PyRef>(control);
           const int mi = s.input_dim();
           law = [ref, mi](double t, const Eigen::VectorXd& x) {
             py::gil_scoped_acquire gil;
-            Eigen::VectorXd u = ToVector(ref->obj(t, ToNumpy(x)), "control u(t, x) (returned value)", mi, false);
+            Eigen::VectorXd u =
+                ToVector(ref->obj(t, ToNumpy(x)), "control u(t, x) (returned value)", mi, false);
             return u;
           };
         }
@@ -1036,16 +1189,20 @@ raises SimulationError, whose .result is the partial result;
         const bool failed = r.termination != SimulationResult::Termination::kCompleted &&
                             r.termination != SimulationResult::Termination::kStopped;
         if (failed && on_failure == "raise") {
-          const std::string what = "simulate: " + std::string(ToString(r.termination)) + ": " + r.message;
+          const std::string what =
+              "simulate: " + std::string(ToString(r.termination)) + ": " + r.message;
           RaiseSimulationError(what, std::move(r));
         }
         return r;
       },
-      py::arg("system"), py::arg("control"), py::arg("perturbation"), py::arg("x0"), py::arg("t0"), py::arg("t1"),
-      py::arg("abs_tol") = 1e-9, py::arg("rel_tol") = 1e-9,
-      py::arg("max_step") = std::numeric_limits<double>::infinity(), py::arg("on_failure") = "raise",
-      "Integrates xdot = f(x, u) + g(t, x, u), u = control(t, x) (a Python function or None), over [t0, t1]. "
-      "An unfinished integration (a non-finite state, a step-size underflow, the step limit) raises "
+      py::arg("system"), py::arg("control"), py::arg("perturbation"), py::arg("x0"), py::arg("t0"),
+      py::arg("t1"), py::arg("abs_tol") = 1e-9, py::arg("rel_tol") = 1e-9,
+      py::arg("max_step") = std::numeric_limits<double>::infinity(),
+      py::arg("on_failure") = "raise",
+      "Integrates xdot = f(x, u) + g(t, x, u), u = control(t, x) (a Python function or None), over "
+      "[t0, t1]. "
+      "An unfinished integration (a non-finite state, a step-size underflow, the step limit) "
+      "raises "
       "SimulationError (.result: the partial SimulationResult) unless on_failure='return'.");
 }
 

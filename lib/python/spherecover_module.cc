@@ -112,7 +112,8 @@ Lattice UserLattice(const py::handle& gram_obj, const std::string& name, bool ce
   const RowMatrix gram = ToMatrix(gram_obj, "gram");
   if (gram.rows() != gram.cols() || gram.rows() < 1) {
     std::ostringstream os;
-    os << "gram: expected a square matrix, got shape (" << gram.rows() << ", " << gram.cols() << ")";
+    os << "gram: expected a square matrix, got shape (" << gram.rows() << ", " << gram.cols()
+       << ")";
     throw InvalidArgumentError(os.str());
   }
   Lattice lattice(name, Eigen::MatrixXd(gram));
@@ -143,17 +144,20 @@ py::object Closest(const PyDecoder& d, const py::handle& points, bool coefficien
   for (Eigen::Index i = 0; i < x.size(); ++i) {
     if (std::abs(x.data()[i]) >= kLimit) {
       std::ostringstream os;
-      os << "points[" << i / n << ", " << i % n << "] = " << x.data()[i] << " has magnitude >= 2^46";
+      os << "points[" << i / n << ", " << i % n << "] = " << x.data()[i]
+         << " has magnitude >= 2^46";
       throw InvalidArgumentError(os.str());
     }
   }
   if (coefficients && !d.lattice)
-    throw InvalidArgumentError("coefficients: this decoder was not built from a Lattice (natural coordinates)");
+    throw InvalidArgumentError(
+        "coefficients: this decoder was not built from a Lattice (natural coordinates)");
   RowMatrix out(x.rows(), n);
   Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> coeff;
   {
     py::gil_scoped_release release;
-    for (Eigen::Index i = 0; i < x.rows(); ++i) d.decoder->ClosestUnchecked(x.row(i).data(), out.row(i).data());
+    for (Eigen::Index i = 0; i < x.rows(); ++i)
+      d.decoder->ClosestUnchecked(x.row(i).data(), out.row(i).data());
     if (coefficients) {
       coeff.resize(x.rows(), n);
       for (Eigen::Index i = 0; i < x.rows(); ++i) {
@@ -164,7 +168,10 @@ py::object Closest(const PyDecoder& d, const py::handle& points, bool coefficien
   }
   py::object p = PointsResult(out, one_d);
   if (!coefficients) return p;
-  py::array_t<std::int64_t> c = one_d ? py::array_t<std::int64_t>(static_cast<py::ssize_t>(n)) : py::array_t<std::int64_t>(std::vector<py::ssize_t>{static_cast<py::ssize_t>(x.rows()), static_cast<py::ssize_t>(n)});
+  py::array_t<std::int64_t> c =
+      one_d ? py::array_t<std::int64_t>(static_cast<py::ssize_t>(n))
+            : py::array_t<std::int64_t>(std::vector<py::ssize_t>{static_cast<py::ssize_t>(x.rows()),
+                                                                 static_cast<py::ssize_t>(n)});
   std::copy(coeff.data(), coeff.data() + coeff.size(), c.mutable_data());
   return py::make_tuple(p, c);
 }
@@ -190,8 +197,9 @@ established as for the catalog: exactly from the Voronoi cell for n <= 8
 (certificate "lower_bound", which lattice_cover refuses).)doc")
       .def_property_readonly("name", &Lattice::name, "Catalog name (or the name given).")
       .def_property_readonly("dim", &Lattice::dim, "Dimension n.")
-      .def_property_readonly("gram", [](const Lattice& l) { return ToNumpy(RowMatrix(l.gram())); },
-                             "Gram matrix G (n x n floats).")
+      .def_property_readonly(
+          "gram", [](const Lattice& l) { return ToNumpy(RowMatrix(l.gram())); },
+          "Gram matrix G (n x n floats).")
       .def_property_readonly(
           "exact_gram",
           [](const Lattice& l) -> py::object {
@@ -206,15 +214,18 @@ established as for the catalog: exactly from the Voronoi cell for n <= 8
             return std::move(rows);
           },
           "The exact Gram matrix as lists of rational strings (\"-1/3\"), or None.")
-      .def_property_readonly("basis", [](const Lattice& l) { return ToNumpy(RowMatrix(l.basis())); },
-                             "Upper-triangular basis B (columns are basis vectors), B'B = gram.")
+      .def_property_readonly(
+          "basis", [](const Lattice& l) { return ToNumpy(RowMatrix(l.basis())); },
+          "Upper-triangular basis B (columns are basis vectors), B'B = gram.")
       .def_property_readonly("det", &Lattice::det, "Determinant of the Gram matrix.")
-      .def_property_readonly("min_norm", [](const Lattice& l) { return l.min_norm(); },
-                             "Squared length of a shortest nonzero vector, or None.")
+      .def_property_readonly(
+          "min_norm", [](const Lattice& l) { return l.min_norm(); },
+          "Squared length of a shortest nonzero vector, or None.")
       .def_property_readonly(
           "covering_radius",
           [](const Lattice& l) -> std::optional<double> {
-            if (!l.covering_radius() || l.covering_radius()->certificate == RadiusCertificate::kUnknown)
+            if (!l.covering_radius() ||
+                l.covering_radius()->certificate == RadiusCertificate::kUnknown)
               return std::nullopt;
             return std::sqrt(l.covering_radius()->squared);
           },
@@ -236,13 +247,19 @@ established as for the catalog: exactly from the Voronoi cell for n <= 8
           "certificate ('computed', 'literature', 'lower_bound', 'unknown'), deep_hole, source.")
       .def_property_readonly("thickness", &Lattice::thickness,
                              "Theta = V_n rho^n / sqrt(det), or None without a certified radius.")
-      .def_property_readonly("normalized_thickness", &Lattice::normalized_thickness, "Theta / V_n, or None.")
-      .def_property_readonly("aliases", &Lattice::aliases, "Other catalog names (e.g. 'hexagonal' for A2*).")
+      .def_property_readonly("normalized_thickness", &Lattice::normalized_thickness,
+                             "Theta / V_n, or None.")
+      .def_property_readonly("aliases", &Lattice::aliases,
+                             "Other catalog names (e.g. 'hexagonal' for A2*).")
       .def_property_readonly("construction", &Lattice::construction, "How the lattice was built.")
-      .def_property_readonly("family", [](const Lattice& l) { return std::string(ToString(l.family())); },
-                             "Fast-decoder family ('generic', 'Zn', 'An*', 'E8', ...).")
+      .def_property_readonly(
+          "family", [](const Lattice& l) { return std::string(ToString(l.family())); },
+          "Fast-decoder family ('generic', 'Zn', 'An*', 'E8', ...).")
       .def(
-          "coefficients", [](const Lattice& l, const py::object& x) { return ToNumpy(l.Coefficients(ToVector(x, "x", l.dim()))); },
+          "coefficients",
+          [](const Lattice& l, const py::object& x) {
+            return ToNumpy(l.Coefficients(ToVector(x, "x", l.dim())));
+          },
           py::arg("x"), "Coefficients c with basis @ c = x (floats).")
       .def("to_json", &LatticeToJson, "The spherecover-lattice/1 JSON text of this lattice.")
       .def("to_nebe_sloane", &LatticeToNebeSloane, py::arg("lower_triangle") = false,
@@ -290,9 +307,11 @@ Unknown names raise InvalidArgumentError listing close names.)doc");
         d["source"] = r.source;
         return d;
       },
-      py::arg("n"), "The literature's thinnest lattice covering of dimension n (an independent oracle): dict.");
+      py::arg("n"),
+      "The literature's thinnest lattice covering of dimension n (an independent oracle): dict.");
   m.def("read_lattice", &ReadLatticeFile, py::arg("path"), py::call_guard<py::gil_scoped_release>(),
-        "Reads a lattice file (spherecover-lattice/1 JSON or Nebe-Sloane %GRAM); DataFileError on failure.");
+        "Reads a lattice file (spherecover-lattice/1 JSON or Nebe-Sloane %GRAM); DataFileError on "
+        "failure.");
   m.def("lattice_from_json", &LatticeFromJson, py::arg("text"), py::arg("file") = "<memory>",
         "Parses and validates spherecover-lattice/1 text (DataFileError naming the field).");
   m.def(
@@ -319,7 +338,8 @@ Unknown names raise InvalidArgumentError listing close names.)doc");
         return d;
       },
       py::arg("lattice"), py::arg("max_dim") = 8,
-      "The exact Voronoi cell (n <= max_dim): dict with the covering radius, deep hole, vertex count.");
+      "The exact Voronoi cell (n <= max_dim): dict with the covering radius, deep hole, vertex "
+      "count.");
   m.def(
       "delaunay_certificate",
       [](const Lattice& l, bool check_every_simplex, int max_dim) {
@@ -348,7 +368,8 @@ Unknown names raise InvalidArgumentError listing close names.)doc");
         return d;
       },
       py::arg("lattice"), py::arg("check_every_simplex") = false, py::arg("max_dim") = 10,
-      "The covering radius proved from a Delaunay triangulation (exact): dict; 'certified' is False, "
+      "The covering radius proved from a Delaunay triangulation (exact): dict; 'certified' is "
+      "False, "
       "with 'failure', when the floating witness does not prove it (use voronoi_cell then).");
   m.def(
       "adversarial_covering_search",
@@ -367,15 +388,18 @@ Unknown names raise InvalidArgumentError listing close names.)doc");
         d["seed"] = r.seed;
         return d;
       },
-      py::arg("lattice"), py::arg("random_starts") = 2000, py::arg("ascent_iterations") = 200, py::arg("seed") = 1,
+      py::arg("lattice"), py::arg("random_starts") = 2000, py::arg("ascent_iterations") = 200,
+      py::arg("seed") = 1,
       "A lower bound on the covering radius (random starts plus local ascent): dict.");
 
   py::class_<PyDecoder>(m, "Decoder", R"doc(
 An exact closest-point decoder: for every query the returned lattice point is
 a nearest one. Immutable; safe to share between threads.)doc")
-      .def_property_readonly("dim", [](const PyDecoder& d) { return d.decoder->dim(); }, "Query dimension.")
-      .def_property_readonly("name", [](const PyDecoder& d) { return d.decoder->name(); },
-                             "'generic', 'Zn', 'Dn', 'Dn*', 'An', 'An*', 'E8' or 'Leech-hexacode'.")
+      .def_property_readonly(
+          "dim", [](const PyDecoder& d) { return d.decoder->dim(); }, "Query dimension.")
+      .def_property_readonly(
+          "name", [](const PyDecoder& d) { return d.decoder->name(); },
+          "'generic', 'Zn', 'Dn', 'Dn*', 'An', 'An*', 'E8' or 'Leech-hexacode'.")
       .def("closest", &Closest, py::arg("points"), py::arg("coefficients") = false, R"doc(
 Nearest lattice points of a batch: ``points`` is (m, n) (or one point (n,)),
 the result has the same shape. With ``coefficients=True`` returns
@@ -383,7 +407,8 @@ the result has the same shape. With ``coefficients=True`` returns
 NaN, inf, entries >= 2^46 in magnitude and wrong shapes raise
 InvalidArgumentError. The loop runs without the GIL.)doc")
       .def("__repr__", [](const PyDecoder& d) {
-        return "<spherecover.Decoder " + d.decoder->name() + " dim=" + std::to_string(d.decoder->dim()) + ">";
+        return "<spherecover.Decoder " + d.decoder->name() +
+               " dim=" + std::to_string(d.decoder->dim()) + ">";
       });
   m.def(
       "decoder",
@@ -402,19 +427,29 @@ otherwise the generic one.)doc");
         return PyDecoder{std::shared_ptr<const ClosestPointDecoder>(MakeGenericDecoder(l)), l};
       },
       py::arg("lattice"),
-      "The generic exact decoder (Schnorr-Euchner enumeration, Agrell et al. 2002) in the Cholesky frame.");
+      "The generic exact decoder (Schnorr-Euchner enumeration, Agrell et al. 2002) in the Cholesky "
+      "frame.");
   m.def(
       "family_decoder",
       [](const std::string& family, int n) {
         std::unique_ptr<ClosestPointDecoder> d;
-        if (family == "Zn") d = MakeZnDecoder(n);
-        else if (family == "Dn") d = MakeDnDecoder(n);
-        else if (family == "Dn*") d = MakeDnStarDecoder(n);
-        else if (family == "An") d = MakeAnDecoder(n);
-        else if (family == "An*") d = MakeAnStarDecoder(n);
-        else if (family == "E8") d = MakeE8Decoder();
-        else if (family == "Leech") d = MakeLeechDecoder();
-        else throw InvalidArgumentError("family: '" + family + "' is not one of Zn, Dn, Dn*, An, An*, E8, Leech");
+        if (family == "Zn")
+          d = MakeZnDecoder(n);
+        else if (family == "Dn")
+          d = MakeDnDecoder(n);
+        else if (family == "Dn*")
+          d = MakeDnStarDecoder(n);
+        else if (family == "An")
+          d = MakeAnDecoder(n);
+        else if (family == "An*")
+          d = MakeAnStarDecoder(n);
+        else if (family == "E8")
+          d = MakeE8Decoder();
+        else if (family == "Leech")
+          d = MakeLeechDecoder();
+        else
+          throw InvalidArgumentError("family: '" + family +
+                                     "' is not one of Zn, Dn, Dn*, An, An*, E8, Leech");
         return PyDecoder{std::shared_ptr<const ClosestPointDecoder>(std::move(d)), std::nullopt};
       },
       py::arg("family"), py::arg("n") = 8, R"doc(
@@ -446,8 +481,8 @@ Ball BallArgs(const py::object& dim, const py::object& center, double radius, co
   }
   Ball b = MakeBall(center, radius, P);
   if (!dim.is_none() && dim.cast<int>() != b.dim())
-    throw InvalidArgumentError("dim: " + std::to_string(dim.cast<int>()) + " differs from the centre's size " +
-                               std::to_string(b.dim()));
+    throw InvalidArgumentError("dim: " + std::to_string(dim.cast<int>()) +
+                               " differs from the centre's size " + std::to_string(b.dim()));
   return b;
 }
 
@@ -461,8 +496,8 @@ LatticeCoverOptions CoverOptions(const std::string& placement, std::uint64_t see
   else if (placement == "anchored")
     o.placement = LatticeCoverOptions::Placement::kAnchored;
   else
-    throw InvalidArgumentError("placement: expected 'centered', 'optimized' or 'anchored', got '" + placement +
-                               "'");
+    throw InvalidArgumentError("placement: expected 'centered', 'optimized' or 'anchored', got '" +
+                               placement + "'");
   if (!anchor.is_none()) o.anchor = anchor.cast<Eigen::VectorXd>();
   o.seed = seed;
   o.optimization_starts = starts;
@@ -479,8 +514,8 @@ LatticeCoverOptions CoverOptions(const std::string& placement, std::uint64_t see
 // the optimised placement in 8-D at R/eps = 4, ran for hours), which the
 // library also refuses (LatticeCoverOptions::max_seconds); checked here
 // first for a message in the bindings' own terms.
-void CheckLatticeCoverCost(const Ball& ball, double eps, const Lattice& lattice, const LatticeCoverOptions& o,
-                           bool builds_cover) {
+void CheckLatticeCoverCost(const Ball& ball, double eps, const Lattice& lattice,
+                           const LatticeCoverOptions& o, bool builds_cover) {
   constexpr std::int64_t kMaxPoints = 50'000'000;
   if (builds_cover && o.max_points > kMaxPoints) {
     throw InvalidArgumentError("max_points: at most " + std::to_string(kMaxPoints) +
@@ -490,10 +525,11 @@ void CheckLatticeCoverCost(const Ball& ball, double eps, const Lattice& lattice,
   if (seconds > spherecover::kMaxLatticeCoverSeconds) {
     std::ostringstream os;
     os.precision(2);
-    os << "lattice cover of radius " << ball.radius << " at eps " << eps << " in dimension " << ball.dim()
-       << " with placement '" << ToString(o.placement) << "', optimization_starts " << o.optimization_starts
-       << " and max_points " << o.max_points << " would take about " << seconds << " s (estimate; the limit is "
-       << spherecover::kMaxLatticeCoverSeconds << " s): use a larger eps, fewer optimization_starts "
+    os << "lattice cover of radius " << ball.radius << " at eps " << eps << " in dimension "
+       << ball.dim() << " with placement '" << ToString(o.placement) << "', optimization_starts "
+       << o.optimization_starts << " and max_points " << o.max_points << " would take about "
+       << seconds << " s (estimate; the limit is " << spherecover::kMaxLatticeCoverSeconds
+       << " s): use a larger eps, fewer optimization_starts "
        << "or placement 'centered'";
     throw InvalidArgumentError(os.str());
   }
@@ -530,15 +566,19 @@ ellipsoid {x : (x-c)' P (x-c) <= radius^2} with distances in |x|_P.)doc")
            "Validated: finite centre, radius finite and > 0, P symmetric positive definite.")
       .def_property_readonly("center", [](const Ball& b) { return ToNumpy(b.center); })
       .def_property_readonly("radius", [](const Ball& b) { return b.radius; })
-      .def_property_readonly("P", [](const Ball& b) -> py::object {
-        if (b.euclidean()) return py::none();
-        return ToNumpy(RowMatrix(b.P));
-      }, "None for the Euclidean norm.")
+      .def_property_readonly(
+          "P",
+          [](const Ball& b) -> py::object {
+            if (b.euclidean()) return py::none();
+            return ToNumpy(RowMatrix(b.P));
+          },
+          "None for the Euclidean norm.")
       .def_property_readonly("dim", &Ball::dim)
       .def_property_readonly("euclidean", &Ball::euclidean)
       .def("__repr__", [](const Ball& b) {
         std::ostringstream os;
-        os << "<spherecover.Ball dim=" << b.dim() << " radius=" << b.radius << (b.euclidean() ? "" : " ellipsoid") << '>';
+        os << "<spherecover.Ball dim=" << b.dim() << " radius=" << b.radius
+           << (b.euclidean() ? "" : " ellipsoid") << '>';
         return os.str();
       });
 
@@ -548,19 +588,21 @@ covered (max_gap <= eps), max_gap (the largest distance from a point of the
 ball to its nearest centre that the check found: exact for 'exact', a lower
 bound for 'empirical'), witness (a point attaining it), samples, seed and a
 one-line method.)doc")
-      .def_property_readonly("kind", [](const Certificate& c) { return std::string(ToString(c.kind)); })
+      .def_property_readonly("kind",
+                             [](const Certificate& c) { return std::string(ToString(c.kind)); })
       .def_readonly("covered", &Certificate::covered)
       .def_readonly("max_gap", &Certificate::max_gap)
       .def_property_readonly("witness", [](const Certificate& c) { return ToNumpy(c.witness); })
       .def_readonly("samples", &Certificate::samples)
       .def_readonly("seed", &Certificate::seed)
       .def_readonly("method", &Certificate::method)
-      .def("brief_report", [](const Certificate& c, double eps) { return BriefReport(c, eps); }, py::arg("eps"),
-           "'exact: covered, max_gap = ... (eps = ...) at (..)'.")
+      .def(
+          "brief_report", [](const Certificate& c, double eps) { return BriefReport(c, eps); },
+          py::arg("eps"), "'exact: covered, max_gap = ... (eps = ...) at (..)'.")
       .def("__repr__", [](const Certificate& c) {
         std::ostringstream os;
-        os << "<spherecover.Certificate " << ToString(c.kind) << (c.covered ? " covered" : " NOT covered")
-           << " max_gap=" << c.max_gap << '>';
+        os << "<spherecover.Certificate " << ToString(c.kind)
+           << (c.covered ? " covered" : " NOT covered") << " max_gap=" << c.max_gap << '>';
         return os.str();
       });
 
@@ -577,18 +619,21 @@ its ``certificate``, ``method`` ('lattice:A2*:centered', 'refined', ...) and
              return c;
            }),
            py::arg("ball"), py::arg("eps"), py::arg("centers"),
-           "A cover from your own centres ((N, dim) array), uncertified: check it with verify_cover.")
+           "A cover from your own centres ((N, dim) array), uncertified: check it with "
+           "verify_cover.")
       .def_property_readonly("ball", [](const BallCover& c) { return c.ball; })
       .def_readonly("eps", &BallCover::eps)
-      .def_property_readonly("centers", [](const BallCover& c) { return ColumnsToRows(c.centers); },
-                             "(N, dim) array of the centres.")
+      .def_property_readonly(
+          "centers", [](const BallCover& c) { return ColumnsToRows(c.centers); },
+          "(N, dim) array of the centres.")
       .def_property_readonly("certificate", [](const BallCover& c) { return c.certificate; })
       .def_readonly("method", &BallCover::method)
       .def_readonly("lattice", &BallCover::lattice)
       .def_property_readonly("count", &BallCover::count, "N, the number of centres.")
       .def_property_readonly("dim", [](const BallCover& c) { return c.ball.dim(); })
-      .def_property_readonly("is_lattice_cover", [](const BallCover& c) { return c.frame.valid(); },
-                             "True when the centres are a clipped scaled lattice (one decode finds the nearest).")
+      .def_property_readonly(
+          "is_lattice_cover", [](const BallCover& c) { return c.frame.valid(); },
+          "True when the centres are a clipped scaled lattice (one decode finds the nearest).")
       .def("__len__", &BallCover::count)
       .def(
           "to_json",
@@ -598,26 +643,31 @@ its ``certificate``, ``method`` ('lattice:A2*:centered', 'refined', ...) and
           py::arg("command") = "python", py::arg("seed") = 0, "spherecover-cover/1 JSON text.")
       .def("__repr__", [](const BallCover& c) {
         std::ostringstream os;
-        os << "<spherecover.BallCover N=" << c.count() << " dim=" << c.ball.dim() << " radius=" << c.ball.radius
-           << " eps=" << c.eps << " method=" << c.method << " certificate=" << ToString(c.certificate.kind) << '>';
+        os << "<spherecover.BallCover N=" << c.count() << " dim=" << c.ball.dim()
+           << " radius=" << c.ball.radius << " eps=" << c.eps << " method=" << c.method
+           << " certificate=" << ToString(c.certificate.kind) << '>';
         return os.str();
       });
 
   m.def(
       "lattice_cover",
-      [](double radius, double eps, const py::object& dim, const py::object& center, const py::object& lattice,
-         const std::string& placement, std::uint64_t seed, const py::object& P, int optimization_starts,
-         std::int64_t max_points, const py::object& anchor) {
+      [](double radius, double eps, const py::object& dim, const py::object& center,
+         const py::object& lattice, const std::string& placement, std::uint64_t seed,
+         const py::object& P, int optimization_starts, std::int64_t max_points,
+         const py::object& anchor) {
         const Ball ball = BallArgs(dim, center, radius, P);
-        const LatticeCoverOptions o = CoverOptions(placement, seed, optimization_starts, max_points, anchor);
+        const LatticeCoverOptions o =
+            CoverOptions(placement, seed, optimization_starts, max_points, anchor);
         const Lattice& l = ResolveLattice(lattice, ball.dim());
         CheckLatticeCoverCost(ball, eps, l, o, /*builds_cover=*/true);
         py::gil_scoped_release release;
         return MakeLatticeCover(ball, eps, l, o);
       },
-      py::arg("radius"), py::arg("eps"), py::arg("dim") = py::none(), py::arg("center") = py::none(),
-      py::arg("lattice") = "best", py::arg("placement") = "centered", py::arg("seed") = 1, py::arg("P") = py::none(),
-      py::arg("optimization_starts") = 24, py::arg("max_points") = 5000000, py::arg("anchor") = py::none(), R"doc(
+      py::arg("radius"), py::arg("eps"), py::arg("dim") = py::none(),
+      py::arg("center") = py::none(), py::arg("lattice") = "best",
+      py::arg("placement") = "centered", py::arg("seed") = 1, py::arg("P") = py::none(),
+      py::arg("optimization_starts") = 24, py::arg("max_points") = 5000000,
+      py::arg("anchor") = py::none(), R"doc(
 The lattice cover of B(center, radius) (or of the ball of dimension ``dim`` at
 the origin) at radius ``eps`` (paper Sec. III-B): the lattice scaled to
 covering radius eps, placed ('centered': a lattice point at the centre, the
@@ -631,9 +681,10 @@ max_points above 5e7, or an estimated time (the clip and the offset search)
 above an hour, as the program does.)doc");
   m.def(
       "count_lattice_cover",
-      [](double radius, double eps, const py::object& dim, const py::object& center, const py::object& lattice,
-         const std::string& placement, std::uint64_t seed, const py::object& P, std::int64_t max_points,
-         const py::object& anchor, std::int64_t estimate_paths) {
+      [](double radius, double eps, const py::object& dim, const py::object& center,
+         const py::object& lattice, const std::string& placement, std::uint64_t seed,
+         const py::object& P, std::int64_t max_points, const py::object& anchor,
+         std::int64_t estimate_paths) {
         const Ball ball = BallArgs(dim, center, radius, P);
         LatticeCoverOptions o = CoverOptions(placement, seed, 24, max_points, anchor);
         o.estimate_paths = estimate_paths;
@@ -648,9 +699,11 @@ above an hour, as the program does.)doc");
         }
         return py::make_tuple(c.count, c.exact, c.method, c.standard_error);
       },
-      py::arg("radius"), py::arg("eps"), py::arg("dim") = py::none(), py::arg("center") = py::none(),
-      py::arg("lattice") = "best", py::arg("placement") = "centered", py::arg("seed") = 1, py::arg("P") = py::none(),
-      py::arg("max_points") = 5000000, py::arg("anchor") = py::none(), py::arg("estimate_paths") = 4000, R"doc(
+      py::arg("radius"), py::arg("eps"), py::arg("dim") = py::none(),
+      py::arg("center") = py::none(), py::arg("lattice") = "best",
+      py::arg("placement") = "centered", py::arg("seed") = 1, py::arg("P") = py::none(),
+      py::arg("max_points") = 5000000, py::arg("anchor") = py::none(),
+      py::arg("estimate_paths") = 4000, R"doc(
 The number of centres lattice_cover would give, without listing them:
 ``(count, exact, method, standard_error)``. exact is False for the estimate
 used when the candidates exceed max_points: estimate_paths random descents of
@@ -659,16 +712,17 @@ which has none).)doc");
 
   m.def(
       "shell_cover",
-      [](double radius, double eps, const py::object& dim, const py::object& center, const py::object& P,
-         std::int64_t max_centres) {
+      [](double radius, double eps, const py::object& dim, const py::object& center,
+         const py::object& P, std::int64_t max_centres) {
         const Ball ball = BallArgs(dim, center, radius, P);
         ShellCoverOptions o;
         o.max_centres = max_centres;
         py::gil_scoped_release release;
         return MakeShellCover(ball, eps, o);
       },
-      py::arg("radius"), py::arg("eps"), py::arg("dim") = py::none(), py::arg("center") = py::none(),
-      py::arg("P") = py::none(), py::arg("max_centres") = 1000000, R"doc(
+      py::arg("radius"), py::arg("eps"), py::arg("dim") = py::none(),
+      py::arg("center") = py::none(), py::arg("P") = py::none(), py::arg("max_centres") = 1000000,
+      R"doc(
 The shell cover of the ball (or ellipsoid, with P) at radius eps: centres on a
 scaled spherical code of certified covering angle (simplex, cross-polytope,
 D_n roots, E8 roots), with a central ball where it helps; the fewest centres
@@ -678,9 +732,10 @@ section 4a). Raises InvalidArgumentError beyond every code's reach, naming
 the largest ratio covered.)doc");
   m.def(
       "fewest_cover",
-      [](double radius, double eps, const py::object& dim, const py::object& center, const py::object& P,
-         const std::string& placement, std::uint64_t seed, std::int64_t max_points, bool refine, int starts,
-         int hops, bool count_only) -> py::object {
+      [](double radius, double eps, const py::object& dim, const py::object& center,
+         const py::object& P, const std::string& placement, std::uint64_t seed,
+         std::int64_t max_points, bool refine, int starts, int hops,
+         bool count_only) -> py::object {
         const Ball ball = BallArgs(dim, center, radius, P);
         FewestCoverOptions o;
         o.lattice = CoverOptions(placement, seed, 24, max_points, py::none());
@@ -703,10 +758,11 @@ the largest ratio covered.)doc");
         if (count_only) return candidates;
         return py::make_tuple(cover, candidates);
       },
-      py::arg("radius"), py::arg("eps"), py::arg("dim") = py::none(), py::arg("center") = py::none(),
-      py::arg("P") = py::none(), py::arg("placement") = "centered", py::arg("seed") = 1,
-      py::arg("max_points") = 5000000, py::arg("refine") = true, py::arg("starts") = 120,
-      py::arg("hops") = RefineOptions{}.hops, py::arg("count_only") = false, R"doc(
+      py::arg("radius"), py::arg("eps"), py::arg("dim") = py::none(),
+      py::arg("center") = py::none(), py::arg("P") = py::none(), py::arg("placement") = "centered",
+      py::arg("seed") = 1, py::arg("max_points") = 5000000, py::arg("refine") = true,
+      py::arg("starts") = 120, py::arg("hops") = RefineOptions{}.hops,
+      py::arg("count_only") = false, R"doc(
 The fewest certified cover over every method: the lattice clip of every
 certified catalog lattice (with ``placement``), the shell covers and, in 2-D
 and 3-D with ``refine``, the refinement of the fewest lattice cover. Returns
@@ -714,7 +770,8 @@ and 3-D with ``refine``, the refinement of the fewest lattice cover. Returns
 ``(method, count, exact)``, fewest first (exact is False for a lattice
 estimate beyond max_points). Same as ``spherecover cover --method fewest``.)doc");
 
-  m.def("certify_exact", &CertifyExact, py::arg("cover"), py::call_guard<py::gil_scoped_release>(), R"doc(
+  m.def("certify_exact", &CertifyExact, py::arg("cover"), py::call_guard<py::gil_scoped_release>(),
+        R"doc(
 The exact largest gap of a cover in dimension 1, 2 or 3 (Voronoi diagram of
 the centres, CGAL): a Certificate of kind 'exact'.)doc");
   m.def(
@@ -724,7 +781,8 @@ the centres, CGAL): a Certificate of kind 'exact'.)doc");
         py::gil_scoped_release release;
         return CertifyEmpirical(c, o);
       },
-      py::arg("cover"), py::arg("samples") = 20000, py::arg("ascent_starts") = 200, py::arg("seed") = 1, R"doc(
+      py::arg("cover"), py::arg("samples") = 20000, py::arg("ascent_starts") = 200,
+      py::arg("seed") = 1, R"doc(
 A lower bound on the largest gap in any dimension (uniform samples plus
 adversarial ascent, seeded): a Certificate of kind 'empirical', which never
 proves a cover.)doc");
@@ -736,7 +794,8 @@ proves a cover.)doc");
         py::gil_scoped_release release;
         return VerifyCover(c, o);
       },
-      py::arg("cover"), py::arg("samples") = 20000, py::arg("ascent_starts") = 200, py::arg("seed") = 1, R"doc(
+      py::arg("cover"), py::arg("samples") = 20000, py::arg("ascent_starts") = 200,
+      py::arg("seed") = 1, R"doc(
 The independent verifier of ``spherecover verify``: certify_exact for dim <= 3,
 certify_empirical above. The cover's own certificate is ignored.)doc");
 
@@ -745,7 +804,9 @@ The result of a refinement: termination ('converged', 'no_improvement',
 'reached_budget'), the best cover, its certified radius (largest gap),
 starts_run, hops_run (minimal_covering_radius in 2-D), initial_count
 (fewer_balls: N of the optimised lattice cover), seconds and a message.)doc")
-      .def_property_readonly("termination", [](const RefineSummary& s) { return std::string(ToString(s.termination)); })
+      .def_property_readonly(
+          "termination",
+          [](const RefineSummary& s) { return std::string(ToString(s.termination)); })
       .def_property_readonly("cover", [](const RefineSummary& s) { return s.cover; })
       .def_readonly("radius", &RefineSummary::radius)
       .def_readonly("starts_run", &RefineSummary::starts_run)
@@ -753,17 +814,22 @@ starts_run, hops_run (minimal_covering_radius in 2-D), initial_count
       .def_readonly("initial_count", &RefineSummary::initial_count)
       .def_readonly("seconds", &RefineSummary::seconds)
       .def_readonly("message", &RefineSummary::message)
-      .def("brief_report", &RefineSummary::BriefReport, "'refine: N = 9, radius = ... (exact), ... starts, ... s'.")
-      .def("__repr__", [](const RefineSummary& s) { return "<spherecover.RefineSummary " + s.BriefReport() + ">"; });
+      .def("brief_report", &RefineSummary::BriefReport,
+           "'refine: N = 9, radius = ... (exact), ... starts, ... s'.")
+      .def("__repr__", [](const RefineSummary& s) {
+        return "<spherecover.RefineSummary " + s.BriefReport() + ">";
+      });
   m.def(
       "minimal_covering_radius",
-      [](int dim, int count, int starts, int max_iterations, std::uint64_t seed, int hops, int chains) {
+      [](int dim, int count, int starts, int max_iterations, std::uint64_t seed, int hops,
+         int chains) {
         const RefineOptions o = MakeRefineOptions(starts, max_iterations, seed, hops, chains);
         py::gil_scoped_release release;
         return MinimalCoveringRadius(dim, count, o);
       },
-      py::arg("dim"), py::arg("count"), py::arg("starts") = 120, py::arg("max_iterations") = 300, py::arg("seed") = 1,
-      py::arg("hops") = RefineOptions{}.hops, py::arg("chains") = RefineOptions{}.chains,
+      py::arg("dim"), py::arg("count"), py::arg("starts") = 120, py::arg("max_iterations") = 300,
+      py::arg("seed") = 1, py::arg("hops") = RefineOptions{}.hops,
+      py::arg("chains") = RefineOptions{}.chains,
       R"doc(
 The smallest radius found at which ``count`` equal balls cover the unit ball
 of dimension ``dim`` (multi-start Chebyshev-centre iteration and a Ceres
@@ -774,17 +840,19 @@ gives radius 1, the proven optimum; a certified shell construction competes
 'construction'). Returns a RefineSummary.)doc");
   m.def(
       "fewer_balls",
-      [](double radius, double eps, const py::object& dim, const py::object& center, const py::object& lattice,
-         int starts, int max_iterations, std::uint64_t seed, const py::object& P, int hops) {
+      [](double radius, double eps, const py::object& dim, const py::object& center,
+         const py::object& lattice, int starts, int max_iterations, std::uint64_t seed,
+         const py::object& P, int hops) {
         const Ball ball = BallArgs(dim, center, radius, P);
         const RefineOptions o = MakeRefineOptions(starts, max_iterations, seed, hops);
         const Lattice& l = ResolveLattice(lattice, ball.dim());
         py::gil_scoped_release release;
         return FewerBalls(ball, eps, l, o);
       },
-      py::arg("radius"), py::arg("eps"), py::arg("dim") = py::none(), py::arg("center") = py::none(),
-      py::arg("lattice") = "best", py::arg("starts") = 120, py::arg("max_iterations") = 300, py::arg("seed") = 1,
-      py::arg("P") = py::none(), py::arg("hops") = RefineOptions{}.hops,
+      py::arg("radius"), py::arg("eps"), py::arg("dim") = py::none(),
+      py::arg("center") = py::none(), py::arg("lattice") = "best", py::arg("starts") = 120,
+      py::arg("max_iterations") = 300, py::arg("seed") = 1, py::arg("P") = py::none(),
+      py::arg("hops") = RefineOptions{}.hops,
       R"doc(
 A cover of the ball (or, with P, of the ellipsoid (x-c)' P (x-c) <= radius^2
 with gaps in |.|_P) at radius eps with fewer centres than the optimised
@@ -800,8 +868,8 @@ check); else 'empirical' after a sampled check of up to 1,000,000 points.)doc");
         py::gil_scoped_release release;
         return FewerBalls(start, o);
       },
-      py::arg("start"), py::arg("starts") = 120, py::arg("max_iterations") = 300, py::arg("seed") = 1,
-      py::arg("hops") = RefineOptions{}.hops,
+      py::arg("start"), py::arg("starts") = 120, py::arg("max_iterations") = 300,
+      py::arg("seed") = 1, py::arg("hops") = RefineOptions{}.hops,
       R"doc(
 fewer_balls from ``start``, any cover (a shell cover, a lattice cover, an earlier
 refinement) instead of the optimised lattice cover: the same removal search and
@@ -810,18 +878,23 @@ be proved to cover (verify_cover gives it a certificate that is covered and not
 'empirical'), else InvalidArgumentError. In 4-D, fewest_cover starts the refinement from
 the shell cover this way.)doc");
 
-  m.def("read_cover", [](const std::string& path) { return ReadCoverFile(path); }, py::arg("path"),
-        py::call_guard<py::gil_scoped_release>(),
-        "Reads and validates a spherecover-cover/1 file; DataFileError naming the file and field.");
+  m.def(
+      "read_cover", [](const std::string& path) { return ReadCoverFile(path); }, py::arg("path"),
+      py::call_guard<py::gil_scoped_release>(),
+      "Reads and validates a spherecover-cover/1 file; DataFileError naming the file and field.");
   m.def(
       "write_cover",
-      [](const std::string& path, const BallCover& c, const std::string& command, std::uint64_t seed) {
+      [](const std::string& path, const BallCover& c, const std::string& command,
+         std::uint64_t seed) {
         WriteCoverFile(path, c, Provenance{command, "", seed});
       },
       py::arg("path"), py::arg("cover"), py::arg("command") = "python", py::arg("seed") = 0,
       "Writes a cover file (JSON, with its provenance).");
-  m.def("cover_from_json", [](const std::string& text, const std::string& file) { return CoverFromJson(text, file); },
-        py::arg("text"), py::arg("file") = "<memory>", "Parses and validates spherecover-cover/1 text.");
+  m.def(
+      "cover_from_json",
+      [](const std::string& text, const std::string& file) { return CoverFromJson(text, file); },
+      py::arg("text"), py::arg("file") = "<memory>",
+      "Parses and validates spherecover-cover/1 text.");
 
   // The nearest centre to measured states (the controller's step at a
   // horizon boundary). The holder keeps a copy of the lattice the index
@@ -840,12 +913,14 @@ Finds the nearest centre of a cover: one exact decode for a lattice cover
              } else if (c.frame.valid() && !c.lattice.empty()) {
                if (const Lattice* l = Catalog::Default().Find(c.lattice)) h->lattice = *l;
              }
-             h->index = std::make_unique<NearestCenterIndex>(c, h->lattice ? &*h->lattice : nullptr);
+             h->index =
+                 std::make_unique<NearestCenterIndex>(c, h->lattice ? &*h->lattice : nullptr);
              return h;
            }),
            py::arg("cover"), py::arg("lattice") = py::none(),
            "The lattice defaults to the catalog lattice the cover names.")
-      .def_property_readonly("uses_decoder", [](const PyNearest& h) { return h.index->uses_decoder(); })
+      .def_property_readonly("uses_decoder",
+                             [](const PyNearest& h) { return h.index->uses_decoder(); })
       .def(
           "nearest",
           [](const PyNearest& h, const py::object& points) {
@@ -862,11 +937,13 @@ Finds the nearest centre of a cover: one exact decode for a lattice cover
               }
             }
             if (one_d) return py::make_tuple(idx[0], dist[0]);
-            return py::make_tuple(py::array_t<std::int64_t>(static_cast<py::ssize_t>(idx.size()), idx.data()),
-                                  ToNumpy(dist));
+            return py::make_tuple(
+                py::array_t<std::int64_t>(static_cast<py::ssize_t>(idx.size()), idx.data()),
+                ToNumpy(dist));
           },
           py::arg("points"),
-          "(index, distance) of the nearest centre, as arrays for a (m, dim) batch, scalars for one point.");
+          "(index, distance) of the nearest centre, as arrays for a (m, dim) batch, scalars for "
+          "one point.");
 }
 
 }  // namespace

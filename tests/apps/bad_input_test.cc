@@ -33,10 +33,10 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
-#include <iterator>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
@@ -60,8 +60,8 @@ using spherecover::testing::Slurp;
 constexpr double kFailFastSeconds = 20.0;
 
 struct Result {
-  int code = -1;       // exit code, or -1 if killed by a signal
-  int signal = 0;      // the signal that ended it, if any
+  int code = -1;   // exit code, or -1 if killed by a signal
+  int signal = 0;  // the signal that ended it, if any
   bool timed_out = false;
   double seconds = 0.0;
   std::string out, err;
@@ -69,7 +69,8 @@ struct Result {
 
 // Runs the program with `args` (no shell), capturing stdout and stderr.
 // With kill_after > 0 the child gets SIGKILL after that many seconds.
-Result Spherecover(const std::vector<std::string>& args, double timeout = kFailFastSeconds, double kill_after = 0) {
+Result Spherecover(const std::vector<std::string>& args, double timeout = kFailFastSeconds,
+                   double kill_after = 0) {
   std::vector<std::string> full{SPHERECOVER_BINARY};
   full.insert(full.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -100,7 +101,8 @@ Result Spherecover(const std::vector<std::string>& args, double timeout = kFailF
   int open_fds = 2;
   bool killed = false;
   while (open_fds > 0) {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double limit = kill_after > 0 ? kill_after : timeout;
     if (!killed && elapsed > limit) {
       kill(pid, SIGKILL);
@@ -147,7 +149,8 @@ void Write(const std::string& path, const std::string& text) {
 
 // This process's scratch directory (removed at the end of each test).
 std::string ScratchDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/bad_input_" + name + "_" + std::to_string(getpid());
+  const std::string dir =
+      ::testing::TempDir() + "/bad_input_" + name + "_" + std::to_string(getpid());
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -162,7 +165,9 @@ void MalformedFiles(const std::string& dir) {
   Write(dir + "/lattice_good.json", lattice.out);
   Write(dir + "/empty.json", "");
   Write(dir + "/truncated.json", lattice.out.substr(0, lattice.out.size() / 2));
-  Write(dir + "/binary.json", std::string("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe", 12));
+  Write(dir + "/binary.json", std::string("\x7f"
+                                          "ELF\x02\x01\x01\0\0\0\xff\xfe",
+                                          12));
   {
     json j = good_lattice;
     j["format"] = "spherecover-lattice/99";
@@ -207,7 +212,8 @@ void MalformedFiles(const std::string& dir) {
     Write(dir + "/z40.gram", z.str());
   }
   // A cover of B(0, 1) by balls of 0.6 in 2-D, then broken.
-  const Result cover = Spherecover({"cover", "--dim", "2", "--radius", "1", "--eps", "0.6", "--out", dir + "/cover_good.json"});
+  const Result cover = Spherecover(
+      {"cover", "--dim", "2", "--radius", "1", "--eps", "0.6", "--out", dir + "/cover_good.json"});
   ASSERT_EQ(cover.code, 0) << cover.err;
   const json good_cover = json::parse(Slurp(dir + "/cover_good.json"));
   Write(dir + "/cover_truncated.json", Slurp(dir + "/cover_good.json").substr(0, 40));
@@ -276,9 +282,12 @@ const Row kTopLevel[] = {
     {"covr --dim 2", kUsage, R"(unknown subcommand 'covr' \(did you mean cover\?\))"},
     {"help covr", kUsage, R"(unknown subcommand 'covr' \(did you mean cover\?\))"},
     // A mistyped flag is named, not reported as a missing required one.
-    {"cover --dim 2 --esp 0.5 --radius 1", kUsage, R"(unknown option '--esp' for cover \(did you mean --eps\?\))"},
-    {"lattice-check E8 --stars 5", kUsage, R"(unknown option '--stars' for lattice-check \(did you mean --starts\?\))"},
-    {"verify x.json --frobnicate", kUsage, R"(unknown option '--frobnicate' for verify; see spherecover verify --help)"},
+    {"cover --dim 2 --esp 0.5 --radius 1", kUsage,
+     R"(unknown option '--esp' for cover \(did you mean --eps\?\))"},
+    {"lattice-check E8 --stars 5", kUsage,
+     R"(unknown option '--stars' for lattice-check \(did you mean --starts\?\))"},
+    {"verify x.json --frobnicate", kUsage,
+     R"(unknown option '--frobnicate' for verify; see spherecover verify --help)"},
 };
 
 const Row kLattices[] = {
@@ -302,15 +311,19 @@ const Row kLatticeCheck[] = {
     {"lattice-check E8 --seed -1", kUsage, R"(--seed.*-1)"},
     {"lattice-check E8 --seed abc", kUsage, R"(--seed.*abc)"},
     {"lattice-check E8 --exact fast", kUsage, R"(--exact.*fast)"},
-    {"lattice-check @DIR@/empty.json", kData, R"(empty\.json.*(empty|no data|end of input|syntax))"},
+    {"lattice-check @DIR@/empty.json", kData,
+     R"(empty\.json.*(empty|no data|end of input|syntax))"},
     {"lattice-check @DIR@/truncated.json", kData, R"(truncated\.json)"},
     {"lattice-check @DIR@/binary.json", kData, R"(binary\.json)"},
-    {"lattice-check @DIR@/lattice_deep.json", kData, R"(lattice_deep\.json.*'name\[\]\.\.\.\[\] \(63 arrays\)'.*nested deeper than 64)"},
+    {"lattice-check @DIR@/lattice_deep.json", kData,
+     R"(lattice_deep\.json.*'name\[\]\.\.\.\[\] \(63 arrays\)'.*nested deeper than 64)"},
     {"lattice-check @DIR@/lattice_dup_key.json", kData, R"(lattice_dup_key\.json.*'dim'.*twice)"},
     {"lattice-check /dev/zero", kData, R"(/dev/zero.*larger than the 16 MiB)"},
-    {"lattice-check @DIR@/lattice_format.json", kData, R"(lattice_format\.json.*format.*spherecover-lattice/99)"},
+    {"lattice-check @DIR@/lattice_format.json", kData,
+     R"(lattice_format\.json.*format.*spherecover-lattice/99)"},
     {"lattice-check @DIR@/lattice_nonsym.json", kData, R"(lattice_nonsym\.json.*gram.*symmetric)"},
-    {"lattice-check @DIR@/lattice_nonpd.json", kData, R"(lattice_nonpd\.json.*gram.*positive definite)"},
+    {"lattice-check @DIR@/lattice_nonpd.json", kData,
+     R"(lattice_nonpd\.json.*gram.*positive definite)"},
     {"lattice-check @DIR@/lattice_dim.json", kData, R"(lattice_dim\.json.*(dim|gram).*3)"},
     {"lattice-check @DIR@/lattice_nan.json", kData, R"(lattice_nan\.json.*gram.*nan)"},
     {"lattice-check @DIR@/lattice_dim0.json", kData, R"(lattice_dim0\.json.*(dim|gram))"},
@@ -323,12 +336,15 @@ const Row kLatticeCheck[] = {
     {"lattice-check @DIR@/ns_huge.gram", kData, R"(ns_huge\.gram.*%GRAM.*line 1.*1 <= n <= 64)"},
     {"lattice-check @DIR@/ns_garbage.gram", kData, R"(ns_garbage\.gram.*%GRAM.*line 1)"},
     {"lattice-check @DIR@/ns_hex.gram", kData, R"(ns_hex\.gram.*0x10)"},
-    {"lattice-check @DIR@/ns_tiny.gram", kData, R"(ns_tiny\.gram: field '%GRAM': gram has scale det\^\(1/n\) = 1e-40, outside \[1e-12, 1e12\])"},
+    {"lattice-check @DIR@/ns_tiny.gram", kData,
+     R"(ns_tiny\.gram: field '%GRAM': gram has scale det\^\(1/n\) = 1e-40, outside \[1e-12, 1e12\])"},
     // A valid lattice too thick to check: refused at once with an estimate.
-    {"lattice-check @DIR@/z40.gram", kUsage, R"(z40\.gram.*dimension 40.*--starts 2000.*about [0-9.e+]+ s)"},
+    {"lattice-check @DIR@/z40.gram", kUsage,
+     R"(z40\.gram.*dimension 40.*--starts 2000.*about [0-9.e+]+ s)"},
     {"lattice-check @DIR@/a_dir", kData, R"(a_dir)"},
     // A fast decoder, but far too many starts: refused at once with an estimate.
-    {"lattice-check E8 --starts 100000000", kUsage, R"('E8' \(dimension 8\), decoder E8: the adversarial search with --starts 100000000 would take about [0-9.e+]+ s \(estimate; the limit is 3\.6e\+03 s\))"},
+    {"lattice-check E8 --starts 100000000", kUsage,
+     R"('E8' \(dimension 8\), decoder E8: the adversarial search with --starts 100000000 would take about [0-9.e+]+ s \(estimate; the limit is 3\.6e\+03 s\))"},
 };
 
 const Row kExportLattice[] = {
@@ -348,7 +364,8 @@ const Row kCover[] = {
     {"cover --dim 2 --radius 1", kUsage, R"(--eps)"},
     {"cover --radius 1 --eps 0.5", kUsage, R"(--dim)"},
     {"cover --dim 2 --radius 1 --eps 0.5 --frobnicate", kUsage, R"(--frobnicate)"},
-    {"cover --dim 2 --radius 1 --eps 0.5 --refine --count-only", kUsage, R"(--refine.*--count-only)"},
+    {"cover --dim 2 --radius 1 --eps 0.5 --refine --count-only", kUsage,
+     R"(--refine.*--count-only)"},
     // Radii and eps: NaN, inf, negative, zero, not a number.
     {"cover --dim 2 --radius nan --eps 0.1", kUsage, R"(--radius.*nan)"},
     {"cover --dim 2 --radius inf --eps 0.1", kUsage, R"(--radius.*inf)"},
@@ -360,57 +377,83 @@ const Row kCover[] = {
     {"cover --dim 2 --radius 1 --eps -1", kUsage, R"(--eps.*-1)"},
     {"cover --dim 2 --radius 1 --eps 0", kUsage, R"(--eps.*0)"},
     {"cover --dim 2 --radius 1 --eps -0", kUsage, R"(--eps.*-0)"},
-    {"cover --dim 2 --radius 1e308 --eps 1e-300", kUsage, R"(--radius 1e\+308 --eps 1e-300: the ratio R/eps is not finite)"},
+    {"cover --dim 2 --radius 1e308 --eps 1e-300", kUsage,
+     R"(--radius 1e\+308 --eps 1e-300: the ratio R/eps is not finite)"},
     {"cover --dim 2 --radius 1 --eps 1e-308", kUsage, R"(--eps.*1e-308)"},
     {"cover --dim 2 --radius 1 --eps 1e-320", kUsage, R"(--eps.*1e-320)"},
-    {"cover --dim 2 --radius 1e300 --eps 1e-300 --count-only --out @DIR@/x.json", kUsage, R"(--out.*--count-only)"},
+    {"cover --dim 2 --radius 1e300 --eps 1e-300 --count-only --out @DIR@/x.json", kUsage,
+     R"(--out.*--count-only)"},
     // Dimensions.
     {"cover --dim 0 --radius 1 --eps 0.1", kUsage, R"(--dim.*0)"},
     {"cover --dim 25 --radius 1 --eps 0.1", kUsage, R"(--dim.*25)"},
     {"cover --dim -3 --radius 1 --eps 0.1", kUsage, R"(--dim.*-3)"},
     // Lattices and centre.
-    {"cover --dim 2 --radius 1 --eps 0.1 --lattice NoSuchLattice", kUsage, R"(--lattice.*NoSuchLattice)"},
+    {"cover --dim 2 --radius 1 --eps 0.1 --lattice NoSuchLattice", kUsage,
+     R"(--lattice.*NoSuchLattice)"},
     {"cover --dim 2 --radius 1 --eps 0.1 --lattice E8", kUsage, R"(--lattice.*E8.*(8|dim))"},
     {"cover --dim 2 --radius 1 --eps 0.1 --lattice ''", kUsage, R"(--lattice.*'')"},
     {"cover --dim 2 --radius 1 --eps 0.1 --center 1,2,3", kUsage, R"(--center.*3)"},
     {"cover --dim 2 --radius 1 --eps 0.1 --center 1,nan", kUsage, R"(--center.*nan)"},
     {"cover --dim 2 --radius 1 --eps 0.1 --center 1,inf", kUsage, R"(--center.*inf)"},
-    {"cover --dim 3 --radius 1 --eps 0.5 --center 1,,2", kUsage, R"(--center: item 2 of '1,,2' is empty)"},
-    {"cover --dim 2 --radius 1 --eps 0.5 --center 1,2,", kUsage, R"(--center: item 3 of '1,2,' is empty)"},
-    {"cover --dim 2 --radius 1 --eps 0.5 --center 0x10,0", kUsage, R"(--center: item 1 of '0x10,0', '0x10', is not a decimal number)"},
-    {"cover --dim 2 --radius 1 --eps 0.5 --center 1e999,0", kUsage, R"(--center: item 1 of '1e999,0', '1e999', is not finite)"},
+    {"cover --dim 3 --radius 1 --eps 0.5 --center 1,,2", kUsage,
+     R"(--center: item 2 of '1,,2' is empty)"},
+    {"cover --dim 2 --radius 1 --eps 0.5 --center 1,2,", kUsage,
+     R"(--center: item 3 of '1,2,' is empty)"},
+    {"cover --dim 2 --radius 1 --eps 0.5 --center 0x10,0", kUsage,
+     R"(--center: item 1 of '0x10,0', '0x10', is not a decimal number)"},
+    {"cover --dim 2 --radius 1 --eps 0.5 --center 1e999,0", kUsage,
+     R"(--center: item 1 of '1e999,0', '1e999', is not finite)"},
     {"cover --dim 2 --radius 1 --eps 0.1 --placement diagonal", kUsage, R"(--placement.*diagonal)"},
-    {"cover --dim 2 --radius 1 --eps 0.1 --anchor 1,2", kUsage, R"(--anchor is used only with --placement anchored \(got --placement centered\))"},
-    {"cover --dim 2 --radius 1 --eps 0.1 --placement anchored --anchor 1,2,3", kUsage, R"(--anchor: has 3 numbers, but --dim is 2)"},
-    {"cover --dim 2 --radius 1 --eps 0.1 --placement anchored --anchor 1,nan", kUsage, R"(--anchor: item 2 of '1,nan', 'nan', is not a decimal number)"},
-    {"cover --dim 2 --radius 1 --eps 0.1 --placement anchored --anchor 1e300,0", kUsage, R"(anchor is too far.*cells away)"},
-    {"cover --dim 2 --radius 1 --eps 0.5 --refine --placement optimized", kUsage, R"(--placement optimized does not apply to --refine)"},
+    {"cover --dim 2 --radius 1 --eps 0.1 --anchor 1,2", kUsage,
+     R"(--anchor is used only with --placement anchored \(got --placement centered\))"},
+    {"cover --dim 2 --radius 1 --eps 0.1 --placement anchored --anchor 1,2,3", kUsage,
+     R"(--anchor: has 3 numbers, but --dim is 2)"},
+    {"cover --dim 2 --radius 1 --eps 0.1 --placement anchored --anchor 1,nan", kUsage,
+     R"(--anchor: item 2 of '1,nan', 'nan', is not a decimal number)"},
+    {"cover --dim 2 --radius 1 --eps 0.1 --placement anchored --anchor 1e300,0", kUsage,
+     R"(anchor is too far.*cells away)"},
+    {"cover --dim 2 --radius 1 --eps 0.5 --refine --placement optimized", kUsage,
+     R"(--placement optimized does not apply to --refine)"},
     // Counts and seeds.
     {"cover --dim 2 --radius 1 --eps 0.1 --seed -1", kUsage, R"(--seed.*-1)"},
     {"cover --dim 2 --radius 1 --eps 0.1 --seed 1.5", kUsage, R"(--seed.*1\.5)"},
-    {"cover --dim 2 --radius 1 --eps 0.5 --seed 3", kUsage, R"(--seed applies to --placement optimized, --refine and --method fewest \(got --placement centered\))"},
+    {"cover --dim 2 --radius 1 --eps 0.5 --seed 3", kUsage,
+     R"(--seed applies to --placement optimized, --refine and --method fewest \(got --placement centered\))"},
     {"cover --dim 2 --radius 1 --eps 0.1 --max-points 0", kUsage, R"(--max-points.*0)"},
     {"cover --dim 2 --radius 1 --eps 0.1 --max-points 1e12", kUsage, R"(--max-points.*1e12)"},
     {"cover --dim 2 --radius 1 --eps 0.1 --refine --starts 0", kUsage, R"(--starts.*0)"},
     // Absurd sizes: refused at once with an estimate.
-    {"cover --dim 24 --radius 1e3 --eps 1", kUsage, R"(--radius 1000 --eps 1: .*about [0-9.e+]+ centres.*--max-points)"},
-    {"cover --dim 12 --radius 1e6 --eps 1e-6", kUsage, R"(--radius.*--eps.*about [0-9.e+]+ centres.*--max-points)"},
-    {"cover --dim 3 --radius 1e9 --eps 1e-9", kUsage, R"(--radius.*--eps.*about [0-9.e+]+ centres.*--max-points)"},
-    {"cover --dim 8 --radius 1e3 --eps 1 --placement optimized", kUsage, R"(about [0-9.e+]+ centres.*--max-points)"},
-    {"cover --dim 24 --radius 1e3 --eps 1 --refine", kUsage, R"(--refine.*more than 9\.2e18 centres.*dimension 24.*limited to 30)"},
-    {"cover --dim 3 --radius 10 --eps 1 --refine", kUsage, R"(--refine.*--radius 10 at --eps 1 has (about )?[0-9]+ centres.*limited to 60)"},
+    {"cover --dim 24 --radius 1e3 --eps 1", kUsage,
+     R"(--radius 1000 --eps 1: .*about [0-9.e+]+ centres.*--max-points)"},
+    {"cover --dim 12 --radius 1e6 --eps 1e-6", kUsage,
+     R"(--radius.*--eps.*about [0-9.e+]+ centres.*--max-points)"},
+    {"cover --dim 3 --radius 1e9 --eps 1e-9", kUsage,
+     R"(--radius.*--eps.*about [0-9.e+]+ centres.*--max-points)"},
+    {"cover --dim 8 --radius 1e3 --eps 1 --placement optimized", kUsage,
+     R"(about [0-9.e+]+ centres.*--max-points)"},
+    {"cover --dim 24 --radius 1e3 --eps 1 --refine", kUsage,
+     R"(--refine.*more than 9\.2e18 centres.*dimension 24.*limited to 30)"},
+    {"cover --dim 3 --radius 10 --eps 1 --refine", kUsage,
+     R"(--refine.*--radius 10 at --eps 1 has (about )?[0-9]+ centres.*limited to 60)"},
     {"cover --dim 2 --radius 1e4 --eps 1 --refine", kUsage, R"(--refine.*[0-9]+ centres)"},
     // Output paths.
-    {"cover --dim 2 --radius 1 --eps 0.5 --out @DIR@/no/such/dir/c.json", kUsage, R"(--out.*no/such/dir)"},
+    {"cover --dim 2 --radius 1 --eps 0.5 --out @DIR@/no/such/dir/c.json", kUsage,
+     R"(--out.*no/such/dir)"},
     {"cover --dim 2 --radius 1 --eps 0.5 --out @DIR@/a_dir", kUsage, R"(--out.*a_dir)"},
     {"cover --dim 2 --radius 1 --eps 0.5 --out ''", kUsage, R"(--out.*'')"},
     // Work that --starts, --hops or the offset search multiplies: refused at once.
-    {"cover --dim 2 --radius 3 --eps 1 --refine --starts 100000 --hops 100000", kUsage, R"(--refine: refining .*--starts 100000 and --hops 100000 would take about [0-9.e+]+ s \(estimate)"},
-    {"cover --dim 3 --radius 2 --eps 1 --refine --starts 100000", kUsage, R"(--refine: .*in --dim 3 with --starts 100000 and --hops 200 would take about [0-9.e+]+ s)"},
-    {"cover --dim 8 --radius 4 --eps 1 --placement optimized", kUsage, R"(--dim 8 with --placement optimized.*would take about [0-9.e+]+ s \(estimate)"},
-    {"cover --dim 8 --radius 4 --eps 1 --placement optimized --count-only", kUsage, R"(--dim 8 with --placement optimized.*would take about [0-9.e+]+ s)"},
-    {"cover --dim 8 --radius 4 --eps 1 --lattice fewest --placement optimized --count-only", kUsage, R"(--lattice fewest.*would take about [0-9.e+]+ s)"},
-    {"cover --dim 2 --radius 3 --eps 1 --method fewest --starts 100000 --hops 100000", kUsage, R"(--method fewest.*--starts 100000 and --hops 100000\) would take about [0-9.e+]+ s)"},
+    {"cover --dim 2 --radius 3 --eps 1 --refine --starts 100000 --hops 100000", kUsage,
+     R"(--refine: refining .*--starts 100000 and --hops 100000 would take about [0-9.e+]+ s \(estimate)"},
+    {"cover --dim 3 --radius 2 --eps 1 --refine --starts 100000", kUsage,
+     R"(--refine: .*in --dim 3 with --starts 100000 and --hops 200 would take about [0-9.e+]+ s)"},
+    {"cover --dim 8 --radius 4 --eps 1 --placement optimized", kUsage,
+     R"(--dim 8 with --placement optimized.*would take about [0-9.e+]+ s \(estimate)"},
+    {"cover --dim 8 --radius 4 --eps 1 --placement optimized --count-only", kUsage,
+     R"(--dim 8 with --placement optimized.*would take about [0-9.e+]+ s)"},
+    {"cover --dim 8 --radius 4 --eps 1 --lattice fewest --placement optimized --count-only", kUsage,
+     R"(--lattice fewest.*would take about [0-9.e+]+ s)"},
+    {"cover --dim 2 --radius 3 --eps 1 --method fewest --starts 100000 --hops 100000", kUsage,
+     R"(--method fewest.*--starts 100000 and --hops 100000\) would take about [0-9.e+]+ s)"},
 };
 
 const Row kOptimizeLattice[] = {
@@ -429,7 +472,8 @@ const Row kOptimizeLattice[] = {
     {"optimize-lattice Z3 --barrier-final 0", kUsage, R"(--barrier-final.*0)"},
     {"optimize-lattice Z3 --max-kkt -1", kUsage, R"(--max-kkt.*-1)"},
     // Too many starts for the dimension: refused at once with an estimate.
-    {"optimize-lattice Z6 --starts 10000", kUsage, R"('Z6' \(dimension 6\) with --starts 10000 and --max-outer 60 would take about [0-9.e+]+ s \(estimate)"},
+    {"optimize-lattice Z6 --starts 10000", kUsage,
+     R"('Z6' \(dimension 6\) with --starts 10000 and --max-outer 60 would take about [0-9.e+]+ s \(estimate)"},
 };
 
 const Row kVerify[] = {
@@ -439,18 +483,21 @@ const Row kVerify[] = {
     {"verify @DIR@/cover_truncated.json", kData, R"(cover_truncated\.json)"},
     {"verify @DIR@/binary.json", kData, R"(binary\.json)"},
     {"verify @DIR@/lattice_good.json", kData, R"(lattice_good\.json.*format)"},
-    {"verify @DIR@/cover_format.json", kData, R"(cover_format\.json.*format.*spherecover-lattice/1)"},
+    {"verify @DIR@/cover_format.json", kData,
+     R"(cover_format\.json.*format.*spherecover-lattice/1)"},
     {"verify @DIR@/cover_eps.json", kData, R"(cover_eps\.json.*eps.*-1)"},
     {"verify @DIR@/cover_eps_nan.json", kData, R"(cover_eps_nan\.json.*eps)"},
     {"verify @DIR@/cover_center_dim.json", kData, R"(cover_center_dim\.json.*cent.*3)"},
     {"verify @DIR@/cover_no_centers.json", kData, R"(cover_no_centers\.json.*cent)"},
     {"verify @DIR@/cover_dim.json", kData, R"(cover_dim\.json.*(dim|cent))"},
     {"verify @DIR@/a_dir", kData, R"(a_dir)"},
-    {"verify @DIR@/cover_deep.json", kData, R"(cover_deep\.json.*'eps\[\]\.\.\.\[\] \(63 arrays\)'.*nested deeper than 64)"},
+    {"verify @DIR@/cover_deep.json", kData,
+     R"(cover_deep\.json.*'eps\[\]\.\.\.\[\] \(63 arrays\)'.*nested deeper than 64)"},
     {"verify @DIR@/cover_dup_key.json", kData, R"(cover_dup_key\.json.*'eps'.*appears twice)"},
     {"verify @DIR@/cover_good.json --samples 0", kUsage, R"(--samples.*0)"},
     {"verify @DIR@/cover_good.json --seed -1", kUsage, R"(--seed.*-1)"},
-    {"verify @DIR@/cover_good.json --samples 100", kUsage, R"(--samples applies to the empirical check of covers in n >= 4 .*cover_good\.json is 2-D and is checked exactly)"},
+    {"verify @DIR@/cover_good.json --samples 100", kUsage,
+     R"(--samples applies to the empirical check of covers in n >= 4 .*cover_good\.json is 2-D and is checked exactly)"},
     {"verify @DIR@/cover_good.json --seed 3", kUsage, R"(--seed applies to the empirical check)"},
 };
 
@@ -471,8 +518,10 @@ const Row kRefine[] = {
     {"refine --dim 2 --count 5 --chains 0", kUsage, R"(--chains.*0)"},
     {"refine --dim 2 --count 5 --out @DIR@/no/such/dir/r.json", kUsage, R"(--out.*no/such/dir)"},
     // Small counts with far too many starts or hops: refused at once with an estimate.
-    {"refine --dim 2 --count 50 --starts 100000", kUsage, R"(--count 50 in --dim 2 with --starts 100000 and --hops 200 would take about [0-9.e+]+ s)"},
-    {"refine --dim 3 --count 12 --starts 100000 --hops 100000", kUsage, R"(--count 12 in --dim 3 with --starts 100000 and --hops 100000 would take about [0-9.e+]+ s)"},
+    {"refine --dim 2 --count 50 --starts 100000", kUsage,
+     R"(--count 50 in --dim 2 with --starts 100000 and --hops 200 would take about [0-9.e+]+ s)"},
+    {"refine --dim 3 --count 12 --starts 100000 --hops 100000", kUsage,
+     R"(--count 12 in --dim 3 with --starts 100000 and --hops 100000 would take about [0-9.e+]+ s)"},
 };
 
 const Row kTable[] = {
@@ -525,8 +574,10 @@ const Row kStudy[] = {
     {"study --no-plots --dims 2 --frobnicate", kUsage, R"(--frobnicate)"},
     // An existing study.json that is not one: refused (3), never replaced
     // without --force. (study_truncated/, study_format/: MalformedFiles.)
-    {"study --no-plots --dims 2 --out @DIR@/study_truncated", kData, R"(study_truncated/study.json.*not valid JSON)"},
-    {"study --no-plots --dims 2 --out @DIR@/study_format", kData, R"(study_format/study.json.*'format')"},
+    {"study --no-plots --dims 2 --out @DIR@/study_truncated", kData,
+     R"(study_truncated/study.json.*not valid JSON)"},
+    {"study --no-plots --dims 2 --out @DIR@/study_format", kData,
+     R"(study_format/study.json.*'format')"},
 };
 
 const Row kPaperExample[] = {
@@ -554,7 +605,8 @@ struct Table {
   std::size_t size;
 };
 
-#define SPHERECOVER_TABLE(name, rows) Table{name, rows, sizeof(rows) / sizeof(rows[0])}
+#define SPHERECOVER_TABLE(name, rows) \
+  Table { name, rows, sizeof(rows) / sizeof(rows[0]) }
 
 const Table kTables[] = {
     SPHERECOVER_TABLE("top level", kTopLevel),
@@ -572,8 +624,9 @@ const Table kTables[] = {
 };
 
 // Words that mean the program crashed or leaked an internal error.
-const char* const kCrashMarkers[] = {"terminate called", "Aborted", "Assertion", "what():", "Segmentation",
-                                     "AddressSanitizer", "runtime error:", "std::", "basic_string"};
+const char* const kCrashMarkers[] = {"terminate called", "Aborted",      "Assertion",
+                                     "what():",          "Segmentation", "AddressSanitizer",
+                                     "runtime error:",   "std::",        "basic_string"};
 
 void CheckRow(const Row& row, const std::string& dir, const std::string& subcommand) {
   const std::vector<std::string> args = Split(row.args, dir);
@@ -588,9 +641,11 @@ void CheckRow(const Row& row, const std::string& dir, const std::string& subcomm
   EXPECT_EQ(r.err.back(), '\n') << r.err;
   EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "more than one line:\n" << r.err;
   const std::string line = r.err.substr(0, r.err.find('\n'));
-  EXPECT_TRUE(std::regex_search(line, std::regex(row.error))) << "'" << line << "' does not match /" << row.error << "/";
+  EXPECT_TRUE(std::regex_search(line, std::regex(row.error)))
+      << "'" << line << "' does not match /" << row.error << "/";
   EXPECT_EQ(line.rfind("spherecover: ", 0), 0u) << line;
-  for (const char* marker : kCrashMarkers) EXPECT_EQ(line.find(marker), std::string::npos) << marker << ": " << line;
+  for (const char* marker : kCrashMarkers)
+    EXPECT_EQ(line.find(marker), std::string::npos) << marker << ": " << line;
   (void)subcommand;
 }
 
@@ -600,13 +655,15 @@ class BadInputTable : public ::testing::TestWithParam<std::size_t> {};
 
 std::string TableTestName(const ::testing::TestParamInfo<std::size_t>& info) {
   std::string name;
-  for (const char* c = kTables[info.param].name; *c; ++c) name += std::isalnum(static_cast<unsigned char>(*c)) ? *c : '_';
+  for (const char* c = kTables[info.param].name; *c; ++c)
+    name += std::isalnum(static_cast<unsigned char>(*c)) ? *c : '_';
   return name;
 }
 
 TEST_P(BadInputTable, OneLineErrorWithADocumentedExitCode) {
   const Table& t = kTables[GetParam()];
-  const std::string dir = ScratchDir(TableTestName(::testing::TestParamInfo<std::size_t>(GetParam(), 0)));
+  const std::string dir =
+      ScratchDir(TableTestName(::testing::TestParamInfo<std::size_t>(GetParam(), 0)));
   MalformedFiles(dir);
   if (HasFatalFailure()) return;
   // Every file there before the rows, with its content: a failed run may
@@ -633,8 +690,8 @@ TEST_P(BadInputTable, OneLineErrorWithADocumentedExitCode) {
   fs::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(BadInput, BadInputTable, ::testing::Range<std::size_t>(0, std::size(kTables)),
-                         TableTestName);
+INSTANTIATE_TEST_SUITE_P(BadInput, BadInputTable,
+                         ::testing::Range<std::size_t>(0, std::size(kTables)), TableTestName);
 
 // Every subcommand main.cc registers has a table.
 TEST(BadInput, EveryRegisteredSubcommandHasRows) {
@@ -678,7 +735,8 @@ TEST(AtomicWrite, AnExistingFileIsKeptWithoutForce) {
     args.insert(args.end(), {"--out", file});
     const Result r = Spherecover(args, 120);
     EXPECT_EQ(r.code, kUsage) << cmd[0] << ": " << r.err;
-    EXPECT_TRUE(std::regex_search(r.err, std::regex("--out.*" + cmd[0] + R"(\.json.*--force)"))) << r.err;
+    EXPECT_TRUE(std::regex_search(r.err, std::regex("--out.*" + cmd[0] + R"(\.json.*--force)")))
+        << r.err;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
     EXPECT_EQ(Slurp(file), user) << cmd[0] << " changed the user's file";
     // With --force it is replaced by a complete, valid file.
@@ -693,9 +751,11 @@ TEST(AtomicWrite, AnExistingFileIsKeptWithoutForce) {
     const std::string out = dir + "/paper";
     fs::create_directories(out);
     Write(out + "/trajectory.csv", user);
-    const Result r = Spherecover({"paper-example", "--no-plots", "--horizons", "2", "--out", out}, 120);
+    const Result r =
+        Spherecover({"paper-example", "--no-plots", "--horizons", "2", "--out", out}, 120);
     EXPECT_EQ(r.code, kUsage) << r.err;
-    EXPECT_TRUE(std::regex_search(r.err, std::regex(R"(--out.*trajectory\.csv.*--force)"))) << r.err;
+    EXPECT_TRUE(std::regex_search(r.err, std::regex(R"(--out.*trajectory\.csv.*--force)")))
+        << r.err;
     EXPECT_LT(r.seconds, kFailFastSeconds) << "refused only after computing";
     EXPECT_EQ(Slurp(out + "/trajectory.csv"), user);
     EXPECT_EQ(Listing(out), std::vector<std::string>{"trajectory.csv"});
@@ -719,8 +779,10 @@ TEST(AtomicWrite, AFailedRunLeavesNoPartialOrTemporaryFile) {
   // output path was known when it failed.
   const std::vector<std::vector<std::string>> runs = {
       {"cover", "--dim", "24", "--radius", "1e3", "--eps", "1", "--out", dir + "/huge.json"},
-      {"cover", "--dim", "2", "--radius", "1", "--eps", "0.5", "--lattice", "E8", "--out", dir + "/e8.json"},
-      {"cover", "--dim", "2", "--radius", "1", "--eps", "0.5", "--center", "1,2,3", "--out", dir + "/c.json"},
+      {"cover", "--dim", "2", "--radius", "1", "--eps", "0.5", "--lattice", "E8", "--out",
+       dir + "/e8.json"},
+      {"cover", "--dim", "2", "--radius", "1", "--eps", "0.5", "--center", "1,2,3", "--out",
+       dir + "/c.json"},
       {"refine", "--dim", "3", "--count", "100000", "--out", dir + "/r.json"},
       {"paper-example", "--start", "2,0", "--out", dir + "/paper"},
       {"table", "--dims", "1", "--ratios", "2", "--budget", "0", "--out", dir + "/table"},
@@ -753,22 +815,26 @@ TEST(AtomicWrite, KillNineLeavesTheOldOrACompleteNewFile) {
   // refinement and with a small budget: the file is rewritten every few
   // tens of milliseconds, so the kills land during writes.
   for (double kill_after : {0.05, 0.5, 1.0, 1.5, 2.0}) {
-    const Result r = Spherecover({"table", "--dims", "1-6", "--ratios", "1.25,1.5,2,2.35,3", "--threads", "1",
-                               "--refine-max-dim", "0", "--budget", "1e7", "--force", "--out", dir},
-                              120, kill_after);
+    const Result r =
+        Spherecover({"table", "--dims", "1-6", "--ratios", "1.25,1.5,2,2.35,3", "--threads", "1",
+                     "--refine-max-dim", "0", "--budget", "1e7", "--force", "--out", dir},
+                    120, kill_after);
     const std::string text = Slurp(path);
     json j;
-    ASSERT_NO_THROW(j = json::parse(text)) << "after SIGKILL at " << kill_after << " s the table is truncated:\n"
-                                           << text.substr(0, 200);
+    ASSERT_NO_THROW(j = json::parse(text))
+        << "after SIGKILL at " << kill_after << " s the table is truncated:\n"
+        << text.substr(0, 200);
     ASSERT_TRUE(j.contains("rows"));
     (text == old_text ? old : complete_new) += 1;
     (void)r;
   }
-  std::printf("[atomic write] 5 kills: %d left the old file, %d a complete new one\n", old, complete_new);
+  std::printf("[atomic write] 5 kills: %d left the old file, %d a complete new one\n", old,
+              complete_new);
   // No stray files: only the table (a temp file in flight at the kill may
   // remain, but never under the table's own name).
   for (const std::string& name : Listing(dir)) {
-    EXPECT_TRUE(name == "covering_table.json" || name.rfind(".covering_table.json.tmp.", 0) == 0) << name;
+    EXPECT_TRUE(name == "covering_table.json" || name.rfind(".covering_table.json.tmp.", 0) == 0)
+        << name;
   }
   fs::remove_all(dir);
 }
@@ -782,8 +848,8 @@ TEST(AtomicWrite, ConcurrentRunsDoNotShareATemporaryFile) {
   std::vector<Result> runs(4);
   for (int i = 0; i < 4; ++i) {
     threads.emplace_back([&, i]() {
-      runs[static_cast<std::size_t>(i)] =
-          Spherecover({"cover", "--dim", "3", "--radius", "2", "--eps", "0.3", "--out", out, "--force"}, 120);
+      runs[static_cast<std::size_t>(i)] = Spherecover(
+          {"cover", "--dim", "3", "--radius", "2", "--eps", "0.3", "--out", out, "--force"}, 120);
     });
   }
   for (std::thread& t : threads) t.join();

@@ -36,14 +36,15 @@ enum class Stderr {
 
 /// Runs `binary args` through /bin/sh (so `args` may hold quotes and
 /// redirections of the test's own making) and waits for it.
-inline CliRun RunProgram(const std::string& binary, const std::string& args, Stderr mode = Stderr::kSeparate) {
+inline CliRun RunProgram(const std::string& binary, const std::string& args,
+                         Stderr mode = Stderr::kSeparate) {
   static std::atomic<int> serial{0};
   std::string err_file;
   std::string cmd = binary + " " + args;
   switch (mode) {
     case Stderr::kSeparate:
-      err_file = ::testing::TempDir() + "/spherecover_cli_stderr_" + std::to_string(getpid()) + "_" +
-                 std::to_string(serial++) + ".txt";
+      err_file = ::testing::TempDir() + "/spherecover_cli_stderr_" + std::to_string(getpid()) +
+                 "_" + std::to_string(serial++) + ".txt";
       cmd += " 2>" + err_file;
       break;
     case Stderr::kMerged:

@@ -3,8 +3,6 @@
 // Drives the spherecover program as a user would: output fields, exit codes
 // and one-line errors that name the argument and the value.
 #include <gtest/gtest.h>
-
-#include "apps/cli_run.h"
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -18,6 +16,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "apps/cli_run.h"
 
 namespace cli_test {
 
@@ -36,8 +36,9 @@ TEST(CliTest, LatticesJsonHasEveryDimensionWithTheDesignFields) {
   for (int n = 1; n <= 24; ++n) {
     const auto& row = rows[n - 1];
     EXPECT_EQ(row["dim"], n);
-    for (const char* f : {"name", "det", "min_norm", "covering_radius", "thickness",
-                          "normalized_thickness", "best_known_thickness", "certificate", "source"}) {
+    for (const char* f :
+         {"name", "det", "min_norm", "covering_radius", "thickness", "normalized_thickness",
+          "best_known_thickness", "certificate", "source"}) {
       EXPECT_TRUE(row.contains(f)) << f << " missing for n = " << n;
     }
     EXPECT_NE(row["certificate"], "lower_bound");
@@ -66,7 +67,8 @@ TEST(CliTest, AFailedWriteToStandardOutputExitsOne) {
     const CliRun r = spherecover::testing::Spherecover(args);  // stderr kept apart
     EXPECT_EQ(r.code, 1) << args << "\n" << r.err;
     EXPECT_NE(r.err.find("spherecover: cannot write standard output"), std::string::npos)
-        << args << "\n" << r.err;
+        << args << "\n"
+        << r.err;
   }
 }
 
@@ -87,7 +89,8 @@ TEST(CliTest, LatticeCheckReadsAUserNebeSloaneFile) {
   const CliRun r = Spherecover("lattice-check " + path + " --json --starts 50");
   ASSERT_EQ(r.code, 0) << r.out;
   // The covering radius of A2 at min norm 2 is sqrt(2/3) (SPLAG ch. 4 sec. 6.1).
-  EXPECT_NEAR(nlohmann::json::parse(r.out)["covering_radius"].get<double>(), std::sqrt(2.0 / 3), 1e-12);
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["covering_radius"].get<double>(), std::sqrt(2.0 / 3),
+              1e-12);
 }
 
 TEST(CliTest, BadInputGetsAOneLineErrorAndADocumentedExitCode) {
@@ -102,14 +105,10 @@ TEST(CliTest, BadInputGetsAOneLineErrorAndADocumentedExitCode) {
     std::string must_mention;
   };
   const Case cases[] = {
-      {"lattices --dim 0", 2, "--dim"},
-      {"lattices --dim 25", 2, "--dim"},
-      {"lattices --dim nan", 2, "--dim"},
-      {"lattice-check NoSuchLattice", 2, "NoSuchLattice"},
-      {"lattice-check " + bad, 3, "gram"},
-      {"lattice-check " + wrong_dim, 3, "%GRAM"},
-      {"frobnicate", 2, "frobnicate"},
-      {"", 2, "subcommand"},
+      {"lattices --dim 0", 2, "--dim"},    {"lattices --dim 25", 2, "--dim"},
+      {"lattices --dim nan", 2, "--dim"},  {"lattice-check NoSuchLattice", 2, "NoSuchLattice"},
+      {"lattice-check " + bad, 3, "gram"}, {"lattice-check " + wrong_dim, 3, "%GRAM"},
+      {"frobnicate", 2, "frobnicate"},     {"", 2, "subcommand"},
   };
   for (const Case& c : cases) {
     const CliRun r = Spherecover(c.args);
@@ -131,15 +130,16 @@ TEST(CliTest, CoverReproducesThePaperExampleAndVerifyChecksIt) {
   // the hexagonal lattice (Fig. 4); R and eps as in the issue.
   const std::string out = ::testing::TempDir() + "/paper_cover.json";
   std::remove(out.c_str());
-  const CliRun centered =
-      Spherecover("cover --dim 2 --radius 0.027404 --eps 0.011662 --lattice hexagonal --json --out " + out);
+  const CliRun centered = Spherecover(
+      "cover --dim 2 --radius 0.027404 --eps 0.011662 --lattice hexagonal --json --out " + out);
   ASSERT_EQ(centered.code, 0) << centered.out;
   const auto j = nlohmann::json::parse(centered.out);
   EXPECT_EQ(j["count"], 13);
   EXPECT_EQ(j["centers"].size(), 13u);
   EXPECT_EQ(j["certificate"]["kind"], "lattice");
   const CliRun optimized = Spherecover(
-      "cover --dim 2 --radius 0.027404 --eps 0.011662 --lattice hexagonal --placement optimized --json");
+      "cover --dim 2 --radius 0.027404 --eps 0.011662 --lattice hexagonal --placement optimized "
+      "--json");
   ASSERT_EQ(optimized.code, 0) << optimized.out;
   EXPECT_LT(nlohmann::json::parse(optimized.out)["count"].get<int>(), 13);
   // The file verifies exactly; with eps shrunk by 10% it must not.
@@ -163,8 +163,9 @@ TEST(CliTest, AnchoredCoversShareOneLatticeAndRecordTheirCommand) {
   // Two mouths of a tube at different centres, one fixed lattice through the
   // anchor: the provenance command reproduces each cover, and the centres of
   // both lie on the same hexagonal lattice (so centres in the overlap agree).
-  const std::string base = "cover --dim 2 --radius 0.027404 --eps 0.011662 --lattice hexagonal "
-                           "--placement anchored --anchor 0.01,-0.02 --json";
+  const std::string base =
+      "cover --dim 2 --radius 0.027404 --eps 0.011662 --lattice hexagonal "
+      "--placement anchored --anchor 0.01,-0.02 --json";
   const CliRun a = Spherecover(base + " --center 0.3,-0.2");
   const CliRun b = Spherecover(base + " --center 0.31,-0.2");
   ASSERT_EQ(a.code, 0) << a.out;
@@ -172,7 +173,8 @@ TEST(CliTest, AnchoredCoversShareOneLatticeAndRecordTheirCommand) {
   const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
   EXPECT_EQ(ja["certificate"]["kind"], "lattice");
   const std::string command = ja["provenance"]["command"];
-  EXPECT_NE(command.find("--center 0.3,-0.2"), std::string::npos) << command;  // as given, no float noise
+  EXPECT_NE(command.find("--center 0.3,-0.2"), std::string::npos)
+      << command;  // as given, no float noise
   EXPECT_NE(command.find("--anchor 0.01,-0.02"), std::string::npos) << command;
   EXPECT_NE(command.find("--radius 0.027404 --eps 0.011662 "), std::string::npos) << command;
   const CliRun again = Spherecover(command.substr(std::string("spherecover ").size()) + " --json");
@@ -181,7 +183,8 @@ TEST(CliTest, AnchoredCoversShareOneLatticeAndRecordTheirCommand) {
   int shared = 0;
   for (const auto& p : ja["centers"]) {
     for (const auto& q : jb["centers"]) {
-      if (std::hypot(p[0].get<double>() - q[0].get<double>(), p[1].get<double>() - q[1].get<double>()) < 1e-12)
+      if (std::hypot(p[0].get<double>() - q[0].get<double>(),
+                     p[1].get<double>() - q[1].get<double>()) < 1e-12)
         ++shared;
     }
   }
@@ -289,7 +292,8 @@ TEST(CliTest, MethodShellGivesACertifiedCoverThatVerifyAccepts) {
   // 1/sqrt(2/3) = 1.2247), against 15 for the best lattice clip.
   const std::string out = ::testing::TempDir() + "/shell_cover.json";
   std::remove(out.c_str());
-  const CliRun shell = Spherecover("cover --dim 3 --radius 1.158 --eps 1 --method shell --json --out " + out);
+  const CliRun shell =
+      Spherecover("cover --dim 3 --radius 1.158 --eps 1 --method shell --json --out " + out);
   ASSERT_EQ(shell.code, 0) << shell.out << shell.out;
   const auto j = nlohmann::json::parse(shell.out);
   EXPECT_EQ(j["count"], 6);
@@ -299,15 +303,17 @@ TEST(CliTest, MethodShellGivesACertifiedCoverThatVerifyAccepts) {
   const CliRun exact = Spherecover("verify --json " + out);
   ASSERT_EQ(exact.code, 0) << exact.out;
   EXPECT_EQ(nlohmann::json::parse(exact.out)["kind"], "exact");
-  EXPECT_NEAR(nlohmann::json::parse(exact.out)["max_gap"].get<double>(), j["certificate"]["max_gap"].get<double>(),
-              1e-9);
+  EXPECT_NEAR(nlohmann::json::parse(exact.out)["max_gap"].get<double>(),
+              j["certificate"]["max_gap"].get<double>(), 1e-9);
   // Beyond every certified code: an error naming the largest ratio covered.
   const CliRun far = Spherecover("cover --dim 3 --radius 3 --eps 1 --method shell");
   EXPECT_EQ(far.code, 2);
   EXPECT_NE(far.out.find("the largest ratio covered is"), std::string::npos) << far.out;
   // Flags of other methods are refused by name.
-  for (const char* flag : {"--lattice A3*", "--placement optimized", "--refine", "--max-points 10", "--seed 3"}) {
-    const CliRun r = Spherecover(std::string("cover --dim 3 --radius 1.1 --eps 1 --method shell ") + flag);
+  for (const char* flag :
+       {"--lattice A3*", "--placement optimized", "--refine", "--max-points 10", "--seed 3"}) {
+    const CliRun r =
+        Spherecover(std::string("cover --dim 3 --radius 1.1 --eps 1 --method shell ") + flag);
     EXPECT_EQ(r.code, 2) << flag << ": " << r.out << r.out;
     EXPECT_NE(r.out.find("does not apply"), std::string::npos) << flag << ": " << r.out;
   }
@@ -320,7 +326,8 @@ TEST(CliTest, VerifyChecksFewCentresExactlyAboveThreeDimensions) {
   // centre moved to the ball's centre) is refused with exit 1.
   const std::string out = ::testing::TempDir() + "/shell_cover_6d.json";
   std::remove(out.c_str());
-  const CliRun shell = Spherecover("cover --dim 6 --radius 1.05 --eps 1 --method shell --json --out " + out);
+  const CliRun shell =
+      Spherecover("cover --dim 6 --radius 1.05 --eps 1 --method shell --json --out " + out);
   ASSERT_EQ(shell.code, 0) << shell.out;
   auto j = nlohmann::json::parse(shell.out);
   ASSERT_EQ(j["count"], 12);
@@ -351,8 +358,8 @@ TEST(CliTest, VerifyChecksFewCentresExactlyAboveThreeDimensions) {
 TEST(CliTest, MethodFewestRefinesTheShellCoverInFourDimensions) {
   const std::string out = ::testing::TempDir() + "/fewest_4d.json";
   std::remove(out.c_str());
-  const CliRun run =
-      Spherecover("cover --dim 4 --radius 1.05 --eps 1 --method fewest --starts 1 --json --out " + out);
+  const CliRun run = Spherecover(
+      "cover --dim 4 --radius 1.05 --eps 1 --method fewest --starts 1 --json --out " + out);
   ASSERT_EQ(run.code, 0) << run.out << run.err;
   const auto j = nlohmann::json::parse(run.out);
   EXPECT_EQ(j["count"], 7);
@@ -370,7 +377,8 @@ TEST(CliTest, MethodFewestRefinesTheShellCoverInFourDimensions) {
 TEST(CliTest, MethodFewestRanksEveryCertifiedMethod) {
   // 24-D, R/eps = 1.02: the cross-polytope's 48 balls against an estimated
   // 1e8 for the best lattice clip (docs/covers.md).
-  const CliRun count = Spherecover("cover --dim 24 --radius 1.02 --eps 1 --method fewest --count-only --json");
+  const CliRun count =
+      Spherecover("cover --dim 24 --radius 1.02 --eps 1 --method fewest --count-only --json");
   ASSERT_EQ(count.code, 0) << count.out << count.out;
   const auto j = nlohmann::json::parse(count.out);
   EXPECT_EQ(j["count"], 48);
@@ -388,14 +396,16 @@ TEST(CliTest, MethodFewestRanksEveryCertifiedMethod) {
   for (const auto& c : candidates) {
     const std::string m = c["method"];
     if (m.rfind("lattice:A24*", 0) != 0) continue;
-    const CliRun one = Spherecover("cover --dim 24 --radius 1.02 --eps 1 --lattice 'A24*' --count-only --json");
+    const CliRun one =
+        Spherecover("cover --dim 24 --radius 1.02 --eps 1 --lattice 'A24*' --count-only --json");
     ASSERT_EQ(one.code, 0) << one.out;
     EXPECT_EQ(nlohmann::json::parse(one.out)["count"], c["count"]);
   }
 #endif
   // 8-D, R/eps = 1.4: the 240 roots of E8 (docs/covers.md quotes both
   // numbers), against 2095 centres for the best lattice clip.
-  const CliRun e8 = Spherecover("cover --dim 8 --radius 1.4 --eps 1 --method fewest --count-only --json");
+  const CliRun e8 =
+      Spherecover("cover --dim 8 --radius 1.4 --eps 1 --method fewest --count-only --json");
   ASSERT_EQ(e8.code, 0) << e8.out;
   const auto k = nlohmann::json::parse(e8.out);
   EXPECT_EQ(k["count"], 240);
@@ -405,15 +415,18 @@ TEST(CliTest, MethodFewestRanksEveryCertifiedMethod) {
   // 2-D at the paper's ratio: a lattice or the refinement wins, never a
   // shell (two disks' worth of codes reach only sqrt(2)), and the cover
   // written is the one counted.
-  const CliRun paper = Spherecover("cover --dim 2 --radius 0.027404 --eps 0.011662 --method fewest --json --starts 8 --hops 20");
+  const CliRun paper = Spherecover(
+      "cover --dim 2 --radius 0.027404 --eps 0.011662 --method fewest --json --starts 8 --hops 20");
   ASSERT_EQ(paper.code, 0) << paper.out;
   const auto p = nlohmann::json::parse(paper.out);
   EXPECT_LE(p["count"].get<int>(), 13);
   EXPECT_EQ(p["centers"].size(), p["count"].get<std::size_t>());
   EXPECT_NE(p["certificate"]["kind"], "empirical");
-  const CliRun refused = Spherecover("cover --dim 3 --radius 1.1 --eps 1 --method fewest --lattice A3");
+  const CliRun refused =
+      Spherecover("cover --dim 3 --radius 1.1 --eps 1 --method fewest --lattice A3");
   EXPECT_EQ(refused.code, 2);
-  EXPECT_NE(refused.out.find("--lattice does not apply to --method fewest"), std::string::npos) << refused.out;
+  EXPECT_NE(refused.out.find("--lattice does not apply to --method fewest"), std::string::npos)
+      << refused.out;
 }
 
 TEST(CliTest, RefineReachesTheDiskCoveringRecordsAndFewerBallsForThePaper) {
@@ -486,16 +499,19 @@ TEST(CliTest, DashIsStandardInputOrOutputAndPlacementsTakeBothSpellings) {
   EXPECT_TRUE(v["covered"].get<bool>());
   EXPECT_EQ(v["kind"], "exact");
   EXPECT_EQ(v["count"], nlohmann::json::parse(json.out)["count"]);
-  const CliRun piped = RunProgram(std::string(SPHERECOVER_BINARY) + " " + args + " --out - | " +
-                                  SPHERECOVER_BINARY, "verify -");
+  const CliRun piped =
+      RunProgram(std::string(SPHERECOVER_BINARY) + " " + args + " --out - | " + SPHERECOVER_BINARY,
+                 "verify -");
   EXPECT_EQ(piped.code, 0) << piped.err;
   EXPECT_NE(piped.out.find("covered"), std::string::npos) << piped.out;
   // A lattice file from stdin, named after the stream (A2 at min norm 2,
   // covering radius sqrt(2/3): SPLAG ch. 4 sec. 6.1).
-  const CliRun lattice = RunProgram("printf '%%GRAM 2 0\\n2\\n-1 2\\n' |",
-                                    std::string(SPHERECOVER_BINARY) + " lattice-check - --json --starts 50");
+  const CliRun lattice =
+      RunProgram("printf '%%GRAM 2 0\\n2\\n-1 2\\n' |",
+                 std::string(SPHERECOVER_BINARY) + " lattice-check - --json --starts 50");
   ASSERT_EQ(lattice.code, 0) << lattice.err;
-  EXPECT_NEAR(nlohmann::json::parse(lattice.out)["covering_radius"].get<double>(), std::sqrt(2.0 / 3), 1e-12);
+  EXPECT_NEAR(nlohmann::json::parse(lattice.out)["covering_radius"].get<double>(),
+              std::sqrt(2.0 / 3), 1e-12);
   // Directories cannot be standard output.
   for (const std::string& cmd : {std::string("table --dims 1 --ratios 2 --out -"),
                                  std::string("study --dims 2 --no-plots --out -")}) {
@@ -536,7 +552,8 @@ TEST(CliTest, VerifyAcceptsRefineJsonAsTheCoverOfTheUnitBall) {
     EXPECT_EQ(v["count"], 6) << dim;
   }
   // 3-D, 6 balls: the octahedron's sqrt(2/3) (docs/covers.md's 3-D table).
-  const CliRun refine = spherecover::testing::Spherecover("refine --dim 3 --count 6 --starts 4 --hops 0 --json");
+  const CliRun refine =
+      spherecover::testing::Spherecover("refine --dim 3 --count 6 --starts 4 --hops 0 --json");
   ASSERT_EQ(refine.code, 0) << refine.err;
   auto j = nlohmann::json::parse(refine.out);
   EXPECT_NEAR(j["radius"].get<double>(), std::sqrt(2.0 / 3.0), 1e-6);
@@ -598,7 +615,8 @@ TEST(CliTest, CoverPlotDrawsTwoAndThreeDimensionalCovers) {
   int files = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     ++files;
-    EXPECT_TRUE(e.path().filename() == "fig4.svg" || e.path().filename() == "octahedron.png") << e.path();
+    EXPECT_TRUE(e.path().filename() == "fig4.svg" || e.path().filename() == "octahedron.png")
+        << e.path();
   }
   EXPECT_EQ(files, 2);
   std::filesystem::remove_all(dir);
@@ -609,8 +627,9 @@ TEST(CliTest, CoverPlotDrawsTwoAndThreeDimensionalCovers) {
 // the hardware's cores).
 TEST(CliTest, HelpShowsEveryDefault) {
   const std::pair<std::string, std::vector<std::string>> cases[] = {
-      {"cover", {"--method TEXT:{lattice, shell, refined or fewest}=lattice", "--lattice TEXT=best",
-                 "=centered", "--seed UINT:UINT=1", "=5000000", "=120", "=200"}},
+      {"cover",
+       {"--method TEXT:{lattice, shell, refined or fewest}=lattice", "--lattice TEXT=best",
+        "=centered", "--seed UINT:UINT=1", "=5000000", "=120", "=200"}},
       {"refine", {"=120", "=200", "--chains INT:INT in [1 - 1000]=4"}},
       {"verify", {"=20000", "--seed UINT:UINT=1"}},
       {"lattice-check", {"=2000", "=auto"}},
@@ -619,9 +638,11 @@ TEST(CliTest, HelpShowsEveryDefault) {
   for (const auto& [sub, shown] : cases) {
     const CliRun r = spherecover::testing::Spherecover(sub + " --help");
     ASSERT_EQ(r.code, 0) << sub;
-    for (const std::string& s : shown) EXPECT_NE(r.out.find(s), std::string::npos) << sub << ": " << s << "\n" << r.out;
+    for (const std::string& s : shown)
+      EXPECT_NE(r.out.find(s), std::string::npos) << sub << ": " << s << "\n" << r.out;
   }
-  for (const char* sub : {"lattices", "cover", "refine", "verify", "table", "study", "paper-example", "optimize-lattice"}) {
+  for (const char* sub : {"lattices", "cover", "refine", "verify", "table", "study",
+                          "paper-example", "optimize-lattice"}) {
     const std::string help = spherecover::testing::Spherecover(std::string(sub) + " --help").out;
     std::istringstream lines(help);
     for (std::string line; std::getline(lines, line);) {

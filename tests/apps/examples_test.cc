@@ -22,9 +22,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
-
-#include "apps/cli_run.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -37,6 +34,8 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli_run.h"
+
 namespace examples_test {
 
 using Result = spherecover::testing::CliRun;
@@ -45,7 +44,8 @@ using spherecover::testing::Slurp;
 // stdout only, or with stderr merged in.
 Result RunExample(const std::string& binary, const std::string& args, bool merge = false) {
   return spherecover::testing::RunProgram(
-      binary, args, merge ? spherecover::testing::Stderr::kMerged : spherecover::testing::Stderr::kDiscarded);
+      binary, args,
+      merge ? spherecover::testing::Stderr::kMerged : spherecover::testing::Stderr::kDiscarded);
 }
 
 #if defined(SPHERECOVER_EXAMPLE_UNICYCLE) && defined(SPHERECOVER_EXAMPLE_DOUBLE_INTEGRATOR)
@@ -103,7 +103,8 @@ void ExpectDefaultsHold(const nlohmann::json& j, int dim, const std::string& lat
   EXPECT_LE(l, l_exact * (1 + 1e-9));
   EXPECT_GE(l, 0.99 * l_exact);
   EXPECT_LE(l, j["L"].get<double>());
-  EXPECT_NEAR(rates["bound_L"].get<double>(), j["bound"].get<double>(), 1e-12 * j["bound"].get<double>());
+  EXPECT_NEAR(rates["bound_L"].get<double>(), j["bound"].get<double>(),
+              1e-12 * j["bound"].get<double>());
   EXPECT_LE(rates["bound_l"].get<double>(), rates["bound_L"].get<double>());
   EXPECT_LE(rates["N_l"].get<std::int64_t>(), rates["N_L"].get<std::int64_t>());
   EXPECT_GE(rates["N_l"].get<std::int64_t>(), dim + 1);  // n or fewer balls never cover
@@ -148,7 +149,8 @@ std::vector<Ball> Obstacles(const nlohmann::json& j) {
     for (const auto& o : w["obstacles"])
       out.push_back({o["center"].get<std::vector<double>>(), o["radius"].get<double>()});
   } else {
-    out.push_back({w["obstacle_center"].get<std::vector<double>>(), w["obstacle_radius"].get<double>()});
+    out.push_back(
+        {w["obstacle_center"].get<std::vector<double>>(), w["obstacle_radius"].get<double>()});
   }
   return out;
 }
@@ -172,8 +174,8 @@ double SegmentDistance(const std::vector<double>& a, const std::vector<double>& 
 
 // Definition 2 margin of a polyline of positions, computed here: the
 // smallest of dist(segment, c_i) - r_i and of R0 - |x| over its points.
-double PolylineMargin(const std::vector<std::vector<double>>& pts, const std::vector<Ball>& obstacles,
-                      double workspace_radius) {
+double PolylineMargin(const std::vector<std::vector<double>>& pts,
+                      const std::vector<Ball>& obstacles, double workspace_radius) {
   double m = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < pts.size(); ++k) {
     double n2 = 0;
@@ -229,7 +231,8 @@ void ExpectFeasibilityAgrees(const nlohmann::json& j, const std::string& dir, in
   const double tube = f["tube"]["margin"].get<double>();
   EXPECT_LE(tube, nominal_margin + 1e-12);
   EXPECT_GE(true_margin, tube - 1e-9);
-  EXPECT_NEAR(j["feasibility_margin"].get<double>(), std::min({true_margin, nominal_margin, tube}), 1e-9);
+  EXPECT_NEAR(j["feasibility_margin"].get<double>(), std::min({true_margin, nominal_margin, tube}),
+              1e-9);
 }
 
 // (11): the optimistic cost is at most the nominal one, for the inscribed
@@ -254,7 +257,8 @@ void ExpectOptimisticBelowNominal(const nlohmann::json& j) {
             o["circumscribed_box"]["optimistic_cost"].get<double>() <=
                 o["circumscribed_box"]["nominal_cost"].get<double>());
   // The inscribed box and the ball keep |g| <= mu (6).
-  EXPECT_LE(o["inscribed_box"]["max_uncertainty"].get<double>(), j["mu"].get<double>() * (1 + 1e-12));
+  EXPECT_LE(o["inscribed_box"]["max_uncertainty"].get<double>(),
+            j["mu"].get<double>() * (1 + 1e-12));
   EXPECT_LE(o["smooth_ball"]["max_uncertainty"].get<double>(), j["mu"].get<double>() * (1 + 1e-12));
   EXPECT_EQ(j["optimistic_cost"], o["inscribed_box"]["optimistic_cost"]);
 }
@@ -264,7 +268,8 @@ void ExpectOptimisticBelowNominal(const nlohmann::json& j) {
 void ExpectOutputs(const nlohmann::json& j, const std::string& dir, const std::string& stem,
                    const std::vector<std::string>& figures) {
   EXPECT_EQ(nlohmann::json::parse(Slurp(dir + "/" + stem + ".json")), j);
-  for (const char* f : {"closed_loop.json", "trajectory.csv", "nominal.csv", "boundaries.csv", "covers.csv"})
+  for (const char* f :
+       {"closed_loop.json", "trajectory.csv", "nominal.csv", "boundaries.csv", "covers.csv"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
   const auto b = ReadCsv(dir + "/boundaries.csv");
   EXPECT_EQ(static_cast<int>(b.at("k").size()), j["horizons_per_run"].get<int>());
@@ -318,7 +323,8 @@ TEST(ExamplesCli, UnicycleMonteCarloSectionIvAndFiles) {
   const std::vector<double> gl = j["world"]["goal"].get<std::vector<double>>();
   auto closed_form = [&](const std::vector<double>& x) {
     const double ex = x[0] - gl[0], ey = x[1] - gl[1], e = std::hypot(ex, ey);
-    return -10 * vmax * std::abs(ex * std::cos(x[2]) + ey * std::sin(x[2])) + 10 * mu * e + 0.5 * e * e;
+    return -10 * vmax * std::abs(ex * std::cos(x[2]) + ey * std::sin(x[2])) + 10 * mu * e +
+           0.5 * e * e;
   };
   const auto worst_state = c["worst_state"].get<std::vector<double>>();
   EXPECT_NEAR(c["worst"].get<double>(), closed_form(worst_state), 1e-9);
@@ -359,7 +365,7 @@ TEST(ExamplesCli, DoubleIntegratorMonteCarloSectionIvAndFiles) {
 #ifdef SPHERECOVER_INSTRUMENTED
   const std::string runs = " --runs " + std::to_string(kDoubleIntegratorRuns);
 #else
-  const std::string runs;  // the default, 200
+  const std::string runs;                                       // the default, 200
 #endif
   const Result r = RunExample(kDoubleIntegrator, "--json" + runs + " --out " + dir);
   ASSERT_EQ(r.code, 0) << r.out;
@@ -377,7 +383,8 @@ TEST(ExamplesCli, DoubleIntegratorMonteCarloSectionIvAndFiles) {
   // the largest eigenvalue of the symmetric part of [0 1; -k1 -k2].
   const Eigen::Matrix2d m = (Eigen::Matrix2d() << 0, (1 - k1) / 2, (1 - k1) / 2, -k2).finished();
   EXPECT_NEAR(j["rates"]["l_exact"].get<double>(),
-              std::max(0.5, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(m).eigenvalues()[1]), 1e-12);
+              std::max(0.5, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(m).eigenvalues()[1]),
+              1e-12);
   // Every plan of every horizon was computed: N of the steady mouth per
   // horizon after the first (whose mouth R1 < eps is one ball).
   EXPECT_EQ(j["n_centers_first"], 1);
@@ -394,7 +401,8 @@ TEST(ExamplesCli, DoubleIntegratorMonteCarloSectionIvAndFiles) {
   const auto& c = j["clf"];
   EXPECT_EQ(c["kind"], "empirical");
   EXPECT_EQ(j["clf_samples"].get<int>(), 4000);
-  const double a = c["P"][0][0].get<double>(), b = c["P"][0][1].get<double>(), cc = c["P"][1][1].get<double>();
+  const double a = c["P"][0][0].get<double>(), b = c["P"][0][1].get<double>(),
+               cc = c["P"][1][1].get<double>();
   EXPECT_EQ(c["P"][1][0].get<double>(), b);
   // M' P + P M with M = [0 1; -k1 -k2].
   EXPECT_NEAR(-2 * k1 * b, -1.0, 1e-12);
@@ -414,7 +422,8 @@ TEST(ExamplesCli, DoubleIntegratorMonteCarloSectionIvAndFiles) {
     }
     return gp_v - amax * l1 + mu * std::sqrt(n2) + 0.1 * V;
   };
-  EXPECT_NEAR(c["worst"].get<double>(), closed_form(c["worst_state"].get<std::vector<double>>()), 1e-9);
+  EXPECT_NEAR(c["worst"].get<double>(), closed_form(c["worst_state"].get<std::vector<double>>()),
+              1e-9);
   EXPECT_EQ(c["holds"].get<bool>(), c["worst"].get<double>() <= 0.0);
   // Where the samples fail: far from the goal, moving away from it faster
   // than a_max can brake for V to fall at the rate q demands.
@@ -446,7 +455,8 @@ TEST(ExamplesCli, OutRefusesToOverwriteWithoutForce) {
     EXPECT_NE(refused.out.find("--force"), std::string::npos) << refused.out;
     EXPECT_NE(refused.out.find("trajectory.csv"), std::string::npos) << refused.out;
     EXPECT_EQ(Slurp(mine), "my own file\n");
-    EXPECT_FALSE(std::filesystem::exists(dir + "/" + stem + ".json")) << "nothing is written when refused";
+    EXPECT_FALSE(std::filesystem::exists(dir + "/" + stem + ".json"))
+        << "nothing is written when refused";
     const Result forced = RunExample(binary, quick + " --force", true);
     EXPECT_EQ(forced.code, 0) << stem << ": " << forced.out;
     EXPECT_EQ(Slurp(mine).rfind("horizon,t,x0", 0), 0u) << stem;
@@ -478,7 +488,8 @@ TEST(ExamplesCli, ATooSmallMuIsReportedAsViolations) {
 TEST(ExamplesCli, BadFlagsAreUsageErrors) {
   SKIP_WITHOUT_EXAMPLES();
   for (const char* binary : {kUnicycle, kDoubleIntegrator}) {
-    for (const char* args : {"--runs 0", "--horizons -1", "--mu -1", "--no-such-flag", "--clf-samples 0"}) {
+    for (const char* args :
+         {"--runs 0", "--horizons -1", "--mu -1", "--no-such-flag", "--clf-samples 0"}) {
       const Result r = RunExample(binary, args, true);
       EXPECT_EQ(r.code, 2) << binary << " " << args << ": " << r.out;
     }

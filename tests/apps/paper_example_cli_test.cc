@@ -5,8 +5,6 @@
 // safely, and bad input.
 #include <gtest/gtest.h>
 
-#include "apps/cli_run.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,14 +12,16 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "apps/cli_run.h"
+
 namespace paper_example_cli_test {
 
 using Result = spherecover::testing::CliRun;
 
 // Runs the program; stdout only (stderr is merged when merge is true).
 Result RunCli(const std::string& args, bool merge = false) {
-  return spherecover::testing::Spherecover(
-      args, merge ? spherecover::testing::Stderr::kMerged : spherecover::testing::Stderr::kDiscarded);
+  return spherecover::testing::Spherecover(args, merge ? spherecover::testing::Stderr::kMerged
+                                                       : spherecover::testing::Stderr::kDiscarded);
 }
 
 const char* kQuick = "--horizons 20 --variant-horizons 400 --lipschitz-samples 400";
@@ -67,7 +67,8 @@ TEST(PaperExampleCli, ReproducesSectionV) {
   const double eps = j["eps"].get<double>(), mu = 0.1, delta = 0.1;
   auto steady = [&](double rate) {
     const double e = std::exp(rate * delta);
-    return (eps * e + mu * (e - 1.0) / rate);  // (8): R = eps e^{L delta} + mu (e^{L delta} - 1) / L
+    return (eps * e +
+            mu * (e - 1.0) / rate);  // (8): R = eps e^{L delta} + mu (e^{L delta} - 1) / L
   };
   for (std::size_t i = 0; i < j["rates"].size(); ++i) {
     const auto& rate = j["rates"][i];
@@ -88,7 +89,8 @@ TEST(PaperExampleCli, ReproducesSectionV) {
 // surfaces and to the workspace boundary, from the world in the JSON.
 double PolylineMargin(const nlohmann::json& knots, const nlohmann::json& world) {
   const double r0 = world["workspace_radius"].get<double>();
-  const double c0x = world["workspace_center"][0].get<double>(), c0y = world["workspace_center"][1].get<double>();
+  const double c0x = world["workspace_center"][0].get<double>(),
+               c0y = world["workspace_center"][1].get<double>();
   double margin = 1e300;
   for (std::size_t i = 0; i < knots.size(); ++i) {
     const double x = knots[i][0].get<double>(), y = knots[i][1].get<double>();
@@ -100,7 +102,8 @@ double PolylineMargin(const nlohmann::json& knots, const nlohmann::json& world) 
       const double cx = o["center"][0].get<double>(), cy = o["center"][1].get<double>();
       const double d2 = dx * dx + dy * dy;
       const double t = d2 > 0 ? std::clamp(((cx - ax) * dx + (cy - ay) * dy) / d2, 0.0, 1.0) : 0.0;
-      margin = std::min(margin, std::hypot(ax + t * dx - cx, ay + t * dy - cy) - o["radius"].get<double>());
+      margin = std::min(margin,
+                        std::hypot(ax + t * dx - cx, ay + t * dy - cy) - o["radius"].get<double>());
     }
   }
   return margin;
@@ -141,7 +144,8 @@ TEST(PaperExampleCli, SectionIvLemma1WithTheObstacleAwareOcp) {
   EXPECT_NEAR(o["nominal_margin"].get<double>(), nominal_margin, 1e-9);
   // Both detours were solved (the start is on the ray through the obstacle).
   ASSERT_EQ(o["candidates"].size(), 2u);
-  for (const auto& c : o["candidates"]) EXPECT_GT(c["nominal_margin"].get<double>(), 0.0) << c.dump();
+  for (const auto& c : o["candidates"])
+    EXPECT_GT(c["nominal_margin"].get<double>(), 0.0) << c.dump();
   const auto& t = j["optimistic_terminal_only"];
   EXPECT_FALSE(t["lemma1_optimistic_feasible"].get<bool>());
   EXPECT_LT(t["optimistic_margin"].get<double>(), -0.05);
@@ -153,11 +157,13 @@ TEST(PaperExampleCli, WritesLogsAndRefusesToOverwrite) {
   std::filesystem::remove_all(dir);
   const Result r = RunCli(std::string("paper-example --no-plots --out ") + dir + " " + kQuick);
   ASSERT_EQ(r.code, 0) << r.out;
-  for (const char* f : {"paper_example.json", "trajectory.csv", "nominal.csv", "boundaries.csv", "covers.csv",
-                        "phi_grid.csv", "paper_placement_boundaries.csv", "variant_boundaries.csv"})
+  for (const char* f :
+       {"paper_example.json", "trajectory.csv", "nominal.csv", "boundaries.csv", "covers.csv",
+        "phi_grid.csv", "paper_placement_boundaries.csv", "variant_boundaries.csv"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
   // Timings differ between runs, so the second run's files differ: refused.
-  const Result again = RunCli(std::string("paper-example --no-plots --out ") + dir + " " + kQuick, true);
+  const Result again =
+      RunCli(std::string("paper-example --no-plots --out ") + dir + " " + kQuick, true);
   EXPECT_EQ(again.code, 2) << again.out;
   EXPECT_NE(again.out.find("--force"), std::string::npos) << again.out;
 }

@@ -7,8 +7,6 @@
 // *_seconds fields, and one-line errors with exit code 2 naming the flag and
 // the value.
 #include <gtest/gtest.h>
-
-#include "apps/cli_run.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,6 +18,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+
+#include "apps/cli_run.h"
 
 namespace study_cli_test {
 
@@ -122,7 +122,8 @@ TEST(StudyCliTest, EveryDimensionHasARowAndTheRunResumes) {
   // Other options for stored results: refused unless --force.
   const CliRun other = Spherecover(
       "study --dims 2 --l-delta 0.3 --mu-ratio 0.5 --budgets 10 --timing-samples 1 "
-      "--work-budget 2e6 --estimate-paths 100 --no-plots --out " + dir);
+      "--work-budget 2e6 --estimate-paths 100 --no-plots --out " +
+      dir);
   EXPECT_EQ(other.code, 2) << other.err;
   EXPECT_NE(other.err.find("--force"), std::string::npos) << other.err;
   fs::remove_all(dir);
@@ -142,7 +143,8 @@ TEST(StudyCliTest, RowsUpToFourDimensionsAreRefinedAndNameTheirStart) {
   const std::string dir = FreshDir("study_cli_refined");
   const CliRun r = Spherecover(
       "study --dims 3,4 --l-delta 0.02,0.05 --mu-ratio 1 --budgets 10 --timing-samples 1 "
-      "--estimate-paths 100 --no-plots --out " + dir);
+      "--estimate-paths 100 --no-plots --out " +
+      dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rows = nlohmann::json::parse(Slurp(dir + "/study.json"))["rows"];
   auto row = [&](int n, double a) {
@@ -172,10 +174,12 @@ TEST(StudyCliTest, RowsUpToFourDimensionsAreRefinedAndNameTheirStart) {
 TEST(StudyCliTest, StoredRowsAreReusedWhereTheRefinedDimensionsMakeNoDifference) {
   const std::string stored = FreshDir("study_cli_stored");
   fs::create_directories(stored);
-  fs::copy_file(std::string(SPHERECOVER_TEST_DATA_DIR) + "/study/study.json", stored + "/study.json");
+  fs::copy_file(std::string(SPHERECOVER_TEST_DATA_DIR) + "/study/study.json",
+                stored + "/study.json");
   const CliRun again = Spherecover(
       "study --dims 2,3,5 --l-delta 0.01,0.02,0.05,0.1,0.2,0.3,0.5,1 --mu-ratio 0.25,0.5,1,2 "
-      "--budgets 10,100,1000,10000,100000 --work-budget 3e7 --timing-samples 5 --no-plots --out " + stored);
+      "--budgets 10,100,1000,10000,100000 --work-budget 3e7 --timing-samples 5 --no-plots --out " +
+      stored);
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_EQ(ResultsComputed(again), 0) << again.err;
   fs::remove_all(stored);
@@ -205,8 +209,10 @@ TEST(StudyCliTest, FiguresAreDrawnWhateverTheOutputDirectoryIsCalled) {
   std::string quoted = "'";
   for (char c : dir) quoted += (c == '\'') ? std::string("'\\''") : std::string(1, c);
   quoted += "'";
-  const CliRun r = Spherecover("study --dims 2 --l-delta 0.1 --mu-ratio 0.5 --budgets 10 "
-                               "--timing-samples 1 --out " + quoted);
+  const CliRun r = Spherecover(
+      "study --dims 2 --l-delta 0.1 --mu-ratio 0.5 --budgets 10 "
+      "--timing-samples 1 --out " +
+      quoted);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err.find("drawing the figures failed"), std::string::npos) << r.err;
   for (const char* f : {"study_counts.svg", "study_budget.png", "study_timing.svg"}) {
@@ -220,12 +226,18 @@ TEST(StudyCliTest, BadInputExitsTwoNamingTheFlagAndTheValue) {
     std::string args, flag, value;
   };
   const Case cases[] = {
-      {"--dims 1-25", "--dims", "25"},     {"--dims x", "--dims", "x"},
-      {"--l-delta 0", "--l-delta", "0"},   {"--l-delta nan", "--l-delta", "nan"},
-      {"--l-delta 11", "--l-delta", "11"}, {"--mu-ratio -1", "--mu-ratio", "-1"},
-      {"--mu-ratio abc", "--mu-ratio", "abc"}, {"--budgets 0", "--budgets", "0"},
-      {"--budgets 1.5", "--budgets", "1.5"},   {"--k 0", "--k", "0"},
-      {"--cores 0", "--cores", "0"},           {"--threads -1", "--threads", "-1"},
+      {"--dims 1-25", "--dims", "25"},
+      {"--dims x", "--dims", "x"},
+      {"--l-delta 0", "--l-delta", "0"},
+      {"--l-delta nan", "--l-delta", "nan"},
+      {"--l-delta 11", "--l-delta", "11"},
+      {"--mu-ratio -1", "--mu-ratio", "-1"},
+      {"--mu-ratio abc", "--mu-ratio", "abc"},
+      {"--budgets 0", "--budgets", "0"},
+      {"--budgets 1.5", "--budgets", "1.5"},
+      {"--k 0", "--k", "0"},
+      {"--cores 0", "--cores", "0"},
+      {"--threads -1", "--threads", "-1"},
       {"--work-budget -5", "--work-budget", "-5"},
       {"--timing-samples -2", "--timing-samples", "-2"},
   };

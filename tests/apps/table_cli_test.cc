@@ -5,8 +5,6 @@
 // some of the rows), rows independent of the thread count, and one-line
 // errors with exit code 2 naming the flag and the value.
 #include <gtest/gtest.h>
-
-#include "apps/cli_run.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,6 +15,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+
+#include "apps/cli_run.h"
 
 namespace table_cli_test {
 
@@ -41,9 +41,8 @@ int RowsComputed(const CliRun& r) {
 nlohmann::json Rows(const std::string& table_text) {
   nlohmann::json rows = nlohmann::json::parse(table_text)["rows"];
   for (auto& row : rows) {
-    for (const char* f :
-         {"seconds", "n_centered_seconds", "n_optimized_seconds", "n_refined_seconds",
-          "n_fewest_seconds"}) {
+    for (const char* f : {"seconds", "n_centered_seconds", "n_optimized_seconds",
+                          "n_refined_seconds", "n_fewest_seconds"}) {
       row.erase(f);
     }
   }
@@ -107,7 +106,8 @@ TEST(TableCliTest, TinyGridResumesAnInterruptedRun) {
   EXPECT_EQ(Rows(Slurp(file)), Rows(full));
 
   // A larger grid adds only the new rows and keeps the others.
-  const CliRun grown = Spherecover("table --dims 1-3 --ratios 1.5,2.35 --refine-starts 11 --out " + dir);
+  const CliRun grown =
+      Spherecover("table --dims 1-3 --ratios 1.5,2.35 --refine-starts 11 --out " + dir);
   EXPECT_EQ(grown.code, 2) << grown.err;  // other options than the stored rows
   EXPECT_NE(grown.err.find("--force"), std::string::npos) << grown.err;
   EXPECT_NE(grown.err.find("refine_starts 10 != 11"), std::string::npos) << grown.err;

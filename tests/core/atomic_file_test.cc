@@ -10,7 +10,6 @@
 #include <unistd.h>
 
 #include <chrono>
-
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -31,7 +30,8 @@ std::string Read(const fs::path& p) { return testing::Slurp(p.string()); }
 
 // A fresh directory per test, so leftover temporaries can be counted.
 fs::path FreshDir(const std::string& name) {
-  const fs::path d = fs::path(::testing::TempDir()) / ("spherecover_atomic_" + name + "_" + std::to_string(getpid()));
+  const fs::path d = fs::path(::testing::TempDir()) /
+                     ("spherecover_atomic_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

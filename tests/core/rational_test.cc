@@ -55,7 +55,10 @@ TEST(RationalTest, HugeExponentsAreAnErrorNotAnAbort) {
 TEST(RationalMatrixTest, DeterminantInverseDefiniteness) {
   // Gram matrix of A2 (min norm 2): det 3.
   RationalMatrix g(2, 2);
-  g(0, 0) = 2; g(0, 1) = -1; g(1, 0) = -1; g(1, 1) = 2;
+  g(0, 0) = 2;
+  g(0, 1) = -1;
+  g(1, 0) = -1;
+  g(1, 1) = 2;
   EXPECT_EQ(Determinant(g), Rational(3));
   const RationalMatrix inv = Inverse(g);
   EXPECT_EQ(inv(0, 0), Rational(2, 3));
@@ -79,7 +82,8 @@ Rational Leibniz(const RationalMatrix& a, int n) {
   do {
     int inversions = 0;
     for (int i = 0; i < n; ++i)
-      for (int j = i + 1; j < n; ++j) inversions += p[static_cast<std::size_t>(i)] > p[static_cast<std::size_t>(j)];
+      for (int j = i + 1; j < n; ++j)
+        inversions += p[static_cast<std::size_t>(i)] > p[static_cast<std::size_t>(j)];
     Rational term(inversions % 2 == 0 ? 1 : -1);
     for (int i = 0; i < n; ++i) term = term * a(i, p[static_cast<std::size_t>(i)]);
     det = det + term;

@@ -8,8 +8,8 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <numeric>
 #include <chrono>
+#include <numeric>
 #include <stdexcept>
 #include <system_error>
 #include <thread>
@@ -27,7 +27,8 @@ TEST(ThreadPool, EveryIndexRunsExactlyOnce) {
       const int count = 1 + round * 7;
       std::vector<std::atomic<int>> hits(static_cast<std::size_t>(count));
       pool.ParallelFor(count, [&](std::int64_t i) { hits[static_cast<std::size_t>(i)]++; });
-      for (int i = 0; i < count; ++i) ASSERT_EQ(hits[static_cast<std::size_t>(i)].load(), 1) << threads << " " << i;
+      for (int i = 0; i < count; ++i)
+        ASSERT_EQ(hits[static_cast<std::size_t>(i)].load(), 1) << threads << " " << i;
     }
   }
 }
@@ -99,7 +100,8 @@ TEST(ThreadPool, AThreadThatCannotStartThrowsCleanly) {
   ASSERT_TRUE(testing::WaitForChild(child, 60, &status))
       << "the constructor hung after a thread failed to start";
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
-  EXPECT_EQ(WEXITSTATUS(status), 0) << "1: no failure, 2: message, 3: setrlimit, 4: other exception";
+  EXPECT_EQ(WEXITSTATUS(status), 0)
+      << "1: no failure, 2: message, 3: setrlimit, 4: other exception";
 #endif
 }
 

@@ -6,9 +6,8 @@
 // the largest gap in 256-bit arithmetic (ExtendedGap) at any offset and scale.
 #include "spherecover/cover/certificate.h"
 
-#include <gtest/gtest.h>
-
 #include <gmpxx.h>
+#include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Dense>
@@ -67,7 +66,8 @@ BallCover AnStarCover(int n, const Eigen::VectorXd& c, double R, double eps) {
   {
     Eigen::VectorXi z = Eigen::VectorXi::Constant(n, -2);
     while (true) {
-      if (z.cwiseAbs().sum() > 0) min_norm = std::min(min_norm, (B0 * z.cast<double>()).squaredNorm());
+      if (z.cwiseAbs().sum() > 0)
+        min_norm = std::min(min_norm, (B0 * z.cast<double>()).squaredNorm());
       int k = 0;
       while (k < n && z[k] == 2) z[k++] = -2;
       if (k == n) break;
@@ -87,7 +87,10 @@ BallCover AnStarCover(int n, const Eigen::VectorXd& c, double R, double eps) {
     const Eigen::VectorXd p = c + B * z.cast<double>();
     if ((p - c).norm() <= R + eps) pts.push_back(p);
     int k = 0;
-    while (k < n && z[k] == lim[k]) { z[k] = -lim[k]; ++k; }
+    while (k < n && z[k] == lim[k]) {
+      z[k] = -lim[k];
+      ++k;
+    }
     if (k == n) break;
     ++z[k];
   }
@@ -223,7 +226,7 @@ double ExtendedGap(const BallCover& cover) {
   // Visits the subset {i0} + chosen, with o and p = P y_i0 for it, then
   // extends it by every later centre.
   std::function<void(int, int, const V&, const V&)> visit = [&](int i0, int last, const V& o,
-                                                                 const V& p) {
+                                                                const V& p) {
     const int m = static_cast<int>(q.size());
     if (m == d) {
       add(o);
@@ -298,7 +301,8 @@ TEST(ExtendedGapOracle, SimplexAndCrossPolytopeGiveTheirClosedForms) {
       cover.ball.radius = 1;
       cover.eps = 1;
       cover.centers = centres;
-      EXPECT_NEAR(ExtendedGap(cover), want, 1e-14) << "n = " << n << ", " << centres.cols() << " centres";
+      EXPECT_NEAR(ExtendedGap(cover), want, 1e-14)
+          << "n = " << n << ", " << centres.cols() << " centres";
     }
   }
 }
@@ -371,12 +375,9 @@ void ExpectMatchesOracle(const BallCover& cover, int grid, double tol_factor) {
   // comes within about one spacing of it.
   double lip = 1.0;
   if (!cover.ball.euclidean()) {
-    lip = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(cover.ball.P)
-                        .eigenvalues()
-                        .maxCoeff() /
-                    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(cover.ball.P)
-                        .eigenvalues()
-                        .minCoeff());
+    lip = std::sqrt(
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(cover.ball.P).eigenvalues().maxCoeff() /
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(cover.ball.P).eigenvalues().minCoeff());
   }
   EXPECT_LE(cert.max_gap - o.max_gap, tol_factor * lip * o.spacing);
   // The witness is in the ball and attains the gap.
@@ -419,7 +420,8 @@ TEST(CertifyExact, AgreesWithAllSubsetsCandidates) {
       const Certificate a = CertifyExact(cover);
       const Certificate b = internal::CertifyExactBruteForce(cover);
       EXPECT_NEAR(a.max_gap, b.max_gap, 1e-12) << "dim " << dim << " seed " << seed << "\n"
-                                               << a.method << "\n" << b.method;
+                                               << a.method << "\n"
+                                               << b.method;
     }
   }
 }
@@ -517,8 +519,7 @@ TEST(CertifyExact, TenThousandCentres2dTiming) {
   const BallCover cover = HexCover(Eigen::Vector2d(0.1, 0.2), 91.0 * eps, eps);
   const auto t0 = std::chrono::steady_clock::now();
   const Certificate cert = CertifyExact(cover);
-  const double s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("CertifyExact 2-D, N = %d centres: %.3f s (%s)\n", cover.count(), s,
               cert.method.c_str());
   EXPECT_GE(cover.count(), 10000);
@@ -531,8 +532,7 @@ TEST(CertifyExact, TenThousandCentres3dTiming) {
   const BallCover cover = AnStarCover(3, Eigen::Vector3d(0.1, 0.2, 0.3), 18.0 * eps, eps);
   const auto t0 = std::chrono::steady_clock::now();
   const Certificate cert = CertifyExact(cover);
-  const double s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("CertifyExact 3-D, N = %d centres: %.3f s (%s)\n", cover.count(), s,
               cert.method.c_str());
   EXPECT_TRUE(cert.covered) << BriefReport(cert, eps);
@@ -546,8 +546,7 @@ TEST(CertifyEmpirical, LargeCoverTiming4d) {
   const BallCover cover = AnStarCover(4, Eigen::VectorXd::Zero(4), 6.0 * eps, eps);
   const auto t0 = std::chrono::steady_clock::now();
   const Certificate cert = CertifyEmpirical(cover);
-  const double s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("CertifyEmpirical 4-D, N = %d centres: %.3f s, %s\n", cover.count(), s,
               BriefReport(cert, eps).c_str());
   EXPECT_TRUE(cert.covered);
@@ -613,8 +612,7 @@ TEST(CertifyEmpirical, OptionsValidate) {
   o.ascent_starts = -1;
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("ascent_starts"), std::string::npos);
-  EXPECT_THROW(CertifyEmpirical(HexCover(Eigen::Vector2d(0, 0), 1, 0.3), o),
-               InvalidArgumentError);
+  EXPECT_THROW(CertifyEmpirical(HexCover(Eigen::Vector2d(0, 0), 1, 0.3), o), InvalidArgumentError);
 }
 
 // A cover built in the test, then broken three ways; VerifyCover must
@@ -678,7 +676,8 @@ TEST(VerifyCover, ScaleInvariance) {
     const BallCover unit = RandomCover(dim, 6 + trial % 20, 1.0, seed + trial);
     const Certificate want = VerifyCover(unit);
     {
-      SCOPED_TRACE("trial " + std::to_string(trial) + ", dim " + std::to_string(dim) + ", unit scale");
+      SCOPED_TRACE("trial " + std::to_string(trial) + ", dim " + std::to_string(dim) +
+                   ", unit scale");
       EXPECT_NEAR(want.max_gap, ExtendedGap(unit), 1e-12 * want.max_gap);
     }
     for (const double s : {1e-12, 1e-6, 1e6, 1.9e10, 1e12}) {
@@ -736,7 +735,8 @@ TEST(VerifyCover, IllConditionedEllipsoidsCarryTheMetricAllowance) {
     for (int i = 0; i < n * n; ++i) gauss(i) = g(rng);
     const Eigen::MatrixXd q = Eigen::HouseholderQR<Eigen::MatrixXd>(gauss).householderQ();
     Eigen::VectorXd diag(n);
-    for (int i = 0; i < n; ++i) diag[i] = std::pow(cond, n == 1 ? 0.0 : static_cast<double>(i) / (n - 1));
+    for (int i = 0; i < n; ++i)
+      diag[i] = std::pow(cond, n == 1 ? 0.0 : static_cast<double>(i) / (n - 1));
     const Eigen::MatrixXd P = q * diag.asDiagonal() * q.transpose();
     return Eigen::MatrixXd((P + P.transpose()) / 2);
   };
@@ -760,12 +760,16 @@ TEST(VerifyCover, IllConditionedEllipsoidsCarryTheMetricAllowance) {
         ASSERT_EQ(cover.certificate.kind, CertificateKind::kLattice);
         const auto t0 = std::chrono::steady_clock::now();
         const double truth = ExtendedGap(cover);
-        const double oracle_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        EXPECT_LE(truth, 1.0 * (1 + 1e-13)) << "the lattice certificate claims a cover that is not one";
+        const double oracle_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        EXPECT_LE(truth, 1.0 * (1 + 1e-13))
+            << "the lattice certificate claims a cover that is not one";
         const Certificate v = VerifyCover(cover);
-        std::printf("n = %d, cond %.0e, %s: %d centres, true gap 1 - %.2e, VerifyCover (%s) 1 %+.2e, oracle %.2f s\n",
-                    n, cond, ToString(placement), cover.count(), 1.0 - truth, ToString(v.kind), v.max_gap - 1.0,
-                    oracle_seconds);
+        std::printf(
+            "n = %d, cond %.0e, %s: %d centres, true gap 1 - %.2e, VerifyCover (%s) 1 %+.2e, "
+            "oracle %.2f s\n",
+            n, cond, ToString(placement), cover.count(), 1.0 - truth, ToString(v.kind),
+            v.max_gap - 1.0, oracle_seconds);
         if (v.kind == CertificateKind::kExact) {
           EXPECT_TRUE(v.covered) << BriefReport(v, 1.0);
           EXPECT_GE(v.max_gap, truth * (1 - 1e-13)) << "the exact gap must bound the true one";
@@ -793,7 +797,8 @@ TEST(VerifyCover, IllConditionedEllipsoidsCarryTheMetricAllowance) {
       call();
       ADD_FAILURE() << "an unusable P was accepted";
     } catch (const InvalidArgumentError& e) {
-      EXPECT_NE(std::string(e.what()).find("P has condition number"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("P has condition number"), std::string::npos)
+          << e.what();
     }
   }
 }

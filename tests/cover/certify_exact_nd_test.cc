@@ -304,10 +304,12 @@ RefineSummary ShortRefinementIn4D(const Ball& ball, const BallCover* start, std:
   ro.max_iterations = 60;
   ro.seed = seed;
   const auto t0 = std::chrono::steady_clock::now();
-  const RefineSummary s = start != nullptr ? FewerBalls(*start, ro)
-                                           : FewerBalls(ball, 1.0, Catalog::Default().Resolve("best", 4), ro);
-  std::printf("FewerBalls 4-D from %s, R/eps = %g: %d centres from %d, %.2f s: %s\n", from, ball.radius,
-              s.cover.count(), s.initial_count, Seconds(t0), s.cover.certificate.method.c_str());
+  const RefineSummary s = start != nullptr
+                              ? FewerBalls(*start, ro)
+                              : FewerBalls(ball, 1.0, Catalog::Default().Resolve("best", 4), ro);
+  std::printf("FewerBalls 4-D from %s, R/eps = %g: %d centres from %d, %.2f s: %s\n", from,
+              ball.radius, s.cover.count(), s.initial_count, Seconds(t0),
+              s.cover.certificate.method.c_str());
   EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
   EXPECT_TRUE(s.cover.certificate.covered);
   EXPECT_LE(s.cover.certificate.max_gap, 1.0 * (1 + 1e-12));
@@ -351,7 +353,8 @@ TEST(CertifyExactNd, FewerBallsFromTheD4RootsShell) {
     ball.radius = ratio;
     const BallCover start = MakeShellCover(ball, 1.0);
     ASSERT_EQ(start.count(), 24);
-    EXPECT_EQ(ShortRefinementIn4D(ball, &start, 1, "the D4 roots").cover.count(), want) << "R/eps = " << ratio;
+    EXPECT_EQ(ShortRefinementIn4D(ball, &start, 1, "the D4 roots").cover.count(), want)
+        << "R/eps = " << ratio;
   }
 }
 
@@ -372,8 +375,10 @@ TEST(CertifyExactNd, FewerBallsWithMoreStartsNeverEndsWithMoreCentres) {
     ro.max_iterations = 60;
     ro.seed = 3;
     const RefineSummary s = FewerBalls(start, ro);
-    std::printf("FewerBalls 4-D from the cross-polytope, R/eps = 1.05, %d starts: %d centres, %d starts run\n",
-                starts, s.cover.count(), s.starts_run);
+    std::printf(
+        "FewerBalls 4-D from the cross-polytope, R/eps = 1.05, %d starts: %d centres, %d starts "
+        "run\n",
+        starts, s.cover.count(), s.starts_run);
     EXPECT_TRUE(s.cover.certificate.covered);
     EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
     ends.push_back(s.cover);

@@ -76,7 +76,8 @@ TEST(ClipTest, CubeCountsOfZnAtRandomOffsetsAbove12Dimensions) {
       const double ratio = trial % 2 == 0 ? 0.2 : 0.3;
       const ClipProblem problem = Problem(cell, ratio, RandomOffset(n, rng));
       std::int64_t kept = 0;
-      const ClipStats stats = internal::Clip(problem, 10'000'000, [&](const IntVector&) { ++kept; });
+      const ClipStats stats =
+          internal::Clip(problem, 10'000'000, [&](const IntVector&) { ++kept; });
       ASSERT_FALSE(stats.over_budget);
       EXPECT_EQ(kept, CubeCount(problem.offset, problem.radius * problem.radius))
           << "n = " << n << ", R/eps = " << ratio << ", trial " << trial;
@@ -208,8 +209,8 @@ TEST(SampleClipTest, AgreesWithTheEnumerationWithinItsStandardError) {
   // more than 32 children drawn from the continuous heuristic.
   const std::vector<Case> cases = {Case{"E7*", 1.5}, Case{"Z3", 60.0}};
 #else
-  const std::vector<Case> cases = {Case{"A7*", 3.0}, Case{"SC8", 1.5}, Case{"A9*", 2.0}, Case{"Z5", 4.0},
-                                   Case{"E7*", 1.5},
+  const std::vector<Case> cases = {Case{"A7*", 3.0}, Case{"SC8", 1.5}, Case{"A9*", 2.0},
+                                   Case{"Z5", 4.0}, Case{"E7*", 1.5},
                                    // Levels of more than 32 children: the continuous draw.
                                    Case{"Z3", 60.0}, Case{"D4", 16.0}, Case{"hexagonal", 300.0}};
 #endif
@@ -218,7 +219,8 @@ TEST(SampleClipTest, AgreesWithTheEnumerationWithinItsStandardError) {
     const CellGeometry cell = internal::MakeCellGeometry(l);
     for (bool centred : {true, false}) {
       SCOPED_TRACE(std::string(c.name) + (centred ? " centred" : " offset"));
-      const Eigen::VectorXd t = centred ? Eigen::VectorXd::Zero(l.dim()) : RandomOffset(l.dim(), rng);
+      const Eigen::VectorXd t =
+          centred ? Eigen::VectorXd::Zero(l.dim()) : RandomOffset(l.dim(), rng);
       const ClipProblem p = Problem(cell, c.ratio, t);
       std::int64_t kept = 0;
       const ClipStats stats = internal::Clip(p, 50'000'000, [&](const IntVector&) { ++kept; });
@@ -226,7 +228,8 @@ TEST(SampleClipTest, AgreesWithTheEnumerationWithinItsStandardError) {
       const internal::SampledClip s = internal::SampleClip(p, 10000, 1);
       EXPECT_EQ(s.paths, 10000);
       EXPECT_LT(s.kept_se, 0.03 * static_cast<double>(kept));
-      EXPECT_LE(std::abs(s.kept - static_cast<double>(kept)), 4 * s.kept_se) << s.kept << " vs " << kept;
+      EXPECT_LE(std::abs(s.kept - static_cast<double>(kept)), 4 * s.kept_se)
+          << s.kept << " vs " << kept;
       EXPECT_LE(std::abs(s.candidates - static_cast<double>(stats.candidates)), 4 * s.candidates_se)
           << s.candidates << " vs " << stats.candidates;
       // Deterministic for the seed.

@@ -111,10 +111,12 @@ TEST(Concurrency, DecodersGiveTheSingleThreadedAnswers) {
         VectorXd y = q[j];
         fast->ClosestUnchecked(y.data(), y.data());
         if (y != ref_fast[j]) ++mismatches[static_cast<std::size_t>(t)];
-        if (t % 2 == 0 && generic->Closest(q[j]) != ref_generic[j]) ++mismatches[static_cast<std::size_t>(t)];
+        if (t % 2 == 0 && generic->Closest(q[j]) != ref_generic[j])
+          ++mismatches[static_cast<std::size_t>(t)];
       }
     });
-    for (int t = 0; t < kThreads; ++t) EXPECT_EQ(mismatches[static_cast<std::size_t>(t)], 0) << "thread " << t;
+    for (int t = 0; t < kThreads; ++t)
+      EXPECT_EQ(mismatches[static_cast<std::size_t>(t)], 0) << "thread " << t;
   }
 }
 
@@ -125,8 +127,8 @@ TEST(Concurrency, NearestCentreIndexGivesTheSingleThreadedAnswers) {
     double ratio;
     bool with_lattice;  // decoder path, else the linear scan
   };
-  for (const Case& c : {Case{"A2*", 2, 2.35, true}, Case{"A3*", 3, 2.0, true}, Case{"D4*", 4, 1.8, true},
-                        Case{"A2*", 2, 3.0, false}}) {
+  for (const Case& c : {Case{"A2*", 2, 2.35, true}, Case{"A3*", 3, 2.0, true},
+                        Case{"D4*", 4, 1.8, true}, Case{"A2*", 2, 3.0, false}}) {
     SCOPED_TRACE(std::string(c.lattice) + (c.with_lattice ? " (decoder)" : " (scan)"));
     const Lattice& lattice = Catalog::Default().Get(c.lattice);
     Ball ball;
@@ -148,7 +150,8 @@ TEST(Concurrency, NearestCentreIndexGivesTheSingleThreadedAnswers) {
           ++mismatches[static_cast<std::size_t>(t)];
       }
     });
-    for (int t = 0; t < kThreads; ++t) EXPECT_EQ(mismatches[static_cast<std::size_t>(t)], 0) << "thread " << t;
+    for (int t = 0; t < kThreads; ++t)
+      EXPECT_EQ(mismatches[static_cast<std::size_t>(t)], 0) << "thread " << t;
   }
 }
 
@@ -164,8 +167,10 @@ TEST(Concurrency, CoverConstructionAndVerificationGiveTheSingleThreadedAnswers) 
     LatticeCoverOptions::Placement placement;
   };
   using P = LatticeCoverOptions::Placement;
-  const std::vector<Job> jobs = {{"A2*", 2, 2.35, P::kCentered}, {"A2*", 2, 2.35, P::kOptimized},
-                                 {"A3*", 3, 1.9, P::kOptimized}, {"D4*", 4, 1.5, P::kCentered},
+  const std::vector<Job> jobs = {{"A2*", 2, 2.35, P::kCentered},
+                                 {"A2*", 2, 2.35, P::kOptimized},
+                                 {"A3*", 3, 1.9, P::kOptimized},
+                                 {"D4*", 4, 1.5, P::kCentered},
                                  {"E8", 8, 1.1, P::kCentered}};
   auto build = [&](const Job& j) {
     Ball ball;
@@ -194,7 +199,8 @@ TEST(Concurrency, CoverConstructionAndVerificationGiveTheSingleThreadedAnswers) 
     for (std::size_t k = 0; k < jobs.size(); ++k) {
       const std::size_t j = (k + static_cast<std::size_t>(t)) % jobs.size();
       const BallCover c = build(jobs[j]);
-      if (!Same(c.centers, ref_cover[j].centers) || !Same(c.frame.offset, ref_cover[j].frame.offset))
+      if (!Same(c.centers, ref_cover[j].centers) ||
+          !Same(c.frame.offset, ref_cover[j].frame.offset))
         ++mismatches[static_cast<std::size_t>(t)];
       if (t % 2 == 0) {
         const Certificate cert = verify(c);
@@ -204,7 +210,8 @@ TEST(Concurrency, CoverConstructionAndVerificationGiveTheSingleThreadedAnswers) 
       }
     }
   });
-  for (int t = 0; t < kThreads; ++t) EXPECT_EQ(mismatches[static_cast<std::size_t>(t)], 0) << "thread " << t;
+  for (int t = 0; t < kThreads; ++t)
+    EXPECT_EQ(mismatches[static_cast<std::size_t>(t)], 0) << "thread " << t;
 }
 
 }  // namespace concurrency_test

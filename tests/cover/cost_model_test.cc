@@ -51,8 +51,8 @@
 namespace spherecover {
 namespace cost_model_test {
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || defined(SPHERECOVER_INSTRUMENTED) || \
-    !defined(NDEBUG)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || \
+    defined(SPHERECOVER_INSTRUMENTED) || !defined(NDEBUG)
 constexpr bool kOptimisedBuild = false;
 #else
 constexpr bool kOptimisedBuild = true;
@@ -77,7 +77,8 @@ struct Case {
 // Runs every case, prints estimate, measured time and their ratio, and
 // checks the ratio lies in [0.1, 10].
 void CheckRatios(const std::vector<Case>& cases) {
-  if (!kOptimisedBuild) GTEST_SKIP() << "the cost models are fitted to Release builds; instrumented code is slower";
+  if (!kOptimisedBuild)
+    GTEST_SKIP() << "the cost models are fitted to Release builds; instrumented code is slower";
   for (const Case& c : cases) {
     const double estimate = c.estimate();
     const double t0 = CpuSeconds();
@@ -85,8 +86,8 @@ void CheckRatios(const std::vector<Case>& cases) {
     // A call shorter than the clock's resolution counts as 1 ms.
     const double measured = std::max(CpuSeconds() - t0, 1e-3);
     const double ratio = estimate / measured;
-    std::printf("[cost model] %-52s estimate %8.4f s, measured %8.4f s, ratio %6.2f\n", c.name.c_str(), estimate,
-                measured, ratio);
+    std::printf("[cost model] %-52s estimate %8.4f s, measured %8.4f s, ratio %6.2f\n",
+                c.name.c_str(), estimate, measured, ratio);
     EXPECT_GE(ratio, 0.1) << c.name;
     EXPECT_LE(ratio, 10.0) << c.name;
   }
@@ -103,12 +104,15 @@ RefineOptions Refine(int starts, int hops, int iterations = RefineOptions{}.max_
 TEST(CostModel, MinimalCoveringRadiusIsWithinTenTimesOfItsTime) {
   std::vector<Case> cases;
   for (const auto& [dim, count, starts, hops, iterations] :
-       std::vector<std::tuple<int, int, int, int, int>>{
-           {2, 5, 8, 8, 300}, {2, 12, 4, 4, 300}, {2, 8, 4, 0, 30}, {3, 6, 6, 4, 300}, {3, 10, 2, 2, 300}}) {
+       std::vector<std::tuple<int, int, int, int, int>>{{2, 5, 8, 8, 300},
+                                                        {2, 12, 4, 4, 300},
+                                                        {2, 8, 4, 0, 30},
+                                                        {3, 6, 6, 4, 300},
+                                                        {3, 10, 2, 2, 300}}) {
     const RefineOptions o = Refine(starts, hops, iterations);
-    cases.push_back({"refine n = " + std::to_string(dim) + ", N = " + std::to_string(count) + ", starts " +
-                         std::to_string(starts) + ", hops " + std::to_string(hops) + ", iterations " +
-                         std::to_string(iterations),
+    cases.push_back({"refine n = " + std::to_string(dim) + ", N = " + std::to_string(count) +
+                         ", starts " + std::to_string(starts) + ", hops " + std::to_string(hops) +
+                         ", iterations " + std::to_string(iterations),
                      [=] { return MinimalCoveringRadiusSeconds(dim, count, o); },
                      [=] { MinimalCoveringRadius(dim, count, o); }});
   }
@@ -122,8 +126,9 @@ TEST(CostModel, FewerBallsIsWithinTenTimesOfItsTime) {
     const Ball ball = UnitBall(dim, radius);
     const RefineOptions o = Refine(starts, hops);
     const Lattice& lattice = best_covering(dim);
-    cases.push_back({"FewerBalls n = " + std::to_string(dim) + ", R/eps = " + std::to_string(radius).substr(0, 4) +
-                         ", starts " + std::to_string(starts) + ", hops " + std::to_string(hops),
+    cases.push_back({"FewerBalls n = " + std::to_string(dim) +
+                         ", R/eps = " + std::to_string(radius).substr(0, 4) + ", starts " +
+                         std::to_string(starts) + ", hops " + std::to_string(hops),
                      [=, &lattice] { return FewerBallsSeconds(ball, 1.0, lattice, o); },
                      [=, &lattice] { FewerBalls(ball, 1.0, lattice, o); }});
   }
@@ -133,13 +138,13 @@ TEST(CostModel, FewerBallsIsWithinTenTimesOfItsTime) {
 TEST(CostModel, LatticeCoverIsWithinTenTimesOfItsTime) {
   std::vector<Case> cases;
   using Placement = LatticeCoverOptions::Placement;
-  for (const auto& [dim, radius, placement, starts] : std::vector<std::tuple<int, double, Placement, int>>{
-           {2, 20.0, Placement::kOptimized, 24},
-           {3, 3.0, Placement::kOptimized, 24},
-           {4, 2.0, Placement::kOptimized, 4},
-           {4, 2.0, Placement::kOptimized, 0},
-           {3, 40.0, Placement::kCentered, 24},
-           {6, 4.0, Placement::kCentered, 24}}) {
+  for (const auto& [dim, radius, placement, starts] :
+       std::vector<std::tuple<int, double, Placement, int>>{{2, 20.0, Placement::kOptimized, 24},
+                                                            {3, 3.0, Placement::kOptimized, 24},
+                                                            {4, 2.0, Placement::kOptimized, 4},
+                                                            {4, 2.0, Placement::kOptimized, 0},
+                                                            {3, 40.0, Placement::kCentered, 24},
+                                                            {6, 4.0, Placement::kCentered, 24}}) {
     const Ball ball = UnitBall(dim, radius);
     const Lattice& lattice = best_covering(dim);
     LatticeCoverOptions o;
@@ -148,8 +153,9 @@ TEST(CostModel, LatticeCoverIsWithinTenTimesOfItsTime) {
     // The cell geometry is cached per process: built here, outside the
     // measured call, as the model assumes.
     CountLatticeCover(UnitBall(dim, 0.5), 1.0, lattice);
-    cases.push_back({"lattice cover n = " + std::to_string(dim) + ", R/eps = " + std::to_string(radius).substr(0, 4) +
-                         ", " + ToString(placement) + ", " + std::to_string(starts) + " starts",
+    cases.push_back({"lattice cover n = " + std::to_string(dim) +
+                         ", R/eps = " + std::to_string(radius).substr(0, 4) + ", " +
+                         ToString(placement) + ", " + std::to_string(starts) + " starts",
                      [=, &lattice] { return LatticeCoverSeconds(ball, 1.0, lattice, o, true); },
                      [=, &lattice] { MakeLatticeCover(ball, 1.0, lattice, o); }});
   }
@@ -164,8 +170,8 @@ TEST(CostModel, AdversarialSearchIsWithinTenTimesOfItsTime) {
     std::shared_ptr<const ClosestPointDecoder> decoder = MakeDecoder(lattice);
     AdversarialOptions o;
     o.random_starts = starts;
-    cases.push_back({"adversarial search " + name + " (" + decoder->name() + "), " + std::to_string(starts) +
-                         " starts",
+    cases.push_back({"adversarial search " + name + " (" + decoder->name() + "), " +
+                         std::to_string(starts) + " starts",
                      [=, &lattice] { return AdversarialSearchSeconds(lattice, *decoder, o); },
                      [=, &lattice] { AdversarialCoveringSearch(lattice, *decoder, o); }});
   }
@@ -180,8 +186,8 @@ TEST(CostModel, MinimizeCoveringDensityIsWithinTenTimesOfItsTime) {
     CoveringOptimizationOptions o;
     o.starts = starts;
     o.max_outer_iterations = outer;
-    cases.push_back({"optimize-lattice " + name + ", " + std::to_string(starts) + " starts, max outer " +
-                         std::to_string(outer),
+    cases.push_back({"optimize-lattice " + name + ", " + std::to_string(starts) +
+                         " starts, max outer " + std::to_string(outer),
                      [=, &start] { return MinimizeCoveringDensitySeconds(start, o); },
                      [=, &start] { MinimizeCoveringDensity(start, o); }});
   }
@@ -191,7 +197,8 @@ TEST(CostModel, MinimizeCoveringDensityIsWithinTenTimesOfItsTime) {
 // Runs `call`, which must throw InvalidArgumentError matching `pattern`
 // (the option and "would take about <estimate> s"), within a second (20 s
 // instrumented, where building the estimate's inputs is slower).
-void ExpectRefusedAtOnce(const std::string& what, const std::function<void()>& call, const std::string& pattern) {
+void ExpectRefusedAtOnce(const std::string& what, const std::function<void()>& call,
+                         const std::string& pattern) {
   const auto t0 = std::chrono::steady_clock::now();
   try {
     call();
@@ -200,7 +207,8 @@ void ExpectRefusedAtOnce(const std::string& what, const std::function<void()>& c
     EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern))) << what << ": " << e.what();
     std::printf("[cost model] %s: %s\n", what.c_str(), e.what());
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(seconds, kOptimisedBuild ? 1.0 : 20.0) << what;
 }
 
@@ -209,38 +217,49 @@ void ExpectRefusedAtOnce(const std::string& what, const std::function<void()>& c
 // force wins there), at two sample counts.
 TEST(CostModel, CertifyEmpiricalIsWithinTenTimesOfItsTime) {
   std::vector<Case> cases;
-  for (const auto& [dim, radius, samples] : std::vector<std::tuple<int, double, std::int64_t>>{
-           {5, 4.0, 20000}, {5, 4.0, 200000}, {8, 1.5, 20000}, {12, 1.05, 200000}, {24, 1.02, 20000}}) {
+  for (const auto& [dim, radius, samples] :
+       std::vector<std::tuple<int, double, std::int64_t>>{{5, 4.0, 20000},
+                                                          {5, 4.0, 200000},
+                                                          {8, 1.5, 20000},
+                                                          {12, 1.05, 200000},
+                                                          {24, 1.02, 20000}}) {
     const Ball ball = UnitBall(dim, radius);
-    auto cover = std::make_shared<BallCover>(dim <= 8 ? MakeLatticeCover(ball, 1.0, best_covering(dim))
-                                                      : MakeShellCover(ball, 1.0));
+    auto cover = std::make_shared<BallCover>(
+        dim <= 8 ? MakeLatticeCover(ball, 1.0, best_covering(dim)) : MakeShellCover(ball, 1.0));
     EmpiricalOptions o;
     o.samples = samples;
-    cases.push_back({"CertifyEmpirical n = " + std::to_string(dim) + ", N = " + std::to_string(cover->count()) +
-                         ", samples " + std::to_string(samples),
-                     [=] { return CertifyEmpiricalSeconds(*cover, o); },
-                     [=] { CertifyEmpirical(*cover, o); }});
+    cases.push_back(
+        {"CertifyEmpirical n = " + std::to_string(dim) + ", N = " + std::to_string(cover->count()) +
+             ", samples " + std::to_string(samples),
+         [=] { return CertifyEmpiricalSeconds(*cover, o); }, [=] { CertifyEmpirical(*cover, o); }});
   }
   CheckRatios(cases);
 }
 
 TEST(CostModel, HugeRequestsAreRefusedAtOnceWithTheEstimate) {
   const std::string about = R"(would take about [0-9.]+e\+[0-9]+ s \(estimate)";
-  ExpectRefusedAtOnce("refine, 2-D, 50 balls, 10^5 starts", [] { MinimalCoveringRadius(2, 50, Refine(100000, 200)); },
-                      "starts = 100000.*" + about + ".*options.max_seconds");
-  ExpectRefusedAtOnce("refine, 3-D, 12 balls, 10^5 starts and hops",
-                      [] { MinimalCoveringRadius(3, 12, Refine(100000, 100000)); },
-                      "hops = 100000.*" + about);
-  ExpectRefusedAtOnce("refine, 3-D, 10^5 balls", [] { MinimalCoveringRadius(3, 100000); }, "count = 100000.*" + about);
-  ExpectRefusedAtOnce("FewerBalls, 2-D, R/eps = 3, 10^5 starts and hops",
-                      [] { FewerBalls(UnitBall(2, 3.0), 1.0, best_covering(2), Refine(100000, 100000)); },
-                      "FewerBalls from [0-9]+ lattice centres.*starts = 100000, hops = 100000.*" + about);
-  ExpectRefusedAtOnce("FewerBalls, 3-D, R/eps = 2, 10^5 starts (the exact search)",
-                      [] { FewerBalls(UnitBall(3, 2.0), 1.0, best_covering(3), Refine(100000, 200)); },
-                      "FewerBalls from [0-9]+ lattice centres in dimension 3 with starts = 100000, hops = 200.*" + about);
-  ExpectRefusedAtOnce("FewerBalls, 8-D, R/eps = 4 (the offset search)",
-                      [] { FewerBalls(UnitBall(8, 4.0), 1.0, best_covering(8)); },
-                      "offset search.*" + about);
+  ExpectRefusedAtOnce(
+      "refine, 2-D, 50 balls, 10^5 starts",
+      [] { MinimalCoveringRadius(2, 50, Refine(100000, 200)); },
+      "starts = 100000.*" + about + ".*options.max_seconds");
+  ExpectRefusedAtOnce(
+      "refine, 3-D, 12 balls, 10^5 starts and hops",
+      [] { MinimalCoveringRadius(3, 12, Refine(100000, 100000)); }, "hops = 100000.*" + about);
+  ExpectRefusedAtOnce(
+      "refine, 3-D, 10^5 balls", [] { MinimalCoveringRadius(3, 100000); },
+      "count = 100000.*" + about);
+  ExpectRefusedAtOnce(
+      "FewerBalls, 2-D, R/eps = 3, 10^5 starts and hops",
+      [] { FewerBalls(UnitBall(2, 3.0), 1.0, best_covering(2), Refine(100000, 100000)); },
+      "FewerBalls from [0-9]+ lattice centres.*starts = 100000, hops = 100000.*" + about);
+  ExpectRefusedAtOnce(
+      "FewerBalls, 3-D, R/eps = 2, 10^5 starts (the exact search)",
+      [] { FewerBalls(UnitBall(3, 2.0), 1.0, best_covering(3), Refine(100000, 200)); },
+      "FewerBalls from [0-9]+ lattice centres in dimension 3 with starts = 100000, hops = 200.*" +
+          about);
+  ExpectRefusedAtOnce(
+      "FewerBalls, 8-D, R/eps = 4 (the offset search)",
+      [] { FewerBalls(UnitBall(8, 4.0), 1.0, best_covering(8)); }, "offset search.*" + about);
   ExpectRefusedAtOnce(
       "fewest cover, 2-D, 10^5 starts and hops",
       [] {
@@ -249,21 +268,23 @@ TEST(CostModel, HugeRequestsAreRefusedAtOnceWithTheEstimate) {
         MakeFewestCover(UnitBall(2, 3.0), 1.0, Catalog::Default(), o);
       },
       "refine_options.starts = 100000.*" + about);
-  ExpectRefusedAtOnce("adversarial search, E8, 10^8 starts",
-                      [] {
-                        const Lattice& e8 = Catalog::Default().Get("E8");
-                        AdversarialOptions o;
-                        o.random_starts = 100000000;
-                        AdversarialCoveringSearch(e8, *MakeDecoder(e8), o);
-                      },
-                      "random_starts = 100000000.*" + about);
-  ExpectRefusedAtOnce("optimize-lattice, Z6, 10^4 starts",
-                      [] {
-                        CoveringOptimizationOptions o;
-                        o.starts = 10000;
-                        MinimizeCoveringDensity(Catalog::Default().Get("Z6"), o);
-                      },
-                      "starts = 10000.*" + about);
+  ExpectRefusedAtOnce(
+      "adversarial search, E8, 10^8 starts",
+      [] {
+        const Lattice& e8 = Catalog::Default().Get("E8");
+        AdversarialOptions o;
+        o.random_starts = 100000000;
+        AdversarialCoveringSearch(e8, *MakeDecoder(e8), o);
+      },
+      "random_starts = 100000000.*" + about);
+  ExpectRefusedAtOnce(
+      "optimize-lattice, Z6, 10^4 starts",
+      [] {
+        CoveringOptimizationOptions o;
+        o.starts = 10000;
+        MinimizeCoveringDensity(Catalog::Default().Get("Z6"), o);
+      },
+      "starts = 10000.*" + about);
   // The offset search of an 8-D cover at R/eps = 4: beyond the limit, so
   // the library itself refuses it (and so the program and Python, which
   // also check first with messages of their own).
@@ -271,18 +292,21 @@ TEST(CostModel, HugeRequestsAreRefusedAtOnceWithTheEstimate) {
   optimized.placement = LatticeCoverOptions::Placement::kOptimized;
   EXPECT_GT(LatticeCoverSeconds(UnitBall(8, 4.0), 1.0, best_covering(8), optimized, false),
             kMaxLatticeCoverSeconds);
-  ExpectRefusedAtOnce("CountLatticeCover, 8-D, R/eps = 4, optimised",
-                      [&] { CountLatticeCover(UnitBall(8, 4.0), 1.0, best_covering(8), optimized); },
-                      "CountLatticeCover.*optimization_starts = 24.*" + about);
-  ExpectRefusedAtOnce("MakeLatticeCover, 8-D, R/eps = 4, optimised",
-                      [&] { MakeLatticeCover(UnitBall(8, 4.0), 1.0, best_covering(8), optimized); },
-                      "MakeLatticeCover.*" + about);
+  ExpectRefusedAtOnce(
+      "CountLatticeCover, 8-D, R/eps = 4, optimised",
+      [&] { CountLatticeCover(UnitBall(8, 4.0), 1.0, best_covering(8), optimized); },
+      "CountLatticeCover.*optimization_starts = 24.*" + about);
+  ExpectRefusedAtOnce(
+      "MakeLatticeCover, 8-D, R/eps = 4, optimised",
+      [&] { MakeLatticeCover(UnitBall(8, 4.0), 1.0, best_covering(8), optimized); },
+      "MakeLatticeCover.*" + about);
   // `verify --samples 1e9` of a 6-D cover of 36,979 centres: about 4,500 s.
   const BallCover six = MakeLatticeCover(UnitBall(6, 4.0), 1.0, best_covering(6));
   EmpiricalOptions many;
   many.samples = 1000000000;
-  ExpectRefusedAtOnce("CertifyEmpirical, 6-D, 10^9 samples", [&] { CertifyEmpirical(six, many); },
-                      "1000000000 samples.*" + about + ".*max_seconds");
+  ExpectRefusedAtOnce(
+      "CertifyEmpirical, 6-D, 10^9 samples", [&] { CertifyEmpirical(six, many); },
+      "1000000000 samples.*" + about + ".*max_seconds");
 }
 
 TEST(CostModel, TheLimitIsAnOptionThatMustBePositive) {
@@ -319,7 +343,8 @@ TEST(CostModel, TheLimitIsAnOptionThatMustBePositive) {
   // runs under the default one.
   LatticeCoverOptions tiny;
   tiny.max_seconds = 1e-12;
-  EXPECT_THROW(CountLatticeCover(UnitBall(2, 5.0), 1.0, best_covering(2), tiny), InvalidArgumentError);
+  EXPECT_THROW(CountLatticeCover(UnitBall(2, 5.0), 1.0, best_covering(2), tiny),
+               InvalidArgumentError);
   EXPECT_EQ(CountLatticeCover(UnitBall(2, 5.0), 1.0, best_covering(2)).count,
             MakeLatticeCover(UnitBall(2, 5.0), 1.0, best_covering(2)).count());
 }

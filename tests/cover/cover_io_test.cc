@@ -87,9 +87,7 @@ TEST(CoverIo, FileRoundTripAndVerify) {
 // an unwritable path as a DataFileError naming it.
 TEST(CoverIo, WriteCoverFileIsAtomicAndNamesTheFile) {
   const std::string path = ::testing::TempDir() + "/spherecover_cover_io_replace.json";
-  {
-    std::ofstream(path) << "not a cover, written by the user";
-  }
+  { std::ofstream(path) << "not a cover, written by the user"; }
   const BallCover a = SampleCover(false);
   WriteCoverFile(path, a, Provenance{"test", "", 1});
   EXPECT_EQ(ReadCoverFile(path).centers, a.centers);
@@ -144,7 +142,10 @@ TEST(CoverIo, MalformedFieldsAreNamed) {
       {"dim", [](json& j) { j.erase("dim"); }},
       {"dim", [](json& j) { j["dim"] = 0; }},
       {"ball_center", [](json& j) { j.erase("ball_center"); }},
-      {"ball_center", [](json& j) { j["ball_center"] = {0, 0, 0}; }},
+      {"ball_center",
+       [](json& j) {
+         j["ball_center"] = {0, 0, 0};
+       }},
       {"ball_center[1]", [&](json& j) { j["ball_center"][1] = nan; }},  // dumped as null
       {"radius", [](json& j) { j.erase("radius"); }},
       {"radius", [](json& j) { j["radius"] = 0; }},
@@ -156,15 +157,33 @@ TEST(CoverIo, MalformedFieldsAreNamed) {
       {"eps", [](json& j) { j["eps"] = -0.5; }},
       {"eps", [](json& j) { j["eps"] = std::numeric_limits<double>::infinity(); }},
       {"norm", [](json& j) { j["norm"] = "manhattan"; }},
-      {"norm.P", [](json& j) { j["norm"] = json{{"P", {{1, 2}, {2, 1}}}}; }},  // indefinite
-      {"norm.P", [](json& j) { j["norm"] = json{{"P", {{1, 0.5}, {0, 1}}}}; }},  // asymmetric
-      {"norm.P", [](json& j) { j["norm"] = json{{"P", {{1, 0}, {0, 1e15}}}}; }},  // cond 1e15: too ill-conditioned to certify
-      {"norm.P", [](json& j) { j["norm"] = json{{"P", {{1, 0}}}}; }},
-      {"norm.P[1]", [](json& j) { j["norm"] = json{{"P", {{1, 0}, {0}}}}; }},
+      {"norm.P",
+       [](json& j) {
+         j["norm"] = json{{"P", {{1, 2}, {2, 1}}}};
+       }},  // indefinite
+      {"norm.P",
+       [](json& j) {
+         j["norm"] = json{{"P", {{1, 0.5}, {0, 1}}}};
+       }},  // asymmetric
+      {"norm.P",
+       [](json& j) {
+         j["norm"] = json{{"P", {{1, 0}, {0, 1e15}}}};
+       }},  // cond 1e15: too ill-conditioned to certify
+      {"norm.P",
+       [](json& j) {
+         j["norm"] = json{{"P", {{1, 0}}}};
+       }},
+      {"norm.P[1]",
+       [](json& j) {
+         j["norm"] = json{{"P", {{1, 0}, {0}}}};
+       }},
       {"centers", [](json& j) { j.erase("centers"); }},
       {"centers", [](json& j) { j["centers"] = json::array(); }},
       {"centers", [](json& j) { j["centers"] = 3; }},
-      {"centers[1]", [](json& j) { j["centers"][1] = {1, 2, 3}; }},
+      {"centers[1]",
+       [](json& j) {
+         j["centers"][1] = {1, 2, 3};
+       }},
       {"centers[2][0]", [&](json& j) { j["centers"][2][0] = nan; }},
       {"centers[0][1]", [](json& j) { j["centers"][0][1] = "x"; }},
       {"count", [](json& j) { j["count"] = 4; }},
@@ -202,7 +221,8 @@ TEST(CoverIo, NotJsonAndOverflow) {
     // The position, without nlohmann's exception id.
     const std::string what = e.what();
     EXPECT_NE(what.find("x.json: not valid JSON: parse error at line 1, column 4"),
-              std::string::npos) << what;
+              std::string::npos)
+        << what;
     EXPECT_EQ(what.find("[json.exception"), std::string::npos) << what;
   }
   EXPECT_THROW(CoverFromJson("[1, 2]", "x.json"), DataFileError);
@@ -275,7 +295,8 @@ TEST(CoverIo, NestingIsCappedAndRepeatedKeysAreRefused) {
   }
   // Equal keys in different objects are not repeats.
   EXPECT_NO_THROW(CoverFromJson(R"({"format": "spherecover-cover/1", "dim": 1, "ball_center": [0],
-    "radius": 1, "eps": 1, "centers": [[0]], "a": {"x": 1}, "b": {"x": 1}})", "x.json"));
+    "radius": 1, "eps": 1, "centers": [[0]], "a": {"x": 1}, "b": {"x": 1}})",
+                                "x.json"));
 }
 
 }  // namespace cover_io_test

@@ -31,8 +31,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <random>
@@ -68,7 +68,7 @@ constexpr int kInteriorSamples = 48;
 constexpr int kBoundarySamples = 32;
 constexpr int kHoleSamples = 16;
 constexpr int kAscents = 3;
-constexpr double kTol = 1e-9;  // relative to eps
+constexpr double kTol = 1e-9;               // relative to eps
 constexpr std::int64_t kMaxCentres = 3000;  // larger covers are skipped
 
 struct Gap {
@@ -144,7 +144,8 @@ Gap SampledGap(const BallCover& cover, const std::vector<VectorXd>& holes, std::
   const int interior = std::clamp(8 * cover.count(), kInteriorSamples, 2000);
   for (int s = 0; s < interior; ++s)
     add(cover.ball.center + cover.ball.radius * std::pow(u(rng), 1.0 / n) * RandomUnit(n, rng));
-  for (int s = 0; s < kBoundarySamples; ++s) add(cover.ball.center + cover.ball.radius * RandomUnit(n, rng));
+  for (int s = 0; s < kBoundarySamples; ++s)
+    add(cover.ball.center + cover.ball.radius * RandomUnit(n, rng));
   for (const VectorXd& h : holes) add(h);
   for (int i = 0; i < n; ++i) {  // the poles of the sphere along the axes
     VectorXd e = VectorXd::Zero(n);
@@ -158,13 +159,15 @@ Gap SampledGap(const BallCover& cover, const std::vector<VectorXd>& holes, std::
             [](const auto& a, const auto& b) { return a.first > b.first; });
   gap.value = samples.front().first;
   gap.where = samples.front().second;
-  for (int a = 0; a < kAscents && a < static_cast<int>(samples.size()); ++a) Ascend(cover, samples[a].second, &gap);
+  for (int a = 0; a < kAscents && a < static_cast<int>(samples.size()); ++a)
+    Ascend(cover, samples[a].second, &gap);
   return gap;
 }
 
 // Deep holes of the scaled lattice in the ball (near the first centres and
 // at random lattice translates), jittered by up to 1e-9 eps.
-std::vector<VectorXd> DeepHoles(const BallCover& cover, const Lattice& lattice, std::mt19937_64& rng) {
+std::vector<VectorXd> DeepHoles(const BallCover& cover, const Lattice& lattice,
+                                std::mt19937_64& rng) {
   std::vector<VectorXd> holes;
   const auto& cr = lattice.covering_radius();
   if (!cr || cr->deep_hole.size() != lattice.dim() || !cover.frame.valid()) return holes;
@@ -182,7 +185,8 @@ std::vector<VectorXd> DeepHoles(const BallCover& cover, const Lattice& lattice, 
 // The clip check: at x in the ball, the nearest lattice point of the placed
 // lattice is no closer than the nearest centre (up to rounding).
 ::testing::AssertionResult ClipKeepsTheCoveringPoint(const BallCover& cover, const Lattice& lattice,
-                                                     const ClosestPointDecoder& dec, const VectorXd& x) {
+                                                     const ClosestPointDecoder& dec,
+                                                     const VectorXd& x) {
   const double s = cover.frame.scale;
   const VectorXd shift = lattice.basis() * cover.frame.offset;
   const VectorXd z = (x - cover.ball.center) / s + shift;
@@ -190,9 +194,9 @@ std::vector<VectorXd> DeepHoles(const BallCover& cover, const Lattice& lattice, 
   const double lattice_d = (x - p).norm();
   const double centre_d = NearestCentreDistance(cover.centers, x);
   if (centre_d <= lattice_d + kTol * cover.eps) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "the nearest lattice point " << p.transpose() << " (at "
-                                       << lattice_d << ") of " << x.transpose()
-                                       << " was clipped; nearest kept centre at " << centre_d;
+  return ::testing::AssertionFailure()
+         << "the nearest lattice point " << p.transpose() << " (at " << lattice_d << ") of "
+         << x.transpose() << " was clipped; nearest kept centre at " << centre_d;
 }
 
 struct RandomCase {
@@ -205,12 +209,20 @@ struct RandomCase {
 
 double MaxRatio(int n) {
   switch (n) {
-    case 1: case 2: case 3: return 4.0;
-    case 4: return 3.0;
-    case 5: return 2.2;
-    case 6: return 1.9;
-    case 7: return 1.6;
-    default: return 1.45;
+    case 1:
+    case 2:
+    case 3:
+      return 4.0;
+    case 4:
+      return 3.0;
+    case 5:
+      return 2.2;
+    case 6:
+      return 1.9;
+    case 7:
+      return 1.6;
+    default:
+      return 1.45;
   }
 }
 
@@ -244,7 +256,8 @@ RandomCase Draw(std::uint64_t seed, bool high_dim) {
 
 std::string Describe(const RandomCase& c, std::uint64_t seed) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "case seed %llu: n = %d, R/eps = %.17g, eps = %.17g, lattice %s, %s",
+  std::snprintf(buf, sizeof buf,
+                "case seed %llu: n = %d, R/eps = %.17g, eps = %.17g, lattice %s, %s",
                 static_cast<unsigned long long>(seed), c.n, c.ratio, c.eps, c.lattice.c_str(),
                 ToString(c.placement));
   return buf;
@@ -313,14 +326,20 @@ TEST(CoverProperty, LatticeCoversPassAnIndependentVerifier) {
     const std::uint64_t seed = SubSeed(base, static_cast<std::uint64_t>(i));
     if (!VerifyLatticeCase(seed, false, &totals)) return;
     const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
-    if (dt > 0.5) std::printf("[property] slow case (%.2f s): %s\n", dt, Describe(Draw(seed, false), seed).c_str());
+    if (dt > 0.5)
+      std::printf("[property] slow case (%.2f s): %s\n", dt,
+                  Describe(Draw(seed, false), seed).c_str());
   }
   for (int i = 0; i < kHighDimCases; ++i)
-    if (!VerifyLatticeCase(SubSeed(base, 1'000'000 + static_cast<std::uint64_t>(i)), true, &totals)) return;
-  std::printf("[property] %lld lattice covers (%lld centres; %lld cases skipped as too large), %lld verifier "
-              "evaluations, %lld clip checks; worst gap / eps = %.15g; %.2f s\n",
-              totals.cases, totals.centres, totals.skipped, totals.samples, totals.clip_checks, totals.worst_ratio,
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    if (!VerifyLatticeCase(SubSeed(base, 1'000'000 + static_cast<std::uint64_t>(i)), true, &totals))
+      return;
+  std::printf(
+      "[property] %lld lattice covers (%lld centres; %lld cases skipped as too large), %lld "
+      "verifier "
+      "evaluations, %lld clip checks; worst gap / eps = %.15g; %.2f s\n",
+      totals.cases, totals.centres, totals.skipped, totals.samples, totals.clip_checks,
+      totals.worst_ratio,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
 TEST(CoverProperty, RefinedCoversPassAnIndependentVerifier) {
@@ -351,7 +370,8 @@ TEST(CoverProperty, RefinedCoversPassAnIndependentVerifier) {
     EXPECT_LE(gap.value, s.radius * (1 + 1e-7) + 1e-15) << "the gap exceeds the certified radius";
     if (::testing::Test::HasFailure()) return;
   }
-  std::printf("[property] %d refined covers, %lld verifier evaluations; %.2f s\n", kRefinedCases, samples,
+  std::printf("[property] %d refined covers, %lld verifier evaluations; %.2f s\n", kRefinedCases,
+              samples,
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
@@ -368,8 +388,9 @@ TEST(CoverProperty, TheVerifierCatchesAMissingCentre) {
     // Thin lattices: Z^n's uncovered pocket (min distance 1.15 rho in 3-D)
     // is too small for a sampling verifier to be sure to hit.
     if (c.lattice[0] == 'D' || c.lattice[0] == 'Z') c.lattice = "best";
-    c.lattice = c.lattice == "best" ? "best" : c.lattice.substr(0, 1) + std::to_string(c.n) +
-                                                   (c.lattice.back() == '*' ? "*" : "");
+    c.lattice = c.lattice == "best" ? "best"
+                                    : c.lattice.substr(0, 1) + std::to_string(c.n) +
+                                          (c.lattice.back() == '*' ? "*" : "");
     c.center = VectorXd::Zero(c.n);
     SCOPED_TRACE(Describe(c, seed));
     Ball ball;
@@ -378,7 +399,8 @@ TEST(CoverProperty, TheVerifierCatchesAMissingCentre) {
     LatticeCoverOptions options;
     options.placement = c.placement;
     options.seed = seed;
-    BallCover cover = MakeLatticeCover(ball, c.eps, Catalog::Default().Resolve(c.lattice, c.n), options);
+    BallCover cover =
+        MakeLatticeCover(ball, c.eps, Catalog::Default().Resolve(c.lattice, c.n), options);
     int drop = 0;
     NearestCentreDistance(cover.centers, ball.center, &drop);
     MatrixXd fewer(c.n, cover.count() - 1);

@@ -4,17 +4,15 @@
 // sampling, ellipsoids, counting and bad input.
 #include "spherecover/cover/lattice_cover.h"
 
-#include <gtest/gtest.h>
-
 #include <gmpxx.h>
+#include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
-#include <iostream>
-
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <iostream>
 #include <limits>
 #include <random>
 #include <string>
@@ -39,7 +37,8 @@ Ball MakeBall(Eigen::VectorXd c, double r) {
 const Lattice& Get(const std::string& name) { return Catalog::Default().Get(name); }
 
 // call() must throw InvalidArgumentError whose message contains every needle.
-void ExpectInvalidArgument(const std::function<void()>& call, const std::vector<std::string>& needles) {
+void ExpectInvalidArgument(const std::function<void()>& call,
+                           const std::vector<std::string>& needles) {
   try {
     call();
     ADD_FAILURE() << "expected InvalidArgumentError";
@@ -87,8 +86,8 @@ double SampledGap(const BallCover& cover, int samples, std::uint64_t seed) {
 // for the catalog's reduced bases), and the projection onto a cell by
 // Dykstra's alternating projections (Boyle & Dykstra 1986).
 struct Reference {
-  Eigen::MatrixXd basis;                // scaled
-  std::vector<Eigen::VectorXd> normals;  // lattice vectors v (scaled)
+  Eigen::MatrixXd basis;                         // scaled
+  std::vector<Eigen::VectorXd> normals;          // lattice vectors v (scaled)
   double Dist(const Eigen::VectorXd& z) const {  // dist(z, V(0))
     const int m = static_cast<int>(normals.size());
     Eigen::VectorXd x = z;
@@ -203,7 +202,8 @@ void CheckAgainstReference(const BallCover& cover, const Lattice& lattice, const
 
 TEST(LatticeCoverTest, PaperExampleCenteredGives13) {
   const Lattice& hex = Get("hexagonal");
-  const BallCover cover = MakeLatticeCover(MakeBall(Eigen::Vector2d(0.3, -0.2), 0.027404), 0.011662, hex);
+  const BallCover cover =
+      MakeLatticeCover(MakeBall(Eigen::Vector2d(0.3, -0.2), 0.027404), 0.011662, hex);
   EXPECT_EQ(cover.count(), 13);  // paper Fig. 4
   EXPECT_EQ(cover.method, "lattice:A2*:centered");
   EXPECT_EQ(cover.lattice, "A2*");
@@ -211,10 +211,12 @@ TEST(LatticeCoverTest, PaperExampleCenteredGives13) {
   EXPECT_TRUE(cover.certificate.covered);
   EXPECT_DOUBLE_EQ(cover.certificate.max_gap, 0.011662);
   EXPECT_LE((cover.certificate.witness - cover.ball.center).norm(), 0.027404);
-  EXPECT_NE(cover.certificate.method.find("deep hole"), std::string::npos) << cover.certificate.method;
+  EXPECT_NE(cover.certificate.method.find("deep hole"), std::string::npos)
+      << cover.certificate.method;
   // A centre at c.
   double dmin = 1e9;
-  for (int j = 0; j < cover.count(); ++j) dmin = std::min(dmin, (cover.centers.col(j) - cover.ball.center).norm());
+  for (int j = 0; j < cover.count(); ++j)
+    dmin = std::min(dmin, (cover.centers.col(j) - cover.ball.center).norm());
   EXPECT_LT(dmin, 1e-12);
   CheckAgainstReference(cover, hex, "paper centred");
 }
@@ -223,7 +225,8 @@ TEST(LatticeCoverTest, PaperExampleOptimizedGivesFewer) {
   const Lattice& hex = Get("hexagonal");
   LatticeCoverOptions opt;
   opt.placement = Placement::kOptimized;
-  const BallCover cover = MakeLatticeCover(MakeBall(Eigen::Vector2d(0.3, -0.2), 0.027404), 0.011662, hex, opt);
+  const BallCover cover =
+      MakeLatticeCover(MakeBall(Eigen::Vector2d(0.3, -0.2), 0.027404), 0.011662, hex, opt);
   std::cout << "paper example, optimised placement: N = " << cover.count() << "\n";
   EXPECT_LT(cover.count(), 13);
   EXPECT_EQ(cover.method, "lattice:A2*:optimized");
@@ -261,8 +264,8 @@ TEST(LatticeCoverTest, AgreesWithIndependentClipIn2DAnd3D) {
         opt.optimization_starts = 4;
         const double eps = 0.1;
         const BallCover cover = MakeLatticeCover(MakeBall(c, ratio * eps), eps, lat, opt);
-        CheckAgainstReference(cover, lat, name + " R/eps=" + std::to_string(ratio) + " " +
-                                              ToString(placement));
+        CheckAgainstReference(cover, lat,
+                              name + " R/eps=" + std::to_string(ratio) + " " + ToString(placement));
         if (placement == Placement::kOptimized) {
           EXPECT_LE(cover.count(), MakeLatticeCover(MakeBall(c, ratio * eps), eps, lat).count());
         }
@@ -306,11 +309,13 @@ TEST(LatticeCoverTest, Ellipsoid) {
   Ball ball = MakeBall(Eigen::Vector2d(0.5, 0.5), 0.3);
   ball.P = (Eigen::Matrix2d() << 4.0, 1.0, 1.0, 2.0).finished();
   const BallCover cover = MakeLatticeCover(ball, 0.05, hex);
-  EXPECT_EQ(cover.count(), MakeLatticeCover(MakeBall(Eigen::Vector2d(0, 0), 0.3), 0.05, hex).count());
+  EXPECT_EQ(cover.count(),
+            MakeLatticeCover(MakeBall(Eigen::Vector2d(0, 0), 0.3), 0.05, hex).count());
   EXPECT_LE(SampledGap(cover, 5000, 9), 0.05 * (1 + 1e-9));
   // Centres are in the original coordinates: one at c.
   double dmin = 1e9;
-  for (int j = 0; j < cover.count(); ++j) dmin = std::min(dmin, (cover.centers.col(j) - ball.center).norm());
+  for (int j = 0; j < cover.count(); ++j)
+    dmin = std::min(dmin, (cover.centers.col(j) - ball.center).norm());
   EXPECT_LT(dmin, 1e-12);
   const Eigen::VectorXd w = cover.certificate.witness - ball.center;
   EXPECT_LE(std::sqrt(w.dot(ball.P * w)), 0.3 * (1 + 1e-12));
@@ -344,8 +349,10 @@ TEST(LatticeCoverTest, CountingExactAndEstimate) {
   const LatticeCoverCount est = CountLatticeCover(ball, 1.0, hex, small);
   EXPECT_FALSE(est.exact);
   EXPECT_NE(est.method.find("estimate"), std::string::npos) << est.method;
-  EXPECT_NEAR(static_cast<double>(est.count), static_cast<double>(cover.count()), 0.1 * cover.count());
-  ExpectInvalidArgument([&] { MakeLatticeCover(ball, 1.0, hex, small); }, {"max_points", "estimated"});
+  EXPECT_NEAR(static_cast<double>(est.count), static_cast<double>(cover.count()),
+              0.1 * cover.count());
+  ExpectInvalidArgument([&] { MakeLatticeCover(ball, 1.0, hex, small); },
+                        {"max_points", "estimated"});
   // A huge cover is estimated without enumeration.
   const Lattice& leech = Get("Leech");
   LatticeCoverOptions few_paths;
@@ -366,15 +373,18 @@ TEST(LatticeCoverTest, EstimateBeyondTheBudgetIsWithinItsStandardError) {
     double ratio;
     Placement placement;
   };
-  for (const Case& c : {Case{"SC8", 2.0, Placement::kCentered}, Case{"A7*", 2.0, Placement::kCentered},
-                        Case{"D5*", 3.0, Placement::kAnchored}, Case{"E6*", 2.0, Placement::kOptimized}}) {
+  for (const Case& c :
+       {Case{"SC8", 2.0, Placement::kCentered}, Case{"A7*", 2.0, Placement::kCentered},
+        Case{"D5*", 3.0, Placement::kAnchored}, Case{"E6*", 2.0, Placement::kOptimized}}) {
     SCOPED_TRACE(c.name);
     const Lattice& l = Get(c.name);
     const int n = l.dim();
     const Ball ball = MakeBall(Eigen::VectorXd::Zero(n), c.ratio);
     LatticeCoverOptions exact_options;
-    exact_options.placement = c.placement == Placement::kOptimized ? Placement::kCentered : c.placement;
-    if (c.placement == Placement::kAnchored) exact_options.anchor = Eigen::VectorXd::Constant(n, 0.3);
+    exact_options.placement =
+        c.placement == Placement::kOptimized ? Placement::kCentered : c.placement;
+    if (c.placement == Placement::kAnchored)
+      exact_options.anchor = Eigen::VectorXd::Constant(n, 0.3);
     const LatticeCoverCount exact = CountLatticeCover(ball, 1.0, l, exact_options);
     ASSERT_TRUE(exact.exact);
     LatticeCoverOptions small = exact_options;
@@ -383,7 +393,8 @@ TEST(LatticeCoverTest, EstimateBeyondTheBudgetIsWithinItsStandardError) {
     small.estimate_paths = 10000;
     const LatticeCoverCount est = CountLatticeCover(ball, 1.0, l, small);
     EXPECT_FALSE(est.exact);
-    EXPECT_NE(est.method.find("random descents of the enumeration tree"), std::string::npos) << est.method;
+    EXPECT_NE(est.method.find("random descents of the enumeration tree"), std::string::npos)
+        << est.method;
     EXPECT_GT(est.standard_error, 0.0);
     // The error bar is small enough to mean something ...
     EXPECT_LT(est.standard_error, 0.03 * static_cast<double>(exact.count));
@@ -392,7 +403,8 @@ TEST(LatticeCoverTest, EstimateBeyondTheBudgetIsWithinItsStandardError) {
         << est.count << " vs " << exact.count;
     if (c.placement == Placement::kOptimized) {
       EXPECT_NE(est.method.find("centred placement (the offset search needs exact clips)"),
-                std::string::npos) << est.method;
+                std::string::npos)
+          << est.method;
     }
     // Deterministic for the seed; another seed gives another sample.
     EXPECT_EQ(CountLatticeCover(ball, 1.0, l, small).count, est.count);
@@ -427,8 +439,8 @@ TEST(MeanLatticeCoverCountTest, MatchesSteinersFormula) {
         oracle += std::tgamma(n + 1.0) / (std::tgamma(k + 1.0) * std::tgamma(n - k + 1.0)) *
                   std::pow(M_PI, k / 2.0) / std::tgamma(k / 2.0 + 1) * std::pow(r, k);
       }
-      const MeanLatticeCoverCount m =
-          EstimateMeanLatticeCoverCount(MakeBall(Eigen::VectorXd::Zero(n), ratio), 1.0, z, 20000, 1);
+      const MeanLatticeCoverCount m = EstimateMeanLatticeCoverCount(
+          MakeBall(Eigen::VectorXd::Zero(n), ratio), 1.0, z, 20000, 1);
       EXPECT_LT(m.standard_error, 0.01 * oracle);
       EXPECT_LE(std::abs(m.mean - oracle), 4 * m.standard_error) << m.mean << " vs " << oracle;
       EXPECT_EQ(m.samples, 20000);
@@ -473,7 +485,8 @@ TEST(MeanLatticeCoverCountTest, IsTheAverageOfExactCountsAtRandomOffsets) {
   // placement tests (LatticeCoverTest.*, CoveringTableTest.*).
   LatticeCoverOptions opt;
   opt.placement = Placement::kOptimized;
-  EXPECT_LE(static_cast<double>(CountLatticeCover(ball, 1.0, l, opt).count), m.mean + 4 * m.standard_error);
+  EXPECT_LE(static_cast<double>(CountLatticeCover(ball, 1.0, l, opt).count),
+            m.mean + 4 * m.standard_error);
 #endif
 }
 
@@ -481,8 +494,9 @@ TEST(MeanLatticeCoverCountTest, RejectsBadArguments) {
   const Lattice& hex = Get("hexagonal");
   EXPECT_THROW(EstimateMeanLatticeCoverCount(MakeBall(Eigen::Vector2d(0, 0), 1.0), 0.0, hex, 10, 1),
                InvalidArgumentError);
-  EXPECT_THROW(EstimateMeanLatticeCoverCount(MakeBall(Eigen::Vector3d(0, 0, 0), 1.0), 1.0, hex, 10, 1),
-               InvalidArgumentError);
+  EXPECT_THROW(
+      EstimateMeanLatticeCoverCount(MakeBall(Eigen::Vector3d(0, 0, 0), 1.0), 1.0, hex, 10, 1),
+      InvalidArgumentError);
   ExpectInvalidArgument(
       [&] { EstimateMeanLatticeCoverCount(MakeBall(Eigen::Vector2d(0, 0), 1.0), 1.0, hex, 0, 1); },
       {"samples = 0"});
@@ -609,7 +623,8 @@ TEST(LatticeCoverTest, AnchoredAtTheCentreIsCentred) {
   origin.placement = Placement::kAnchored;
   const BallCover o = MakeLatticeCover(ball, 0.011662, hex, origin);
   EXPECT_LT(MaxFractionalCoefficient(o, hex, Eigen::Vector2d::Zero()), 1e-9);
-  EXPECT_NE(o.certificate.method.find("at the anchor 0)"), std::string::npos) << o.certificate.method;
+  EXPECT_NE(o.certificate.method.find("at the anchor 0)"), std::string::npos)
+      << o.certificate.method;
 }
 
 TEST(LatticeCoverTest, AnchoredEllipsoid) {
@@ -653,8 +668,8 @@ TEST(LatticeCoverTest, AnchoredBadInput) {
 TEST(LatticeCoverTest, BadInput) {
   const Lattice& hex = Get("hexagonal");
   const Ball ball = MakeBall(Eigen::Vector2d(0, 0), 1.0);
-  auto expect_throw = [&](const Ball& b, double eps, const Lattice& lat, const LatticeCoverOptions& o,
-                          const std::string& word) {
+  auto expect_throw = [&](const Ball& b, double eps, const Lattice& lat,
+                          const LatticeCoverOptions& o, const std::string& word) {
     try {
       MakeLatticeCover(b, eps, lat, o);
       ADD_FAILURE() << "expected InvalidArgumentError mentioning " << word;
@@ -676,7 +691,8 @@ TEST(LatticeCoverTest, BadInput) {
   bad.optimization_starts = -1;
   expect_throw(ball, 0.1, hex, bad, "optimization_starts");
   for (const Lattice& lat : Catalog::Default().lattices()) {
-    if (lat.covering_radius() && lat.covering_radius()->certificate == RadiusCertificate::kLowerBound) {
+    if (lat.covering_radius() &&
+        lat.covering_radius()->certificate == RadiusCertificate::kLowerBound) {
       expect_throw(MakeBall(Eigen::VectorXd::Zero(lat.dim()), 1.0), 0.5, lat, {}, "certified");
       break;
     }
@@ -710,7 +726,8 @@ TEST(LatticeCoverTest, AboveTwelveDimensionsConservativeClip) {
 // MakeLatticeCover (not counted), is no larger than that of any certified
 // catalog lattice of the dimension, and the order is by those covers' sizes.
 void ExpectRankedByListedCovers(const Ball& ball, double eps, const LatticeCoverOptions& o) {
-  const std::vector<LatticeCandidate> ranked = RankLatticesByCount(ball, eps, Catalog::Default(), o);
+  const std::vector<LatticeCandidate> ranked =
+      RankLatticesByCount(ball, eps, Catalog::Default(), o);
   ASSERT_FALSE(ranked.empty());
   int certified = 0;
   for (const Lattice& l : Catalog::Default().lattices()) {
@@ -756,7 +773,8 @@ TEST(RankLatticesByCountTest, CertifiedLatticesLeaveOutLowerBoundEntries) {
   // lattices whose radius is not certified): none of them is a candidate.
   int lower_bound_entries = 0;
   for (const Lattice& l : catalog.lattices()) {
-    if (!l.covering_radius() || l.covering_radius()->certificate != RadiusCertificate::kLowerBound) continue;
+    if (!l.covering_radius() || l.covering_radius()->certificate != RadiusCertificate::kLowerBound)
+      continue;
     ++lower_bound_entries;
     for (const Lattice* c : CertifiedLattices(catalog, l.dim())) EXPECT_NE(c->name(), l.name());
   }
@@ -793,10 +811,12 @@ TEST(RankLatticesByCountTest, EightDimensionsBeatsTheThinnestAtSmallRatio) {
 }
 
 TEST(RankLatticesByCountTest, RejectsBadArguments) {
-  EXPECT_THROW(RankLatticesByCount(MakeBall(Eigen::Vector2d(0.0, 0.0), 1.0), 0.0, Catalog::Default()),
-               InvalidArgumentError);
-  EXPECT_THROW(RankLatticesByCount(MakeBall(Eigen::Vector2d(0.0, 0.0), -1.0), 1.0, Catalog::Default()),
-               InvalidArgumentError);
+  EXPECT_THROW(
+      RankLatticesByCount(MakeBall(Eigen::Vector2d(0.0, 0.0), 1.0), 0.0, Catalog::Default()),
+      InvalidArgumentError);
+  EXPECT_THROW(
+      RankLatticesByCount(MakeBall(Eigen::Vector2d(0.0, 0.0), -1.0), 1.0, Catalog::Default()),
+      InvalidArgumentError);
 }
 
 // A cover of a ball far from the origin holds as stored: the centres, rounded
@@ -814,7 +834,8 @@ TEST(LatticeCoverTest, FarFromTheOriginTheStoredCentresCoverOrTheRequestIsRefuse
     const double eps = R / (1.2 + 1.5 * u(rng));
     Ball ball;
     ball.center = Eigen::VectorXd::Zero(dim);
-    for (int k = 0; k < dim; ++k) ball.center[k] = (u(rng) < 0.5 ? -1 : 1) * R * std::pow(10.0, 15.0 * u(rng));
+    for (int k = 0; k < dim; ++k)
+      ball.center[k] = (u(rng) < 0.5 ? -1 : 1) * R * std::pow(10.0, 15.0 * u(rng));
     ball.radius = R;
     SCOPED_TRACE("trial " + std::to_string(trial) + ": R = " + std::to_string(R) +
                  ", max |c_k| / R = " + std::to_string(ball.center.cwiseAbs().maxCoeff() / R));
@@ -822,7 +843,8 @@ TEST(LatticeCoverTest, FarFromTheOriginTheStoredCentresCoverOrTheRequestIsRefuse
     try {
       cover = MakeLatticeCover(ball, eps, Get(dim == 2 ? "A2" : "A3*"));
     } catch (const InvalidArgumentError& e) {
-      EXPECT_NE(std::string(e.what()).find("too far from the origin"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("too far from the origin"), std::string::npos)
+          << e.what();
       // Refused only where a double near c is coarser than 1e-6 eps / sqrt(n).
       const double M = ball.center.cwiseAbs().maxCoeff();
       EXPECT_GT(std::nextafter(M, 2 * M) - M, 1e-6 * eps / std::sqrt(dim)) << e.what();
@@ -833,7 +855,8 @@ TEST(LatticeCoverTest, FarFromTheOriginTheStoredCentresCoverOrTheRequestIsRefuse
     relative.ball.center.setZero();
     for (int i = 0; i < cover.count(); ++i) {
       for (int k = 0; k < dim; ++k) {
-        relative.centers(k, i) = mpq_class(mpq_class(cover.centers(k, i)) - mpq_class(ball.center[k])).get_d();
+        relative.centers(k, i) =
+            mpq_class(mpq_class(cover.centers(k, i)) - mpq_class(ball.center[k])).get_d();
       }
     }
     const Certificate c = CertifyExact(relative);

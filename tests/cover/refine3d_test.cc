@@ -42,18 +42,17 @@
 // than the radius.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Cholesky>
-#include <Eigen/LU>
-#include <chrono>
 
 #include "spherecover/cover/certificate.h"
 #include "spherecover/cover/refine.h"
@@ -246,7 +245,8 @@ TEST(Refine3D, MoreStartsNeverWorseAndDeterministic) {
 double SampledGapOfCover(const BallCover& cover, std::uint64_t seed) {
   const Ball& ball = cover.ball;
   Eigen::Matrix3d lt = Eigen::Matrix3d::Identity();
-  if (!ball.euclidean()) lt = Eigen::LLT<Eigen::Matrix3d>(Eigen::Matrix3d(ball.P)).matrixL().transpose();
+  if (!ball.euclidean())
+    lt = Eigen::LLT<Eigen::Matrix3d>(Eigen::Matrix3d(ball.P)).matrixL().transpose();
   const Eigen::MatrixXd y = lt * (cover.centers.colwise() - ball.center) / ball.radius;
   return ball.radius * SampledGap(y, 20000, seed);
 }
@@ -347,7 +347,8 @@ TEST(Refine3D, DISABLED_DefaultSweepTo30) {
     ExpectCertified(s, n);
     if (n <= 9) {
       const SphereCovering& t = kTable[n - 4];
-      EXPECT_LE(s.radius, t.r_exact > 0 ? t.r_exact * (1 + 1e-9) : std::sin((t.theta_deg + 1e-4) * kDeg));
+      EXPECT_LE(s.radius,
+                t.r_exact > 0 ? t.r_exact * (1 + 1e-9) : std::sin((t.theta_deg + 1e-4) * kDeg));
     }
     if (n == 20) {
       EXPECT_GT(s.radius, 0.5);

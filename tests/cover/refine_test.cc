@@ -33,9 +33,9 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -75,11 +75,19 @@ struct TanRecord {
   bool exact;
 };
 const TanRecord kTan[] = {
-    {13, 2.884, false}, {14, 3.014, false}, {15, 3.143, false}, {16, 3.244, false},
-    {17, 3.349, false}, {18, 3.446, false}, {19, 3.6055512754639893, true},  // sqrt(13)
-    {20, 3.692, false}, {21, 3.804, false}, {22, 3.948, false},              //
-    {23, 4.000, false}, {24, 4.076, false},                                  //
-    {25, 4.1815405503520555, true},                                          // sqrt(6) + sqrt(3)
+    {13, 2.884, false},
+    {14, 3.014, false},
+    {15, 3.143, false},
+    {16, 3.244, false},
+    {17, 3.349, false},
+    {18, 3.446, false},
+    {19, 3.6055512754639893, true},  // sqrt(13)
+    {20, 3.692, false},
+    {21, 3.804, false},
+    {22, 3.948, false},  //
+    {23, 4.000, false},
+    {24, 4.076, false},              //
+    {25, 4.1815405503520555, true},  // sqrt(6) + sqrt(3)
 };
 
 // Largest nearest-centre distance over a (2m+1)^2 grid of the unit disk
@@ -351,10 +359,12 @@ TEST(RefineOtherDims, AboveThreeDimensionsTheCertifiedConstructionIsReturned) {
       EXPECT_TRUE(s.cover.certificate.covered);
       EXPECT_EQ(s.termination, RefineSummary::Termination::kConstruction);
       EXPECT_EQ(s.cover.count(), count);
-      const double known = count == n + 1 ? std::sqrt(1.0 - 1.0 / (n * n)) : std::sqrt(1.0 - 1.0 / n);
+      const double known =
+          count == n + 1 ? std::sqrt(1.0 - 1.0 / (n * n)) : std::sqrt(1.0 - 1.0 / n);
       EXPECT_NEAR(s.radius, known, 1e-12);
 #ifdef SPHERECOVER_INSTRUMENTED
-      const bool verify = n == 4 || n == 24;  // the sampled verifier is ~40 times slower instrumented
+      const bool verify =
+          n == 4 || n == 24;  // the sampled verifier is ~40 times slower instrumented
 #else
       const bool verify = n % 5 == 4;
 #endif
@@ -383,7 +393,8 @@ TEST(RefineOtherDims, NeverWorseThanOneBall) {
     EXPECT_EQ(s.cover.certificate.kind, CertificateKind::kExact);
     EXPECT_TRUE(s.cover.certificate.covered);
     EXPECT_EQ(s.termination, RefineSummary::Termination::kConverged);
-    EXPECT_NE(s.cover.certificate.method.find("optimal"), std::string::npos) << s.cover.certificate.method;
+    EXPECT_NE(s.cover.certificate.method.find("optimal"), std::string::npos)
+        << s.cover.certificate.method;
     // Independently: no sampled point of the ball is farther than the radius.
     BallCover check = s.cover;
     check.eps = s.radius;
@@ -421,8 +432,7 @@ TEST(RefineOptionsTest, Validation) {
   Ball ball;
   ball.center = Eigen::Vector2d::Zero();
   ball.radius = 1.0;
-  EXPECT_THROW(FewerBalls(ball, -1.0, Catalog::Default().Resolve("best", 2)),
-               InvalidArgumentError);
+  EXPECT_THROW(FewerBalls(ball, -1.0, Catalog::Default().Resolve("best", 2)), InvalidArgumentError);
 }
 
 // The full sweep N = 1..30 (labelled slow: run with

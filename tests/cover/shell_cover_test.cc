@@ -97,12 +97,14 @@ TEST(ShellCoverTest, HigherDimensionsAreTightAndPassTheSampledVerifier) {
       const BallCover cover = MakeShellCover(UnitBall(n, ratio), 1.0);
       SCOPED_TRACE(std::to_string(n) + "-D, ratio " + std::to_string(ratio) + ": " + cover.method);
       EXPECT_NEAR(cover.certificate.witness.norm(), ratio, 1e-12);
-      EXPECT_NEAR(NearestDistance(cover, cover.certificate.witness), cover.certificate.max_gap, 1e-12);
+      EXPECT_NEAR(NearestDistance(cover, cover.certificate.witness), cover.certificate.max_gap,
+                  1e-12);
       VerifyOptions vo;
       vo.empirical.samples = 4000;
       vo.empirical.ascent_starts = 40;
       const Certificate sampled = VerifyCover(cover, vo);
-      EXPECT_LE(sampled.max_gap, cover.certificate.max_gap * (1 + 1e-12)) << BriefReport(sampled, 1.0);
+      EXPECT_LE(sampled.max_gap, cover.certificate.max_gap * (1 + 1e-12))
+          << BriefReport(sampled, 1.0);
     }
   }
 }
@@ -120,7 +122,8 @@ TEST(ShellCoverTest, EllipsoidsAndFarOffsetsStayCovered) {
     const double eps = 1.0;
     const BallCover cover = MakeShellCover(ball, eps);
     const Certificate exact = CertifyExact(cover);
-    EXPECT_TRUE(exact.covered) << "trial " << trial << ": " << BriefReport(exact, eps) << "; " << cover.certificate.method;
+    EXPECT_TRUE(exact.covered) << "trial " << trial << ": " << BriefReport(exact, eps) << "; "
+                               << cover.certificate.method;
     // The certificate's bound is never below the exact gap of the centres as stored.
     EXPECT_LE(exact.max_gap, cover.certificate.max_gap * (1 + 1e-12)) << "trial " << trial;
   }
@@ -158,7 +161,9 @@ TEST(ShellCoverTest, BadInputAndUnreachableRatiosAreNamed) {
     ADD_FAILURE() << "no throw";
   } catch (const InvalidArgumentError& e) {
     // E8's 240 roots reach sqrt(2).
-    EXPECT_NE(std::string(e.what()).find("the largest ratio covered is 1.41421356"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the largest ratio covered is 1.41421356"),
+              std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("E8-roots"), std::string::npos) << e.what();
   }
 }
@@ -174,7 +179,8 @@ TEST(ShellCoverTest, BadInputAndUnreachableRatiosAreNamed) {
 // test above; the codes' sizes in tests/lattice/spherical_code_test.cc).
 TEST(ShellCoverTest, PlansFromDescriptionsMatchTheBuiltCodes) {
   for (int n = 1; n <= 24; ++n) {
-    for (std::int64_t max_centres : {std::int64_t{1'000'000}, std::int64_t{100}, std::int64_t{20}}) {
+    for (std::int64_t max_centres :
+         {std::int64_t{1'000'000}, std::int64_t{100}, std::int64_t{20}}) {
       SCOPED_TRACE("n = " + std::to_string(n) + ", max_centres = " + std::to_string(max_centres));
       ShellCoverOptions options;
       options.max_centres = max_centres;
@@ -217,7 +223,8 @@ TEST(ShellCoverTest, PlansFromDescriptionsMatchTheBuiltCodes) {
             EXPECT_THROW(MakeShellCover(ball, 1.0, options), InvalidArgumentError);
             continue;
           }
-          SCOPED_TRACE("ratio " + std::to_string(ratio) + ", offset " + std::to_string(offset) + ": " + plan->name());
+          SCOPED_TRACE("ratio " + std::to_string(ratio) + ", offset " + std::to_string(offset) +
+                       ": " + plan->name());
           const SphericalCode* code = nullptr;
           for (const SphericalCode& c : built) {
             if (c.name == plan->code) code = &c;
@@ -227,10 +234,12 @@ TEST(ShellCoverTest, PlansFromDescriptionsMatchTheBuiltCodes) {
           EXPECT_EQ(cover.method, "shell:" + plan->name());
           Eigen::MatrixXd centres(n, plan->count());
           const double t = plan->shell_factor * ball.radius;
-          for (int k = 0; k < plan->code_size; ++k) centres.col(k) = ball.center + t * code->points.col(k);
+          for (int k = 0; k < plan->code_size; ++k)
+            centres.col(k) = ball.center + t * code->points.col(k);
           if (plan->central_ball) centres.col(plan->count() - 1) = ball.center;
           EXPECT_TRUE(cover.centers == centres);
-          const Eigen::VectorXd hole = code ? code->deep_hole : Eigen::VectorXd(Eigen::VectorXd::Unit(n, 0));
+          const Eigen::VectorXd hole =
+              code ? code->deep_hole : Eigen::VectorXd(Eigen::VectorXd::Unit(n, 0));
           EXPECT_TRUE(cover.certificate.witness == ball.center + ball.radius * hole);
           EXPECT_TRUE(cover.certificate.covered);
         }
@@ -251,7 +260,8 @@ TEST(ShellCoverTest, GapFactorIsTheMinimumOverTheShellRadius) {
         best = std::min(best, std::max(central ? t / (2 * c) : t, outer));
       }
       double t;
-      EXPECT_NEAR(ShellGapFactor(c, central, &t), best, 1e-5) << "c = " << c << (central ? " with centre" : "");
+      EXPECT_NEAR(ShellGapFactor(c, central, &t), best, 1e-5)
+          << "c = " << c << (central ? " with centre" : "");
     }
   }
 }

@@ -220,7 +220,8 @@ TEST(CoveringTableTest, CountsRespectTheBoundsAndEachOther) {
         EXPECT_NE(r.refined.method.find("refine_max_dim"), std::string::npos);
       }
       if (n >= 5) {
-        EXPECT_NE(r.refined.method.find("above 4 dimensions"), std::string::npos) << r.refined.method;
+        EXPECT_NE(r.refined.method.find("above 4 dimensions"), std::string::npos)
+            << r.refined.method;
       }
     }
   }
@@ -242,12 +243,14 @@ TEST(CoveringTableTest, BeyondTheBudgetCountsAreEstimatesOrMissingAndSaySo) {
   const CoveringTableRow s = ComputeCoveringTableRow(4, 2.0, o);
   EXPECT_EQ(s.centered.kind, TableCount::Kind::kExact) << s.centered.method;
   EXPECT_EQ(s.optimized.kind, TableCount::Kind::kNotComputed);
-  EXPECT_NE(s.optimized.method.find("allows fewer than 3"), std::string::npos) << s.optimized.method;
+  EXPECT_NE(s.optimized.method.find("allows fewer than 3"), std::string::npos)
+      << s.optimized.method;
   // Enough for a capped search only: still exact, and no worse than centred.
   o.work_budget = 5e5;
   const CoveringTableRow u = ComputeCoveringTableRow(4, 2.0, o);
   ASSERT_EQ(u.optimized.kind, TableCount::Kind::kExact) << u.optimized.method;
-  EXPECT_NE(u.optimized.method.find("offset search capped at"), std::string::npos) << u.optimized.method;
+  EXPECT_NE(u.optimized.method.find("offset search capped at"), std::string::npos)
+      << u.optimized.method;
   EXPECT_LE(u.optimized.value, u.centered.value);
   EXPECT_GE(u.optimized.value, u.lower_bound);
   // The budget buys fewer random starts, and the method says how many.
@@ -318,9 +321,8 @@ TEST(CoveringTableTest, BadInput) {
 nlohmann::json Timeless(const std::string& text) {
   nlohmann::json j = nlohmann::json::parse(text);
   for (auto& row : j.is_array() ? j : j["rows"]) {
-    for (const char* f :
-         {"seconds", "n_centered_seconds", "n_optimized_seconds", "n_refined_seconds",
-          "n_fewest_seconds"}) {
+    for (const char* f : {"seconds", "n_centered_seconds", "n_optimized_seconds",
+                          "n_refined_seconds", "n_fewest_seconds"}) {
       row.erase(f);
     }
   }
@@ -360,8 +362,9 @@ TEST(CoveringTableTest, ShellAndBestAreTheFewestCertifiedCounts) {
   const std::string text = CoveringTableToJson({high}, {"test", "9.9.9"});
   EXPECT_EQ(CoveringTableToJson(CoveringTableFromJson(text, "t.json"), {"test", "9.9.9"}), text);
   auto j = nlohmann::json::parse(text);
-  for (const char* f : {"n_shell", "n_shell_exact", "n_shell_method", "n_shell_seconds", "shell_code", "n_best",
-                        "n_best_exact", "n_best_method", "n_best_seconds", "best_method"}) {
+  for (const char* f :
+       {"n_shell", "n_shell_exact", "n_shell_method", "n_shell_seconds", "shell_code", "n_best",
+        "n_best_exact", "n_best_method", "n_best_seconds", "best_method"}) {
     ASSERT_TRUE(j["rows"][0].contains(f)) << f;
     j["rows"][0].erase(f);
   }
@@ -555,8 +558,8 @@ TEST(CoveringTableTest, FilesFromBeforeTheRankingStillRead) {
   CoveringTableOptions o = Fast();
   const std::string good = CoveringTableToJson({ComputeCoveringTableRow(2, 2.0, o)}, {});
   nlohmann::json j = nlohmann::json::parse(good);
-  for (const char* f : {"fewest_lattice", "n_fewest", "n_fewest_exact", "n_fewest_method",
-                        "n_fewest_seconds"}) {
+  for (const char* f :
+       {"fewest_lattice", "n_fewest", "n_fewest_exact", "n_fewest_method", "n_fewest_seconds"}) {
     j["rows"][0].erase(f);
   }
   j["rows"][0]["options"].erase("rank_lattices");

@@ -26,7 +26,6 @@ using testing_grams::Cartan;
 using testing_grams::Chain;
 using testing_grams::E8Gram;
 
-
 AdversarialOptions Options(std::int64_t starts, int iterations, std::uint64_t seed) {
   AdversarialOptions o;
   o.random_starts = starts;

@@ -31,7 +31,8 @@ const std::string kDir = std::string(SPHERECOVER_TEST_DATA_DIR) + "/lattices";
 
 std::string FileFor(const std::string& name) {
   std::string f;
-  for (char c : name) f += c == '*' ? std::string("_dual") : c == '^' ? std::string("_r") : std::string(1, c);
+  for (char c : name)
+    f += c == '*' ? std::string("_dual") : c == '^' ? std::string("_r") : std::string(1, c);
   return kDir + "/" + f + ".json";
 }
 
@@ -40,7 +41,8 @@ std::string FileFor(const std::string& name) {
 void ExpectSameJson(const json& a, const json& b, const std::string& path) {
   if (a.is_number() && b.is_number()) {
     const double x = a.get<double>(), y = b.get<double>();
-    EXPECT_LE(std::abs(x - y), 1e-9 * std::max(1.0, std::abs(y))) << path << ": " << x << " vs " << y;
+    EXPECT_LE(std::abs(x - y), 1e-9 * std::max(1.0, std::abs(y)))
+        << path << ": " << x << " vs " << y;
     return;
   }
   ASSERT_EQ(a.type(), b.type()) << path << ": " << a.dump() << " vs " << b.dump();
@@ -52,7 +54,8 @@ void ExpectSameJson(const json& a, const json& b, const std::string& path) {
     EXPECT_EQ(a.size(), b.size()) << path;
   } else if (a.is_array()) {
     ASSERT_EQ(a.size(), b.size()) << path;
-    for (std::size_t i = 0; i < a.size(); ++i) ExpectSameJson(a[i], b[i], path + "[" + std::to_string(i) + "]");
+    for (std::size_t i = 0; i < a.size(); ++i)
+      ExpectSameJson(a[i], b[i], path + "[" + std::to_string(i) + "]");
   } else {
     EXPECT_EQ(a, b) << path;
   }
@@ -99,7 +102,8 @@ TEST_P(RegenerateTest, FileMatchesConstruction) {
   ExpectSameJson(json::parse(LatticeToJson(l)), json::parse(stored), e.name);
   const auto decoder = MakeDecoder(l);
   ASSERT_EQ(rho.deep_hole.size(), l.dim());
-  EXPECT_NEAR((rho.deep_hole - decoder->Closest(rho.deep_hole)).squaredNorm(), rho.squared, 1e-9 * rho.squared);
+  EXPECT_NEAR((rho.deep_hole - decoder->Closest(rho.deep_hole)).squaredNorm(), rho.squared,
+              1e-9 * rho.squared);
   // The search of the lower-bound entries, 16 starts beyond 12 dimensions.
   AdversarialOptions ao = CertifyOptions{}.adversarial;
   if (l.dim() > 12) ao.random_starts = std::min<std::int64_t>(ao.random_starts, 16);
@@ -168,8 +172,8 @@ TEST(CatalogTest, DualLaminatedLatticesContainTheProjectionOfLeech) {
     const Eigen::MatrixXd& m = l.natural_basis();  // 24 x dim
     ASSERT_EQ(m.rows(), 24);
     const Eigen::MatrixXd& a = k.off;
-    const Eigen::MatrixXd proj = Eigen::MatrixXd::Identity(24, 24) -
-                                 a * (a.transpose() * a).inverse() * a.transpose();
+    const Eigen::MatrixXd proj =
+        Eigen::MatrixXd::Identity(24, 24) - a * (a.transpose() * a).inverse() * a.transpose();
     // The lattice spans exactly the complement of the projected vectors.
     EXPECT_LT((a.transpose() * m).norm(), 1e-9);
     for (int i = 0; i < 24; ++i) {
@@ -288,7 +292,8 @@ TEST(CatalogTest, NamesAndAliases) {
 // would otherwise return whichever file sorts first.
 TEST(CatalogTest, ANameOfTwoLatticesIsRefused) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::path(::testing::TempDir()) / ("catalog_names_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::path(::testing::TempDir()) / ("catalog_names_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   fs::copy_file(kDir + "/E8.json", dir / "E8.json");

@@ -71,13 +71,15 @@ TEST(ConstructionsTest, DeterminantMinimalNormAndKissingNumber) {
     if (e.kissing) {
       ShortVectorOptions o;
       o.modulo_sign = false;
-      EXPECT_EQ(static_cast<std::int64_t>(ShortVectors(l, e.min_norm.ToDouble(), o).size()), e.kissing);
+      EXPECT_EQ(static_cast<std::int64_t>(ShortVectors(l, e.min_norm.ToDouble(), o).size()),
+                e.kissing);
     }
   }
 }
 
 TEST(ConstructionsTest, NaturalEmbeddingReproducesTheGram) {
-  for (const Lattice& l : {MakeAnStar(7), MakeDnStar(6), MakeE8(), MakeLeech(), MakeCoxeter(11, 4)}) {
+  for (const Lattice& l :
+       {MakeAnStar(7), MakeDnStar(6), MakeE8(), MakeLeech(), MakeCoxeter(11, 4)}) {
     SCOPED_TRACE(l.name());
     const Eigen::MatrixXd m = l.natural_basis();
     EXPECT_LT((m.transpose() * m - l.gram()).cwiseAbs().maxCoeff(), 1e-12);

@@ -72,7 +72,8 @@ TEST(CoveringOptimizationTest, OptionsValidation) {
   options.starts = 0;
   EXPECT_FALSE(options.IsValid(&why));
   EXPECT_FALSE(why.empty());
-  EXPECT_THROW(MinimizeCoveringDensity(Lattice("a3", AnStarGram(3)), options), InvalidArgumentError);
+  EXPECT_THROW(MinimizeCoveringDensity(Lattice("a3", AnStarGram(3)), options),
+               InvalidArgumentError);
 }
 
 TEST(CoveringOptimizationTest, PerturbedA3StarConvergesToBambahOptimum) {
@@ -80,7 +81,8 @@ TEST(CoveringOptimizationTest, PerturbedA3StarConvergesToBambahOptimum) {
   CoveringOptimizationOptions options;
   options.perturbation = 0.1;
   options.seed = 11;
-  const CoveringOptimizationSummary s = MinimizeCoveringDensity(Lattice("a3p", AnStarGram(3)), options);
+  const CoveringOptimizationSummary s =
+      MinimizeCoveringDensity(Lattice("a3p", AnStarGram(3)), options);
   EXPECT_GT(s.start_thickness, bambah + 1e-3) << s.BriefReport();
   EXPECT_NEAR(s.thickness, bambah, 1e-6) << s.BriefReport();
   // The returned Gram matrix really has that thickness (exact Voronoi cell).
@@ -114,7 +116,8 @@ TEST(CoveringOptimizationTest, NewtonPolishReachesBambahOptimumAccurately) {
   options.perturbation = 0.1;
   options.seed = 11;
   options.max_kkt_polish_constraints = 0;
-  const CoveringOptimizationSummary s = MinimizeCoveringDensity(Lattice("a3p", AnStarGram(3)), options);
+  const CoveringOptimizationSummary s =
+      MinimizeCoveringDensity(Lattice("a3p", AnStarGram(3)), options);
   EXPECT_NEAR(s.thickness, bambah, 1e-9) << s.BriefReport();
   const VoronoiCellSummary cell = ComputeVoronoiCell(Lattice("opt3", s.gram));
   EXPECT_NEAR(cell.covering_radius_squared, 1.0, 1e-9);
@@ -148,8 +151,8 @@ TEST(CoveringOptimizationTest, NewtonPolishIsNoWorseThanKktPolishInFourDimension
   options.seed = 2;
   const KktAndNewton r = RunBothPolishes(Lattice("r4", g), options);
   EXPECT_NEAR(r.newton.thickness, a4star, 1e-9) << r.newton.BriefReport();
-  EXPECT_LE(r.newton.thickness, r.kkt.thickness + 1e-9)
-      << r.newton.BriefReport() << "\n" << r.kkt.BriefReport();
+  EXPECT_LE(r.newton.thickness, r.kkt.thickness + 1e-9) << r.newton.BriefReport() << "\n"
+                                                        << r.kkt.BriefReport();
 }
 
 // One L-type (no wall crossing) next to a perturbed D5, where the BFGS
@@ -163,8 +166,8 @@ TEST(CoveringOptimizationTest, NewtonPolishMatchesKktPolishOnOneLType) {
   options.seed = 1;
   options.max_outer_iterations = 0;
   const KktAndNewton r = RunBothPolishes(MakeDn(5), options);
-  EXPECT_NEAR(r.newton.thickness, r.kkt.thickness, 1e-9)
-      << r.newton.BriefReport() << "\n" << r.kkt.BriefReport();
+  EXPECT_NEAR(r.newton.thickness, r.kkt.thickness, 1e-9) << r.newton.BriefReport() << "\n"
+                                                         << r.kkt.BriefReport();
   EXPECT_LT(r.newton.thickness, 2.594035) << r.newton.BriefReport();
 }
 

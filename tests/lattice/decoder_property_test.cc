@@ -32,9 +32,9 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -153,8 +153,8 @@ std::vector<VectorXd> Queries(const Lattice& lattice, const BruteForce& bf, int 
     const double along = 0.3 * v.norm() * unit(rng) / std::max(1e-300, t.norm());
     out.push_back(lattice_vector() + 0.5 * v + along * t + across * v / v.norm());
   }
-  const Eigen::VectorXd hole = lattice.covering_radius() ? lattice.covering_radius()->deep_hole
-                                                         : Eigen::VectorXd();
+  const Eigen::VectorXd hole =
+      lattice.covering_radius() ? lattice.covering_radius()->deep_hole : Eigen::VectorXd();
   while (static_cast<int>(out.size()) < count) {
     if (hole.size() != n) {
       VectorXd c(n);
@@ -165,7 +165,8 @@ std::vector<VectorXd> Queries(const Lattice& lattice, const BruteForce& bf, int 
     VectorXd jitter(n);
     for (int i = 0; i < n; ++i) jitter[i] = 1e-9 * unit(rng);
     const double sign = (out.size() % 2 == 0) ? 1.0 : -1.0;
-    out.push_back(lattice_vector() + sign * hole + (out.size() % 3 == 0 ? VectorXd::Zero(n) : jitter));
+    out.push_back(lattice_vector() + sign * hole +
+                  (out.size() % 3 == 0 ? VectorXd::Zero(n) : jitter));
   }
   return out;
 }
@@ -208,7 +209,8 @@ struct Case {
 
 std::vector<Case> Cases() {
   std::vector<Case> cases;
-  for (int n : {1, 2, 3, 4, 5, 6, 7, 8, 12}) cases.push_back({"Z" + std::to_string(n), "Zn", kQueriesPerLattice});
+  for (int n : {1, 2, 3, 4, 5, 6, 7, 8, 12})
+    cases.push_back({"Z" + std::to_string(n), "Zn", kQueriesPerLattice});
   for (int n : {3, 4, 5, 6, 7, 8, 12}) {
     cases.push_back({"D" + std::to_string(n), "Dn", kQueriesPerLattice});
     cases.push_back({"D" + std::to_string(n) + "*", "Dn*", kQueriesPerLattice});
@@ -249,9 +251,10 @@ TEST(DecoderProperty, EveryDecoderAgreesWithBruteForce) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("[property] %d lattices; %lld fast-decoder and %lld generic-decoder queries; "
-              "%lld enumeration nodes; %.2f s\n",
-              lattices, fast.queries, generic.queries, fast.visited + generic.visited, seconds);
+  std::printf(
+      "[property] %d lattices; %lld fast-decoder and %lld generic-decoder queries; "
+      "%lld enumeration nodes; %.2f s\n",
+      lattices, fast.queries, generic.queries, fast.visited + generic.visited, seconds);
 }
 
 // The oracle can fail: a decoder that answers the second-nearest point

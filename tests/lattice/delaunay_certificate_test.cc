@@ -53,16 +53,20 @@ void ExpectAgreesWithVoronoi(const Lattice& lattice, bool every_simplex) {
   EXPECT_EQ(*d.covering_radius_squared_exact, *v.covering_radius_squared_exact)
       << lattice.name() << ": Delaunay " << d.covering_radius_squared_text << ", Voronoi "
       << v.covering_radius_squared_exact->ToString();
-  EXPECT_EQ(d.covering_radius_squared_text, v.covering_radius_squared_exact->ToString()) << lattice.name();
+  EXPECT_EQ(d.covering_radius_squared_text, v.covering_radius_squared_exact->ToString())
+      << lattice.name();
   EXPECT_DOUBLE_EQ(d.covering_radius_squared, v.covering_radius_squared) << lattice.name();
   ASSERT_EQ(d.deep_hole.size(), lattice.dim());
-  EXPECT_NEAR(d.deep_hole.squaredNorm(), d.covering_radius_squared, 1e-9 * d.covering_radius_squared);
+  EXPECT_NEAR(d.deep_hole.squaredNorm(), d.covering_radius_squared,
+              1e-9 * d.covering_radius_squared);
   EXPECT_GE(d.num_deep_hole_classes, 1);
   EXPECT_EQ(d.num_checked_empty, every_simplex ? d.num_simplex_classes : d.num_deep_hole_classes);
-  std::printf("[ delaunay ] %s: %lld simplex classes, %lld facet classes, rho^2 = %s, %.3f s (Voronoi %.3f s)\n",
-              lattice.name().c_str(), static_cast<long long>(d.num_simplex_classes),
-              static_cast<long long>(d.num_facet_classes), d.covering_radius_squared_text.c_str(), d.seconds,
-              v.seconds);
+  std::printf(
+      "[ delaunay ] %s: %lld simplex classes, %lld facet classes, rho^2 = %s, %.3f s (Voronoi %.3f "
+      "s)\n",
+      lattice.name().c_str(), static_cast<long long>(d.num_simplex_classes),
+      static_cast<long long>(d.num_facet_classes), d.covering_radius_squared_text.c_str(),
+      d.seconds, v.seconds);
 }
 
 TEST(DelaunayCertificateTest, AnStarMatchesTheClosedFormAndTheVoronoiCell) {
@@ -99,14 +103,17 @@ TEST(DelaunayCertificateTest, AgreesWithTheVoronoiCellOnGenericLattices) {
       Eigen::MatrixXd b(n, n);
       do {
         for (int i = 0; i < n; ++i)
-          for (int j = 0; j < n; ++j) b(i, j) = static_cast<double>(static_cast<int>(rng() % 9) - 4);
+          for (int j = 0; j < n; ++j)
+            b(i, j) = static_cast<double>(static_cast<int>(rng() % 9) - 4);
         b += 5.0 * Eigen::MatrixXd::Identity(n, n);
       } while (std::abs(b.determinant()) < 1.0);
       const Eigen::MatrixXd gd = b.transpose() * b;
       RationalMatrix g(n, n);
       for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) g(i, j) = Rational(static_cast<std::int64_t>(std::llround(gd(i, j))));
-      ExpectAgreesWithVoronoi(Lattice("random" + std::to_string(n) + "_" + std::to_string(trial), g), true);
+        for (int j = 0; j < n; ++j)
+          g(i, j) = Rational(static_cast<std::int64_t>(std::llround(gd(i, j))));
+      ExpectAgreesWithVoronoi(
+          Lattice("random" + std::to_string(n) + "_" + std::to_string(trial), g), true);
     }
   }
 }
@@ -126,7 +133,8 @@ TEST(DelaunayCertificateTest, DegenerateLatticesAreCertifiedCorrectlyOrRefused) 
     Lattice lattice;
     Rational rho2;
   };
-  const Case cases[] = {{MakeZn(3), Rational(3, 4)}, {MakeZn(4), Rational(1)}, {MakeDn(4), Rational(1)}};
+  const Case cases[] = {
+      {MakeZn(3), Rational(3, 4)}, {MakeZn(4), Rational(1)}, {MakeDn(4), Rational(1)}};
   int certified = 0;
   for (const Case& c : cases) {
     const DelaunayCertificate d = CertifyCoveringRadiusByDelaunay(c.lattice);
@@ -136,7 +144,8 @@ TEST(DelaunayCertificateTest, DegenerateLatticesAreCertifiedCorrectlyOrRefused) 
       ASSERT_TRUE(d.covering_radius_squared_exact.has_value());
       // Scale-free: rho^2 / min over the SPLAG value at its minimal norm.
       const Rational splag_min = c.lattice.name().rfind("Z", 0) == 0 ? Rational(1) : Rational(2);
-      EXPECT_EQ(*d.covering_radius_squared_exact / *sv.exact_norm, c.rho2 / splag_min) << c.lattice.name();
+      EXPECT_EQ(*d.covering_radius_squared_exact / *sv.exact_norm, c.rho2 / splag_min)
+          << c.lattice.name();
     } else {
       EXPECT_FALSE(d.failure.empty()) << c.lattice.name();
     }
@@ -172,8 +181,8 @@ TEST(DelaunayCertificateTest, APerturbedWitnessCertifiesLatticesWithTies) {
   // volumes sum to one fundamental domain), every circumball is empty under
   // the exact Gram matrix (so it refines the Delaunay subdivision), and the
   // radius is the Voronoi cell's.
-  const Lattice lattices[] = {MakeZn(4), MakeDn(4), MakeDn(5), MakeCoxeter(5, 2), MakeCoxeter(5, 3),
-                              MakeCoxeter(7, 4)};
+  const Lattice lattices[] = {MakeZn(4),         MakeDn(4),         MakeDn(5),
+                              MakeCoxeter(5, 2), MakeCoxeter(5, 3), MakeCoxeter(7, 4)};
   DelaunayCertificateOptions options;
   options.witness_perturbation = 1e-6;
   for (const Lattice& l : lattices) {
@@ -190,24 +199,30 @@ TEST(DelaunayCertificateTest, APerturbedWitnessCertifiesLatticesWithTies) {
     ASSERT_TRUE(v.covering_radius_squared_exact.has_value());
     ASSERT_TRUE(d.covering_radius_squared_exact.has_value());
     EXPECT_EQ(*d.covering_radius_squared_exact, *v.covering_radius_squared_exact)
-        << "Delaunay " << d.covering_radius_squared_text << ", Voronoi " << v.covering_radius_squared_exact->ToString();
-    EXPECT_NEAR(d.deep_hole.squaredNorm(), d.covering_radius_squared, 1e-9 * d.covering_radius_squared);
+        << "Delaunay " << d.covering_radius_squared_text << ", Voronoi "
+        << v.covering_radius_squared_exact->ToString();
+    EXPECT_NEAR(d.deep_hole.squaredNorm(), d.covering_radius_squared,
+                1e-9 * d.covering_radius_squared);
     // Rebuild the perturbed witness as the certificate does, to count it.
     Eigen::MatrixXd q(l.dim(), l.dim());
     std::mt19937_64 rng(options.witness_seed);
     for (int i = 0; i < l.dim(); ++i)
-      for (int j = i; j < l.dim(); ++j) q(i, j) = q(j, i) = 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53 - 1.0;
-    const Eigen::MatrixXd perturbed = l.gram() + options.witness_perturbation * l.gram().trace() / l.dim() * q;
+      for (int j = i; j < l.dim(); ++j)
+        q(i, j) = q(j, i) = 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53 - 1.0;
+    const Eigen::MatrixXd perturbed =
+        l.gram() + options.witness_perturbation * l.gram().trace() / l.dim() * q;
     const DelaunayTriangulation w = ComputeDelaunayTriangulation(perturbed);
     EXPECT_EQ(static_cast<std::int64_t>(w.simplices.size()), d.num_simplex_classes);
     double factorial = 1;
     for (int k = 2; k <= l.dim(); ++k) factorial *= k;
     EXPECT_NEAR(TwiceTheSummedVolumes(w.simplices), factorial, 1e-6 * factorial);
-    std::printf("[ delaunay ] %s: perturbed witness %lld classes (unperturbed %zu, volume %.0f of %.0f), rho^2 = %s, "
-                "%.3f s (Voronoi %.3f s)\n",
-                l.name().c_str(), static_cast<long long>(d.num_simplex_classes), t.simplices.size(),
-                TwiceTheSummedVolumes(t.simplices), factorial, d.covering_radius_squared_text.c_str(), d.seconds,
-                v.seconds);
+    std::printf(
+        "[ delaunay ] %s: perturbed witness %lld classes (unperturbed %zu, volume %.0f of %.0f), "
+        "rho^2 = %s, "
+        "%.3f s (Voronoi %.3f s)\n",
+        l.name().c_str(), static_cast<long long>(d.num_simplex_classes), t.simplices.size(),
+        TwiceTheSummedVolumes(t.simplices), factorial, d.covering_radius_squared_text.c_str(),
+        d.seconds, v.seconds);
   }
 }
 
@@ -220,7 +235,9 @@ TEST(DelaunayCertificateTest, ATooLargePerturbationCertifiesNothingFalse) {
     Lattice lattice;
     Rational rho2;
   };
-  const Case cases[] = {{MakeZn(3), Rational(3, 4)}, {MakeCoxeter(5, 2), *ComputeVoronoiCell(MakeCoxeter(5, 2)).covering_radius_squared_exact}};
+  const Case cases[] = {
+      {MakeZn(3), Rational(3, 4)},
+      {MakeCoxeter(5, 2), *ComputeVoronoiCell(MakeCoxeter(5, 2)).covering_radius_squared_exact}};
   for (const Case& c : cases) {
     for (double t : {1e-4, 1e-3, 1e-2}) {
       for (std::uint64_t seed : {1u, 2u, 3u}) {
@@ -229,7 +246,8 @@ TEST(DelaunayCertificateTest, ATooLargePerturbationCertifiesNothingFalse) {
         options.witness_seed = seed;
         const DelaunayCertificate d = CertifyCoveringRadiusByDelaunay(c.lattice, options);
         if (d.certified) {
-          EXPECT_EQ(*d.covering_radius_squared_exact, c.rho2) << c.lattice.name() << " t " << t << " seed " << seed;
+          EXPECT_EQ(*d.covering_radius_squared_exact, c.rho2)
+              << c.lattice.name() << " t " << t << " seed " << seed;
         } else {
           EXPECT_FALSE(d.failure.empty());
         }
@@ -287,15 +305,18 @@ TEST(DelaunayCertificateTest, ACoveringButNonEmptyWitnessIsRefused) {
 TEST(DelaunayCertificateTest, RejectsBadWitnessesAndDimensions) {
   const Lattice z2 = MakeZn(2);
   EXPECT_THROW(CertifyCoveringRadius(z2, {Rows(2, {0, 0, 1, 0})}), InvalidArgumentError);
-  EXPECT_THROW(CertifyCoveringRadius(z2, {Rows(3, {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1})}), InvalidArgumentError);
-  EXPECT_THROW(CertifyCoveringRadius(z2, {Rows(2, {0, 0, 1, 0, 0, std::int64_t{1} << 40})}), InvalidArgumentError);
+  EXPECT_THROW(CertifyCoveringRadius(z2, {Rows(3, {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1})}),
+               InvalidArgumentError);
+  EXPECT_THROW(CertifyCoveringRadius(z2, {Rows(2, {0, 0, 1, 0, 0, std::int64_t{1} << 40})}),
+               InvalidArgumentError);
   // A flat simplex.
   const DelaunayCertificate flat = CertifyCoveringRadius(z2, {Rows(2, {0, 0, 1, 0, 2, 0})});
   EXPECT_FALSE(flat.certified);
   EXPECT_NE(flat.failure.find("degenerate"), std::string::npos) << flat.failure;
   DelaunayCertificateOptions small;
   small.max_dim = 1;
-  EXPECT_THROW(CertifyCoveringRadius(z2, {Rows(2, {0, 0, 1, 0, 0, 1})}, small), InvalidArgumentError);
+  EXPECT_THROW(CertifyCoveringRadius(z2, {Rows(2, {0, 0, 1, 0, 0, 1})}, small),
+               InvalidArgumentError);
   EXPECT_THROW(CertifyCoveringRadiusByDelaunay(z2, small), InvalidArgumentError);
   small.max_dim = 0;
   EXPECT_THROW(CertifyCoveringRadiusByDelaunay(z2, small), InvalidArgumentError);
@@ -320,15 +341,18 @@ TEST(DelaunayCertificateTest, ExactRadiusTakesTheCertificateWhereThePivotingOver
   EXPECT_NE(voronoi.cell->method.find("cddlib exact"), std::string::npos) << voronoi.cell->method;
   EXPECT_EQ(automatic.radius.squared, voronoi.radius.squared);
   // Both rationals exceed 64 bits; the cell's method spells it.
-  EXPECT_NE(voronoi.cell->method.find(automatic.delaunay->covering_radius_squared_text), std::string::npos)
+  EXPECT_NE(voronoi.cell->method.find(automatic.delaunay->covering_radius_squared_text),
+            std::string::npos)
       << automatic.delaunay->covering_radius_squared_text << " vs " << voronoi.cell->method;
   // A lattice within the pivoting's reach keeps the cell.
   const ExactRadiusResult e6 = ComputeCoveringRadiusExactly(MakeE6Star());
   ASSERT_TRUE(e6.cell.has_value());
   EXPECT_FALSE(e6.delaunay.has_value());
   // kDelaunay on a lattice whose witness passes, and misuse.
-  EXPECT_TRUE(ComputeCoveringRadiusExactly(MakeAnStar(4), ExactRadiusMethod::kDelaunay).delaunay->certified);
-  EXPECT_THROW(ComputeCoveringRadiusExactly(MakeAnStar(4), ExactRadiusMethod::kAuto, 3), InvalidArgumentError);
+  EXPECT_TRUE(ComputeCoveringRadiusExactly(MakeAnStar(4), ExactRadiusMethod::kDelaunay)
+                  .delaunay->certified);
+  EXPECT_THROW(ComputeCoveringRadiusExactly(MakeAnStar(4), ExactRadiusMethod::kAuto, 3),
+               InvalidArgumentError);
   VoronoiOptions no_cdd;
   no_cdd.allow_cddlib = false;
   EXPECT_THROW(ComputeVoronoiCell(bare, no_cdd), OverflowError);

@@ -65,9 +65,9 @@ TEST(EnumerationTest, KissingNumbersOfRootLattices) {
     std::size_t pairs;
   };
   std::vector<Case> cases = {
-      {Lattice("A2", AnGram(2)), 3},    {Lattice("A5", AnGram(5)), 15},
-      {Lattice("D4", DnGram(4)), 12},   {Lattice("D5", DnGram(5)), 20},
-      {Lattice("E6", EnGram(6)), 36},   {Lattice("E7", EnGram(7)), 63},
+      {Lattice("A2", AnGram(2)), 3},   {Lattice("A5", AnGram(5)), 15},
+      {Lattice("D4", DnGram(4)), 12},  {Lattice("D5", DnGram(5)), 20},
+      {Lattice("E6", EnGram(6)), 36},  {Lattice("E7", EnGram(7)), 63},
       {Lattice("E8", EnGram(8)), 120},
   };
   for (const Case& c : cases) {
@@ -201,7 +201,8 @@ TEST(EnumerationTest, LllReducesRandomBases) {
     const int n = 2 + trial % 7;
     Eigen::MatrixXd b(n, n);
     for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) b(i, j) = static_cast<double>(static_cast<int>(rng() % 2001) - 1000);
+      for (int j = 0; j < n; ++j)
+        b(i, j) = static_cast<double>(static_cast<int>(rng() % 2001) - 1000);
     if (std::fabs(b.determinant()) < 1) continue;
     const Eigen::MatrixXd g = b.transpose() * b;
     const IntMatrix u = LllReduce(g);
@@ -224,19 +225,22 @@ TEST(EnumerationTest, MatchesBruteForceOnRandomLattices) {
     const Eigen::MatrixXd gd = b.transpose() * b;
     RationalMatrix g(n, n);
     for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) g(i, j) = Rational(static_cast<std::int64_t>(std::llround(gd(i, j))));
+      for (int j = 0; j < n; ++j)
+        g(i, j) = Rational(static_cast<std::int64_t>(std::llround(gd(i, j))));
     const Lattice lat("random", g);
     const double bound = 2.0 * gd.diagonal().minCoeff();
     const Eigen::MatrixXd ginv = gd.inverse();
     std::vector<std::int64_t> box(n);
-    for (int i = 0; i < n; ++i) box[i] = static_cast<std::int64_t>(std::floor(std::sqrt(bound * ginv(i, i)) + 1e-9));
+    for (int i = 0; i < n; ++i)
+      box[i] = static_cast<std::int64_t>(std::floor(std::sqrt(bound * ginv(i, i)) + 1e-9));
     std::set<std::vector<std::int64_t>> expected;
     IntVector c = IntVector::Zero(n);
     for (int i = 0; i < n; ++i) c[i] = -box[i];
     while (true) {
       if (!c.isZero()) {
         const Rational norm = ExactNormOf(g, c);
-        if (norm <= Rational(static_cast<std::int64_t>(bound))) expected.insert({c.data(), c.data() + n});
+        if (norm <= Rational(static_cast<std::int64_t>(bound)))
+          expected.insert({c.data(), c.data() + n});
       }
       int i = 0;
       while (i < n && c[i] == box[i]) {

@@ -144,7 +144,7 @@ TEST(LatticeIoTest, NebeSloaneFullAndLowerTriangle) {
 
 TEST(LatticeIoTest, NebeSloaneErrorsNameTheField) {
   const std::pair<const char*, const char*> cases[] = {
-      {"1 0\n0 1\n", "%GRAM"},                   // no header
+      {"1 0\n0 1\n", "%GRAM"},                    // no header
       {"%GRAM 2 2\n1 0 0\n", "%GRAM"},            // truncated
       {"%GRAM 2 5\n1 0 0 1\n", "%GRAM"},          // bad header
       {"%GRAM 2 2\n1 0 1 1\n", "%GRAM"},          // not symmetric
@@ -257,7 +257,8 @@ TEST(LatticeIoTest, FuzzerFindingsAreDataFileErrors) {
 // decoder refused its own queries): refused when read, naming the file.
 TEST(LatticeIoTest, ExtremeScalesAreRefusedWhenRead) {
   for (const char* entry : {"1e-300", "1e-40", "1e-13", "1e13", "1e40"}) {
-    const std::string text = std::string("%GRAM 3 0\n") + entry + "\n0 " + entry + "\n0 0 " + entry + "\n";
+    const std::string text =
+        std::string("%GRAM 3 0\n") + entry + "\n0 " + entry + "\n0 0 " + entry + "\n";
     try {
       LatticeFromNebeSloane(text, "x", "x.gram");
       ADD_FAILURE() << "accepted scale " << entry;
@@ -267,7 +268,8 @@ TEST(LatticeIoTest, ExtremeScalesAreRefusedWhenRead) {
     }
   }
   for (const char* entry : {"1e-12", "1e12"}) {  // the ends of the range
-    const std::string text = std::string("%GRAM 3 0\n") + entry + "\n0 " + entry + "\n0 0 " + entry + "\n";
+    const std::string text =
+        std::string("%GRAM 3 0\n") + entry + "\n0 " + entry + "\n0 0 " + entry + "\n";
     EXPECT_NO_THROW(LatticeFromNebeSloane(text, "x", "x.gram")) << entry;
   }
 }

@@ -15,7 +15,9 @@ namespace spherecover {
 namespace spherical_code_test {
 
 // max_u w.u for a unit w: the cosine of w's angle to its nearest code point.
-double Support(const SphericalCode& code, const Eigen::VectorXd& w) { return (code.points.transpose() * w).maxCoeff(); }
+double Support(const SphericalCode& code, const Eigen::VectorXd& w) {
+  return (code.points.transpose() * w).maxCoeff();
+}
 
 // An independent lower bound of the covering angle's cosine from above:
 // min over random unit w of max_u w.u, each w improved by a descent of the
@@ -58,7 +60,8 @@ double SampledCos(const SphericalCode& code, int samples, std::uint64_t seed) {
 // `deep_hole`: a direction whose nearest code point is at the claimed angle,
 // from the proof in docs/theory.md (so the angle is at least that); the
 // samples look for a direction farther from the code (there must be none).
-void ExpectUnitAndCovering(const SphericalCode& code, double expected_cos, const Eigen::VectorXd& deep_hole) {
+void ExpectUnitAndCovering(const SphericalCode& code, double expected_cos,
+                           const Eigen::VectorXd& deep_hole) {
   SCOPED_TRACE(code.name + " in " + std::to_string(code.dim()) + "-D");
   for (int k = 0; k < code.size(); ++k) EXPECT_NEAR(code.points.col(k).norm(), 1.0, 1e-14);
   EXPECT_NEAR(code.cos_angle, expected_cos, 1e-14);
@@ -96,7 +99,8 @@ TEST(SphericalCodeTest, CrossPolytopeAndDnRootsMatchTheirClosedForms) {
     if (n >= 3) {
       const SphericalCode d = MakeDnRootCode(n);
       EXPECT_EQ(d.size(), 2 * n * (n - 1));
-      ExpectUnitAndCovering(d, std::min(1.0, 2.0 / std::sqrt(n)) / std::sqrt(2.0), n <= 4 ? E1(n) : Ones(n));
+      ExpectUnitAndCovering(d, std::min(1.0, 2.0 / std::sqrt(n)) / std::sqrt(2.0),
+                            n <= 4 ? E1(n) : Ones(n));
     }
   }
 }
@@ -150,13 +154,14 @@ TEST(SphericalCodeTest, BadInputIsNamed) {
   EXPECT_THROW(MakeDnRootCode(1), InvalidArgumentError);
   EXPECT_THROW(MakeCrossPolytopeCode(25), InvalidArgumentError);
   EXPECT_THROW(ExactCoveringCosSquared({}), InvalidArgumentError);
-  EXPECT_THROW(ExactCoveringCosSquared({{1, 0}, {0, 2}}), InvalidArgumentError);       // two norms
+  EXPECT_THROW(ExactCoveringCosSquared({{1, 0}, {0, 2}}), InvalidArgumentError);  // two norms
   EXPECT_THROW(ExactCoveringCosSquared({{1, 0}, {0, 1}, {0, 0}}), InvalidArgumentError);  // zero
   try {
     ExactCoveringCosSquared({{1, 0}, {0, 1}, {-1, 0}});  // the half-plane y < 0 is empty
     ADD_FAILURE() << "no throw";
   } catch (const InvalidArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find("origin is not inside the hull"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("origin is not inside the hull"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -236,7 +241,8 @@ TEST(SphericalCodeTest, DescriptionsAreTheBuiltCodesWithoutTheirPoints) {
       std::size_t expected = 0;
       for (const SphericalCodeDescription& d : all) expected += d.size <= budget ? 1 : 0;
       EXPECT_EQ(within.size(), expected) << "budget " << budget;
-      for (std::size_t k = 0; k < within.size(); ++k) EXPECT_EQ(within[k].name, built_within[k].name);
+      for (std::size_t k = 0; k < within.size(); ++k)
+        EXPECT_EQ(within[k].name, built_within[k].name);
     }
   }
   EXPECT_THROW(CertifiedCodeDescriptions(0, 10), InvalidArgumentError);
@@ -247,7 +253,8 @@ TEST(SphericalCodeTest, DescriptionsAreTheBuiltCodesWithoutTheirPoints) {
     MakeCertifiedCode(2, "D2-roots");
     ADD_FAILURE() << "no throw";
   } catch (const InvalidArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find("those are: simplex, cross-polytope"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("those are: simplex, cross-polytope"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(MakeCertifiedCode(1, "cross-polytope"), InvalidArgumentError);
   EXPECT_THROW(MakeCertifiedCode(9, "E8-roots"), InvalidArgumentError);

@@ -12,27 +12,26 @@
 // lattices complete them. The cut of a cell to the Weyl chamber is checked
 // against the whole cell, the closed forms of A_n and A_n*, and the records
 // of Schuermann & Vallentin (2006, Table 1) that A9^5 and A11^4 attain.
-#include "spherecover/lattice/covering_radius.h"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <random>
 #include <set>
 #include <utility>
 #include <vector>
 
+#include "lattice/dynkin_grams.h"
 #include "lattice/enumeration_internal.h"
 #include "lattice/voronoi_internal.h"
-#include "lattice/dynkin_grams.h"
 #include "spherecover/core/error.h"
 #include "spherecover/core/rational.h"
 #include "spherecover/lattice/constructions.h"
+#include "spherecover/lattice/covering_radius.h"
 #include "spherecover/lattice/enumeration.h"
 #include "spherecover/lattice/lattice.h"
 
@@ -42,7 +41,6 @@ namespace voronoi_test {
 using testing_grams::AnGram;
 using testing_grams::DnGram;
 using testing_grams::EnGram;
-
 
 std::int64_t Factorial(int n) { return n <= 1 ? 1 : n * Factorial(n - 1); }
 
@@ -66,13 +64,14 @@ void CheckCell(const Expected& e) {
   const Lattice lat(e.name, e.gram);
   const auto start = std::chrono::steady_clock::now();
   const VoronoiCellSummary s = ComputeVoronoiCell(lat);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(s.dim, lat.dim()) << e.name;
   EXPECT_EQ(s.num_relevant_vectors, e.relevant_pairs) << e.name;
   EXPECT_EQ(s.num_vertices, e.vertices) << e.name;
   ASSERT_TRUE(s.covering_radius_squared_exact.has_value()) << e.name;
-  EXPECT_EQ(*s.covering_radius_squared_exact, e.rho2) << e.name << ": got "
-                                                      << s.covering_radius_squared_exact->ToString();
+  EXPECT_EQ(*s.covering_radius_squared_exact, e.rho2)
+      << e.name << ": got " << s.covering_radius_squared_exact->ToString();
   EXPECT_DOUBLE_EQ(s.covering_radius_squared, e.rho2.ToDouble()) << e.name;
   if (e.deep_vertices >= 0) {
     EXPECT_EQ(s.num_deep_hole_vertices, e.deep_vertices) << e.name;
@@ -85,8 +84,8 @@ void CheckCell(const Expected& e) {
   ::testing::Test::RecordProperty(e.name + "_seconds", std::to_string(seconds));
   std::printf("[ timing   ] %s: %lld relevant pairs, %lld vertices, rho^2 = %s, %.3f s (%s)\n",
               e.name.c_str(), static_cast<long long>(s.num_relevant_vectors),
-              static_cast<long long>(s.num_vertices), s.covering_radius_squared_exact->ToString().c_str(),
-              seconds, s.method.c_str());
+              static_cast<long long>(s.num_vertices),
+              s.covering_radius_squared_exact->ToString().c_str(), seconds, s.method.c_str());
 }
 
 TEST(VoronoiTest, Zn) {
@@ -125,9 +124,7 @@ TEST(VoronoiTest, E6E7) {
   CheckCell({"E7", EnGram(7), 63, 576 + 56, Rational(3, 2), 56});
 }
 
-TEST(VoronoiTest, E8) {
-  CheckCell({"E8", EnGram(8), 120, 19440, Rational(1), 2160});
-}
+TEST(VoronoiTest, E8) { CheckCell({"E8", EnGram(8), 120, 19440, Rational(1), 2160}); }
 
 TEST(VoronoiTest, E8RelevantVectorsAreTheRoots) {
   const Lattice e8("E8", EnGram(8));
@@ -163,7 +160,8 @@ TEST(VoronoiTest, MatchesBruteForceOnRandomLattices) {
     const Eigen::Matrix3d gd = b.transpose() * b;
     RationalMatrix g(n, n);
     for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) g(i, j) = Rational(static_cast<std::int64_t>(std::llround(gd(i, j))));
+      for (int j = 0; j < n; ++j)
+        g(i, j) = Rational(static_cast<std::int64_t>(std::llround(gd(i, j))));
     const Lattice lat("random", g);
     // Work in an LLL-reduced basis so that a small box holds every class
     // minimum; coefficients are mapped back with U.
@@ -219,7 +217,8 @@ TEST(VoronoiTest, MatchesBruteForceOnRandomLattices) {
       for (int a0 = -2; a0 <= 2; ++a0)
         for (int a1 = -2; a1 <= 2; ++a1)
           for (int a2 = -2; a2 <= 2; ++a2) {
-            const Eigen::Vector3d r(std::round(xr[0]) + a0, std::round(xr[1]) + a1, std::round(xr[2]) + a2);
+            const Eigen::Vector3d r(std::round(xr[0]) + a0, std::round(xr[1]) + a1,
+                                    std::round(xr[2]) + a2);
             const Eigen::Vector3d p = lat.basis() * (ud * r);
             best = std::min(best, (x - p).squaredNorm());
           }
@@ -349,15 +348,16 @@ TEST(VoronoiTest, RejectsMisuse) {
 
 // Theta = V_n rho^n / sqrt(det): the scale-free thickness.
 double ThicknessOf(const Lattice& l, double rho2) {
-  return std::pow(M_PI, l.dim() / 2.0) / std::tgamma(l.dim() / 2.0 + 1) * std::pow(rho2, l.dim() / 2.0) /
-         std::sqrt(l.det());
+  return std::pow(M_PI, l.dim() / 2.0) / std::tgamma(l.dim() / 2.0 + 1) *
+         std::pow(rho2, l.dim() / 2.0) / std::sqrt(l.det());
 }
 
 TEST(VoronoiTest, TheWeylChamberCutAgreesWithTheWholeCell) {
   // Lattices that the permutations of the coordinates preserve: the cut
   // gives the whole cell's radius with far fewer vertices.
-  const Lattice lattices[] = {MakeAn(4),         MakeAnStar(6),     MakeCoxeter(5, 2), MakeCoxeter(5, 3),
-                              MakeCoxeter(7, 2), MakeCoxeter(7, 4), MakeCoxeter(8, 3)};
+  const Lattice lattices[] = {MakeAn(4),         MakeAnStar(6),     MakeCoxeter(5, 2),
+                              MakeCoxeter(5, 3), MakeCoxeter(7, 2), MakeCoxeter(7, 4),
+                              MakeCoxeter(8, 3)};
   for (const Lattice& l : lattices) {
     SCOPED_TRACE(l.name());
     const VoronoiCellSummary cut = ComputeVoronoiCellInWeylChamber(l);
@@ -366,11 +366,13 @@ TEST(VoronoiTest, TheWeylChamberCutAgreesWithTheWholeCell) {
     EXPECT_EQ(*cut.covering_radius_squared_exact, *cell.covering_radius_squared_exact);
     EXPECT_EQ(cut.num_relevant_vectors, cell.num_relevant_vectors);
     EXPECT_LT(cut.num_vertices, cell.num_vertices);
-    EXPECT_NEAR(cut.deep_hole.squaredNorm(), cut.covering_radius_squared, 1e-9 * cut.covering_radius_squared);
+    EXPECT_NEAR(cut.deep_hole.squaredNorm(), cut.covering_radius_squared,
+                1e-9 * cut.covering_radius_squared);
     EXPECT_NE(cut.method.find("Weyl chamber"), std::string::npos) << cut.method;
-    std::printf("[ weyl ] %s: rho^2 = %s, %lld of the cell's %lld vertices, %.3f s (cell %.3f s)\n", l.name().c_str(),
-                cut.covering_radius_squared_exact->ToString().c_str(), static_cast<long long>(cut.num_vertices),
-                static_cast<long long>(cell.num_vertices), cut.seconds, cell.seconds);
+    std::printf("[ weyl ] %s: rho^2 = %s, %lld of the cell's %lld vertices, %.3f s (cell %.3f s)\n",
+                l.name().c_str(), cut.covering_radius_squared_exact->ToString().c_str(),
+                static_cast<long long>(cut.num_vertices), static_cast<long long>(cell.num_vertices),
+                cut.seconds, cell.seconds);
   }
 }
 
@@ -392,10 +394,12 @@ TEST(VoronoiTest, TheWeylChamberCutBeyondEightDimensions) {
   const VoronoiCellSummary r11 = ComputeVoronoiCellInWeylChamber(a114, options);
   EXPECT_NEAR(ThicknessOf(a95, r9.covering_radius_squared), 4.340185, 5e-7);
   EXPECT_NEAR(ThicknessOf(a114, r11.covering_radius_squared), 5.598338, 5e-7);
-  std::printf("[ weyl ] A9^5 rho^2 = %s (%lld vertices, %.2f s), A11^4 rho^2 = %s (%lld vertices, %.2f s)\n",
-              r9.covering_radius_squared_exact->ToString().c_str(), static_cast<long long>(r9.num_vertices),
-              r9.seconds, r11.covering_radius_squared_exact->ToString().c_str(),
-              static_cast<long long>(r11.num_vertices), r11.seconds);
+  std::printf(
+      "[ weyl ] A9^5 rho^2 = %s (%lld vertices, %.2f s), A11^4 rho^2 = %s (%lld vertices, %.2f "
+      "s)\n",
+      r9.covering_radius_squared_exact->ToString().c_str(), static_cast<long long>(r9.num_vertices),
+      r9.seconds, r11.covering_radius_squared_exact->ToString().c_str(),
+      static_cast<long long>(r11.num_vertices), r11.seconds);
 }
 
 TEST(VoronoiTest, TheWeylChamberCutRefusesOtherLattices) {

@@ -69,9 +69,11 @@ void ExpectSamePlan(const NominalPlan& a, const NominalPlan& b, const std::strin
   EXPECT_EQ(a.start, b.start) << where;
   EXPECT_EQ(a.times, b.times) << where;
   ASSERT_EQ(a.states.size(), b.states.size()) << where;
-  for (std::size_t i = 0; i < a.states.size(); ++i) EXPECT_EQ(a.states[i], b.states[i]) << where << " knot " << i;
+  for (std::size_t i = 0; i < a.states.size(); ++i)
+    EXPECT_EQ(a.states[i], b.states[i]) << where << " knot " << i;
   ASSERT_EQ(a.inputs.size(), b.inputs.size()) << where;
-  for (std::size_t i = 0; i < a.inputs.size(); ++i) EXPECT_EQ(a.inputs[i], b.inputs[i]) << where << " knot " << i;
+  for (std::size_t i = 0; i < a.inputs.size(); ++i)
+    EXPECT_EQ(a.inputs[i], b.inputs[i]) << where << " knot " << i;
   EXPECT_EQ(a.converged, b.converged) << where;
   EXPECT_EQ(a.termination, b.termination) << where;
 }
@@ -96,7 +98,8 @@ void ExpectSameRecord(const BoundaryRecord& s, const BoundaryRecord& a) {
   EXPECT_EQ(s.chosen_distance, a.chosen_distance) << at;
   EXPECT_EQ(s.decoded, a.decoded) << at;
   EXPECT_EQ(s.plans_not_converged, a.plans_not_converged) << at;
-  EXPECT_TRUE(s.plan_cost == a.plan_cost || (std::isnan(s.plan_cost) && std::isnan(a.plan_cost))) << at;
+  EXPECT_TRUE(s.plan_cost == a.plan_cost || (std::isnan(s.plan_cost) && std::isnan(a.plan_cost)))
+      << at;
   EXPECT_EQ(s.integration_error, a.integration_error) << at;
   EXPECT_EQ(s.tolerance, a.tolerance) << at;
   EXPECT_EQ(s.region_excess, a.region_excess) << at;
@@ -110,7 +113,8 @@ void ExpectSameRecord(const BoundaryRecord& s, const BoundaryRecord& a) {
 
 void ExpectSameClosedLoop(const ClosedLoopResult& s, const ClosedLoopResult& a) {
   ASSERT_EQ(s.boundaries.size(), a.boundaries.size());
-  for (std::size_t k = 0; k < s.boundaries.size(); ++k) ExpectSameRecord(s.boundaries[k], a.boundaries[k]);
+  for (std::size_t k = 0; k < s.boundaries.size(); ++k)
+    ExpectSameRecord(s.boundaries[k], a.boundaries[k]);
   ASSERT_EQ(s.horizons.size(), a.horizons.size());
   for (std::size_t k = 0; k < s.horizons.size(); ++k) {
     EXPECT_EQ(s.horizons[k].times, a.horizons[k].times) << k;
@@ -143,8 +147,9 @@ void ExpectSameClosedLoop(const ClosedLoopResult& s, const ClosedLoopResult& a) 
 
 // Runs the closed loop with synchronous and with asynchronous plans and
 // compares them; returns the synchronous result for further checks.
-ClosedLoopResult CompareModes(const NominalPolicy& policy, RobustCoverMpcOptions o, const Perturbation& g,
-                              const Eigen::VectorXd& x0, const ClosedLoopOptions& lo) {
+ClosedLoopResult CompareModes(const NominalPolicy& policy, RobustCoverMpcOptions o,
+                              const Perturbation& g, const Eigen::VectorXd& x0,
+                              const ClosedLoopOptions& lo) {
   ClosedLoopResult r[2];
   for (int mode = 0; mode < 2; ++mode) {
     o.asynchronous_plans = mode == 1;
@@ -163,8 +168,8 @@ TEST(AsyncPlansConcurrency, ClosedLoopMatchesSynchronousIn3D) {
   ClosedLoopOptions lo;
   lo.horizons = 8;
   lo.monitor_points_per_horizon = 3;
-  const ClosedLoopResult r = CompareModes(policy, Options(1.5, 0.05, 0.2, false), g,
-                                          Eigen::Vector3d(1.0, -0.5, 0.25), lo);
+  const ClosedLoopResult r =
+      CompareModes(policy, Options(1.5, 0.05, 0.2, false), g, Eigen::Vector3d(1.0, -0.5, 0.25), lo);
   // The comparison is of covered boundaries with a choice to make.
   ASSERT_EQ(r.boundaries.size(), 8u);
   EXPECT_GT(r.boundaries.back().n_centers, 1);
@@ -180,7 +185,9 @@ TEST(AsyncPlansConcurrency, ViolationsRegionExitsAndExceedancesMatchSynchronous)
   Perturbation g;
   g.name = "constant push";
   g.bound = 0.05;
-  g.g = [](double, const Eigen::VectorXd&, const Eigen::VectorXd&) { return Eigen::Vector3d(0.3, 0.0, 0.0); };
+  g.g = [](double, const Eigen::VectorXd&, const Eigen::VectorXd&) {
+    return Eigen::Vector3d(0.3, 0.0, 0.0);
+  };
   RobustCoverMpcOptions o = Options(1.0, 0.02, 0.2, false);
   o.rate_region = Region::Box(Eigen::Vector3d(0.4, -1.0, -1.0), Eigen::Vector3d::Constant(1.0));
   ClosedLoopOptions lo;
@@ -203,8 +210,8 @@ TEST(AsyncPlansConcurrency, ClosedLoopMatchesSynchronousIn4D) {
   ClosedLoopOptions lo;
   lo.horizons = 6;
   lo.log_covers = false;  // nothing read during the horizon but Control and Monitor
-  const ClosedLoopResult r =
-      CompareModes(policy, Options(L, eps, delta, false), g, Eigen::Vector4d(0.4, -0.3, 0.2, 0.1), lo);
+  const ClosedLoopResult r = CompareModes(policy, Options(L, eps, delta, false), g,
+                                          Eigen::Vector4d(0.4, -0.3, 0.2, 0.1), lo);
   ASSERT_EQ(r.boundaries.size(), 6u);
   std::printf("4-D: N = %d, R*/eps = %.4f\n", r.boundaries.back().n_centers, r.steady_bound / eps);
   EXPECT_GT(r.boundaries.back().n_centers, 20);
@@ -219,7 +226,8 @@ class GatedPolicy : public NominalPolicy {
   explicit GatedPolicy(const NominalPolicy& inner) : inner_(inner) {}
   std::string name() const override { return "gated"; }
   const System& system() const override { return inner_.system(); }
-  NominalPlan Plan(const Eigen::VectorXd& x0, double horizon, const NominalPlan* warm) const override {
+  NominalPlan Plan(const Eigen::VectorXd& x0, double horizon,
+                   const NominalPlan* warm) const override {
     const int call = ++calls_;
     {
       std::unique_lock<std::mutex> lock(mutex_);
@@ -227,12 +235,14 @@ class GatedPolicy : public NominalPolicy {
       opened_.wait_for(lock, std::chrono::seconds(10), [this] { return !closed_; });
       --waiting_;
     }
-    if (call == throw_at_.load()) throw std::runtime_error("planned failure at call " + std::to_string(call));
+    if (call == throw_at_.load())
+      throw std::runtime_error("planned failure at call " + std::to_string(call));
     NominalPlan p = inner_.Plan(x0, horizon, warm);
     ++finished_;
     return p;
   }
-  Eigen::VectorXd Control(const NominalPlan& plan, double t, const Eigen::VectorXd& x) const override {
+  Eigen::VectorXd Control(const NominalPlan& plan, double t,
+                          const Eigen::VectorXd& x) const override {
     return inner_.Control(plan, t, x);
   }
   bool is_feedback() const override { return inner_.is_feedback(); }
@@ -370,7 +380,8 @@ TEST(AsyncPlansConcurrency, ResetAndDestructionJoinUnfinishedPlans) {
     mpc.Reset(x0);
     mpc.Boundary(mpc.predicted());
     mpc.Reset(x0);  // while the second boundary's plans may still run
-    for (int k = 0; k < 3; ++k) ExpectSameRecord(reference[static_cast<std::size_t>(k)], mpc.Boundary(mpc.predicted()));
+    for (int k = 0; k < 3; ++k)
+      ExpectSameRecord(reference[static_cast<std::size_t>(k)], mpc.Boundary(mpc.predicted()));
   }  // each destroyed with its plans possibly unfinished
 }
 
@@ -378,7 +389,8 @@ TEST(AsyncPlansOcp, ClosedLoopMatchesSynchronousFor4DDoubleIntegrators) {
   InputBounds b;
   b.lower = Eigen::VectorXd::Constant(2, -2.0);
   b.upper = Eigen::VectorXd::Constant(2, 2.0);
-  const System sys = MakeFixedAutoDiffSystem<4, 2>("double integrators", DoubleIntegrators{}, 0.05, b);
+  const System sys =
+      MakeFixedAutoDiffSystem<4, 2>("double integrators", DoubleIntegrators{}, 0.05, b);
   OcpOptions oo;
   oo.horizon = 0.5;
   oo.intervals = 5;

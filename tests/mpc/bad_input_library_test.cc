@@ -63,12 +63,11 @@ Ball UnitBall(int n, double radius = 1.0) {
   return b;
 }
 
-BallCover SmallCover() {
-  return MakeLatticeCover(UnitBall(2), 0.6, Catalog::Default().Get("A2*"));
-}
+BallCover SmallCover() { return MakeLatticeCover(UnitBall(2), 0.6, Catalog::Default().Get("A2*")); }
 
 MatrixXd Gram(std::initializer_list<std::initializer_list<double>> rows) {
-  MatrixXd m(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(rows.begin()->size()));
+  MatrixXd m(static_cast<Eigen::Index>(rows.size()),
+             static_cast<Eigen::Index>(rows.begin()->size()));
   int i = 0;
   for (const auto& r : rows) {
     int j = 0;
@@ -93,22 +92,51 @@ const std::vector<Row>& LatticeRows() {
   static const std::vector<Row> rows = {
       {"Lattice: empty gram", [] { Lattice("x", MatrixXd(0, 0)); }, R"(lattice 'x'.*gram.*0x0)"},
       {"Lattice: non-square gram", [] { Lattice("x", MatrixXd::Identity(2, 3)); }, R"(gram.*2x3)"},
-      {"Lattice: NaN entry", [] { Lattice("x", Gram({{1, kNaN}, {kNaN, 1}})); }, R"(gram\[0\]\[1\].*nan)"},
-      {"Lattice: inf entry", [] { Lattice("x", Gram({{kInf, 0}, {0, 1}})); }, R"(gram\[0\]\[0\].*inf)"},
-      {"Lattice: not symmetric", [] { Lattice("x", Gram({{2, 1}, {0, 2}})); },
+      {"Lattice: NaN entry",
+       [] {
+         Lattice("x", Gram({{1, kNaN}, {kNaN, 1}}));
+       },
+       R"(gram\[0\]\[1\].*nan)"},
+      {"Lattice: inf entry",
+       [] {
+         Lattice("x", Gram({{kInf, 0}, {0, 1}}));
+       },
+       R"(gram\[0\]\[0\].*inf)"},
+      {"Lattice: not symmetric",
+       [] {
+         Lattice("x", Gram({{2, 1}, {0, 2}}));
+       },
        R"(gram is not symmetric.*gram\[0\]\[1\] = 1 but gram\[1\]\[0\] = 0)"},
-      {"Lattice: not positive definite", [] { Lattice("x", Gram({{1, 2}, {2, 1}})); },
+      {"Lattice: not positive definite",
+       [] {
+         Lattice("x", Gram({{1, 2}, {2, 1}}));
+       },
        R"(gram is not positive definite.*pivot 1.*-3)"},
-      {"Lattice: negative diagonal", [] { Lattice("x", Gram({{-1, 0}, {0, 1}})); },
+      {"Lattice: negative diagonal",
+       [] {
+         Lattice("x", Gram({{-1, 0}, {0, 1}}));
+       },
        R"(not positive definite.*pivot 0.*-1)"},
-      {"Lattice: singular", [] { Lattice("x", Gram({{1, 1}, {1, 1}})); }, R"(not positive definite.*pivot 1.*0)"},
-      {"Lattice: exact, not symmetric", [] { Lattice("x", ExactGram({{2, 1}, {0, 2}})); },
+      {"Lattice: singular",
+       [] {
+         Lattice("x", Gram({{1, 1}, {1, 1}}));
+       },
+       R"(not positive definite.*pivot 1.*0)"},
+      {"Lattice: exact, not symmetric",
+       [] {
+         Lattice("x", ExactGram({{2, 1}, {0, 2}}));
+       },
        R"(not symmetric.*gram\[0\]\[1\] = 1 but gram\[1\]\[0\] = 0)"},
-      {"Lattice: exact, not positive definite", [] { Lattice("x", ExactGram({{1, 2}, {2, 1}})); },
+      {"Lattice: exact, not positive definite",
+       [] {
+         Lattice("x", ExactGram({{1, 2}, {2, 1}}));
+       },
        R"(not positive definite.*pivot 1.*-3)"},
-      {"Catalog::Get: unknown", [] { Catalog::Default().Get("NoSuchLattice"); }, R"(NoSuchLattice)"},
+      {"Catalog::Get: unknown", [] { Catalog::Default().Get("NoSuchLattice"); },
+       R"(NoSuchLattice)"},
       {"Catalog::Get: empty", [] { Catalog::Default().Get(""); }, R"('')"},
-      {"Catalog::Resolve: wrong dim", [] { Catalog::Default().Resolve("E8", 2); }, R"('E8'.*dimension 8.*2)"},
+      {"Catalog::Resolve: wrong dim", [] { Catalog::Default().Resolve("E8", 2); },
+       R"('E8'.*dimension 8.*2)"},
       {"Catalog::BestCovering: 0", [] { Catalog::Default().BestCovering(0); }, R"(n = 0)"},
       {"Catalog::BestCovering: 25", [] { Catalog::Default().BestCovering(25); }, R"(n = 25)"},
       {"BestKnownCoveringRecord: -1", [] { BestKnownCoveringRecord(-1); }, R"(n = -1)"},
@@ -119,9 +147,14 @@ const std::vector<Row>& LatticeRows() {
       {"MakeDnDecoder(1)", [] { MakeDnDecoder(1); }, R"(MakeDnDecoder.*n is 1)"},
       {"Closest: wrong size", [] { MakeE8Decoder()->Closest(VectorXd::Zero(3)); }, R"(3)"},
       {"Closest: NaN", [] { MakeE8Decoder()->Closest(VectorXd::Constant(8, kNaN)); }, R"(nan)"},
-      {"Closest: 2^47", [] { MakeZnDecoder(2)->Closest(VectorXd::Constant(2, std::ldexp(1.0, 47))); },
+      {"Closest: 2^47",
+       [] { MakeZnDecoder(2)->Closest(VectorXd::Constant(2, std::ldexp(1.0, 47))); },
        R"(1\.40737e\+14|140737488355328)"},
-      {"LllReduce: NaN", [] { LllReduce(Gram({{1, kNaN}, {kNaN, 1}})); }, R"(nan|NaN)"},
+      {"LllReduce: NaN",
+       [] {
+         LllReduce(Gram({{1, kNaN}, {kNaN, 1}}));
+       },
+       R"(nan|NaN)"},
       {"LllReduce: delta 0.1", [] { LllReduce(MatrixXd::Identity(2, 2), 0.1); }, R"(delta.*0\.1)"},
       {"ShortVectors: negative norm", [] { ShortVectors(MakeZn(2), -1.0); }, R"(-1)"},
       {"ShortVectors: too many",
@@ -139,13 +172,23 @@ const std::vector<Row>& CoverRows() {
   static const std::vector<Row> rows = {
       {"Ball: NaN radius", [] { UnitBall(2, kNaN).Validate(); }, R"(radius = nan)"},
       {"Ball: zero radius", [] { UnitBall(2, 0.0).Validate(); }, R"(radius = 0)"},
-      {"Ball: empty centre", [] { Ball b; b.radius = 1; b.Validate(); }, R"(center.*0)"},
-      {"MakeLatticeCover: eps NaN", [] { MakeLatticeCover(UnitBall(2), kNaN, best_covering(2)); }, R"(eps = nan)"},
-      {"MakeLatticeCover: eps 0", [] { MakeLatticeCover(UnitBall(2), 0.0, best_covering(2)); }, R"(eps = 0)"},
-      {"MakeLatticeCover: eps -1", [] { MakeLatticeCover(UnitBall(2), -1.0, best_covering(2)); }, R"(eps = -1)"},
-      {"MakeLatticeCover: eps inf", [] { MakeLatticeCover(UnitBall(2), kInf, best_covering(2)); }, R"(eps = inf)"},
-      {"MakeLatticeCover: radius -1", [] { MakeLatticeCover(UnitBall(2, -1.0), 0.5, best_covering(2)); },
-       R"(radius = -1)"},
+      {"Ball: empty centre",
+       [] {
+         Ball b;
+         b.radius = 1;
+         b.Validate();
+       },
+       R"(center.*0)"},
+      {"MakeLatticeCover: eps NaN", [] { MakeLatticeCover(UnitBall(2), kNaN, best_covering(2)); },
+       R"(eps = nan)"},
+      {"MakeLatticeCover: eps 0", [] { MakeLatticeCover(UnitBall(2), 0.0, best_covering(2)); },
+       R"(eps = 0)"},
+      {"MakeLatticeCover: eps -1", [] { MakeLatticeCover(UnitBall(2), -1.0, best_covering(2)); },
+       R"(eps = -1)"},
+      {"MakeLatticeCover: eps inf", [] { MakeLatticeCover(UnitBall(2), kInf, best_covering(2)); },
+       R"(eps = inf)"},
+      {"MakeLatticeCover: radius -1",
+       [] { MakeLatticeCover(UnitBall(2, -1.0), 0.5, best_covering(2)); }, R"(radius = -1)"},
       {"MakeLatticeCover: centre inf",
        [] {
          Ball b = UnitBall(2);
@@ -153,7 +196,8 @@ const std::vector<Row>& CoverRows() {
          MakeLatticeCover(b, 0.5, best_covering(2));
        },
        R"(center\[1\] = inf)"},
-      {"MakeLatticeCover: dimension mismatch", [] { MakeLatticeCover(UnitBall(3), 0.5, best_covering(2)); },
+      {"MakeLatticeCover: dimension mismatch",
+       [] { MakeLatticeCover(UnitBall(3), 0.5, best_covering(2)); },
        R"(ball dimension 3.*dimension 2)"},
       {"MakeLatticeCover: max_points 0",
        [] {
@@ -175,7 +219,8 @@ const std::vector<Row>& CoverRows() {
       {"MakeLatticeCover: 12-D, R/eps = 1e12 (fails fast)",
        [] { MakeLatticeCover(UnitBall(12, 1e6), 1e-6, best_covering(12)); },
        R"(about [0-9.e+]+ centres.*max_points)"},
-      {"CountLatticeCover: eps NaN", [] { CountLatticeCover(UnitBall(2), kNaN, best_covering(2)); }, R"(eps = nan)"},
+      {"CountLatticeCover: eps NaN", [] { CountLatticeCover(UnitBall(2), kNaN, best_covering(2)); },
+       R"(eps = nan)"},
       {"NearestCenterIndex: no centres",
        [] {
          BallCover c = SmallCover();
@@ -221,13 +266,16 @@ const std::vector<Row>& CoverRows() {
          MinimalCoveringRadius(2, 3, o);
        },
        R"(starts = 0)"},
-      {"FewerBalls: eps NaN", [] { FewerBalls(UnitBall(2), kNaN, best_covering(2)); }, R"(eps = nan)"},
-      {"FewerBalls: wrong lattice dimension", [] { FewerBalls(UnitBall(2), 0.5, best_covering(3)); },
-       R"(dimension)"},
+      {"FewerBalls: eps NaN", [] { FewerBalls(UnitBall(2), kNaN, best_covering(2)); },
+       R"(eps = nan)"},
+      {"FewerBalls: wrong lattice dimension",
+       [] { FewerBalls(UnitBall(2), 0.5, best_covering(3)); }, R"(dimension)"},
       {"ComputeCoveringTableRow: dim 0", [] { ComputeCoveringTableRow(0, 2.0); }, R"(dim = 0)"},
       {"ComputeCoveringTableRow: dim 25", [] { ComputeCoveringTableRow(25, 2.0); }, R"(dim = 25)"},
-      {"ComputeCoveringTableRow: ratio NaN", [] { ComputeCoveringTableRow(2, kNaN); }, R"(ratio.*nan)"},
-      {"ComputeCoveringTableRow: ratio 1e7", [] { ComputeCoveringTableRow(2, 1e7); }, R"(ratio.*1e\+07)"},
+      {"ComputeCoveringTableRow: ratio NaN", [] { ComputeCoveringTableRow(2, kNaN); },
+       R"(ratio.*nan)"},
+      {"ComputeCoveringTableRow: ratio 1e7", [] { ComputeCoveringTableRow(2, 1e7); },
+       R"(ratio.*1e\+07)"},
       {"ComputeCoveringTableRow: work_budget 0",
        [] {
          CoveringTableOptions o;
@@ -274,25 +322,34 @@ const std::vector<Row>& MpcRows() {
       {"TubeRadius: t -1", [] { TubeRadius(0.1, 0.1, 1, -1); }, R"(t = -1)"},
       {"SteadyStateBound: delta 0", [] { SteadyStateBound(0.1, 0.1, 1, 0); }, R"(delta = 0)"},
       {"UncoveredRadius: k -1", [] { UncoveredRadius(0.1, 0.1, 1, 0.1, -1); }, R"(k = -1)"},
-      {"RobustCoverMpc: eps 0", [] { MakeMpc([](RobustCoverMpcOptions& o) { o.eps = 0; }); }, R"(eps.*0)"},
-      {"RobustCoverMpc: eps NaN", [] { MakeMpc([](RobustCoverMpcOptions& o) { o.eps = kNaN; }); }, R"(eps.*nan)"},
+      {"RobustCoverMpc: eps 0", [] { MakeMpc([](RobustCoverMpcOptions& o) { o.eps = 0; }); },
+       R"(eps.*0)"},
+      {"RobustCoverMpc: eps NaN", [] { MakeMpc([](RobustCoverMpcOptions& o) { o.eps = kNaN; }); },
+       R"(eps.*nan)"},
       {"RobustCoverMpc: delta -1", [] { MakeMpc([](RobustCoverMpcOptions& o) { o.delta = -1; }); },
        R"(delta.*-1)"},
-      {"RobustCoverMpc: lipschitz NaN", [] { MakeMpc([](RobustCoverMpcOptions& o) { o.lipschitz = kNaN; }); },
-       R"(lipschitz.*nan)"},
-      {"RobustCoverMpc: horizon < delta", [] { MakeMpc([](RobustCoverMpcOptions& o) { o.horizon = 0.05; }); },
-       R"(horizon.*0\.05)"},
-      {"RobustCoverMpc: threads -1", [] { MakeMpc([](RobustCoverMpcOptions& o) { o.threads = -1; }); },
-       R"(threads.*-1)"},
-      {"RobustCoverMpc: lipschitz_kind", [] { MakeMpc([](RobustCoverMpcOptions& o) { o.lipschitz_kind = "x"; }); },
+      {"RobustCoverMpc: lipschitz NaN",
+       [] { MakeMpc([](RobustCoverMpcOptions& o) { o.lipschitz = kNaN; }); }, R"(lipschitz.*nan)"},
+      {"RobustCoverMpc: horizon < delta",
+       [] { MakeMpc([](RobustCoverMpcOptions& o) { o.horizon = 0.05; }); }, R"(horizon.*0\.05)"},
+      {"RobustCoverMpc: threads -1",
+       [] { MakeMpc([](RobustCoverMpcOptions& o) { o.threads = -1; }); }, R"(threads.*-1)"},
+      {"RobustCoverMpc: lipschitz_kind",
+       [] { MakeMpc([](RobustCoverMpcOptions& o) { o.lipschitz_kind = "x"; }); },
        R"(lipschitz_kind = 'x')"},
       {"System: state_dim 0",
-       [] { System("s", 0, 1, DifferentiableMap{1, 0, nullptr}, 0.1); }, R"(0)"},
-      {"System: mu NaN",
-       [] { MakeFixedAutoDiffSystem<2, 2>("s", Integrator{}, kNaN); }, R"(mu.*nan)"},
-      {"RandomAdmissiblePerturbation: dim 0", [] { RandomAdmissiblePerturbation(0, 0.1, 1, 1); }, R"(dim.*0)"},
-      {"RandomAdmissiblePerturbation: mu -1", [] { RandomAdmissiblePerturbation(2, -1, 1, 1); }, R"(mu.*-1)"},
-      {"PaperPerturbation: x0 NaN", [] { PaperPerturbation(VectorXd::Constant(2, kNaN)); }, R"(x0|nan)"},
+       [] {
+         System("s", 0, 1, DifferentiableMap{1, 0, nullptr}, 0.1);
+       },
+       R"(0)"},
+      {"System: mu NaN", [] { MakeFixedAutoDiffSystem<2, 2>("s", Integrator{}, kNaN); },
+       R"(mu.*nan)"},
+      {"RandomAdmissiblePerturbation: dim 0", [] { RandomAdmissiblePerturbation(0, 0.1, 1, 1); },
+       R"(dim.*0)"},
+      {"RandomAdmissiblePerturbation: mu -1", [] { RandomAdmissiblePerturbation(2, -1, 1, 1); },
+       R"(mu.*-1)"},
+      {"PaperPerturbation: x0 NaN", [] { PaperPerturbation(VectorXd::Constant(2, kNaN)); },
+       R"(x0|nan)"},
       {"FeedbackPolicy: step 0",
        [] {
          FeedbackPolicy p(MakeFixedAutoDiffSystem<2, 2>("s", Integrator{}, 0.1),
@@ -319,7 +376,8 @@ void CheckRows(const char* module, const std::vector<Row>& rows, int* total) {
     } catch (const std::exception& e) {
       message = e.what();
     }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_TRUE(typed) << "not an InvalidArgumentError: " << message;
     EXPECT_TRUE(std::regex_search(message, std::regex(row.message)))
         << "'" << message << "' does not match /" << row.message << "/";

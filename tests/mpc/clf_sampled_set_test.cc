@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "mpc/test_maps.h"
 #include "spherecover/core/error.h"
 #include "spherecover/mpc/clf.h"
 #include "spherecover/mpc/sphere_world.h"
-#include "mpc/test_maps.h"
 
 namespace spherecover::mpc {
 namespace clf_sampled_set_test {
@@ -44,8 +44,8 @@ DifferentiableMap ConstantCost() {
 ClfSampledSet DiskWithHoles(double hole) {
   ClfSampledSet set;
   set.contains = [hole](const Eigen::VectorXd& x) {
-    return (x - Eigen::Vector2d(0.3, 0.0)).norm() <= 1.0 && (x - Eigen::Vector2d(0.8, 0.0)).norm() > 0.2 &&
-           x.norm() > hole;
+    return (x - Eigen::Vector2d(0.3, 0.0)).norm() <= 1.0 &&
+           (x - Eigen::Vector2d(0.8, 0.0)).norm() > 0.2 && x.norm() > hole;
   };
   set.sample = [contains = set.contains](int count, std::uint64_t seed) {
     std::mt19937_64 rng(seed);
@@ -136,7 +136,9 @@ TEST(RobustClfSampledSet, TheSphereWorldFormIsTheGeneralOne) {
   const ClfCheck a = CheckRobustClf(sys, SquaredNorm(), ConstantCost(), w, o);
   ClfSampledSet set;
   set.contains = [&](const Eigen::VectorXd& x) { return w.Clearance(x).distance >= o.margin; };
-  set.sample = [&](int count, std::uint64_t seed) { return w.SampleAdmissible(count, o.margin, seed); };
+  set.sample = [&](int count, std::uint64_t seed) {
+    return w.SampleAdmissible(count, o.margin, seed);
+  };
   set.scale = w.workspace_radius();
   const ClfCheck b = CheckRobustClf(sys, SquaredNorm(), ConstantCost(), set, o);
   EXPECT_EQ(a.worst, b.worst);
@@ -166,7 +168,8 @@ TEST(RobustClfSampledSet, RejectsBadSets) {
   EXPECT_NE(message(set).find("scale 0"), std::string::npos) << message(set);
   set = DiskWithHoles(0.0);
   set.sample = [](int count, std::uint64_t) {
-    return std::vector<Eigen::VectorXd>(static_cast<std::size_t>(count - 1), Eigen::Vector2d::Zero());
+    return std::vector<Eigen::VectorXd>(static_cast<std::size_t>(count - 1),
+                                        Eigen::Vector2d::Zero());
   };
   EXPECT_NE(message(set).find("gave 9 points"), std::string::npos) << message(set);
   set.sample = [](int count, std::uint64_t) {

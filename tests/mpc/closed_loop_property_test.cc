@@ -75,7 +75,8 @@ Eigen::VectorXd RandomUnit(int n, std::mt19937_64& rng) {
 Perturbation Draw(int n, double mu, double scale, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   if (seed % 2 == 0) {
-    Perturbation p = RandomAdmissiblePerturbation(n, scale * mu, 2.0, seed, 1 + static_cast<int>(seed % 3));
+    Perturbation p =
+        RandomAdmissiblePerturbation(n, scale * mu, 2.0, seed, 1 + static_cast<int>(seed % 3));
     p.bound = mu;  // the claim the controller relies on
     return p;
   }
@@ -113,7 +114,8 @@ void RunSystem(const Setup& s, std::uint64_t base, bool violate, Counts* counts)
     Eigen::VectorXd x0(N);
     for (int i = 0; i < N; ++i) x0[i] = u(rng);
     const Perturbation g = Draw(N, s.mu, violate ? 3.0 : 1.0, seed);
-    SCOPED_TRACE(s.name + (violate ? " (violating)" : "") + ", run seed " + std::to_string(seed) + ", " + g.name);
+    SCOPED_TRACE(s.name + (violate ? " (violating)" : "") + ", run seed " + std::to_string(seed) +
+                 ", " + g.name);
     ClosedLoopOptions lo;
     lo.horizons = kHorizons;
     lo.log_covers = false;
@@ -136,7 +138,8 @@ void RunSystem(const Setup& s, std::uint64_t base, bool violate, Counts* counts)
       const bool ambiguous = std::fabs(deviation - radius) <= 1e-9 * radius;
       const bool outside = deviation > radius;
       if (!ambiguous) {
-        EXPECT_EQ(b.violation, outside) << "boundary " << b.k << ": deviation " << deviation << ", radius " << radius;
+        EXPECT_EQ(b.violation, outside)
+            << "boundary " << b.k << ": deviation " << deviation << ", radius " << radius;
       }
       mine += outside ? 1 : 0;
       previous_violated = b.violation;
@@ -155,7 +158,8 @@ void RunSystem(const Setup& s, std::uint64_t base, bool violate, Counts* counts)
       EXPECT_FALSE(r.perturbation_bound_exceeded) << "max |g| " << r.max_perturbation;
     } else {
       // The flag says exactly whether the run met |g| > mu.
-      EXPECT_EQ(r.perturbation_bound_exceeded, r.max_perturbation > s.mu) << "max |g| " << r.max_perturbation;
+      EXPECT_EQ(r.perturbation_bound_exceeded, r.max_perturbation > s.mu)
+          << "max |g| " << r.max_perturbation;
       counts->exceeded += r.perturbation_bound_exceeded ? 1 : 0;
     }
     ++counts->runs;
@@ -168,16 +172,18 @@ const Setup kStable3{"stable 3-D", 0.5, 2.0, 0.2, 0.05, 0.2};
 const Setup kUnstable2{"unstable 2-D", 1.0, 0.0, 0.1, 0.02, 0.3};
 
 TEST(ClosedLoopProperty, AdmissiblePerturbationsNeverExceedTheBound) {
-  const std::uint64_t base = PropertySeed("ClosedLoopProperty.AdmissiblePerturbationsNeverExceedTheBound");
+  const std::uint64_t base =
+      PropertySeed("ClosedLoopProperty.AdmissiblePerturbationsNeverExceedTheBound");
   const auto t0 = std::chrono::steady_clock::now();
   Counts c;
   RunSystem<2>(kStable2, SubSeed(base, 1), false, &c);
   RunSystem<3>(kStable3, SubSeed(base, 2), false, &c);
   RunSystem<2>(kUnstable2, SubSeed(base, 3), false, &c);
-  std::printf("[property] %lld closed loops, %lld boundaries, 0 violations expected (%lld); worst "
-              "deviation / bound = %.6f; %.2f s\n",
-              c.runs, c.boundaries, c.violations, c.worst,
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  std::printf(
+      "[property] %lld closed loops, %lld boundaries, 0 violations expected (%lld); worst "
+      "deviation / bound = %.6f; %.2f s\n",
+      c.runs, c.boundaries, c.violations, c.worst,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   // The constant pushes on the unstable system come close to the bound, so
   // the check is not vacuous.
   EXPECT_GT(c.worst, 0.9);
@@ -190,10 +196,11 @@ TEST(ClosedLoopProperty, AViolatedAssumptionIsAlwaysReported) {
   RunSystem<2>(kStable2, SubSeed(base, 4), true, &c);
   RunSystem<3>(kStable3, SubSeed(base, 5), true, &c);
   RunSystem<2>(kUnstable2, SubSeed(base, 6), true, &c);
-  std::printf("[property] %lld closed loops with |g| up to 3 mu (%lld met |g| > mu), %lld boundaries, "
-              "%lld violations reported and matched; %.2f s\n",
-              c.runs, c.exceeded, c.boundaries, c.violations,
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  std::printf(
+      "[property] %lld closed loops with |g| up to 3 mu (%lld met |g| > mu), %lld boundaries, "
+      "%lld violations reported and matched; %.2f s\n",
+      c.runs, c.exceeded, c.boundaries, c.violations,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   EXPECT_GT(c.violations, 0) << "no violation was provoked: the check is vacuous";
 }
 

@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "mpc/test_maps.h"
 #include "spherecover/core/error.h"
 #include "spherecover/mpc/feasibility.h"
 #include "spherecover/mpc/ocp.h"
 #include "spherecover/mpc/optimistic.h"
 #include "spherecover/mpc/simulation.h"
 #include "spherecover/mpc/sphere_world.h"
-#include "mpc/test_maps.h"
 
 namespace spherecover::mpc {
 namespace ocp_obstacle_test {
@@ -26,7 +26,8 @@ namespace ocp_obstacle_test {
 constexpr double kKappa = 2.3;
 
 // Central differences of a map's Jacobian at x.
-Eigen::MatrixXd NumericJacobian(const DifferentiableMap& f, const Eigen::VectorXd& x, double h = 1e-7) {
+Eigen::MatrixXd NumericJacobian(const DifferentiableMap& f, const Eigen::VectorXd& x,
+                                double h = 1e-7) {
   Eigen::MatrixXd J(f.out_dim, f.in_dim);
   for (int j = 0; j < f.in_dim; ++j) {
     Eigen::VectorXd p = x, m = x;
@@ -72,8 +73,8 @@ TEST(ClearancePenaltyResidual, ValuesAndJacobian) {
   v = r.Value(Eigen::Vector2d(0.0, -0.96));
   EXPECT_NEAR(v[0], 2.0 * 0.06, 1e-15);
   // The Jacobian against central differences inside the rings.
-  for (const Eigen::Vector2d& x : {Eigen::Vector2d(0.31, 0.36), Eigen::Vector2d(0.12, 0.25), Eigen::Vector2d(0.6, -0.75),
-                                   Eigen::Vector2d(0.21, 0.29)}) {
+  for (const Eigen::Vector2d& x : {Eigen::Vector2d(0.31, 0.36), Eigen::Vector2d(0.12, 0.25),
+                                   Eigen::Vector2d(0.6, -0.75), Eigen::Vector2d(0.21, 0.29)}) {
     r.Linearize(x, &J);
     EXPECT_LT((J - NumericJacobian(r, x)).norm(), 1e-7) << x.transpose();
   }
@@ -85,10 +86,14 @@ TEST(ClearancePenaltyResidual, ValuesAndJacobian) {
 
 TEST(ClearancePenaltyResidual, BadInput) {
   const SphereWorld w = SphereWorld::PaperExample();
-  EXPECT_NE(ThrowMessage([&] { ClearancePenaltyResidual(w, 0.0, 1.0); }).find("ring = 0"), std::string::npos);
-  EXPECT_NE(ThrowMessage([&] { ClearancePenaltyResidual(w, 0.1, -2.0); }).find("weight = -2"), std::string::npos);
-  EXPECT_THROW(ClearancePenaltyResidual(w, std::numeric_limits<double>::quiet_NaN(), 1.0), InvalidArgumentError);
-  EXPECT_THROW(ClearancePenaltyResidual(w, 0.1, std::numeric_limits<double>::infinity()), InvalidArgumentError);
+  EXPECT_NE(ThrowMessage([&] { ClearancePenaltyResidual(w, 0.0, 1.0); }).find("ring = 0"),
+            std::string::npos);
+  EXPECT_NE(ThrowMessage([&] { ClearancePenaltyResidual(w, 0.1, -2.0); }).find("weight = -2"),
+            std::string::npos);
+  EXPECT_THROW(ClearancePenaltyResidual(w, std::numeric_limits<double>::quiet_NaN(), 1.0),
+               InvalidArgumentError);
+  EXPECT_THROW(ClearancePenaltyResidual(w, 0.1, std::numeric_limits<double>::infinity()),
+               InvalidArgumentError);
 }
 
 TEST(StackedRunningResidual, StacksStateResidualsAndTheInputWeight) {
@@ -118,23 +123,35 @@ TEST(StackedRunningResidual, StacksStateResidualsAndTheInputWeight) {
 TEST(StackedRunningResidual, BadInput) {
   const SphereWorld w = SphereWorld::PaperExample();
   const DifferentiableMap a = ClearancePenaltyResidual(w, 0.1, 1.0);
-  EXPECT_NE(ThrowMessage([] { StackedRunningResidual({}, 2); }).find("state_residuals is empty"), std::string::npos);
-  EXPECT_NE(ThrowMessage([&] { StackedRunningResidual({a, DifferentiableMap{}}, 2); }).find("state_residuals[1] is not set"),
+  EXPECT_NE(ThrowMessage([] { StackedRunningResidual({}, 2); }).find("state_residuals is empty"),
             std::string::npos);
-  const DifferentiableMap three = ClearancePenaltyResidual(SphereWorld(Eigen::Vector3d::Zero(), 1.0, {}), 0.1, 1.0);
-  EXPECT_NE(ThrowMessage([&] { StackedRunningResidual({a, three}, 2); }).find("state_residuals[1] maps R^3"),
+  EXPECT_NE(ThrowMessage([&] {
+              StackedRunningResidual({a, DifferentiableMap{}}, 2);
+            }).find("state_residuals[1] is not set"),
             std::string::npos);
-  EXPECT_NE(ThrowMessage([&] { StackedRunningResidual({a}, 2, Eigen::Vector3d::Ones()); }).find("input_weight has size 3"),
+  const DifferentiableMap three =
+      ClearancePenaltyResidual(SphereWorld(Eigen::Vector3d::Zero(), 1.0, {}), 0.1, 1.0);
+  EXPECT_NE(ThrowMessage([&] {
+              StackedRunningResidual({a, three}, 2);
+            }).find("state_residuals[1] maps R^3"),
             std::string::npos);
-  EXPECT_NE(ThrowMessage([&] { StackedRunningResidual({a}, 2, Eigen::Vector2d(1.0, -1.0)); }).find("input_weight[1] = -1"),
+  EXPECT_NE(ThrowMessage([&] {
+              StackedRunningResidual({a}, 2, Eigen::Vector3d::Ones());
+            }).find("input_weight has size 3"),
             std::string::npos);
-  EXPECT_NE(ThrowMessage([&] { StackedRunningResidual({a}, -1); }).find("input_dim = -1"), std::string::npos);
+  EXPECT_NE(ThrowMessage([&] {
+              StackedRunningResidual({a}, 2, Eigen::Vector2d(1.0, -1.0));
+            }).find("input_weight[1] = -1"),
+            std::string::npos);
+  EXPECT_NE(ThrowMessage([&] { StackedRunningResidual({a}, -1); }).find("input_dim = -1"),
+            std::string::npos);
 }
 
 TEST(VelocityPolylineGuess, FollowsThePolylineAtConstantSpeed) {
   // x0 -> (1, 0) -> (1, 1), length 2, over 1 s in 4 intervals: the knots are
   // 0.5 apart along the path.
-  const NominalPlan p = VelocityPolylineGuess(Eigen::Vector2d(0, 0), {Eigen::Vector2d(1, 0), Eigen::Vector2d(1, 1)}, 1.0, 4);
+  const NominalPlan p = VelocityPolylineGuess(
+      Eigen::Vector2d(0, 0), {Eigen::Vector2d(1, 0), Eigen::Vector2d(1, 1)}, 1.0, 4);
   ASSERT_EQ(p.states.size(), 5u);
   ASSERT_EQ(p.inputs.size(), 4u);
   EXPECT_DOUBLE_EQ(p.times.back(), 1.0);
@@ -148,19 +165,25 @@ TEST(VelocityPolylineGuess, FollowsThePolylineAtConstantSpeed) {
   InputBounds b;
   b.lower = Eigen::Vector2d::Constant(-1.0);
   b.upper = Eigen::Vector2d::Constant(1.0);
-  const NominalPlan c = VelocityPolylineGuess(Eigen::Vector2d(0, 0), {Eigen::Vector2d(1, 0), Eigen::Vector2d(1, 1)}, 1.0, 4, b);
+  const NominalPlan c = VelocityPolylineGuess(
+      Eigen::Vector2d(0, 0), {Eigen::Vector2d(1, 0), Eigen::Vector2d(1, 1)}, 1.0, 4, b);
   for (const Eigen::VectorXd& u : c.inputs) EXPECT_LE(u.cwiseAbs().maxCoeff(), 1.0);
   EXPECT_LT((c.states[4] - Eigen::Vector2d(0.5, 0.5)).norm(), 1e-15);
-  EXPECT_NE(ThrowMessage([] { VelocityPolylineGuess(Eigen::Vector2d(0, 0), {}, 1.0, 4); }).find("waypoints is empty"),
+  EXPECT_NE(ThrowMessage([] {
+              VelocityPolylineGuess(Eigen::Vector2d(0, 0), {}, 1.0, 4);
+            }).find("waypoints is empty"),
             std::string::npos);
-  EXPECT_NE(ThrowMessage([] { VelocityPolylineGuess(Eigen::Vector2d(0, 0), {Eigen::Vector3d::Ones()}, 1.0, 4); })
-                .find("waypoints[0] has size 3"),
+  EXPECT_NE(ThrowMessage([] {
+              VelocityPolylineGuess(Eigen::Vector2d(0, 0), {Eigen::Vector3d::Ones()}, 1.0, 4);
+            }).find("waypoints[0] has size 3"),
             std::string::npos);
-  EXPECT_NE(ThrowMessage([] { VelocityPolylineGuess(Eigen::Vector2d(0, 0), {Eigen::Vector2d(1, 0)}, -1.0, 4); })
-                .find("horizon = -1"),
+  EXPECT_NE(ThrowMessage([] {
+              VelocityPolylineGuess(Eigen::Vector2d(0, 0), {Eigen::Vector2d(1, 0)}, -1.0, 4);
+            }).find("horizon = -1"),
             std::string::npos);
-  EXPECT_NE(ThrowMessage([] { VelocityPolylineGuess(Eigen::Vector2d(0, 0), {Eigen::Vector2d(1, 0)}, 1.0, 0); })
-                .find("intervals = 0"),
+  EXPECT_NE(ThrowMessage([] {
+              VelocityPolylineGuess(Eigen::Vector2d(0, 0), {Eigen::Vector2d(1, 0)}, 1.0, 0);
+            }).find("intervals = 0"),
             std::string::npos);
 }
 
@@ -210,14 +233,18 @@ TEST(CheckDecreaseAlong, FindsTheRiseBetweenKnots) {
 
 TEST(CheckDecreaseAlong, BadInput) {
   const DifferentiableMap V = SquaredNorm();
-  EXPECT_NE(ThrowMessage([&] { CheckDecreaseAlong(NominalPlan{}, V); }).find("no states"), std::string::npos);
+  EXPECT_NE(ThrowMessage([&] { CheckDecreaseAlong(NominalPlan{}, V); }).find("no states"),
+            std::string::npos);
   NominalPlan p = Knots({{1, 0}, {0, 0}});
-  EXPECT_NE(ThrowMessage([&] { CheckDecreaseAlong(p, V, 0); }).find("points_per_interval = 0"), std::string::npos);
-  EXPECT_NE(ThrowMessage([&] { CheckDecreaseAlong(p, NavigationGradientMap(SphereWorld::PaperExample(), kKappa)); })
-                .find("V maps R^2 -> R^2"),
+  EXPECT_NE(ThrowMessage([&] { CheckDecreaseAlong(p, V, 0); }).find("points_per_interval = 0"),
+            std::string::npos);
+  EXPECT_NE(ThrowMessage([&] {
+              CheckDecreaseAlong(p, NavigationGradientMap(SphereWorld::PaperExample(), kKappa));
+            }).find("V maps R^2 -> R^2"),
             std::string::npos);
   p.times.pop_back();
-  EXPECT_NE(ThrowMessage([&] { CheckDecreaseAlong(p, V); }).find("1 times for 2 states"), std::string::npos);
+  EXPECT_NE(ThrowMessage([&] { CheckDecreaseAlong(p, V); }).find("1 times for 2 states"),
+            std::string::npos);
 }
 
 // ---------------------------------------------------------------------------
@@ -236,7 +263,8 @@ OcpOptions ObstacleAwareOcp(const SphereWorld& w, double ring = 0.1, double weig
   OcpOptions o;
   o.horizon = 1.0;
   o.intervals = 10;
-  o.running_residual = StackedRunningResidual({ClearancePenaltyResidual(w, ring, weight)}, 2, Eigen::Vector2d::Constant(0.1));
+  o.running_residual = StackedRunningResidual({ClearancePenaltyResidual(w, ring, weight)}, 2,
+                                              Eigen::Vector2d::Constant(0.1));
   o.terminal_residual = RadialResidual(NavigationFunctionMap(w, kKappa), w.goal());
   o.warm_shift = 0.0;
   // As paper-example: Ceres tolerances of 1e-10 instead of 1e-12 (still far
@@ -258,7 +286,8 @@ double IndependentMargin(const std::vector<Eigen::VectorXd>& xs, const SphereWor
     if (i == 0) continue;
     const Eigen::VectorXd a = xs[i - 1], d = xs[i] - xs[i - 1];
     for (const Sphere& o : w.obstacles()) {
-      const double t = d.squaredNorm() > 0 ? std::clamp((o.center - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+      const double t =
+          d.squaredNorm() > 0 ? std::clamp((o.center - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
       margin = std::min(margin, (a + t * d - o.center).norm() - o.radius);
     }
   }
@@ -274,7 +303,8 @@ double LargestPhiRise(const std::vector<Eigen::VectorXd>& xs, const SphereWorld&
     for (int k = 1; k <= 50; ++k) {
       const Eigen::VectorXd x = xs[i - 1] + (k / 50.0) * (xs[i] - xs[i - 1]);
       const double v = NavigationFunction(w, kKappa, x.data());
-      rise = std::max(rise, std::isfinite(v) ? v - previous : std::numeric_limits<double>::infinity());
+      rise =
+          std::max(rise, std::isfinite(v) ? v - previous : std::numeric_limits<double>::infinity());
       previous = v;
     }
   }
@@ -283,7 +313,8 @@ double LargestPhiRise(const std::vector<Eigen::VectorXd>& xs, const SphereWorld&
 
 // The detour waypoint beside the obstacle on either side of the straight
 // path (side +1: to the left of the direction to the goal).
-Eigen::VectorXd Detour(const SphereWorld& w, const Eigen::Vector2d& x0, double side, double offset) {
+Eigen::VectorXd Detour(const SphereWorld& w, const Eigen::Vector2d& x0, double side,
+                       double offset) {
   const Eigen::Vector2d d = (w.goal() - x0).normalized();
   const Sphere& o = w.obstacles()[0];
   return o.center + side * (o.radius + offset) * Eigen::VectorXd(Eigen::Vector2d(-d[1], d[0]));
@@ -297,11 +328,12 @@ TEST(ObstacleAwareOcp, PlansFromThePaperStartAreFeasibleAndVDecreases) {
   double cost[2] = {0, 0};
   for (int s = 0; s < 2; ++s) {
     const double side = s == 0 ? 1.0 : -1.0;
-    const NominalPlan guess = VelocityPolylineGuess(x0, {Detour(w, x0, side, 0.15), w.goal()}, 1.0, 10, sys.bounds());
+    const NominalPlan guess =
+        VelocityPolylineGuess(x0, {Detour(w, x0, side, 0.15), w.goal()}, 1.0, 10, sys.bounds());
     // The guess itself passes clear of the obstacle.
     ASSERT_GT(IndependentMargin(guess.states, w), 0.0);
-    const OptimisticComparison c = CompareOptimisticCost(sys, o, x0, 1.0, PaperPerturbation(x0, 0.1),
-                                                         OptimisticSet::kInscribedBox, &w, &guess);
+    const OptimisticComparison c = CompareOptimisticCost(
+        sys, o, x0, 1.0, PaperPerturbation(x0, 0.1), OptimisticSet::kInscribedBox, &w, &guess);
     SCOPED_TRACE(c.BriefReport());
     ASSERT_TRUE(c.nominal_plan.converged) << c.nominal_summary.BriefReport();
     ASSERT_TRUE(c.optimistic_plan.converged) << c.optimistic_summary.BriefReport();
@@ -323,7 +355,8 @@ TEST(ObstacleAwareOcp, PlansFromThePaperStartAreFeasibleAndVDecreases) {
     // trajectory, here at 50 points per chord.
     EXPECT_LT(LargestPhiRise(c.optimistic_plan.states, w), 0.0);
     EXPECT_LT(LargestPhiRise(c.nominal_plan.states, w), 0.0);
-    const DecreaseCheck dec = CheckDecreaseAlong(c.optimistic_plan, NavigationFunctionMap(w, kKappa));
+    const DecreaseCheck dec =
+        CheckDecreaseAlong(c.optimistic_plan, NavigationFunctionMap(w, kKappa));
     EXPECT_TRUE(dec.decreasing) << dec.BriefReport();
     // The plan reaches the goal's neighbourhood: phi(x_K) < 0.01 from 0.905.
     EXPECT_LT(dec.end_value, 0.01);
@@ -351,8 +384,8 @@ TEST(ObstacleAwareOcp, TheTerminalOnlyOcpRunsThroughTheObstacle) {
   o.intervals = 10;
   o.input_weight = Eigen::Vector2d::Constant(0.1);
   o.terminal_cost = NavigationFunctionMap(w, kKappa);
-  const OptimisticComparison c = CompareOptimisticCost(PaperPlant(), o, x0, 1.0, PaperPerturbation(x0, 0.1),
-                                                       OptimisticSet::kInscribedBox, &w);
+  const OptimisticComparison c = CompareOptimisticCost(
+      PaperPlant(), o, x0, 1.0, PaperPerturbation(x0, 0.1), OptimisticSet::kInscribedBox, &w);
   EXPECT_LT(IndependentMargin(c.optimistic_plan.states, w), -0.05);
   EXPECT_LT(IndependentMargin(c.nominal_plan.states, w), -0.05);
   EXPECT_FALSE(c.optimistic_feasibility.feasible);
@@ -364,9 +397,10 @@ TEST(ObstacleAwareOcp, OtherStartsStayFeasibleAndOptimisticIsNotAboveNominal) {
   const SphereWorld w = SphereWorld::PaperExample();
   const System sys = PaperPlant();
   const OcpOptions o = ObstacleAwareOcp(w);
-  for (const Eigen::Vector2d& x0 : {Eigen::Vector2d(-0.5, 0.2), Eigen::Vector2d(0.6, -0.3), Eigen::Vector2d(0.05, 0.45)}) {
-    const OptimisticComparison c =
-        CompareOptimisticCost(sys, o, x0, 1.0, PaperPerturbation(x0, 0.1), OptimisticSet::kInscribedBox, &w);
+  for (const Eigen::Vector2d& x0 :
+       {Eigen::Vector2d(-0.5, 0.2), Eigen::Vector2d(0.6, -0.3), Eigen::Vector2d(0.05, 0.45)}) {
+    const OptimisticComparison c = CompareOptimisticCost(
+        sys, o, x0, 1.0, PaperPerturbation(x0, 0.1), OptimisticSet::kInscribedBox, &w);
     SCOPED_TRACE(c.BriefReport());
     EXPECT_TRUE(c.nominal_plan.converged) << x0.transpose();
     EXPECT_TRUE(c.optimistic_plan.converged) << x0.transpose();

@@ -3,6 +3,8 @@
 // estimators on balls, boxes and tubes against closed-form suprema, and the
 // controller's report of states and tube mouths that leave the rate region
 // (RobustCoverMpcOptions::rate_region), checked against the trajectory.
+#include "spherecover/mpc/region.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -17,7 +19,6 @@
 #include "spherecover/mpc/autodiff.h"
 #include "spherecover/mpc/closed_loop.h"
 #include "spherecover/mpc/lipschitz.h"
-#include "spherecover/mpc/region.h"
 #include "spherecover/mpc/robust_cover_mpc.h"
 #include "spherecover/mpc/simulation.h"
 
@@ -32,8 +33,8 @@ std::vector<Region> Regions3() {
   polyline << 0, 2, 2,  //
       0, 0, 2,          //
       0, 0, 0;
-  return {Region::Ball(Vector3d(1, 0, 0), 0.5), Region::Box(Vector3d(-1, -3, 0), Vector3d(2, 1, 0.5)),
-          Region::Tube(polyline, 0.25)};
+  return {Region::Ball(Vector3d(1, 0, 0), 0.5),
+          Region::Box(Vector3d(-1, -3, 0), Vector3d(2, 1, 0.5)), Region::Tube(polyline, 0.25)};
 }
 
 std::string Message(const std::function<void()>& f) {
@@ -68,7 +69,8 @@ TEST(RegionTest, SamplesAreInsideAndProjectionIsTheNearestPoint) {
       // nearer.
       EXPECT_NEAR((x - p).norm(), region.Excess(x), 1e-12) << x.transpose();
       EXPECT_LE(region.Depth(x), 0.0);
-      for (int j = 0; j < 200; ++j) EXPECT_GE((x - samples[static_cast<std::size_t>(j)]).norm(), region.Excess(x) - 1e-12);
+      for (int j = 0; j < 200; ++j)
+        EXPECT_GE((x - samples[static_cast<std::size_t>(j)]).norm(), region.Excess(x) - 1e-12);
     }
     // Depth: the ball B(x, Depth(x)) lies in the set.
     for (int i = 0; i < 200; ++i) {
@@ -76,7 +78,8 @@ TEST(RegionTest, SamplesAreInsideAndProjectionIsTheNearestPoint) {
       const double d = region.Depth(x);
       VectorXd v(3);
       for (int k = 0; k < 3; ++k) v[k] = gauss(rng);
-      EXPECT_TRUE(region.Contains(x + 0.999 * d * v.normalized())) << x.transpose() << ", depth " << d;
+      EXPECT_TRUE(region.Contains(x + 0.999 * d * v.normalized()))
+          << x.transpose() << ", depth " << d;
     }
   }
 }
@@ -128,7 +131,8 @@ TEST(RegionTest, EstimatesReachTheClosedFormSupremumAndNeverExceedIt) {
     EXPECT_EQ(L.region, regions[r].Describe());
     ASSERT_TRUE(L.domain.has_value());
     EXPECT_EQ(L.domain->Describe(), regions[r].Describe());
-    EXPECT_NE(L.method.find("samples of the " + regions[r].Describe()), std::string::npos) << L.method;
+    EXPECT_NE(L.method.find("samples of the " + regions[r].Describe()), std::string::npos)
+        << L.method;
     const OneSidedLipschitzConstant l = EstimateOneSidedLipschitz(F, regions[r], 400, 1);
     EXPECT_LE(l.value, sup_log[r] + 1e-9);
     EXPECT_GE(l.value, sup_log[r] - 1e-4);
@@ -141,7 +145,8 @@ TEST(RegionTest, EstimatesReachTheClosedFormSupremumAndNeverExceedIt) {
       EstimateOneSidedLipschitz(G, Region::Box(Vector3d(1, 1, 1), Vector3d(2, 2, 2)), 400, 2);
   EXPECT_LE(box.value, -4.0 + 1e-9);
   EXPECT_GE(box.value, -4.0 - 1e-4);
-  const OneSidedLipschitzConstant ball = EstimateOneSidedLipschitz(G, Region::Ball(Vector3d::Zero(), 1.0), 400, 2);
+  const OneSidedLipschitzConstant ball =
+      EstimateOneSidedLipschitz(G, Region::Ball(Vector3d::Zero(), 1.0), 400, 2);
   EXPECT_LE(ball.value, -1.0 + 1e-9);
   EXPECT_GE(ball.value, -1.0 - 1e-4);
 }
@@ -167,7 +172,8 @@ TEST(RegionTest, SystemEstimatesOnARegionAndTheWorldOverloadIsTheAdmissibleRegio
   // A world's region samples and ascends as the SphereWorld overload.
   const SphereWorld world(Vector3d::Zero(), 2.0, {Sphere{Vector3d(1, 0, 0), 0.3}});
   const LipschitzConstant a = EstimateLipschitz(HalfSquares(), world, 0.05, 300, 7);
-  const LipschitzConstant c = EstimateLipschitz(HalfSquares(), Region::Admissible(world, 0.05), 300, 7);
+  const LipschitzConstant c =
+      EstimateLipschitz(HalfSquares(), Region::Admissible(world, 0.05), 300, 7);
   EXPECT_EQ(a.value, c.value);
   EXPECT_EQ(a.argmax, c.argmax);
   EXPECT_EQ(a.margin, 0.05);
@@ -178,29 +184,42 @@ TEST(RegionTest, SystemEstimatesOnARegionAndTheWorldOverloadIsTheAdmissibleRegio
 
 TEST(RegionTest, BadInputNamesTheFieldAndValue) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(Message([] { Region::Ball(Vector3d::Zero(), 0.0); }).find("radius = 0"), std::string::npos);
-  EXPECT_NE(Message([&] { Region::Ball(Vector3d(0, nan, 0), 1.0); }).find("center[1] = nan"), std::string::npos);
-  EXPECT_NE(Message([] { Region::Ball(VectorXd(), 1.0); }).find("center is empty"), std::string::npos);
-  EXPECT_NE(Message([] { Region::Box(Vector3d(0, 1, 0), Vector3d(1, 1, 1)); }).find("lower[1] = 1 must be < upper[1] = 1"),
+  EXPECT_NE(Message([] { Region::Ball(Vector3d::Zero(), 0.0); }).find("radius = 0"),
             std::string::npos);
-  EXPECT_NE(Message([] { Region::Box(Vector3d::Zero(), Eigen::Vector2d::Ones()); }).find("lower has 3 entries but upper has 2"),
+  EXPECT_NE(Message([&] { Region::Ball(Vector3d(0, nan, 0), 1.0); }).find("center[1] = nan"),
             std::string::npos);
-  EXPECT_NE(Message([] { Region::Tube(Eigen::MatrixXd(3, 0), 1.0); }).find("points is 3 x 0"), std::string::npos);
-  EXPECT_NE(Message([] { Region::Tube(Eigen::MatrixXd::Zero(2, 2), -1.0); }).find("radius = -1"), std::string::npos);
+  EXPECT_NE(Message([] { Region::Ball(VectorXd(), 1.0); }).find("center is empty"),
+            std::string::npos);
+  EXPECT_NE(Message([] {
+              Region::Box(Vector3d(0, 1, 0), Vector3d(1, 1, 1));
+            }).find("lower[1] = 1 must be < upper[1] = 1"),
+            std::string::npos);
+  EXPECT_NE(Message([] {
+              Region::Box(Vector3d::Zero(), Eigen::Vector2d::Ones());
+            }).find("lower has 3 entries but upper has 2"),
+            std::string::npos);
+  EXPECT_NE(Message([] { Region::Tube(Eigen::MatrixXd(3, 0), 1.0); }).find("points is 3 x 0"),
+            std::string::npos);
+  EXPECT_NE(Message([] { Region::Tube(Eigen::MatrixXd::Zero(2, 2), -1.0); }).find("radius = -1"),
+            std::string::npos);
   const SphereWorld world(Vector3d::Zero(), 2.0, {});
   EXPECT_NE(Message([&] { Region::Admissible(world, 2.0); }).find("margin = 2"), std::string::npos);
   const Region ball = Region::Ball(Vector3d::Zero(), 1.0);
-  EXPECT_NE(Message([&] { ball.Excess(Eigen::Vector2d::Zero()); }).find("x has 2 entries, but the ball has dimension 3"),
+  EXPECT_NE(Message([&] {
+              ball.Excess(Eigen::Vector2d::Zero());
+            }).find("x has 2 entries, but the ball has dimension 3"),
             std::string::npos);
   EXPECT_NE(Message([&] { ball.Sample(-1, 1); }).find("count = -1"), std::string::npos);
   EXPECT_TRUE(std::isnan(ball.Excess(Vector3d(nan, 0, 0))));
   EXPECT_FALSE(ball.Contains(Vector3d(nan, 0, 0)));
   // The estimators check the region's dimension.
-  EXPECT_NE(Message([&] { EstimateLipschitz(HalfSquares(), Region::Ball(Eigen::Vector2d::Zero(), 1.0), 10, 1); })
-                .find("EstimateLipschitz: field maps R^3 -> R^3, expected R^2 -> R^2"),
+  EXPECT_NE(Message([&] {
+              EstimateLipschitz(HalfSquares(), Region::Ball(Eigen::Vector2d::Zero(), 1.0), 10, 1);
+            }).find("EstimateLipschitz: field maps R^3 -> R^3, expected R^2 -> R^2"),
             std::string::npos);
-  EXPECT_NE(Message([&] { EstimateOneSidedLipschitz(HalfSquares(), ball, 0, 1); })
-                .find("EstimateOneSidedLipschitz: samples = 0"),
+  EXPECT_NE(Message([&] {
+              EstimateOneSidedLipschitz(HalfSquares(), ball, 0, 1);
+            }).find("EstimateOneSidedLipschitz: samples = 0"),
             std::string::npos);
 }
 
@@ -285,12 +304,14 @@ TEST(RegionTest, TheControllerReportsStatesAndMouthsThatLeaveTheRateRegion) {
   // The prediction warns first: the mouth leaves before any state does.
   EXPECT_EQ(b.region_exits.front().what, RegionExitRecord::What::kMouth);
   EXPECT_NE(ClosedLoopJson(b, true).find("\"region_exits\""), std::string::npos);
-  EXPECT_NE(ClosedLoopJson(b, false).find("\"rate_region\": \"ball B((1, -0.5, 0.25), 0.3)\""), std::string::npos);
+  EXPECT_NE(ClosedLoopJson(b, false).find("\"rate_region\": \"ball B((1, -0.5, 0.25), 0.3)\""),
+            std::string::npos);
 
   // A region of the wrong dimension is refused by the constructor.
   RobustCoverMpcOptions bad = Options();
   bad.rate_region = Region::Ball(Eigen::Vector2d::Zero(), 1.0);
-  EXPECT_NE(Message([&] { RobustCoverMpc m(policy, bad); }).find("rate_region has dimension 2"), std::string::npos);
+  EXPECT_NE(Message([&] { RobustCoverMpc m(policy, bad); }).find("rate_region has dimension 2"),
+            std::string::npos);
 }
 
 }  // namespace region_test

@@ -89,7 +89,9 @@ TEST(RobustCoverMpc, AViolatedBoundIsReportedAndRecoveredFrom) {
   Perturbation g;
   g.name = "constant push";
   g.bound = 0.05;
-  g.g = [](double, const Eigen::VectorXd&, const Eigen::VectorXd&) { return Eigen::Vector3d(0.3, 0.0, 0.0); };
+  g.g = [](double, const Eigen::VectorXd&, const Eigen::VectorXd&) {
+    return Eigen::Vector3d(0.3, 0.0, 0.0);
+  };
   ClosedLoopOptions lo;
   lo.horizons = 5;
   const ClosedLoopResult r = RunClosedLoop(mpc, g, Eigen::Vector3d(0.5, 0.5, 0.5), lo);
@@ -171,7 +173,8 @@ TEST(RobustCoverMpc, RejectsBadOptions) {
   EXPECT_THROW(make([](RobustCoverMpcOptions& o) { o.delta = -1; }), InvalidArgumentError);
   EXPECT_THROW(make([](RobustCoverMpcOptions& o) { o.lipschitz = -1; }), InvalidArgumentError);
   EXPECT_THROW(make([](RobustCoverMpcOptions& o) { o.horizon = 0.1; }), InvalidArgumentError);
-  EXPECT_THROW(make([](RobustCoverMpcOptions& o) { o.lipschitz_kind = "certified"; }), InvalidArgumentError);
+  EXPECT_THROW(make([](RobustCoverMpcOptions& o) { o.lipschitz_kind = "certified"; }),
+               InvalidArgumentError);
   RobustCoverMpc mpc(policy, Options(1.0, 0.05, 0.2));
   EXPECT_THROW(mpc.Boundary(Eigen::Vector3d::Zero()), InvalidArgumentError);
   EXPECT_THROW(mpc.Reset(Eigen::Vector2d::Zero()), InvalidArgumentError);

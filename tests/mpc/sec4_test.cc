@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "mpc/test_maps.h"
 #include "spherecover/core/error.h"
 #include "spherecover/mpc/autodiff.h"
 #include "spherecover/mpc/clf.h"
@@ -17,7 +18,6 @@
 #include "spherecover/mpc/optimistic.h"
 #include "spherecover/mpc/simulation.h"
 #include "spherecover/mpc/sphere_world.h"
-#include "mpc/test_maps.h"
 
 namespace spherecover::mpc {
 namespace sec4_test {
@@ -48,7 +48,8 @@ DifferentiableMap InputCost() {
 // Definition 2.
 
 // Brute force: the clearance of the polyline, densely sampled.
-double DenseClearance(const std::vector<Eigen::VectorXd>& xs, const SphereWorld& w, int per_segment) {
+double DenseClearance(const std::vector<Eigen::VectorXd>& xs, const SphereWorld& w,
+                      int per_segment) {
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i + 1 < xs.size(); ++i)
     for (int k = 0; k <= per_segment; ++k) {
@@ -125,8 +126,9 @@ TEST(TrajectoryFeasibility, RejectsBadArguments) {
     EXPECT_NE(std::string(e.what()).find("times[1]"), std::string::npos) << e.what();
   }
   EXPECT_THROW(CheckTrajectoryFeasibility({0.0, 1.0}, xs, w, 2.0, 3.0), InvalidArgumentError);
-  EXPECT_THROW(CheckTrajectoryFeasibility({0.0, 1.0}, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, w),
-               InvalidArgumentError);
+  EXPECT_THROW(
+      CheckTrajectoryFeasibility({0.0, 1.0}, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, w),
+      InvalidArgumentError);
 }
 
 TEST(TrajectoryFeasibility, SimulatedTrajectory) {
@@ -136,8 +138,8 @@ TEST(TrajectoryFeasibility, SimulatedTrajectory) {
   // Straight towards the workspace boundary at speed 0.5 for 0.8 s: ends
   // at (-0.9, 0) with margin 0.1 at t = 0.8.
   const SimulationResult run = Simulate(
-      sys, [](double, const Eigen::VectorXd&) { return Eigen::Vector2d(-0.5, 0.0); }, ZeroPerturbation(), x0, 0.0,
-      0.8);
+      sys, [](double, const Eigen::VectorXd&) { return Eigen::Vector2d(-0.5, 0.0); },
+      ZeroPerturbation(), x0, 0.0, 0.8);
   const FeasibilityMargin m = CheckTrajectoryFeasibility(run, w);
   EXPECT_TRUE(m.feasible);
   EXPECT_EQ(m.nearest, WorldClearance::kWorkspaceBoundary);
@@ -157,9 +159,11 @@ TEST(RobustClf, ValueMatchesTheClosedFormForTheSingleIntegrator) {
   for (const Eigen::VectorXd& x : w.SampleAdmissible(200, 0.0, 3)) {
     Eigen::Vector2d grad;
     NavigationGradient(w, kKappa, x.data(), grad.data());
-    const double expected = -grad.lpNorm<1>() + 0.1 * grad.norm() + 0.5 * NavigationFunction(w, kKappa, x.data());
+    const double expected =
+        -grad.lpNorm<1>() + 0.1 * grad.norm() + 0.5 * NavigationFunction(w, kKappa, x.data());
     Eigen::VectorXd u;
-    EXPECT_NEAR(RobustClfValue(sys, V, q, x, &u), expected, 1e-12 * (1 + grad.norm())) << x.transpose();
+    EXPECT_NEAR(RobustClfValue(sys, V, q, x, &u), expected, 1e-12 * (1 + grad.norm()))
+        << x.transpose();
     for (int j = 0; j < 2; ++j)
       if (std::abs(grad[j]) > 0) {
         EXPECT_EQ(u[j], grad[j] > 0 ? -1.0 : 1.0);
@@ -176,11 +180,13 @@ TEST(RobustClf, ValueMatchesTheClosedFormForTheSingleIntegrator) {
       const double u = -std::clamp(grad[j] / 0.2, -1.0, 1.0);
       expected += grad[j] * u + 0.1 * u * u;
     }
-    EXPECT_NEAR(RobustClfValue(sys, V, qu, x), expected, 1e-10 * (1 + grad.norm())) << x.transpose();
+    EXPECT_NEAR(RobustClfValue(sys, V, qu, x), expected, 1e-10 * (1 + grad.norm()))
+        << x.transpose();
   }
   // Unbounded inputs: -inf wherever grad V != 0.
   const System free = MakeFixedAutoDiffSystem<2, 2>("free", SingleIntegrator2{}, 0.1);
-  EXPECT_EQ(RobustClfValue(free, V, q, Eigen::Vector2d(0.5, -0.2)), -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(RobustClfValue(free, V, q, Eigen::Vector2d(0.5, -0.2)),
+            -std::numeric_limits<double>::infinity());
 }
 
 TEST(RobustClf, FindsTheSaddleBehindTheObstacle) {
@@ -262,7 +268,8 @@ TEST(RobustClf, RejectsBadArguments) {
   o.excluded.push_back(Sphere{Eigen::Vector3d::Zero(), 0.1});
   EXPECT_THROW(CheckRobustClf(sys, V, DifferentiableMap{}, w, o), InvalidArgumentError);
   try {
-    RobustClfValue(sys, NavigationGradientMap(w, kKappa), DifferentiableMap{}, Eigen::Vector2d(0.5, 0));
+    RobustClfValue(sys, NavigationGradientMap(w, kKappa), DifferentiableMap{},
+                   Eigen::Vector2d(0.5, 0));
     FAIL();
   } catch (const InvalidArgumentError& e) {
     EXPECT_NE(std::string(e.what()).find("V is a map R^2 -> R^2"), std::string::npos) << e.what();
@@ -286,12 +293,15 @@ OcpOptions PaperOcp() {
 TEST(OptimisticCost, NeverAboveTheNominalCost) {
   const SphereWorld w = SphereWorld::PaperExample();
   const System sys = BoxedIntegrator();
-  for (const Eigen::Vector2d& x0 : {Eigen::Vector2d(0.4, 0.6), Eigen::Vector2d(-0.5, 0.2), Eigen::Vector2d(0.6, -0.3)}) {
+  for (const Eigen::Vector2d& x0 :
+       {Eigen::Vector2d(0.4, 0.6), Eigen::Vector2d(-0.5, 0.2), Eigen::Vector2d(0.6, -0.3)}) {
     double inscribed = 0.0, circumscribed = 0.0;
-    for (OptimisticSet set :
-         {OptimisticSet::kInscribedBox, OptimisticSet::kCircumscribedBox, OptimisticSet::kSmoothBall}) {
-      const OptimisticComparison c = CompareOptimisticCost(sys, PaperOcp(), x0, 1.0, PaperPerturbation(x0), set, &w);
-      EXPECT_LE(c.optimistic_cost, c.nominal_cost + 1e-9) << ToString(set) << " " << c.BriefReport();
+    for (OptimisticSet set : {OptimisticSet::kInscribedBox, OptimisticSet::kCircumscribedBox,
+                              OptimisticSet::kSmoothBall}) {
+      const OptimisticComparison c =
+          CompareOptimisticCost(sys, PaperOcp(), x0, 1.0, PaperPerturbation(x0), set, &w);
+      EXPECT_LE(c.optimistic_cost, c.nominal_cost + 1e-9)
+          << ToString(set) << " " << c.BriefReport();
       EXPECT_TRUE(std::isfinite(c.true_cost)) << c.BriefReport();
       if (set == OptimisticSet::kInscribedBox) {
         inscribed = c.optimistic_cost;
@@ -327,7 +337,9 @@ TEST(OptimisticCost, OptimisticSystemAddsTheUncertainty) {
     Eigen::VectorXd up = u, um = u;
     up[j] += 1e-6;
     um[j] -= 1e-6;
-    const Eigen::VectorXd d = (aug.Evaluate(Eigen::Vector2d(0.1, 0.1), up) - aug.Evaluate(Eigen::Vector2d(0.1, 0.1), um)) / 2e-6;
+    const Eigen::VectorXd d = (aug.Evaluate(Eigen::Vector2d(0.1, 0.1), up) -
+                               aug.Evaluate(Eigen::Vector2d(0.1, 0.1), um)) /
+                              2e-6;
     EXPECT_LT((d - B.col(j)).norm(), 1e-8) << j;
   }
   const System box = OptimisticSystem(sys, OptimisticSet::kInscribedBox);

@@ -10,7 +10,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
-
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -197,25 +196,26 @@ TEST(StudyTest, CenterCountIsTheTablesBestWithTheShellToggle) {
   };
   const Case cases[] = {
       // The shell wins; without it the optimised count.
-      {3, 1.1, count(11, true), count(8, true), count(11, true), none, "L", 6, true, "shell", "cross-polytope", 8,
-       true, "optimized", "L"},
+      {3, 1.1, count(11, true), count(8, true), count(11, true), none, "L", 6, true, "shell",
+       "cross-polytope", 8, true, "optimized", "L"},
       // A tie with the shell goes to the lattice count before it.
-      {3, 1.1, count(6, true), count(6, true), count(6, true), none, "L", 6, true, "centered", "L", 6, true,
-       "centered", "L"},
+      {3, 1.1, count(6, true), count(6, true), count(6, true), none, "L", 6, true, "centered", "L",
+       6, true, "centered", "L"},
       // The fewest count of the row's own lattice is its centred count.
-      {5, 1.3, count(90, true), none, count(90, true), none, "L", 90, true, "centered", "L", 90, true, "centered",
-       "L"},
+      {5, 1.3, count(90, true), none, count(90, true), none, "L", 90, true, "centered", "L", 90,
+       true, "centered", "L"},
       // Another lattice's exact count beats a smaller estimate.
-      {5, 1.3, count(50, false), none, count(83, true), none, "M", 83, true, "fewest", "M", 83, true, "fewest", "M"},
+      {5, 1.3, count(50, false), none, count(83, true), none, "M", 83, true, "fewest", "M", 83,
+       true, "fewest", "M"},
       // The refined count competes in 2-D ...
-      {2, 2.0, count(13, true), count(12, true), count(13, true), count(9, true), "L", 9, true, "refined", "L", 9,
-       true, "refined", "L"},
+      {2, 2.0, count(13, true), count(12, true), count(13, true), count(9, true), "L", 9, true,
+       "refined", "L", 9, true, "refined", "L"},
       // ... and not above 3-D, where its certificate is sampled.
-      {5, 1.3, count(90, true), count(88, true), count(90, true), count(9, true), "L", 88, true, "optimized", "L", 88,
-       true, "optimized", "L"},
+      {5, 1.3, count(90, true), count(88, true), count(90, true), count(9, true), "L", 88, true,
+       "optimized", "L", 88, true, "optimized", "L"},
       // Estimates only: the exact shell, or without it the smallest estimate.
-      {24, 1.02, count(100'000'000, false), none, count(60'000'000, false), none, "M", 48, true, "shell",
-       "cross-polytope", 60'000'000, false, "fewest", "M"},
+      {24, 1.02, count(100'000'000, false), none, count(60'000'000, false), none, "M", 48, true,
+       "shell", "cross-polytope", 60'000'000, false, "fewest", "M"},
       // Nothing computed.
       {24, 1.05, none, none, none, none, "", 0, false, "", "", 0, false, "", ""},
   };
@@ -231,15 +231,16 @@ TEST(StudyTest, CenterCountIsTheTablesBestWithTheShellToggle) {
     t.refined = c.refined;
     spherecover::internal::DeriveCertifiedCounts(&t);
     for (bool shell_covers : {true, false}) {
-      SCOPED_TRACE(std::to_string(c.dim) + "-D at " + std::to_string(c.ratio) + ", best_method " + t.best_method +
-                   (shell_covers ? ", with" : ", without") + " the shell covers");
+      SCOPED_TRACE(std::to_string(c.dim) + "-D at " + std::to_string(c.ratio) + ", best_method " +
+                   t.best_method + (shell_covers ? ", with" : ", without") + " the shell covers");
       StudyRow row;
       internal::SetCenterCount(t, shell_covers, &row);
       const bool computed = shell_covers ? c.on_from[0] != '\0' : c.off_from[0] != '\0';
       EXPECT_EQ(row.n_centers, shell_covers ? c.on : c.off);
-      EXPECT_EQ(row.n_centers_kind, !computed                           ? TableCount::Kind::kNotComputed
-                                    : (shell_covers ? c.on_exact : c.off_exact) ? TableCount::Kind::kExact
-                                                                                : TableCount::Kind::kEstimate);
+      EXPECT_EQ(row.n_centers_kind, !computed ? TableCount::Kind::kNotComputed
+                                    : (shell_covers ? c.on_exact : c.off_exact)
+                                        ? TableCount::Kind::kExact
+                                        : TableCount::Kind::kEstimate);
       EXPECT_EQ(row.n_centers_from, shell_covers ? c.on_from : c.off_from);
       EXPECT_EQ(row.n_centers_lattice, shell_covers ? c.on_lattice : c.off_lattice);
     }
@@ -432,9 +433,10 @@ TEST(StudyTest, ArgumentsAreValidatedNamingTheField) {
     return std::string("no throw");
   };
   EXPECT_NE(message([] { ComputeStudyRow({25, 0.1, 0.5}); }).find("dim = 25"), std::string::npos);
-  EXPECT_NE(message([] { ComputeStudyRow({2, 0.0, 0.5}); }).find("l_delta = 0"),
-            std::string::npos);
-  EXPECT_NE(message([] { ComputeStudyRow({2, 0.1, -1.0}); }).find("mu_ratio = -1"),
+  EXPECT_NE(message([] { ComputeStudyRow({2, 0.0, 0.5}); }).find("l_delta = 0"), std::string::npos);
+  EXPECT_NE(message([] {
+              ComputeStudyRow({2, 0.1, -1.0});
+            }).find("mu_ratio = -1"),
             std::string::npos);
   EXPECT_NE(message([] {
               ComputeStudyRow({2, 0.1, std::numeric_limits<double>::quiet_NaN()});
@@ -443,11 +445,15 @@ TEST(StudyTest, ArgumentsAreValidatedNamingTheField) {
   EXPECT_NE(message([] { LargestRatioWithinBudget(2, 0); }).find("budget = 0"), std::string::npos);
   StudyOptions bad;
   bad.horizons = 0;
-  EXPECT_NE(message([&] { ComputeStudyRow({2, 0.1, 0.5}, bad); }).find("horizons = 0"),
+  EXPECT_NE(message([&] {
+              ComputeStudyRow({2, 0.1, 0.5}, bad);
+            }).find("horizons = 0"),
             std::string::npos);
   bad = StudyOptions{};
   bad.table.work_budget = -1;
-  EXPECT_NE(message([&] { ComputeStudyRow({2, 0.1, 0.5}, bad); }).find("table.work_budget"),
+  EXPECT_NE(message([&] {
+              ComputeStudyRow({2, 0.1, 0.5}, bad);
+            }).find("table.work_budget"),
             std::string::npos);
   bad = StudyOptions{};
   bad.budget_tolerance = 0.5;

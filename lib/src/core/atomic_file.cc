@@ -40,7 +40,8 @@ void RemoveStaleTemporaries(const fs::path& dir, const std::string& name) {
     const auto dot = rest.find('.');
     if (dot == std::string::npos || dot == 0) continue;
     const std::string pid_text = rest.substr(0, dot);
-    if (pid_text.find_first_not_of("0123456789") != std::string::npos || pid_text.size() > 9) continue;
+    if (pid_text.find_first_not_of("0123456789") != std::string::npos || pid_text.size() > 9)
+      continue;
     const pid_t pid = static_cast<pid_t>(std::atol(pid_text.c_str()));
     if (pid > 0 && kill(pid, 0) != 0 && errno == ESRCH) {
       std::error_code ignored;
@@ -69,7 +70,7 @@ extern "C" void RemoveTemporariesAndReraise(int sig) {
     if (g_slot_state[i].load(std::memory_order_acquire) == 2) ::unlink(g_slot_path[i]);
   }
   // Die of the same signal, so that the parent sees what it sent.
-  struct sigaction dfl{};
+  struct sigaction dfl {};
   dfl.sa_handler = SIG_DFL;
   sigemptyset(&dfl.sa_mask);
   ::sigaction(sig, &dfl, nullptr);
@@ -86,10 +87,10 @@ void InstallCleanupHandlers() {
   static std::once_flag once;
   std::call_once(once, [] {
     for (int sig : kCleanupSignals) {
-      struct sigaction old{};
+      struct sigaction old {};
       if (::sigaction(sig, nullptr, &old) != 0) continue;
       if ((old.sa_flags & SA_SIGINFO) != 0 || old.sa_handler != SIG_DFL) continue;
-      struct sigaction act{};
+      struct sigaction act {};
       act.sa_handler = RemoveTemporariesAndReraise;
       sigemptyset(&act.sa_mask);
       for (int other : kCleanupSignals) sigaddset(&act.sa_mask, other);
@@ -139,7 +140,8 @@ std::string TemporaryName(const fs::path& dir, const std::string& name) {
 
 }  // namespace
 
-AtomicWriteResult WriteFileAtomically(const std::string& path, std::string_view text, bool replace) {
+AtomicWriteResult WriteFileAtomically(const std::string& path, std::string_view text,
+                                      bool replace) {
   const fs::path dir = DirectoryOf(path);
   const std::string name = fs::path(path).filename().string();
   RemoveStaleTemporaries(dir, name);

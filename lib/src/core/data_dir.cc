@@ -28,7 +28,8 @@ std::string DataDirectory() {
   if (dladdr(reinterpret_cast<void*>(&DataDirectory), &info) != 0 && info.dli_fname != nullptr) {
     std::error_code ec;
     const fs::path lib = fs::canonical(info.dli_fname, ec);
-    if (!ec) candidates.push_back((lib.parent_path().parent_path() / "share" / "spherecover").string());
+    if (!ec)
+      candidates.push_back((lib.parent_path().parent_path() / "share" / "spherecover").string());
   }
   candidates.push_back(SPHERECOVER_INSTALL_DATA_DIR);
   candidates.push_back(SPHERECOVER_SOURCE_DATA_DIR);

@@ -126,9 +126,7 @@ Rational Rational::Parse(const std::string& text) {
   }
 }
 
-double Rational::ToDouble() const {
-  return static_cast<double>(num_) / static_cast<double>(den_);
-}
+double Rational::ToDouble() const { return static_cast<double>(num_) / static_cast<double>(den_); }
 
 std::string Rational::ToString() const {
   std::ostringstream os;
@@ -236,11 +234,14 @@ namespace {
 std::vector<std::vector<mpz_class>> ScaledToIntegers(const RationalMatrix& a, mpz_class* d) {
   *d = 1;
   for (int i = 0; i < a.rows(); ++i)
-    for (int j = 0; j < a.cols(); ++j) mpz_lcm(d->get_mpz_t(), d->get_mpz_t(), mpz_class(static_cast<long>(a(i, j).den())).get_mpz_t());
+    for (int j = 0; j < a.cols(); ++j)
+      mpz_lcm(d->get_mpz_t(), d->get_mpz_t(),
+              mpz_class(static_cast<long>(a(i, j).den())).get_mpz_t());
   std::vector<std::vector<mpz_class>> m(a.rows(), std::vector<mpz_class>(a.cols()));
   for (int i = 0; i < a.rows(); ++i)
     for (int j = 0; j < a.cols(); ++j) {
-      m[i][j] = mpz_class(static_cast<long>(a(i, j).num())) * (*d / static_cast<long>(a(i, j).den()));
+      m[i][j] =
+          mpz_class(static_cast<long>(a(i, j).num())) * (*d / static_cast<long>(a(i, j).den()));
     }
   return m;
 }

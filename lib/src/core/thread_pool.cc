@@ -22,8 +22,7 @@ ThreadPool::ThreadPool(int threads) {
     const std::size_t started = workers_.size();
     StopAndJoin();
     throw std::system_error(e.code(), "cannot start thread " + std::to_string(started + 2) +
-                                          " of " + std::to_string(size_) +
-                                          " (use fewer threads)");
+                                          " of " + std::to_string(size_) + " (use fewer threads)");
   }
 }
 

@@ -38,11 +38,16 @@ void Ball::Validate() const {
 
 const char* ToString(CertificateKind kind) {
   switch (kind) {
-    case CertificateKind::kNone: return "none";
-    case CertificateKind::kLattice: return "lattice";
-    case CertificateKind::kExact: return "exact";
-    case CertificateKind::kEmpirical: return "empirical";
-    case CertificateKind::kShell: return "shell";
+    case CertificateKind::kNone:
+      return "none";
+    case CertificateKind::kLattice:
+      return "lattice";
+    case CertificateKind::kExact:
+      return "exact";
+    case CertificateKind::kEmpirical:
+      return "empirical";
+    case CertificateKind::kShell:
+      return "shell";
   }
   return "?";
 }

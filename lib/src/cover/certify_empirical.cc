@@ -50,7 +50,8 @@ EuclideanCover ToEuclidean(const BallCover& cover) {
   e.centers = cover.centers.colwise() - cover.ball.center;
   e.center = Eigen::VectorXd::Zero(cover.ball.dim());
   if (!e.centers.allFinite()) {
-    throw InvalidArgumentError("cover: a centre's offset from the ball's centre overflows a double");
+    throw InvalidArgumentError(
+        "cover: a centre's offset from the ball's centre overflows a double");
   }
   if (cover.ball.euclidean()) return e;
   // |x|_P^2 = x' L L' x = |L' x|^2.
@@ -81,8 +82,9 @@ double MetricAllowance(const Ball& ball) {
   if (!(alpha <= kMaxMetricAllowance)) {
     std::ostringstream os;
     os << std::setprecision(3) << "ball: P has condition number " << kappa
-       << ", so its norm is known in double precision only to a relative " << alpha << " (more than "
-       << kMaxMetricAllowance << "), too coarse to certify a cover: rescale the coordinates so that P "
+       << ", so its norm is known in double precision only to a relative " << alpha
+       << " (more than " << kMaxMetricAllowance
+       << "), too coarse to certify a cover: rescale the coordinates so that P "
        << "is better conditioned";
     throw InvalidArgumentError(os.str());
   }
@@ -100,9 +102,11 @@ double ApplyMetricAllowance(const BallCover& cover, Certificate* certificate) {
   certificate->max_gap = MetricGapBound(cover.ball, computed, cover.eps, alpha);
   certificate->covered = GapCovered(certificate->max_gap, cover.eps);
   std::ostringstream os;
-  os << std::setprecision(17) << "; ellipsoid: the largest gap computed in the coordinates of P's Cholesky factor, "
-     << computed << ", raised by the P-norm's rounding allowance alpha = " << std::setprecision(3) << alpha
-     << " (cond(P) = " << Condition(cover.ball.P) << ") to the bound gap (1 + alpha) + alpha (R + 2 eps)";
+  os << std::setprecision(17)
+     << "; ellipsoid: the largest gap computed in the coordinates of P's Cholesky factor, "
+     << computed << ", raised by the P-norm's rounding allowance alpha = " << std::setprecision(3)
+     << alpha << " (cond(P) = " << Condition(cover.ball.P)
+     << ") to the bound gap (1 + alpha) + alpha (R + 2 eps)";
   certificate->method += os.str();
   return alpha;
 }
@@ -165,7 +169,10 @@ class KdTree {
         lo = std::min(lo, pts_(a, idx_[k]));
         hi = std::max(hi, pts_(a, idx_[k]));
       }
-      if (hi - lo > spread) { spread = hi - lo; axis = a; }
+      if (hi - lo > spread) {
+        spread = hi - lo;
+        axis = a;
+      }
     }
     if (!(spread > 0)) return id;  // all equal: leaf
     const int mid = (begin + end) / 2;
@@ -216,9 +223,7 @@ class KdTree {
 
 // Uniform double in [0, 1) from the top 53 bits (own mapping, so the stream
 // is the same on every standard library).
-double Uniform01(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
+double Uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 constexpr double kTwoPi = 6.283185307179586476925286766559;
 
@@ -269,7 +274,10 @@ Eigen::VectorXd AscentDirection(const Eigen::MatrixXd& Y, const Eigen::VectorXd&
     double bd = grads[0].dot(g);
     for (std::size_t k = 1; k < grads.size(); ++k) {
       const double dk = grads[k].dot(g);
-      if (dk < bd) { bd = dk; best = static_cast<int>(k); }
+      if (dk < bd) {
+        bd = dk;
+        best = static_cast<int>(k);
+      }
     }
     if (bd >= g.squaredNorm() - 1e-15) break;
     const Eigen::VectorXd diff = g - grads[best];
@@ -313,9 +321,10 @@ Certificate CertifyEmpirical(const BallCover& cover, const EmpiricalOptions& opt
   const double estimate = CertifyEmpiricalSeconds(cover, options);
   if (estimate > options.max_seconds) {
     std::ostringstream os;
-    os << std::setprecision(2) << "empirical check: " << options.samples << " samples and " << options.ascent_starts
-       << " ascents over " << cover.count() << " centres in dimension " << cover.ball.dim() << " would take about "
-       << estimate << " s (estimate; max_seconds = " << options.max_seconds << " s): use fewer samples";
+    os << std::setprecision(2) << "empirical check: " << options.samples << " samples and "
+       << options.ascent_starts << " ascents over " << cover.count() << " centres in dimension "
+       << cover.ball.dim() << " would take about " << estimate
+       << " s (estimate; max_seconds = " << options.max_seconds << " s): use fewer samples";
     throw InvalidArgumentError(os.str());
   }
   const internal::EuclideanCover e = internal::ToEuclidean(cover);
@@ -328,7 +337,10 @@ Certificate CertifyEmpirical(const BallCover& cover, const EmpiricalOptions& opt
   double best = -1;
   Eigen::VectorXd witness;
   auto consider = [&](const Eigen::VectorXd& x, double g) {
-    if (g > best) { best = g; witness = x; }
+    if (g > best) {
+      best = g;
+      witness = x;
+    }
   };
 
   // Uniform samples; keep the ascent_starts largest gaps as starts.
@@ -375,12 +387,17 @@ Certificate CertifyEmpirical(const BallCover& cover, const EmpiricalOptions& opt
       tree.Within(x, f + step, &active);
       const Eigen::VectorXd g = internal::AscentDirection(Y, x, active, nearest);
       const double gn = g.norm();
-      if (!(gn > 1e-12)) { step *= 0.5; continue; }
+      if (!(gn > 1e-12)) {
+        step *= 0.5;
+        continue;
+      }
       const Eigen::VectorXd y = internal::ProjectToBall(x + (step / gn) * g, c, R);
       const auto [ny, dy2] = tree.Nearest(y);
       const double fy = std::sqrt(dy2);
       if (fy > f) {
-        x = y; f = fy; nearest = ny;
+        x = y;
+        f = fy;
+        nearest = ny;
         // Capped so that the near-active set stays local.
         step = std::min(1.5 * step, std::max(f, eps_scale));
       } else {
@@ -398,9 +415,8 @@ Certificate CertifyEmpirical(const BallCover& cover, const EmpiricalOptions& opt
   cert.samples = options.samples;
   cert.seed = options.seed;
   std::ostringstream os;
-  os << "empirical: " << options.samples << " uniform samples + " << Y.cols()
-     << " antipodes, " << starts.size() << " ascents (seed " << options.seed
-     << "); max_gap is a lower bound";
+  os << "empirical: " << options.samples << " uniform samples + " << Y.cols() << " antipodes, "
+     << starts.size() << " ascents (seed " << options.seed << "); max_gap is a lower bound";
   cert.method = os.str();
   return cert;
 }
@@ -419,8 +435,7 @@ Certificate VerifyCover(const BallCover& cover, const VerifyOptions& options) {
                    ")";
     return cert;
   }
-  const internal::ExactNdResult exact =
-      internal::CertifyExactNd(cover, options.exact_max_work);
+  const internal::ExactNdResult exact = internal::CertifyExactNd(cover, options.exact_max_work);
   if (exact.completed) return exact.certificate;
   Certificate cert = CertifyEmpirical(cover, options.empirical);
   std::ostringstream os;

@@ -137,8 +137,8 @@ class Candidates {
     // accuracy: at R = 1.9e10 the largest gap came out 1.0e-7 too small, and
     // that of CertifyExactBruteForce 1.7e-7 (tests/cover/certificate_test.cc,
     // VerifyCover.ScaleInvariance).
-    const Eigen::Vector3d o =
-        p + (a.squaredNorm() * b - b.squaredNorm() * a).cross(normal) / (2.0 * normal.squaredNorm());
+    const Eigen::Vector3d o = p + (a.squaredNorm() * b - b.squaredNorm() * a).cross(normal) /
+                                      (2.0 * normal.squaredNorm());
     const Eigen::Vector3d w = normal.normalized();
     const Eigen::Vector3d oc = o - Eigen::Vector3d(c_);
     // |oc + s w|^2 = R^2.
@@ -193,8 +193,8 @@ Certificate Finish(const BallCover& cover, const EuclideanCover& e, const Candid
   cert.witness = e.ToOriginal(cand.witness());
   cert.covered = GapCovered(cert.max_gap, cover.eps);
   std::ostringstream os;
-  os << method << ", N = " << cover.count() << ", " << cand.evaluated()
-     << " candidates evaluated, " << cand.skipped() << " outside their cell";
+  os << method << ", N = " << cover.count() << ", " << cand.evaluated() << " candidates evaluated, "
+     << cand.skipped() << " outside their cell";
   cert.method = os.str();
   return cert;
 }
@@ -301,9 +301,9 @@ Certificate Exact3d(const BallCover& cover, const EuclideanCover& e) {
   // no Voronoi vertices.
   if (dt.dimension() == 3) {
     for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
-      cand.AddCircumcentre({c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(),
-                            c->vertex(3)->info()},
-                           nearest);
+      cand.AddCircumcentre(
+          {c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info()},
+          nearest);
     }
   }
   if (dt.dimension() >= 2) {
@@ -345,7 +345,10 @@ Certificate CertifyExactBruteForce(const BallCover& cover) {
     double bd = (Y.col(0) - x).squaredNorm();
     for (int i = 1; i < N; ++i) {
       const double di = (Y.col(i) - x).squaredNorm();
-      if (di < bd) { bd = di; best = i; }
+      if (di < bd) {
+        bd = di;
+        best = i;
+      }
     }
     return best;
   };
@@ -377,7 +380,7 @@ Certificate CertifyExact(const BallCover& cover) {
   }
   internal::MetricAllowance(cover.ball);  // refuses an unusable P before any work
   const internal::EuclideanCover e = internal::ToEuclidean(cover);
-  Certificate cert = d == 1                ? internal::Exact1d(cover, e)
+  Certificate cert = d == 1               ? internal::Exact1d(cover, e)
                      : cover.count() <= d ? internal::CertifyExactBruteForce(cover)
                      : d == 2             ? internal::Exact2d(cover, e)
                                           : internal::Exact3d(cover, e);

@@ -22,8 +22,8 @@ void ValidateCoverForCheck(const BallCover& cover);
 // `center` is always 0, and a certificate holds at any offset of the ball
 // (no rounding of |c| enters the distances). ToOriginal maps a point back.
 struct EuclideanCover {
-  Eigen::VectorXd center;   // 0: the ball's centre in these coordinates
-  Eigen::VectorXd origin;   // the ball's centre c in the original coordinates
+  Eigen::VectorXd center;  // 0: the ball's centre in these coordinates
+  Eigen::VectorXd origin;  // the ball's centre c in the original coordinates
   double radius = 0.0;
   Eigen::MatrixXd centers;  // dim x N
   Eigen::MatrixXd Lt;       // L' (upper triangular); empty when Euclidean
@@ -56,7 +56,7 @@ Certificate CertifyExactBruteForce(const BallCover& cover);
 // CertifyExact; any dimension >= 1.
 struct ExactNdResult {
   bool completed = false;
-  Certificate certificate;  // valid when completed
+  Certificate certificate;      // valid when completed
   std::int64_t faces = 0;       // faces visited (kept subsets)
   std::int64_t face_tests = 0;  // least-distance solves
   double work = 0.0;            // their sum of m n^2

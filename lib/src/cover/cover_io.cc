@@ -19,10 +19,10 @@
 namespace spherecover {
 namespace {
 
-using nlohmann::json;
 using internal::Field;
 using internal::Number;
 using internal::String;
+using nlohmann::json;
 
 json VectorToJson(const Eigen::VectorXd& v) {
   json a = json::array();
@@ -32,8 +32,7 @@ json VectorToJson(const Eigen::VectorXd& v) {
 
 // nlohmann parses NaN/Infinity literals as errors already; numbers too large
 // for a double arrive as inf and are caught by Number().
-Eigen::VectorXd Vector(const json& v, int dim, const std::string& field,
-                       const std::string& file) {
+Eigen::VectorXd Vector(const json& v, int dim, const std::string& field, const std::string& file) {
   if (!v.is_array())
     throw DataFileError(file, field, "expected an array, got " + internal::Shown(v));
   if (static_cast<int>(v.size()) != dim) {
@@ -49,9 +48,9 @@ Eigen::VectorXd Vector(const json& v, int dim, const std::string& field,
 }
 
 CertificateKind KindFromString(const std::string& s, const std::string& file) {
-  for (CertificateKind k : {CertificateKind::kNone, CertificateKind::kLattice,
-                            CertificateKind::kExact, CertificateKind::kEmpirical,
-                            CertificateKind::kShell}) {
+  for (CertificateKind k :
+       {CertificateKind::kNone, CertificateKind::kLattice, CertificateKind::kExact,
+        CertificateKind::kEmpirical, CertificateKind::kShell}) {
     if (s == ToString(k)) return k;
   }
   throw DataFileError(file, "certificate.kind",
@@ -59,8 +58,8 @@ CertificateKind KindFromString(const std::string& s, const std::string& file) {
 }
 
 std::uint64_t Unsigned(const json& v, const std::string& field, const std::string& file) {
-  if (!v.is_number_integer() || (v.is_number_integer() && !v.is_number_unsigned() &&
-                                 v.get<std::int64_t>() < 0)) {
+  if (!v.is_number_integer() ||
+      (v.is_number_integer() && !v.is_number_unsigned() && v.get<std::int64_t>() < 0)) {
     throw DataFileError(file, field, "expected a non-negative integer, got " + internal::Shown(v));
   }
   return v.get<std::uint64_t>();
@@ -91,14 +90,14 @@ std::string CoverToJson(const BallCover& cover, const Provenance& provenance) {
   for (int i = 0; i < cover.count(); ++i) centers.push_back(VectorToJson(cover.centers.col(i)));
   j["centers"] = centers;
   const Certificate& c = cover.certificate;
-  j["certificate"] = json{{"kind", ToString(c.kind)},     {"covered", c.covered},
-                          {"max_gap", c.max_gap},         {"witness", VectorToJson(c.witness)},
-                          {"samples", c.samples},         {"seed", c.seed},
+  j["certificate"] = json{{"kind", ToString(c.kind)}, {"covered", c.covered},
+                          {"max_gap", c.max_gap},     {"witness", VectorToJson(c.witness)},
+                          {"samples", c.samples},     {"seed", c.seed},
                           {"method", c.method}};
-  j["provenance"] = json{{"command", provenance.command},
-                         {"version", provenance.version.empty() ? std::string(Version())
-                                                                : provenance.version},
-                         {"seed", provenance.seed}};
+  j["provenance"] =
+      json{{"command", provenance.command},
+           {"version", provenance.version.empty() ? std::string(Version()) : provenance.version},
+           {"seed", provenance.seed}};
   return j.dump(2) + "\n";
 }
 
@@ -106,8 +105,7 @@ BallCover CoverFromJson(const std::string& text, const std::string& file) {
   return CoverFromJson(text, file, nullptr);
 }
 
-BallCover CoverFromJson(const std::string& text, const std::string& file,
-                        Provenance* provenance) {
+BallCover CoverFromJson(const std::string& text, const std::string& file, Provenance* provenance) {
   const json j = internal::ParseJson(text, file);
   if (!j.is_object()) throw DataFileError(file, "", "expected a JSON object");
   const std::string format = String(Field(j, "format", file), "format", file);
@@ -136,8 +134,9 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
     }
     for (const char* f : {"ball_center", "eps", "norm"}) {
       if (j.contains(f)) {
-        throw DataFileError(file, f, std::string("is not a field of ") + kRefineFormat +
-                                         " (the unit ball at the origin, covered at `radius`)");
+        throw DataFileError(file, f,
+                            std::string("is not a field of ") + kRefineFormat +
+                                " (the unit ball at the origin, covered at `radius`)");
       }
     }
   } else {
@@ -163,8 +162,8 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
       if (!norm.contains("P")) throw DataFileError(file, "norm.P", "missing");
       const json& P = norm.at("P");
       if (!P.is_array() || static_cast<int>(P.size()) != dim) {
-        throw DataFileError(file, "norm.P", "expected a dim x dim array (dim = " +
-                                                std::to_string(dim) + ")");
+        throw DataFileError(file, "norm.P",
+                            "expected a dim x dim array (dim = " + std::to_string(dim) + ")");
       }
       // Every row is checked before the dim x dim matrix is allocated, so
       // that a short file cannot ask for dim^2 doubles ([[], [], ...]).
@@ -178,8 +177,8 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
       try {
         cover.ball.Validate();
       } catch (const InvalidArgumentError& e) {
-        throw DataFileError(file, "norm.P", std::string("not symmetric positive definite (") +
-                                                e.what() + ")");
+        throw DataFileError(file, "norm.P",
+                            std::string("not symmetric positive definite (") + e.what() + ")");
       }
       try {
         internal::MetricAllowance(cover.ball);
@@ -245,8 +244,8 @@ BallCover CoverFromJson(const std::string& text, const std::string& file,
       cert.witness = Vector(c.at("witness"), dim, "certificate.witness", file);
     }
     if (c.contains("samples")) {
-      cert.samples = static_cast<std::int64_t>(
-          Unsigned(c.at("samples"), "certificate.samples", file));
+      cert.samples =
+          static_cast<std::int64_t>(Unsigned(c.at("samples"), "certificate.samples", file));
     }
     if (c.contains("seed")) cert.seed = Unsigned(c.at("seed"), "certificate.seed", file);
     if (c.contains("method")) cert.method = String(c.at("method"), "certificate.method", file);
@@ -276,12 +275,12 @@ BallCover ReadCoverFile(const std::string& path, Provenance* provenance) {
                        provenance);
 }
 
-void WriteCoverFile(const std::string& path, const BallCover& cover,
-                    const Provenance& provenance) {
+void WriteCoverFile(const std::string& path, const BallCover& cover, const Provenance& provenance) {
   const std::string text = CoverToJson(cover, provenance);
   if (path.empty()) throw DataFileError(path, "", "cannot write: the file name is empty");
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw DataFileError(path, "", "cannot write: it is a directory");
+  if (std::filesystem::is_directory(path, ec))
+    throw DataFileError(path, "", "cannot write: it is a directory");
   try {
     WriteFileAtomically(path, text, /*replace=*/true);
   } catch (const std::system_error& e) {

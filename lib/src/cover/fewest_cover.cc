@@ -28,19 +28,22 @@ void Validate(const Ball& ball, double eps, const FewestCoverOptions& options) {
 // The shell cover FewerBalls starts from in 4-D (internal::
 // PlanShellRefineStart), when it has more than the fewest possible centres
 // and at most MaxRefineCentres(n).
-std::optional<BallCover> ShellStart(const Ball& ball, double eps, const FewestCoverOptions& options) {
+std::optional<BallCover> ShellStart(const Ball& ball, double eps,
+                                    const FewestCoverOptions& options) {
   if (!options.refine) return std::nullopt;
   const int n = ball.dim();
-  const std::optional<ShellCoverDesign> shell = internal::PlanShellRefineStart(ball, eps, options.shell);
-  if (!shell || internal::FewestPossible(shell->count(), n) || shell->count() > MaxRefineCentres(n)) {
+  const std::optional<ShellCoverDesign> shell =
+      internal::PlanShellRefineStart(ball, eps, options.shell);
+  if (!shell || internal::FewestPossible(shell->count(), n) ||
+      shell->count() > MaxRefineCentres(n)) {
     return std::nullopt;
   }
   return MakeShellCover(ball, eps, options.shell);
 }
 
 // FewestCoverSeconds for a shell start already built (or none).
-double Seconds(const Ball& ball, double eps, const Catalog& catalog, const FewestCoverOptions& options,
-               const std::optional<BallCover>& start) {
+double Seconds(const Ball& ball, double eps, const Catalog& catalog,
+               const FewestCoverOptions& options, const std::optional<BallCover>& start) {
   const int n = ball.dim();
   double seconds = internal::RankLatticesSeconds(ball, eps, catalog, options.lattice);
   if (start) seconds += FewerBallsSeconds(*start, options.refine_options);
@@ -62,8 +65,8 @@ double Seconds(const Ball& ball, double eps, const Catalog& catalog, const Fewes
 }
 
 // The ranking; *refined receives the refined cover when one competed.
-FewestCoverRanking Rank(const Ball& ball, double eps, const Catalog& catalog, const FewestCoverOptions& options,
-                        std::optional<BallCover>* refined) {
+FewestCoverRanking Rank(const Ball& ball, double eps, const Catalog& catalog,
+                        const FewestCoverOptions& options, std::optional<BallCover>* refined) {
   Validate(ball, eps, options);
   const std::optional<BallCover> start = ShellStart(ball, eps, options);
   const double estimate = Seconds(ball, eps, catalog, options, start);
@@ -74,32 +77,37 @@ FewestCoverRanking Rank(const Ball& ball, double eps, const Catalog& catalog, co
        << ", optimization_starts = " << options.lattice.optimization_starts << ")";
     if (options.refine && ball.dim() >= 2 && ball.dim() <= internal::kMaxShellRefineDim) {
       os << " and the refinement (refine_options.starts = " << options.refine_options.starts
-         << (ball.dim() == 2 ? ", refine_options.hops = " + std::to_string(options.refine_options.hops) : "")
+         << (ball.dim() == 2
+                 ? ", refine_options.hops = " + std::to_string(options.refine_options.hops)
+                 : "")
          << ")";
     }
-    os << " would take about " << estimate << " s (estimate; options.max_seconds = " << options.max_seconds
+    os << " would take about " << estimate
+       << " s (estimate; options.max_seconds = " << options.max_seconds
        << " s): use a larger eps, fewer starts, or refine = false";
     throw InvalidArgumentError(os.str());
   }
   const int n = ball.dim();
   FewestCoverRanking ranking;
-  const std::vector<LatticeCandidate> lattices = RankLatticesByCount(ball, eps, catalog, options.lattice);
+  const std::vector<LatticeCandidate> lattices =
+      RankLatticesByCount(ball, eps, catalog, options.lattice);
   for (const LatticeCandidate& c : lattices) {
-    ranking.candidates.push_back({CoverCandidate::Kind::kLattice,
-                                  "lattice:" + c.lattice->name() + ":" + ToString(options.lattice.placement),
-                                  c.lattice, c.count.count, c.count.exact});
+    ranking.candidates.push_back(
+        {CoverCandidate::Kind::kLattice,
+         "lattice:" + c.lattice->name() + ":" + ToString(options.lattice.placement), c.lattice,
+         c.count.count, c.count.exact});
   }
   const Lattice& fewest_lattice = *lattices.front().lattice;
   if (const std::optional<ShellCoverDesign> shell = PlanShellCover(ball, eps, options.shell)) {
-    ranking.candidates.push_back({CoverCandidate::Kind::kShell,
-                                  "shell:" + shell->name(), nullptr,
-                                  shell->count(), true});
+    ranking.candidates.push_back(
+        {CoverCandidate::Kind::kShell, "shell:" + shell->name(), nullptr, shell->count(), true});
   }
   if (start) {
     RefineSummary s = FewerBalls(*start, options.refine_options);
     if (s.cover.count() < start->count() && s.cover.certificate.kind == CertificateKind::kExact &&
         s.cover.certificate.covered) {
-      ranking.candidates.push_back({CoverCandidate::Kind::kRefined, "refined", nullptr, s.cover.count(), true});
+      ranking.candidates.push_back(
+          {CoverCandidate::Kind::kRefined, "refined", nullptr, s.cover.count(), true});
       *refined = std::move(s.cover);
     }
   }
@@ -111,7 +119,8 @@ FewestCoverRanking Rank(const Ball& ball, double eps, const Catalog& catalog, co
     if (c.exact && c.count <= MaxRefineCentres(n)) {
       RefineSummary s = FewerBalls(ball, eps, fewest_lattice, options.refine_options);
       if (s.cover.certificate.kind == CertificateKind::kExact && s.cover.certificate.covered) {
-        ranking.candidates.push_back({CoverCandidate::Kind::kRefined, "refined", nullptr, s.cover.count(), true});
+        ranking.candidates.push_back(
+            {CoverCandidate::Kind::kRefined, "refined", nullptr, s.cover.count(), true});
         *refined = std::move(s.cover);
       }
     }
@@ -129,16 +138,20 @@ FewestCoverRanking Rank(const Ball& ball, double eps, const Catalog& catalog, co
 
 namespace internal {
 
-std::optional<ShellCoverDesign> PlanShellRefineStart(const Ball& ball, double eps, const ShellCoverOptions& options) {
+std::optional<ShellCoverDesign> PlanShellRefineStart(const Ball& ball, double eps,
+                                                     const ShellCoverOptions& options) {
   if (ball.dim() < 4 || ball.dim() > kMaxShellRefineDim) return std::nullopt;
   return PlanShellCover(ball, eps, options);
 }
 
 }  // namespace internal
 
-std::int64_t MaxRefineCentres(int dim) { return dim <= 1 ? 10000 : dim == 2 ? 150 : dim == 3 ? 60 : 30; }
+std::int64_t MaxRefineCentres(int dim) {
+  return dim <= 1 ? 10000 : dim == 2 ? 150 : dim == 3 ? 60 : 30;
+}
 
-double FewestCoverSeconds(const Ball& ball, double eps, const Catalog& catalog, const FewestCoverOptions& options) {
+double FewestCoverSeconds(const Ball& ball, double eps, const Catalog& catalog,
+                          const FewestCoverOptions& options) {
   Validate(ball, eps, options);
   return Seconds(ball, eps, catalog, options, ShellStart(ball, eps, options));
 }
@@ -170,16 +183,19 @@ FewestCoverRanking CountFewestCover(const Ball& ball, double eps, const Catalog&
   return Rank(ball, eps, catalog, options, &refined);
 }
 
-BallCover MakeFewestCover(const Ball& ball, double eps, const Catalog& catalog, const FewestCoverOptions& options,
-                          FewestCoverRanking* ranking) {
+BallCover MakeFewestCover(const Ball& ball, double eps, const Catalog& catalog,
+                          const FewestCoverOptions& options, FewestCoverRanking* ranking) {
   std::optional<BallCover> refined;
   FewestCoverRanking r = Rank(ball, eps, catalog, options, &refined);
   const CoverCandidate best = r.best();
   if (ranking) *ranking = std::move(r);
   switch (best.kind) {
-    case CoverCandidate::Kind::kRefined: return *refined;
-    case CoverCandidate::Kind::kShell: return MakeShellCover(ball, eps, options.shell);
-    case CoverCandidate::Kind::kLattice: break;
+    case CoverCandidate::Kind::kRefined:
+      return *refined;
+    case CoverCandidate::Kind::kShell:
+      return MakeShellCover(ball, eps, options.shell);
+    case CoverCandidate::Kind::kLattice:
+      break;
   }
   return MakeLatticeCover(ball, eps, *best.lattice, options.lattice);
 }

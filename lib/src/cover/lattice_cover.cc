@@ -31,9 +31,9 @@ namespace internal {
 namespace {
 
 // Relative margins of the clip test (see the header of lattice_cover.h).
-constexpr double kDropMargin = 1e-11;   // drop only if lower bound > R (1 + this)
-constexpr double kTieBand = 1e-9;       // exact check if the estimate is within this of R
-constexpr int kMaxExactCellDim = 12;    // VoronoiRelevantVectors' limit
+constexpr double kDropMargin = 1e-11;  // drop only if lower bound > R (1 + this)
+constexpr double kTieBand = 1e-9;      // exact check if the estimate is within this of R
+constexpr int kMaxExactCellDim = 12;   // VoronoiRelevantVectors' limit
 constexpr std::int64_t kMaxShortPairs = 4096;
 constexpr std::size_t kMaxCachedCells = 64;  // CachedCellGeometry's entries (a few MB each at most)
 // The near-point bound (see DecideWith): at most this many lattice points
@@ -416,8 +416,8 @@ CellDistance DistanceToCell(const CellGeometry& cell, const Eigen::VectorXd& z) 
     const double gn = (cell.normals.transpose() * ws.u).norm();
     const double uh = ws.u.dot(ws.h);
     if (uh > 0) {
-      out.lower_bound = std::max(
-          out.lower_bound, gn > 0 ? uh / gn : std::numeric_limits<double>::infinity());
+      out.lower_bound =
+          std::max(out.lower_bound, gn > 0 ? uh / gn : std::numeric_limits<double>::infinity());
     }
   }
   return out;
@@ -746,8 +746,8 @@ struct Enumerator {
 
 template <typename Leaf>
 void Enumerate(const CellGeometry& cell, const Eigen::VectorXd& t, double bound, Leaf leaf) {
-  Enumerator<Leaf> e{cell.basis, t, cell.n, bound * bound, leaf, IntVector(cell.n),
-                     Eigen::VectorXd(cell.n)};
+  Enumerator<Leaf> e{
+      cell.basis, t, cell.n, bound * bound, leaf, IntVector(cell.n), Eigen::VectorXd(cell.n)};
   e.Recurse(cell.n - 1, 0.0);
 }
 
@@ -977,18 +977,19 @@ using spherecover::internal::RoundTrip;
 
 // Before any work: the cost model's estimate against options.max_seconds
 // (lattice_cover.h), so that a request of hours is refused at once.
-void RefuseIfTooLong(const Ball& ball, double eps, const Lattice& lattice, const LatticeCoverOptions& options,
-                     bool builds_cover) {
+void RefuseIfTooLong(const Ball& ball, double eps, const Lattice& lattice,
+                     const LatticeCoverOptions& options, bool builds_cover) {
   if (std::isinf(options.max_seconds)) return;
   const double seconds = LatticeCoverSeconds(ball, eps, lattice, options, builds_cover);
   if (!(seconds > options.max_seconds)) return;
   std::ostringstream os;
   os.precision(2);
-  os << "lattice cover: " << (builds_cover ? "MakeLatticeCover" : "CountLatticeCover") << " of a ball of radius "
-     << RoundTrip(ball.radius) << " at eps = " << RoundTrip(eps) << " in dimension " << ball.dim()
-     << " with lattice '" << lattice.name() << "', placement " << ToString(options.placement)
-     << ", optimization_starts = " << options.optimization_starts << " and max_points = " << options.max_points
-     << " would take about " << seconds << " s (estimate; options.max_seconds = " << options.max_seconds
+  os << "lattice cover: " << (builds_cover ? "MakeLatticeCover" : "CountLatticeCover")
+     << " of a ball of radius " << RoundTrip(ball.radius) << " at eps = " << RoundTrip(eps)
+     << " in dimension " << ball.dim() << " with lattice '" << lattice.name() << "', placement "
+     << ToString(options.placement) << ", optimization_starts = " << options.optimization_starts
+     << " and max_points = " << options.max_points << " would take about " << seconds
+     << " s (estimate; options.max_seconds = " << options.max_seconds
      << " s): use a larger eps, fewer optimization_starts or the centred placement";
   throw InvalidArgumentError(os.str());
 }
@@ -996,7 +997,8 @@ void RefuseIfTooLong(const Ball& ball, double eps, const Lattice& lattice, const
 void ValidateInputs(const Ball& ball, double eps, const Lattice& lattice,
                     const LatticeCoverOptions& options) {
   if (!std::isfinite(eps) || !(eps > 0)) {
-    throw InvalidArgumentError("lattice cover: eps = " + RoundTrip(eps) + " must be finite and > 0");
+    throw InvalidArgumentError("lattice cover: eps = " + RoundTrip(eps) +
+                               " must be finite and > 0");
   }
   ball.Validate();
   if (ball.dim() != lattice.dim()) {
@@ -1006,9 +1008,10 @@ void ValidateInputs(const Ball& ball, double eps, const Lattice& lattice,
     throw InvalidArgumentError(os.str());
   }
   const auto& cr = lattice.covering_radius();
-  if (!cr || !(cr->certificate == RadiusCertificate::kComputed ||
-               cr->certificate == RadiusCertificate::kLiterature ||
-               cr->certificate == RadiusCertificate::kUpperBound) ||
+  if (!cr ||
+      !(cr->certificate == RadiusCertificate::kComputed ||
+        cr->certificate == RadiusCertificate::kLiterature ||
+        cr->certificate == RadiusCertificate::kUpperBound) ||
       !(cr->squared > 0)) {
     throw InvalidArgumentError("lattice cover: lattice '" + lattice.name() +
                                "' has no certified covering radius (certificate " +
@@ -1191,8 +1194,8 @@ bool LatticeCoverOptions::IsValid(std::string* why) const {
              placement != Placement::kAnchored) {
     os << "placement = " << static_cast<int>(placement) << " is not a Placement";
   } else if (placement != Placement::kAnchored && anchor.size() != 0) {
-    os << "anchor is set (" << anchor.size() << " entries) but placement = "
-       << ToString(placement) << " does not use it (only anchored does)";
+    os << "anchor is set (" << anchor.size() << " entries) but placement = " << ToString(placement)
+       << " does not use it (only anchored does)";
   } else if (!anchor.allFinite()) {
     Eigen::Index i = 0;
     while (std::isfinite(anchor[i])) ++i;
@@ -1206,9 +1209,12 @@ bool LatticeCoverOptions::IsValid(std::string* why) const {
 
 const char* ToString(LatticeCoverOptions::Placement placement) {
   switch (placement) {
-    case LatticeCoverOptions::Placement::kCentered: return "centered";
-    case LatticeCoverOptions::Placement::kOptimized: return "optimized";
-    case LatticeCoverOptions::Placement::kAnchored: return "anchored";
+    case LatticeCoverOptions::Placement::kCentered:
+      return "centered";
+    case LatticeCoverOptions::Placement::kOptimized:
+      return "optimized";
+    case LatticeCoverOptions::Placement::kAnchored:
+      return "anchored";
   }
   return "?";
 }
@@ -1233,8 +1239,9 @@ Eigen::VectorXd AnchorOffset(const Setup& s, const Ball& ball, const Eigen::Vect
   for (Eigen::Index i = 0; i < t.size(); ++i) {
     if (!(std::abs(t[i]) <= kMaxCells)) {
       std::ostringstream os;
-      os << "lattice cover: options.anchor is too far from the ball's centre at eps = " << RoundTrip(s.scale * s.cell->rho)
-         << ": its lattice coordinate " << i << " is " << RoundTrip(-t[i])
+      os << "lattice cover: options.anchor is too far from the ball's centre at eps = "
+         << RoundTrip(s.scale * s.cell->rho) << ": its lattice coordinate " << i << " is "
+         << RoundTrip(-t[i])
          << " cells away (at most 2^32, beyond which the offset loses its precision)";
       throw InvalidArgumentError(os.str());
     }
@@ -1299,9 +1306,8 @@ BallCover MakeLatticeCover(const Ball& ball, double eps, const Lattice& lattice,
   const double candidates = CandidateEstimate(s, lattice, s.cell->rho);
   auto over = [&]() {
     std::ostringstream os;
-    os << "lattice cover: about " << CountEstimate(s, lattice)
-       << " centres (estimated; " << candidates
-       << " candidates) exceed options.max_points = " << options.max_points
+    os << "lattice cover: about " << CountEstimate(s, lattice) << " centres (estimated; "
+       << candidates << " candidates) exceed options.max_points = " << options.max_points
        << "; use CountLatticeCover or a larger eps = " << RoundTrip(eps);
     return InvalidArgumentError(os.str());
   };
@@ -1325,7 +1331,8 @@ BallCover MakeLatticeCover(const Ball& ball, double eps, const Lattice& lattice,
   cover.centers.resize(n, static_cast<Eigen::Index>(kept.size()));
   std::vector<Eigen::VectorXd> ys;
   for (std::size_t i = 0; i < kept.size(); ++i) {
-    const Eigen::VectorXd y = s.scale * (s.cell->basis * (kept[i].cast<double>() - s.problem.offset));
+    const Eigen::VectorXd y =
+        s.scale * (s.cell->basis * (kept[i].cast<double>() - s.problem.offset));
     ys.push_back(y);
     cover.centers.col(static_cast<Eigen::Index>(i)) = ball.center + s.back * y;
   }
@@ -1357,13 +1364,14 @@ BallCover MakeLatticeCover(const Ball& ball, double eps, const Lattice& lattice,
   if (s.eps == eps) {
     m << "eps = " << RoundTrip(eps);
   } else {
-    m << RoundTrip(s.eps) << " (eps = " << RoundTrip(eps) << " less the rounding of the stored centres)";
+    m << RoundTrip(s.eps) << " (eps = " << RoundTrip(eps)
+      << " less the rounding of the stored centres)";
   }
   m << ", " << ToString(options.placement) << " placement";
   m << PlacementNote(placed, options);
   m << (ball.euclidean() ? "" : ", ellipsoid via y = L'(x - c), P = L L'") << "; "
-    << ClipRule(*s.cell) << "; " << stats.candidates << " candidates, " << kept.size()
-    << " kept" << internal::SupersetNote(*s.cell, stats) << "; witness "
+    << ClipRule(*s.cell) << "; " << stats.candidates << " candidates, " << kept.size() << " kept"
+    << internal::SupersetNote(*s.cell, stats) << "; witness "
     << (found ? "a deep hole in the ball" : "the centre");
   cert.method = m.str();
   cert.seed = options.seed;
@@ -1402,9 +1410,9 @@ LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice&
         result.count = SaturatingRound(sc.kept);
         result.standard_error = sc.kept_se;
         os << "estimate: " << sc.paths
-           << " random descents of the enumeration tree (Knuth 1975), standard error "
-           << sc.kept_se << " (" << (sc.kept > 0 ? 100.0 * sc.kept_se / sc.kept : 0.0)
-           << " %), about " << sc.candidates << " candidates, seed " << options.seed << ", "
+           << " random descents of the enumeration tree (Knuth 1975), standard error " << sc.kept_se
+           << " (" << (sc.kept > 0 ? 100.0 * sc.kept_se / sc.kept : 0.0) << " %), about "
+           << sc.candidates << " candidates, seed " << options.seed << ", "
            << (options.placement == LatticeCoverOptions::Placement::kOptimized
                    ? "centred placement (the offset search needs exact clips)"
                    : std::string(ToString(options.placement)) + " placement");
@@ -1433,8 +1441,8 @@ LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice&
   s.problem.cell = s.cell.get();
   std::int64_t count = 0;
   s.problem.want_slack = false;  // the placement is fixed: no tie-break needed
-  const ClipStats stats = internal::Clip(s.problem, options.max_points,
-                                         [&](const IntVector&) { ++count; });
+  const ClipStats stats =
+      internal::Clip(s.problem, options.max_points, [&](const IntVector&) { ++count; });
   if (stats.over_budget) return estimate();
   result.count = count;
   result.value = static_cast<double>(count);
@@ -1447,12 +1455,12 @@ LatticeCoverCount CountLatticeCover(const Ball& ball, double eps, const Lattice&
 }
 
 MeanLatticeCoverCount EstimateMeanLatticeCoverCount(const Ball& ball, double eps,
-                                                    const Lattice& lattice,
-                                                    std::int64_t samples, std::uint64_t seed) {
+                                                    const Lattice& lattice, std::int64_t samples,
+                                                    std::uint64_t seed) {
   ValidateInputs(ball, eps, lattice, LatticeCoverOptions{});
   if (samples < 1) {
-    throw InvalidArgumentError("EstimateMeanLatticeCoverCount: samples = " +
-                               std::to_string(samples) + " must be >= 1");
+    throw InvalidArgumentError(
+        "EstimateMeanLatticeCoverCount: samples = " + std::to_string(samples) + " must be >= 1");
   }
   Setup s = MakeSetup(ball, eps, lattice);
   s.problem.cell = s.cell.get();
@@ -1489,14 +1497,12 @@ MeanLatticeCoverCount EstimateMeanLatticeCoverCount(const Ball& ball, double eps
     if (internal::Decide(s.problem, k, nullptr) == internal::ClipDecision::kKeep) ++kept;
   }
   const double p = static_cast<double>(kept) / static_cast<double>(samples);
-  const double scale =
-      UnitBallVolume(n) * std::pow(r, n) / std::sqrt(lattice.det());
+  const double scale = UnitBallVolume(n) * std::pow(r, n) / std::sqrt(lattice.det());
   MeanLatticeCoverCount result;
   result.samples = samples;
   result.kept = kept;
   result.mean = scale * (1.0 + shell * p);
-  result.standard_error =
-      scale * shell * std::sqrt(p * (1.0 - p) / static_cast<double>(samples));
+  result.standard_error = scale * shell * std::sqrt(p * (1.0 - p) / static_cast<double>(samples));
   std::ostringstream os;
   os.precision(6);
   os << "estimate: mean over uniform offsets, E N = (V_n / vol(cell)) (R^n + ((R + rho)^n - R^n) "

@@ -26,13 +26,13 @@ namespace spherecover::internal {
 // and d_j = |B v_j| / 2, both signs of each vector.
 struct CellGeometry {
   int n = 0;
-  Eigen::MatrixXd basis;          // upper triangular (Lattice::basis())
-  Eigen::MatrixXd normals;        // m x n, unit rows
-  Eigen::VectorXd offsets;        // m
-  std::vector<IntVector> vectors; // m signed coefficient vectors
-  bool exact_cell = false;        // the rows are all Voronoi-relevant vectors
-  double rho = 0.0;               // covering radius (stored scale)
-  double r_in = 0.0;              // half the minimal distance
+  Eigen::MatrixXd basis;           // upper triangular (Lattice::basis())
+  Eigen::MatrixXd normals;         // m x n, unit rows
+  Eigen::VectorXd offsets;         // m
+  std::vector<IntVector> vectors;  // m signed coefficient vectors
+  bool exact_cell = false;         // the rows are all Voronoi-relevant vectors
+  double rho = 0.0;                // covering radius (stored scale)
+  double r_in = 0.0;               // half the minimal distance
   // Exact data for the tie-breaking check (empty if unavailable).
   bool has_exact = false;
   std::vector<std::vector<mpq_class>> gram;  // exact Gram matrix
@@ -71,7 +71,7 @@ enum class ClipDecision { kKeep, kDrop };
 
 struct ClipProblem {
   const CellGeometry* cell = nullptr;
-  double radius = 0.0;   // ball radius at the lattice's stored scale: R rho / eps
+  double radius = 0.0;             // ball radius at the lattice's stored scale: R rho / eps
   mpq_class radius_squared_exact;  // (R / eps)^2 rho^2, when exact
   bool radius_exact = false;
   Eigen::VectorXd offset;  // t: lattice points are B (k - t), ball at 0
@@ -84,16 +84,16 @@ struct ClipProblem {
 
 struct ClipStats {
   std::int64_t candidates = 0;
-  std::int64_t solves = 0;         // LDP (NNLS) solves
-  std::int64_t exact_checks = 0;   // rational tie checks
-  std::int64_t exact_drops = 0;    // of which proved the tie and dropped
-  std::int64_t near_drops = 0;     // dropped by the near-point bound
-  std::int64_t cut_drops = 0;      // dropped by the decoder's cutting planes
-  std::int64_t cuts = 0;           // cutting planes added
-  std::int64_t undecided = 0;      // kept after kMaxCuts cuts without a witness
+  std::int64_t solves = 0;        // LDP (NNLS) solves
+  std::int64_t exact_checks = 0;  // rational tie checks
+  std::int64_t exact_drops = 0;   // of which proved the tie and dropped
+  std::int64_t near_drops = 0;    // dropped by the near-point bound
+  std::int64_t cut_drops = 0;     // dropped by the decoder's cutting planes
+  std::int64_t cuts = 0;          // cutting planes added
+  std::int64_t undecided = 0;     // kept after kMaxCuts cuts without a witness
   bool over_budget = false;
-  double slack = 0.0;              // sum over kept points of (radius - distance estimate);
-                                   // only complete when ClipProblem::want_slack
+  double slack = 0.0;  // sum over kept points of (radius - distance estimate);
+                       // only complete when ClipProblem::want_slack
 };
 
 // Decides one candidate k (coefficients). stats may be null.

@@ -1,13 +1,12 @@
 // Copyright 2026 The spherecover Authors.
 #include "spherecover/cover/nearest_center.h"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <utility>
 #include <vector>
-
-#include <Eigen/LU>
 
 #include "spherecover/core/error.h"
 
@@ -19,7 +18,8 @@ std::size_t NearestCenterIndex::KeyHash::operator()(const std::vector<long long>
   return h;
 }
 
-NearestCenterIndex::NearestCenterIndex(BallCover cover, const Lattice* lattice) : cover_(std::move(cover)) {
+NearestCenterIndex::NearestCenterIndex(BallCover cover, const Lattice* lattice)
+    : cover_(std::move(cover)) {
   if (cover_.count() < 1) throw InvalidArgumentError("nearest centre: the cover has no centres");
   const int n = cover_.ball.dim();
   if (cover_.centers.rows() != n) {
@@ -30,7 +30,8 @@ NearestCenterIndex::NearestCenterIndex(BallCover cover, const Lattice* lattice) 
   if (!cover_.frame.valid() || lattice == nullptr) return;
   if (lattice->dim() != n) {
     std::ostringstream os;
-    os << "nearest centre: lattice " << lattice->name() << " has dimension " << lattice->dim() << ", cover " << n;
+    os << "nearest centre: lattice " << lattice->name() << " has dimension " << lattice->dim()
+       << ", cover " << n;
     throw InvalidArgumentError(os.str());
   }
   basis_ = lattice->basis();
@@ -87,7 +88,8 @@ NearestCenterResult NearestCenterIndex::Nearest(const Eigen::VectorXd& x) const 
     const Eigen::VectorXd p = decoder_->Closest(z);
     const Eigen::VectorXd k = basis_inv_ * p;
     std::vector<long long> key(static_cast<std::size_t>(k.size()));
-    for (Eigen::Index i = 0; i < k.size(); ++i) key[static_cast<std::size_t>(i)] = std::llround(k[i]);
+    for (Eigen::Index i = 0; i < k.size(); ++i)
+      key[static_cast<std::size_t>(i)] = std::llround(k[i]);
     auto it = by_key_.find(key);
     if (it != by_key_.end()) {
       NearestCenterResult r;

@@ -31,8 +31,9 @@ double PlacementEps(const Ball& ball, double eps_in, const Eigen::MatrixXd& lt, 
     eps = (eps_in - alpha * (ball.radius + 2.0 * eps_in)) / (1.0 + alpha);
     if (!(eps >= 0.5 * eps_in)) {
       std::ostringstream os;
-      os << std::setprecision(3) << who << ": ball.P's rounding allowance " << alpha << " times R / eps = "
-         << ball.radius / eps_in << " leaves no room for eps: rescale the coordinates so that P is better "
+      os << std::setprecision(3) << who << ": ball.P's rounding allowance " << alpha
+         << " times R / eps = " << ball.radius / eps_in
+         << " leaves no room for eps: rescale the coordinates so that P is better "
          << "conditioned, or cover a smaller ball";
       throw InvalidArgumentError(os.str());
     }
@@ -54,8 +55,9 @@ double PlacementEps(const Ball& ball, double eps_in, const Eigen::MatrixXd& lt, 
   if (!(delta <= kUnresolved * eps)) {
     std::ostringstream os;
     os.precision(17);
-    os << who << ": ball.center (largest |coordinate| " << offset << ") is too far from the origin for eps = " << eps
-       << ": doubles there are " << ulp << " apart, so storing a centre moves it by up to " << delta << " (more than "
+    os << who << ": ball.center (largest |coordinate| " << offset
+       << ") is too far from the origin for eps = " << eps << ": doubles there are " << ulp
+       << " apart, so storing a centre moves it by up to " << delta << " (more than "
        << std::setprecision(6) << kUnresolved << " eps); translate the problem nearer the origin";
     throw InvalidArgumentError(os.str());
   }
@@ -64,11 +66,11 @@ double PlacementEps(const Ball& ball, double eps_in, const Eigen::MatrixXd& lt, 
 
 void NormFrame(const Ball& ball, Eigen::MatrixXd* lt, Eigen::MatrixXd* back) {
   const int n = ball.dim();
-  *lt = ball.euclidean() ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(n, n))
-                         : Eigen::MatrixXd(Eigen::LLT<Eigen::MatrixXd>(ball.P).matrixL().transpose());
+  *lt = ball.euclidean()
+            ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(n, n))
+            : Eigen::MatrixXd(Eigen::LLT<Eigen::MatrixXd>(ball.P).matrixL().transpose());
   *back = ball.euclidean() ? *lt : Eigen::MatrixXd(lt->inverse());
 }
-
 
 }  // namespace spherecover::internal
 
@@ -113,12 +115,14 @@ double LatticeCoverSeconds(const Ball& ball, double eps, const Lattice& lattice,
       !(ball.radius > 0) || !cr || !(cr->squared > 0) || !options.IsValid(nullptr)) {
     return 0.0;
   }
-  if (cr->certificate != RadiusCertificate::kComputed && cr->certificate != RadiusCertificate::kLiterature &&
+  if (cr->certificate != RadiusCertificate::kComputed &&
+      cr->certificate != RadiusCertificate::kLiterature &&
       cr->certificate != RadiusCertificate::kUpperBound) {
     return 0.0;
   }
   const double ratio = ball.radius / eps;
-  const double log_candidates = std::log(UnitBallVolume(n)) + n * std::log((ratio + 1.0) * std::sqrt(cr->squared)) -
+  const double log_candidates = std::log(UnitBallVolume(n)) +
+                                n * std::log((ratio + 1.0) * std::sqrt(cr->squared)) -
                                 0.5 * std::log(lattice.det());
   const double budget = static_cast<double>(options.max_points);
   if (!(log_candidates <= std::log(4.0 * budget))) {
@@ -133,7 +137,8 @@ double LatticeCoverSeconds(const Ball& ball, double eps, const Lattice& lattice,
   double clips = 1.0;
   if (options.placement == LatticeCoverOptions::Placement::kOptimized) {
     clips += 12.5 * 2.0 * n * (options.optimization_starts + 2.0);
-    if (options.max_clips > 0) clips = std::min(clips, 1.0 + static_cast<double>(options.max_clips));
+    if (options.max_clips > 0)
+      clips = std::min(clips, 1.0 + static_cast<double>(options.max_clips));
   }
   const double store = builds_cover ? (0.1e-6 + 0.1e-6 * n) * clipped : 0.0;
   return clips * clipped * per_candidate + store;

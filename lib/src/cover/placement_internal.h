@@ -42,7 +42,6 @@ using spherecover::kMaxLatticeCoverSeconds;
 using spherecover::LatticeCoverSeconds;
 using spherecover::RankLatticesSeconds;
 
-
 }  // namespace spherecover::internal
 
 #endif  // SPHERECOVER_COVER_PLACEMENT_INTERNAL_H_

@@ -1,7 +1,6 @@
 // Copyright 2026 The spherecover Authors.
 // Non-lattice cover refinement: see spherecover/cover/refine.h.
 #include "spherecover/cover/refine.h"
-#include "spherecover/cover/shell_cover.h"
 
 #include <ceres/ceres.h>
 
@@ -21,6 +20,7 @@
 #include "spherecover/core/error.h"
 #include "spherecover/cover/certificate.h"
 #include "spherecover/cover/lattice_cover.h"
+#include "spherecover/cover/shell_cover.h"
 
 namespace spherecover {
 namespace internal {
@@ -211,9 +211,15 @@ void Circle3(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Ve
     Eigen::Vector2d c2;
     double r2;
     Circle2(a, p, &c2, &r2);
-    if (r2 > *r) { *c = c2; *r = r2; }
+    if (r2 > *r) {
+      *c = c2;
+      *r = r2;
+    }
     Circle2(b, p, &c2, &r2);
-    if (r2 > *r) { *c = c2; *r = r2; }
+    if (r2 > *r) {
+      *c = c2;
+      *r = r2;
+    }
     return;
   }
   const Eigen::Vector2d o((w.y() * u.squaredNorm() - u.y() * w.squaredNorm()) / d,
@@ -390,8 +396,8 @@ double Polish2D(Eigen::Matrix2Xd* x) {
           break;
         case CriticalPoint2D::Type::kAntipode:
           problem.AddResidualBlock(
-              new ceres::AutoDiffCostFunction<AntipodeCost, 1, 2, 1>(new AntipodeCost{sm}),
-              nullptr, xi, &r);
+              new ceres::AutoDiffCostFunction<AntipodeCost, 1, 2, 1>(new AntipodeCost{sm}), nullptr,
+              xi, &r);
           break;
       }
     }
@@ -440,7 +446,10 @@ double SampleGap(const Eigen::MatrixXd& x, const std::vector<Eigen::VectorXd>& p
     double best = std::numeric_limits<double>::infinity();
     for (int i = 0; i < x.cols(); ++i) {
       const double d = (x.col(i) - pts[s]).squaredNorm();
-      if (d < best) { best = d; (*owner)[s] = i; }
+      if (d < best) {
+        best = d;
+        (*owner)[s] = i;
+      }
     }
     g = std::max(g, std::sqrt(best));
   }
@@ -473,7 +482,10 @@ void OptimiseGeneric(Eigen::MatrixXd* x, int iterations, std::mt19937_64& rng) {
         double fd = -1.0;
         for (int s : own[i]) {
           const double d = (pts[s] - c).squaredNorm();
-          if (d > fd) { fd = d; far = s; }
+          if (d > fd) {
+            fd = d;
+            far = s;
+          }
         }
         c += (pts[far] - c) / (t + 2.0);
       }
@@ -490,13 +502,12 @@ void OptimiseGeneric(Eigen::MatrixXd* x, int iterations, std::mt19937_64& rng) {
     for (std::size_t s = 0; s < pts.size(); ++s) {
       const double d = (x->col(owner[s]) - pts[s]).norm();
       if (d < 0.7 * g) continue;
-      auto* cost = new ceres::DynamicAutoDiffCostFunction<SampleCost, 8>(
-          new SampleCost{pts[s], sm});
+      auto* cost =
+          new ceres::DynamicAutoDiffCostFunction<SampleCost, 8>(new SampleCost{pts[s], sm});
       cost->AddParameterBlock(dim);
       cost->AddParameterBlock(1);
       cost->SetNumResiduals(1);
-      problem.AddResidualBlock(cost, nullptr,
-                               std::vector<double*>{x->col(owner[s]).data(), &r});
+      problem.AddResidualBlock(cost, nullptr, std::vector<double*>{x->col(owner[s]).data(), &r});
     }
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RadiusCost, 1, 1>(new RadiusCost),
                              nullptr, &r);
@@ -561,8 +572,9 @@ Certificate CertifyAtGap(BallCover* cover, double estimate, std::uint64_t seed) 
   cover->eps = cert.max_gap;
   cert.covered = cert.kind != CertificateKind::kEmpirical;
   if (!cert.covered) {
-    cert.method += "; the radius is this sampled lower bound of the configuration's largest gap,"
-                   " not a certificate";
+    cert.method +=
+        "; the radius is this sampled lower bound of the configuration's largest gap,"
+        " not a certificate";
   }
   cover->certificate = cert;
   return cert;
@@ -580,8 +592,9 @@ Certificate TrivialCover(BallCover* cover) {
   cert.max_gap = 1.0;
   cert.witness = Eigen::VectorXd::Zero(cover->centers.rows());
   cert.witness[0] = 1.0;
-  cert.method = "trivial: every centre at the origin, whose largest gap is the radius 1 exactly"
-                " (the search found no configuration below 1)";
+  cert.method =
+      "trivial: every centre at the origin, whose largest gap is the radius 1 exactly"
+      " (the search found no configuration below 1)";
   cover->certificate = cert;
   return cert;
 }
@@ -666,8 +679,8 @@ int Hop2D(int hops, int iterations, double target, std::mt19937_64& rng, Eigen::
 // local search follow, shared among the `chains` best distinct starts; they
 // stop once a gap <= target is found (FewerBalls' goal).
 Eigen::MatrixXd BestConfiguration(int dim, int count, const RefineOptions& options,
-                                  std::mt19937_64& rng, const Eigen::MatrixXd* warm,
-                                  int starts, double* gap, int* starts_run, int hops = 0,
+                                  std::mt19937_64& rng, const Eigen::MatrixXd* warm, int starts,
+                                  double* gap, int* starts_run, int hops = 0,
                                   int* hops_run = nullptr,
                                   double target = -std::numeric_limits<double>::infinity()) {
   Eigen::MatrixXd best;
@@ -683,8 +696,8 @@ Eigen::MatrixXd BestConfiguration(int dim, int count, const RefineOptions& optio
       // Ring start: k centres on an outer ring, the rest on an inner ring
       // (or one at the origin), randomly rotated and jittered. The known
       // optima for N = 7..12 have this shape (Zahn 1962; Fejes Toth).
-      const int k = std::min(count - 1, static_cast<int>(std::lround(
-                                            count * (0.55 + 0.3 * Uniform(rng)))));
+      const int k =
+          std::min(count - 1, static_cast<int>(std::lround(count * (0.55 + 0.3 * Uniform(rng)))));
       const int inner = count - k;
       const double rot = 2.0 * internal::kPi * Uniform(rng);
       for (int i = 0; i < count; ++i) {
@@ -847,9 +860,11 @@ double Refinement3DExactSeconds(int top, double target, const RefineOptions& opt
   int last = 4;
   while (last < top && FejesTothRadius(last) > target) ++last;
   double seconds = 0.0;
-  for (int n = top - 1; n >= last; --n) seconds += 2.0 * Start3DExactSeconds(n, options.max_iterations);
+  for (int n = top - 1; n >= last; --n)
+    seconds += 2.0 * Start3DExactSeconds(n, options.max_iterations);
   if (last > 4 || FejesTothRadius(4) > target) {
-    seconds += (kWarmStarts3D + options.starts + Hops3D(options)) * Start3DExactSeconds(last, options.max_iterations);
+    seconds += (kWarmStarts3D + options.starts + Hops3D(options)) *
+               Start3DExactSeconds(last, options.max_iterations);
   }
   return seconds;
 }
@@ -892,7 +907,8 @@ double RefinementSeconds(int dim, std::int64_t count, double target, const Refin
     return seconds + Refinement3DExactSeconds(static_cast<int>(top), target, options);
   }
   const double n = std::max(1.0, 0.8 * static_cast<double>(count));
-  const double starts = 2.0 * static_cast<double>(count) + options.starts + (dim == 2 ? options.hops : 0);
+  const double starts =
+      2.0 * static_cast<double>(count) + options.starts + (dim == 2 ? options.hops : 0);
   const double start = dim == 2 ? Start2DSeconds(n, options.max_iterations)
                                 : StartGenericSeconds(dim, n, options.max_iterations);
   return starts * start + (dim >= 4 ? 1.0 : 0.0);
@@ -966,7 +982,8 @@ std::optional<BallCover> ShellConstruction(int dim, int count) {
   if (!best || !(best->gap_factor < 1.0)) return std::nullopt;
   // The cover of B(0, 1) at eps = gamma: the design is the plan at ratio
   // 1/gamma, the fewest centres that reach it.
-  BallCover cover = MakeShellCover(UnitCover(Eigen::MatrixXd::Zero(dim, 1)).ball, best->gap_factor, so);
+  BallCover cover =
+      MakeShellCover(UnitCover(Eigen::MatrixXd::Zero(dim, 1)).ball, best->gap_factor, so);
   const Eigen::Index have = cover.centers.cols();
   cover.centers.conservativeResize(Eigen::NoChange, count);
   for (Eigen::Index k = have; k < count; ++k) cover.centers.col(k) = cover.centers.col(0);
@@ -987,9 +1004,11 @@ double MinimalCoveringRadiusSeconds(int dim, int count, const RefineOptions& opt
   // The certificate of the result and the competing construction (CGAL's
   // exact gap): small beside the search.
   const double certify = 1e-5 * n;
-  if (dim == 2) return (options.starts + options.hops) * Start2DSeconds(n, options.max_iterations) + certify;
+  if (dim == 2)
+    return (options.starts + options.hops) * Start2DSeconds(n, options.max_iterations) + certify;
   if (count <= internal::kExactSearch3DMaxCount) {
-    return (options.starts + Hops3D(options)) * Start3DExactSeconds(n, options.max_iterations) + certify;
+    return (options.starts + Hops3D(options)) * Start3DExactSeconds(n, options.max_iterations) +
+           certify;
   }
   return options.starts * StartGenericSeconds(dim, n, options.max_iterations) + certify;
 }
@@ -998,7 +1017,8 @@ namespace {
 
 // FewerBalls' checks of its arguments and the optimised placement it
 // starts from, shared with its cost model.
-LatticeCoverOptions FewerBallsPlacement(const Ball& ball, double eps, const RefineOptions& options) {
+LatticeCoverOptions FewerBallsPlacement(const Ball& ball, double eps,
+                                        const RefineOptions& options) {
   ball.Validate();
   if (!std::isfinite(eps) || eps <= 0.0) {
     std::ostringstream os;
@@ -1015,7 +1035,8 @@ LatticeCoverOptions FewerBallsPlacement(const Ball& ball, double eps, const Refi
 
 }  // namespace
 
-double FewerBallsSeconds(const Ball& ball, double eps, const Lattice& lattice, const RefineOptions& options) {
+double FewerBallsSeconds(const Ball& ball, double eps, const Lattice& lattice,
+                         const RefineOptions& options) {
   const LatticeCoverOptions lo = FewerBallsPlacement(ball, eps, options);
   const double place = internal::LatticeCoverSeconds(ball, eps, lattice, lo, /*builds_cover=*/true);
   // The size of the cover to refine: counted with the optimised placement
@@ -1035,11 +1056,12 @@ double FewerBallsSeconds(const Ball& ball, double eps, const Lattice& lattice, c
 
 RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  const double estimate = MinimalCoveringRadiusSeconds(dim, count, options);  // checks the arguments
+  const double estimate =
+      MinimalCoveringRadiusSeconds(dim, count, options);  // checks the arguments
   if (estimate > options.max_seconds) {
     std::ostringstream os;
-    os << "refine: MinimalCoveringRadius(dim = " << dim << ", count = " << count << ") with starts = "
-       << options.starts;
+    os << "refine: MinimalCoveringRadius(dim = " << dim << ", count = " << count
+       << ") with starts = " << options.starts;
     const bool hopping = dim == 2 || (dim == 3 && count <= internal::kExactSearch3DMaxCount);
     if (hopping) os << ", hops = " << options.hops;
     os << ", max_iterations = " << options.max_iterations << " would take about " << Brief(estimate)
@@ -1060,8 +1082,10 @@ RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& opt
     // sphere is at distance^2 1 - 2d + |x_i|^2 >= 1 from each (docs/theory.md).
     summary.cover = UnitCover(Eigen::MatrixXd::Zero(dim, count));
     Certificate cert = TrivialCover(&summary.cover);
-    cert.method = "optimal: at most n balls of radius below 1 never cover the unit n-ball (their centres lie in a "
-                  "hyperplane; docs/theory.md), and the origin's ball covers it at 1";
+    cert.method =
+        "optimal: at most n balls of radius below 1 never cover the unit n-ball (their centres lie "
+        "in a "
+        "hyperplane; docs/theory.md), and the origin's ball covers it at 1";
     summary.cover.certificate = cert;
     summary.termination = RefineSummary::Termination::kConverged;
     return finish(cert);
@@ -1085,8 +1109,8 @@ RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& opt
     gap = 1.0;
   } else if (dim == 3 && count <= internal::kExactSearch3DMaxCount) {
     x = internal::BestConfiguration3D(count, options.starts, options.hops, options.chains,
-                                      options.max_iterations, options.seed, &gap, &summary.starts_run,
-                                      &summary.hops_run);
+                                      options.max_iterations, options.seed, &gap,
+                                      &summary.starts_run, &summary.hops_run);
   } else {
     std::mt19937_64 rng(options.seed);
     x = BestConfiguration(dim, count, options, rng, nullptr, options.starts, &gap,
@@ -1192,8 +1216,8 @@ RefineSummary RemoveCentres(const BallCover& start, const RefineOptions& options
         // ball and lattice, seeded by options.seed.
         double g;
         const Eigen::MatrixXd z = internal::BestConfiguration3D(
-            n - 1, options.starts, options.hops, options.chains, options.max_iterations, options.seed, &g,
-            &summary.starts_run, &summary.hops_run, target);
+            n - 1, options.starts, options.hops, options.chains, options.max_iterations,
+            options.seed, &g, &summary.starts_run, &summary.hops_run, target);
         if (accept(z, g)) {
           current = z;
           removed = true;
@@ -1209,7 +1233,8 @@ RefineSummary RemoveCentres(const BallCover& start, const RefineOptions& options
     // more starts repeats a run with fewer up to the first removal the
     // fewer starts miss, and never ends with more centres.
     const auto attempt_rng = [&](std::uint64_t attempt) {
-      return std::mt19937_64(options.seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(n - 1)) ^
+      return std::mt19937_64(options.seed ^
+                             (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(n - 1)) ^
                              (0xC2B2AE3D27D4EB4FULL * (attempt + 1)));
     };
     // Warm starts: drop centre k, re-optimise the rest.
@@ -1220,8 +1245,8 @@ RefineSummary RemoveCentres(const BallCover& start, const RefineOptions& options
       }
       double g;
       std::mt19937_64 warm_rng = dim >= 4 ? attempt_rng(k) : std::mt19937_64();
-      Eigen::MatrixXd z = BestConfiguration(dim, n - 1, options, dim >= 4 ? warm_rng : rng, &y, 1, &g,
-                                            &summary.starts_run);
+      Eigen::MatrixXd z = BestConfiguration(dim, n - 1, options, dim >= 4 ? warm_rng : rng, &y, 1,
+                                            &g, &summary.starts_run);
       if (accept(z, g)) {
         current = z;
         removed = true;
@@ -1231,8 +1256,8 @@ RefineSummary RemoveCentres(const BallCover& start, const RefineOptions& options
       std::mt19937_64 fresh_rng = attempt_rng(static_cast<std::uint64_t>(n));
       for (int s = 0; s < options.starts && !removed; ++s) {
         double g;
-        Eigen::MatrixXd z = BestConfiguration(dim, n - 1, options, fresh_rng, nullptr, 1, &g,
-                                              &summary.starts_run);
+        Eigen::MatrixXd z =
+            BestConfiguration(dim, n - 1, options, fresh_rng, nullptr, 1, &g, &summary.starts_run);
         if (accept(z, g)) {
           current = z;
           removed = true;
@@ -1242,8 +1267,8 @@ RefineSummary RemoveCentres(const BallCover& start, const RefineOptions& options
     if (!removed && dim < 4) {  // fresh multi-start with n - 1 centres
       double g;
       // In 2-D the hops follow, until the cover holds at eps.
-      Eigen::MatrixXd z = BestConfiguration(dim, n - 1, options, rng, nullptr, options.starts,
-                                            &g, &summary.starts_run, dim == 2 ? options.hops : 0,
+      Eigen::MatrixXd z = BestConfiguration(dim, n - 1, options, rng, nullptr, options.starts, &g,
+                                            &summary.starts_run, dim == 2 ? options.hops : 0,
                                             &summary.hops_run, target);
       if (accept(z, g)) {
         current = z;
@@ -1311,7 +1336,8 @@ RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
     const bool hopping = dim == 2 || dim == 3;
     if (hopping) what << ", hops = " << options.hops;
     what << ", max_iterations = " << options.max_iterations;
-    refuse(what.str(), refinement, std::string("use a larger eps or fewer starts") + (hopping ? " or hops" : ""));
+    refuse(what.str(), refinement,
+           std::string("use a larger eps or fewer starts") + (hopping ? " or hops" : ""));
   }
   return RemoveCentres(lat, options, t0);
 }
@@ -1330,10 +1356,12 @@ Certificate CheckStart(const BallCover& start, const RefineOptions& options) {
     throw InvalidArgumentError(os.str());
   }
   CheckOptions(options);
-  if (start.centers.rows() != start.ball.dim() || start.centers.cols() < 1 || !start.centers.allFinite()) {
+  if (start.centers.rows() != start.ball.dim() || start.centers.cols() < 1 ||
+      !start.centers.allFinite()) {
     std::ostringstream os;
     os << "refine: the start cover's centres must be a " << start.ball.dim()
-       << " x N matrix (N >= 1) of finite numbers; got " << start.centers.rows() << " x " << start.centers.cols();
+       << " x N matrix (N >= 1) of finite numbers; got " << start.centers.rows() << " x "
+       << start.centers.cols();
     throw InvalidArgumentError(os.str());
   }
   return VerifyCover(start);
@@ -1341,9 +1369,10 @@ Certificate CheckStart(const BallCover& start, const RefineOptions& options) {
 
 std::string StartRefusal(const BallCover& start, const Certificate& cert) {
   std::ostringstream os;
-  os << "refine: the start cover (" << start.count() << " centres) is not certified: " << ToString(cert.kind)
-     << (cert.covered ? "" : ", not covered") << ", largest gap " << cert.max_gap << " (eps = " << start.eps
-     << "); FewerBalls starts only from a cover proved to cover";
+  os << "refine: the start cover (" << start.count()
+     << " centres) is not certified: " << ToString(cert.kind)
+     << (cert.covered ? "" : ", not covered") << ", largest gap " << cert.max_gap
+     << " (eps = " << start.eps << "); FewerBalls starts only from a cover proved to cover";
   return os.str();
 }
 
@@ -1364,9 +1393,9 @@ RefineSummary FewerBalls(const BallCover& start, const RefineOptions& options) {
   const double refinement = FewerBallsSeconds(start, options);
   if (refinement > options.max_seconds) {
     std::ostringstream os;
-    os << "refine: FewerBalls from " << start.count() << " centres in dimension " << start.ball.dim()
-       << " with starts = " << options.starts << " would take about " << Brief(refinement)
-       << " s (estimate; options.max_seconds = " << Brief(options.max_seconds)
+    os << "refine: FewerBalls from " << start.count() << " centres in dimension "
+       << start.ball.dim() << " with starts = " << options.starts << " would take about "
+       << Brief(refinement) << " s (estimate; options.max_seconds = " << Brief(options.max_seconds)
        << " s): use a larger eps or fewer starts";
     throw InvalidArgumentError(os.str());
   }

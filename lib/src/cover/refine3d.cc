@@ -73,18 +73,21 @@ bool Solve3(const T a[3][3], const T b[3], T o[3]) {
   const T det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
                 a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
                 a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
-  using std::abs;
   using ceres::abs;
+  using std::abs;
   if (!(abs(det) > T(1e-18))) return false;
-  o[0] = (b[0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (b[1] * a[2][2] - a[1][2] * b[2]) +
-          a[0][2] * (b[1] * a[2][1] - a[1][1] * b[2])) /
-         det;
-  o[1] = (a[0][0] * (b[1] * a[2][2] - a[1][2] * b[2]) - b[0] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+  o[0] =
+      (b[0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+       a[0][1] * (b[1] * a[2][2] - a[1][2] * b[2]) + a[0][2] * (b[1] * a[2][1] - a[1][1] * b[2])) /
+      det;
+  o[1] = (a[0][0] * (b[1] * a[2][2] - a[1][2] * b[2]) -
+          b[0] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
           a[0][2] * (a[1][0] * b[2] - b[1] * a[2][0])) /
          det;
-  o[2] = (a[0][0] * (a[1][1] * b[2] - b[1] * a[2][1]) - a[0][1] * (a[1][0] * b[2] - b[1] * a[2][0]) +
-          b[0] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])) /
-         det;
+  o[2] =
+      (a[0][0] * (a[1][1] * b[2] - b[1] * a[2][1]) - a[0][1] * (a[1][0] * b[2] - b[1] * a[2][0]) +
+       b[0] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])) /
+      det;
   return true;
 }
 
@@ -475,7 +478,8 @@ void Ball3(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vect
     }
     return;
   }
-  const Eigen::Vector3d rel = (u.squaredNorm() * v.cross(w) + v.squaredNorm() * w.cross(u)) / (2.0 * w2);
+  const Eigen::Vector3d rel =
+      (u.squaredNorm() * v.cross(w) + v.squaredNorm() * w.cross(u)) / (2.0 * w2);
   *o = a + rel;
   *r = rel.norm();
 }
@@ -736,9 +740,9 @@ std::vector<int> RemovalOrder3D(const Eigen::Matrix3Xd& x) {
 // MinimalCoveringRadius): up to that point it is the same search, so
 // FewerBalls reaches `count` centres whenever MinimalCoveringRadius with the
 // same options and seed finds a radius <= target.
-Eigen::MatrixXd BestConfiguration3D(int count, int starts, int hops, int chains,
-                                    int iterations, std::uint64_t seed, double* gap, int* starts_run,
-                                    int* hops_run, double target) {
+Eigen::MatrixXd BestConfiguration3D(int count, int starts, int hops, int chains, int iterations,
+                                    std::uint64_t seed, double* gap, int* starts_run, int* hops_run,
+                                    double target) {
   std::mt19937_64 rng(seed);
   Eigen::Matrix3Xd best;
   double best_gap = std::numeric_limits<double>::infinity();

@@ -50,7 +50,8 @@ void CheckOptions(const ShellCoverOptions& options) {
 double ShellGapFactor(double cos_angle, bool central_ball, double* shell_factor) {
   const double c = cos_angle;
   if (!(c > 0.0 && c <= 1.0)) {
-    throw InvalidArgumentError("ShellGapFactor: cos_angle = " + RoundTrip(c) + " must be in (0, 1]");
+    throw InvalidArgumentError("ShellGapFactor: cos_angle = " + RoundTrip(c) +
+                               " must be in (0, 1]");
   }
   double t;
   if (c * c <= (central_ball ? 0.75 : 0.5)) {
@@ -58,7 +59,8 @@ double ShellGapFactor(double cos_angle, bool central_ball, double* shell_factor)
   } else if (!central_ball) {
     t = 1.0 / (2.0 * c);  // the origin and the sphere balance
   } else {
-    t = 1.0 / (2.0 * c * (1.0 - 1.0 / (4.0 * c * c)));  // the central ball's reach and the sphere balance
+    t = 1.0 /
+        (2.0 * c * (1.0 - 1.0 / (4.0 * c * c)));  // the central ball's reach and the sphere balance
   }
   if (shell_factor) *shell_factor = t;
   // Evaluated at t rather than taken from the closed form, and raised by a
@@ -92,9 +94,11 @@ std::vector<ShellCoverDesign> ShellCoverDesigns(int dim, const ShellCoverOptions
   return designs;
 }
 
-std::optional<ShellCoverDesign> PlanShellCover(int dim, double ratio, const ShellCoverOptions& options) {
+std::optional<ShellCoverDesign> PlanShellCover(int dim, double ratio,
+                                               const ShellCoverOptions& options) {
   if (!std::isfinite(ratio) || !(ratio > 0)) {
-    throw InvalidArgumentError("shell cover: ratio R/eps = " + RoundTrip(ratio) + " must be finite and > 0");
+    throw InvalidArgumentError("shell cover: ratio R/eps = " + RoundTrip(ratio) +
+                               " must be finite and > 0");
   }
   std::optional<ShellCoverDesign> best;
   for (const ShellCoverDesign& d : ShellCoverDesigns(dim, options)) {
@@ -130,7 +134,8 @@ Frame MakeFrame(const Ball& ball, double eps, const ShellCoverOptions& options) 
 
 }  // namespace
 
-std::optional<ShellCoverDesign> PlanShellCover(const Ball& ball, double eps, const ShellCoverOptions& options) {
+std::optional<ShellCoverDesign> PlanShellCover(const Ball& ball, double eps,
+                                               const ShellCoverOptions& options) {
   const Frame f = MakeFrame(ball, eps, options);
   return PlanShellCover(ball.dim(), ball.radius / f.eps_placed, options);
 }
@@ -150,15 +155,17 @@ ShellCoverDesign PlanOrThrow(int n, double ratio, const ShellCoverOptions& optio
       by = d.code + " (" + std::to_string(d.count()) + " centres)";
     }
   }
-  throw InvalidArgumentError("shell cover: R/eps = " + RoundTrip(ratio) + " in dimension " + std::to_string(n) +
-                             " is beyond every certified spherical code with at most " +
-                             std::to_string(options.max_centres) + " points; the largest ratio covered is " +
-                             RoundTrip(reach) + ", by " + by);
+  throw InvalidArgumentError(
+      "shell cover: R/eps = " + RoundTrip(ratio) + " in dimension " + std::to_string(n) +
+      " is beyond every certified spherical code with at most " +
+      std::to_string(options.max_centres) + " points; the largest ratio covered is " +
+      RoundTrip(reach) + ", by " + by);
 }
 
 }  // namespace
 
-ShellCoverDesign RequireShellCoverPlan(const Ball& ball, double eps, const ShellCoverOptions& options) {
+ShellCoverDesign RequireShellCoverPlan(const Ball& ball, double eps,
+                                       const ShellCoverOptions& options) {
   const Frame f = MakeFrame(ball, eps, options);
   return PlanOrThrow(ball.dim(), ball.radius / f.eps_placed, options);
 }
@@ -186,7 +193,8 @@ BallCover MakeShellCover(const Ball& ball, double eps, const ShellCoverOptions& 
   cover.eps = eps;
   const int count = static_cast<int>(plan.count());
   cover.centers.resize(n, count);
-  for (int k = 0; k < code.size(); ++k) cover.centers.col(k) = ball.center + back * (t * code.points.col(k));
+  for (int k = 0; k < code.size(); ++k)
+    cover.centers.col(k) = ball.center + back * (t * code.points.col(k));
   if (plan.central_ball) cover.centers.col(count - 1) = ball.center;
   cover.method = "shell:" + plan.name();
   Certificate& cert = cover.certificate;
@@ -200,14 +208,16 @@ BallCover MakeShellCover(const Ball& ball, double eps, const ShellCoverOptions& 
   std::ostringstream os;
   os.precision(9);
   if (code.size() == 0) {
-    os << "shell construction: the central ball alone (" << code.certificate << "); largest gap <= R";
+    os << "shell construction: the central ball alone (" << code.certificate
+       << "); largest gap <= R";
   } else {
-    os << "shell construction: " << code.size() << " centres on the " << code.name << " code (cos theta = "
-       << code.cos_angle << ", " << code.certificate << ") at radius " << t
-       << (plan.central_ball ? " and one at the centre" : "") << "; largest gap <= " << plan.gap_factor
-       << " R (docs/theory.md, section 4a)";
+    os << "shell construction: " << code.size() << " centres on the " << code.name
+       << " code (cos theta = " << code.cos_angle << ", " << code.certificate << ") at radius " << t
+       << (plan.central_ball ? " and one at the centre" : "")
+       << "; largest gap <= " << plan.gap_factor << " R (docs/theory.md, section 4a)";
   }
-  if (eps_placed < eps) os << "; built at eps - " << (eps - eps_placed) << " for the rounding of the stored centres";
+  if (eps_placed < eps)
+    os << "; built at eps - " << (eps - eps_placed) << " for the rounding of the stored centres";
   cert.method = os.str();
   return cover;
 }

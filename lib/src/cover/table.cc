@@ -271,7 +271,8 @@ bool CoveringTableOptions::IsValid(std::string* why) const {
     os << "optimization_starts = " << optimization_starts << " must be >= 0";
   } else if (refine_max_dim < 0 || refine_max_dim > kMaxRefineDim) {
     os << "refine_max_dim = " << refine_max_dim << " must be in 0.." << kMaxRefineDim
-       << " (refined covers are certified exactly up to 4 dimensions: CGAL in 2-D and 3-D, the exact n-D"
+       << " (refined covers are certified exactly up to 4 dimensions: CGAL in 2-D and 3-D, the "
+          "exact n-D"
           " check of their few centres in 4-D)";
   } else if (refine_max_count < 1) {
     os << "refine_max_count = " << refine_max_count << " must be >= 1";
@@ -330,7 +331,8 @@ std::optional<ShellCoverDesign> RefineShellStart(const CoveringTableRow& row) {
   ball.center = Eigen::VectorXd::Zero(row.dim);
   ball.radius = row.ratio;
   std::optional<ShellCoverDesign> start = internal::PlanShellRefineStart(ball, 1.0);
-  if (start && row.optimized.kind == TableCount::Kind::kExact && start->count() >= row.optimized.value) {
+  if (start && row.optimized.kind == TableCount::Kind::kExact &&
+      start->count() >= row.optimized.value) {
     start.reset();
   }
   return start;
@@ -359,12 +361,13 @@ void DeriveCertifiedCounts(CoveringTableRow* row, bool with_shell) {
     row->shell.kind = TableCount::Kind::kExact;
     row->shell.value = d->count();
     row->shell_code = d->name();
-    row->shell.method = d->code_size == 0
-                            ? "shell construction (shell_cover.h): the central ball alone (R/eps <= 1)"
-                            : "shell construction (shell_cover.h): " + std::to_string(d->code_size) +
-                                  " centres on the " + d->code + " code" +
-                                  (d->central_ball ? " and one at the centre" : "") + ", largest gap <= " +
-                                  Brief(d->gap_factor) + " R; " + d->code_certificate;
+    row->shell.method =
+        d->code_size == 0
+            ? "shell construction (shell_cover.h): the central ball alone (R/eps <= 1)"
+            : "shell construction (shell_cover.h): " + std::to_string(d->code_size) +
+                  " centres on the " + d->code + " code" +
+                  (d->central_ball ? " and one at the centre" : "") +
+                  ", largest gap <= " + Brief(d->gap_factor) + " R; " + d->code_certificate;
   } else {
     row->shell.kind = TableCount::Kind::kNotComputed;
     row->shell.method = "no certified spherical code (shell_cover.h) reaches this ratio";
@@ -390,7 +393,8 @@ void DeriveCertifiedCounts(CoveringTableRow* row, bool with_shell) {
     if (!c.count || !c.count->computed()) continue;
     const bool exact = c.count->kind == TableCount::Kind::kExact;
     const bool have_exact = row->best.kind == TableCount::Kind::kExact;
-    if (!row->best.computed() || (exact && !have_exact) || (exact == have_exact && c.count->value < row->best.value)) {
+    if (!row->best.computed() || (exact && !have_exact) ||
+        (exact == have_exact && c.count->value < row->best.value)) {
       row->best.kind = c.count->kind;
       row->best.value = c.count->value;
       row->best_method = c.method;
@@ -398,8 +402,9 @@ void DeriveCertifiedCounts(CoveringTableRow* row, bool with_shell) {
   }
   if (row->best.computed()) {
     row->best.method = "the fewest of the row's certified counts (" +
-                       std::string(row->best.kind == TableCount::Kind::kExact ? "smallest exact count"
-                                                                               : "no exact count: smallest estimate") +
+                       std::string(row->best.kind == TableCount::Kind::kExact
+                                       ? "smallest exact count"
+                                       : "no exact count: smallest estimate") +
                        "): " + row->best_method;
   }
 }
@@ -469,7 +474,8 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
                         : std::max<std::int64_t>(1, static_cast<std::int64_t>(w.candidates / 8.0));
     lo.seed = options.seed;
     lo.estimate_paths = options.estimate_paths;
-    lo.max_seconds = std::numeric_limits<double>::infinity();  // the table's budget decides (CoveringTableOptions)
+    lo.max_seconds = std::numeric_limits<double>::infinity();  // the table's budget decides
+                                                               // (CoveringTableOptions)
     const LatticeCoverCount c = CountLatticeCover(ball, eps, l, lo);
     TableCount count = FromLatticeCount(c, Seconds(t));
     if (!c.exact) {
@@ -544,8 +550,9 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
     if (affordable < 0 && clips < 3) {
       std::ostringstream os;
       os << "not computed: one clip of about " << Brief(candidates) << " candidates needs about "
-         << Brief(candidates * unit) << " work, and the budget (work_budget = "
-         << Brief(options.work_budget) << ") allows fewer than 3: the centred and deep-hole "
+         << Brief(candidates * unit)
+         << " work, and the budget (work_budget = " << Brief(options.work_budget)
+         << ") allows fewer than 3: the centred and deep-hole "
          << "offsets and the final count";
       row.optimized = NotComputed(os.str());
     } else {
@@ -573,8 +580,8 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
         row.optimized = FromLatticeCount(c, Seconds(t));
         if (lo.max_clips == 0) {
           row.optimized.method += "; offset search with the centred and deep-hole starts and " +
-                                  std::to_string(lo.optimization_starts) +
-                                  " random starts, seed " + std::to_string(options.seed);
+                                  std::to_string(lo.optimization_starts) + " random starts, seed " +
+                                  std::to_string(options.seed);
         } else {
           row.optimized.method +=
               "; offset search capped at " + std::to_string(lo.max_clips) +
@@ -594,19 +601,21 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
   // 20-31 centres there at the ratios a shell code reaches).
   const std::optional<ShellCoverDesign> shell_start = RefineShellStart(row);
   if (dim > options.refine_max_dim) {
-    row.refined = NotComputed(
-        "not computed: n = " + std::to_string(dim) +
-        " > refine_max_dim = " + std::to_string(options.refine_max_dim) +
-        (dim > kMaxRefineDim ? " (above 4 dimensions the refinement is not run)" : ""));
+    row.refined =
+        NotComputed("not computed: n = " + std::to_string(dim) +
+                    " > refine_max_dim = " + std::to_string(options.refine_max_dim) +
+                    (dim > kMaxRefineDim ? " (above 4 dimensions the refinement is not run)" : ""));
   } else if (shell_start && internal::FewestPossible(shell_start->count(), dim)) {
     row.refined.kind = TableCount::Kind::kExact;
     row.refined.value = shell_start->count();
     row.refined.seconds = 0.0;
     row.refined.method = "the shell cover already has the fewest balls possible: " +
-                         std::to_string(shell_start->count()) + " = n + 1 (" + shell_start->name() + ")";
+                         std::to_string(shell_start->count()) + " = n + 1 (" + shell_start->name() +
+                         ")";
   } else if (shell_start && shell_start->count() > options.refine_max_count) {
-    row.refined = NotComputed("not computed: the shell cover has " + std::to_string(shell_start->count()) +
-                              " centres > refine_max_count = " + std::to_string(options.refine_max_count));
+    row.refined =
+        NotComputed("not computed: the shell cover has " + std::to_string(shell_start->count()) +
+                    " centres > refine_max_count = " + std::to_string(options.refine_max_count));
   } else if (!shell_start && row.optimized.kind != TableCount::Kind::kExact) {
     row.refined = NotComputed("not computed: no exact optimised count to start from");
   } else if (!shell_start && row.optimized.value <= row.lower_bound) {
@@ -625,7 +634,8 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
     ro.starts = options.refine_starts;
     ro.hops = options.refine_hops;
     ro.seed = options.seed;
-    const RefineSummary s = shell_start ? FewerBalls(MakeShellCover(ball, eps), ro) : FewerBalls(ball, eps, lattice, ro);
+    const RefineSummary s = shell_start ? FewerBalls(MakeShellCover(ball, eps), ro)
+                                        : FewerBalls(ball, eps, lattice, ro);
     const Certificate& cert = s.cover.certificate;
     const bool certified =
         cert.covered && cert.max_gap <= eps &&
@@ -640,10 +650,11 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
       // BriefReport() without its timing, so that the row is deterministic.
       std::ostringstream os;
       os << "refine (FewerBalls): " << s.cover.count() << " centres from " << s.initial_count
-         << (shell_start ? " centres of the shell cover (" + shell_start->name() + ")" : std::string(" optimised lattice centres"))
-         << ", " << s.starts_run << " starts (seed " << options.seed
-         << "), " << ToString(s.termination) << "; certificate " << ToString(cert.kind)
-         << ", largest gap " << Brief(cert.max_gap) << " <= eps = 1";
+         << (shell_start ? " centres of the shell cover (" + shell_start->name() + ")"
+                         : std::string(" optimised lattice centres"))
+         << ", " << s.starts_run << " starts (seed " << options.seed << "), "
+         << ToString(s.termination) << "; certificate " << ToString(cert.kind) << ", largest gap "
+         << Brief(cert.max_gap) << " <= eps = 1";
       row.refined.method = os.str();
     }
   }
@@ -729,9 +740,8 @@ CoveringTableOptions OptionsFromJson(const json& j, const std::string& field,
   o.refine_max_count = IntField(f("refine_max_count"), field + ".refine_max_count", file);
   o.refine_starts = IntField(f("refine_starts"), field + ".refine_starts", file);
   // Absent from files written before the hops existed: they ran none.
-  o.refine_hops = j.contains("refine_hops")
-                      ? IntField(f("refine_hops"), field + ".refine_hops", file)
-                      : 0;
+  o.refine_hops =
+      j.contains("refine_hops") ? IntField(f("refine_hops"), field + ".refine_hops", file) : 0;
   // Absent from files written before the lattice ranking existed.
   if (j.contains("rank_lattices")) {
     if (!j["rank_lattices"].is_boolean()) {
@@ -818,14 +828,15 @@ CoveringTableRow RowFromJson(const json& j, const std::string& prefix, const std
   // respect it: a count below it is no cover, whatever the file says.
   if (const std::int64_t bound = VolumeLowerBound(r.ratio, r.dim); r.lower_bound != bound) {
     throw DataFileError(file, prefix + "lower_bound",
-                        "is " + std::to_string(r.lower_bound) + ", but ceil((R/eps)^n) for R/eps = " +
-                            internal::RoundTrip(r.ratio) + ", n = " + std::to_string(r.dim) + " is " +
-                            std::to_string(bound));
+                        "is " + std::to_string(r.lower_bound) +
+                            ", but ceil((R/eps)^n) for R/eps = " + internal::RoundTrip(r.ratio) +
+                            ", n = " + std::to_string(r.dim) + " is " + std::to_string(bound));
   }
-  for (const auto& [name, count] : {std::pair<const char*, const TableCount*>{"n_centered", &r.centered},
-                                    {"n_optimized", &r.optimized},
-                                    {"n_refined", &r.refined},
-                                    {"n_fewest", &r.fewest}}) {
+  for (const auto& [name, count] :
+       {std::pair<const char*, const TableCount*>{"n_centered", &r.centered},
+        {"n_optimized", &r.optimized},
+        {"n_refined", &r.refined},
+        {"n_fewest", &r.fewest}}) {
     if (count->kind == TableCount::Kind::kExact && count->value < r.lower_bound) {
       throw DataFileError(file, prefix + name,
                           "is " + std::to_string(count->value) + ", below the row's lower bound " +

@@ -31,9 +31,7 @@ namespace {
 // engine's output sequence is fixed by the standard, this mapping is ours,
 // so the search is identical on every standard library (unlike
 // std::uniform_real_distribution).
-double Uniform01(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
+double Uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 // Minimum-norm point of the convex hull of the m unit vectors g_0..g_{m-1}
 // (Gilbert's algorithm, IEEE Trans. Autom. Control 11 (1966), with exact
@@ -51,10 +49,10 @@ double Uniform01(std::mt19937_64& rng) {
 // The hull is small (at most 4n + 4 points) and only a direction is needed,
 // so a fixed number of iterations suffices.
 struct HullWorkspace {
-  std::vector<double> gram;      // m x m, column b valid if have_column[b]
+  std::vector<double> gram;  // m x m, column b valid if have_column[b]
   std::vector<char> have_column;
-  std::vector<double> dots;      // g_k . w
-  std::vector<double> weights;   // lambda
+  std::vector<double> dots;     // g_k . w
+  std::vector<double> weights;  // lambda
   void Reserve(std::size_t m) {
     gram.resize(m * m);
     have_column.resize(m);
@@ -118,7 +116,8 @@ void MinNormInHull(const double* g, int n, int m, HullWorkspace& ws, double* w) 
   }
 }
 
-void CheckArguments(const Lattice& lattice, const ClosestPointDecoder& decoder, const AdversarialOptions& options) {
+void CheckArguments(const Lattice& lattice, const ClosestPointDecoder& decoder,
+                    const AdversarialOptions& options) {
   const int n = lattice.dim();
   if (decoder.dim() != n) {
     std::ostringstream os;
@@ -128,7 +127,8 @@ void CheckArguments(const Lattice& lattice, const ClosestPointDecoder& decoder, 
   }
   if (options.random_starts < 1) {
     std::ostringstream os;
-    os << "AdversarialCoveringSearch: options.random_starts must be >= 1, got " << options.random_starts;
+    os << "AdversarialCoveringSearch: options.random_starts must be >= 1, got "
+       << options.random_starts;
     throw InvalidArgumentError(os.str());
   }
   if (options.ascent_iterations < 0) {
@@ -197,14 +197,16 @@ double AdversarialSearchSeconds(const Lattice& lattice, const ClosestPointDecode
 AdversarialResult AdversarialCoveringSearch(const Lattice& lattice,
                                             const ClosestPointDecoder& decoder,
                                             const AdversarialOptions& options) {
-  const double estimate = AdversarialSearchSeconds(lattice, decoder, options);  // checks the arguments
+  const double estimate =
+      AdversarialSearchSeconds(lattice, decoder, options);  // checks the arguments
   if (estimate > kMaxAdversarialSeconds) {
     std::ostringstream os;
     os.precision(2);
     os << "AdversarialCoveringSearch: options.random_starts = " << options.random_starts
        << " with ascent_iterations = " << options.ascent_iterations << " on '" << lattice.name()
-       << "' (dimension " << lattice.dim() << ", decoder " << decoder.name() << ") would take about "
-       << estimate << " s (estimate; the limit kMaxAdversarialSeconds is " << kMaxAdversarialSeconds
+       << "' (dimension " << lattice.dim() << ", decoder " << decoder.name()
+       << ") would take about " << estimate << " s (estimate; the limit kMaxAdversarialSeconds is "
+       << kMaxAdversarialSeconds
        << " s): use fewer random_starts, or several searches with other seeds";
     throw InvalidArgumentError(os.str());
   }
@@ -317,11 +319,13 @@ AdversarialResult AdversarialCoveringSearch(const Lattice& lattice,
             order_distance[k] = distance_squared(x.data(), point(k));
           }
           std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(m),
-                    [&](int a, int b) { return order_distance[static_cast<std::size_t>(a)] <
-                                               order_distance[static_cast<std::size_t>(b)]; });
+                    [&](int a, int b) {
+                      return order_distance[static_cast<std::size_t>(a)] <
+                             order_distance[static_cast<std::size_t>(b)];
+                    });
           for (std::size_t k = 0; k < max_active; ++k)
-            std::copy(point(static_cast<std::size_t>(order[k])), point(static_cast<std::size_t>(order[k])) + nn,
-                      spare.data() + k * nn);
+            std::copy(point(static_cast<std::size_t>(order[k])),
+                      point(static_cast<std::size_t>(order[k])) + nn, spare.data() + k * nn);
           active.swap(spare);
           m = max_active;
         }

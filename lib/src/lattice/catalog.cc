@@ -2,11 +2,11 @@
 #include "spherecover/lattice/catalog.h"
 
 #include <algorithm>
-#include <map>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <string>
@@ -101,16 +101,19 @@ std::function<Eigen::VectorXd(const Lattice&)> Natural(std::function<Eigen::Vect
 }
 
 const char* kSplagZn = "Conway & Sloane, SPLAG 3rd ed., ch. 4 sec. 5: deep hole (1/2)^n";
-const char* kSplagAn = "Conway & Sloane, SPLAG 3rd ed., ch. 4 sec. 6.1: deep hole the glue [a], a = floor((n+1)/2)";
+const char* kSplagAn =
+    "Conway & Sloane, SPLAG 3rd ed., ch. 4 sec. 6.1: deep hole the glue [a], a = floor((n+1)/2)";
 const char* kSplagAnStar =
     "Conway & Sloane, SPLAG 3rd ed., ch. 4 sec. 6.6 (Gameckii 1962, Bleicher 1962): rho^2 = "
     "n(n+2)/(12(n+1)) at minimal norm n/(n+1)";
 const char* kSplagDn = "Conway & Sloane, SPLAG 3rd ed., ch. 4 sec. 7.1: deep hole (1/2)^n, n >= 4";
 const char* kSplagDnStar =
-    "Conway & Sloane, SPLAG 3rd ed., ch. 4 sec. 7.4: rho = sqrt(2n)/4 (n even), sqrt(2n-1)/4 (n odd)";
+    "Conway & Sloane, SPLAG 3rd ed., ch. 4 sec. 7.4: rho = sqrt(2n)/4 (n even), sqrt(2n-1)/4 (n "
+    "odd)";
 
 // A lattice from an n x n integer Gram matrix (row-major), with its provenance.
-Lattice IntegerGramLattice(std::string name, const std::int64_t* gram, int n, std::string construction) {
+Lattice IntegerGramLattice(std::string name, const std::int64_t* gram, int n,
+                           std::string construction) {
   RationalMatrix g(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) g(i, j) = gram[i * n + j];
@@ -128,16 +131,16 @@ Lattice IntegerGramLattice(std::string name, const std::int64_t* gram, int n, st
 // dimension 6 that the catalog can certify. Its Voronoi cell has the
 // combinatorics of A6*'s (5040 vertices, 63 relevant pairs).
 Lattice MakeSc6() {
-  static const std::int64_t kGram[6][6] = {
-      {172358, 81225, -46719, 44415, 38771, -78661},
-      {81225, 194982, 52462, 98507, 94324, -37018},
-      {-46719, 52462, 199308, 100128, 96174, -51923},
-      {44415, 98507, 100128, 205838, 40621, -93567},
-      {38771, 94324, 96174, 40621, 198561, -93181},
-      {-78661, -37018, -51923, -93567, -93181, 192887}};
-  return IntegerGramLattice("SC6", &kGram[0][0], 6,
-                            "found by spherecover's local minimisation of covering density from a "
-                            "perturbed E6*; Gram scaled by 1e5 and rounded to integers (docs/lattices.md)");
+  static const std::int64_t kGram[6][6] = {{172358, 81225, -46719, 44415, 38771, -78661},
+                                           {81225, 194982, 52462, 98507, 94324, -37018},
+                                           {-46719, 52462, 199308, 100128, 96174, -51923},
+                                           {44415, 98507, 100128, 205838, 40621, -93567},
+                                           {38771, 94324, 96174, 40621, 198561, -93181},
+                                           {-78661, -37018, -51923, -93567, -93181, 192887}};
+  return IntegerGramLattice(
+      "SC6", &kGram[0][0], 6,
+      "found by spherecover's local minimisation of covering density from a "
+      "perturbed E6*; Gram scaled by 1e5 and rounded to integers (docs/lattices.md)");
 }
 
 // An eight-dimensional lattice found by `spherecover optimize-lattice E8
@@ -161,11 +164,12 @@ Lattice MakeSc8() {
       {73783, -18491, 19950, 84767, -77299, 191105, 86098, 76109},
       {81205, 89339, 10071, -12509, -87074, 86098, 196524, 81490},
       {70233, -21277, 21943, 81120, -76249, 76109, 81490, 185326}};
-  return IntegerGramLattice("SC8", &kGram[0][0], 8,
-                            "found by spherecover optimize-lattice E8 --starts 1 --seed 1 --perturbation 0.01 "
-                            "--max-outer 20 with the first Newton polish (commit 0e3a17c; the final polish "
-                            "reaches 3.372501 from the same command); Gram at covering radius 1 scaled by 1e5 "
-                            "and rounded to integers (docs/lattices.md)");
+  return IntegerGramLattice(
+      "SC8", &kGram[0][0], 8,
+      "found by spherecover optimize-lattice E8 --starts 1 --seed 1 --perturbation 0.01 "
+      "--max-outer 20 with the first Newton polish (commit 0e3a17c; the final polish "
+      "reaches 3.372501 from the same command); Gram at covering radius 1 scaled by 1e5 "
+      "and rounded to integers (docs/lattices.md)");
 }
 
 // Seconds of ComputeVoronoiCellInWeylChamber for the Coxeter lattice A_n^r
@@ -181,9 +185,9 @@ double WeylChamberCost(int n, int r) {
     double seconds;
   };
   static const Cost kCosts[] = {
-      {9, 2, 0.04},  {9, 5, 0.13},  {11, 2, 0.15}, {11, 3, 0.22}, {11, 4, 0.64}, {11, 6, 1.1},
-      {13, 2, 1.3},  {13, 7, 20.5}, {14, 3, 3.5},  {14, 5, 19.2}, {15, 2, 12.8}, {15, 4, 23.0},
-      {15, 8, 334},
+      {9, 2, 0.04},  {9, 5, 0.13},  {11, 2, 0.15}, {11, 3, 0.22}, {11, 4, 0.64},
+      {11, 6, 1.1},  {13, 2, 1.3},  {13, 7, 20.5}, {14, 3, 3.5},  {14, 5, 19.2},
+      {15, 2, 12.8}, {15, 4, 23.0}, {15, 8, 334},
   };
   for (const Cost& c : kCosts)
     if (c.n == n && c.r == r) return c.seconds;
@@ -192,7 +196,9 @@ double WeylChamberCost(int n, int r) {
 
 std::vector<CatalogEntry> Define() {
   std::vector<CatalogEntry> e;
-  auto voronoi_or = [](int n) { return n <= 8 ? RadiusMethod::kVoronoi : RadiusMethod::kLiterature; };
+  auto voronoi_or = [](int n) {
+    return n <= 8 ? RadiusMethod::kVoronoi : RadiusMethod::kLiterature;
+  };
   for (int n = 1; n <= 24; ++n) {
     e.push_back({"Z" + std::to_string(n), [n] { return MakeZn(n); }, voronoi_or(n), Q(n, 4),
                  Natural([n] { return Constant(n, 0.5); }), kSplagZn});
@@ -240,8 +246,10 @@ std::vector<CatalogEntry> Define() {
       if ((n + 1) % r != 0) continue;
       CatalogEntry c{"A" + std::to_string(n) + "^" + std::to_string(r),
                      [n, r] { return MakeCoxeter(n, r); },
-                     n <= 8 ? RadiusMethod::kVoronoi : RadiusMethod::kLowerBound, std::nullopt,
-                     nullptr, ""};
+                     n <= 8 ? RadiusMethod::kVoronoi : RadiusMethod::kLowerBound,
+                     std::nullopt,
+                     nullptr,
+                     ""};
       if (n >= 9 && WeylChamberCost(n, r) > 0) {
         // The Voronoi cell cut to the Weyl chamber: the symmetric group
         // S_(n+1) leaves about (n+1)! times fewer vertices
@@ -278,9 +286,11 @@ std::vector<CatalogEntry> Define() {
       "upper bound rho^2 <= 2 = rho(Leech)^2: the lattice is the orthogonal projection of "
       "Leech (unimodular) onto the span, and projection does not increase distances (Conway, "
       "Parker & Sloane 1982 for rho(Leech) = sqrt 2; SPLAG ch. 6 for the laminated lattices)";
-  e.push_back({"Lambda22*", MakeLambda22Star, RadiusMethod::kUpperBound, Q(2), nullptr, projection});
+  e.push_back(
+      {"Lambda22*", MakeLambda22Star, RadiusMethod::kUpperBound, Q(2), nullptr, projection});
   e.push_back({"Lambda23", MakeLambda23, RadiusMethod::kLowerBound, std::nullopt, nullptr, ""});
-  e.push_back({"Lambda23*", MakeLambda23Star, RadiusMethod::kUpperBound, Q(2), nullptr, projection});
+  e.push_back(
+      {"Lambda23*", MakeLambda23Star, RadiusMethod::kUpperBound, Q(2), nullptr, projection});
   e.push_back({"Leech", MakeLeech, RadiusMethod::kLiterature, Q(2),
                Natural([] { return Constant(24, 1.0 / std::sqrt(8.0)); }),
                "Conway, Parker & Sloane, \"The covering radius of the Leech lattice\", Proc. R. "
@@ -311,7 +321,8 @@ LatticeCheckReport CheckLattice(const Lattice& lattice, const CertifyOptions& op
   const bool exact = lattice.dim() <= options.voronoi_max_dim;
   bool by_delaunay = false;
   if (exact) {
-    const ExactRadiusResult e = ComputeCoveringRadiusExactly(lattice, options.exact, options.voronoi_max_dim);
+    const ExactRadiusResult e =
+        ComputeCoveringRadiusExactly(lattice, options.exact, options.voronoi_max_dim);
     if (!e.certified) {
       r.method = "delaunay";
       r.consistent = false;
@@ -349,14 +360,16 @@ LatticeCheckReport CheckLattice(const Lattice& lattice, const CertifyOptions& op
   AdversarialResult adv = AdversarialCoveringSearch(lattice, *decoder, options.adversarial);
   r.adversarial_max = std::sqrt(adv.max_distance_squared);
   r.samples = adv.samples;
-  if (hole.size() == lattice.dim()) r.deep_hole_distance = std::sqrt(DecoderDistanceSquared(*decoder, hole));
+  if (hole.size() == lattice.dim())
+    r.deep_hole_distance = std::sqrt(DecoderDistanceSquared(*decoder, hole));
   bool ok = msg.str().empty();
   if (rho2) {
     r.covering_radius = std::sqrt(*rho2);
     const double tol = 1e-9 * std::max(1.0, r.covering_radius);
-    const bool is_bound = lattice.covering_radius() &&
-                          lattice.covering_radius()->certificate == RadiusCertificate::kLowerBound &&
-                          r.method != "voronoi" && r.method != "delaunay";
+    const bool is_bound =
+        lattice.covering_radius() &&
+        lattice.covering_radius()->certificate == RadiusCertificate::kLowerBound &&
+        r.method != "voronoi" && r.method != "delaunay";
     if (hole.size() == lattice.dim() && std::abs(r.deep_hole_distance - r.covering_radius) > tol) {
       msg << "the deep hole is at distance " << r.deep_hole_distance << ", not "
           << r.covering_radius << "; ";
@@ -402,13 +415,16 @@ Lattice BuildCatalogLattice(const CatalogEntry& entry, const CertifyOptions& opt
         dopt.max_dim = 10;  // ComputeDelaunayTriangulation's limit
         dopt.witness_perturbation = entry.witness_perturbation;
         const DelaunayCertificate d = CertifyCoveringRadiusByDelaunay(l, dopt);
-        if (!d.certified) throw std::runtime_error(entry.name + ": the Delaunay certificate failed: " + d.failure);
+        if (!d.certified)
+          throw std::runtime_error(entry.name + ": the Delaunay certificate failed: " + d.failure);
         rho = CoveringRadiusFromDelaunay(d);
         break;
       }
-      const ExactRadiusResult e = ComputeCoveringRadiusExactly(l, ExactRadiusMethod::kDelaunay, options.voronoi_max_dim);
+      const ExactRadiusResult e =
+          ComputeCoveringRadiusExactly(l, ExactRadiusMethod::kDelaunay, options.voronoi_max_dim);
       if (!e.certified) {
-        throw std::runtime_error(entry.name + ": the Delaunay certificate failed: " + e.delaunay->failure);
+        throw std::runtime_error(entry.name +
+                                 ": the Delaunay certificate failed: " + e.delaunay->failure);
       }
       rho = e.radius;
       break;

@@ -173,7 +173,8 @@ std::vector<mpq_class> LeechW() {
   return w;
 }
 
-NaturalBasis NaturalOfSection(const NaturalBasis& nb, const std::vector<std::vector<mpq_class>>& w) {
+NaturalBasis NaturalOfSection(const NaturalBasis& nb,
+                              const std::vector<std::vector<mpq_class>>& w) {
   return internal::SectionBasis(nb, w);
 }
 
@@ -192,9 +193,10 @@ Lattice MakeZn(int n) {
 
 Lattice MakeAn(int n) {
   RequireDim("A_n", n, 1);
-  return Finish("A" + std::to_string(n), NaturalAn(n), LatticeFamily::kAn,
-                "A_n: span of the roots e_i - e_{i+1} in R^{n+1} (SPLAG ch. 4 sec. 6.1)",
-                n == 2 ? std::vector<std::string>{"hexagonal-packing"} : std::vector<std::string>{});
+  return Finish(
+      "A" + std::to_string(n), NaturalAn(n), LatticeFamily::kAn,
+      "A_n: span of the roots e_i - e_{i+1} in R^{n+1} (SPLAG ch. 4 sec. 6.1)",
+      n == 2 ? std::vector<std::string>{"hexagonal-packing"} : std::vector<std::string>{});
 }
 
 Lattice MakeAnStar(int n) {
@@ -304,8 +306,7 @@ Lattice MakeCoxeter(int n, int r) {
     g.push_back(v);
   }
   std::vector<mpq_class> glue(n + 1);
-  for (int i = 0; i <= n; ++i)
-    glue[i] = i < s ? mpq_class(n + 1 - s, n + 1) : mpq_class(-s, n + 1);
+  for (int i = 0; i <= n; ++i) glue[i] = i < s ? mpq_class(n + 1 - s, n + 1) : mpq_class(-s, n + 1);
   for (auto& q : glue) q.canonicalize();
   g.push_back(glue);
   const LatticeFamily family =

@@ -94,8 +94,8 @@ DelaunayTriangulation Triangulate(const Mat& gram, double radius_squared_hint,
   const int n = static_cast<int>(gram.rows());
   const Lattice lattice("delaunay", gram);
   const Mat& basis = lattice.basis();  // x = basis * c
-  double r2 = radius_squared_hint > 0 ? 4.0 * radius_squared_hint * 1.05
-                                      : 4.0 * gram.diagonal().maxCoeff();
+  double r2 =
+      radius_squared_hint > 0 ? 4.0 * radius_squared_hint * 1.05 : 4.0 * gram.diagonal().maxCoeff();
   for (int attempt = 0; attempt < 40; ++attempt, r2 *= 1.5) {
     ShortVectorOptions sv_options;
     sv_options.modulo_sign = false;
@@ -176,7 +176,8 @@ DelaunayTriangulation Triangulate(const Mat& gram, double radius_squared_hint,
       queue.pop_back();
       const IntMatrix s = simplices[static_cast<std::size_t>(index)];
       Mat p(n + 1, n);
-      for (int i = 0; i <= n; ++i) p.row(i) = (basis * s.row(i).transpose().cast<double>()).transpose();
+      for (int i = 0; i <= n; ++i)
+        p.row(i) = (basis * s.row(i).transpose().cast<double>()).transpose();
       Mat a(n, n);
       Vec b(n);
       for (int i = 0; i < n; ++i) {
@@ -370,7 +371,6 @@ class BarrierFunction final : public ceres::FirstOrderFunction {
   double mu_;
 };
 
-
 // KKT system of the active set: stationarity of -log det G with multipliers
 // lambda_k (circumradii) and nu_j (walls), and the active constraints as
 // equalities. Solved in the least-squares sense by Ceres (Levenberg-Marquardt
@@ -392,7 +392,8 @@ struct KktResidual {
     Mat local;
     for (int k = 0; k < as; ++k) {
       double r2 = 0;
-      if (!CircumradiusSquared(*simplices[static_cast<std::size_t>(k)], gd, &r2, &local)) return false;
+      if (!CircumradiusSquared(*simplices[static_cast<std::size_t>(k)], gd, &r2, &local))
+        return false;
       stationarity += p[1][k] * local;
       residual[nn + k] = r2 - 1.0;
     }
@@ -403,7 +404,8 @@ struct KktResidual {
     }
     int k = 0;
     for (int a = 0; a < n; ++a) {
-      for (int b = a; b < n; ++b) residual[k++] = (a == b ? 1.0 : std::sqrt(2.0)) * stationarity(a, b);
+      for (int b = a; b < n; ++b)
+        residual[k++] = (a == b ? 1.0 : std::sqrt(2.0)) * stationarity(a, b);
     }
     return true;
   }
@@ -456,10 +458,13 @@ using WideMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDim
 class NewtonBarrier {
  public:
   NewtonBarrier(int n, const std::vector<SimplexData>& simplices, const std::vector<Wall>& walls)
-      : n_(n), np_(SymSize(n)), simplices_(simplices),
+      : n_(n),
+        np_(SymSize(n)),
+        simplices_(simplices),
         wall_rows_(static_cast<Eigen::Index>(walls.size()), SymSize(n)) {
     for (std::size_t j = 0; j < walls.size(); ++j) {
-      wall_rows_.row(static_cast<Eigen::Index>(j)) = ParameterGradient(walls[j].coefficients).transpose();
+      wall_rows_.row(static_cast<Eigen::Index>(j)) =
+          ParameterGradient(walls[j].coefficients).transpose();
     }
     for (int a = 0; a < n; ++a) {
       for (int b = a; b < n; ++b) index_.emplace_back(a, b);
@@ -497,8 +502,9 @@ class NewtonBarrier {
       }
       for (int p = 0; p < np_; ++p) {
         for (int q = 0; q <= p; ++q) {
-          (*hessian)(p, q) =
-              (b[static_cast<std::size_t>(p)].array() * b[static_cast<std::size_t>(q)].transpose().array()).sum();
+          (*hessian)(p, q) = (b[static_cast<std::size_t>(p)].array() *
+                              b[static_cast<std::size_t>(q)].transpose().array())
+                                 .sum();
         }
       }
       for (Eigen::Index j = 0; j < lw.size(); ++j) {
@@ -533,7 +539,8 @@ class NewtonBarrier {
       f -= mu * std::log(slack);
       if (!derivs) continue;
       const SmallVec u = s.v_inv.transpose() * y;
-      const SmallMat grad_m = 0.5 * s.v.transpose() * u.asDiagonal() * s.v - 0.25 * y * y.transpose();
+      const SmallMat grad_m =
+          0.5 * s.v.transpose() * u.asDiagonal() * s.v - 0.25 * y * y.transpose();
       const Vec gv = ParameterGradient(grad_m);
       *gradient += (mu / slack) * gv;
       for (int p = 0; p < np_; ++p) {
@@ -575,7 +582,7 @@ class NewtonBarrier {
   int n_;
   int np_;
   const std::vector<SimplexData>& simplices_;
-  Mat wall_rows_;  // row j: the gradient of wall j's value <W_j, G> in x
+  Mat wall_rows_;                           // row j: the gradient of wall j's value <W_j, G> in x
   std::vector<std::pair<int, int>> index_;  // parameter p -> (a, b), a <= b
 };
 
@@ -606,8 +613,8 @@ constexpr double kNewtonMuMin = 1e-13;
 // floating point) and whose scaled log det exceeds the previous stage's by
 // less than kNewtonStallGain. A stage that centres is cheap and is never a
 // reason to stop (in 5-D the path then reaches the KKT polish's optimum to
-// 1e-9, tests/lattice/covering_optimization_test.cc). In 8-D a stage costs up to 60 Newton steps (about
-// 5 s) per L-type; from E8 (optimize-lattice --seed 1 --perturbation 0.01
+// 1e-9, tests/lattice/covering_optimization_test.cc). In 8-D a stage costs up to 60 Newton steps
+// (about 5 s) per L-type; from E8 (optimize-lattice --seed 1 --perturbation 0.01
 // --max-outer 0) the stages from mu 1e-11 on moved the scaled log det by
 // less than 1e-7 and the certified thickness not at all (3.416996 either
 // way; 44.2 s instead of 53.8 s, measured back to back). 1e-7 in the scaled log
@@ -627,8 +634,9 @@ struct NewtonPolishResult {
 // each one strictly feasible) if that is better than x. Any failure (a
 // singular Hessian, a line search that cannot decrease) ends the path there;
 // the best point so far stands.
-NewtonPolishResult NewtonPolish(int n, const std::vector<SimplexData>& simplices, const std::vector<Wall>& walls,
-                                double mu_start, double mu_min, Vec* x) {
+NewtonPolishResult NewtonPolish(int n, const std::vector<SimplexData>& simplices,
+                                const std::vector<Wall>& walls, double mu_start, double mu_min,
+                                Vec* x) {
   NewtonPolishResult result;
   result.mu = mu_start;
   const NewtonBarrier barrier(n, simplices, walls);
@@ -680,7 +688,8 @@ NewtonPolishResult NewtonPolish(int n, const std::vector<SimplexData>& simplices
       bool accepted = false;
       for (int back = 0; back < 60; ++back, step *= 0.5) {
         const Vec xt = xc + step * dx;
-        if (barrier.Evaluate(xt, mu, &trial, nullptr, nullptr) && trial <= value - 1e-4 * step * decrement) {
+        if (barrier.Evaluate(xt, mu, &trial, nullptr, nullptr) &&
+            trial <= value - 1e-4 * step * decrement) {
           xc = xt;
           accepted = true;
           break;
@@ -688,8 +697,8 @@ NewtonPolishResult NewtonPolish(int n, const std::vector<SimplexData>& simplices
       }
       ++result.newton_steps;
       if (debug && std::getenv("SPHERECOVER_DEBUG_NEWTON") != nullptr) {
-        std::cerr << "    step " << steps << ": decrement " << decrement << ", step " << (accepted ? step : 0.0)
-                  << "\n";
+        std::cerr << "    step " << steps << ": decrement " << decrement << ", step "
+                  << (accepted ? step : 0.0) << "\n";
       }
       if (!accepted) {
         // No decrease in floating point: as centred as this mu allows.
@@ -767,7 +776,8 @@ LTypeResult SolveLType(const Mat& g0, const std::vector<SimplexData>& simplices,
       ceres::GradientProblemSolver::Summary summary;
       ceres::Solve(options, problem, x.data(), &summary);
       if (std::getenv("SPHERECOVER_DEBUG_BARRIER") != nullptr) {
-        std::cerr << "  mu " << mu << ": " << summary.BriefReport() << " | " << summary.message << "\n";
+        std::cerr << "  mu " << mu << ": " << summary.BriefReport() << " | " << summary.message
+                  << "\n";
       }
     }
     const Mat g = GramOf(x.data(), n);
@@ -811,93 +821,105 @@ LTypeResult SolveLType(const Mat& g0, const std::vector<SimplexData>& simplices,
     for (std::size_t j = 0; j < walls.size(); ++j)
       if (use_w[j] && nuw[j] > 1e-4 * lmax) act_w.push_back(static_cast<int>(j));
     for (int round = 0; round < 8; ++round) {
-    KktResidual* functor = new KktResidual;
-    functor->n = n;
-    for (int k : act_s) functor->simplices.push_back(&simplices[static_cast<std::size_t>(k)]);
-    for (int j : act_w) functor->walls.push_back(&walls[static_cast<std::size_t>(j)]);
-    const int na = static_cast<int>(act_s.size() + act_w.size());
-    std::vector<double> mult(static_cast<std::size_t>(std::max(na, 1)), 0.0);
-    for (std::size_t i = 0; i < act_s.size(); ++i) mult[i] = lam[static_cast<std::size_t>(act_s[i])];
-    for (std::size_t i = 0; i < act_w.size(); ++i) mult[act_s.size() + i] = nuw[static_cast<std::size_t>(act_w[i])];
-    Vec xp = x;
-    // The polish's dense QR costs (na + n(n+1)/2)^3 per Levenberg-Marquardt
-    // iteration: seconds at a thousand active constraints, hours at the
-    // several thousand of an 8-dimensional L-type (E8's neighbours). Beyond
-    // the limit NewtonPolish (below) works in the Gram parameters alone.
-    if (na == 0 || na > max_kkt) {
-      newton = na > max_kkt;
-      delete functor;
-      break;
-    }
-    {
-      auto* cost = new ceres::DynamicNumericDiffCostFunction<KktResidual, ceres::CENTRAL>(functor);
-      cost->AddParameterBlock(SymSize(n));
-      cost->AddParameterBlock(na);
-      cost->SetNumResiduals(SymSize(n) + na);
-      ceres::Problem problem;
-      problem.AddResidualBlock(cost, nullptr, xp.data(), mult.data());
-      ceres::Solver::Options so;
-      so.linear_solver_type = ceres::DENSE_QR;
-      so.max_num_iterations = 200;
-      so.function_tolerance = 1e-30;
-      so.gradient_tolerance = 1e-30;
-      so.parameter_tolerance = 1e-16;
-      so.logging_type = ceres::SILENT;
-      ceres::Solver::Summary summary;
-      ceres::Solve(so, &problem, &summary);
-      if (std::getenv("SPHERECOVER_DEBUG_BARRIER") != nullptr) {
-        std::cerr << "  KKT polish (" << act_s.size() << " simplices, " << act_w.size()
-                  << " walls): " << summary.BriefReport() << "\n";
-      }
-      const Mat gp = GramOf(xp.data(), n);
-      bool ok = Eigen::LLT<Mat>(gp).info() == Eigen::Success && summary.final_cost < 1e-18;
-      // Drop constraints with negative multipliers, add violated ones.
-      std::vector<int> ns, nw;
-      bool changed = false;
-      for (std::size_t i = 0; i < act_s.size(); ++i) {
-        if (mult[i] > -1e-9) ns.push_back(act_s[i]); else changed = true;
-      }
-      for (std::size_t i = 0; i < act_w.size(); ++i) {
-        if (mult[act_s.size() + i] > -1e-9) nw.push_back(act_w[i]); else changed = true;
-      }
-      double mr2 = 0;
-      const GramData gdp = MakeGramData(gp);
-      for (std::size_t k = 0; ok && k < simplices.size(); ++k) {
-        double v = 0;
-        ok = CircumradiusSquared(simplices[k], gdp, &v, nullptr);
-        mr2 = std::max(mr2, v);
-        if (v > 1.0 + 1e-10 && std::find(ns.begin(), ns.end(), static_cast<int>(k)) == ns.end()) {
-          ns.push_back(static_cast<int>(k));
-          changed = true;
-        }
-      }
-      for (std::size_t j = 0; ok && j < walls.size(); ++j) {
-        if ((walls[j].coefficients.array() * gp.array()).sum() < -1e-10 &&
-            std::find(nw.begin(), nw.end(), static_cast<int>(j)) == nw.end()) {
-          nw.push_back(static_cast<int>(j));
-          changed = true;
-        }
-      }
-      if (!ok) break;
-      if (changed) {
-        act_s = ns;
-        act_w = nw;
-        continue;
-      }
-      const Mat gbs = gb / *std::max_element(r2.begin(), r2.end());
-      const Mat gps = gp / mr2;
-      if (LogDet(gps) < LogDet(gbs) - 1e-12) break;
-      x = xp;
-      for (std::size_t k = 0; k < simplices.size(); ++k) CircumradiusSquared(simplices[k], gdp, &r2[k], nullptr);
-      for (std::size_t j = 0; j < walls.size(); ++j) lw[j] = (walls[j].coefficients.array() * gp.array()).sum();
-      std::vector<std::pair<double, int>> blocking;
+      KktResidual* functor = new KktResidual;
+      functor->n = n;
+      for (int k : act_s) functor->simplices.push_back(&simplices[static_cast<std::size_t>(k)]);
+      for (int j : act_w) functor->walls.push_back(&walls[static_cast<std::size_t>(j)]);
+      const int na = static_cast<int>(act_s.size() + act_w.size());
+      std::vector<double> mult(static_cast<std::size_t>(std::max(na, 1)), 0.0);
+      for (std::size_t i = 0; i < act_s.size(); ++i)
+        mult[i] = lam[static_cast<std::size_t>(act_s[i])];
       for (std::size_t i = 0; i < act_w.size(); ++i)
-        if (mult[act_s.size() + i] > 1e-6) blocking.emplace_back(-mult[act_s.size() + i], act_w[i]);
-      std::sort(blocking.begin(), blocking.end());
-      for (const auto& e : blocking) result.blocking_walls.push_back(e.second);
-      result.polished = true;
-      break;
-    }
+        mult[act_s.size() + i] = nuw[static_cast<std::size_t>(act_w[i])];
+      Vec xp = x;
+      // The polish's dense QR costs (na + n(n+1)/2)^3 per Levenberg-Marquardt
+      // iteration: seconds at a thousand active constraints, hours at the
+      // several thousand of an 8-dimensional L-type (E8's neighbours). Beyond
+      // the limit NewtonPolish (below) works in the Gram parameters alone.
+      if (na == 0 || na > max_kkt) {
+        newton = na > max_kkt;
+        delete functor;
+        break;
+      }
+      {
+        auto* cost =
+            new ceres::DynamicNumericDiffCostFunction<KktResidual, ceres::CENTRAL>(functor);
+        cost->AddParameterBlock(SymSize(n));
+        cost->AddParameterBlock(na);
+        cost->SetNumResiduals(SymSize(n) + na);
+        ceres::Problem problem;
+        problem.AddResidualBlock(cost, nullptr, xp.data(), mult.data());
+        ceres::Solver::Options so;
+        so.linear_solver_type = ceres::DENSE_QR;
+        so.max_num_iterations = 200;
+        so.function_tolerance = 1e-30;
+        so.gradient_tolerance = 1e-30;
+        so.parameter_tolerance = 1e-16;
+        so.logging_type = ceres::SILENT;
+        ceres::Solver::Summary summary;
+        ceres::Solve(so, &problem, &summary);
+        if (std::getenv("SPHERECOVER_DEBUG_BARRIER") != nullptr) {
+          std::cerr << "  KKT polish (" << act_s.size() << " simplices, " << act_w.size()
+                    << " walls): " << summary.BriefReport() << "\n";
+        }
+        const Mat gp = GramOf(xp.data(), n);
+        bool ok = Eigen::LLT<Mat>(gp).info() == Eigen::Success && summary.final_cost < 1e-18;
+        // Drop constraints with negative multipliers, add violated ones.
+        std::vector<int> ns, nw;
+        bool changed = false;
+        for (std::size_t i = 0; i < act_s.size(); ++i) {
+          if (mult[i] > -1e-9)
+            ns.push_back(act_s[i]);
+          else
+            changed = true;
+        }
+        for (std::size_t i = 0; i < act_w.size(); ++i) {
+          if (mult[act_s.size() + i] > -1e-9)
+            nw.push_back(act_w[i]);
+          else
+            changed = true;
+        }
+        double mr2 = 0;
+        const GramData gdp = MakeGramData(gp);
+        for (std::size_t k = 0; ok && k < simplices.size(); ++k) {
+          double v = 0;
+          ok = CircumradiusSquared(simplices[k], gdp, &v, nullptr);
+          mr2 = std::max(mr2, v);
+          if (v > 1.0 + 1e-10 && std::find(ns.begin(), ns.end(), static_cast<int>(k)) == ns.end()) {
+            ns.push_back(static_cast<int>(k));
+            changed = true;
+          }
+        }
+        for (std::size_t j = 0; ok && j < walls.size(); ++j) {
+          if ((walls[j].coefficients.array() * gp.array()).sum() < -1e-10 &&
+              std::find(nw.begin(), nw.end(), static_cast<int>(j)) == nw.end()) {
+            nw.push_back(static_cast<int>(j));
+            changed = true;
+          }
+        }
+        if (!ok) break;
+        if (changed) {
+          act_s = ns;
+          act_w = nw;
+          continue;
+        }
+        const Mat gbs = gb / *std::max_element(r2.begin(), r2.end());
+        const Mat gps = gp / mr2;
+        if (LogDet(gps) < LogDet(gbs) - 1e-12) break;
+        x = xp;
+        for (std::size_t k = 0; k < simplices.size(); ++k)
+          CircumradiusSquared(simplices[k], gdp, &r2[k], nullptr);
+        for (std::size_t j = 0; j < walls.size(); ++j)
+          lw[j] = (walls[j].coefficients.array() * gp.array()).sum();
+        std::vector<std::pair<double, int>> blocking;
+        for (std::size_t i = 0; i < act_w.size(); ++i)
+          if (mult[act_s.size() + i] > 1e-6)
+            blocking.emplace_back(-mult[act_s.size() + i], act_w[i]);
+        std::sort(blocking.begin(), blocking.end());
+        for (const auto& e : blocking) result.blocking_walls.push_back(e.second);
+        result.polished = true;
+        break;
+      }
     }
   }
   // Newton polish of a large active set. It needs a start strictly inside
@@ -915,15 +937,18 @@ LTypeResult SolveLType(const Mat& g0, const std::vector<SimplexData>& simplices,
     if (walls_ok) {
       const NewtonPolishResult np = NewtonPolish(n, simplices, walls, mu_final, kNewtonMuMin, &xn);
       if (std::getenv("SPHERECOVER_DEBUG_BARRIER") != nullptr) {
-        std::cerr << "  Newton polish (" << act_s.size() << " simplices, " << act_w.size() << " walls active): "
-                  << np.newton_steps << " steps, " << (np.improved ? "improved" : "no improvement") << "\n";
+        std::cerr << "  Newton polish (" << act_s.size() << " simplices, " << act_w.size()
+                  << " walls active): " << np.newton_steps << " steps, "
+                  << (np.improved ? "improved" : "no improvement") << "\n";
       }
       if (np.improved) {
         x = xn;
         const Mat gn = GramOf(x.data(), n);
         const GramData gdn = MakeGramData(gn);
-        for (std::size_t k = 0; k < simplices.size(); ++k) CircumradiusSquared(simplices[k], gdn, &r2[k], nullptr);
-        for (std::size_t j = 0; j < walls.size(); ++j) lw[j] = (walls[j].coefficients.array() * gn.array()).sum();
+        for (std::size_t k = 0; k < simplices.size(); ++k)
+          CircumradiusSquared(simplices[k], gdn, &r2[k], nullptr);
+        for (std::size_t j = 0; j < walls.size(); ++j)
+          lw[j] = (walls[j].coefficients.array() * gn.array()).sum();
         mu_multipliers = np.mu;
         newton_polished = true;
       }
@@ -995,13 +1020,16 @@ LTypeState SolveAt(const Mat& g, double hint, double mu_final, int max_kkt) {
 
 }  // namespace
 
-DelaunayTriangulation ComputeDelaunayTriangulation(const Eigen::MatrixXd& gram, double radius_squared_hint) {
+DelaunayTriangulation ComputeDelaunayTriangulation(const Eigen::MatrixXd& gram,
+                                                   double radius_squared_hint) {
   const int n = static_cast<int>(gram.rows());
   if (n < 1 || n > kMaxDim || gram.cols() != gram.rows()) {
-    throw InvalidArgumentError("ComputeDelaunayTriangulation: need a square Gram matrix of dimension 1..10");
+    throw InvalidArgumentError(
+        "ComputeDelaunayTriangulation: need a square Gram matrix of dimension 1..10");
   }
   if (!(radius_squared_hint >= 0) || !std::isfinite(radius_squared_hint)) {
-    throw InvalidArgumentError("ComputeDelaunayTriangulation: radius_squared_hint must be finite and >= 0");
+    throw InvalidArgumentError(
+        "ComputeDelaunayTriangulation: radius_squared_hint must be finite and >= 0");
   }
   DelaunayTriangulation t = Triangulate(gram, radius_squared_hint, nullptr);
   for (IntMatrix& s : t.simplices) {
@@ -1013,14 +1041,22 @@ DelaunayTriangulation ComputeDelaunayTriangulation(const Eigen::MatrixXd& gram, 
 
 bool CoveringOptimizationOptions::IsValid(std::string* why) const {
   std::string reason;
-  if (max_outer_iterations < 0) reason = "max_outer_iterations must be >= 0";
-  else if (starts < 1) reason = "starts must be >= 1";
-  else if (!(perturbation >= 0) || !std::isfinite(perturbation)) reason = "perturbation must be finite and >= 0";
-  else if (!(wall_step > 0 && wall_step < 0.1)) reason = "wall_step must be in (0, 0.1)";
-  else if (max_wall_trials < 0) reason = "max_wall_trials must be >= 0";
-  else if (!(barrier_final > 0 && barrier_final <= 1e-3)) reason = "barrier_final must be in (0, 1e-3]";
-  else if (max_kkt_polish_constraints < 0) reason = "max_kkt_polish_constraints must be >= 0";
-  else if (!(max_seconds > 0)) reason = "max_seconds must be > 0";
+  if (max_outer_iterations < 0)
+    reason = "max_outer_iterations must be >= 0";
+  else if (starts < 1)
+    reason = "starts must be >= 1";
+  else if (!(perturbation >= 0) || !std::isfinite(perturbation))
+    reason = "perturbation must be finite and >= 0";
+  else if (!(wall_step > 0 && wall_step < 0.1))
+    reason = "wall_step must be in (0, 0.1)";
+  else if (max_wall_trials < 0)
+    reason = "max_wall_trials must be >= 0";
+  else if (!(barrier_final > 0 && barrier_final <= 1e-3))
+    reason = "barrier_final must be in (0, 1e-3]";
+  else if (max_kkt_polish_constraints < 0)
+    reason = "max_kkt_polish_constraints must be >= 0";
+  else if (!(max_seconds > 0))
+    reason = "max_seconds must be > 0";
   if (reason.empty()) return true;
   if (why != nullptr) *why = reason;
   return false;
@@ -1028,8 +1064,10 @@ bool CoveringOptimizationOptions::IsValid(std::string* why) const {
 
 const char* ToString(CoveringOptimizationSummary::Termination termination) {
   switch (termination) {
-    case CoveringOptimizationSummary::Termination::kLocalOptimum: return "local optimum";
-    case CoveringOptimizationSummary::Termination::kMaxIterations: return "max outer iterations";
+    case CoveringOptimizationSummary::Termination::kLocalOptimum:
+      return "local optimum";
+    case CoveringOptimizationSummary::Termination::kMaxIterations:
+      return "max outer iterations";
   }
   return "?";
 }
@@ -1060,14 +1098,17 @@ std::string CoveringOptimizationSummary::BriefReport() const {
 // by (1 + max_wall_trials) / 9 when max_outer_iterations > 0. Without
 // crossings a start costs about a third (E8: 44 s against 122 s with one
 // crossing; from Z4 the same 1.8 ms, its optimum needing none).
-double MinimizeCoveringDensitySeconds(const Lattice& start, const CoveringOptimizationOptions& options) {
+double MinimizeCoveringDensitySeconds(const Lattice& start,
+                                      const CoveringOptimizationOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw InvalidArgumentError("MinimizeCoveringDensity: " + why);
   const int n = start.dim();
-  if (n < 1 || n > kMaxDim) throw InvalidArgumentError("MinimizeCoveringDensity: dimension must be 1..10");
-  static constexpr double kStartSeconds[kMaxDim + 1] = {0.0, 1e-4, 3e-4, 6e-4, 2.5e-3, 0.2,
-                                                        6.0, 100.0, 200.0, 5e3, 1e5};
-  const double scale = options.max_outer_iterations > 0 ? (1.0 + options.max_wall_trials) / 9.0 : 1.0 / 3.0;
+  if (n < 1 || n > kMaxDim)
+    throw InvalidArgumentError("MinimizeCoveringDensity: dimension must be 1..10");
+  static constexpr double kStartSeconds[kMaxDim + 1] = {0.0, 1e-4,  3e-4,  6e-4, 2.5e-3, 0.2,
+                                                        6.0, 100.0, 200.0, 5e3,  1e5};
+  const double scale =
+      options.max_outer_iterations > 0 ? (1.0 + options.max_wall_trials) / 9.0 : 1.0 / 3.0;
   return static_cast<double>(options.starts) * kStartSeconds[n] * scale;
 }
 
@@ -1077,8 +1118,9 @@ CoveringOptimizationSummary MinimizeCoveringDensity(const Lattice& start,
   if (estimate > options.max_seconds) {
     std::ostringstream os;
     os.precision(2);
-    os << "MinimizeCoveringDensity: starts = " << options.starts << " from '" << start.name() << "' (dimension "
-       << start.dim() << ") with max_outer_iterations = " << options.max_outer_iterations
+    os << "MinimizeCoveringDensity: starts = " << options.starts << " from '" << start.name()
+       << "' (dimension " << start.dim()
+       << ") with max_outer_iterations = " << options.max_outer_iterations
        << ", max_wall_trials = " << options.max_wall_trials << " would take about " << estimate
        << " s (estimate; options.max_seconds = " << options.max_seconds << " s): use fewer starts";
     throw InvalidArgumentError(os.str());
@@ -1117,9 +1159,9 @@ CoveringOptimizationSummary MinimizeCoveringDensity(const Lattice& start,
     for (;; ++outer) {
       std::ostringstream os;
       os.precision(12);
-      os << " start " << s << " move " << outer << ": thickness " << state.solution.thickness << ", "
-         << state.triangulation.simplices.size() << " simplices, " << state.walls.size() << " walls, "
-         << state.solution.blocking_walls.size() << " blocking";
+      os << " start " << s << " move " << outer << ": thickness " << state.solution.thickness
+         << ", " << state.triangulation.simplices.size() << " simplices, " << state.walls.size()
+         << " walls, " << state.solution.blocking_walls.size() << " blocking";
       log(os.str());
       if (state.solution.blocking_walls.empty()) break;
       if (outer >= options.max_outer_iterations) {
@@ -1128,15 +1170,18 @@ CoveringOptimizationSummary MinimizeCoveringDensity(const Lattice& start,
       }
       bool moved = false;
       const Mat& gs = state.solution.gram;
-      const int trials =
-          std::min<int>(options.max_wall_trials, static_cast<int>(state.solution.blocking_walls.size()));
+      const int trials = std::min<int>(options.max_wall_trials,
+                                       static_cast<int>(state.solution.blocking_walls.size()));
       for (int t = 0; t < trials && !moved; ++t) {
-        const Mat& w = state.walls[static_cast<std::size_t>(state.solution.blocking_walls[static_cast<std::size_t>(t)])]
+        const Mat& w = state
+                           .walls[static_cast<std::size_t>(
+                               state.solution.blocking_walls[static_cast<std::size_t>(t)])]
                            .coefficients;
         Mat gp = gs - options.wall_step * gs.norm() * w;
         if (Eigen::LLT<Mat>(gp).info() != Eigen::Success) continue;
         gp = Reduce(gp);
-        LTypeState next = SolveAt(gp, 1.0, options.barrier_final, options.max_kkt_polish_constraints);
+        LTypeState next =
+            SolveAt(gp, 1.0, options.barrier_final, options.max_kkt_polish_constraints);
         if (next.solution.ok && next.solution.thickness < state.solution.thickness * (1 - 1e-11)) {
           state = std::move(next);
           moved = true;

@@ -418,7 +418,8 @@ class TranslatingDecoder final : public DecoderBase {
       r[i] = static_cast<double>(static_cast<long double>(x[i]) - s);
     }
     inner_->ClosestUnchecked(r.data(), r.data());
-    for (int i = 0; i < n_; ++i) out[i] = static_cast<double>(q[i] + static_cast<long double>(r[i]));
+    for (int i = 0; i < n_; ++i)
+      out[i] = static_cast<double>(q[i] + static_cast<long double>(r[i]));
   }
 
  private:

@@ -50,7 +50,8 @@ int BareissSign(std::vector<T> a, int n) {
     if (pivot < 0) return 0;
     if (pivot != k) {
       for (int c = 0; c < n; ++c) {
-        std::swap(a[static_cast<std::size_t>(k * n + c)], a[static_cast<std::size_t>(pivot * n + c)]);
+        std::swap(a[static_cast<std::size_t>(k * n + c)],
+                  a[static_cast<std::size_t>(pivot * n + c)]);
       }
       sign = -sign;
     }
@@ -74,7 +75,8 @@ int OrientationSign(const std::int64_t* d, int n) {
   double log2_bound = 0;  // Hadamard: |minor| <= product of row norms
   for (int i = 0; i < n; ++i) {
     double s = 0;
-    for (int j = 0; j < n; ++j) s += static_cast<double>(d[i * n + j]) * static_cast<double>(d[i * n + j]);
+    for (int j = 0; j < n; ++j)
+      s += static_cast<double>(d[i * n + j]) * static_cast<double>(d[i * n + j]);
     log2_bound += 0.5 * std::log2(std::max(s, 1.0));
   }
   const std::size_t size = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
@@ -104,7 +106,8 @@ bool SolveExact(MpqMatrix m, std::vector<mpq_class> b, std::vector<mpq_class>* x
       auto& mr = m[static_cast<std::size_t>(r)];
       if (sgn(mr[static_cast<std::size_t>(k)]) == 0) continue;
       const mpq_class f = mr[static_cast<std::size_t>(k)] / mk[static_cast<std::size_t>(k)];
-      for (int c = k; c < n; ++c) mr[static_cast<std::size_t>(c)] -= f * mk[static_cast<std::size_t>(c)];
+      for (int c = k; c < n; ++c)
+        mr[static_cast<std::size_t>(c)] -= f * mk[static_cast<std::size_t>(c)];
       b[static_cast<std::size_t>(r)] -= f * b[static_cast<std::size_t>(k)];
     }
   }
@@ -112,9 +115,11 @@ bool SolveExact(MpqMatrix m, std::vector<mpq_class> b, std::vector<mpq_class>* x
   for (int k = n - 1; k >= 0; --k) {
     mpq_class s = b[static_cast<std::size_t>(k)];
     for (int c = k + 1; c < n; ++c) {
-      s -= m[static_cast<std::size_t>(k)][static_cast<std::size_t>(c)] * (*x)[static_cast<std::size_t>(c)];
+      s -= m[static_cast<std::size_t>(k)][static_cast<std::size_t>(c)] *
+           (*x)[static_cast<std::size_t>(c)];
     }
-    (*x)[static_cast<std::size_t>(k)] = s / m[static_cast<std::size_t>(k)][static_cast<std::size_t>(k)];
+    (*x)[static_cast<std::size_t>(k)] =
+        s / m[static_cast<std::size_t>(k)][static_cast<std::size_t>(k)];
   }
   return true;
 }
@@ -171,15 +176,17 @@ void RecordFacet(const std::int64_t* facet, const std::int64_t* apex, int n,
   for (std::size_t v = 0; v < m; ++v) {
     for (int sign = -1; sign <= 1; sign += 2) {
       for (std::size_t i = 0; i < m; ++i)
-        for (std::size_t j = 0; j < m; ++j) w->rel[i * m + j] = sign * (facet[i * m + j] - facet[v * m + j]);
+        for (std::size_t j = 0; j < m; ++j)
+          w->rel[i * m + j] = sign * (facet[i * m + j] - facet[v * m + j]);
       for (std::size_t j = 0; j < m; ++j) w->apex[j] = sign * (apex[j] - facet[v * m + j]);
       for (std::size_t i = 0; i < m; ++i) w->order[i] = static_cast<int>(i);
       std::sort(w->order.begin(), w->order.end(), row_less);
       for (std::size_t i = 0; i < m; ++i) {
         std::copy_n(&w->rel[static_cast<std::size_t>(w->order[i]) * m], m, &w->sorted[i * m]);
       }
-      const bool less = w->best.empty() || std::lexicographical_compare(w->sorted.begin(), w->sorted.end(),
-                                                                        w->best.begin(), w->best.end());
+      const bool less =
+          w->best.empty() || std::lexicographical_compare(w->sorted.begin(), w->sorted.end(),
+                                                          w->best.begin(), w->best.end());
       if (less) {
         w->best = w->sorted;
         w->best_apexes.assign(w->apex.begin(), w->apex.end());
@@ -223,7 +230,8 @@ void Elapsed(std::chrono::steady_clock::time_point start, double* seconds) {
 
 }  // namespace
 
-DelaunayCertificate CertifyCoveringRadius(const Lattice& lattice, const std::vector<IntMatrix>& simplices,
+DelaunayCertificate CertifyCoveringRadius(const Lattice& lattice,
+                                          const std::vector<IntMatrix>& simplices,
                                           const DelaunayCertificateOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const int n = lattice.dim();
@@ -280,7 +288,8 @@ DelaunayCertificate CertifyCoveringRadius(const Lattice& lattice, const std::vec
   }
   cert.num_facet_classes = static_cast<std::int64_t>(sides.size());
   for (const auto& [key, bits] : sides) {
-    if (bits & 4u) return fail("a simplex of the witness is degenerate (its vertices lie in a hyperplane)");
+    if (bits & 4u)
+      return fail("a simplex of the witness is degenerate (its vertices lie in a hyperplane)");
     if (bits != 3u) {
       std::ostringstream os;
       os << "a facet class has a simplex on one side only (facet vertices";
@@ -299,8 +308,11 @@ DelaunayCertificate CertifyCoveringRadius(const Lattice& lattice, const std::vec
   for (int j = 0; j < n; ++j) {
     std::vector<mpq_class> e(static_cast<std::size_t>(n), mpq_class(0)), col;
     e[static_cast<std::size_t>(j)] = 1;
-    if (!SolveExact(g, e, &col)) throw std::logic_error("CertifyCoveringRadius: singular Gram matrix");
-    for (int i = 0; i < n; ++i) g_inv[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = col[static_cast<std::size_t>(i)];
+    if (!SolveExact(g, e, &col))
+      throw std::logic_error("CertifyCoveringRadius: singular Gram matrix");
+    for (int i = 0; i < n; ++i)
+      g_inv[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] =
+          col[static_cast<std::size_t>(i)];
   }
   std::vector<Circumsphere> spheres(simplices.size());
   std::size_t best = 0;
@@ -312,7 +324,8 @@ DelaunayCertificate CertifyCoveringRadius(const Lattice& lattice, const std::vec
       std::vector<std::int64_t> u(static_cast<std::size_t>(n));
       for (int j = 0; j < n; ++j) {
         u[static_cast<std::size_t>(j)] = s(i + 1, j) - s(0, j);
-        v[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = static_cast<long>(u[static_cast<std::size_t>(j)]);
+        v[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] =
+            static_cast<long>(u[static_cast<std::size_t>(j)]);
       }
       half_d[static_cast<std::size_t>(i)] = QuadraticForm(g, u) / 2;
     }
@@ -323,7 +336,9 @@ DelaunayCertificate CertifyCoveringRadius(const Lattice& lattice, const std::vec
     cs.r2 = 0;
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {
-        cs.c[static_cast<std::size_t>(i)] += g_inv[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] * cs.y[static_cast<std::size_t>(j)];
+        cs.c[static_cast<std::size_t>(i)] +=
+            g_inv[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] *
+            cs.y[static_cast<std::size_t>(j)];
       }
       cs.r2 += cs.c[static_cast<std::size_t>(i)] * cs.y[static_cast<std::size_t>(i)];
     }
@@ -349,7 +364,8 @@ DelaunayCertificate CertifyCoveringRadius(const Lattice& lattice, const std::vec
   const std::vector<IntVector> sv = ShortVectors(lattice, 4.0 * max_r2_d * (1 + 1e-9), sv_options);
   const Eigen::MatrixXd& basis = lattice.basis();
   Eigen::MatrixXd points(n, static_cast<Eigen::Index>(sv.size()));
-  for (std::size_t k = 0; k < sv.size(); ++k) points.col(static_cast<Eigen::Index>(k)) = basis * sv[k].cast<double>();
+  for (std::size_t k = 0; k < sv.size(); ++k)
+    points.col(static_cast<Eigen::Index>(k)) = basis * sv[k].cast<double>();
   const Eigen::VectorXd norms = points.colwise().squaredNorm().transpose();
   for (std::size_t k : to_check) {
     const Circumsphere& cs = spheres[k];
@@ -357,7 +373,8 @@ DelaunayCertificate CertifyCoveringRadius(const Lattice& lattice, const std::vec
     for (int j = 0; j < n; ++j) y(j) = internal::NearestDouble(cs.y[static_cast<std::size_t>(j)]);
     // x' G x - 2 x' y in floating point is x-norm - 2 (coefficients . y).
     Eigen::VectorXd xy(static_cast<Eigen::Index>(sv.size()));
-    for (std::size_t p = 0; p < sv.size(); ++p) xy(static_cast<Eigen::Index>(p)) = sv[p].cast<double>().dot(y);
+    for (std::size_t p = 0; p < sv.size(); ++p)
+      xy(static_cast<Eigen::Index>(p)) = sv[p].cast<double>().dot(y);
     for (std::size_t p = 0; p < sv.size(); ++p) {
       const double f = norms(static_cast<Eigen::Index>(p)) - 2.0 * xy(static_cast<Eigen::Index>(p));
       // Rounding is ~1e-15 of the terms; the margin is 1e-7 of 4 r^2.
@@ -365,11 +382,15 @@ DelaunayCertificate CertifyCoveringRadius(const Lattice& lattice, const std::vec
       ++cert.num_points_decided;
       std::vector<std::int64_t> x(sv[p].data(), sv[p].data() + n);
       mpq_class exact = QuadraticForm(g, x);
-      for (int j = 0; j < n; ++j) exact -= 2 * cs.y[static_cast<std::size_t>(j)] * static_cast<long>(x[static_cast<std::size_t>(j)]);
+      for (int j = 0; j < n; ++j)
+        exact -= 2 * cs.y[static_cast<std::size_t>(j)] *
+                 static_cast<long>(x[static_cast<std::size_t>(j)]);
       if (sgn(exact) < 0) {
         std::ostringstream os;
-        os << "the circumball of simplices[" << k << "] contains the lattice point " << sv[p].transpose()
-           << " (relative to its first vertex) in its interior, so the witness is not Delaunay there";
+        os << "the circumball of simplices[" << k << "] contains the lattice point "
+           << sv[p].transpose()
+           << " (relative to its first vertex) in its interior, so the witness is not Delaunay "
+              "there";
         return fail(os.str());
       }
     }
@@ -380,7 +401,8 @@ DelaunayCertificate CertifyCoveringRadius(const Lattice& lattice, const std::vec
   cert.covering_radius_squared = max_r2_d;
   cert.covering_radius_squared_text = max_r2.get_str();
   Eigen::VectorXd c(n);
-  for (int j = 0; j < n; ++j) c(j) = internal::NearestDouble(spheres[best].c[static_cast<std::size_t>(j)]);
+  for (int j = 0; j < n; ++j)
+    c(j) = internal::NearestDouble(spheres[best].c[static_cast<std::size_t>(j)]);
   cert.deep_hole = basis * c;
   std::ostringstream method;
   method << "Delaunay certificate (exact GMP arithmetic): " << cert.num_simplex_classes
@@ -388,7 +410,8 @@ DelaunayCertificate CertifyCoveringRadius(const Lattice& lattice, const std::vec
          << " facet classes each have a simplex on both sides (so they cover space and rho <= the "
             "largest circumradius), and the circumballs of the "
          << cert.num_deep_hole_classes << " largest empty of lattice points (rho >= it)";
-  if (options.check_every_simplex) method << "; every circumball checked empty (a Delaunay triangulation)";
+  if (options.check_every_simplex)
+    method << "; every circumball checked empty (a Delaunay triangulation)";
   if (lattice.exact_gram()) {
     try {
       cert.covering_radius_squared_exact = internal::FromMpq(max_r2);
@@ -451,7 +474,8 @@ DelaunayCertificate CertifyCoveringRadiusByDelaunay(const Lattice& lattice,
 
 CoveringRadius CoveringRadiusFromDelaunay(const DelaunayCertificate& certificate) {
   if (!certificate.certified) {
-    throw InvalidArgumentError("CoveringRadiusFromDelaunay: the certificate failed: " + certificate.failure);
+    throw InvalidArgumentError("CoveringRadiusFromDelaunay: the certificate failed: " +
+                               certificate.failure);
   }
   CoveringRadius rho;
   rho.squared = certificate.covering_radius_squared;
@@ -462,11 +486,12 @@ CoveringRadius CoveringRadiusFromDelaunay(const DelaunayCertificate& certificate
   return rho;
 }
 
-ExactRadiusResult ComputeCoveringRadiusExactly(const Lattice& lattice, ExactRadiusMethod method, int max_dim) {
+ExactRadiusResult ComputeCoveringRadiusExactly(const Lattice& lattice, ExactRadiusMethod method,
+                                               int max_dim) {
   if (max_dim < 1 || lattice.dim() > max_dim) {
     std::ostringstream os;
-    os << "ComputeCoveringRadiusExactly: lattice '" << lattice.name() << "' has dimension " << lattice.dim()
-       << ", beyond max_dim = " << max_dim;
+    os << "ComputeCoveringRadiusExactly: lattice '" << lattice.name() << "' has dimension "
+       << lattice.dim() << ", beyond max_dim = " << max_dim;
     throw InvalidArgumentError(os.str());
   }
   ExactRadiusResult r;

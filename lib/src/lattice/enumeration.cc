@@ -31,7 +31,6 @@ std::int64_t CheckedMulAdd(std::int64_t a, std::int64_t q, std::int64_t b) {
   return out;
 }
 
-
 int BitLength(std::int64_t v) {
   std::uint64_t m = v < 0 ? -static_cast<std::uint64_t>(v) : static_cast<std::uint64_t>(v);
   int bits = 0;
@@ -77,7 +76,8 @@ class FinckePohstWalker {
     }
     // Absolute slack relative to the lattice's scale as well, so that a
     // zero-ish bound still tolerates rounding.
-    bound_ = bound * (1.0 + kEnumerationSlack) + kEnumerationSlack * 1e-3 * gram.diagonal().minCoeff();
+    bound_ =
+        bound * (1.0 + kEnumerationSlack) + kEnumerationSlack * 1e-3 * gram.diagonal().minCoeff();
     x_ = IntVector::Zero(n_);
   }
 
@@ -253,7 +253,7 @@ double NearestDouble(const mpq_class& q) {
   const double t = q.get_d();
   if (q == 0) return 0.0;
   const double away = std::nextafter(t, q > 0 ? std::numeric_limits<double>::infinity()
-                                               : -std::numeric_limits<double>::infinity());
+                                              : -std::numeric_limits<double>::infinity());
   if (!std::isfinite(away)) return t;
   const mpq_class dt = abs(q - ExactDouble(t));
   const mpq_class da = abs(q - ExactDouble(away));
@@ -271,7 +271,8 @@ IntVector Transform(const IntMatrix& u, const IntVector& x) {
   for (int i = 0; i < u.rows(); ++i) {
     Wide s = 0;
     for (int j = 0; j < u.cols(); ++j) s += static_cast<Wide>(u(i, j)) * x[j];
-    if (s > std::numeric_limits<std::int64_t>::max() || s < -std::numeric_limits<std::int64_t>::max()) {
+    if (s > std::numeric_limits<std::int64_t>::max() ||
+        s < -std::numeric_limits<std::int64_t>::max()) {
       throw OverflowError("lattice coefficient does not fit in 64 bits");
     }
     c[i] = static_cast<std::int64_t>(s);
@@ -377,7 +378,8 @@ IntMatrix LllReduce(const Eigen::MatrixXd& gram, double delta) {
       for (int j = k - 1; j >= 0; --j) {
         if (std::fabs(mu(k, j)) <= 0.5L) continue;
         const long double qd = std::nearbyint(mu(k, j));
-        if (std::fabs(qd) > 9.0e18L) throw OverflowError("LllReduce: size-reduction quotient overflows");
+        if (std::fabs(qd) > 9.0e18L)
+          throw OverflowError("LllReduce: size-reduction quotient overflows");
         const std::int64_t q = static_cast<std::int64_t>(qd);
         subtract(k, j, q);
         for (int l = 0; l < j; ++l) mu(k, l) -= qd * mu(j, l);
@@ -416,8 +418,8 @@ void CheckOptions(const ShortVectorOptions& options) {
 // is the largest admissible scaled exact norm (c' G_int c); otherwise
 // float_limit bounds the floating norm.
 std::vector<IntVector> CollectShort(const Lattice& lattice, double enum_bound,
-                                    const std::optional<mpz_class>& exact_limit,
-                                    double float_limit, const ShortVectorOptions& options,
+                                    const std::optional<mpz_class>& exact_limit, double float_limit,
+                                    const ShortVectorOptions& options,
                                     const std::string& bound_text) {
   CheckOptions(options);
   const internal::ReducedBasis reduced = internal::Reduce(lattice.gram());
@@ -433,29 +435,30 @@ std::vector<IntVector> CollectShort(const Lattice& lattice, double enum_bound,
   std::vector<Entry> entries;
   const std::int64_t per_hit = options.modulo_sign ? 1 : 2;
   std::int64_t count = 0;
-  internal::FinckePohst(reduced.gram, enum_bound, /*modulo_sign=*/true,
-                        [&](const IntVector& x, double) {
-    Entry e;
-    e.c = internal::Transform(reduced.u, x);
-    if (exact) {
-      e.scaled = exact->Scaled(e.c);
-      if (e.scaled > *exact_limit) return;
-      e.norm = internal::NearestDouble(mpq_class(e.scaled, exact->denominator()));
-    } else {
-      const Eigen::VectorXd cd = e.c.cast<double>();
-      e.norm = cd.dot(g * cd);
-      if (e.norm > float_limit) return;
-    }
-    count += per_hit;
-    if (count > options.max_vectors) {
-      std::ostringstream os;
-      os << "ShortVectors: lattice '" << lattice.name() << "' has more than max_vectors = "
-         << options.max_vectors << " vectors of norm <= max_norm = " << bound_text;
-      throw InvalidArgumentError(os.str());
-    }
-    internal::CanonicalizeSign(&e.c);
-    entries.push_back(std::move(e));
-  });
+  internal::FinckePohst(
+      reduced.gram, enum_bound, /*modulo_sign=*/true, [&](const IntVector& x, double) {
+        Entry e;
+        e.c = internal::Transform(reduced.u, x);
+        if (exact) {
+          e.scaled = exact->Scaled(e.c);
+          if (e.scaled > *exact_limit) return;
+          e.norm = internal::NearestDouble(mpq_class(e.scaled, exact->denominator()));
+        } else {
+          const Eigen::VectorXd cd = e.c.cast<double>();
+          e.norm = cd.dot(g * cd);
+          if (e.norm > float_limit) return;
+        }
+        count += per_hit;
+        if (count > options.max_vectors) {
+          std::ostringstream os;
+          os << "ShortVectors: lattice '" << lattice.name()
+             << "' has more than max_vectors = " << options.max_vectors
+             << " vectors of norm <= max_norm = " << bound_text;
+          throw InvalidArgumentError(os.str());
+        }
+        internal::CanonicalizeSign(&e.c);
+        entries.push_back(std::move(e));
+      });
 
   std::sort(entries.begin(), entries.end(), [&](const Entry& a, const Entry& b) {
     if (exact) {
@@ -496,8 +499,7 @@ std::vector<IntVector> ShortVectors(const Lattice& lattice, double max_norm,
     // nearest double is <= max_norm, so ShortVectors(L, (2.0 / 3)) admits
     // norm 2/3 although the double 2.0/3 is slightly below 2/3.
     const double up = std::nextafter(max_norm, std::numeric_limits<double>::infinity());
-    const mpq_class threshold =
-        (internal::ExactDouble(max_norm) + internal::ExactDouble(up)) / 2;
+    const mpq_class threshold = (internal::ExactDouble(max_norm) + internal::ExactDouble(up)) / 2;
     const internal::ExactNorm norm(*lattice.exact_gram());
     const mpq_class scaled = threshold * norm.denominator();
     mpz_class limit;
@@ -538,20 +540,21 @@ ShortestVector FindShortestVector(const Lattice& lattice) {
   bool have = false;
   ShortestVector best;
   mpz_class best_scaled;
-  internal::FinckePohst(reduced.gram, bound, /*modulo_sign=*/true,
-                        [&](const IntVector& x, double) {
+  internal::FinckePohst(reduced.gram, bound, /*modulo_sign=*/true, [&](const IntVector& x, double) {
     IntVector c = internal::Transform(reduced.u, x);
     internal::CanonicalizeSign(&c);
     if (exact) {
       const mpz_class s = exact->Scaled(c);
-      if (have && (s > best_scaled || (s == best_scaled && !internal::LexLess(c, best.coefficients)))) {
+      if (have &&
+          (s > best_scaled || (s == best_scaled && !internal::LexLess(c, best.coefficients)))) {
         return;
       }
       best_scaled = s;
     } else {
       const Eigen::VectorXd cd = c.cast<double>();
       const double norm = cd.dot(g * cd);
-      if (have && (norm > best.norm || (norm == best.norm && !internal::LexLess(c, best.coefficients)))) {
+      if (have &&
+          (norm > best.norm || (norm == best.norm && !internal::LexLess(c, best.coefficients)))) {
         return;
       }
       best.norm = norm;

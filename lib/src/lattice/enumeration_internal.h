@@ -43,8 +43,8 @@ void FinckePohst(const Eigen::MatrixXd& gram, double bound, bool modulo_sign,
 
 // The Gram matrix of an LLL-reduced basis, together with the transformation.
 struct ReducedBasis {
-  IntMatrix u;             // lattice coefficients c = u * x for reduced x
-  Eigen::MatrixXd gram;    // u' G u
+  IntMatrix u;           // lattice coefficients c = u * x for reduced x
+  Eigen::MatrixXd gram;  // u' G u
 };
 ReducedBasis Reduce(const Eigen::MatrixXd& gram);
 

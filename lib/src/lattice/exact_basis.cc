@@ -1,10 +1,9 @@
 // Copyright 2026 The spherecover Authors.
-#include "lattice/exact_basis_internal.h"
-
 #include <Eigen/Core>
 #include <algorithm>
 #include <sstream>
 
+#include "lattice/exact_basis_internal.h"
 #include "spherecover/core/error.h"
 #include "spherecover/lattice/enumeration.h"
 
@@ -141,7 +140,8 @@ Lattice MakeLatticeFromBasis(const std::string& name, const MpqMat& basis, const
   return lattice;
 }
 
-NaturalBasis SectionBasis(const NaturalBasis& lattice, const std::vector<std::vector<mpq_class>>& w) {
+NaturalBasis SectionBasis(const NaturalBasis& lattice,
+                          const std::vector<std::vector<mpq_class>>& w) {
   const int m = static_cast<int>(lattice.basis.size());
   const int n = static_cast<int>(lattice.basis[0].size());
   // The forms c -> <B c, w_j> on coefficient space, scaled to integers.

@@ -47,7 +47,8 @@ struct NaturalBasis {
 
 // Basis of the sublattice of vectors orthogonal (in natural coordinates) to
 // each of `w`: the integer kernel of the forms c -> <B c, w_j>.
-NaturalBasis SectionBasis(const NaturalBasis& lattice, const std::vector<std::vector<mpq_class>>& w);
+NaturalBasis SectionBasis(const NaturalBasis& lattice,
+                          const std::vector<std::vector<mpq_class>>& w);
 
 }  // namespace internal
 }  // namespace spherecover

@@ -13,25 +13,38 @@ namespace spherecover {
 
 const char* ToString(LatticeFamily family) {
   switch (family) {
-    case LatticeFamily::kGeneric: return "generic";
-    case LatticeFamily::kZn: return "Zn";
-    case LatticeFamily::kAn: return "An";
-    case LatticeFamily::kAnStar: return "An*";
-    case LatticeFamily::kDn: return "Dn";
-    case LatticeFamily::kDnStar: return "Dn*";
-    case LatticeFamily::kE8: return "E8";
-    case LatticeFamily::kLeech: return "Leech";
+    case LatticeFamily::kGeneric:
+      return "generic";
+    case LatticeFamily::kZn:
+      return "Zn";
+    case LatticeFamily::kAn:
+      return "An";
+    case LatticeFamily::kAnStar:
+      return "An*";
+    case LatticeFamily::kDn:
+      return "Dn";
+    case LatticeFamily::kDnStar:
+      return "Dn*";
+    case LatticeFamily::kE8:
+      return "E8";
+    case LatticeFamily::kLeech:
+      return "Leech";
   }
   return "?";
 }
 
 const char* ToString(RadiusCertificate certificate) {
   switch (certificate) {
-    case RadiusCertificate::kUnknown: return "unknown";
-    case RadiusCertificate::kComputed: return "computed";
-    case RadiusCertificate::kLiterature: return "literature";
-    case RadiusCertificate::kLowerBound: return "lower_bound";
-    case RadiusCertificate::kUpperBound: return "upper_bound";
+    case RadiusCertificate::kUnknown:
+      return "unknown";
+    case RadiusCertificate::kComputed:
+      return "computed";
+    case RadiusCertificate::kLiterature:
+      return "literature";
+    case RadiusCertificate::kLowerBound:
+      return "lower_bound";
+    case RadiusCertificate::kUpperBound:
+      return "upper_bound";
   }
   return "?";
 }
@@ -87,12 +100,13 @@ std::string DefinitenessDetail(const Eigen::MatrixXd& gram) {
 Lattice::Lattice(std::string name, RationalMatrix gram) : name_(std::move(name)) {
   if (gram.rows() == 0 || gram.rows() != gram.cols()) {
     std::ostringstream os;
-    os << "lattice '" << name_ << "': gram must be square and non-empty, got " << gram.rows()
-       << "x" << gram.cols();
+    os << "lattice '" << name_ << "': gram must be square and non-empty, got " << gram.rows() << "x"
+       << gram.cols();
     throw InvalidArgumentError(os.str());
   }
   if (!gram.IsSymmetric()) {
-    throw InvalidArgumentError("lattice '" + name_ + "': gram is not symmetric" + AsymmetryDetail(ToDouble(gram)));
+    throw InvalidArgumentError("lattice '" + name_ + "': gram is not symmetric" +
+                               AsymmetryDetail(ToDouble(gram)));
   }
   if (!IsPositiveDefinite(gram)) {
     throw InvalidArgumentError("lattice '" + name_ + "': gram is not positive definite" +
@@ -106,8 +120,8 @@ Lattice::Lattice(std::string name, RationalMatrix gram) : name_(std::move(name))
 Lattice::Lattice(std::string name, const Eigen::MatrixXd& gram) : name_(std::move(name)) {
   if (gram.rows() == 0 || gram.rows() != gram.cols()) {
     std::ostringstream os;
-    os << "lattice '" << name_ << "': gram must be square and non-empty, got " << gram.rows()
-       << "x" << gram.cols();
+    os << "lattice '" << name_ << "': gram must be square and non-empty, got " << gram.rows() << "x"
+       << gram.cols();
     throw InvalidArgumentError(os.str());
   }
   for (int i = 0; i < gram.rows(); ++i)
@@ -120,7 +134,8 @@ Lattice::Lattice(std::string name, const Eigen::MatrixXd& gram) : name_(std::mov
       }
   const double scale = gram.cwiseAbs().maxCoeff();
   if ((gram - gram.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale) {
-    throw InvalidArgumentError("lattice '" + name_ + "': gram is not symmetric" + AsymmetryDetail(gram));
+    throw InvalidArgumentError("lattice '" + name_ + "': gram is not symmetric" +
+                               AsymmetryDetail(gram));
   }
   gram_ = 0.5 * gram + 0.5 * gram.transpose();  // no overflow near DBL_MAX
   Init();
@@ -133,7 +148,8 @@ constexpr double kMaxLogScale = 27.631021115928547;
 
 void Lattice::Init() {
   Eigen::LLT<Eigen::MatrixXd> llt(gram_);
-  if (llt.info() != Eigen::Success || (llt.matrixL().toDenseMatrix().diagonal().array() <= 0).any()) {
+  if (llt.info() != Eigen::Success ||
+      (llt.matrixL().toDenseMatrix().diagonal().array() <= 0).any()) {
     throw InvalidArgumentError("lattice '" + name_ + "': gram is not positive definite" +
                                DefinitenessDetail(gram_));
   }
@@ -153,8 +169,8 @@ void Lattice::Init() {
           "by a power of 10 (covers scale with it)";
     throw InvalidArgumentError(os.str());
   }
-  basis_inverse_ = basis_.triangularView<Eigen::Upper>().solve(
-      Eigen::MatrixXd::Identity(dim(), dim()));
+  basis_inverse_ =
+      basis_.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(dim(), dim()));
   const double diag = basis_.diagonal().prod();
   det_ = diag * diag;
   // The exact determinant, where it fits in a Rational (it does for every
@@ -172,9 +188,7 @@ void Lattice::Init() {
 
 std::optional<Rational> Lattice::exact_det() const { return exact_det_; }
 
-Eigen::VectorXd Lattice::Coefficients(const Eigen::VectorXd& x) const {
-  return basis_inverse_ * x;
-}
+Eigen::VectorXd Lattice::Coefficients(const Eigen::VectorXd& x) const { return basis_inverse_ * x; }
 
 void Lattice::set_natural_embedding(LatticeFamily family, Eigen::MatrixXd natural_basis) {
   if (natural_basis.cols() != dim() || natural_basis.rows() < dim()) {
@@ -206,9 +220,7 @@ void Lattice::set_min_norm(double value, std::optional<Rational> exact) {
   exact_min_norm_ = std::move(exact);
 }
 
-double UnitBallVolume(int n) {
-  return std::pow(M_PI, 0.5 * n) / std::tgamma(0.5 * n + 1.0);
-}
+double UnitBallVolume(int n) { return std::pow(M_PI, 0.5 * n) / std::tgamma(0.5 * n + 1.0); }
 
 double Thickness(int n, double covering_radius_squared, double det) {
   return UnitBallVolume(n) * std::pow(covering_radius_squared, 0.5 * n) / std::sqrt(det);

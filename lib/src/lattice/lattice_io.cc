@@ -3,10 +3,10 @@
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <fstream>
-#include <algorithm>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -34,9 +34,9 @@ json RationalOrDouble(const std::optional<Rational>& exact, double value) {
 
 // Families are stored by name so that the fast decoder can be reattached.
 LatticeFamily FamilyFromString(const std::string& s, const std::string& file) {
-  for (LatticeFamily f : {LatticeFamily::kGeneric, LatticeFamily::kZn, LatticeFamily::kAn,
-                          LatticeFamily::kAnStar, LatticeFamily::kDn, LatticeFamily::kDnStar,
-                          LatticeFamily::kE8, LatticeFamily::kLeech}) {
+  for (LatticeFamily f :
+       {LatticeFamily::kGeneric, LatticeFamily::kZn, LatticeFamily::kAn, LatticeFamily::kAnStar,
+        LatticeFamily::kDn, LatticeFamily::kDnStar, LatticeFamily::kE8, LatticeFamily::kLeech}) {
     if (s == ToString(f)) return f;
   }
   throw DataFileError(file, "family", "unknown family '" + s + "'");
@@ -149,8 +149,12 @@ json SnapCoordinate(double x) {
     const long long ai = static_cast<long long>(a);
     const long long p2 = ai * p1 + p0, q2 = ai * q1 + q0;
     if (q2 > 1000000) break;
-    p0 = p1; q0 = q1; p1 = p2; q1 = q2;
-    if (std::abs(static_cast<double>(p1) / static_cast<double>(q1) - x) <= 1e-12 * std::max(1.0, std::abs(x))) {
+    p0 = p1;
+    q0 = q1;
+    p1 = p2;
+    q1 = q2;
+    if (std::abs(static_cast<double>(p1) / static_cast<double>(q1) - x) <=
+        1e-12 * std::max(1.0, std::abs(x))) {
       return Rational(p1, q1).ToString();
     }
     const double frac = r - a;
@@ -264,8 +268,9 @@ Lattice LatticeFromJson(const std::string& text, const std::string& file) {
   if (!j.is_object()) throw DataFileError(file, "", "expected a JSON object");
   const std::string format = StringField(j, "format", file);
   if (format != kLatticeFormat) {
-    throw DataFileError(file, "format", "unknown format version '" + format + "' (expected '" +
-                                            kLatticeFormat + "')");
+    throw DataFileError(
+        file, "format",
+        "unknown format version '" + format + "' (expected '" + kLatticeFormat + "')");
   }
   const std::string name = StringField(j, "name", file);
   const json& dim_j = Field(j, "dim", file);
@@ -292,8 +297,9 @@ Lattice LatticeFromJson(const std::string& text, const std::string& file) {
   bool all_rational = true;
   for (int r = 0; r < n; ++r) {
     if (!g[r].is_array() || static_cast<int>(g[r].size()) != n) {
-      throw DataFileError(file, "gram", "row " + std::to_string(r) + " does not have " +
-                                            std::to_string(n) + " entries");
+      throw DataFileError(
+          file, "gram",
+          "row " + std::to_string(r) + " does not have " + std::to_string(n) + " entries");
     }
     for (int c = 0; c < n; ++c) {
       const std::string field = "gram[" + std::to_string(r) + "][" + std::to_string(c) + "]";
@@ -325,8 +331,9 @@ Lattice LatticeFromJson(const std::string& text, const std::string& file) {
   if (j.contains("det")) {
     const auto q = ExactField(j.at("det"));
     if (q && l.exact_det() && *q != *l.exact_det()) {
-      throw DataFileError(file, "det", "stored " + q->ToString() + " but the Gram matrix has " +
-                                           l.exact_det()->ToString());
+      throw DataFileError(
+          file, "det",
+          "stored " + q->ToString() + " but the Gram matrix has " + l.exact_det()->ToString());
     }
     CheckClose(NumberField(j.at("det"), "det", file), l.det(), 1e-9, file, "det");
   }
@@ -405,7 +412,8 @@ Lattice LatticeFromJson(const std::string& text, const std::string& file) {
     Eigen::MatrixXd nb(m.size(), n);
     for (std::size_t r = 0; r < m.size(); ++r) {
       if (!m[r].is_array() || static_cast<int>(m[r].size()) != n) {
-        throw DataFileError(file, "natural_basis", "row " + std::to_string(r) + " has the wrong size");
+        throw DataFileError(file, "natural_basis",
+                            "row " + std::to_string(r) + " has the wrong size");
       }
       for (int c = 0; c < n; ++c) nb(r, c) = NumberField(m[r][c], "natural_basis", file);
     }
@@ -460,14 +468,17 @@ Lattice LatticeFromNebeSloane(const std::string& text, const std::string& name,
         std::string rest;
         std::getline(ls, rest);
         const auto first = rest.find_first_not_of(" \t\r");
-        rest = first == std::string::npos ? "" : rest.substr(first, rest.find_last_not_of(" \t\r") - first + 1);
+        rest = first == std::string::npos
+                   ? ""
+                   : rest.substr(first, rest.find_last_not_of(" \t\r") - first + 1);
         if (rest.size() > 40) rest = rest.substr(0, 40) + "...";
         std::istringstream header(rest);
         long long a = -1, b = -1;
         if (!(header >> a >> b) || a < 1 || a > 64 || (b != 0 && b != a)) {
           throw DataFileError(file, "%GRAM",
-                              "line " + std::to_string(line_no) + ": got '%GRAM" + (rest.empty() ? "" : " ") +
-                                  rest + "', expected '%GRAM n n' or '%GRAM n 0' with 1 <= n <= 64");
+                              "line " + std::to_string(line_no) + ": got '%GRAM" +
+                                  (rest.empty() ? "" : " ") + rest +
+                                  "', expected '%GRAM n n' or '%GRAM n 0' with 1 <= n <= 64");
         }
         if (n != -1) throw DataFileError(file, "%GRAM", "more than one %GRAM block");
         n = static_cast<int>(a);
@@ -486,11 +497,12 @@ Lattice LatticeFromNebeSloane(const std::string& text, const std::string& name,
     } while (ls >> tok);
   }
   if (n == -1) throw DataFileError(file, "%GRAM", "missing: no '%GRAM n n' or '%GRAM n 0' line");
-  const std::size_t expected = lower ? static_cast<std::size_t>(n) * (n + 1) / 2
-                                     : static_cast<std::size_t>(n) * n;
+  const std::size_t expected =
+      lower ? static_cast<std::size_t>(n) * (n + 1) / 2 : static_cast<std::size_t>(n) * n;
   if (entries.size() != expected) {
-    throw DataFileError(file, "%GRAM", "expected " + std::to_string(expected) + " entries for n = " +
-                                           std::to_string(n) + ", got " + std::to_string(entries.size()));
+    throw DataFileError(file, "%GRAM",
+                        "expected " + std::to_string(expected) + " entries for n = " +
+                            std::to_string(n) + ", got " + std::to_string(entries.size()));
   }
   RationalMatrix rg(n, n);
   Eigen::MatrixXd dg(n, n);
@@ -515,7 +527,8 @@ Lattice LatticeFromNebeSloane(const std::string& text, const std::string& name,
   if (covering_norm) {
     CoveringRadius rho;
     rho.squared = NumberField(json(*covering_norm), "%COVERING_NORM", file);
-    if (!(rho.squared > 0)) throw DataFileError(file, "%COVERING_NORM", "must be positive, got " + *covering_norm);
+    if (!(rho.squared > 0))
+      throw DataFileError(file, "%COVERING_NORM", "must be positive, got " + *covering_norm);
     rho.squared_exact = ExactField(json(*covering_norm));
     // A user's claim, not yet checked: lattice-check recomputes it.
     rho.certificate = RadiusCertificate::kLiterature;

@@ -29,7 +29,9 @@ void CheckDim(const char* what, int dim, int min_dim) {
 
 // cos theta of a closed form, lowered by 16 ulps of 1 so that it stays a
 // lower bound for the points as stored (each rounded by about 1e-16).
-double RoundedDown(double cos_angle) { return cos_angle - 16 * std::numeric_limits<double>::epsilon(); }
+double RoundedDown(double cos_angle) {
+  return cos_angle - 16 * std::numeric_limits<double>::epsilon();
+}
 
 std::string ClosedForm(const char* which) {
   return std::string("closed form (docs/theory.md, \"Spherical codes\": ") + which + ")";
@@ -66,18 +68,21 @@ SphericalCodeDescription Describe(const char* name, int dim, std::int64_t size, 
 }
 
 SphericalCodeDescription SimplexDescription(int n) {
-  return Describe("simplex", n, n + 1LL, RoundedDown(1.0 / n), ClosedForm("the regular simplex, cos theta = 1/n"));
+  return Describe("simplex", n, n + 1LL, RoundedDown(1.0 / n),
+                  ClosedForm("the regular simplex, cos theta = 1/n"));
 }
 
 SphericalCodeDescription CrossPolytopeDescription(int n) {
-  return Describe("cross-polytope", n, 2LL * n, RoundedDown(1.0 / std::sqrt(static_cast<double>(n))),
+  return Describe("cross-polytope", n, 2LL * n,
+                  RoundedDown(1.0 / std::sqrt(static_cast<double>(n))),
                   ClosedForm("the cross-polytope, cos theta = 1/sqrt(n)"));
 }
 
 SphericalCodeDescription DnRootDescription(int n) {
   const double s = 1.0 / std::sqrt(2.0);
   SphericalCodeDescription d =
-      Describe("", n, 2LL * n * (n - 1), RoundedDown(std::min(1.0, 2.0 / std::sqrt(static_cast<double>(n))) * s),
+      Describe("", n, 2LL * n * (n - 1),
+               RoundedDown(std::min(1.0, 2.0 / std::sqrt(static_cast<double>(n))) * s),
                ClosedForm("the roots of D_n, cos theta = min(1, 2/sqrt(n))/sqrt(2)"));
   d.name = "D" + std::to_string(n) + "-roots";
   return d;
@@ -86,8 +91,9 @@ SphericalCodeDescription DnRootDescription(int n) {
 SphericalCodeDescription E8RootDescription() {
   // The exact enumeration (ExactCoveringCosSquared(E8RootsDoubled()), 1.1 s)
   // gives 1/2 too; the tests run it.
-  return Describe("E8-roots", 8, 240, RoundedDown(1.0 / std::sqrt(2.0)),
-                  ClosedForm("the roots of E8, the facets of Gosset's 4_21, cos theta = 1/sqrt(2)"));
+  return Describe(
+      "E8-roots", 8, 240, RoundedDown(1.0 / std::sqrt(2.0)),
+      ClosedForm("the roots of E8, the facets of Gosset's 4_21, cos theta = 1/sqrt(2)"));
 }
 
 // A code with the description's name, angle and certificate and no points
@@ -112,7 +118,9 @@ SphericalCode BuildListed(int dim, const std::string& name) {
 
 double SphericalCode::angle() const { return std::acos(std::min(1.0, std::max(-1.0, cos_angle))); }
 
-double SphericalCodeDescription::angle() const { return std::acos(std::min(1.0, std::max(-1.0, cos_angle))); }
+double SphericalCodeDescription::angle() const {
+  return std::acos(std::min(1.0, std::max(-1.0, cos_angle)));
+}
 
 SphericalCode MakeSimplexCode(int dim) {
   CheckDim("MakeSimplexCode", dim, 1);
@@ -124,7 +132,8 @@ SphericalCode MakeSimplexCode(int dim) {
   v.array() -= 1.0 / (n + 1);
   Eigen::VectorXd w = Eigen::VectorXd::Constant(n + 1, 1.0 / std::sqrt(n + 1.0));
   w[n] -= 1.0;
-  const Eigen::MatrixXd h = Eigen::MatrixXd::Identity(n + 1, n + 1) - 2.0 * w * w.transpose() / w.squaredNorm();
+  const Eigen::MatrixXd h =
+      Eigen::MatrixXd::Identity(n + 1, n + 1) - 2.0 * w * w.transpose() / w.squaredNorm();
   const Eigen::MatrixXd mapped = h * v;
   SphericalCode code = Unbuilt(SimplexDescription(n));
   code.points = mapped.topRows(n);
@@ -162,8 +171,10 @@ SphericalCode MakeDnRootCode(int dim) {
     }
   }
   // e_1 (top-two sum 1) for n <= 4, the diagonal (2/sqrt(n)) from n = 4.
-  code.deep_hole = n <= 4 ? Eigen::VectorXd(Eigen::VectorXd::Unit(n, 0))
-                          : Eigen::VectorXd(Eigen::VectorXd::Constant(n, 1.0 / std::sqrt(static_cast<double>(n))));
+  code.deep_hole =
+      n <= 4
+          ? Eigen::VectorXd(Eigen::VectorXd::Unit(n, 0))
+          : Eigen::VectorXd(Eigen::VectorXd::Constant(n, 1.0 / std::sqrt(static_cast<double>(n))));
   return code;
 }
 
@@ -177,8 +188,8 @@ ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64
   for (std::size_t k = 0; k < points.size(); ++k) {
     if (points[k].size() != n) {
       std::ostringstream os;
-      os << "ExactCoveringCosSquared: point " << k << " has " << points[k].size() << " coordinates, point 0 has "
-         << n;
+      os << "ExactCoveringCosSquared: point " << k << " has " << points[k].size()
+         << " coordinates, point 0 has " << n;
       throw InvalidArgumentError(os.str());
     }
     std::vector<mpz_class> row(n);
@@ -187,11 +198,13 @@ ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64
       row[i] = mpz_class(std::to_string(points[k][i]));
       sq += row[i] * row[i];
     }
-    if (sq == 0) throw InvalidArgumentError("ExactCoveringCosSquared: point " + std::to_string(k) + " is zero");
+    if (sq == 0)
+      throw InvalidArgumentError("ExactCoveringCosSquared: point " + std::to_string(k) +
+                                 " is zero");
     if (norm >= 0 && sq != norm) {
-      throw InvalidArgumentError("ExactCoveringCosSquared: point " + std::to_string(k) + " has squared norm " +
-                                 sq.get_str() + ", point 0 has " + norm.get_str() +
-                                 " (a code's points are of one norm)");
+      throw InvalidArgumentError("ExactCoveringCosSquared: point " + std::to_string(k) +
+                                 " has squared norm " + sq.get_str() + ", point 0 has " +
+                                 norm.get_str() + " (a code's points are of one norm)");
     }
     norm = sq;
     a.push_back(std::move(row));
@@ -229,14 +242,16 @@ ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64
   } catch (const std::runtime_error& e) {
     // An unbounded polar: the origin is not interior to the hull, so some
     // closed hemisphere holds no code point in its interior.
-    throw InvalidArgumentError(std::string("ExactCoveringCosSquared: the origin is not inside the hull of the "
-                                           "points (an open hemisphere holds none of them): ") +
-                               e.what());
+    throw InvalidArgumentError(
+        std::string("ExactCoveringCosSquared: the origin is not inside the hull of the "
+                    "points (an open hemisphere holds none of them): ") +
+        e.what());
   }
   mpq_class cos2 = 1 / (largest * mpq_class(norm));
   cos2.canonicalize();
   if (!cos2.get_num().fits_slong_p() || !cos2.get_den().fits_slong_p()) {
-    throw OverflowError("ExactCoveringCosSquared: cos^2 theta = " + cos2.get_str() + " does not fit 64 bits");
+    throw OverflowError("ExactCoveringCosSquared: cos^2 theta = " + cos2.get_str() +
+                        " does not fit 64 bits");
   }
   ExactCosSquared out;
   out.numerator = cos2.get_num().get_si();
@@ -280,7 +295,8 @@ void ForEachE8RootDoubled(Emit emit) {
 std::vector<std::vector<std::int64_t>> E8RootsDoubled() {
   std::vector<std::vector<std::int64_t>> roots;
   roots.reserve(240);
-  ForEachE8RootDoubled([&](const std::array<int, 8>& r) { roots.emplace_back(r.begin(), r.end()); });
+  ForEachE8RootDoubled(
+      [&](const std::array<int, 8>& r) { roots.emplace_back(r.begin(), r.end()); });
   return roots;
 }
 
@@ -308,19 +324,23 @@ std::vector<SphericalCodeDescription> CertifiedCodeDescriptions(int dim, std::in
   if (dim >= 3) add(DnRootDescription(dim));
   if (dim == 8) add(E8RootDescription());
   std::stable_sort(codes.begin(), codes.end(),
-                   [](const SphericalCodeDescription& x, const SphericalCodeDescription& y) { return x.size < y.size; });
+                   [](const SphericalCodeDescription& x, const SphericalCodeDescription& y) {
+                     return x.size < y.size;
+                   });
   return codes;
 }
 
 SphericalCode MakeCertifiedCode(int dim, const std::string& name) {
   CheckDim("MakeCertifiedCode", dim, 1);
   std::string listed;
-  for (const SphericalCodeDescription& d : CertifiedCodeDescriptions(dim, std::numeric_limits<std::int64_t>::max())) {
+  for (const SphericalCodeDescription& d :
+       CertifiedCodeDescriptions(dim, std::numeric_limits<std::int64_t>::max())) {
     if (d.name == name) return BuildListed(dim, name);
     listed += (listed.empty() ? "" : ", ") + d.name;
   }
-  throw InvalidArgumentError("MakeCertifiedCode: name = \"" + name + "\" is not a certified code of dimension " +
-                             std::to_string(dim) + " (those are: " + listed + ")");
+  throw InvalidArgumentError("MakeCertifiedCode: name = \"" + name +
+                             "\" is not a certified code of dimension " + std::to_string(dim) +
+                             " (those are: " + listed + ")");
 }
 
 std::vector<SphericalCode> CertifiedCodes(int dim, std::int64_t max_points) {

@@ -26,28 +26,31 @@
 #include <gmpxx.h>
 
 // cddlib selects its number type at compile time; the GMP build (libcddgmp)
-// needs GMPRATIONAL before its header.
+// needs GMPRATIONAL before its header, and cdd.h needs setoper.h first (so
+// clang-format must not sort them).
+// clang-format off
 #define GMPRATIONAL
 #include <cddlib/setoper.h>
 #include <cddlib/cdd.h>
 #undef GMPRATIONAL
+// clang-format on
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
 #include <array>
-#include <deque>
-#include <map>
 #include <chrono>
 #include <cstring>
+#include <deque>
 #include <limits>
-#include <optional>
-#include <unordered_set>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <unordered_set>
 #include <utility>
 
 #include "lattice/enumeration_internal.h"
@@ -92,24 +95,24 @@ std::vector<CosetMinimum> CosetMinima(const Lattice& lattice, mpz_class* denomin
     std::vector<double> approx_min(num_classes, 0.0);
     FinckePohst(reduced.gram, bound, /*modulo_sign=*/true,
                 [&](const IntVector& x, double approx_norm) {
-      std::size_t mask = 0;
-      for (int i = 0; i < n; ++i) mask |= static_cast<std::size_t>(x[i] & 1) << i;
-      CosetMinimum& m = minima[mask];
-      // A floating pre-filter; ties and near-ties are decided exactly.
-      if (seen[mask] && approx_norm > approx_min[mask] * (1.0 + 1e-7)) return;
-      IntVector c = Transform(reduced.u, x);
-      CanonicalizeSign(&c);
-      mpz_class s = exact.Scaled(c);
-      if (!seen[mask] || s < m.scaled_norm) {
-        m.scaled_norm = std::move(s);
-        m.pairs.clear();
-        m.pairs.push_back(std::move(c));
-        seen[mask] = 1;
-        approx_min[mask] = approx_norm;
-      } else if (s == m.scaled_norm) {
-        m.pairs.push_back(std::move(c));
-      }
-    });
+                  std::size_t mask = 0;
+                  for (int i = 0; i < n; ++i) mask |= static_cast<std::size_t>(x[i] & 1) << i;
+                  CosetMinimum& m = minima[mask];
+                  // A floating pre-filter; ties and near-ties are decided exactly.
+                  if (seen[mask] && approx_norm > approx_min[mask] * (1.0 + 1e-7)) return;
+                  IntVector c = Transform(reduced.u, x);
+                  CanonicalizeSign(&c);
+                  mpz_class s = exact.Scaled(c);
+                  if (!seen[mask] || s < m.scaled_norm) {
+                    m.scaled_norm = std::move(s);
+                    m.pairs.clear();
+                    m.pairs.push_back(std::move(c));
+                    seen[mask] = 1;
+                    approx_min[mask] = approx_norm;
+                  } else if (s == m.scaled_norm) {
+                    m.pairs.push_back(std::move(c));
+                  }
+                });
     // Every vector of exact norm <= bound was enumerated (the floating bound
     // is widened), so a class whose minimum is <= bound is complete.
     const mpq_class limit_q = ExactDouble(bound) * exact.denominator();
@@ -125,7 +128,8 @@ std::vector<CosetMinimum> CosetMinima(const Lattice& lattice, mpz_class* denomin
     }
     if (bound >= babai) {
       // Contradicts the covering-radius bound: an internal invariant.
-      throw OverflowError("VoronoiRelevantVectors: a class of L/2L was not reached (numerical failure)");
+      throw OverflowError(
+          "VoronoiRelevantVectors: a class of L/2L was not reached (numerical failure)");
     }
     bound = std::min(2.0 * bound, babai);
   }
@@ -201,7 +205,6 @@ std::vector<std::vector<mpq_class>> PolytopeVertices(const std::vector<std::vect
 
 namespace {
 
-
 // Signals that a quantity left the range in which the pivoting fast path is
 // exact; the caller falls back to cddlib.
 struct FastPathOverflow {};
@@ -215,7 +218,6 @@ int BitLength(Wide v) {
   }
   return bits;
 }
-
 
 // Sign of p1 * q1 - p2 * q2, exactly.
 int CompareProducts(Wide p1, Wide q1, Wide p2, Wide q2) {
@@ -329,11 +331,15 @@ std::int64_t Gcd64(std::int64_t x, std::int64_t y) {
 
 class BasisTraversal {
  public:
-  using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxPivotDim, kMaxPivotDim>;
+  using SmallMatrix =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxPivotDim, kMaxPivotDim>;
 
   BasisTraversal(std::vector<std::vector<std::int64_t>> a, std::vector<std::int64_t> b)
-      : m_(static_cast<int>(a.size())), n_(static_cast<int>(a[0].size())),
-        a_(std::move(a)), b_(std::move(b)), a_double_(m_, n_),
+      : m_(static_cast<int>(a.size())),
+        n_(static_cast<int>(a[0].size())),
+        a_(std::move(a)),
+        b_(std::move(b)),
+        a_double_(m_, n_),
         vertices_(1024, VertexHash{this}, VertexEqual{this}) {
     for (int j = 0; j < m_; ++j) {
       for (int i = 0; i < n_; ++i) {
@@ -370,7 +376,8 @@ class BasisTraversal {
       reps_.push_back(j);
     }
     a_reps_.resize(static_cast<int>(reps_.size()), n_);
-    for (std::size_t p = 0; p < reps_.size(); ++p) a_reps_.row(static_cast<int>(p)) = a_double_.row(reps_[p]);
+    for (std::size_t p = 0; p < reps_.size(); ++p)
+      a_reps_.row(static_cast<int>(p)) = a_double_.row(reps_[p]);
     lambda_.resize(static_cast<int>(reps_.size()), n_);
   }
 
@@ -459,7 +466,8 @@ class BasisTraversal {
       for (int c = 0; c < n; ++c) ab(r, c) = a_double_(basis[r], c);
     const Eigen::PartialPivLU<SmallMatrix> lu(ab);
     const double det_f = lu.determinant();
-    if (std::fabs(det_f) < 0.5) throw std::runtime_error("PolytopeVerticesByPivoting: singular basis");
+    if (std::fabs(det_f) < 0.5)
+      throw std::runtime_error("PolytopeVerticesByPivoting: singular basis");
     if (std::fabs(det_f) < 1e15) {
       const std::int64_t det_signed = std::llround(det_f);
       const SmallMatrix inv = lu.inverse();
@@ -481,7 +489,8 @@ class BasisTraversal {
         for (int r = 0; r < n && ok; ++r)
           for (int c = 0; c < n && ok; ++c) {
             std::int64_t s = 0;
-            for (int k = 0; k < n; ++k) s += a_[basis[r]][k] * static_cast<std::int64_t>(adj_(k, c));
+            for (int k = 0; k < n; ++k)
+              s += a_[basis[r]][k] * static_cast<std::int64_t>(adj_(k, c));
             ok = s == (r == c ? det_signed : 0);
           }
         if (ok) {
@@ -515,8 +524,10 @@ class BasisTraversal {
         if (r == k) continue;
         for (int c = 0; c < 2 * n; ++c) {
           if (c == k) continue;
-          const Wide num = CheckedSub(CheckedMul(at(k, k), at(r, c)), CheckedMul(at(r, k), at(k, c)));
-          if (num % prev != 0) throw std::runtime_error("PolytopeVerticesByPivoting: inexact Bareiss step");
+          const Wide num =
+              CheckedSub(CheckedMul(at(k, k), at(r, c)), CheckedMul(at(r, k), at(k, c)));
+          if (num % prev != 0)
+            throw std::runtime_error("PolytopeVerticesByPivoting: inexact Bareiss step");
           at(r, c) = num / prev;
         }
         at(r, k) = 0;
@@ -531,7 +542,8 @@ class BasisTraversal {
     adj_.resize(n, n);
     adj_bits_ = 0;
     for (int r = 0; r < n; ++r) {
-      if (at(r, r) != prev) throw std::runtime_error("PolytopeVerticesByPivoting: Bareiss invariant");
+      if (at(r, r) != prev)
+        throw std::runtime_error("PolytopeVerticesByPivoting: Bareiss invariant");
       for (int c = 0; c < n; ++c) {
         const Wide v = prev < 0 ? -at(r, n + c) : at(r, n + c);
         if (BitLength(v) > kExactDoubleBits) throw FastPathOverflow{};
@@ -556,7 +568,8 @@ class BasisTraversal {
     int z_bits = 0;
     for (int r = 0; r < n; ++r) {
       Wide s = 0;
-      for (int c = 0; c < n; ++c) s += static_cast<Wide>(static_cast<std::int64_t>(adj_(r, c))) * b_[basis[c]];
+      for (int c = 0; c < n; ++c)
+        s += static_cast<Wide>(static_cast<std::int64_t>(adj_(r, c))) * b_[basis[c]];
       z[r] = s;
       z_bits = std::max(z_bits, BitLength(s));
     }
@@ -595,7 +608,8 @@ class BasisTraversal {
       if (k >= 0) sigma_[k] = 2 * static_cast<Wide>(b_[j]) * det_ - s;
     }
     for (int j = 0; j < m_; ++j) {
-      if (sigma_[j] < 0) throw std::runtime_error("PolytopeVerticesByPivoting: infeasible basis reached");
+      if (sigma_[j] < 0)
+        throw std::runtime_error("PolytopeVerticesByPivoting: infeasible basis reached");
       // (int128 -> double is a slow library call; most slacks fit 64 bits.)
       sigma_double_[j] = narrow ? static_cast<double>(static_cast<std::int64_t>(sigma_[j]))
                                 : static_cast<double>(sigma_[j]);
@@ -853,7 +867,8 @@ std::vector<IntVector> VoronoiRelevantVectors(const Lattice& lattice) {
   std::vector<internal::CosetMinimum> minima = internal::CosetMinima(lattice, &denominator);
   std::vector<std::pair<mpz_class, IntVector>> relevant;
   for (std::size_t k = 1; k < minima.size(); ++k) {
-    if (minima[k].pairs.size() == 1) relevant.emplace_back(minima[k].scaled_norm, minima[k].pairs[0]);
+    if (minima[k].pairs.size() == 1)
+      relevant.emplace_back(minima[k].scaled_norm, minima[k].pairs[0]);
   }
   std::sort(relevant.begin(), relevant.end(), [](const auto& x, const auto& y) {
     if (x.first != y.first) return x.first < y.first;
@@ -905,7 +920,8 @@ void VoronoiRows(const internal::ExactNorm& exact, const std::vector<IntVector>&
 // The vertex of largest norm c' G c of the polytope {y : a y <= b}, with
 // c = y + shift / shift_denominator (the polytope of c translated so that the
 // origin is interior, which the pivoting needs), exactly.
-VoronoiCellSummary LargestVertex(const Lattice& lattice, const std::vector<std::vector<mpz_class>>& a,
+VoronoiCellSummary LargestVertex(const Lattice& lattice,
+                                 const std::vector<std::vector<mpz_class>>& a,
                                  const std::vector<mpz_class>& b, const IntVector& shift,
                                  std::int64_t shift_denominator, const VoronoiOptions& options,
                                  std::int64_t num_relevant) {
@@ -917,8 +933,9 @@ VoronoiCellSummary LargestVertex(const Lattice& lattice, const std::vector<std::
   if (a.size() <= 65535) pivoted = internal::PolytopeVerticesByPivoting(a, b);
   const bool used_cdd = !pivoted.has_value();
   if (used_cdd && !options.allow_cddlib) {
-    throw OverflowError("ComputeVoronoiCell: the entries of lattice '" + lattice.name() +
-                        "' are too large for the exact pivoting, and options.allow_cddlib is false");
+    throw OverflowError(
+        "ComputeVoronoiCell: the entries of lattice '" + lattice.name() +
+        "' are too large for the exact pivoting, and options.allow_cddlib is false");
   }
   std::vector<std::vector<mpq_class>> cdd_vertices;
   if (used_cdd) cdd_vertices = internal::PolytopeVertices(a, b);
@@ -939,7 +956,8 @@ VoronoiCellSummary LargestVertex(const Lattice& lattice, const std::vector<std::
   auto exact_norm = [&](std::size_t k) {
     if (used_cdd) {
       std::vector<mpq_class> c(n);
-      for (int i = 0; i < n; ++i) c[i] = cdd_vertices[k][i] + shift_scale * static_cast<long>(shift[i]);
+      for (int i = 0; i < n; ++i)
+        c[i] = cdd_vertices[k][i] + shift_scale * static_cast<long>(shift[i]);
       mpq_class norm = 0;
       for (int i = 0; i < n; ++i) {
         mpq_class row = 0;
@@ -999,11 +1017,11 @@ VoronoiCellSummary LargestVertex(const Lattice& lattice, const std::vector<std::
     try {
       summary.covering_radius_squared_exact = internal::FromMpq(best);
     } catch (const OverflowError&) {
-      summary.method += "; exact covering radius " + best.get_str() + " does not fit a 64-bit Rational";
+      summary.method +=
+          "; exact covering radius " + best.get_str() + " does not fit a 64-bit Rational";
     }
   } else {
-    summary.method +=
-        "; floating Gram matrix taken as the exact rationals of its double entries";
+    summary.method += "; floating Gram matrix taken as the exact rationals of its double entries";
   }
   return summary;
 }
@@ -1043,12 +1061,12 @@ VoronoiCellSummary ComputeVoronoiCell(const Lattice& lattice, const VoronoiOptio
   VoronoiRows(exact, relevant, &a, &b);
   VoronoiCellSummary summary = LargestVertex(lattice, a, b, IntVector::Zero(n), 1, options,
                                              static_cast<std::int64_t>(relevant.size()));
-  summary.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }
 
-VoronoiCellSummary ComputeVoronoiCellInWeylChamber(const Lattice& lattice, const VoronoiOptions& options) {
+VoronoiCellSummary ComputeVoronoiCellInWeylChamber(const Lattice& lattice,
+                                                   const VoronoiOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   CheckDimension("ComputeVoronoiCellInWeylChamber", lattice, options);
   const int n = lattice.dim();
@@ -1063,7 +1081,8 @@ VoronoiCellSummary ComputeVoronoiCellInWeylChamber(const Lattice& lattice, const
   const long q = n + 1;
   std::vector<std::vector<mpz_class>> m(n + 1, std::vector<mpz_class>(n));  // (n+1) M
   for (int i = 0; i <= n; ++i) {
-    for (int j = 0; j < n; ++j) m[i][j] = static_cast<long>(std::llround(m_double(i, j) * static_cast<double>(q)));
+    for (int j = 0; j < n; ++j)
+      m[i][j] = static_cast<long>(std::llround(m_double(i, j) * static_cast<double>(q)));
   }
   const std::vector<std::vector<mpq_class>> gram = internal::ExactGramOf(lattice);
   for (int j = 0; j < n; ++j) {
@@ -1077,7 +1096,8 @@ VoronoiCellSummary ComputeVoronoiCellInWeylChamber(const Lattice& lattice, const
     }
     if (!ok) {
       throw InvalidArgumentError("ComputeVoronoiCellInWeylChamber: the natural basis of lattice '" +
-                                 lattice.name() + "' is not in A_n* (coordinates in Z/(n+1), sum 0) with M'M = G");
+                                 lattice.name() +
+                                 "' is not in A_n* (coordinates in Z/(n+1), sum 0) with M'M = G");
     }
   }
   // Invariance under S_{n+1}: every adjacent transposition maps each basis
@@ -1119,8 +1139,9 @@ VoronoiCellSummary ComputeVoronoiCellInWeylChamber(const Lattice& lattice, const
           mpq_class coeff = 0;
           for (int k = 0; k < n; ++k) coeff += ginv[i][k] * mt[k];
           if (coeff.get_den() != 1) {
-            throw InvalidArgumentError("ComputeVoronoiCellInWeylChamber: lattice '" + lattice.name() +
-                                       "' is not invariant under the permutations of the coordinates");
+            throw InvalidArgumentError(
+                "ComputeVoronoiCellInWeylChamber: lattice '" + lattice.name() +
+                "' is not invariant under the permutations of the coordinates");
           }
         }
       }
@@ -1168,7 +1189,9 @@ VoronoiCellSummary ComputeVoronoiCellInWeylChamber(const Lattice& lattice, const
     }
     for (int k = 0; k < n; ++k) {
       const mpq_class x = aug[k][n] / aug[k][k];
-      if (x.get_den() != 1) throw std::logic_error("ComputeVoronoiCellInWeylChamber: the Weyl vector is not a lattice vector");
+      if (x.get_den() != 1)
+        throw std::logic_error(
+            "ComputeVoronoiCellInWeylChamber: the Weyl vector is not a lattice vector");
       u[k] = x.get_num().get_si();
     }
   }
@@ -1176,7 +1199,9 @@ VoronoiCellSummary ComputeVoronoiCellInWeylChamber(const Lattice& lattice, const
   for (int i = 0; i <= n; ++i) w2 += static_cast<double>(n - 2 * i) * (n - 2 * i);
   double min_relevant = std::numeric_limits<double>::infinity();  // shortest |v|^2
   for (const mpz_class& norm : b) {
-    if (sgn(norm) > 0) min_relevant = std::min(min_relevant, internal::NearestDouble(Fraction(norm, exact.denominator())));
+    if (sgn(norm) > 0)
+      min_relevant =
+          std::min(min_relevant, internal::NearestDouble(Fraction(norm, exact.denominator())));
   }
   const std::int64_t k_shift =
       static_cast<std::int64_t>(std::ceil(4.0 * std::sqrt(w2 / std::max(min_relevant, 1e-12)))) + 1;
@@ -1185,15 +1210,16 @@ VoronoiCellSummary ComputeVoronoiCellInWeylChamber(const Lattice& lattice, const
     for (int j = 0; j < n; ++j) au += a[r][j] * static_cast<long>(u[j]);
     for (int j = 0; j < n; ++j) a[r][j] *= static_cast<long>(k_shift);
     b[r] = b[r] * static_cast<long>(k_shift) - au;
-    if (sgn(b[r]) <= 0) throw std::logic_error("ComputeVoronoiCellInWeylChamber: the shift is not interior");
+    if (sgn(b[r]) <= 0)
+      throw std::logic_error("ComputeVoronoiCellInWeylChamber: the shift is not interior");
   }
-  VoronoiCellSummary summary = LargestVertex(lattice, a, b, u, k_shift, options,
-                                             static_cast<std::int64_t>(relevant.size()));
-  summary.method += "; the cell cut to the Weyl chamber x_1 >= ... >= x_{n+1} (the lattice is invariant "
-                    "under the permutations of the coordinates, checked exactly; every point of the cell "
-                    "has an image of the same norm in the chamber)";
-  summary.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  VoronoiCellSummary summary =
+      LargestVertex(lattice, a, b, u, k_shift, options, static_cast<std::int64_t>(relevant.size()));
+  summary.method +=
+      "; the cell cut to the Weyl chamber x_1 >= ... >= x_{n+1} (the lattice is invariant "
+      "under the permutations of the coordinates, checked exactly; every point of the cell "
+      "has an image of the same norm in the chamber)";
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }
 

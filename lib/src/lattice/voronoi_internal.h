@@ -18,8 +18,8 @@ namespace internal {
 
 // The shortest vectors of one nonzero coset v + 2L, one of each pair +-c.
 struct CosetMinimum {
-  mpz_class scaled_norm;          // c' G_int c (see ExactNorm)
-  std::vector<IntVector> pairs;   // coefficients, first nonzero entry > 0
+  mpz_class scaled_norm;         // c' G_int c (see ExactNorm)
+  std::vector<IntVector> pairs;  // coefficients, first nonzero entry > 0
 };
 
 // For each of the 2^n - 1 nonzero classes of L / 2L, all its shortest

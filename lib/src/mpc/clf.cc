@@ -31,7 +31,8 @@ void CheckMaps(const char* function, const System& system, const DifferentiableM
   const int m = system.input_dim();
   if (!V.eval || V.in_dim != n || V.out_dim != 1) {
     std::ostringstream os;
-    os << function << ": V is a map R^" << V.in_dim << " -> R^" << V.out_dim << " (need R^" << n << " -> R)";
+    os << function << ": V is a map R^" << V.in_dim << " -> R^" << V.out_dim << " (need R^" << n
+       << " -> R)";
     throw InvalidArgumentError(os.str());
   }
   if (q.eval && (q.in_dim != n + m || q.out_dim != 1)) {
@@ -72,8 +73,9 @@ struct InnerProblem {
 };
 
 // Projected gradient descent with Armijo backtracking on the box.
-double MinimiseOverBox(const InnerProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                       Eigen::VectorXd u, int iterations, Eigen::VectorXd* u_out) {
+double MinimiseOverBox(const InnerProblem& p, const Eigen::VectorXd& lower,
+                       const Eigen::VectorXd& upper, Eigen::VectorXd u, int iterations,
+                       Eigen::VectorXd* u_out) {
   auto clamp = [&](const Eigen::VectorXd& v) { return v.cwiseMax(lower).cwiseMin(upper); };
   u = clamp(u);
   Eigen::VectorXd g;
@@ -140,14 +142,15 @@ bool ClfCheckOptions::IsValid(const SphereWorld& world, std::string* why) const 
   if (!EffortIsValid(*this, &effort)) {
     os << effort;
   } else if (!(margin >= 0.0) || margin >= world.workspace_radius()) {
-    os << "margin = " << margin << " (must be >= 0 and < the workspace radius " << world.workspace_radius() << ")";
+    os << "margin = " << margin << " (must be >= 0 and < the workspace radius "
+       << world.workspace_radius() << ")";
   } else {
     for (std::size_t i = 0; i < excluded.size(); ++i) {
       const Sphere& s = excluded[i];
       if (s.center.size() != world.dim() || !s.center.allFinite() || !(s.radius > 0.0) ||
           !std::isfinite(s.radius)) {
-        os << "excluded[" << i << "]: center of size " << s.center.size() << " (world dimension " << world.dim()
-           << "), radius " << s.radius << " (need finite entries and radius > 0)";
+        os << "excluded[" << i << "]: center of size " << s.center.size() << " (world dimension "
+           << world.dim() << "), radius " << s.radius << " (need finite entries and radius > 0)";
         break;
       }
     }
@@ -160,11 +163,12 @@ bool ClfCheckOptions::IsValid(const SphereWorld& world, std::string* why) const 
 std::string ClfCheck::BriefReport() const {
   std::ostringstream os;
   os.precision(4);
-  os << "robust CLF (10) " << (holds ? "holds" : "FAILS") << " (" << kind << "): worst " << worst << " at "
-     << Point(worst_state) << ", " << samples << " samples (seed " << seed << ") + " << ascent_evaluations
-     << " ascent evaluations";
+  os << "robust CLF (10) " << (holds ? "holds" : "FAILS") << " (" << kind << "): worst " << worst
+     << " at " << Point(worst_state) << ", " << samples << " samples (seed " << seed << ") + "
+     << ascent_evaluations << " ascent evaluations";
   if (failing > 0)
-    os << ", " << failing << " failing within " << failing_radius << " of " << Point(failing_centroid);
+    os << ", " << failing << " failing within " << failing_radius << " of "
+       << Point(failing_centroid);
   return os.str();
 }
 
@@ -218,10 +222,12 @@ double RobustClfValue(const System& system, const DifferentiableMap& V, const Di
 }
 
 DifferentiableMap StateOnlyCost(DifferentiableMap W, int input_dim, double weight) {
-  if (!W.eval || W.out_dim != 1 || W.in_dim < 1 || input_dim < 0 || !std::isfinite(weight) || weight < 0) {
+  if (!W.eval || W.out_dim != 1 || W.in_dim < 1 || input_dim < 0 || !std::isfinite(weight) ||
+      weight < 0) {
     std::ostringstream os;
-    os << "StateOnlyCost: W is R^" << W.in_dim << " -> R^" << W.out_dim << ", input_dim = " << input_dim
-       << ", weight = " << weight << " (need W: R^n -> R, input_dim >= 0, weight finite and >= 0)";
+    os << "StateOnlyCost: W is R^" << W.in_dim << " -> R^" << W.out_dim
+       << ", input_dim = " << input_dim << ", weight = " << weight
+       << " (need W: R^n -> R, input_dim >= 0, weight finite and >= 0)";
     throw InvalidArgumentError(os.str());
   }
   const int n = W.in_dim;
@@ -239,24 +245,27 @@ DifferentiableMap StateOnlyCost(DifferentiableMap W, int input_dim, double weigh
   return q;
 }
 
-ClfCheck CheckRobustClf(const System& system, const DifferentiableMap& V, const DifferentiableMap& q,
-                        const ClfSampledSet& set, const ClfCheckOptions& options, const ClfSampleVisitor& visit) {
+ClfCheck CheckRobustClf(const System& system, const DifferentiableMap& V,
+                        const DifferentiableMap& q, const ClfSampledSet& set,
+                        const ClfCheckOptions& options, const ClfSampleVisitor& visit) {
   CheckMaps("CheckRobustClf", system, V, q);
   std::string why;
   if (!EffortIsValid(options, &why)) throw InvalidArgumentError("CheckRobustClf: options: " + why);
   if (!set.contains || !set.sample || !(set.scale > 0.0) || !std::isfinite(set.scale)) {
     std::ostringstream os;
     os << "CheckRobustClf: the set needs contains, sample and a finite scale > 0 (contains "
-       << (set.contains ? "set" : "empty") << ", sample " << (set.sample ? "set" : "empty") << ", scale "
-       << set.scale << ")";
+       << (set.contains ? "set" : "empty") << ", sample " << (set.sample ? "set" : "empty")
+       << ", scale " << set.scale << ")";
     throw InvalidArgumentError(os.str());
   }
   const int n = system.state_dim();
   ClfCheck out;
   out.seed = options.seed;
   out.method =
-      "max over |g| <= mu in closed form (mu |grad V|); min over the input box by projected gradient descent "
-      "(Armijo) from the vertex minimising the linearisation and from the point nearest 0 (exact when f is "
+      "max over |g| <= mu in closed form (mu |grad V|); min over the input box by projected "
+      "gradient descent "
+      "(Armijo) from the vertex minimising the linearisation and from the point nearest 0 (exact "
+      "when f is "
       "affine in u and q does not depend on u)";
   auto value = [&](const Eigen::VectorXd& x, Eigen::VectorXd* u) {
     return RobustClfValue(system, V, q, x, u, options.input_iterations);
@@ -265,15 +274,15 @@ ClfCheck CheckRobustClf(const System& system, const DifferentiableMap& V, const 
   const std::vector<Eigen::VectorXd> points = set.sample(options.samples, options.seed);
   if (static_cast<int>(points.size()) != options.samples) {
     std::ostringstream os;
-    os << "CheckRobustClf: set.sample(" << options.samples << ", " << options.seed << ") gave " << points.size()
-       << " points";
+    os << "CheckRobustClf: set.sample(" << options.samples << ", " << options.seed << ") gave "
+       << points.size() << " points";
     throw InvalidArgumentError(os.str());
   }
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (points[i].size() != n || !set.contains(points[i])) {
       std::ostringstream os;
-      os << "CheckRobustClf: sample " << i << " (of size " << points[i].size() << ", state dimension " << n
-         << ") is not in the set (set.contains is false)";
+      os << "CheckRobustClf: sample " << i << " (of size " << points[i].size()
+         << ", state dimension " << n << ") is not in the set (set.contains is false)";
       throw InvalidArgumentError(os.str());
     }
   }
@@ -309,16 +318,19 @@ ClfCheck CheckRobustClf(const System& system, const DifferentiableMap& V, const 
   if (!failing.empty()) {
     out.failing_centroid = sum / static_cast<double>(failing.size());
     for (int i : failing)
-      out.failing_radius = std::max(out.failing_radius, (points[static_cast<std::size_t>(i)] - out.failing_centroid).norm());
+      out.failing_radius = std::max(
+          out.failing_radius, (points[static_cast<std::size_t>(i)] - out.failing_centroid).norm());
   }
 
   // Adversarial local ascent from the worst samples (finite values only).
-  std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::sort(ranked.begin(), ranked.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
   const double scale = set.scale;
   const int starts = std::min<int>(options.ascent_starts, static_cast<int>(ranked.size()));
   for (int s = 0; s < starts; ++s) {
     if (!std::isfinite(ranked[static_cast<std::size_t>(s)].first)) continue;
-    Eigen::VectorXd x = points[static_cast<std::size_t>(ranked[static_cast<std::size_t>(s)].second)];
+    Eigen::VectorXd x =
+        points[static_cast<std::size_t>(ranked[static_cast<std::size_t>(s)].second)];
     double cx = ranked[static_cast<std::size_t>(s)].first;
     double step = 0.01 * scale;
     const double h = 1e-7 * scale;
@@ -368,12 +380,14 @@ ClfCheck CheckRobustClf(const System& system, const DifferentiableMap& V, const 
   return out;
 }
 
-ClfCheck CheckRobustClf(const System& system, const DifferentiableMap& V, const DifferentiableMap& q,
-                        const SphereWorld& world, const ClfCheckOptions& options) {
+ClfCheck CheckRobustClf(const System& system, const DifferentiableMap& V,
+                        const DifferentiableMap& q, const SphereWorld& world,
+                        const ClfCheckOptions& options) {
   CheckMaps("CheckRobustClf", system, V, q);
   if (world.dim() != system.state_dim()) {
     std::ostringstream os;
-    os << "CheckRobustClf: world.dim() = " << world.dim() << " != system.state_dim() = " << system.state_dim();
+    os << "CheckRobustClf: world.dim() = " << world.dim()
+       << " != system.state_dim() = " << system.state_dim();
     throw InvalidArgumentError(os.str());
   }
   std::string why;
@@ -392,8 +406,8 @@ ClfCheck CheckRobustClf(const System& system, const DifferentiableMap& V, const 
     for (std::uint64_t batch = 0; static_cast<int>(points.size()) < count; ++batch) {
       if (batch > 1000) {
         std::ostringstream os;
-        os << "CheckRobustClf: options.excluded leave too little of the set: " << points.size() << " of " << count
-           << " samples after " << rejected_excluded << " excluded draws";
+        os << "CheckRobustClf: options.excluded leave too little of the set: " << points.size()
+           << " of " << count << " samples after " << rejected_excluded << " excluded draws";
         throw InvalidArgumentError(os.str());
       }
       const int want = count - static_cast<int>(points.size());
@@ -431,23 +445,27 @@ bool CriticalPointOptions::IsValid(const SphereWorld& world, std::string* why) c
   return msg.empty();
 }
 
-std::vector<CriticalPoint> FindCriticalPoints(const DifferentiableMap& V, const DifferentiableMap& gradient,
-                                              const SphereWorld& world, const CriticalPointOptions& options) {
+std::vector<CriticalPoint> FindCriticalPoints(const DifferentiableMap& V,
+                                              const DifferentiableMap& gradient,
+                                              const SphereWorld& world,
+                                              const CriticalPointOptions& options) {
   const int n = world.dim();
   if (!V.eval || V.in_dim != n || V.out_dim != 1 || !gradient.eval || gradient.in_dim != n ||
       gradient.out_dim != n) {
     std::ostringstream os;
     os << "FindCriticalPoints: V is R^" << V.in_dim << " -> R^" << V.out_dim << " and gradient R^"
-       << gradient.in_dim << " -> R^" << gradient.out_dim << " (need R^" << n << " -> R and R^" << n << " -> R^"
-       << n << ")";
+       << gradient.in_dim << " -> R^" << gradient.out_dim << " (need R^" << n << " -> R and R^" << n
+       << " -> R^" << n << ")";
     throw InvalidArgumentError(os.str());
   }
   std::string why;
-  if (!options.IsValid(world, &why)) throw InvalidArgumentError("FindCriticalPoints: options: " + why);
+  if (!options.IsValid(world, &why))
+    throw InvalidArgumentError("FindCriticalPoints: options: " + why);
   // Strictly inside: V may be undefined on the boundary.
   const double margin = std::max(options.margin, 1e-12 * world.workspace_radius());
   std::vector<CriticalPoint> found;
-  for (const Eigen::VectorXd& start : world.SampleAdmissible(options.starts, margin, options.seed)) {
+  for (const Eigen::VectorXd& start :
+       world.SampleAdmissible(options.starts, margin, options.seed)) {
     Eigen::VectorXd x = start;
     Eigen::MatrixXd H;
     Eigen::VectorXd g = gradient.Linearize(x, &H);
@@ -488,7 +506,8 @@ std::vector<CriticalPoint> FindCriticalPoints(const DifferentiableMap& V, const 
       if (c.hessian_eigenvalues[i] < 0) ++c.negative_eigenvalues;
     found.push_back(std::move(c));
   }
-  std::sort(found.begin(), found.end(), [](const CriticalPoint& a, const CriticalPoint& b) { return a.value < b.value; });
+  std::sort(found.begin(), found.end(),
+            [](const CriticalPoint& a, const CriticalPoint& b) { return a.value < b.value; });
   return found;
 }
 

@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <iomanip>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -19,17 +19,19 @@ constexpr int kMaxMonitorPoints = 1000000;
 
 }  // namespace
 
-ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const Eigen::VectorXd& x0,
-                               const ClosedLoopOptions& options, const SphereWorld* world) {
+ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g,
+                               const Eigen::VectorXd& x0, const ClosedLoopOptions& options,
+                               const SphereWorld* world) {
   if (options.horizons < 1) {
     std::ostringstream os;
     os << "closed loop: horizons = " << options.horizons << " (must be >= 1)";
     throw InvalidArgumentError(os.str());
   }
-  if (options.monitor_points_per_horizon < 0 || options.monitor_points_per_horizon > kMaxMonitorPoints) {
+  if (options.monitor_points_per_horizon < 0 ||
+      options.monitor_points_per_horizon > kMaxMonitorPoints) {
     std::ostringstream os;
-    os << "closed loop: monitor_points_per_horizon = " << options.monitor_points_per_horizon << " (must be in [0, "
-       << kMaxMonitorPoints << "])";
+    os << "closed loop: monitor_points_per_horizon = " << options.monitor_points_per_horizon
+       << " (must be in [0, " << kMaxMonitorPoints << "])";
     throw InvalidArgumentError(os.str());
   }
   const RobustCoverMpcOptions& mo = mpc.options();
@@ -55,7 +57,9 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const
   Eigen::VectorXd x = x0;
   double compute_sum = 0.0;
   out.termination = "completed " + std::to_string(options.horizons) + " horizons";
-  const auto control = [&mpc](double t, const Eigen::VectorXd& state) { return mpc.Control(t, state); };
+  const auto control = [&mpc](double t, const Eigen::VectorXd& state) {
+    return mpc.Control(t, state);
+  };
   for (int k = 0; k < options.horizons; ++k) {
     HorizonLog log;
     log.t0 = mpc.horizon_start();
@@ -75,7 +79,8 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const
     const double t1 = log.t0 + mo.delta;
     SimulationOptions sim_options = options.simulation;
     const int m = options.monitor_points_per_horizon;
-    for (int j = 1; j <= m; ++j) sim_options.output_times.push_back(log.t0 + mo.delta * j / (m + 1));
+    for (int j = 1; j <= m; ++j)
+      sim_options.output_times.push_back(log.t0 + mo.delta * j / (m + 1));
     const SimulationResult sim = Simulate(system, control, g, x, log.t0, t1, sim_options);
     if (options.monitor) {
       // Strictly inside: the state at t_k is the boundary's measured state,
@@ -103,7 +108,8 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const
     log.states = sim.states;
     out.horizons.push_back(std::move(log));
     if (sim.termination != SimulationResult::Termination::kCompleted) {
-      out.termination = "simulation stopped in horizon " + std::to_string(k + 1) + ": " + sim.message;
+      out.termination =
+          "simulation stopped in horizon " + std::to_string(k + 1) + ": " + sim.message;
       out.ending = ClosedLoopResult::Ending::kSimulationFailed;
       break;
     }
@@ -125,9 +131,11 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const
   out.in_horizon_exceedance_count = static_cast<int>(out.in_horizon_exceedances.size());
   out.region_exits = mpc.region_exits();
   for (const RegionExitRecord& e : out.region_exits) {
-    (e.what == RegionExitRecord::What::kState ? out.region_state_exits : out.region_mouth_exits) += 1;
+    (e.what == RegionExitRecord::What::kState ? out.region_state_exits : out.region_mouth_exits) +=
+        1;
   }
-  out.mean_compute_seconds = out.boundaries.empty() ? 0.0 : compute_sum / static_cast<double>(out.boundaries.size());
+  out.mean_compute_seconds =
+      out.boundaries.empty() ? 0.0 : compute_sum / static_cast<double>(out.boundaries.size());
   out.final_state = x;
   if (world == nullptr) out.min_clearance = std::numeric_limits<double>::quiet_NaN();
   return out;
@@ -162,10 +170,14 @@ int StateDim(const ClosedLoopResult& r) {
   return 0;
 }
 
-nlohmann::json Vec(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+nlohmann::json Vec(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
 
 // JSON has no infinity: an integration that left the domain is null.
-nlohmann::json JsonNumber(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+nlohmann::json JsonNumber(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+}
 
 }  // namespace
 
@@ -199,7 +211,8 @@ std::string ClosedLoopCsv(const ClosedLoopResult& r, ClosedLoopTable table) {
       Header(os, "measured_x", n);
       os << ",deviation,n_centers";
       Header(os, "chosen_x", n);
-      os << ",chosen_distance,violation,cover_seconds,policy_seconds,compute_seconds,integration_error,"
+      os << ",chosen_distance,violation,cover_seconds,policy_seconds,compute_seconds,integration_"
+            "error,"
             "tolerance\n";
       for (const BoundaryRecord& b : r.boundaries) {
         os << b.k << ',' << b.time;
@@ -208,9 +221,9 @@ std::string ClosedLoopCsv(const ClosedLoopResult& r, ClosedLoopTable table) {
         Row(os, b.measured, n);
         os << ',' << b.deviation << ',' << b.n_centers;
         Row(os, b.chosen >= 0 ? b.chosen_center : Eigen::VectorXd(), n);
-        os << ',' << b.chosen_distance << ',' << (b.violation ? 1 : 0) << ',' << b.cover_seconds << ','
-           << b.policy_seconds << ',' << b.compute_seconds << ',' << b.integration_error << ',' << b.tolerance
-           << '\n';
+        os << ',' << b.chosen_distance << ',' << (b.violation ? 1 : 0) << ',' << b.cover_seconds
+           << ',' << b.policy_seconds << ',' << b.compute_seconds << ',' << b.integration_error
+           << ',' << b.tolerance << '\n';
       }
       break;
     case ClosedLoopTable::kExceedances:
@@ -219,8 +232,8 @@ std::string ClosedLoopCsv(const ClosedLoopResult& r, ClosedLoopTable table) {
       Header(os, "nominal_x", n);
       os << '\n';
       for (const InHorizonRecord& e : r.in_horizon_exceedances) {
-        os << e.horizon << ',' << e.time << ',' << e.elapsed << ',' << e.deviation << ',' << e.tube_radius << ','
-           << e.excess << ',' << e.integration_error << ',' << e.tolerance;
+        os << e.horizon << ',' << e.time << ',' << e.elapsed << ',' << e.deviation << ','
+           << e.tube_radius << ',' << e.excess << ',' << e.integration_error << ',' << e.tolerance;
         Row(os, e.measured, n);
         Row(os, e.nominal, n);
         os << '\n';
@@ -252,10 +265,12 @@ std::string ClosedLoopJson(const ClosedLoopResult& r, bool with_boundaries) {
   j["violations"] = r.violations;
   j["max_perturbation"] = r.max_perturbation;
   j["perturbation_bound_exceeded"] = r.perturbation_bound_exceeded;
-  j["min_clearance"] = std::isfinite(r.min_clearance) ? nlohmann::json(r.min_clearance) : nlohmann::json(nullptr);
+  j["min_clearance"] =
+      std::isfinite(r.min_clearance) ? nlohmann::json(r.min_clearance) : nlohmann::json(nullptr);
   j["collisions"] = r.collisions;
   j["setup_seconds"] = r.setup_seconds;
-  j["compute_seconds_per_horizon"] = {{"mean", r.mean_compute_seconds}, {"max", r.max_compute_seconds}};
+  j["compute_seconds_per_horizon"] = {{"mean", r.mean_compute_seconds},
+                                      {"max", r.max_compute_seconds}};
   j["horizons_over_delta"] = r.horizons_over_delta;
   j["final_state"] = Vec(r.final_state);
   j["ending"] = ToString(r.ending);
@@ -273,36 +288,38 @@ std::string ClosedLoopJson(const ClosedLoopResult& r, bool with_boundaries) {
   j["cover"] = r.cover;
   j["lattice"] = r.lattice;
   j["metric"] = r.metric;
-  j["rate_region"] = r.rate_region.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.rate_region);
+  j["rate_region"] =
+      r.rate_region.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.rate_region);
   j["region_state_exits"] = r.region_state_exits;
   j["region_mouth_exits"] = r.region_mouth_exits;
   if (with_boundaries) {
     nlohmann::json rows = nlohmann::json::array();
     for (const BoundaryRecord& b : r.boundaries) {
-      rows.push_back({{"k", b.k},
-                      {"time", b.time},
-                      {"predicted", Vec(b.predicted)},
-                      {"tube_radius", b.tube_radius},
-                      {"measured", Vec(b.measured)},
-                      {"deviation", b.deviation},
-                      {"integration_error", JsonNumber(b.integration_error)},
-                      {"tolerance", JsonNumber(b.tolerance)},
-                      {"violation", b.violation},
-                      {"n_centers", b.n_centers},
-                      {"cover", b.cover_method},
-                      {"certificate", b.certificate},
-                      {"chosen", b.chosen},
-                      {"chosen_center", b.chosen >= 0 ? Vec(b.chosen_center) : nlohmann::json(nullptr)},
-                      {"chosen_distance", b.chosen_distance},
-                      {"decoded", b.decoded},
-                      {"cover_seconds", b.cover_seconds},
-                      {"policy_seconds", b.policy_seconds},
-                      {"compute_seconds", b.compute_seconds},
-                      {"fits_in_delta", b.fits_in_delta},
-                      {"plans_not_converged", b.plans_not_converged},
-                      {"region_excess", b.region_excess},
-                      {"outside_region", b.outside_region},
-                      {"next_mouth_outside_region", b.next_mouth_outside_region}});
+      rows.push_back(
+          {{"k", b.k},
+           {"time", b.time},
+           {"predicted", Vec(b.predicted)},
+           {"tube_radius", b.tube_radius},
+           {"measured", Vec(b.measured)},
+           {"deviation", b.deviation},
+           {"integration_error", JsonNumber(b.integration_error)},
+           {"tolerance", JsonNumber(b.tolerance)},
+           {"violation", b.violation},
+           {"n_centers", b.n_centers},
+           {"cover", b.cover_method},
+           {"certificate", b.certificate},
+           {"chosen", b.chosen},
+           {"chosen_center", b.chosen >= 0 ? Vec(b.chosen_center) : nlohmann::json(nullptr)},
+           {"chosen_distance", b.chosen_distance},
+           {"decoded", b.decoded},
+           {"cover_seconds", b.cover_seconds},
+           {"policy_seconds", b.policy_seconds},
+           {"compute_seconds", b.compute_seconds},
+           {"fits_in_delta", b.fits_in_delta},
+           {"plans_not_converged", b.plans_not_converged},
+           {"region_excess", b.region_excess},
+           {"outside_region", b.outside_region},
+           {"next_mouth_outside_region", b.next_mouth_outside_region}});
     }
     j["boundaries"] = rows;
     nlohmann::json inside = nlohmann::json::array();

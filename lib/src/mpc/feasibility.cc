@@ -30,7 +30,8 @@ std::string BoundaryName(int nearest) {
 }
 
 // The parameter s in [0, 1] of the point of segment [a, b] closest to c.
-double ClosestParameter(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& c) {
+double ClosestParameter(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                        const Eigen::VectorXd& c) {
   const Eigen::VectorXd d = b - a;
   const double dd = d.squaredNorm();
   if (dd <= 0.0) return 0.0;
@@ -69,10 +70,11 @@ void Merge(const FeasibilityMargin& piece, bool first, FeasibilityMargin* whole)
 std::string FeasibilityMargin::BriefReport() const {
   std::ostringstream os;
   os.precision(4);
-  os << (feasible ? "feasible" : "INFEASIBLE") << ": margin " << margin << " (" << BoundaryName(nearest)
-     << ") at t = " << time << ", x = " << Point(where) << "; workspace boundary " << boundary_margin
-     << " at t = " << boundary_time;
-  if (obstacle >= 0) os << ", obstacle " << obstacle << ' ' << obstacle_margin << " at t = " << obstacle_time;
+  os << (feasible ? "feasible" : "INFEASIBLE") << ": margin " << margin << " ("
+     << BoundaryName(nearest) << ") at t = " << time << ", x = " << Point(where)
+     << "; workspace boundary " << boundary_margin << " at t = " << boundary_time;
+  if (obstacle >= 0)
+    os << ", obstacle " << obstacle << ' ' << obstacle_margin << " at t = " << obstacle_time;
   os << "; " << points << " points";
   return os.str();
 }
@@ -110,7 +112,8 @@ FeasibilityMargin CheckTrajectoryFeasibility(const std::vector<double>& times,
     if (times[i] >= t0 && times[i] <= t1) idx.push_back(i);
   if (idx.empty()) {
     std::ostringstream os;
-    os << "no recorded point in [t0, t1] = [" << t0 << ", " << t1 << "] (" << times.size() << " points)";
+    os << "no recorded point in [t0, t1] = [" << t0 << ", " << t1 << "] (" << times.size()
+       << " points)";
     Fail(os.str());
   }
 
@@ -166,23 +169,27 @@ FeasibilityMargin CheckTrajectoryFeasibility(const NominalPlan& plan, const Sphe
   return CheckTrajectoryFeasibility(plan.times, plan.states, world);
 }
 
-FeasibilityMargin CheckTrajectoryFeasibility(const SimulationResult& run, const SphereWorld& world) {
+FeasibilityMargin CheckTrajectoryFeasibility(const SimulationResult& run,
+                                             const SphereWorld& world) {
   return CheckTrajectoryFeasibility(run.times, run.states, world);
 }
 
 std::string ClosedLoopFeasibility::BriefReport() const {
   std::ostringstream os;
   os.precision(4);
-  os << "nominal: " << nominal.BriefReport() << "\ntrue: " << true_trajectory.BriefReport() << "\ntubes: "
-     << (infeasible_tubes == 0 ? "all " : "") << horizons - infeasible_tubes << " of " << horizons
-     << " feasible; worst in horizon " << tube_horizon << ": " << tube.BriefReport();
+  os << "nominal: " << nominal.BriefReport() << "\ntrue: " << true_trajectory.BriefReport()
+     << "\ntubes: " << (infeasible_tubes == 0 ? "all " : "") << horizons - infeasible_tubes
+     << " of " << horizons << " feasible; worst in horizon " << tube_horizon << ": "
+     << tube.BriefReport();
   return os.str();
 }
 
-ClosedLoopFeasibility CheckClosedLoopFeasibility(const ClosedLoopResult& result, const SphereWorld& world,
-                                                 double delta, double eps, double eps0, double mu, double L,
+ClosedLoopFeasibility CheckClosedLoopFeasibility(const ClosedLoopResult& result,
+                                                 const SphereWorld& world, double delta, double eps,
+                                                 double eps0, double mu, double L,
                                                  const TubeFeasibilityOptions& options) {
-  if (result.horizons.empty()) throw InvalidArgumentError("CheckClosedLoopFeasibility: result has no horizons");
+  if (result.horizons.empty())
+    throw InvalidArgumentError("CheckClosedLoopFeasibility: result has no horizons");
   ClosedLoopFeasibility out;
   out.horizons = static_cast<int>(result.horizons.size());
   std::vector<double> nominal_times, true_times;

@@ -165,7 +165,8 @@ std::string Method(const Search& s, const Problem& p, int samples, std::uint64_t
     os << "max lambda_max((J + J^T)/2), J = d" << what << "/dx,";
   }
   if (p.region->kind() == Region::Kind::kWorld) {
-    os << " over " << samples << " admissible samples (margin " << p.region->margin() << ", seed " << seed;
+    os << " over " << samples << " admissible samples (margin " << p.region->margin() << ", seed "
+       << seed;
   } else {
     os << " over " << samples << " samples of the " << p.region->Describe() << " (seed " << seed;
   }
@@ -232,8 +233,8 @@ Region WorldRegion(const char* function, const SphereWorld& world, double margin
   if (std::isnan(margin) || margin < 0.0 || margin >= world.workspace_radius()) {
     std::ostringstream os;
     os.precision(17);
-    os << "margin = " << margin << " (must be in [0, workspace_radius = " << world.workspace_radius()
-       << "))";
+    os << "margin = " << margin
+       << " (must be in [0, workspace_radius = " << world.workspace_radius() << "))";
     Fail(function, os.str());
   }
   return Region::Admissible(world, margin);
@@ -374,8 +375,9 @@ Problem SystemProblem(const char* function, const System& system, const Region& 
 
 }  // namespace
 
-LipschitzConstant EstimateLipschitz(const DifferentiableMap& field, const Region& region, int samples,
-                                    std::uint64_t seed, const LipschitzOptions& options) {
+LipschitzConstant EstimateLipschitz(const DifferentiableMap& field, const Region& region,
+                                    int samples, std::uint64_t seed,
+                                    const LipschitzOptions& options) {
   const Problem p = FieldProblem(kEstimateL, field, region, samples, options, SpectralNorm);
   return Estimate(p, region.Sample(samples, seed), samples, seed, options, "F");
 }
@@ -383,12 +385,14 @@ LipschitzConstant EstimateLipschitz(const DifferentiableMap& field, const Region
 LipschitzConstant EstimateLipschitz(const System& system, const Region& region, int samples,
                                     std::uint64_t seed, const LipschitzOptions& options) {
   std::vector<Eigen::VectorXd> zs;
-  const Problem p = SystemProblem(kEstimateL, system, region, samples, seed, options, SpectralNorm, &zs);
+  const Problem p =
+      SystemProblem(kEstimateL, system, region, samples, seed, options, SpectralNorm, &zs);
   return Estimate(p, zs, samples, seed, options, "f");
 }
 
-OneSidedLipschitzConstant EstimateOneSidedLipschitz(const DifferentiableMap& field, const Region& region,
-                                                    int samples, std::uint64_t seed,
+OneSidedLipschitzConstant EstimateOneSidedLipschitz(const DifferentiableMap& field,
+                                                    const Region& region, int samples,
+                                                    std::uint64_t seed,
                                                     const LipschitzOptions& options) {
   const Problem p = FieldProblem(kEstimateOneSided, field, region, samples, options, LogNorm);
   return EstimateOneSided(p, region.Sample(samples, seed), samples, seed, options, "F");
@@ -398,7 +402,8 @@ OneSidedLipschitzConstant EstimateOneSidedLipschitz(const System& system, const 
                                                     int samples, std::uint64_t seed,
                                                     const LipschitzOptions& options) {
   std::vector<Eigen::VectorXd> zs;
-  const Problem p = SystemProblem(kEstimateOneSided, system, region, samples, seed, options, LogNorm, &zs);
+  const Problem p =
+      SystemProblem(kEstimateOneSided, system, region, samples, seed, options, LogNorm, &zs);
   return EstimateOneSided(p, zs, samples, seed, options, "f");
 }
 
@@ -420,15 +425,15 @@ OneSidedLipschitzConstant EstimateOneSidedLipschitz(const DifferentiableMap& fie
                                                     const SphereWorld& world, double margin,
                                                     int samples, std::uint64_t seed,
                                                     const LipschitzOptions& options) {
-  return EstimateOneSidedLipschitz(field, WorldRegion(kEstimateOneSided, world, margin), samples, seed,
-                                   options);
+  return EstimateOneSidedLipschitz(field, WorldRegion(kEstimateOneSided, world, margin), samples,
+                                   seed, options);
 }
 
 OneSidedLipschitzConstant EstimateOneSidedLipschitz(const System& system, const SphereWorld& world,
                                                     double margin, int samples, std::uint64_t seed,
                                                     const LipschitzOptions& options) {
-  return EstimateOneSidedLipschitz(system, WorldRegion(kEstimateOneSided, world, margin), samples, seed,
-                                   options);
+  return EstimateOneSidedLipschitz(system, WorldRegion(kEstimateOneSided, world, margin), samples,
+                                   seed, options);
 }
 
 OneSidedLipschitzConstant OneSidedLipschitzConstant::Given(double value) {

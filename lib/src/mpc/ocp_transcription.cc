@@ -497,8 +497,8 @@ DifferentiableMap RadialResidual(DifferentiableMap V, Eigen::VectorXd goal) {
   return r;
 }
 
-DifferentiableMap StackedRunningResidual(const std::vector<DifferentiableMap>& state_residuals, int input_dim,
-                                         const Eigen::VectorXd& input_weight) {
+DifferentiableMap StackedRunningResidual(const std::vector<DifferentiableMap>& state_residuals,
+                                         int input_dim, const Eigen::VectorXd& input_weight) {
   const auto fail = [](const std::string& what) {
     throw InvalidArgumentError("StackedRunningResidual: " + what);
   };
@@ -511,7 +511,8 @@ DifferentiableMap StackedRunningResidual(const std::vector<DifferentiableMap>& s
     os << "state_residuals[" << j << "]";
     if (!r.eval) fail(os.str() + " is not set");
     if (r.in_dim < 1 || r.out_dim < 1 || (n >= 0 && r.in_dim != n)) {
-      os << " maps R^" << r.in_dim << " -> R^" << r.out_dim << " (need R^n -> R^p, p >= 1, the same n >= 1 for all";
+      os << " maps R^" << r.in_dim << " -> R^" << r.out_dim
+         << " (need R^n -> R^p, p >= 1, the same n >= 1 for all";
       if (n >= 0) os << "; the first has n = " << n;
       os << ")";
       fail(os.str());
@@ -522,7 +523,8 @@ DifferentiableMap StackedRunningResidual(const std::vector<DifferentiableMap>& s
   if (n < 0) fail("state_residuals is empty (need at least one, for the state dimension)");
   if (input_weight.size() != 0 && input_weight.size() != input_dim) {
     std::ostringstream os;
-    os << "input_weight has size " << input_weight.size() << " (must be empty or input_dim = " << input_dim << ")";
+    os << "input_weight has size " << input_weight.size()
+       << " (must be empty or input_dim = " << input_dim << ")";
     fail(os.str());
   }
   for (Eigen::Index j = 0; j < input_weight.size(); ++j) {
@@ -557,8 +559,9 @@ DifferentiableMap StackedRunningResidual(const std::vector<DifferentiableMap>& s
   return out;
 }
 
-NominalPlan VelocityPolylineGuess(const Eigen::VectorXd& x0, const std::vector<Eigen::VectorXd>& waypoints,
-                                  double horizon, int intervals, const InputBounds& bounds) {
+NominalPlan VelocityPolylineGuess(const Eigen::VectorXd& x0,
+                                  const std::vector<Eigen::VectorXd>& waypoints, double horizon,
+                                  int intervals, const InputBounds& bounds) {
   const auto fail = [](const std::string& what) {
     throw InvalidArgumentError("VelocityPolylineGuess: " + what);
   };
@@ -568,7 +571,8 @@ NominalPlan VelocityPolylineGuess(const Eigen::VectorXd& x0, const std::vector<E
   for (std::size_t j = 0; j < waypoints.size(); ++j) {
     if (waypoints[j].size() != n || !waypoints[j].allFinite()) {
       std::ostringstream os;
-      os << "waypoints[" << j << "] has size " << waypoints[j].size() << " (must be " << n << " and finite)";
+      os << "waypoints[" << j << "] has size " << waypoints[j].size() << " (must be " << n
+         << " and finite)";
       fail(os.str());
     }
   }
@@ -580,14 +584,16 @@ NominalPlan VelocityPolylineGuess(const Eigen::VectorXd& x0, const std::vector<E
   if (intervals < 1) fail("intervals = " + std::to_string(intervals) + " (must be >= 1)");
   if (bounds.bounded() && (bounds.lower.size() != n || bounds.upper.size() != n)) {
     std::ostringstream os;
-    os << "bounds have sizes " << bounds.lower.size() << " and " << bounds.upper.size() << " (must be " << n << ")";
+    os << "bounds have sizes " << bounds.lower.size() << " and " << bounds.upper.size()
+       << " (must be " << n << ")";
     fail(os.str());
   }
   // The polyline and its cumulative arc length.
   std::vector<Eigen::VectorXd> pts{x0};
   pts.insert(pts.end(), waypoints.begin(), waypoints.end());
   std::vector<double> arc{0.0};
-  for (std::size_t j = 1; j < pts.size(); ++j) arc.push_back(arc.back() + (pts[j] - pts[j - 1]).norm());
+  for (std::size_t j = 1; j < pts.size(); ++j)
+    arc.push_back(arc.back() + (pts[j] - pts[j - 1]).norm());
   const double total = arc.back();
   const auto point_at = [&](double s) -> Eigen::VectorXd {
     if (!(total > 0)) return pts.back();

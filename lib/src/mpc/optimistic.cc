@@ -58,7 +58,8 @@ System OptimisticSystem(const System& system, OptimisticSet set) {
       if (jac) {
         Eigen::Map<Eigen::MatrixXd> J(jac, n, 2 * n + m);
         J.leftCols(n + m) = Eigen::Map<const Eigen::MatrixXd>(jf.data(), n, n + m);
-        J.rightCols(n) = mu * (Eigen::MatrixXd::Identity(n, n) / s - w * w.transpose() / (s * s * s));
+        J.rightCols(n) =
+            mu * (Eigen::MatrixXd::Identity(n, n) / s - w * w.transpose() / (s * s * s));
       }
     } else {
       xdot += w;
@@ -72,7 +73,7 @@ System OptimisticSystem(const System& system, OptimisticSet set) {
   InputBounds bounds;
   const double b = set == OptimisticSet::kInscribedBox ? mu / std::sqrt(static_cast<double>(n))
                    : set == OptimisticSet::kCircumscribedBox ? mu
-                                                            : kInf;
+                                                             : kInf;
   const bool any = system.bounds().bounded() || std::isfinite(b);
   if (any) {
     bounds.lower.resize(m + n);
@@ -92,7 +93,8 @@ System OptimisticSystem(const System& system, OptimisticSet set) {
 
 OcpOptions OptimisticOcpOptions(const System& system, const OcpOptions& options) {
   std::string why;
-  if (!options.IsValid(system, &why)) throw InvalidArgumentError("OptimisticOcpOptions: options: " + why);
+  if (!options.IsValid(system, &why))
+    throw InvalidArgumentError("OptimisticOcpOptions: options: " + why);
   const int n = system.state_dim();
   const int m = system.input_dim();
   OcpOptions o = options;
@@ -112,8 +114,9 @@ OcpOptions OptimisticOcpOptions(const System& system, const OcpOptions& options)
     ar.out_dim = p;
     ar.eval = [r, n, m, p](const double* in, double* out, double* jac) {
       r.eval(in, out, jac);  // reads the first n + m entries; writes p x (n + m)
-      if (jac) std::fill(jac + static_cast<std::size_t>(p) * static_cast<std::size_t>(n + m),
-                         jac + static_cast<std::size_t>(p) * static_cast<std::size_t>(2 * n + m), 0.0);
+      if (jac)
+        std::fill(jac + static_cast<std::size_t>(p) * static_cast<std::size_t>(n + m),
+                  jac + static_cast<std::size_t>(p) * static_cast<std::size_t>(2 * n + m), 0.0);
     };
     o.running_residual = ar;
   }
@@ -130,14 +133,16 @@ std::string OptimisticComparison::BriefReport() const {
      << ") <= J* = " << nominal_cost << ": " << (optimistic_cost <= nominal_cost ? "yes" : "NO")
      << "; true loop paid " << true_cost;
   if (has_world)
-    os << "; optimistic trajectory " << (optimistic_feasibility.feasible ? "feasible" : "INFEASIBLE")
-       << ", margin " << optimistic_feasibility.margin;
+    os << "; optimistic trajectory "
+       << (optimistic_feasibility.feasible ? "feasible" : "INFEASIBLE") << ", margin "
+       << optimistic_feasibility.margin;
   return os.str();
 }
 
 OptimisticComparison CompareOptimisticCost(const System& system, const OcpOptions& options,
-                                           const Eigen::VectorXd& x0, double horizon, const Perturbation& g,
-                                           OptimisticSet set, const SphereWorld* world,
+                                           const Eigen::VectorXd& x0, double horizon,
+                                           const Perturbation& g, OptimisticSet set,
+                                           const SphereWorld* world,
                                            const NominalPlan* nominal_warm) {
   if (world != nullptr && world->dim() != system.state_dim()) {
     std::ostringstream os;
@@ -201,20 +206,23 @@ OptimisticComparison CompareOptimisticCost(const System& system, const OcpOption
 std::string DecreaseCheck::BriefReport() const {
   std::ostringstream os;
   os.precision(4);
-  os << "V decreasing along " << points << " points: " << (decreasing ? "yes" : "NO") << ", largest step "
-     << max_increase << " at t = " << max_increase_time << " s, max V - V(x0) " << max_above_start << ", V from "
-     << start_value << " to " << end_value;
+  os << "V decreasing along " << points << " points: " << (decreasing ? "yes" : "NO")
+     << ", largest step " << max_increase << " at t = " << max_increase_time << " s, max V - V(x0) "
+     << max_above_start << ", V from " << start_value << " to " << end_value;
   return os.str();
 }
 
-DecreaseCheck CheckDecreaseAlong(const NominalPlan& plan, const DifferentiableMap& V, int points_per_interval,
-                                 double tolerance) {
-  const auto fail = [](const std::string& what) { throw InvalidArgumentError("CheckDecreaseAlong: " + what); };
+DecreaseCheck CheckDecreaseAlong(const NominalPlan& plan, const DifferentiableMap& V,
+                                 int points_per_interval, double tolerance) {
+  const auto fail = [](const std::string& what) {
+    throw InvalidArgumentError("CheckDecreaseAlong: " + what);
+  };
   if (plan.states.empty()) fail("the plan has no states");
   const int n = static_cast<int>(plan.states.front().size());
   if (!V.eval || V.in_dim != n || V.out_dim != 1) {
     std::ostringstream os;
-    os << "V maps R^" << V.in_dim << " -> R^" << V.out_dim << " (need R^" << n << " -> R for the plan's states)";
+    os << "V maps R^" << V.in_dim << " -> R^" << V.out_dim << " (need R^" << n
+       << " -> R for the plan's states)";
     fail(os.str());
   }
   if (plan.times.size() != plan.states.size()) {
@@ -225,11 +233,13 @@ DecreaseCheck CheckDecreaseAlong(const NominalPlan& plan, const DifferentiableMa
   for (std::size_t i = 0; i < plan.states.size(); ++i) {
     if (plan.states[i].size() != n) {
       std::ostringstream os;
-      os << "plan.states[" << i << "] has size " << plan.states[i].size() << " (the first has " << n << ")";
+      os << "plan.states[" << i << "] has size " << plan.states[i].size() << " (the first has " << n
+         << ")";
       fail(os.str());
     }
   }
-  if (points_per_interval < 1) fail("points_per_interval = " + std::to_string(points_per_interval) + " (must be >= 1)");
+  if (points_per_interval < 1)
+    fail("points_per_interval = " + std::to_string(points_per_interval) + " (must be >= 1)");
   if (std::isnan(tolerance)) fail("tolerance is NaN");
   DecreaseCheck out;
   const auto value = [&V](const Eigen::VectorXd& x) {

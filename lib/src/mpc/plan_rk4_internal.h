@@ -41,8 +41,9 @@ std::vector<double> PlanBreakpoints(const NominalPlan& plan, double from, double
 // Adds the steps to *steps and raises *scale to the largest |x| + h |xhat'|
 // (either may be null). Returns false, at once, when the state stops being
 // finite.
-bool AdvanceRk4(const NominalPolicy& policy, const NominalPlan& plan, const std::vector<double>& grid,
-                double longest, int split, Eigen::VectorXd* x, double* scale, int* steps);
+bool AdvanceRk4(const NominalPolicy& policy, const NominalPlan& plan,
+                const std::vector<double>& grid, double longest, int split, Eigen::VectorXd* x,
+                double* scale, int* steps);
 
 }  // namespace spherecover::mpc::internal
 

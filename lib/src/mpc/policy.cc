@@ -35,8 +35,9 @@ std::vector<double> PlanBreakpoints(const NominalPlan& plan, double from, double
   return grid;
 }
 
-bool AdvanceRk4(const NominalPolicy& policy, const NominalPlan& plan, const std::vector<double>& grid,
-                double longest, int split, Eigen::VectorXd* x, double* scale, int* steps) {
+bool AdvanceRk4(const NominalPolicy& policy, const NominalPlan& plan,
+                const std::vector<double>& grid, double longest, int split, Eigen::VectorXd* x,
+                double* scale, int* steps) {
   const System& sys = policy.system();
   for (std::size_t j = 0; j + 1 < grid.size(); ++j) {
     const double a = grid[j], b = grid[j + 1];
@@ -78,7 +79,8 @@ PlanState IntegratePlan(const NominalPolicy& policy, const NominalPlan& plan, do
     throw InvalidArgumentError(os.str());
   }
   if (!std::isfinite(t) || t < 0 || t > plan.horizon * (1.0 + 1e-12)) {
-    os << "IntegratePlan: t = " << t << " (must be finite and in [0, plan.horizon = " << plan.horizon << "])";
+    os << "IntegratePlan: t = " << t
+       << " (must be finite and in [0, plan.horizon = " << plan.horizon << "])";
     throw InvalidArgumentError(os.str());
   }
   PlanState out;
@@ -87,12 +89,15 @@ PlanState IntegratePlan(const NominalPolicy& policy, const NominalPlan& plan, do
   if (t == 0.0) return out;
   // Breakpoints: 0, the knots inside (0, t), t; steps of at most t / 4 and
   // their halves.
-  const std::vector<double> grid = internal::PlanBreakpoints(plan, 0.0, t, internal::kMergeRelative * t);
+  const std::vector<double> grid =
+      internal::PlanBreakpoints(plan, 0.0, t, internal::kMergeRelative * t);
   const double longest = t / internal::kMinIntegrationSteps;
   Eigen::VectorXd coarse = plan.start;
   double scale = 0.0;
-  const bool coarse_finite = internal::AdvanceRk4(policy, plan, grid, longest, 1, &coarse, nullptr, nullptr);
-  const bool fine_finite = internal::AdvanceRk4(policy, plan, grid, longest, 2, &out.state, &scale, &out.steps);
+  const bool coarse_finite =
+      internal::AdvanceRk4(policy, plan, grid, longest, 1, &coarse, nullptr, nullptr);
+  const bool fine_finite =
+      internal::AdvanceRk4(policy, plan, grid, longest, 2, &out.state, &scale, &out.steps);
   if (!coarse_finite || !fine_finite) {
     out.error_bound = std::numeric_limits<double>::infinity();
     return out;
@@ -127,8 +132,8 @@ FeedbackPolicy::FeedbackPolicy(System system, DifferentiableMap law, double step
     : system_(std::move(system)), law_(std::move(law)), step_(step), name_(std::move(name)) {
   std::ostringstream os;
   if (!law_.eval || law_.in_dim != system_.state_dim() || law_.out_dim != system_.input_dim()) {
-    os << "FeedbackPolicy: law maps R^" << law_.in_dim << " -> R^" << law_.out_dim << ", expected R^"
-       << system_.state_dim() << " -> R^" << system_.input_dim();
+    os << "FeedbackPolicy: law maps R^" << law_.in_dim << " -> R^" << law_.out_dim
+       << ", expected R^" << system_.state_dim() << " -> R^" << system_.input_dim();
     throw InvalidArgumentError(os.str());
   }
   if (!std::isfinite(step_) || step_ <= 0) {
@@ -137,7 +142,8 @@ FeedbackPolicy::FeedbackPolicy(System system, DifferentiableMap law, double step
   }
 }
 
-Eigen::VectorXd FeedbackPolicy::Control(const NominalPlan& /*plan*/, double /*t*/, const Eigen::VectorXd& x) const {
+Eigen::VectorXd FeedbackPolicy::Control(const NominalPlan& /*plan*/, double /*t*/,
+                                        const Eigen::VectorXd& x) const {
   return system_.ClampInput(law_.Value(x));
 }
 
@@ -169,7 +175,8 @@ DifferentiableMap FeedbackPolicy::ClosedLoop() const {
   return map;
 }
 
-NominalPlan FeedbackPolicy::Plan(const Eigen::VectorXd& x0, double horizon, const NominalPlan* /*warm*/) const {
+NominalPlan FeedbackPolicy::Plan(const Eigen::VectorXd& x0, double horizon,
+                                 const NominalPlan* /*warm*/) const {
   const auto start = std::chrono::steady_clock::now();
   std::ostringstream os;
   if (x0.size() != system_.state_dim() || !x0.allFinite()) {
@@ -187,7 +194,9 @@ NominalPlan FeedbackPolicy::Plan(const Eigen::VectorXd& x0, double horizon, cons
   plan.termination = "feedback law (RK4)";
   const int steps = std::max(1, static_cast<int>(std::ceil(horizon / step_ - 1e-9)));
   const double h = horizon / steps;
-  auto field = [this](const Eigen::VectorXd& x) { return system_.Evaluate(x, Control(NominalPlan{}, 0.0, x)); };
+  auto field = [this](const Eigen::VectorXd& x) {
+    return system_.Evaluate(x, Control(NominalPlan{}, 0.0, x));
+  };
   Eigen::VectorXd x = x0;
   plan.times.reserve(static_cast<std::size_t>(steps) + 1);
   plan.states.reserve(static_cast<std::size_t>(steps) + 1);
@@ -207,7 +216,8 @@ NominalPlan FeedbackPolicy::Plan(const Eigen::VectorXd& x0, double horizon, cons
       break;
     }
   }
-  plan.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  plan.solve_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return plan;
 }
 

@@ -37,7 +37,8 @@ void CheckRadius(const char* function, double radius) {
 }
 
 void CheckVector(const char* function, const char* name, const Eigen::VectorXd& v) {
-  if (v.size() == 0) Fail(std::string(function) + ": " + name + " is empty (the dimension must be >= 1)");
+  if (v.size() == 0)
+    Fail(std::string(function) + ": " + name + " is empty (the dimension must be >= 1)");
   for (Eigen::Index i = 0; i < v.size(); ++i) {
     if (!std::isfinite(v[i])) {
       std::ostringstream os;
@@ -122,7 +123,8 @@ Region Region::Tube(Eigen::MatrixXd points, double radius) {
       if (!std::isfinite(points(i, j))) {
         std::ostringstream os;
         os.precision(17);
-        os << "Region::Tube: points(" << i << ", " << j << ") = " << points(i, j) << " (must be finite)";
+        os << "Region::Tube: points(" << i << ", " << j << ") = " << points(i, j)
+           << " (must be finite)";
         Fail(os.str());
       }
     }
@@ -140,8 +142,8 @@ Region Region::Admissible(const SphereWorld& world, double margin) {
   if (std::isnan(margin) || margin < 0.0 || margin >= world.workspace_radius()) {
     std::ostringstream os;
     os.precision(17);
-    os << "Region::Admissible: margin = " << margin << " (must be in [0, workspace_radius = "
-       << world.workspace_radius() << "))";
+    os << "Region::Admissible: margin = " << margin
+       << " (must be in [0, workspace_radius = " << world.workspace_radius() << "))";
     Fail(os.str());
   }
   Region r;
@@ -155,8 +157,8 @@ Region Region::Admissible(const SphereWorld& world, double margin) {
 void Region::CheckDim(const Eigen::VectorXd& x, const char* function) const {
   if (x.size() != dim()) {
     std::ostringstream os;
-    os << "Region::" << function << ": x has " << x.size() << " entries, but the " << ToString(kind_)
-       << " has dimension " << dim();
+    os << "Region::" << function << ": x has " << x.size() << " entries, but the "
+       << ToString(kind_) << " has dimension " << dim();
     Fail(os.str());
   }
 }
@@ -296,10 +298,12 @@ std::vector<Eigen::VectorXd> Region::Sample(int count, std::uint64_t seed) const
         if (total > 0.0) {
           const double at = total * internal::Uniform01(rng);
           const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), at);
-          const Eigen::Index j =
-              std::min<Eigen::Index>(static_cast<Eigen::Index>(it - cumulative.begin()) - 1, points_.cols() - 2);
-          const double length = cumulative[static_cast<std::size_t>(j) + 1] - cumulative[static_cast<std::size_t>(j)];
-          const double t = length > 0.0 ? (at - cumulative[static_cast<std::size_t>(j)]) / length : 0.0;
+          const Eigen::Index j = std::min<Eigen::Index>(
+              static_cast<Eigen::Index>(it - cumulative.begin()) - 1, points_.cols() - 2);
+          const double length =
+              cumulative[static_cast<std::size_t>(j) + 1] - cumulative[static_cast<std::size_t>(j)];
+          const double t =
+              length > 0.0 ? (at - cumulative[static_cast<std::size_t>(j)]) / length : 0.0;
           p = points_.col(j) + std::clamp(t, 0.0, 1.0) * (points_.col(j + 1) - points_.col(j));
         }
         x = p + radius_ * internal::UniformInUnitBall(n, rng);
@@ -347,8 +351,8 @@ std::string Region::Describe() const {
     case Kind::kWorld: {
       const SphereWorld& w = *world_;
       os << "the points at clearance >= " << margin_ << " of the world (workspace ball of radius "
-         << w.workspace_radius() << " at " << Point(w.workspace_center()) << ", " << w.obstacles().size()
-         << " obstacle" << (w.obstacles().size() == 1 ? "" : "s") << ")";
+         << w.workspace_radius() << " at " << Point(w.workspace_center()) << ", "
+         << w.obstacles().size() << " obstacle" << (w.obstacles().size() == 1 ? "" : "s") << ")";
       break;
     }
   }

@@ -3,14 +3,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <functional>
 #include <limits>
-#include <cmath>
 #include <mutex>
-#include <thread>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -58,10 +58,14 @@ constexpr double kHorizonTimeSlack = 1e-12;
 
 const char* ToString(RobustCoverMpcOptions::CoverKind kind) {
   switch (kind) {
-    case RobustCoverMpcOptions::CoverKind::kCentered: return "centered";
-    case RobustCoverMpcOptions::CoverKind::kOptimized: return "optimized";
-    case RobustCoverMpcOptions::CoverKind::kRefined: return "refined";
-    case RobustCoverMpcOptions::CoverKind::kBest: return "best";
+    case RobustCoverMpcOptions::CoverKind::kCentered:
+      return "centered";
+    case RobustCoverMpcOptions::CoverKind::kOptimized:
+      return "optimized";
+    case RobustCoverMpcOptions::CoverKind::kRefined:
+      return "refined";
+    case RobustCoverMpcOptions::CoverKind::kBest:
+      return "best";
   }
   return "?";
 }
@@ -72,7 +76,8 @@ void RobustCoverMpcOptions::Validate() const {
     Fail("horizon", horizon, "must be 0 (= delta) or >= delta");
   if (!std::isfinite(eps) || eps <= 0) Fail("eps", eps, "must be finite and > 0");
   if (!std::isfinite(eps0) || eps0 < 0) Fail("eps0", eps0, "must be finite and >= 0");
-  if (!std::isfinite(lipschitz) || lipschitz < 0) Fail("lipschitz", lipschitz, "must be finite and >= 0");
+  if (!std::isfinite(lipschitz) || lipschitz < 0)
+    Fail("lipschitz", lipschitz, "must be finite and >= 0");
   if (tube_rate.has_value() && !std::isfinite(*tube_rate))
     Fail("tube_rate", *tube_rate, "must be finite when set; negative is allowed");
   if (lipschitz_kind != "given" && lipschitz_kind != "estimated")
@@ -94,7 +99,9 @@ struct RobustCoverMpc::Mouth {
 // started once, like the pool's workers, so a horizon pays no start-up.
 class RobustCoverMpc::Background {
  public:
-  Background() { thread_ = std::thread([this] { Loop(); }); }
+  Background() {
+    thread_ = std::thread([this] { Loop(); });
+  }
   /// Finishes a pending job first (the job refers to the controller).
   ~Background() {
     {
@@ -163,7 +170,9 @@ class RobustCoverMpc::Background {
 };
 
 RobustCoverMpc::RobustCoverMpc(const NominalPolicy& policy, RobustCoverMpcOptions options)
-    : policy_(policy), options_(std::move(options)), pool_((options_.Validate(), options_.threads)) {
+    : policy_(policy),
+      options_(std::move(options)),
+      pool_((options_.Validate(), options_.threads)) {
   if (options_.horizon == 0) options_.horizon = options_.delta;
   if (options_.rate_region && options_.rate_region->dim() != policy_.system().state_dim()) {
     std::ostringstream os;
@@ -241,8 +250,9 @@ double RobustCoverMpc::WaitForPlans() {
     std::rethrow_exception(error);
   }
   if (plans_error_) {
-    throw std::runtime_error("robust cover MPC: the policy threw while computing the plans for the next boundary (" +
-                             *plans_error_ + "); call Reset");
+    throw std::runtime_error(
+        "robust cover MPC: the policy threw while computing the plans for the next boundary (" +
+        *plans_error_ + "); call Reset");
   }
   return waited;
 }
@@ -279,7 +289,8 @@ BallCover Scaled(const BallCover& unit, double eps, const Eigen::VectorXd& cente
   c.centers.colwise() += center;
   c.frame.scale *= eps;
   c.certificate.max_gap *= eps;
-  if (c.certificate.witness.size() == center.size()) c.certificate.witness = center + eps * c.certificate.witness;
+  if (c.certificate.witness.size() == center.size())
+    c.certificate.witness = center + eps * c.certificate.witness;
   return c;
 }
 
@@ -287,9 +298,10 @@ BallCover Scaled(const BallCover& unit, double eps, const Eigen::VectorXd& cente
 
 std::shared_ptr<const CoverCache::Entry> CoverCache::Get(int dim, double ratio,
                                                          RobustCoverMpcOptions::CoverKind kind,
-                                                         const std::string& lattice_name, std::uint64_t seed,
-                                                         bool* computed) {
-  if (!std::isfinite(ratio) || ratio <= 1.0) Fail("cover ratio R / eps", ratio, "must be finite and > 1");
+                                                         const std::string& lattice_name,
+                                                         std::uint64_t seed, bool* computed) {
+  if (!std::isfinite(ratio) || ratio <= 1.0)
+    Fail("cover ratio R / eps", ratio, "must be finite and > 1");
   const double key_ratio = RoundUpRatio(ratio);
   std::ostringstream key;
   key.precision(17);
@@ -313,8 +325,8 @@ std::shared_ptr<const CoverCache::Entry> CoverCache::Get(int dim, double ratio,
   lopt.placement = kind == Kind::kCentered ? LatticeCoverOptions::Placement::kCentered
                                            : LatticeCoverOptions::Placement::kOptimized;
   entry->cover = MakeLatticeCover(ball, 1.0, *lattice, lopt);
-  const bool refine = kind == Kind::kRefined ||
-                      (kind == Kind::kBest && dim <= kMaxRefinedDim && entry->cover.count() <= kMaxRefinedCount);
+  const bool refine = kind == Kind::kRefined || (kind == Kind::kBest && dim <= kMaxRefinedDim &&
+                                                 entry->cover.count() <= kMaxRefinedCount);
   if (refine) {
     RefineOptions ropt;
     ropt.seed = seed;
@@ -337,7 +349,8 @@ std::size_t CoverCache::size() const {
   return entries_.size();
 }
 
-std::shared_ptr<const RobustCoverMpc::Mouth> RobustCoverMpc::MouthFor(double radius, double* seconds) {
+std::shared_ptr<const RobustCoverMpc::Mouth> RobustCoverMpc::MouthFor(double radius,
+                                                                      double* seconds) {
   if (auto it = mouths_.find(radius); it != mouths_.end()) {
     *seconds = 0.0;
     return it->second;
@@ -363,8 +376,8 @@ std::shared_ptr<const RobustCoverMpc::Mouth> RobustCoverMpc::MouthFor(double rad
     c.certificate.method = "R <= eps: the ball of radius eps at the centre contains the mouth";
   } else {
     if (!options_.cover_cache) options_.cover_cache = std::make_shared<CoverCache>();
-    const auto entry = options_.cover_cache->Get(n, radius / options_.eps, options_.cover, options_.lattice,
-                                                 options_.seed);
+    const auto entry = options_.cover_cache->Get(n, radius / options_.eps, options_.cover,
+                                                 options_.lattice, options_.seed);
     mouth->cover = Scaled(entry->cover, options_.eps, Eigen::VectorXd::Zero(n));
     lattice = entry->lattice;
   }
@@ -382,7 +395,8 @@ void RobustCoverMpc::Precompute() {
   next_cover_ = mouth_->cover;
   next_cover_.ball.center = predicted_;
   next_cover_.centers.colwise() += predicted_;
-  if (next_cover_.certificate.witness.size() == predicted_.size()) next_cover_.certificate.witness += predicted_;
+  if (next_cover_.certificate.witness.size() == predicted_.size())
+    next_cover_.certificate.witness += predicted_;
   next_plans_.assign(static_cast<std::size_t>(next_cover_.count()), NominalPlan{});
   next_policy_seconds_ = 0.0;
   if (background_) {
@@ -398,8 +412,8 @@ void RobustCoverMpc::Precompute() {
 void RobustCoverMpc::ComputePlans() {
   const auto start = std::chrono::steady_clock::now();
   pool_.ParallelFor(next_cover_.count(), [&](std::int64_t i) {
-    next_plans_[static_cast<std::size_t>(i)] =
-        policy_.Plan(next_cover_.centers.col(static_cast<Eigen::Index>(i)), options_.horizon, &plan_);
+    next_plans_[static_cast<std::size_t>(i)] = policy_.Plan(
+        next_cover_.centers.col(static_cast<Eigen::Index>(i)), options_.horizon, &plan_);
   });
   next_policy_seconds_ = Seconds(start);
 }
@@ -422,8 +436,10 @@ void RobustCoverMpc::AdvanceTrack(double s) {
   const std::vector<double> grid = internal::PlanBreakpoints(
       plan_, next.s, s, internal::kMergeRelative * std::max(s, options_.delta));
   const double longest = options_.delta / internal::kMinIntegrationSteps;
-  next.finite = internal::AdvanceRk4(policy_, plan_, grid, longest, 1, &next.coarse, nullptr, nullptr) &&
-                internal::AdvanceRk4(policy_, plan_, grid, longest, 2, &next.fine, &next.scale, &next.fine_steps);
+  next.finite =
+      internal::AdvanceRk4(policy_, plan_, grid, longest, 1, &next.coarse, nullptr, nullptr) &&
+      internal::AdvanceRk4(policy_, plan_, grid, longest, 2, &next.fine, &next.scale,
+                           &next.fine_steps);
   next.s = s;
   track_ = std::move(next);
 }
@@ -447,7 +463,8 @@ void RobustCoverMpc::Reset(const Eigen::VectorXd& x0, double t0) {
   const int n = policy_.system().state_dim();
   if (x0.size() != n || !x0.allFinite()) {
     std::ostringstream os;
-    os << "robust cover MPC: x0 has size " << x0.size() << " (expected " << n << ") or is not finite";
+    os << "robust cover MPC: x0 has size " << x0.size() << " (expected " << n
+       << ") or is not finite";
     throw InvalidArgumentError(os.str());
   }
   if (!std::isfinite(t0)) Fail("t0", t0, "must be finite");
@@ -492,14 +509,14 @@ InHorizonRecord RobustCoverMpc::Monitor(double t, const Eigen::VectorXd& measure
   if (!(t >= t_start_ - slack && t <= t_end + slack)) {
     std::ostringstream os;
     os.precision(17);
-    os << "robust cover MPC: Monitor: t = " << t << " (must be finite and in the current horizon [" << t_start_
-       << ", " << t_end << "])";
+    os << "robust cover MPC: Monitor: t = " << t << " (must be finite and in the current horizon ["
+       << t_start_ << ", " << t_end << "])";
     throw InvalidArgumentError(os.str());
   }
   if (measured.size() != predicted_.size() || !measured.allFinite()) {
     std::ostringstream os;
-    os << "robust cover MPC: Monitor: measured has size " << measured.size() << " (expected " << predicted_.size()
-       << ") or is not finite";
+    os << "robust cover MPC: Monitor: measured has size " << measured.size() << " (expected "
+       << predicted_.size() << ") or is not finite";
     throw InvalidArgumentError(os.str());
   }
   InHorizonRecord rec;
@@ -522,8 +539,9 @@ InHorizonRecord RobustCoverMpc::Monitor(double t, const Eigen::VectorXd& measure
     // breakpoints of the same two rollouts.
     AdvanceTrack(rec.elapsed);
     rec.nominal = track_.fine;
-    const double rounding = internal::kRoundingUlpsPerStep * std::numeric_limits<double>::epsilon() *
-                            track_.fine_steps * std::max(track_.scale, track_.fine.norm());
+    const double rounding = internal::kRoundingUlpsPerStep *
+                            std::numeric_limits<double>::epsilon() * track_.fine_steps *
+                            std::max(track_.scale, track_.fine.norm());
     rec.integration_error = track_.finite ? (track_.coarse - track_.fine).norm() + rounding
                                           : std::numeric_limits<double>::infinity();
   }
@@ -537,10 +555,12 @@ InHorizonRecord RobustCoverMpc::Monitor(double t, const Eigen::VectorXd& measure
   // e^{rate s} (R is affine in the start uncertainty); and rounding.
   rec.tolerance = rec.integration_error + StartExcessAt(rec.elapsed) +
                   kBoundaryRoundingUlps * std::numeric_limits<double>::epsilon() *
-                      (measured.norm() + (rec.nominal.allFinite() ? rec.nominal.norm() : 0.0) + rec.tube_radius);
+                      (measured.norm() + (rec.nominal.allFinite() ? rec.nominal.norm() : 0.0) +
+                       rec.tube_radius);
   // Written so that a NaN deviation or an infinite tolerance is an
   // exceedance, never a pass (as the boundary test).
-  rec.exceeded = !(std::isfinite(rec.tolerance) && rec.deviation <= rec.tube_radius + rec.tolerance);
+  rec.exceeded =
+      !(std::isfinite(rec.tolerance) && rec.deviation <= rec.tube_radius + rec.tolerance);
   rec.region_excess = CheckStateInRegion(t, measured);
   rec.outside_region = !(rec.region_excess <= 0.0);
   ++monitored_;
@@ -555,8 +575,8 @@ const BoundaryRecord& RobustCoverMpc::Boundary(const Eigen::VectorXd& measured) 
   const double waited = WaitForPlans();
   if (measured.size() != predicted_.size() || !measured.allFinite()) {
     std::ostringstream os;
-    os << "robust cover MPC: measured state has size " << measured.size() << " (expected " << predicted_.size()
-       << ") or is not finite";
+    os << "robust cover MPC: measured state has size " << measured.size() << " (expected "
+       << predicted_.size() << ") or is not finite";
     throw InvalidArgumentError(os.str());
   }
   BoundaryRecord rec;
@@ -627,7 +647,8 @@ const BoundaryRecord& RobustCoverMpc::Boundary(const Eigen::VectorXd& measured) 
   rec.plan_cost = plan_.cost;
   t_start_ += options_.delta;
   Predict();
-  radius_ = TubeRadius(start_uncertainty_, policy_.system().mu(), options_.TubeRate(), options_.delta);
+  radius_ =
+      TubeRadius(start_uncertainty_, policy_.system().mu(), options_.TubeRate(), options_.delta);
   rec.next_mouth_outside_region = CheckMouthInRegion();
   Precompute();
   rec.wait_seconds = waited;

@@ -1,5 +1,4 @@
 // Copyright 2026 The spherecover Authors.
-#include "mpc/check_internal.h"
 #include "spherecover/mpc/simulation.h"
 
 #include <algorithm>
@@ -17,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "mpc/check_internal.h"
 #include "mpc/sampling_internal.h"
 #include "spherecover/core/error.h"
 

@@ -257,8 +257,9 @@ DifferentiableMap ClearancePenaltyResidual(const SphereWorld& w, double ring, do
     const Eigen::Map<const Eigen::VectorXd> xv(x, n);
     if (jac) Eigen::Map<Eigen::MatrixXd>(jac, p, n).setZero();
     for (int i = 0; i < p; ++i) {
-      const Eigen::VectorXd dx = i == 0 ? Eigen::VectorXd(xv - w.workspace_center())
-                                        : Eigen::VectorXd(xv - w.obstacles()[static_cast<std::size_t>(i - 1)].center);
+      const Eigen::VectorXd dx =
+          i == 0 ? Eigen::VectorXd(xv - w.workspace_center())
+                 : Eigen::VectorXd(xv - w.obstacles()[static_cast<std::size_t>(i - 1)].center);
       const double norm = dx.norm();
       // The clearance d_i and the sign of its gradient along dx / |dx|.
       const double d = i == 0 ? w.workspace_radius() - norm
@@ -268,7 +269,8 @@ DifferentiableMap ClearancePenaltyResidual(const SphereWorld& w, double ring, do
       out[i] = h > 0.0 ? s * h : 0.0;
       if (jac && h > 0.0 && norm > 0.0) {
         // d r_i / dx = -s grad d_i = -s sign dx' / |dx|.
-        for (int k = 0; k < n; ++k) jac[i + static_cast<std::ptrdiff_t>(k) * p] = -s * sign * dx[k] / norm;
+        for (int k = 0; k < n; ++k)
+          jac[i + static_cast<std::ptrdiff_t>(k) * p] = -s * sign * dx[k] / norm;
       }
     }
   };

@@ -7,8 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -178,7 +178,8 @@ bool StudyOptions::IsValid(std::string* why) const {
 double StudyRatio(double l_delta, double mu_ratio) {
   CheckLDelta("StudyRatio", l_delta);
   if (!std::isfinite(mu_ratio) || mu_ratio < 0) {
-    internal::Fail("StudyRatio", "mu_ratio = " + RoundTrip(mu_ratio) + " (must be finite and >= 0)");
+    internal::Fail("StudyRatio",
+                   "mu_ratio = " + RoundTrip(mu_ratio) + " (must be finite and >= 0)");
   }
   return std::exp(l_delta) + mu_ratio * std::expm1(l_delta);
 }
@@ -186,7 +187,8 @@ double StudyRatio(double l_delta, double mu_ratio) {
 double SteadyBoundOverMuL(double l_delta, double ratio) {
   CheckLDelta("SteadyBoundOverMuL", l_delta);
   if (!std::isfinite(ratio) || !(ratio > 0)) {
-    internal::Fail("SteadyBoundOverMuL", "ratio = " + RoundTrip(ratio) + " (must be finite and > 0)");
+    internal::Fail("SteadyBoundOverMuL",
+                   "ratio = " + RoundTrip(ratio) + " (must be finite and > 0)");
   }
   const double ea = std::exp(l_delta);
   if (!(ratio > ea)) return std::numeric_limits<double>::infinity();
@@ -243,12 +245,14 @@ void SetCenterCount(const CoveringTableRow& table_row, bool shell_covers, StudyR
     const std::string* lattice;
   };
   // A refined count names its start: the shell code in 4-D, else the lattice.
-  const std::string& refined_from = t->refined_shell_start.empty() ? t->lattice : t->refined_shell_start;
-  const Source sources[] = {{"lattice:" + t->lattice + ":centered", "centered", &t->lattice},
-                            {"lattice:" + t->lattice + ":optimized", "optimized", &t->lattice},
-                            {"lattice:" + t->fewest_lattice + ":centered", "fewest", &t->fewest_lattice},
-                            {"shell:" + t->shell_code, "shell", &t->shell_code},
-                            {"refined", "refined", &refined_from}};
+  const std::string& refined_from =
+      t->refined_shell_start.empty() ? t->lattice : t->refined_shell_start;
+  const Source sources[] = {
+      {"lattice:" + t->lattice + ":centered", "centered", &t->lattice},
+      {"lattice:" + t->lattice + ":optimized", "optimized", &t->lattice},
+      {"lattice:" + t->fewest_lattice + ":centered", "fewest", &t->fewest_lattice},
+      {"shell:" + t->shell_code, "shell", &t->shell_code},
+      {"refined", "refined", &refined_from}};
   for (const Source& c : sources) {
     if (t->best_method != c.method) continue;
     row->n_centers = t->best.value;
@@ -277,9 +281,9 @@ StudyRow ComputeStudyRow(const StudyPoint& point, const StudyOptions& options) {
   row.options = options;
   row.ratio = StudyRatio(point.l_delta, point.mu_ratio);
   if (row.ratio > kMaxRatio) {
-    internal::Fail("ComputeStudyRow", "R/eps = " + RoundTrip(row.ratio) + " at l_delta = " +
-                                          RoundTrip(point.l_delta) + ", mu_ratio = " +
-                                          RoundTrip(point.mu_ratio) + " exceeds 1e6");
+    internal::Fail("ComputeStudyRow",
+                   "R/eps = " + RoundTrip(row.ratio) + " at l_delta = " + RoundTrip(point.l_delta) +
+                       ", mu_ratio = " + RoundTrip(point.mu_ratio) + " exceeds 1e6");
   }
   // (8) with eps = 1, L = 1: delta = a, mu = m.
   row.steady_bound = SteadyStateBound(1.0, point.mu_ratio, 1.0, point.l_delta);
@@ -377,8 +381,9 @@ BudgetResult BudgetForLattice(const Lattice& lattice, int dim, std::int64_t budg
   };
   // N(r) = 1 for r <= 1: one ball at the centre (header).
   double lo_r = 1.0, hi_r = 2.0;
-  Step lo_c{LatticeCoverCount{1, true, "one ball at the centre covers B(0, r) for r <= 1", 0.0, 1.0},
-            false};
+  Step lo_c{
+      LatticeCoverCount{1, true, "one ball at the centre covers B(0, r) for r <= 1", 0.0, 1.0},
+      false};
   Step hi_c = count(hi_r);
   while (hi_c.count.count <= budget) {
     lo_r = hi_r;
@@ -413,7 +418,8 @@ BudgetResult BudgetForLattice(const Lattice& lattice, int dim, std::int64_t budg
   result.exact = lo_c.count.exact && hi_c.count.exact;
   std::ostringstream os;
   os << "bisection on R/eps of the centred lattice count (CountLatticeCover, max_points = "
-     << options.budget_max_points << ", relative bracket " << Brief(options.budget_tolerance) << ")";
+     << options.budget_max_points << ", relative bracket " << Brief(options.budget_tolerance)
+     << ")";
   if (screening) {
     os << ", " << screened << " of its steps decided by a " << options.budget_screen_paths
        << "-descent screening estimate outside [B/2, 2B] and 4 standard errors from B";
@@ -451,8 +457,9 @@ void ApplyShellCovers(const Lattice& lattice, std::int64_t budget, const StudyOp
   result->shell_max_ratio = 1.0 / within->gap_factor;
   result->shell_count = within->count();
   std::ostringstream os;
-  os << "; shell part: " << within->name() << " (" << within->count() << " centres) covers R/eps <= "
-     << Brief(result->shell_max_ratio) << " (shell_cover.h, by construction)";
+  os << "; shell part: " << within->name() << " (" << within->count()
+     << " centres) covers R/eps <= " << Brief(result->shell_max_ratio)
+     << " (shell_cover.h, by construction)";
   if (!(result->shell_max_ratio > result->max_ratio)) {
     result->method += os.str() + ", not beyond the lattice r_B";
     return;
@@ -577,8 +584,7 @@ PolicyTiming TimeRepresentativePolicy(int dim, const StudyOptions& options) {
   o.parameter_tolerance = 1e-8;
   o.initial_penalty = 1e6;
   const OcpPolicy ocp(system, o, "OCP (3)");
-  const FeedbackPolicy feedback(system,
-                                MakeDynamicAutoDiffMap(PdLaw{dim, 1.0, 1.5}, dim, m),
+  const FeedbackPolicy feedback(system, MakeDynamicAutoDiffMap(PdLaw{dim, 1.0, 1.5}, dim, m),
                                 options.timing_horizon / (10.0 * options.timing_intervals),
                                 "saturated PD");
 
@@ -613,8 +619,8 @@ PolicyTiming TimeRepresentativePolicy(int dim, const StudyOptions& options) {
   timing.feedback_seconds = Median(feedback_times);
   timing.ocp_variables = summary.variables;
   std::ostringstream os;
-  os << "ocp: " << ToString(summary.termination) << ", " << summary.outer_iterations
-     << " rounds / " << summary.iterations << " iterations, " << ToString(summary.linear_solver)
+  os << "ocp: " << ToString(summary.termination) << ", " << summary.outer_iterations << " rounds / "
+     << summary.iterations << " iterations, " << ToString(summary.linear_solver)
      << (summary.warm_started ? ", warm" : ", cold") << ", K = " << summary.intervals << ", "
      << summary.variables << " variables";
   timing.ocp_report = os.str();
@@ -626,7 +632,8 @@ double HorizonSeconds(double n_policies, double policy_seconds, int cores) {
   if (!(n_policies >= 0) || std::isnan(n_policies)) {
     internal::Fail("HorizonSeconds", "n_policies = " + RoundTrip(n_policies) + " (must be >= 0)");
   }
-  if (cores < 1) internal::Fail("HorizonSeconds", "cores = " + std::to_string(cores) + " (must be >= 1)");
+  if (cores < 1)
+    internal::Fail("HorizonSeconds", "cores = " + std::to_string(cores) + " (must be >= 1)");
   internal::CheckFiniteNonNegative("HorizonSeconds", "policy_seconds", policy_seconds);
   return std::ceil(n_policies / cores) * policy_seconds;
 }

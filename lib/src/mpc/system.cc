@@ -26,7 +26,8 @@ Eigen::VectorXd DifferentiableMap::Value(const Eigen::VectorXd& in) const {
   return out;
 }
 
-Eigen::VectorXd DifferentiableMap::Linearize(const Eigen::VectorXd& in, Eigen::MatrixXd* jacobian) const {
+Eigen::VectorXd DifferentiableMap::Linearize(const Eigen::VectorXd& in,
+                                             Eigen::MatrixXd* jacobian) const {
   if (in.size() != in_dim) {
     std::ostringstream os;
     os << "map: input has size " << in.size() << ", expected " << in_dim;
@@ -40,7 +41,12 @@ Eigen::VectorXd DifferentiableMap::Linearize(const Eigen::VectorXd& in, Eigen::M
 
 System::System(std::string name, int state_dim, int input_dim, DifferentiableMap f, double mu,
                InputBounds bounds)
-    : name_(std::move(name)), n_(state_dim), m_(input_dim), f_(std::move(f)), mu_(mu), bounds_(std::move(bounds)) {
+    : name_(std::move(name)),
+      n_(state_dim),
+      m_(input_dim),
+      f_(std::move(f)),
+      mu_(mu),
+      bounds_(std::move(bounds)) {
   std::ostringstream os;
   if (n_ < 1) {
     os << "state_dim = " << n_ << " (must be >= 1)";
@@ -52,21 +58,25 @@ System::System(std::string name, int state_dim, int input_dim, DifferentiableMap
   }
   if (!f_.eval) Fail("f is empty");
   if (f_.in_dim != n_ + m_ || f_.out_dim != n_) {
-    os << "f maps R^" << f_.in_dim << " -> R^" << f_.out_dim << ", expected R^" << n_ + m_ << " -> R^" << n_;
+    os << "f maps R^" << f_.in_dim << " -> R^" << f_.out_dim << ", expected R^" << n_ + m_
+       << " -> R^" << n_;
     Fail(os.str());
   }
   if (!std::isfinite(mu_) || mu_ < 0) {
     os << "mu = " << mu_ << " (must be finite and >= 0)";
     Fail(os.str());
   }
-  if (bounds_.lower.size() != bounds_.upper.size() || (bounds_.bounded() && bounds_.lower.size() != m_)) {
-    os << "input bounds have sizes " << bounds_.lower.size() << " and " << bounds_.upper.size() << ", expected "
-       << m_;
+  if (bounds_.lower.size() != bounds_.upper.size() ||
+      (bounds_.bounded() && bounds_.lower.size() != m_)) {
+    os << "input bounds have sizes " << bounds_.lower.size() << " and " << bounds_.upper.size()
+       << ", expected " << m_;
     Fail(os.str());
   }
   for (Eigen::Index i = 0; i < bounds_.lower.size(); ++i) {
-    if (std::isnan(bounds_.lower[i]) || std::isnan(bounds_.upper[i]) || bounds_.lower[i] > bounds_.upper[i]) {
-      os << "input bound " << i << ": lower = " << bounds_.lower[i] << ", upper = " << bounds_.upper[i];
+    if (std::isnan(bounds_.lower[i]) || std::isnan(bounds_.upper[i]) ||
+        bounds_.lower[i] > bounds_.upper[i]) {
+      os << "input bound " << i << ": lower = " << bounds_.lower[i]
+         << ", upper = " << bounds_.upper[i];
       Fail(os.str());
     }
   }
@@ -75,7 +85,8 @@ System::System(std::string name, int state_dim, int input_dim, DifferentiableMap
 Eigen::VectorXd System::Evaluate(const Eigen::VectorXd& x, const Eigen::VectorXd& u) const {
   if (x.size() != n_ || u.size() != m_) {
     std::ostringstream os;
-    os << "Evaluate: x has size " << x.size() << " and u " << u.size() << ", expected " << n_ << " and " << m_;
+    os << "Evaluate: x has size " << x.size() << " and u " << u.size() << ", expected " << n_
+       << " and " << m_;
     Fail(os.str());
   }
   Eigen::VectorXd xu(n_ + m_);
@@ -85,11 +96,12 @@ Eigen::VectorXd System::Evaluate(const Eigen::VectorXd& x, const Eigen::VectorXd
   return xdot;
 }
 
-Eigen::VectorXd System::Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, Eigen::MatrixXd* A,
-                                  Eigen::MatrixXd* B) const {
+Eigen::VectorXd System::Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                                  Eigen::MatrixXd* A, Eigen::MatrixXd* B) const {
   if (x.size() != n_ || u.size() != m_) {
     std::ostringstream os;
-    os << "Linearize: x has size " << x.size() << " and u " << u.size() << ", expected " << n_ << " and " << m_;
+    os << "Linearize: x has size " << x.size() << " and u " << u.size() << ", expected " << n_
+       << " and " << m_;
     Fail(os.str());
   }
   Eigen::VectorXd xu(n_ + m_);
@@ -108,7 +120,8 @@ Eigen::VectorXd System::ClampInput(const Eigen::VectorXd& u) const {
 }
 
 System SingleIntegrator(int n, double mu, std::string name) {
-  if (n < 1) throw InvalidArgumentError("SingleIntegrator: n = " + std::to_string(n) + " must be >= 1");
+  if (n < 1)
+    throw InvalidArgumentError("SingleIntegrator: n = " + std::to_string(n) + " must be >= 1");
   DifferentiableMap f;
   f.in_dim = 2 * n;
   f.out_dim = n;

@@ -1,5 +1,4 @@
 // Copyright 2026 The spherecover Authors.
-#include "mpc/check_internal.h"
 #include "spherecover/mpc/tube.h"
 
 #include <algorithm>
@@ -8,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include "mpc/check_internal.h"
 #include "spherecover/core/error.h"
 
 namespace spherecover::mpc {

@@ -25,7 +25,7 @@ namespace spherecover {
 struct Ball {
   Eigen::VectorXd center;  ///< centre c, of size dim()
   double radius = 0.0;     ///< R > 0, in the ball's norm
-  Eigen::MatrixXd P;  ///< empty: Euclidean norm
+  Eigen::MatrixXd P;       ///< empty: Euclidean norm
   /// Dimension n (the size of center).
   int dim() const { return static_cast<int>(center.size()); }
   /// True when the norm is Euclidean (P empty).
@@ -94,13 +94,13 @@ struct LatticeFrame {
 /// centre by one decode. A plain value: the centres are not re-checked when
 /// fields are modified (VerifyCover, certificate.h, does that).
 struct BallCover {
-  Ball ball;          ///< the set covered
-  double eps = 0.0;   ///< radius of the covering balls (> 0), in ball's norm
+  Ball ball;                ///< the set covered
+  double eps = 0.0;         ///< radius of the covering balls (> 0), in ball's norm
   Eigen::MatrixXd centers;  ///< dim x N, one centre per column
   Certificate certificate;  ///< how the cover is known to hold
-  std::string method;   ///< "lattice:A2*:centered", "refined", "file", ...
-  std::string lattice;  ///< catalog name when lattice-based, else empty
-  LatticeFrame frame;   ///< valid() for a lattice cover
+  std::string method;       ///< "lattice:A2*:centered", "refined", "file", ...
+  std::string lattice;      ///< catalog name when lattice-based, else empty
+  LatticeFrame frame;       ///< valid() for a lattice cover
   /// Number of centres N (columns of centers).
   int count() const { return static_cast<int>(centers.cols()); }
 };

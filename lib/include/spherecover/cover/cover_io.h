@@ -58,8 +58,8 @@ inline constexpr const char* kRefineFormat = "spherecover-refine/1";
 /// Where a cover file came from (data files carry their provenance:
 /// CONTRIBUTING.md, "Data and provenance").
 struct Provenance {
-  std::string command;  ///< the command line that produced the file
-  std::string version;  ///< spherecover version; Version() when empty
+  std::string command;     ///< the command line that produced the file
+  std::string version;     ///< spherecover version; Version() when empty
   std::uint64_t seed = 0;  ///< seed of the run that made the cover (0 if none)
 };
 
@@ -71,8 +71,7 @@ std::string CoverToJson(const BallCover& cover, const Provenance& provenance);
 /// when absent).
 ///@{
 BallCover CoverFromJson(const std::string& text, const std::string& file);
-BallCover CoverFromJson(const std::string& text, const std::string& file,
-                        Provenance* provenance);
+BallCover CoverFromJson(const std::string& text, const std::string& file, Provenance* provenance);
 ///@}
 
 /// Reads and validates a cover file; DataFileError (field "") when the file
@@ -83,8 +82,7 @@ BallCover ReadCoverFile(const std::string& path, Provenance* provenance = nullpt
 /// atomic (WriteFileAtomically): an interrupted or failed call leaves the
 /// old file or the whole new one, never a truncated file. DataFileError
 /// (field "", with the system's reason) when the file cannot be written.
-void WriteCoverFile(const std::string& path, const BallCover& cover,
-                    const Provenance& provenance);
+void WriteCoverFile(const std::string& path, const BallCover& cover, const Provenance& provenance);
 
 }  // namespace spherecover
 

@@ -63,7 +63,7 @@ struct CoverCandidate {
   /// BallCover::method of the cover it gives).
   std::string method;
   const Lattice* lattice = nullptr;  ///< kLattice: the lattice (of the catalog)
-  std::int64_t count = 0;  ///< its number of centres
+  std::int64_t count = 0;            ///< its number of centres
   /// False for a lattice count beyond the budget (an estimate: the cover is
   /// not built, and an estimate never wins over an exact count it exceeds).
   bool exact = true;
@@ -104,7 +104,8 @@ FewestCoverRanking CountFewestCover(const Ball& ball, double eps, const Catalog&
 /// ranking. Throws InvalidArgumentError as CountFewestCover does, and when
 /// the fewest is a lattice cover beyond options.lattice.max_points.
 BallCover MakeFewestCover(const Ball& ball, double eps, const Catalog& catalog,
-                          const FewestCoverOptions& options = {}, FewestCoverRanking* ranking = nullptr);
+                          const FewestCoverOptions& options = {},
+                          FewestCoverRanking* ranking = nullptr);
 
 }  // namespace spherecover
 

@@ -290,8 +290,8 @@ struct MeanLatticeCoverCount {
 /// ellipsoid is reduced to B(0, R) the same way); throws InvalidArgumentError
 /// unless samples >= 1.
 MeanLatticeCoverCount EstimateMeanLatticeCoverCount(const Ball& ball, double eps,
-                                                    const Lattice& lattice,
-                                                    std::int64_t samples, std::uint64_t seed);
+                                                    const Lattice& lattice, std::int64_t samples,
+                                                    std::uint64_t seed);
 
 /// The lattices of `catalog` with dimension `dim` whose covering radius is
 /// certified (kComputed, kLiterature or kUpperBound: the ones

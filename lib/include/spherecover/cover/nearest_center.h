@@ -59,9 +59,9 @@ class NearestCenterIndex {
   NearestCenterResult Scan(const Eigen::VectorXd& x) const;
 
   BallCover cover_;
-  Eigen::MatrixXd basis_;        ///< lattice Cholesky frame
-  Eigen::MatrixXd basis_inv_;    ///< to integer coordinates
-  Eigen::MatrixXd back_inv_;     ///< x - c -> y
+  Eigen::MatrixXd basis_;      ///< lattice Cholesky frame
+  Eigen::MatrixXd basis_inv_;  ///< to integer coordinates
+  Eigen::MatrixXd back_inv_;   ///< x - c -> y
   std::unique_ptr<ClosestPointDecoder> decoder_;
   struct KeyHash {
     std::size_t operator()(const std::vector<long long>& k) const;

@@ -165,7 +165,7 @@ struct RefineOptions {
 struct RefineSummary {
   /// Why the refinement stopped.
   enum class Termination {
-    kConverged,  ///< the best start was polished to a local optimum
+    kConverged,      ///< the best start was polished to a local optimum
     kNoImprovement,  ///< FewerBalls: no centre could be removed; the lattice
                      ///< cover is returned
     kReachedBudget,  ///< starts exhausted without a converged polish
@@ -259,11 +259,10 @@ RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& opt
 /// n-D check of certificate.h), else by a 20,000-sample check; the cover
 /// returned is the fewest one that also passes the final check (the exact
 /// one again, or up to 1,000,000 samples: kEmpirical, no gap above eps was
-/// found, which is evidence, not a proof), else the lattice cover. Throws InvalidArgumentError for an invalid ball, eps
-/// not finite and > 0, a lattice of another dimension, invalid options, or
-/// an estimated time beyond options.max_seconds: the offset search's before
-/// it runs, and the refinement's, from the lattice cover's actual size,
-/// before the refinement runs.
+/// found, which is evidence, not a proof), else the lattice cover. Throws InvalidArgumentError for
+/// an invalid ball, eps not finite and > 0, a lattice of another dimension, invalid options, or an
+/// estimated time beyond options.max_seconds: the offset search's before it runs, and the
+/// refinement's, from the lattice cover's actual size, before the refinement runs.
 RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
                          const RefineOptions& options = {});
 

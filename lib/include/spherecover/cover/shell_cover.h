@@ -62,18 +62,20 @@ struct ShellCoverOptions {
 
 /// One shell design for the ratio R/eps.
 struct ShellCoverDesign {
-  std::string code;            ///< SphericalCode::name
+  std::string code;              ///< SphericalCode::name
   std::string code_certificate;  ///< SphericalCode::certificate
-  int code_size = 0;           ///< points of the code
-  bool central_ball = false;   ///< a centre at the ball's centre too
-  double gap_factor = 0.0;     ///< gamma: the largest gap is at most gamma R
-  double shell_factor = 0.0;   ///< t / R
+  int code_size = 0;             ///< points of the code
+  bool central_ball = false;     ///< a centre at the ball's centre too
+  double gap_factor = 0.0;       ///< gamma: the largest gap is at most gamma R
+  double shell_factor = 0.0;     ///< t / R
   /// Centres: code_size, plus one with the central ball.
   std::int64_t count() const { return code_size + (central_ball ? 1 : 0); }
   /// "cross-polytope", "E8-roots+centre", or "centre" for the central ball
   /// alone (code_size 0, which covers R/eps <= 1); BallCover::method is
   /// "shell:" and this.
-  std::string name() const { return code_size == 0 ? code : code + (central_ball ? "+centre" : ""); }
+  std::string name() const {
+    return code_size == 0 ? code : code + (central_ball ? "+centre" : "");
+  }
 };
 
 /// The design with the fewest centres among the central ball alone (for
@@ -85,18 +87,21 @@ struct ShellCoverDesign {
 /// point set is built, so the cost does not grow with the codes' sizes.
 /// Throws InvalidArgumentError for dim outside 1..24, ratio not finite and
 /// > 0, or invalid options.
-std::optional<ShellCoverDesign> PlanShellCover(int dim, double ratio, const ShellCoverOptions& options = {});
+std::optional<ShellCoverDesign> PlanShellCover(int dim, double ratio,
+                                               const ShellCoverOptions& options = {});
 
 /// The design MakeShellCover(ball, eps, options) builds, without building
 /// it: PlanShellCover at the ratio R / eps', where eps' <= eps allows for
 /// the rounding of centres stored far from the origin. Throws as
 /// MakeShellCover does, except that an unreachable ratio gives nullopt.
-std::optional<ShellCoverDesign> PlanShellCover(const Ball& ball, double eps, const ShellCoverOptions& options = {});
+std::optional<ShellCoverDesign> PlanShellCover(const Ball& ball, double eps,
+                                               const ShellCoverOptions& options = {});
 
 /// The design of PlanShellCover(ball, eps, options), or, where no certified
 /// code reaches the ratio, the InvalidArgumentError of MakeShellCover (which
 /// names the largest ratio that one does). Throws as MakeShellCover.
-ShellCoverDesign RequireShellCoverPlan(const Ball& ball, double eps, const ShellCoverOptions& options = {});
+ShellCoverDesign RequireShellCoverPlan(const Ball& ball, double eps,
+                                       const ShellCoverOptions& options = {});
 
 /// Every design PlanShellCover considers, whether it covers ratio or not,
 /// with the largest ratio each covers (1 / gap_factor), for tables: the

@@ -83,9 +83,9 @@
 /// (LatticeCoverOptions::max_clips: the starts first, then pattern searches
 /// from the best), provided that is at least 3 (the centred and deep-hole
 /// offsets and the final count); below that, or when the centred count is an
-/// estimate, the optimised count is not computed either. Above 12 dimensions the clip is conservative (lattice_cover.h):
-/// exact counts there are those of valid but larger covers, and say so,
-/// and the estimates are of the same conservative clip.
+/// estimate, the optimised count is not computed either. Above 12 dimensions the clip is
+/// conservative (lattice_cover.h): exact counts there are those of valid but larger covers, and say
+/// so, and the estimates are of the same conservative clip.
 ///
 /// Determinism: a row depends only on (dim, ratio, options) -- never on
 /// timing or threads -- except the `seconds` fields.
@@ -184,9 +184,9 @@ struct TableCount {
     kNotComputed,  ///< beyond the budget or not applicable (the method says why)
   };
   Kind kind = Kind::kNotComputed;  ///< exact, estimate or not computed
-  std::int64_t value = 0;  ///< 0 when kNotComputed
-  std::string method;      ///< how the count was obtained, or why it is missing
-  double seconds = 0.0;    ///< wall-clock time spent on this count
+  std::int64_t value = 0;          ///< 0 when kNotComputed
+  std::string method;              ///< how the count was obtained, or why it is missing
+  double seconds = 0.0;            ///< wall-clock time spent on this count
   /// True unless kind is kNotComputed.
   bool computed() const { return kind != Kind::kNotComputed; }
 };
@@ -195,9 +195,9 @@ const char* ToString(TableCount::Kind kind);
 
 /// One row of the covering table: the centre counts of one (n, R/eps).
 struct CoveringTableRow {
-  int dim = 0;          ///< n, 1..24
-  double ratio = 0.0;   ///< R / eps
-  std::string lattice;  ///< best_covering(dim).name()
+  int dim = 0;                     ///< n, 1..24
+  double ratio = 0.0;              ///< R / eps
+  std::string lattice;             ///< best_covering(dim).name()
   double lattice_thickness = 0.0;  ///< that lattice's thickness Theta
   /// Centres of the centred lattice cover (MakeLatticeCover kCentered), of
   /// the optimised one (kOptimized) and of FewerBalls (n <= refine_max_dim).

@@ -50,8 +50,8 @@ enum class RadiusMethod {
 /// One lattice of the catalog's definition: how to build it and how its
 /// covering radius is established (BuildCatalogLattice).
 struct CatalogEntry {
-  std::string name;                 ///< catalog name; build() must return it
-  std::function<Lattice()> build;   ///< the construction (constructions.h)
+  std::string name;                              ///< catalog name; build() must return it
+  std::function<Lattice()> build;                ///< the construction (constructions.h)
   RadiusMethod method = RadiusMethod::kVoronoi;  ///< how rho is established
   /// For kLiterature: the exact squared covering radius at the lattice's
   /// scale, a deep hole in natural coordinates, and the citation. For
@@ -112,16 +112,17 @@ Lattice BuildCatalogLattice(const CatalogEntry& entry, const CertifyOptions& opt
 
 /// What `spherecover lattice-check` reports.
 struct LatticeCheckReport {
-  std::string name;  ///< the lattice's name
-  int dim = 0;       ///< its dimension
-  double covering_radius = 0.0;  ///< at the lattice's scale
-  std::string method;            ///< "voronoi", "delaunay", "literature", "lower_bound", ...
-  double deep_hole_distance = 0.0;  ///< decoder distance of the stored deep hole
-  double adversarial_max = 0.0;     ///< largest distance the search found
+  std::string name;                   ///< the lattice's name
+  int dim = 0;                        ///< its dimension
+  double covering_radius = 0.0;       ///< at the lattice's scale
+  std::string method;                 ///< "voronoi", "delaunay", "literature", "lower_bound", ...
+  double deep_hole_distance = 0.0;    ///< decoder distance of the stored deep hole
+  double adversarial_max = 0.0;       ///< largest distance the search found
   std::int64_t samples = 0;           ///< decoder calls of the adversarial search
   std::int64_t voronoi_vertices = 0;  ///< Voronoi cell vertices (0 if not computed)
   std::int64_t relevant_vectors = 0;  ///< Voronoi-relevant vectors (0 if not computed)
-  std::int64_t delaunay_simplices = 0;  ///< simplex classes of the Delaunay certificate (0 if not used)
+  std::int64_t delaunay_simplices =
+      0;                    ///< simplex classes of the Delaunay certificate (0 if not used)
   bool consistent = false;  ///< every check passed
   std::string message;      ///< "consistent", or which check failed and by how much
 };

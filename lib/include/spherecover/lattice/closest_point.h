@@ -88,7 +88,7 @@ std::unique_ptr<ClosestPointDecoder> MakeDnDecoder(int n);      ///< n >= 2
 std::unique_ptr<ClosestPointDecoder> MakeDnStarDecoder(int n);  ///< n >= 2
 std::unique_ptr<ClosestPointDecoder> MakeAnDecoder(int n);      ///< n >= 1, dim() == n+1
 std::unique_ptr<ClosestPointDecoder> MakeAnStarDecoder(int n);  ///< n >= 1, dim() == n+1
-std::unique_ptr<ClosestPointDecoder> MakeE8Decoder();  ///< dim() == 8, no argument
+std::unique_ptr<ClosestPointDecoder> MakeE8Decoder();           ///< dim() == 8, no argument
 /// Exact maximum-likelihood Leech decoder ("Leech-hexacode"): Leech is
 /// reduced modulo 8 to classes m 1 + 2c + 4q (m in {0,1}, c in the Golay code,
 /// q a parity pattern with |q| = m mod 2); the Golay code is parametrized by

@@ -134,8 +134,8 @@ struct CoveringOptimizationOptions {
 struct CoveringOptimizationSummary {
   /// Why the search stopped (of the best start).
   enum class Termination {
-    kLocalOptimum,    ///< no wall crossing improves (or interior optimum)
-    kMaxIterations,   ///< max_outer_iterations reached while still improving
+    kLocalOptimum,   ///< no wall crossing improves (or interior optimum)
+    kMaxIterations,  ///< max_outer_iterations reached while still improving
   };
   Termination termination = Termination::kLocalOptimum;  ///< of the best start
   /// Best Gram matrix found, scaled to covering radius 1 (LLL-reduced basis).
@@ -143,12 +143,12 @@ struct CoveringOptimizationSummary {
   /// Best thickness found, Theta = V_n / sqrt(det gram) (covering radius
   /// 1); infinity if no start had a positive definite perturbed Gram matrix.
   double thickness = 0.0;
-  double start_thickness = 0.0;  ///< of the first (perturbed) start
-  int outer_iterations = 0;      ///< of the best start
-  int best_start = 0;            ///< index (0-based) of the start that won
-  int num_simplices = 0;         ///< classes in the final triangulation
-  int num_active_simplices = 0;  ///< with circumradius 1 (to 1e-7)
-  int num_active_walls = 0;      ///< walls at 0 (to 1e-7)
+  double start_thickness = 0.0;       ///< of the first (perturbed) start
+  int outer_iterations = 0;           ///< of the best start
+  int best_start = 0;                 ///< index (0-based) of the start that won
+  int num_simplices = 0;              ///< classes in the final triangulation
+  int num_active_simplices = 0;       ///< with circumradius 1 (to 1e-7)
+  int num_active_walls = 0;           ///< walls at 0 (to 1e-7)
   std::vector<double> start_results;  ///< final thickness of each start
   double seconds = 0.0;               ///< wall-clock time of all starts
 
@@ -170,13 +170,14 @@ const char* ToString(CoveringOptimizationSummary::Termination termination);
 /// by up to 40 times (from A6*, 0.6 s; from Z6, 48 s), so other starts can
 /// be that far from it. Throws InvalidArgumentError as
 /// MinimizeCoveringDensity does for invalid arguments.
-double MinimizeCoveringDensitySeconds(const Lattice& start, const CoveringOptimizationOptions& options = {});
+double MinimizeCoveringDensitySeconds(const Lattice& start,
+                                      const CoveringOptimizationOptions& options = {});
 
 /// Throws InvalidArgumentError if !options.IsValid(), start.dim() is not in
 /// [1, 10], or MinimizeCoveringDensitySeconds exceeds options.max_seconds
 /// (before any work).
-CoveringOptimizationSummary MinimizeCoveringDensity(const Lattice& start,
-                                                    const CoveringOptimizationOptions& options = {});
+CoveringOptimizationSummary MinimizeCoveringDensity(
+    const Lattice& start, const CoveringOptimizationOptions& options = {});
 
 }  // namespace spherecover
 

@@ -100,7 +100,8 @@ VoronoiCellSummary ComputeVoronoiCell(const Lattice& lattice, const VoronoiOptio
 /// coordinates must lie in Z/(n+1) with M'M = G exactly. Throws
 /// InvalidArgumentError if that fails, the Gram matrix is not exact, or the
 /// dimension exceeds options.max_dim; OverflowError as ComputeVoronoiCell.
-VoronoiCellSummary ComputeVoronoiCellInWeylChamber(const Lattice& lattice, const VoronoiOptions& options = {});
+VoronoiCellSummary ComputeVoronoiCellInWeylChamber(const Lattice& lattice,
+                                                   const VoronoiOptions& options = {});
 
 /// The certified covering radius that a computed cell gives (certificate
 /// kComputed, the cell's squared radius, exact value and deep hole, and a
@@ -142,14 +143,14 @@ struct DelaunayCertificateOptions {
 /// radius fields meaningful; `failure` then is empty, otherwise it says
 /// which condition failed.
 struct DelaunayCertificate {
-  bool certified = false;  ///< both conditions of the proof hold
-  std::string failure;     ///< which condition failed, and where (empty if certified)
-  int dim = 0;                              ///< the lattice's dimension
-  std::int64_t num_simplex_classes = 0;     ///< witness simplices (mod translations, x -> -x)
-  std::int64_t num_facet_classes = 0;       ///< their facets, likewise
-  std::int64_t num_deep_hole_classes = 0;   ///< simplex classes of largest circumradius
-  std::int64_t num_checked_empty = 0;       ///< simplex classes whose circumball was checked
-  std::int64_t num_points_decided = 0;      ///< lattice points compared exactly with a circumsphere
+  bool certified = false;                ///< both conditions of the proof hold
+  std::string failure;                   ///< which condition failed, and where (empty if certified)
+  int dim = 0;                           ///< the lattice's dimension
+  std::int64_t num_simplex_classes = 0;  ///< witness simplices (mod translations, x -> -x)
+  std::int64_t num_facet_classes = 0;    ///< their facets, likewise
+  std::int64_t num_deep_hole_classes = 0;  ///< simplex classes of largest circumradius
+  std::int64_t num_checked_empty = 0;      ///< simplex classes whose circumball was checked
+  std::int64_t num_points_decided = 0;     ///< lattice points compared exactly with a circumsphere
   /// Squared covering radius: the largest squared circumradius, the nearest
   /// double to it, its exact value when it fits a 64-bit Rational (and the
   /// Gram matrix is exact), and always its exact value as text "p/q".
@@ -190,7 +191,8 @@ struct DelaunayCertificate {
 /// dimension exceeds options.max_dim, or a witness matrix has the wrong shape
 /// or an entry beyond 2^20 in magnitude; a witness that fails (a) or (b)
 /// returns certified == false with the reason.
-DelaunayCertificate CertifyCoveringRadius(const Lattice& lattice, const std::vector<IntMatrix>& simplices,
+DelaunayCertificate CertifyCoveringRadius(const Lattice& lattice,
+                                          const std::vector<IntMatrix>& simplices,
                                           const DelaunayCertificateOptions& options = {});
 
 /// CertifyCoveringRadius with the witness computed by gift wrapping in
@@ -257,7 +259,7 @@ struct AdversarialOptions {
 struct AdversarialResult {
   /// Largest squared distance to the nearest lattice point that was found.
   double max_distance_squared = 0.0;
-  Eigen::VectorXd point;  ///< where, in the Cholesky frame
+  Eigen::VectorXd point;     ///< where, in the Cholesky frame
   std::int64_t samples = 0;  ///< decoder calls made
   std::uint64_t seed = 0;    ///< options.seed, to reproduce the search
 };

@@ -76,9 +76,9 @@ std::vector<IntVector> ShortVectors(const Lattice& lattice, const Rational& max_
 /// (first nonzero entry positive; among several shortest, the
 /// lexicographically smallest). Exact with an exact Gram matrix.
 struct ShortestVector {
-  double norm = 0.0;  ///< squared length (nearest double to exact_norm if exact)
+  double norm = 0.0;                   ///< squared length (nearest double to exact_norm if exact)
   std::optional<Rational> exact_norm;  ///< when the Gram matrix is exact
-  IntVector coefficients;  ///< in the lattice's basis, first nonzero entry > 0
+  IntVector coefficients;              ///< in the lattice's basis, first nonzero entry > 0
 };
 /// A shortest nonzero vector of the lattice, by Fincke-Pohst enumeration
 /// below the shortest LLL-reduced basis vector (see ShortVectors). Throws

@@ -54,7 +54,7 @@ struct SphericalCode {
   /// deep hole of the code on the sphere): where a shell cover's largest
   /// gap is attained.
   Eigen::VectorXd deep_hole;
-  int dim() const { return static_cast<int>(points.rows()); }  ///< n
+  int dim() const { return static_cast<int>(points.rows()); }   ///< n
   int size() const { return static_cast<int>(points.cols()); }  ///< M
   /// The covering angle theta in radians.
   double angle() const;

@@ -46,8 +46,8 @@ void JetColumns(const Functor& functor, int in_dim, int out_dim, const double* i
   for (int j = 0; j < out_dim; ++j) {
     out[j] = jout[static_cast<std::size_t>(j)].a;
     for (int i = begin; i < end; ++i)
-      jac[static_cast<std::size_t>(i) * static_cast<std::size_t>(out_dim) + static_cast<std::size_t>(j)] =
-          jout[static_cast<std::size_t>(j)].v[i - begin];
+      jac[static_cast<std::size_t>(i) * static_cast<std::size_t>(out_dim) +
+          static_cast<std::size_t>(j)] = jout[static_cast<std::size_t>(j)].v[i - begin];
   }
 }
 
@@ -102,7 +102,8 @@ DifferentiableMap MakeDynamicAutoDiffMap(Functor functor, int in_dim, int out_di
 
 /// A System from a functor f(x, u, xdot), dimensions fixed at compile time.
 template <int kN, int kM, typename Functor>
-System MakeFixedAutoDiffSystem(std::string name, Functor functor, double mu, InputBounds bounds = {}) {
+System MakeFixedAutoDiffSystem(std::string name, Functor functor, double mu,
+                               InputBounds bounds = {}) {
   return System(std::move(name), kN, kM,
                 MakeFixedAutoDiffMap<kN + kM, kN>(internal::SystemAsMap<Functor>{functor, kN}), mu,
                 std::move(bounds));
@@ -110,8 +111,8 @@ System MakeFixedAutoDiffSystem(std::string name, Functor functor, double mu, Inp
 
 /// A System from a functor f(x, u, xdot), dimensions given at run time.
 template <typename Functor>
-System MakeAutoDiffSystem(std::string name, int state_dim, int input_dim, Functor functor, double mu,
-                          InputBounds bounds = {}) {
+System MakeAutoDiffSystem(std::string name, int state_dim, int input_dim, Functor functor,
+                          double mu, InputBounds bounds = {}) {
   return System(std::move(name), state_dim, input_dim,
                 MakeDynamicAutoDiffMap(internal::SystemAsMap<Functor>{functor, state_dim},
                                        state_dim + input_dim, state_dim),

@@ -118,8 +118,8 @@ struct ClfCheck {
   /// Random samples evaluated (after exclusion), their seed, and the extra
   /// evaluations of c made by the ascent.
   std::int64_t samples = 0;
-  std::int64_t rejected_excluded = 0;  ///< draws that fell in an excluded ball
-  std::uint64_t seed = 0;              ///< options.seed
+  std::int64_t rejected_excluded = 0;   ///< draws that fell in an excluded ball
+  std::uint64_t seed = 0;               ///< options.seed
   std::int64_t ascent_evaluations = 0;  ///< evaluations of c by the ascent
   /// Samples with c > tolerance, their bounding box (componentwise min and
   /// max), centroid and largest distance from the centroid. Empty vectors
@@ -145,7 +145,8 @@ struct ClfCheck {
 /// not R^n -> R with n = system.state_dim(), q is set and not
 /// R^(n+m) -> R, x has the wrong size, or input_iterations < 1.
 double RobustClfValue(const System& system, const DifferentiableMap& V, const DifferentiableMap& q,
-                      const Eigen::VectorXd& x, Eigen::VectorXd* u_out = nullptr, int input_iterations = 200);
+                      const Eigen::VectorXd& x, Eigen::VectorXd* u_out = nullptr,
+                      int input_iterations = 200);
 
 /// q(x, u) = weight * W(x) as a map R^(n+m) -> R of (x, u), for a state
 /// cost W: R^n -> R (e.g. NavigationFunctionMap): the running cost of (10)
@@ -158,12 +159,13 @@ DifferentiableMap StateOnlyCost(DifferentiableMap W, int input_dim, double weigh
 /// {x : world.Clearance(x).distance >= options.margin, outside
 /// options.excluded}, sampled by SampleAdmissible in batches (seeds
 /// options.seed + b * 0x9E3779B97F4A7C15, excluded draws counted in
-/// rejected_excluded), and scale = world.workspace_radius(). Throws InvalidArgumentError as RobustClfValue, if
-/// world.dim() != system.state_dim(), or if the options are invalid. If
-/// every draw falls in an excluded ball SampleAdmissible's own limit
-/// applies (1000 * samples + 10^6 draws per batch).
-ClfCheck CheckRobustClf(const System& system, const DifferentiableMap& V, const DifferentiableMap& q,
-                        const SphereWorld& world, const ClfCheckOptions& options = {});
+/// rejected_excluded), and scale = world.workspace_radius(). Throws InvalidArgumentError as
+/// RobustClfValue, if world.dim() != system.state_dim(), or if the options are invalid. If every
+/// draw falls in an excluded ball SampleAdmissible's own limit applies (1000 * samples + 10^6 draws
+/// per batch).
+ClfCheck CheckRobustClf(const System& system, const DifferentiableMap& V,
+                        const DifferentiableMap& q, const SphereWorld& world,
+                        const ClfCheckOptions& options = {});
 
 /// The set of the general form of CheckRobustClf: the states over which
 /// (10) is checked, as a membership predicate and a sampler.
@@ -211,9 +213,9 @@ using ClfSampleVisitor = std::function<void(const Eigen::VectorXd& x, double c)>
 /// ascent_*, input_iterations or tolerance are out of range
 /// (ClfCheckOptions), or if set.sample gives other than options.samples
 /// points or a point of the wrong size or outside the set.
-ClfCheck CheckRobustClf(const System& system, const DifferentiableMap& V, const DifferentiableMap& q,
-                        const ClfSampledSet& set, const ClfCheckOptions& options = {},
-                        const ClfSampleVisitor& visit = {});
+ClfCheck CheckRobustClf(const System& system, const DifferentiableMap& V,
+                        const DifferentiableMap& q, const ClfSampledSet& set,
+                        const ClfCheckOptions& options = {}, const ClfSampleVisitor& visit = {});
 
 /// A critical point of V: grad V = 0.
 struct CriticalPoint {
@@ -228,10 +230,10 @@ struct CriticalPoint {
 
 /// The starts and tolerances of FindCriticalPoints.
 struct CriticalPointOptions {
-  int starts = 400;              ///< Newton starts from SampleAdmissible (>= 1)
-  std::uint64_t seed = 1;        ///< seed of the starts (reproducible results)
-  double margin = 0.0;           ///< clearance of the starts and of the results (>= 0)
-  int iterations = 100;          ///< damped Newton iterations per start (>= 1)
+  int starts = 400;                   ///< Newton starts from SampleAdmissible (>= 1)
+  std::uint64_t seed = 1;             ///< seed of the starts (reproducible results)
+  double margin = 0.0;                ///< clearance of the starts and of the results (>= 0)
+  int iterations = 100;               ///< damped Newton iterations per start (>= 1)
   double gradient_tolerance = 1e-10;  ///< |grad V| accepted as 0 (> 0)
   /// Points within this distance of each other are one (> 0); also the
   /// distance from the world's goal below which a point is the goal and
@@ -252,8 +254,10 @@ struct CriticalPointOptions {
 /// point; the paper's world has one saddle, behind the obstacle as seen from
 /// the goal. Throws InvalidArgumentError if the maps have the wrong
 /// dimensions or the options are invalid.
-std::vector<CriticalPoint> FindCriticalPoints(const DifferentiableMap& V, const DifferentiableMap& gradient,
-                                              const SphereWorld& world, const CriticalPointOptions& options = {});
+std::vector<CriticalPoint> FindCriticalPoints(const DifferentiableMap& V,
+                                              const DifferentiableMap& gradient,
+                                              const SphereWorld& world,
+                                              const CriticalPointOptions& options = {});
 
 }  // namespace spherecover::mpc
 

@@ -23,7 +23,7 @@ namespace spherecover::mpc {
 
 /// Length, integrator and logging of RunClosedLoop.
 struct ClosedLoopOptions {
-  int horizons = 100;        ///< >= 1
+  int horizons = 100;            ///< >= 1
   SimulationOptions simulation;  ///< the true plant's integrator (simulation.h)
   /// Keep the centres of every cover in the log (for figures); off for long
   /// Monte Carlo runs.
@@ -49,28 +49,28 @@ struct ClosedLoopOptions {
 
 /// What happened in one horizon [t0, t0 + delta] of a closed loop.
 struct HorizonLog {
-  double t0 = 0.0;                           ///< absolute start time (s)
-  std::vector<double> times;                 ///< true trajectory over the horizon
-  std::vector<Eigen::VectorXd> states;       ///< true states at those times
+  double t0 = 0.0;                      ///< absolute start time (s)
+  std::vector<double> times;            ///< true trajectory over the horizon
+  std::vector<Eigen::VectorXd> states;  ///< true states at those times
   /// The applied plan's xhat on its knots in [0, delta]; when delta is not
   /// a knot, then also the mouth's centre at t0 + delta (the plan integrated
   /// to delta, RobustCoverMpc::predicted()), so the last entry is at t0 +
   /// delta.
   std::vector<Eigen::VectorXd> nominal;
-  std::vector<double> nominal_times;         ///< absolute times of those states
-  Eigen::MatrixXd cover_centers;             ///< the cover of this horizon's mouth (dim x N)
+  std::vector<double> nominal_times;  ///< absolute times of those states
+  Eigen::MatrixXd cover_centers;      ///< the cover of this horizon's mouth (dim x N)
 };
 
 /// The result of RunClosedLoop: the logs, the tube bounds of Theorem 1 and
 /// what was observed against them (CONTRIBUTING.md, "Results and outcomes").
 struct ClosedLoopResult {
-  std::vector<HorizonLog> horizons;        ///< one per simulated horizon
-  std::vector<BoundaryRecord> boundaries;  ///< one per completed horizon
-  double max_boundary_deviation = 0.0;     ///< max over boundaries of |x - p_k|
-  double steady_bound = 0.0;               ///< R* of (8)
-  double first_bound = 0.0;                ///< R1 (from eps0)
-  int violations = 0;                      ///< boundaries outside the tube mouth
-  double max_perturbation = 0.0;           ///< largest |g| met by the integrator
+  std::vector<HorizonLog> horizons;          ///< one per simulated horizon
+  std::vector<BoundaryRecord> boundaries;    ///< one per completed horizon
+  double max_boundary_deviation = 0.0;       ///< max over boundaries of |x - p_k|
+  double steady_bound = 0.0;                 ///< R* of (8)
+  double first_bound = 0.0;                  ///< R1 (from eps0)
+  int violations = 0;                        ///< boundaries outside the tube mouth
+  double max_perturbation = 0.0;             ///< largest |g| met by the integrator
   bool perturbation_bound_exceeded = false;  ///< |g| > mu somewhere
   /// With a world: the smallest clearance of the true trajectory (negative
   /// means a collision) and the number of horizons that had one.
@@ -78,17 +78,17 @@ struct ClosedLoopResult {
   double min_clearance = 0.0;
   int collisions = 0;
   ///@}
-  double setup_seconds = 0.0;              ///< covers computed before the loop
-  double max_compute_seconds = 0.0;        ///< over horizons
-  double mean_compute_seconds = 0.0;       ///< over horizons
-  int horizons_over_delta = 0;             ///< compute time > delta
-  Eigen::VectorXd final_state;             ///< true state at the end of the run
+  double setup_seconds = 0.0;         ///< covers computed before the loop
+  double max_compute_seconds = 0.0;   ///< over horizons
+  double mean_compute_seconds = 0.0;  ///< over horizons
+  int horizons_over_delta = 0;        ///< compute time > delta
+  Eigen::VectorXd final_state;        ///< true state at the end of the run
   /// How the run ended. kSimulationFailed (a non-finite state, a step-size
   /// underflow, the step limit) means the horizons after the failure were
   /// never run, so violations and the bounds say nothing about them.
   enum class Ending { kCompleted, kStopped, kSimulationFailed };
   Ending ending = Ending::kCompleted;  ///< how the run ended (see Ending)
-  std::string termination;                 ///< "completed N horizons" / "stopped: ..." / simulation failure
+  std::string termination;  ///< "completed N horizons" / "stopped: ..." / simulation failure
   /// Inside the horizons (ClosedLoopOptions::monitor): the measurements
   /// checked against R(t), every one that exceeded it (time, deviation,
   /// R(t), excess; RobustCoverMpc::exceedances()), their count and the
@@ -147,8 +147,9 @@ const char* ToString(ClosedLoopResult::Ending ending);
 /// RobustCoverMpc and Simulate throw on bad arguments; a simulation failure
 /// (non-finite state, step underflow) ends the run with its message in
 /// termination.
-ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g, const Eigen::VectorXd& x0,
-                               const ClosedLoopOptions& options, const SphereWorld* world = nullptr);
+ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g,
+                               const Eigen::VectorXd& x0, const ClosedLoopOptions& options,
+                               const SphereWorld* world = nullptr);
 
 /// The logs as CSV text, one table each, with columns x0..x{n-1} for
 /// states (any dimension):

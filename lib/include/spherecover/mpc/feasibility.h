@@ -84,10 +84,11 @@ struct FeasibilityMargin {
 /// size, a state has the wrong dimension or is not finite, times are not
 /// non-decreasing or not finite, t0 > t1 or either is NaN, or no point lies
 /// in [t0, t1].
-FeasibilityMargin CheckTrajectoryFeasibility(
-    const std::vector<double>& times, const std::vector<Eigen::VectorXd>& states, const SphereWorld& world,
-    double t0 = -std::numeric_limits<double>::infinity(),
-    double t1 = std::numeric_limits<double>::infinity());
+FeasibilityMargin CheckTrajectoryFeasibility(const std::vector<double>& times,
+                                             const std::vector<Eigen::VectorXd>& states,
+                                             const SphereWorld& world,
+                                             double t0 = -std::numeric_limits<double>::infinity(),
+                                             double t1 = std::numeric_limits<double>::infinity());
 /// The nominal trajectory of a plan (its knots; time from the plan's start).
 FeasibilityMargin CheckTrajectoryFeasibility(const NominalPlan& plan, const SphereWorld& world);
 /// A simulated true trajectory (the integrator's accepted steps).
@@ -124,8 +125,9 @@ struct ClosedLoopFeasibility {
 /// Throws InvalidArgumentError if the result has no horizons, a horizon has
 /// fewer than two nominal knots or its nominal knots do not reach delta, or
 /// the tube arguments are invalid (as CheckTubeFeasibility).
-ClosedLoopFeasibility CheckClosedLoopFeasibility(const ClosedLoopResult& result, const SphereWorld& world,
-                                                 double delta, double eps, double eps0, double mu, double L,
+ClosedLoopFeasibility CheckClosedLoopFeasibility(const ClosedLoopResult& result,
+                                                 const SphereWorld& world, double delta, double eps,
+                                                 double eps0, double mu, double L,
                                                  const TubeFeasibilityOptions& options = {});
 
 }  // namespace spherecover::mpc

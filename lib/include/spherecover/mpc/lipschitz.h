@@ -214,12 +214,14 @@ OneSidedLipschitzConstant EstimateOneSidedLipschitz(const System& system, const 
 /// dimension, samples < 1, or the options are invalid, and as the overloads
 /// above for a System without finite input bounds.
 ///@{
-LipschitzConstant EstimateLipschitz(const DifferentiableMap& field, const Region& region, int samples,
-                                    std::uint64_t seed, const LipschitzOptions& options = {});
+LipschitzConstant EstimateLipschitz(const DifferentiableMap& field, const Region& region,
+                                    int samples, std::uint64_t seed,
+                                    const LipschitzOptions& options = {});
 LipschitzConstant EstimateLipschitz(const System& system, const Region& region, int samples,
                                     std::uint64_t seed, const LipschitzOptions& options = {});
-OneSidedLipschitzConstant EstimateOneSidedLipschitz(const DifferentiableMap& field, const Region& region,
-                                                    int samples, std::uint64_t seed,
+OneSidedLipschitzConstant EstimateOneSidedLipschitz(const DifferentiableMap& field,
+                                                    const Region& region, int samples,
+                                                    std::uint64_t seed,
                                                     const LipschitzOptions& options = {});
 OneSidedLipschitzConstant EstimateOneSidedLipschitz(const System& system, const Region& region,
                                                     int samples, std::uint64_t seed,

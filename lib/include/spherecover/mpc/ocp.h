@@ -286,7 +286,8 @@ DifferentiableMap RadialResidual(DifferentiableMap V, Eigen::VectorXd goal);
 /// neither empty nor of size input_dim with finite entries >= 0, or the
 /// result would have no entries. Holds copies of the maps and is as
 /// thread-safe as they are.
-DifferentiableMap StackedRunningResidual(const std::vector<DifferentiableMap>& state_residuals, int input_dim,
+DifferentiableMap StackedRunningResidual(const std::vector<DifferentiableMap>& state_residuals,
+                                         int input_dim,
                                          const Eigen::VectorXd& input_weight = Eigen::VectorXd());
 
 /// An initial guess for the OCP of a system whose input is its velocity
@@ -304,8 +305,9 @@ DifferentiableMap StackedRunningResidual(const std::vector<DifferentiableMap>& s
 /// centre). Throws InvalidArgumentError if x0 is empty or not finite, a
 /// waypoint has another size or is not finite, waypoints is empty, horizon
 /// is not finite and > 0, intervals < 1, or bounds has the wrong size.
-NominalPlan VelocityPolylineGuess(const Eigen::VectorXd& x0, const std::vector<Eigen::VectorXd>& waypoints,
-                                  double horizon, int intervals, const InputBounds& bounds = InputBounds());
+NominalPlan VelocityPolylineGuess(const Eigen::VectorXd& x0,
+                                  const std::vector<Eigen::VectorXd>& waypoints, double horizon,
+                                  int intervals, const InputBounds& bounds = InputBounds());
 
 /// The outcome of one OCP solve (CONTRIBUTING.md, "Results and outcomes").
 struct OcpSummary {
@@ -318,22 +320,22 @@ struct OcpSummary {
     kNoInputs,       ///< input_dim = 0: the plan is the rollout, nothing to optimise
   };
   Termination termination = Termination::kFailure;  ///< see Termination
-  double cost = 0.0;          ///< J_h at the returned plan (no penalty terms)
-  double initial_cost = 0.0;  ///< J_h at the initial guess
-  double max_defect = 0.0;    ///< max_i |d_i|_inf at the returned plan
-  double initial_defect = 0.0;  ///< max_i |d_i|_inf at the initial guess
-  int intervals = 0;         ///< K of this solve
-  int variables = 0;         ///< K (n + m)
-  int outer_iterations = 0;  ///< augmented-Lagrangian rounds
-  int iterations = 0;        ///< Levenberg-Marquardt iterations over all rounds
-  double final_penalty = 0.0;  ///< rho of the last augmented-Lagrangian round
+  double cost = 0.0;                                ///< J_h at the returned plan (no penalty terms)
+  double initial_cost = 0.0;                        ///< J_h at the initial guess
+  double max_defect = 0.0;                          ///< max_i |d_i|_inf at the returned plan
+  double initial_defect = 0.0;                      ///< max_i |d_i|_inf at the initial guess
+  int intervals = 0;                                ///< K of this solve
+  int variables = 0;                                ///< K (n + m)
+  int outer_iterations = 0;                         ///< augmented-Lagrangian rounds
+  int iterations = 0;              ///< Levenberg-Marquardt iterations over all rounds
+  double final_penalty = 0.0;      ///< rho of the last augmented-Lagrangian round
   int active_bounds = 0;           ///< input components at a bound at the solution
   bool active_set_cycled = false;  ///< the bound penalty of OcpBoundHandling::kActiveSet was needed
-  bool warm_started = false;  ///< a previous plan was used as the initial guess
-  double warm_shift = 0.0;  ///< the shift used (seconds), when warm started
+  bool warm_started = false;       ///< a previous plan was used as the initial guess
+  double warm_shift = 0.0;         ///< the shift used (seconds), when warm started
   OcpLinearSolver linear_solver = OcpLinearSolver::kDense;  ///< the one used
   std::string ceres_termination;  ///< e.g. "CONVERGENCE: Function tolerance reached. ..."
-  double solve_seconds = 0.0;  ///< wall-clock time of the solve
+  double solve_seconds = 0.0;     ///< wall-clock time of the solve
   /// "ocp: converged, J = 0.1234, max defect 3.1e-11, 3 rounds / 9 iterations,
   ///  dense, warm, 0.35 ms".
   std::string BriefReport() const;
@@ -407,7 +409,7 @@ class OcpTranscription {
     std::vector<Eigen::VectorXd> defects;      ///< K
     /// A_i = dPhi/dx and B_i = dPhi/du at (x_i, u_i), K each.
     ///@{
-    std::vector<Eigen::MatrixXd> A, B;         ///< K each
+    std::vector<Eigen::MatrixXd> A, B;  ///< K each
     ///@}
   };
   /// Fills *out (not null) at (states, inputs); see Linearization.

@@ -140,7 +140,8 @@ struct OptimisticComparison {
 /// InvalidArgumentError as OcpPolicy and Simulate do, or if world's
 /// dimension differs from the system's.
 OptimisticComparison CompareOptimisticCost(const System& system, const OcpOptions& options,
-                                           const Eigen::VectorXd& x0, double horizon, const Perturbation& g,
+                                           const Eigen::VectorXd& x0, double horizon,
+                                           const Perturbation& g,
                                            OptimisticSet set = OptimisticSet::kInscribedBox,
                                            const SphereWorld* world = nullptr,
                                            const NominalPlan* nominal_warm = nullptr);
@@ -176,7 +177,7 @@ struct DecreaseCheck {
   ///@}
   double start_value = std::numeric_limits<double>::quiet_NaN();  ///< V(x(0))
   double end_value = std::numeric_limits<double>::quiet_NaN();    ///< V(x(T))
-  int points = 0;  ///< the points evaluated
+  int points = 0;                                                 ///< the points evaluated
   /// "V decreasing along 101 points: yes, largest step -1.2e-3 at t = 0.9 s,
   /// V from 0.93 to 0.002".
   std::string BriefReport() const;
@@ -185,8 +186,8 @@ struct DecreaseCheck {
 /// See DecreaseCheck. Throws InvalidArgumentError if V is not a map R^n -> R
 /// for the plan's state dimension n, the plan has no states or its times do
 /// not match its states, points_per_interval < 1, or tolerance is NaN.
-DecreaseCheck CheckDecreaseAlong(const NominalPlan& plan, const DifferentiableMap& V, int points_per_interval = 20,
-                                 double tolerance = 0.0);
+DecreaseCheck CheckDecreaseAlong(const NominalPlan& plan, const DifferentiableMap& V,
+                                 int points_per_interval = 20, double tolerance = 0.0);
 
 }  // namespace spherecover::mpc
 

@@ -32,16 +32,16 @@ namespace spherecover::mpc {
 /// start). states[i] is xhat(times[i]); inputs[i] is the input held on
 /// [times[i], times[i+1]) (the last one is repeated at the end).
 struct NominalPlan {
-  Eigen::VectorXd start;    ///< xhat(0), the state the plan starts from
-  double horizon = 0.0;     ///< T (s), > 0
-  std::vector<double> times;  ///< knots, increasing from 0 to horizon
+  Eigen::VectorXd start;                ///< xhat(0), the state the plan starts from
+  double horizon = 0.0;                 ///< T (s), > 0
+  std::vector<double> times;            ///< knots, increasing from 0 to horizon
   std::vector<Eigen::VectorXd> states;  ///< xhat at each knot (size n each)
   std::vector<Eigen::VectorXd> inputs;  ///< input held from each knot (size m each)
   double cost = std::numeric_limits<double>::quiet_NaN();  ///< J_T of (3) where defined
   /// False when an iterative solver stopped without meeting its tolerances
   /// (termination says why); always true for a feedback law.
   bool converged = true;
-  std::string termination;  ///< why the solver stopped ("feedback law" for FeedbackPolicy)
+  std::string termination;     ///< why the solver stopped ("feedback law" for FeedbackPolicy)
   double solve_seconds = 0.0;  ///< wall-clock time of Plan()
 
   /// xhat(t) by linear interpolation between knots; t is clamped to
@@ -68,10 +68,12 @@ class NominalPolicy {
   /// The nominal plan from x0 over [0, horizon]. `warm` (may be null) is the
   /// previous plan, which an iterative solver shifts to start from.
   /// Thread-safe: the controller calls it from several threads at once.
-  virtual NominalPlan Plan(const Eigen::VectorXd& x0, double horizon, const NominalPlan* warm) const = 0;
+  virtual NominalPlan Plan(const Eigen::VectorXd& x0, double horizon,
+                           const NominalPlan* warm) const = 0;
   /// The input to apply at time t of a plan when the true state is x. A
   /// feedback law uses x; an open-loop plan ignores it.
-  virtual Eigen::VectorXd Control(const NominalPlan& plan, double t, const Eigen::VectorXd& x) const = 0;
+  virtual Eigen::VectorXd Control(const NominalPlan& plan, double t,
+                                  const Eigen::VectorXd& x) const = 0;
   /// True for a state-feedback law (Control depends on x), false for an
   /// open-loop plan; decides which Lipschitz constant Theorem 1 needs.
   virtual bool is_feedback() const = 0;
@@ -126,8 +128,10 @@ class FeedbackPolicy : public NominalPolicy {
   FeedbackPolicy(System system, DifferentiableMap law, double step, std::string name = "feedback");
   std::string name() const override { return name_; }
   const System& system() const override { return system_; }
-  NominalPlan Plan(const Eigen::VectorXd& x0, double horizon, const NominalPlan* warm) const override;
-  Eigen::VectorXd Control(const NominalPlan& plan, double t, const Eigen::VectorXd& x) const override;
+  NominalPlan Plan(const Eigen::VectorXd& x0, double horizon,
+                   const NominalPlan* warm) const override;
+  Eigen::VectorXd Control(const NominalPlan& plan, double t,
+                          const Eigen::VectorXd& x) const override;
   bool is_feedback() const override { return true; }
 
   /// The law k: R^n -> R^m given to the constructor (before clamping).

@@ -115,11 +115,11 @@ class CoverCache;
 /// The parameters of the paper's controller (Sec. III, Theorem 1) and of
 /// its covers; checked by Validate.
 struct RobustCoverMpcOptions {
-  double delta = 0.1;     ///< control horizon (s), > 0
-  double horizon = 0.0;   ///< prediction horizon T >= delta; 0 means delta
-  double eps = 0.0;       ///< radius of the cover balls: the reset tube radius, > 0
-  double eps0 = 0.0;      ///< uncertainty of the initial state, >= 0
-  double lipschitz = 0.0; ///< L of Theorem 1 for the policy's closed loop, >= 0
+  double delta = 0.1;                    ///< control horizon (s), > 0
+  double horizon = 0.0;                  ///< prediction horizon T >= delta; 0 means delta
+  double eps = 0.0;                      ///< radius of the cover balls: the reset tube radius, > 0
+  double eps0 = 0.0;                     ///< uncertainty of the initial state, >= 0
+  double lipschitz = 0.0;                ///< L of Theorem 1 for the policy's closed loop, >= 0
   std::string lipschitz_kind = "given";  ///< "given" or "estimated" (reported)
   /// The rate of the tube radius R (tube.h): a one-sided Lipschitz constant
   /// l of the closed loop on the region the tubes sweep (for instance
@@ -146,9 +146,9 @@ struct RobustCoverMpcOptions {
   ///         feasible (dim <= 3, N <= 64), kRefined.
   enum class CoverKind { kCentered, kOptimized, kRefined, kBest };
   CoverKind cover = CoverKind::kBest;  ///< the fewest centres available
-  std::string lattice = "best";  ///< a catalog name or "best" (best_covering(n))
-  std::uint64_t seed = 1;        ///< cover search and refinement
-  int threads = 0;               ///< 0: all cores
+  std::string lattice = "best";        ///< a catalog name or "best" (best_covering(n))
+  std::uint64_t seed = 1;              ///< cover search and refinement
+  int threads = 0;                     ///< 0: all cores
   /// Compute the next horizon's N plans in the background (RobustCoverMpc
   /// header comment, "Plans during the horizon"): Boundary() and Reset()
   /// return once the applied plan, its predicted mouth and that mouth's
@@ -178,14 +178,15 @@ class CoverCache {
  public:
   /// One cached cover, immutable once stored.
   struct Entry {
-    BallCover cover;                 ///< of B(0, ratio) at eps = 1
+    BallCover cover;                   ///< of B(0, ratio) at eps = 1
     const Lattice* lattice = nullptr;  ///< when cover is a lattice cover
-    double seconds = 0.0;            ///< time it took to compute
+    double seconds = 0.0;              ///< time it took to compute
   };
   /// The cover for a mouth of R / eps = ratio > 1 in dimension dim; *computed
   /// says whether this call computed it (else it came from the cache).
   std::shared_ptr<const Entry> Get(int dim, double ratio, RobustCoverMpcOptions::CoverKind kind,
-                                   const std::string& lattice, std::uint64_t seed, bool* computed = nullptr);
+                                   const std::string& lattice, std::uint64_t seed,
+                                   bool* computed = nullptr);
   /// Number of covers held.
   std::size_t size() const;
 
@@ -196,30 +197,30 @@ class CoverCache {
 
 /// One horizon boundary t_k (k >= 1).
 struct BoundaryRecord {
-  int k = 0;                   ///< boundary index, >= 1
-  double time = 0.0;           ///< t_k (s)
-  Eigen::VectorXd predicted;   ///< p_k, the centre of the tube mouth
-  double tube_radius = 0.0;    ///< R of the mouth
-  Eigen::VectorXd measured;    ///< the true state
-  double deviation = 0.0;      ///< |measured - predicted|; <= tube_radius + tolerance unless violated
+  int k = 0;                  ///< boundary index, >= 1
+  double time = 0.0;          ///< t_k (s)
+  Eigen::VectorXd predicted;  ///< p_k, the centre of the tube mouth
+  double tube_radius = 0.0;   ///< R of the mouth
+  Eigen::VectorXd measured;   ///< the true state
+  double deviation = 0.0;  ///< |measured - predicted|; <= tube_radius + tolerance unless violated
   /// The measured state was outside the mouth (deviation > tube_radius +
   /// tolerance) or farther than eps + tolerance from every centre: an
   /// assumption (|g| <= mu, L) failed and the controller replanned from the
   /// measured state.
   bool violation = false;
-  int n_centers = 0;           ///< N of the cover of this mouth
-  std::string cover_method;    ///< e.g. "lattice:A2*:optimized", "refined", "single ball"
-  std::string certificate;     ///< kind and gap, e.g. "exact, gap 0.01135"
-  int chosen = -1;             ///< index of the chosen centre (-1 on a violation)
+  int n_centers = 0;              ///< N of the cover of this mouth
+  std::string cover_method;       ///< e.g. "lattice:A2*:optimized", "refined", "single ball"
+  std::string certificate;        ///< kind and gap, e.g. "exact, gap 0.01135"
+  int chosen = -1;                ///< index of the chosen centre (-1 on a violation)
   Eigen::VectorXd chosen_center;  ///< that centre (empty if deviation > tube_radius + tolerance)
-  double chosen_distance = 0.0;  ///< |measured - chosen centre| (<= eps + tolerance when covered)
-  bool decoded = false;          ///< the lattice decoder found it
+  double chosen_distance = 0.0;   ///< |measured - chosen centre| (<= eps + tolerance when covered)
+  bool decoded = false;           ///< the lattice decoder found it
   /// Precomputation for this boundary, done during the previous horizon.
   double cover_seconds = 0.0;    ///< 0 when the cover came from the cache
   double policy_seconds = 0.0;   ///< wall time of the N plans (parallel)
   double compute_seconds = 0.0;  ///< cover + plans
   bool fits_in_delta = false;    ///< compute_seconds <= delta
-  int plans_not_converged = 0;  ///< of the N precomputed plans (NominalPlan::converged)
+  int plans_not_converged = 0;   ///< of the N precomputed plans (NominalPlan::converged)
   double plan_cost = 0.0;        ///< J_T of the applied plan (NaN if undefined)
   /// The slack of the boundary test (docs/theory.md, 5a), last so that the
   /// fields above keep their order. Estimated bound on |predicted - exact
@@ -295,21 +296,21 @@ struct InHorizonRecord {
   /// The horizon [t_k, t_k + delta]: k = 0 for the first, whose end is the
   /// boundary with BoundaryRecord::k = k + 1.
   int horizon = 0;
-  double time = 0.0;          ///< t (s), absolute
-  double elapsed = 0.0;       ///< s = t - t_k, in [0, delta]
-  Eigen::VectorXd measured;   ///< x(t), the true state
+  double time = 0.0;         ///< t (s), absolute
+  double elapsed = 0.0;      ///< s = t - t_k, in [0, delta]
+  Eigen::VectorXd measured;  ///< x(t), the true state
   /// xhat(s): the applied plan integrated to s, never interpolated between
   /// knots; at s = delta the mouth's centre (predicted()). RK4 with step
   /// doubling as in IntegratePlan (policy.h), continued from the previous
   /// measurement of the horizon (RobustCoverMpc::Monitor).
   Eigen::VectorXd nominal;
-  double deviation = 0.0;     ///< |measured - nominal|
+  double deviation = 0.0;  ///< |measured - nominal|
   /// R(s) of Theorem 1 at the controller's tube rate
   /// (RobustCoverMpcOptions::TubeRate) from the horizon's start uncertainty
   /// (eps, or eps0 after Reset and after a violation); R(delta) is the
   /// horizon's BoundaryRecord::tube_radius.
   double tube_radius = 0.0;
-  double excess = 0.0;        ///< deviation - tube_radius; negative inside the tube
+  double excess = 0.0;  ///< deviation - tube_radius; negative inside the tube
   /// Estimated bound on |nominal - exact xhat(s)|, as PlanState::error_bound
   /// (|x_h - x_{h/2}| plus rounding); +infinity if the integration left the
   /// domain.
@@ -485,7 +486,7 @@ class RobustCoverMpc {
   const NominalPolicy& policy_;
   RobustCoverMpcOptions options_;
   ThreadPool pool_;
-  NominalPlan plan_;          ///< applied in the current horizon
+  NominalPlan plan_;  ///< applied in the current horizon
   double t_start_ = 0.0;
   int k_ = 0;
   Eigen::VectorXd predicted_;

@@ -124,7 +124,7 @@ struct SimulationResult {
     kMaxSteps,           ///< options.max_steps accepted steps
   };
   Termination termination = Termination::kCompleted;  ///< see Termination
-  std::string message;  ///< one line on how the run ended
+  std::string message;                                ///< one line on how the run ended
   /// The trajectory at t0, at every accepted step and at every output time
   /// (increasing; each output time appears once). inputs[i] is the clamped
   /// control applied from times[i] on.
@@ -148,8 +148,8 @@ struct SimulationResult {
   bool bound_exceeded = false;
   std::int64_t steps = 0;           ///< accepted steps
   std::int64_t rejected_steps = 0;  ///< trial steps rejected by the error check
-  std::int64_t evaluations = 0;  ///< of the right-hand side
-  double seconds = 0.0;          ///< wall-clock time of the run
+  std::int64_t evaluations = 0;     ///< of the right-hand side
+  double seconds = 0.0;             ///< wall-clock time of the run
   /// "simulate: completed to t = 0.2, 183 steps (2 rejected), max |g| = 0.0031 <= 0.1".
   std::string BriefReport() const;
 };

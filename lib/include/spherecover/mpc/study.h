@@ -157,9 +157,9 @@ struct StudyPoint {
 
 /// One row of the grid: the counts and bounds at a StudyPoint.
 struct StudyRow {
-  StudyPoint point;     ///< the grid point
-  double ratio = 0.0;   ///< (S1) = steady_bound (eps = 1, L = 1)
-  std::string lattice;  ///< best_covering(dim).name()
+  StudyPoint point;      ///< the grid point
+  double ratio = 0.0;    ///< (S1) = steady_bound (eps = 1, L = 1)
+  std::string lattice;   ///< best_covering(dim).name()
   TableCount centered;   ///< the centred lattice cover (table.h)
   TableCount optimized;  ///< the optimised offset (table.h)
   TableCount refined;    ///< FewerBalls where feasible (table.h)
@@ -185,22 +185,22 @@ struct StudyRow {
   /// `lattice` and "fewest" otherwise: the fewest count of `lattice` itself
   /// is its centred count, which comes first); not computed, 0 and "" when
   /// no count is.
-  std::int64_t n_centers = 0;                                         ///< the fewest
-  TableCount::Kind n_centers_kind = TableCount::Kind::kNotComputed;   ///< its kind
-  std::string n_centers_from;                                         ///< which count
-  std::string n_centers_lattice;                                      ///< whose count
+  std::int64_t n_centers = 0;                                        ///< the fewest
+  TableCount::Kind n_centers_kind = TableCount::Kind::kNotComputed;  ///< its kind
+  std::string n_centers_from;                                        ///< which count
+  std::string n_centers_lattice;                                     ///< whose count
   /// True when n_centers is an estimate beyond int64 (it then holds the
   /// largest int64); volume_bound still gives the order of magnitude.
   bool n_centers_saturated = false;
-  std::int64_t lower_bound = 0;   ///< ceil(r^n), rigorous (table.h; saturates)
-  double volume_bound = 0.0;      ///< r^n, rigorous
-  double cfr_bound = 0.0;         ///< tau_n r^n, heuristic (table.h)
-  double cfr_excess = 0.0;        ///< n_centers / cfr_bound
-  double steady_bound = 0.0;      ///< R* of (8) at eps = 1, L = 1: = ratio
-  int horizons = 0;               ///< k
+  std::int64_t lower_bound = 0;          ///< ceil(r^n), rigorous (table.h; saturates)
+  double volume_bound = 0.0;             ///< r^n, rigorous
+  double cfr_bound = 0.0;                ///< tau_n r^n, heuristic (table.h)
+  double cfr_excess = 0.0;               ///< n_centers / cfr_bound
+  double steady_bound = 0.0;             ///< R* of (8) at eps = 1, L = 1: = ratio
+  int horizons = 0;                      ///< k
   double uncovered_bound_after_k = 0.0;  ///< UncoveredRadius(1, m, 1, a, k)
-  StudyOptions options;  ///< what the row was computed with
-  double seconds = 0.0;  ///< wall time of the row (timing-dependent)
+  StudyOptions options;                  ///< what the row was computed with
+  double seconds = 0.0;                  ///< wall time of the row (timing-dependent)
   /// "n = 4, L delta = 0.3, mu/(L eps) = 0.5: R*/eps = 1.525, N = 24 (D4*,
   ///  optimized, exact), uncovered after 10 horizons 25.4 (1.2 s)".
   std::string BriefReport() const;
@@ -277,10 +277,10 @@ System MakeStudySystem(int dim);
 
 /// One measured policy time per dimension.
 struct PolicyTiming {
-  int dim = 0;            ///< n
-  std::string system;     ///< MakeStudySystem(dim).name()
-  double lipschitz = 1.0; ///< exact for MakeStudySystem
-  int samples = 0;        ///< solves measured
+  int dim = 0;             ///< n
+  std::string system;      ///< MakeStudySystem(dim).name()
+  double lipschitz = 1.0;  ///< exact for MakeStudySystem
+  int samples = 0;         ///< solves measured
   /// Median wall time of one OCP solve (warm-started from the plan of the
   /// nominal start, from a start 0.01 away, as the controller's solves from
   /// the cover centres are) and of one feedback plan (RK4 of the closed loop
@@ -289,11 +289,11 @@ struct PolicyTiming {
   double ocp_min_seconds = 0.0;   ///< the fastest OCP solve
   double ocp_max_seconds = 0.0;   ///< the slowest OCP solve
   double feedback_seconds = 0.0;  ///< median feedback plan
-  int ocp_converged = 0;  ///< of `samples` solves
-  int ocp_variables = 0;  ///< K (n + m)
-  std::string ocp_report; ///< BriefReport() of the last solve, timing removed
-  StudyOptions options;   ///< what the timing used
-  double seconds = 0.0;   ///< the whole measurement
+  int ocp_converged = 0;          ///< of `samples` solves
+  int ocp_variables = 0;          ///< K (n + m)
+  std::string ocp_report;         ///< BriefReport() of the last solve, timing removed
+  StudyOptions options;           ///< what the timing used
+  double seconds = 0.0;           ///< the whole measurement
 };
 
 /// Measures the policies of MakeStudySystem(dim) (deterministic starts, so
@@ -311,8 +311,8 @@ double HorizonSeconds(double n_policies, double policy_seconds, int cores);
 /// R*_min(n, B) of the header comment in units of mu/L: (S2) at
 /// a = L ceil(B / cores) policy_seconds and r = max_ratio; +inf when
 /// max_ratio <= e^a. Also sets *l_delta_out to that a (if not null).
-double TimedMinSteadyBound(double max_ratio, std::int64_t budget, double policy_seconds,
-                           int cores, double lipschitz, double* l_delta_out = nullptr);
+double TimedMinSteadyBound(double max_ratio, std::int64_t budget, double policy_seconds, int cores,
+                           double lipschitz, double* l_delta_out = nullptr);
 
 /// The row as one JSON object (one line, round-trip precision). Fields
 /// ending in "_seconds" are timing-dependent; the rest is deterministic.

@@ -77,8 +77,8 @@ class System {
   /// f(x, u).
   Eigen::VectorXd Evaluate(const Eigen::VectorXd& x, const Eigen::VectorXd& u) const;
   /// f(x, u) with A = df/dx (n x n) and B = df/du (n x m).
-  Eigen::VectorXd Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u,
-                            Eigen::MatrixXd* A, Eigen::MatrixXd* B) const;
+  Eigen::VectorXd Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, Eigen::MatrixXd* A,
+                            Eigen::MatrixXd* B) const;
   /// u projected onto the input bounds.
   Eigen::VectorXd ClampInput(const Eigen::VectorXd& u) const;
 
