@@ -82,6 +82,10 @@ add_test(NAME licence_headers
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/licence/licence_headers_test.sh ${PROJECT_SOURCE_DIR}
                  ${SPHERECOVER_CGAL_INCLUDE_DIRS})
 
+# The sources are formatted as .clang-format says (CONTRIBUTING.md, "Code
+# style"): clang-format --dry-run over every .cc and .h, a few seconds.
+add_test(NAME clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/tests/format/format_test.sh ${PROJECT_SOURCE_DIR})
+
 # The installed package: cmake --install into a fresh prefix, then build and
 # run examples/consumer against it (find_package(spherecover COMPONENTS ...)).
 # Not in the sanitizer build: it tests the install rules and the CMake

@@ -22,7 +22,8 @@ case "$mode" in main|test|build|sanitize|tsan|fuzz) ;;
 deps="build-essential cmake pkg-config libeigen3-dev libcgal-dev libsuitesparse-dev libceres-dev
       libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libgmp-dev libcdd-dev
       libboost-dev python3-matplotlib python3-numpy coinor-libipopt-dev
-      libopenmpi-dev openmpi-bin doxygen pybind11-dev python3-pybind11 python3-dev python3-pytest"
+      libopenmpi-dev openmpi-bin doxygen pybind11-dev python3-pybind11 python3-dev python3-pytest
+      clang-format"
 # Only the modes that need them install the sanitizer runtimes and clang, so
 # the README's main command stays lean.
 case "$mode" in
