@@ -18,13 +18,21 @@ option(SPHERECOVER_WERROR "Treat warnings in the project's own code as errors" O
 option(SPHERECOVER_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(SPHERECOVER_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(SPHERECOVER_BUILD_APPS "Build the spherecover program" ${PROJECT_IS_TOP_LEVEL})
-# The test files of one module compile in batches of five (a unity build):
+# The test files of one module compile in batches of eight (a unity build):
 # each batch parses the headers and instantiates the library's templates
 # once, which cut the instrumented compile of four tests/mpc files from 60 s
 # to 41 s (docs/reliability.md, "CI's time budget"). Each test file keeps its helpers
 # in a namespace named after the file, so that files of a batch never clash.
 # OFF compiles each file alone (quicker to rebuild after editing one test).
 option(SPHERECOVER_UNITY_TESTS "Compile the test files of a module in batches (unity build)" ON)
+# The library's sources compile four to a batch as well (each module's
+# headers, Eigen's and CGAL's templates parsed once per batch): the
+# instrumented library took 413 s of compile time against 562 s file by file
+# (2 cores, ASan+UBSan), and CI compiles it in four configurations (Release,
+# ASan+UBSan, TSan, the fuzzers). A source file therefore keeps its
+# file-local helpers under names no other file of its module uses
+# (CONTRIBUTING.md, "Layout and dependencies"). OFF compiles each file alone.
+option(SPHERECOVER_UNITY_LIB "Compile the library's sources of a module in batches (unity build)" ON)
 option(SPHERECOVER_PYTHON "Build the Python bindings (lib/python) when pybind11 and Python 3 with NumPy are found" ON)
 
 set(SPHERECOVER_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor

@@ -10,7 +10,9 @@ function(spherecover_module name)
   # Versioned SONAMEs: while the major version is 0 every minor version may
   # change the ABI, so the SONAME carries major.minor (libspherecover_core.so.0.2)
   # and a program linked against 0.2 never loads a 0.3 library.
+  # SPHERECOVER_UNITY_LIB (CMakeLists.txt): four files to a batch.
   set_target_properties(spherecover_${name} PROPERTIES EXPORT_NAME ${name}
+                        UNITY_BUILD ${SPHERECOVER_UNITY_LIB} UNITY_BUILD_BATCH_SIZE 4
                         OUTPUT_NAME spherecover_${name} POSITION_INDEPENDENT_CODE ON
                         VERSION ${PROJECT_VERSION}
                         SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})

@@ -20,8 +20,8 @@ function(spherecover_test_module module)
     return()
   endif()
   add_executable(${module}_tests ${_srcs})
-  # SPHERECOVER_UNITY_TESTS (CMakeLists.txt): five files to a batch.
-  set_target_properties(${module}_tests PROPERTIES UNITY_BUILD ${SPHERECOVER_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE 5)
+  # SPHERECOVER_UNITY_TESTS (CMakeLists.txt): eight files to a batch.
+  set_target_properties(${module}_tests PROPERTIES UNITY_BUILD ${SPHERECOVER_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE 8)
   target_link_libraries(${module}_tests PRIVATE ${ARGN} GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_options(${module}_tests PRIVATE ${SPHERECOVER_WARNINGS})
   target_include_directories(${module}_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${PROJECT_SOURCE_DIR}/tests)

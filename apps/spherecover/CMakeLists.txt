@@ -6,6 +6,8 @@ add_library(spherecover_commands STATIC
   lattice_commands.cc cover_commands.cc io_util.cc list_args.cc names.cc paper_example.cc table_commands.cc study_commands.cc
   grid_runner.cc)
 target_link_libraries(spherecover_commands PUBLIC spherecover::mpc CLI11::CLI11 nlohmann_json::nlohmann_json)
+# Compiled in batches like the library (SPHERECOVER_UNITY_LIB, CMakeLists.txt).
+set_target_properties(spherecover_commands PROPERTIES UNITY_BUILD ${SPHERECOVER_UNITY_LIB} UNITY_BUILD_BATCH_SIZE 3)
 target_compile_options(spherecover_commands PRIVATE ${SPHERECOVER_WARNINGS})
 # core/json_internal.h: the study file is read like the library's files.
 target_include_directories(spherecover_commands PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)

@@ -63,6 +63,9 @@ bool WriteFileSafely(const std::string& path, const std::string& text, bool forc
 inline constexpr const char* kStandardStream = "-";
 std::string InputPath(const std::string& argument);
 
+// x with `digits` significant digits, for the columns of printed tables.
+std::string Fixed(double x, int digits);
+
 // Checks, before any work, that `path` could be written by WriteFileSafely
 // (not empty, not a directory, its directory exists) and, without force,
 // that it does not exist yet. Throws InvalidArgumentError naming `flag`.

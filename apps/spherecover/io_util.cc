@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <sstream>
 #include <system_error>
@@ -83,6 +84,12 @@ bool SameContents(const std::string& path, const std::string& text) {
 
 std::string InputPath(const std::string& argument) {
   return argument == kStandardStream ? std::string("/dev/stdin") : argument;
+}
+
+std::string Fixed(double x, int digits) {
+  std::ostringstream os;
+  os << std::setprecision(digits) << x;
+  return os.str();
 }
 
 void CheckOutputFile(const std::string& path, bool force, bool allow_existing,

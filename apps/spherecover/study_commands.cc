@@ -65,12 +65,6 @@ std::vector<std::int64_t> ParseBudgets(const std::string& text) {
   return {values.begin(), values.end()};
 }
 
-std::string Fixed(double x, int digits) {
-  std::ostringstream os;
-  os << std::setprecision(digits) << x;
-  return os.str();
-}
-
 std::string CountCell(const json& value, const json& exact) {
   if (value.is_null()) return "-";
   return (exact == false ? "~" : "") + std::to_string(value.get<std::int64_t>());

@@ -50,12 +50,6 @@ std::string CountText(const TableCount& c) {
   return (c.kind == TableCount::Kind::kEstimate ? "~" : "") + std::to_string(c.value);
 }
 
-std::string Fixed(double x, int digits) {
-  std::ostringstream os;
-  os << std::setprecision(digits) << x;
-  return os.str();
-}
-
 void PrintTable(const std::vector<CoveringTableRow>& rows, std::ostream& os) {
   os << std::left << std::setw(4) << "n" << std::setw(8) << "R/eps" << std::setw(8) << "lattice"
      << std::right << std::setw(14) << "centered" << std::setw(14) << "optimized" << std::setw(10)

@@ -445,7 +445,7 @@ TEST(DecodersTest, ClassicalFamiliesMatchBruteForce) {
       for (const VectorXd& x : Queries(b, seed, num_random, num_random, fam.holes(n))) {
         const VectorXd q = dec->Closest(x);
         ExpectNearest(oracle, fam.member, x, q, fam.name);
-        if (testing::Test::HasFatalFailure()) return;
+        if (::testing::Test::HasFatalFailure()) return;
         // ClosestUnchecked agrees, also in place.
         VectorXd y = x;
         dec->ClosestUnchecked(y.data(), y.data());
@@ -487,7 +487,7 @@ TEST(DecodersTest, E8MatchesBruteForce) {
   holes.push_back(VectorXd::Constant(8, 0.25));
   for (const VectorXd& x : Queries(b, seed, 3000, 3000, holes)) {
     ExpectNearest(oracle, InE8, x, dec->Closest(x), "E8");
-    if (testing::Test::HasFatalFailure()) return;
+    if (::testing::Test::HasFatalFailure()) return;
   }
 }
 
@@ -736,7 +736,7 @@ TEST(DecodersTest, LeechMatchesSphereOracle) {
   const auto dec = MakeLeechDecoder();
   for (const VectorXd& x : Queries(b, seed, 40, 40, LeechHoles())) {
     ExpectNearest(oracle, InLeech, x, dec->Closest(x), "Leech");
-    if (testing::Test::HasFatalFailure()) return;
+    if (::testing::Test::HasFatalFailure()) return;
   }
 }
 
@@ -772,7 +772,7 @@ void ExpectDecoderMatchesOracle(const Lattice& lattice, const MatrixXd& natural,
     // (the query projected onto the lattice's span).
     const VectorXd yp = lattice.ToNatural(x);
     ExpectNearest(oracle, member, yp, q, dec.name() + " on " + lattice.name());
-    if (testing::Test::HasFatalFailure()) return;
+    if (::testing::Test::HasFatalFailure()) return;
   }
 }
 
@@ -792,7 +792,7 @@ TEST(DecodersTest, GenericMatchesBruteForceOnRandomLattices) {
       const auto dec = MakeGenericDecoder(lattice);
       EXPECT_EQ(dec->name(), "generic");
       ExpectDecoderMatchesOracle(lattice, b, *dec, seed, 200, 100, {});
-      if (testing::Test::HasFatalFailure()) return;
+      if (::testing::Test::HasFatalFailure()) return;
     }
   }
 }
@@ -863,7 +863,7 @@ TEST(DecodersTest, MakeDecoderPicksTheFamilyDecoder) {
     EXPECT_EQ(dec->name(), c.expected_name);
     EXPECT_EQ(dec->dim(), c.lattice.dim());
     ExpectDecoderMatchesOracle(c.lattice, c.natural, *dec, seed, 100, 100, {});
-    if (testing::Test::HasFatalFailure()) return;
+    if (::testing::Test::HasFatalFailure()) return;
   }
 }
 

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/clock_internal.h"
 #include "cover/placement_internal.h"
 #include "cover/refine_internal.h"
 #include "spherecover/core/error.h"
@@ -31,19 +32,6 @@ namespace internal {
 constexpr int kExactSearch3DMaxCount = kRefine3DExactMaxCount;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-// 53-bit uniform in [0, 1) from mt19937_64 (portable, unlike
-// std::uniform_real_distribution).
-double Uniform(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
-}
-
-double Normal(std::mt19937_64& rng) {
-  const double u1 = 1.0 - Uniform(rng), u2 = Uniform(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
-}
 
 Eigen::VectorXd UniformInBall(int dim, std::mt19937_64& rng) {
   Eigen::VectorXd v(dim);
@@ -269,7 +257,7 @@ double ChebyshevSweep2D(Eigen::Matrix2Xd* x, int arc_samples) {
       SegmentCircle(poly.v[t], poly.v[(t + 1) % m], &pts);
     }
     for (int s = 0; s < arc_samples; ++s) {
-      const double th = 2.0 * kPi * s / arc_samples;
+      const double th = 2.0 * kRefinePi * s / arc_samples;
       const Eigen::Vector2d q(std::cos(th), std::sin(th));
       if (InPolygon(poly, q, 0.0)) pts.push_back(q);
     }
@@ -287,13 +275,6 @@ double ChebyshevSweep2D(Eigen::Matrix2Xd* x, int arc_samples) {
 }
 
 namespace {
-
-// Penalty residual sqrt(mu) max(0, d - r).
-template <typename T>
-T Hinge(const T& d, const T& r, double sqrt_mu) {
-  const T v = d - r;
-  return v > T(0) ? T(sqrt_mu) * v : T(0);
-}
 
 struct VertexCost {
   double sqrt_mu;
@@ -336,14 +317,6 @@ struct AntipodeCost {
   template <typename T>
   bool operator()(const T* xi, const T* r, T* res) const {
     res[0] = Hinge(T(1) + ceres::sqrt(xi[0] * xi[0] + xi[1] * xi[1] + T(1e-300)), r[0], sqrt_mu);
-    return true;
-  }
-};
-
-struct RadiusCost {
-  template <typename T>
-  bool operator()(const T* r, T* res) const {
-    res[0] = r[0];
     return true;
   }
 };
@@ -624,9 +597,9 @@ void MultiRingStart(std::mt19937_64& rng, Eigen::MatrixXd* x) {
   int i = 0;
   if (centre) x->col(i++).setZero();
   for (int k = 0; k < rings && i < count; ++k) {
-    const double rot = 2.0 * internal::kPi * Uniform(rng);
+    const double rot = 2.0 * internal::kRefinePi * Uniform(rng);
     for (int t = 0; t < on_ring[k] && i < count; ++t, ++i) {
-      const double th = rot + 2.0 * internal::kPi * t / on_ring[k];
+      const double th = rot + 2.0 * internal::kRefinePi * t / on_ring[k];
       (*x)(0, i) = radius[k] * std::cos(th) + 0.01 * internal::Normal(rng);
       (*x)(1, i) = radius[k] * std::sin(th) + 0.01 * internal::Normal(rng);
     }
@@ -699,12 +672,12 @@ Eigen::MatrixXd BestConfiguration(int dim, int count, const RefineOptions& optio
       const int k =
           std::min(count - 1, static_cast<int>(std::lround(count * (0.55 + 0.3 * Uniform(rng)))));
       const int inner = count - k;
-      const double rot = 2.0 * internal::kPi * Uniform(rng);
+      const double rot = 2.0 * internal::kRefinePi * Uniform(rng);
       for (int i = 0; i < count; ++i) {
         const bool outer = i < k;
         const int m = outer ? k : inner, t = outer ? i : i - k;
         const double rho = outer ? 0.72 : (inner == 1 ? 0.0 : 0.3);
-        const double th = rot * (outer ? 1.0 : 0.5) + 2.0 * internal::kPi * t / m;
+        const double th = rot * (outer ? 1.0 : 0.5) + 2.0 * internal::kRefinePi * t / m;
         x(0, i) = rho * std::cos(th) + 0.02 * (Uniform(rng) - 0.5);
         x(1, i) = rho * std::sin(th) + 0.02 * (Uniform(rng) - 0.5);
       }
@@ -766,10 +739,6 @@ Eigen::MatrixXd BestConfiguration(int dim, int count, const RefineOptions& optio
 void CheckOptions(const RefineOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw InvalidArgumentError("refine: " + why);
-}
-
-double Seconds(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // ---- Cost model (MinimalCoveringRadiusSeconds, FewerBallsSeconds) ---------
@@ -837,7 +806,7 @@ double Hops3D(const RefineOptions& options) {
 // cover the unit 3-ball (docs/covers.md, "Refinement in 3-D": the caps they
 // cut from the sphere cover it, so r_N >= sin theta_N >= this).
 double FejesTothRadius(int n) {
-  const double c = 1.0 / std::tan(n * internal::kPi / (6.0 * (n - 2))) / std::sqrt(3.0);
+  const double c = 1.0 / std::tan(n * internal::kRefinePi / (6.0 * (n - 2))) / std::sqrt(3.0);
   return std::sqrt(std::max(0.0, 1.0 - c * c));
 }
 
@@ -915,7 +884,7 @@ double RefinementSeconds(int dim, std::int64_t count, double target, const Refin
 }
 
 // "about 1.2e+05 s" with two significant figures, as the program prints it.
-std::string Brief(double seconds) {
+std::string BriefSeconds(double seconds) {
   std::ostringstream os;
   os.precision(2);
   os << seconds;
@@ -1064,15 +1033,16 @@ RefineSummary MinimalCoveringRadius(int dim, int count, const RefineOptions& opt
        << ") with starts = " << options.starts;
     const bool hopping = dim == 2 || (dim == 3 && count <= internal::kExactSearch3DMaxCount);
     if (hopping) os << ", hops = " << options.hops;
-    os << ", max_iterations = " << options.max_iterations << " would take about " << Brief(estimate)
-       << " s (estimate; options.max_seconds = " << Brief(options.max_seconds)
+    os << ", max_iterations = " << options.max_iterations << " would take about "
+       << BriefSeconds(estimate)
+       << " s (estimate; options.max_seconds = " << BriefSeconds(options.max_seconds)
        << " s): use a smaller count or fewer starts" << (hopping ? " or hops" : "");
     throw InvalidArgumentError(os.str());
   }
   RefineSummary summary;
   const auto finish = [&](const Certificate& cert) {
     summary.radius = cert.max_gap;
-    summary.seconds = Seconds(t0);
+    summary.seconds = internal::SecondsSince(t0);
     summary.message = BriefReport(cert, summary.cover.eps);
     return summary;
   };
@@ -1298,7 +1268,7 @@ RefineSummary RemoveCentres(const BallCover& start, const RefineOptions& options
       accepted.pop_back();
     }
   }
-  summary.seconds = Seconds(t0);
+  summary.seconds = internal::SecondsSince(t0);
   summary.message = BriefReport(summary.cover.certificate, eps);
   return summary;
 }
@@ -1314,8 +1284,9 @@ RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
   // estimate from the lattice cover's actual size.
   const auto refuse = [&](const std::string& what, double estimate, const std::string& advice) {
     std::ostringstream os;
-    os << "refine: " << what << " would take about " << Brief(estimate)
-       << " s (estimate; options.max_seconds = " << Brief(options.max_seconds) << " s): " << advice;
+    os << "refine: " << what << " would take about " << BriefSeconds(estimate)
+       << " s (estimate; options.max_seconds = " << BriefSeconds(options.max_seconds)
+       << " s): " << advice;
     throw InvalidArgumentError(os.str());
   };
   const double place = internal::LatticeCoverSeconds(ball, eps, lattice, lo, /*builds_cover=*/true);
@@ -1395,7 +1366,8 @@ RefineSummary FewerBalls(const BallCover& start, const RefineOptions& options) {
     std::ostringstream os;
     os << "refine: FewerBalls from " << start.count() << " centres in dimension "
        << start.ball.dim() << " with starts = " << options.starts << " would take about "
-       << Brief(refinement) << " s (estimate; options.max_seconds = " << Brief(options.max_seconds)
+       << BriefSeconds(refinement)
+       << " s (estimate; options.max_seconds = " << BriefSeconds(options.max_seconds)
        << " s): use a larger eps or fewer starts";
     throw InvalidArgumentError(os.str());
   }

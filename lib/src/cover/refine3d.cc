@@ -44,17 +44,6 @@ struct CriticalPoint3D {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-double Uniform(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
-}
-
-double Normal(std::mt19937_64& rng) {
-  const double u1 = 1.0 - Uniform(rng), u2 = Uniform(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
-}
-
 Eigen::Vector3d UniformOnSphere(std::mt19937_64& rng) {
   Eigen::Vector3d v(Normal(rng), Normal(rng), Normal(rng));
   const double n = v.norm();
@@ -333,14 +322,7 @@ double Gap3D(const Eigen::Matrix3Xd& x) {
 
 namespace {
 
-// Penalty residual sqrt(mu) max(0, d - r).
-template <typename T>
-T Hinge(const T& d, const T& r, double sqrt_mu) {
-  const T v = d - r;
-  return v > T(0) ? T(sqrt_mu) * v : T(0);
-}
-
-struct VertexCost {
+struct Vertex3DCost {
   double sqrt_mu;
   template <typename T>
   bool operator()(const T* xi, const T* xj, const T* xk, const T* xl, const T* r, T* res) const {
@@ -350,7 +332,7 @@ struct VertexCost {
   }
 };
 
-struct LineCost {
+struct Line3DCost {
   double sqrt_mu, sign;
   template <typename T>
   bool operator()(const T* xi, const T* xj, const T* xk, const T* r, T* res) const {
@@ -360,7 +342,7 @@ struct LineCost {
   }
 };
 
-struct CircleCost {
+struct Circle3DCost {
   double sqrt_mu;
   template <typename T>
   bool operator()(const T* xi, const T* xj, const T* r, T* res) const {
@@ -370,19 +352,11 @@ struct CircleCost {
   }
 };
 
-struct AntipodeCost {
+struct Antipode3DCost {
   double sqrt_mu;
   template <typename T>
   bool operator()(const T* xi, const T* r, T* res) const {
     res[0] = Hinge(T(1) + Norm3(xi), r[0], sqrt_mu);
-    return true;
-  }
-};
-
-struct RadiusCost {
-  template <typename T>
-  bool operator()(const T* r, T* res) const {
-    res[0] = r[0];
     return true;
   }
 };
@@ -411,23 +385,23 @@ double Polish3D(Eigen::Matrix3Xd* x, double* best_gap_io = nullptr) {
       switch (c.type) {
         case CriticalPoint3D::Type::kVertex:
           problem.AddResidualBlock(
-              new ceres::AutoDiffCostFunction<VertexCost, 1, 3, 3, 3, 3, 1>(new VertexCost{sm}),
+              new ceres::AutoDiffCostFunction<Vertex3DCost, 1, 3, 3, 3, 3, 1>(new Vertex3DCost{sm}),
               nullptr, xi, cur.col(c.j).data(), cur.col(c.k).data(), cur.col(c.l).data(), &r);
           break;
         case CriticalPoint3D::Type::kLine:
-          problem.AddResidualBlock(
-              new ceres::AutoDiffCostFunction<LineCost, 1, 3, 3, 3, 1>(new LineCost{sm, c.sign}),
-              nullptr, xi, cur.col(c.j).data(), cur.col(c.k).data(), &r);
+          problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Line3DCost, 1, 3, 3, 3, 1>(
+                                       new Line3DCost{sm, c.sign}),
+                                   nullptr, xi, cur.col(c.j).data(), cur.col(c.k).data(), &r);
           break;
         case CriticalPoint3D::Type::kCircle:
           problem.AddResidualBlock(
-              new ceres::AutoDiffCostFunction<CircleCost, 1, 3, 3, 1>(new CircleCost{sm}), nullptr,
-              xi, cur.col(c.j).data(), &r);
+              new ceres::AutoDiffCostFunction<Circle3DCost, 1, 3, 3, 1>(new Circle3DCost{sm}),
+              nullptr, xi, cur.col(c.j).data(), &r);
           break;
         case CriticalPoint3D::Type::kAntipode:
           problem.AddResidualBlock(
-              new ceres::AutoDiffCostFunction<AntipodeCost, 1, 3, 1>(new AntipodeCost{sm}), nullptr,
-              xi, &r);
+              new ceres::AutoDiffCostFunction<Antipode3DCost, 1, 3, 1>(new Antipode3DCost{sm}),
+              nullptr, xi, &r);
           break;
       }
     }
@@ -534,7 +508,7 @@ const std::vector<Eigen::Vector3d>& SphereSamples() {
   static const std::vector<Eigen::Vector3d> pts = [] {
     std::vector<Eigen::Vector3d> v;
     const int k = 600;
-    const double golden = kPi * (3.0 - std::sqrt(5.0));
+    const double golden = kRefinePi * (3.0 - std::sqrt(5.0));
     for (int t = 0; t < k; ++t) {
       const double z = 1.0 - (2.0 * t + 1.0) / k;
       const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
@@ -631,7 +605,7 @@ std::vector<Eigen::Vector3d> SpiralPoints(int k, std::mt19937_64& rng) {
   const Eigen::Quaterniond q(Normal(rng), Normal(rng), Normal(rng), Normal(rng));
   const Eigen::Matrix3d rot = q.normalized().toRotationMatrix();
   std::vector<Eigen::Vector3d> pts;
-  const double golden = kPi * (3.0 - std::sqrt(5.0));
+  const double golden = kRefinePi * (3.0 - std::sqrt(5.0));
   for (int t = 0; t < k; ++t) {
     const double z = 1.0 - (2.0 * t + 1.0) / k;
     const double s = std::sqrt(std::max(0.0, 1.0 - z * z));

@@ -4,8 +4,10 @@
 #define SPHERECOVER_SRC_COVER_REFINE_INTERNAL_H_
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <limits>
+#include <random>
 #include <vector>
 
 namespace spherecover {
@@ -68,6 +70,40 @@ double WarmStart3D(Eigen::Matrix3Xd* x, int iterations, double target);
 // The centres of x, ordered by the exact gap the others leave (smallest
 // first, ties by index): the order in which FewerBalls tries removals.
 std::vector<int> RemovalOrder3D(const Eigen::Matrix3Xd& x);
+
+// ---- Shared by refine.cc and refine3d.cc ----------------------------------
+
+constexpr double kRefinePi = 3.14159265358979323846;
+
+// 53-bit uniform in [0, 1) from mt19937_64 (portable, unlike
+// std::uniform_real_distribution, so that a seed gives the same cover on
+// every platform).
+inline double Uniform(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
+}
+
+// A standard normal deviate (Box-Muller) from two Uniform draws.
+inline double Normal(std::mt19937_64& rng) {
+  const double u1 = 1.0 - Uniform(rng), u2 = Uniform(rng);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kRefinePi * u2);
+}
+
+// Penalty residual sqrt(mu) max(0, d - r) of the epigraph polish: zero when
+// the distance d to a critical point is within the radius r.
+template <typename T>
+T Hinge(const T& d, const T& r, double sqrt_mu) {
+  const T v = d - r;
+  return v > T(0) ? T(sqrt_mu) * v : T(0);
+}
+
+// The epigraph's objective residual: the radius r itself.
+struct RadiusCost {
+  template <typename T>
+  bool operator()(const T* r, T* res) const {
+    res[0] = r[0];
+    return true;
+  }
+};
 
 }  // namespace internal
 }  // namespace spherecover

@@ -18,6 +18,7 @@
 #include <sstream>
 #include <utility>
 
+#include "core/clock_internal.h"
 #include "core/data_file_internal.h"
 #include "core/format_internal.h"
 #include "core/json_internal.h"
@@ -205,10 +206,6 @@ struct CellInfo {
 CellInfo ClipCell(const Lattice& lattice) {
   // The same cell the counts use (CachedCellGeometry), so it is built once.
   return CellInfo{static_cast<int>(internal::CachedCellGeometry(lattice)->normals.rows() / 2)};
-}
-
-double Seconds(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // ceil(ratio^n) in exact rational arithmetic (the double ratio is a dyadic
@@ -477,7 +474,7 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
     lo.max_seconds = std::numeric_limits<double>::infinity();  // the table's budget decides
                                                                // (CoveringTableOptions)
     const LatticeCoverCount c = CountLatticeCover(ball, eps, l, lo);
-    TableCount count = FromLatticeCount(c, Seconds(t));
+    TableCount count = FromLatticeCount(c, internal::SecondsSince(t));
     if (!c.exact) {
       // CountLatticeCover's own line up to its budget note, then the table's.
       std::ostringstream os;
@@ -534,7 +531,7 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
     }
     os << "; " << row.fewest.method;
     row.fewest.method = os.str();
-    row.fewest.seconds = Seconds(t);
+    row.fewest.seconds = internal::SecondsSince(t);
   }
 
   // Optimised offset.
@@ -577,7 +574,7 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
             "max_points = " +
             std::to_string(max_points));
       } else {
-        row.optimized = FromLatticeCount(c, Seconds(t));
+        row.optimized = FromLatticeCount(c, internal::SecondsSince(t));
         if (lo.max_clips == 0) {
           row.optimized.method += "; offset search with the centred and deep-hole starts and " +
                                   std::to_string(lo.optimization_starts) + " random starts, seed " +
@@ -646,7 +643,7 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
     } else {
       row.refined.kind = TableCount::Kind::kExact;
       row.refined.value = s.cover.count();
-      row.refined.seconds = Seconds(t);
+      row.refined.seconds = internal::SecondsSince(t);
       // BriefReport() without its timing, so that the row is deterministic.
       std::ostringstream os;
       os << "refine (FewerBalls): " << s.cover.count() << " centres from " << s.initial_count
@@ -659,7 +656,7 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
     }
   }
   internal::DeriveCertifiedCounts(&row);
-  row.seconds = Seconds(t0);
+  row.seconds = internal::SecondsSince(t0);
   return row;
 }
 

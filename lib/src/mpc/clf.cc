@@ -9,21 +9,13 @@
 #include <string>
 #include <utility>
 
+#include "mpc/check_internal.h"
 #include "spherecover/core/error.h"
 
 namespace spherecover::mpc {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string Point(const Eigen::VectorXd& x) {
-  std::ostringstream os;
-  os.precision(4);
-  os << '(';
-  for (Eigen::Index i = 0; i < x.size(); ++i) os << (i ? ", " : "") << x[i];
-  os << ')';
-  return os.str();
-}
 
 void CheckMaps(const char* function, const System& system, const DifferentiableMap& V,
                const DifferentiableMap& q) {
@@ -164,11 +156,11 @@ std::string ClfCheck::BriefReport() const {
   std::ostringstream os;
   os.precision(4);
   os << "robust CLF (10) " << (holds ? "holds" : "FAILS") << " (" << kind << "): worst " << worst
-     << " at " << Point(worst_state) << ", " << samples << " samples (seed " << seed << ") + "
-     << ascent_evaluations << " ascent evaluations";
+     << " at " << internal::FormatPoint(worst_state, 4) << ", " << samples << " samples (seed "
+     << seed << ") + " << ascent_evaluations << " ascent evaluations";
   if (failing > 0)
     os << ", " << failing << " failing within " << failing_radius << " of "
-       << Point(failing_centroid);
+       << internal::FormatPoint(failing_centroid, 4);
   return os.str();
 }
 

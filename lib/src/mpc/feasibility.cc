@@ -6,22 +6,14 @@
 #include <sstream>
 #include <string>
 
+#include "mpc/check_internal.h"
 #include "spherecover/core/error.h"
 
 namespace spherecover::mpc {
 namespace {
 
-[[noreturn]] void Fail(const std::string& what) {
+[[noreturn]] void FailFeasibility(const std::string& what) {
   throw InvalidArgumentError("CheckTrajectoryFeasibility: " + what);
-}
-
-std::string Point(const Eigen::VectorXd& x) {
-  std::ostringstream os;
-  os.precision(4);
-  os << '(';
-  for (Eigen::Index i = 0; i < x.size(); ++i) os << (i ? ", " : "") << x[i];
-  os << ')';
-  return os.str();
 }
 
 std::string BoundaryName(int nearest) {
@@ -71,7 +63,7 @@ std::string FeasibilityMargin::BriefReport() const {
   std::ostringstream os;
   os.precision(4);
   os << (feasible ? "feasible" : "INFEASIBLE") << ": margin " << margin << " ("
-     << BoundaryName(nearest) << ") at t = " << time << ", x = " << Point(where)
+     << BoundaryName(nearest) << ") at t = " << time << ", x = " << internal::FormatPoint(where, 4)
      << "; workspace boundary " << boundary_margin << " at t = " << boundary_time;
   if (obstacle >= 0)
     os << ", obstacle " << obstacle << ' ' << obstacle_margin << " at t = " << obstacle_time;
@@ -85,12 +77,12 @@ FeasibilityMargin CheckTrajectoryFeasibility(const std::vector<double>& times,
   if (times.size() != states.size()) {
     std::ostringstream os;
     os << "times.size() = " << times.size() << " != states.size() = " << states.size();
-    Fail(os.str());
+    FailFeasibility(os.str());
   }
   if (std::isnan(t0) || std::isnan(t1) || t0 > t1) {
     std::ostringstream os;
     os << "[t0, t1] = [" << t0 << ", " << t1 << "] (must be an interval, t0 <= t1)";
-    Fail(os.str());
+    FailFeasibility(os.str());
   }
   const int n = world.dim();
   for (std::size_t i = 0; i < times.size(); ++i) {
@@ -98,13 +90,13 @@ FeasibilityMargin CheckTrajectoryFeasibility(const std::vector<double>& times,
       std::ostringstream os;
       os.precision(17);
       os << "times[" << i << "] = " << times[i] << " (must be finite and non-decreasing)";
-      Fail(os.str());
+      FailFeasibility(os.str());
     }
     if (states[i].size() != n || !states[i].allFinite()) {
       std::ostringstream os;
       os << "states[" << i << "] has size " << states[i].size() << " (world dimension " << n
          << ") or is not finite";
-      Fail(os.str());
+      FailFeasibility(os.str());
     }
   }
   std::vector<std::size_t> idx;
@@ -114,7 +106,7 @@ FeasibilityMargin CheckTrajectoryFeasibility(const std::vector<double>& times,
     std::ostringstream os;
     os << "no recorded point in [t0, t1] = [" << t0 << ", " << t1 << "] (" << times.size()
        << " points)";
-    Fail(os.str());
+    FailFeasibility(os.str());
   }
 
   FeasibilityMargin out;

@@ -9,7 +9,7 @@
 
 #include "spherecover/mpc/ocp.h"
 
-namespace spherecover::internal {
+namespace spherecover::mpc::internal {
 
 // Evaluates Phi (RK4 with its exact Jacobians), the running residual and
 // the terminal residual of one transcription. Holds scratch buffers, so one
@@ -77,6 +77,6 @@ class OcpEvaluator {
   Eigen::MatrixXd jt_;  // terminal Jacobian
 };
 
-}  // namespace spherecover::internal
+}  // namespace spherecover::mpc::internal
 
 #endif  // SPHERECOVER_SRC_MPC_OCP_INTERNAL_H_

@@ -631,7 +631,7 @@ NominalPlan VelocityPolylineGuess(const Eigen::VectorXd& x0,
 // ---------------------------------------------------------------------------
 // OcpEvaluator
 
-namespace spherecover::internal {
+namespace spherecover::mpc::internal {
 
 OcpEvaluator::OcpEvaluator(const mpc::OcpTranscription& transcription) : t_(transcription) {
   const mpc::System& sys = t_.system();
@@ -871,4 +871,4 @@ double OcpEvaluator::MaxDefect(const std::vector<Eigen::VectorXd>& states,
   return worst;
 }
 
-}  // namespace spherecover::internal
+}  // namespace spherecover::mpc::internal

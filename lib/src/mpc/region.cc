@@ -10,41 +10,33 @@
 #include <utility>
 #include <vector>
 
+#include "mpc/check_internal.h"
 #include "mpc/sampling_internal.h"
 #include "spherecover/core/error.h"
 
 namespace spherecover::mpc {
 namespace {
 
-[[noreturn]] void Fail(const std::string& what) { throw InvalidArgumentError(what); }
-
-std::string Point(const Eigen::VectorXd& x) {
-  std::ostringstream os;
-  os.precision(6);
-  os << "(";
-  for (Eigen::Index i = 0; i < x.size(); ++i) os << (i ? ", " : "") << x[i];
-  os << ")";
-  return os.str();
-}
+[[noreturn]] void FailRegion(const std::string& what) { throw InvalidArgumentError(what); }
 
 void CheckRadius(const char* function, double radius) {
   if (!std::isfinite(radius) || radius <= 0.0) {
     std::ostringstream os;
     os.precision(17);
     os << function << ": radius = " << radius << " (must be finite and > 0)";
-    Fail(os.str());
+    FailRegion(os.str());
   }
 }
 
 void CheckVector(const char* function, const char* name, const Eigen::VectorXd& v) {
   if (v.size() == 0)
-    Fail(std::string(function) + ": " + name + " is empty (the dimension must be >= 1)");
+    FailRegion(std::string(function) + ": " + name + " is empty (the dimension must be >= 1)");
   for (Eigen::Index i = 0; i < v.size(); ++i) {
     if (!std::isfinite(v[i])) {
       std::ostringstream os;
       os.precision(17);
       os << function << ": " << name << "[" << i << "] = " << v[i] << " (must be finite)";
-      Fail(os.str());
+      FailRegion(os.str());
     }
   }
 }
@@ -92,7 +84,7 @@ Region Region::Box(Eigen::VectorXd lower, Eigen::VectorXd upper) {
   if (lower.size() != upper.size()) {
     std::ostringstream os;
     os << "Region::Box: lower has " << lower.size() << " entries but upper has " << upper.size();
-    Fail(os.str());
+    FailRegion(os.str());
   }
   for (Eigen::Index i = 0; i < lower.size(); ++i) {
     if (!(lower[i] < upper[i])) {
@@ -100,7 +92,7 @@ Region Region::Box(Eigen::VectorXd lower, Eigen::VectorXd upper) {
       os.precision(17);
       os << "Region::Box: lower[" << i << "] = " << lower[i] << " must be < upper[" << i
          << "] = " << upper[i];
-      Fail(os.str());
+      FailRegion(os.str());
     }
   }
   Region r;
@@ -116,7 +108,7 @@ Region Region::Tube(Eigen::MatrixXd points, double radius) {
     std::ostringstream os;
     os << "Region::Tube: points is " << points.rows() << " x " << points.cols()
        << " (need dim >= 1 rows and at least one point)";
-    Fail(os.str());
+    FailRegion(os.str());
   }
   for (Eigen::Index j = 0; j < points.cols(); ++j) {
     for (Eigen::Index i = 0; i < points.rows(); ++i) {
@@ -125,7 +117,7 @@ Region Region::Tube(Eigen::MatrixXd points, double radius) {
         os.precision(17);
         os << "Region::Tube: points(" << i << ", " << j << ") = " << points(i, j)
            << " (must be finite)";
-        Fail(os.str());
+        FailRegion(os.str());
       }
     }
   }
@@ -144,7 +136,7 @@ Region Region::Admissible(const SphereWorld& world, double margin) {
     os.precision(17);
     os << "Region::Admissible: margin = " << margin
        << " (must be in [0, workspace_radius = " << world.workspace_radius() << "))";
-    Fail(os.str());
+    FailRegion(os.str());
   }
   Region r;
   r.kind_ = Kind::kWorld;
@@ -159,7 +151,7 @@ void Region::CheckDim(const Eigen::VectorXd& x, const char* function) const {
     std::ostringstream os;
     os << "Region::" << function << ": x has " << x.size() << " entries, but the "
        << ToString(kind_) << " has dimension " << dim();
-    Fail(os.str());
+    FailRegion(os.str());
   }
 }
 
@@ -266,7 +258,7 @@ Eigen::VectorXd Region::Project(const Eigen::VectorXd& x) const {
 
 std::vector<Eigen::VectorXd> Region::Sample(int count, std::uint64_t seed) const {
   if (count < 0) {
-    Fail("Region::Sample: count = " + std::to_string(count) + " (must be >= 0)");
+    FailRegion("Region::Sample: count = " + std::to_string(count) + " (must be >= 0)");
   }
   if (kind_ == Kind::kWorld) return world_->SampleAdmissible(count, margin_, seed);
   const int n = dim();
@@ -338,20 +330,20 @@ std::string Region::Describe() const {
   os.precision(6);
   switch (kind_) {
     case Kind::kBall:
-      os << "ball B(" << Point(a_) << ", " << radius_ << ")";
+      os << "ball B(" << internal::FormatPoint(a_, 6) << ", " << radius_ << ")";
       break;
     case Kind::kBox:
-      os << "box [" << Point(a_) << ", " << Point(b_) << "]";
+      os << "box [" << internal::FormatPoint(a_, 6) << ", " << internal::FormatPoint(b_, 6) << "]";
       break;
     case Kind::kTube:
       os << "tube of radius " << radius_ << " around " << points_.cols() << " point"
-         << (points_.cols() == 1 ? "" : "s") << " from " << Point(points_.col(0)) << " to "
-         << Point(points_.col(points_.cols() - 1));
+         << (points_.cols() == 1 ? "" : "s") << " from " << internal::FormatPoint(points_.col(0), 6)
+         << " to " << internal::FormatPoint(points_.col(points_.cols() - 1), 6);
       break;
     case Kind::kWorld: {
       const SphereWorld& w = *world_;
       os << "the points at clearance >= " << margin_ << " of the world (workspace ball of radius "
-         << w.workspace_radius() << " at " << Point(w.workspace_center()) << ", "
+         << w.workspace_radius() << " at " << internal::FormatPoint(w.workspace_center(), 6) << ", "
          << w.obstacles().size() << " obstacle" << (w.obstacles().size() == 1 ? "" : "s") << ")";
       break;
     }

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/clock_internal.h"
 #include "mpc/plan_rk4_internal.h"
 #include "spherecover/core/error.h"
 #include "spherecover/cover/lattice_cover.h"
@@ -23,10 +24,6 @@
 
 namespace spherecover::mpc {
 namespace {
-
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
 
 [[noreturn]] void Fail(const std::string& field, double value, const std::string& rule) {
   std::ostringstream os;
@@ -235,7 +232,7 @@ double RobustCoverMpc::WaitForPlans() {
   if (!background_) return 0.0;
   const auto start = std::chrono::steady_clock::now();
   const std::exception_ptr error = background_->Wait();
-  const double waited = Seconds(start);
+  const double waited = spherecover::internal::SecondsSince(start);
   if (error) {
     // The original once (an exception object from a binding, such as a
     // Python error, may be raised only once), then a runtime_error that
@@ -338,7 +335,7 @@ std::shared_ptr<const CoverCache::Entry> CoverCache::Get(int dim, double ratio,
     }
   }
   entry->lattice = entry->cover.frame.valid() ? lattice : nullptr;
-  entry->seconds = Seconds(start);
+  entry->seconds = spherecover::internal::SecondsSince(start);
   if (computed) *computed = true;
   entries_.emplace(key.str(), entry);
   return entry;
@@ -382,7 +379,7 @@ std::shared_ptr<const RobustCoverMpc::Mouth> RobustCoverMpc::MouthFor(double rad
     lattice = entry->lattice;
   }
   mouth->index = std::make_unique<NearestCenterIndex>(mouth->cover, lattice);
-  *seconds = Seconds(start);
+  *seconds = spherecover::internal::SecondsSince(start);
   mouths_.emplace(radius, mouth);
   return mouth;
 }
@@ -415,7 +412,7 @@ void RobustCoverMpc::ComputePlans() {
     next_plans_[static_cast<std::size_t>(i)] = policy_.Plan(
         next_cover_.centers.col(static_cast<Eigen::Index>(i)), options_.horizon, &plan_);
   });
-  next_policy_seconds_ = Seconds(start);
+  next_policy_seconds_ = spherecover::internal::SecondsSince(start);
 }
 
 void RobustCoverMpc::AdvanceTrack(double s) {
@@ -653,7 +650,7 @@ const BoundaryRecord& RobustCoverMpc::Boundary(const Eigen::VectorXd& measured) 
   Precompute();
   rec.wait_seconds = waited;
   rec.asynchronous = background_ != nullptr;
-  rec.boundary_seconds = Seconds(entry);
+  rec.boundary_seconds = spherecover::internal::SecondsSince(entry);
   records_.push_back(std::move(rec));
   return records_.back();
 }

@@ -37,7 +37,7 @@ std::string ShortVector(const Eigen::VectorXd& v) {
   return os.str();
 }
 
-[[noreturn]] void Fail(const std::string& what) {
+[[noreturn]] void FailSphereWorld(const std::string& what) {
   throw InvalidArgumentError("SphereWorld: " + what);
 }
 
@@ -84,47 +84,47 @@ SphereWorld::SphereWorld(Eigen::VectorXd workspace_center, double workspace_radi
   const Eigen::Index n = workspace_center_.size();
   std::ostringstream os;
   os.precision(17);
-  if (n < 1) Fail("workspace_center has size 0 (the dimension must be >= 1)");
+  if (n < 1) FailSphereWorld("workspace_center has size 0 (the dimension must be >= 1)");
   if (!workspace_center_.allFinite()) {
-    Fail("workspace_center = " + VectorString(workspace_center_) + " (must be finite)");
+    FailSphereWorld("workspace_center = " + VectorString(workspace_center_) + " (must be finite)");
   }
   if (!std::isfinite(workspace_radius_) || workspace_radius_ <= 0.0) {
     os << "workspace_radius = " << workspace_radius_ << " (must be finite and > 0)";
-    Fail(os.str());
+    FailSphereWorld(os.str());
   }
   if (goal_.size() == 0) goal_ = Eigen::VectorXd::Zero(n);
   if (goal_.size() != n) {
     os << "goal has size " << goal_.size() << ", expected " << n;
-    Fail(os.str());
+    FailSphereWorld(os.str());
   }
-  if (!goal_.allFinite()) Fail("goal = " + VectorString(goal_) + " (must be finite)");
+  if (!goal_.allFinite()) FailSphereWorld("goal = " + VectorString(goal_) + " (must be finite)");
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {
     const Sphere& o = obstacles_[i];
     if (o.center.size() != n) {
       os << "obstacles[" << i << "].center has size " << o.center.size() << ", expected " << n;
-      Fail(os.str());
+      FailSphereWorld(os.str());
     }
     if (!o.center.allFinite()) {
       os << "obstacles[" << i << "].center = " << VectorString(o.center) << " (must be finite)";
-      Fail(os.str());
+      FailSphereWorld(os.str());
     }
     if (!std::isfinite(o.radius) || o.radius <= 0.0) {
       os << "obstacles[" << i << "].radius = " << o.radius << " (must be finite and > 0)";
-      Fail(os.str());
+      FailSphereWorld(os.str());
     }
     const double reach = (o.center - workspace_center_).norm() + o.radius;
     if (!(reach < workspace_radius_)) {
       os << "obstacles[" << i << "] (center " << VectorString(o.center) << ", radius " << o.radius
          << ") is not inside the open workspace: |c - c_0| + r = " << reach
          << " >= workspace_radius = " << workspace_radius_;
-      Fail(os.str());
+      FailSphereWorld(os.str());
     }
     for (std::size_t j = 0; j < i; ++j) {
       const double d = (o.center - obstacles_[j].center).norm();
       if (!(d > o.radius + obstacles_[j].radius)) {
         os << "obstacles[" << j << "] and obstacles[" << i << "] intersect: centre distance " << d
            << " <= radii sum " << o.radius + obstacles_[j].radius;
-        Fail(os.str());
+        FailSphereWorld(os.str());
       }
     }
   }
@@ -136,7 +136,7 @@ SphereWorld::SphereWorld(Eigen::VectorXd workspace_center, double workspace_radi
                ? std::string("the workspace boundary")
                : "obstacles[" + std::to_string(c.nearest) + "]")
        << ")";
-    Fail(os.str());
+    FailSphereWorld(os.str());
   }
 }
 
@@ -149,7 +149,7 @@ WorldClearance SphereWorld::Clearance(const Eigen::VectorXd& x) const {
   if (x.size() != dim()) {
     std::ostringstream os;
     os << "Clearance: x has size " << x.size() << ", expected " << dim();
-    Fail(os.str());
+    FailSphereWorld(os.str());
   }
   return Clearance(x.data());
 }
@@ -179,12 +179,12 @@ std::vector<Eigen::VectorXd> SphereWorld::SampleAdmissible(int count, double mar
   os.precision(17);
   if (count < 0) {
     os << "SampleAdmissible: count = " << count << " (must be >= 0)";
-    Fail(os.str());
+    FailSphereWorld(os.str());
   }
   if (std::isnan(margin) || margin < 0.0 || margin >= workspace_radius_) {
     os << "SampleAdmissible: margin = " << margin
        << " (must be in [0, workspace_radius = " << workspace_radius_ << "))";
-    Fail(os.str());
+    FailSphereWorld(os.str());
   }
   std::mt19937_64 rng(seed);
   std::vector<Eigen::VectorXd> out;
@@ -198,7 +198,7 @@ std::vector<Eigen::VectorXd> SphereWorld::SampleAdmissible(int count, double mar
   if (static_cast<int>(out.size()) < count) {
     os << "SampleAdmissible: margin = " << margin << " accepted only " << out.size() << " of "
        << count << " points in " << budget << " draws (the admissible region is too thin)";
-    Fail(os.str());
+    FailSphereWorld(os.str());
   }
   return out;
 }

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/clock_internal.h"
 #include "core/format_internal.h"
 #include "cover/table_internal.h"
 #include "mpc/check_internal.h"
@@ -39,10 +40,6 @@ constexpr double kMaxBudget = 1e15;
 using spherecover::internal::Brief;
 
 using spherecover::internal::RoundTrip;
-
-double Seconds(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 void CheckDim(const char* function, int dim) {
   if (dim < 1 || dim > kMaxDim) {
@@ -306,7 +303,7 @@ StudyRow ComputeStudyRow(const StudyPoint& point, const StudyOptions& options) {
   row.volume_bound = t.volume_bound;
   row.n_centers_saturated = row.n_centers == std::numeric_limits<std::int64_t>::max();
   row.cfr_excess = row.cfr_bound > 0 ? static_cast<double>(row.n_centers) / row.cfr_bound : 0.0;
-  row.seconds = Seconds(t0);
+  row.seconds = spherecover::internal::SecondsSince(t0);
   return row;
 }
 
@@ -504,7 +501,7 @@ BudgetResult LargestRatioWithinBudget(int dim, std::int64_t budget, const StudyO
   if (!options.table.rank_lattices) {
     BudgetResult result = BudgetForLattice(best, dim, budget, options);
     ApplyShellCovers(best, budget, options, &result);
-    result.seconds = Seconds(t0);
+    result.seconds = spherecover::internal::SecondsSince(t0);
     return result;
   }
   // Every certified lattice of the dimension (as the table's n_fewest): the
@@ -543,7 +540,7 @@ BudgetResult LargestRatioWithinBudget(int dim, std::int64_t budget, const StudyO
   result.evaluations = evaluations;
   const Lattice* winner = candidates.front().lattice;
   ApplyShellCovers(*winner, budget, options, &result);
-  result.seconds = Seconds(t0);
+  result.seconds = spherecover::internal::SecondsSince(t0);
   return result;
 }
 
@@ -605,11 +602,11 @@ PolicyTiming TimeRepresentativePolicy(int dim, const StudyOptions& options) {
     const Eigen::VectorXd start = mouth + 0.01 * d / d.norm();
     auto t = std::chrono::steady_clock::now();
     const NominalPlan plan = ocp.Solve(start, options.timing_horizon, &first, &summary);
-    ocp_times.push_back(Seconds(t));
+    ocp_times.push_back(spherecover::internal::SecondsSince(t));
     if (summary.termination == OcpSummary::Termination::kConverged) ++timing.ocp_converged;
     t = std::chrono::steady_clock::now();
     const NominalPlan fb = feedback.Plan(start, options.timing_horizon, nullptr);
-    feedback_times.push_back(Seconds(t));
+    feedback_times.push_back(spherecover::internal::SecondsSince(t));
     (void)plan;
     (void)fb;
   }
@@ -624,7 +621,7 @@ PolicyTiming TimeRepresentativePolicy(int dim, const StudyOptions& options) {
      << (summary.warm_started ? ", warm" : ", cold") << ", K = " << summary.intervals << ", "
      << summary.variables << " variables";
   timing.ocp_report = os.str();
-  timing.seconds = Seconds(t0);
+  timing.seconds = spherecover::internal::SecondsSince(t0);
   return timing;
 }
 

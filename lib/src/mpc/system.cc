@@ -11,7 +11,9 @@
 namespace spherecover::mpc {
 namespace {
 
-[[noreturn]] void Fail(const std::string& what) { throw InvalidArgumentError("system: " + what); }
+[[noreturn]] void FailSystem(const std::string& what) {
+  throw InvalidArgumentError("system: " + what);
+}
 
 }  // namespace
 
@@ -50,34 +52,34 @@ System::System(std::string name, int state_dim, int input_dim, DifferentiableMap
   std::ostringstream os;
   if (n_ < 1) {
     os << "state_dim = " << n_ << " (must be >= 1)";
-    Fail(os.str());
+    FailSystem(os.str());
   }
   if (m_ < 0) {
     os << "input_dim = " << m_ << " (must be >= 0)";
-    Fail(os.str());
+    FailSystem(os.str());
   }
-  if (!f_.eval) Fail("f is empty");
+  if (!f_.eval) FailSystem("f is empty");
   if (f_.in_dim != n_ + m_ || f_.out_dim != n_) {
     os << "f maps R^" << f_.in_dim << " -> R^" << f_.out_dim << ", expected R^" << n_ + m_
        << " -> R^" << n_;
-    Fail(os.str());
+    FailSystem(os.str());
   }
   if (!std::isfinite(mu_) || mu_ < 0) {
     os << "mu = " << mu_ << " (must be finite and >= 0)";
-    Fail(os.str());
+    FailSystem(os.str());
   }
   if (bounds_.lower.size() != bounds_.upper.size() ||
       (bounds_.bounded() && bounds_.lower.size() != m_)) {
     os << "input bounds have sizes " << bounds_.lower.size() << " and " << bounds_.upper.size()
        << ", expected " << m_;
-    Fail(os.str());
+    FailSystem(os.str());
   }
   for (Eigen::Index i = 0; i < bounds_.lower.size(); ++i) {
     if (std::isnan(bounds_.lower[i]) || std::isnan(bounds_.upper[i]) ||
         bounds_.lower[i] > bounds_.upper[i]) {
       os << "input bound " << i << ": lower = " << bounds_.lower[i]
          << ", upper = " << bounds_.upper[i];
-      Fail(os.str());
+      FailSystem(os.str());
     }
   }
 }
@@ -87,7 +89,7 @@ Eigen::VectorXd System::Evaluate(const Eigen::VectorXd& x, const Eigen::VectorXd
     std::ostringstream os;
     os << "Evaluate: x has size " << x.size() << " and u " << u.size() << ", expected " << n_
        << " and " << m_;
-    Fail(os.str());
+    FailSystem(os.str());
   }
   Eigen::VectorXd xu(n_ + m_);
   xu << x, u;
@@ -102,7 +104,7 @@ Eigen::VectorXd System::Linearize(const Eigen::VectorXd& x, const Eigen::VectorX
     std::ostringstream os;
     os << "Linearize: x has size " << x.size() << " and u " << u.size() << ", expected " << n_
        << " and " << m_;
-    Fail(os.str());
+    FailSystem(os.str());
   }
   Eigen::VectorXd xu(n_ + m_);
   xu << x, u;
