@@ -79,6 +79,41 @@ TEST(ShellCoverTest, SimplexAndCrossPolytopeReachTheKnownRadii) {
   }
 }
 
+// The roots of E6 and E7 reach past D6's and D7's: 1/sin theta = sqrt(8/5)
+// and sqrt(3/2) (cos^2 theta = 3/8 and 1/3, docs/theory.md), without a ball
+// at the centre (theta >= 45 degrees, shell_cover.h). Their covers are tight at the witness and
+// pass the sampled verifier, an oracle independent of the angle.
+TEST(ShellCoverTest, E6AndE7RootsCoverBeyondTheDnRoots) {
+  struct Case {
+    int n;
+    double ratio;
+    const char* name;
+    int count;
+  };
+  for (const Case& c : {Case{6, 1.25, "E6-roots", 72}, Case{6, 1.2649, "E6-roots", 72},
+                        Case{7, 1.2, "E7-roots", 126}, Case{7, 1.2247, "E7-roots", 126}}) {
+    SCOPED_TRACE(std::to_string(c.n) + "-D, ratio " + std::to_string(c.ratio));
+    const std::optional<ShellCoverDesign> plan = PlanShellCover(c.n, c.ratio);
+    ASSERT_TRUE(plan);
+    EXPECT_EQ(plan->name(), c.name);
+    EXPECT_EQ(plan->count(), c.count);
+    const BallCover cover = MakeShellCover(UnitBall(c.n, c.ratio), 1.0);
+    EXPECT_EQ(cover.method, std::string("shell:") + c.name);
+    EXPECT_NEAR(NearestDistance(cover, cover.certificate.witness), cover.certificate.max_gap,
+                1e-12);
+    EXPECT_LE(cover.certificate.max_gap, 1.0);
+    VerifyOptions vo;
+    vo.empirical.samples = 4000;
+    vo.empirical.ascent_starts = 40;
+    const Certificate sampled = VerifyCover(cover, vo);
+    EXPECT_LE(sampled.max_gap, cover.certificate.max_gap * (1 + 1e-12))
+        << BriefReport(sampled, 1.0);
+  }
+  // Just beyond their reach no code of 6-D or 7-D covers.
+  EXPECT_FALSE(PlanShellCover(6, std::sqrt(8.0 / 5.0) * (1 + 1e-9)));
+  EXPECT_FALSE(PlanShellCover(7, std::sqrt(3.0 / 2.0) * (1 + 1e-9)));
+}
+
 // Above 3-D: the bound is attained at the witness (so it is tight), and
 // the independent sampled verifier finds no larger gap.
 TEST(ShellCoverTest, HigherDimensionsAreTightAndPassTheSampledVerifier) {

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "spherecover/core/error.h"
+#include "spherecover/lattice/constructions.h"
+#include "spherecover/lattice/enumeration.h"
 
 namespace spherecover {
 namespace spherical_code_test {
@@ -149,6 +151,88 @@ TEST(SphericalCodeTest, E8RootsHaveTheFacetsOfGossetsPolytope) {
   ExpectUnitAndCovering(code, 1.0 / std::sqrt(2.0), E1(8));
 }
 
+// The integer Gram matrix of a lattice built with an exact one.
+std::vector<std::vector<std::int64_t>> IntegerGram(const Lattice& lattice) {
+  const RationalMatrix& g = *lattice.exact_gram();
+  std::vector<std::vector<std::int64_t>> out(g.rows(), std::vector<std::int64_t>(g.cols()));
+  for (int i = 0; i < g.rows(); ++i)
+    for (int j = 0; j < g.cols(); ++j) {
+      EXPECT_EQ(g(i, j).den(), 1);
+      out[i][j] = g(i, j).num();
+    }
+  return out;
+}
+
+// The minimal vectors (both signs) of a lattice as coefficient vectors.
+std::vector<std::vector<std::int64_t>> MinimalCoefficients(const Lattice& lattice, double norm) {
+  ShortVectorOptions all;
+  all.modulo_sign = false;
+  std::vector<std::vector<std::int64_t>> out;
+  for (const IntVector& c : ShortVectors(lattice, norm, all))
+    out.emplace_back(c.data(), c.data() + c.size());
+  return out;
+}
+
+// The facet count a certificate states ("exact: the 54 facets ...").
+std::int64_t StatedFacets(const std::string& certificate) {
+  const std::size_t at = certificate.find("the ");
+  return at == std::string::npos ? -1 : std::stoll(certificate.substr(at + 4));
+}
+
+TEST(SphericalCodeTest, GramOverloadAgreesWithIntegerCoordinates) {
+  // The same codes twice: in integer coordinates of R^n, and as coefficient
+  // vectors of a lattice basis with that basis's Gram matrix.
+  const ExactCosSquared e8 =
+      ExactCoveringCosSquared(MinimalCoefficients(MakeE8(), 2.0), IntegerGram(MakeE8()));
+  const ExactCosSquared doubled = ExactCoveringCosSquared(E8RootsDoubled());
+  EXPECT_EQ(e8.numerator, doubled.numerator);
+  EXPECT_EQ(e8.denominator, doubled.denominator);
+  EXPECT_EQ(e8.facets, doubled.facets);
+  for (int n : {4, 5}) {
+    const ExactCosSquared d =
+        ExactCoveringCosSquared(MinimalCoefficients(MakeDn(n), 2.0), IntegerGram(MakeDn(n)));
+    EXPECT_NEAR(std::sqrt(d.value()), MakeDnRootCode(n).cos_angle, 1e-14) << "n = " << n;
+  }
+}
+
+TEST(SphericalCodeTest, E6AndE7RootsHaveExactAnglesAndDualDeepHoles) {
+  // 72 and 126 roots: the kissing numbers of E6 and E7 (SPLAG Table 1.2).
+  // Their hulls are Gosset's 1_22, whose 54 facets are all 1_21, and 2_31,
+  // with 576 simplex and 56 2_21 facets (Coxeter, Regular Polytopes, sec.
+  // 11.8); the nearest facets of 2_31 are its 2_21, normal to the 56
+  // minimal vectors of E7*.
+  struct Case {
+    SphericalCode code;
+    Lattice lattice;
+    std::int64_t size, facets;
+    std::int64_t num, den;  // cos^2 theta, from the enumeration below
+  };
+  for (const Case& c : {Case{MakeE6RootCode(), MakeE6(), 72, 54, 3, 8},
+                        Case{MakeE7RootCode(), MakeE7(), 126, 576 + 56, 1, 3}}) {
+    SCOPED_TRACE(c.code.name);
+    ASSERT_EQ(c.code.size(), c.size);
+    // A root system: normalised inner products in {0, +-1/2, +-1}.
+    const Eigen::MatrixXd g = c.code.points.transpose() * c.code.points;
+    for (int i = 0; i < g.rows(); ++i)
+      for (int j = 0; j < g.cols(); ++j) {
+        const double twice = 2.0 * g(i, j);
+        EXPECT_NEAR(twice, std::round(twice), 1e-13);
+      }
+    // The oracle: the exact facet enumeration of the roots' hull.
+    const ExactCosSquared exact =
+        ExactCoveringCosSquared(MinimalCoefficients(c.lattice, 2.0), IntegerGram(c.lattice));
+    EXPECT_EQ(exact.numerator, c.num);
+    EXPECT_EQ(exact.denominator, c.den);
+    EXPECT_EQ(exact.facets, c.facets);
+    EXPECT_EQ(exact.facets, StatedFacets(c.code.certificate)) << c.code.certificate;
+    ExpectUnitAndCovering(c.code, std::sqrt(exact.value()), c.code.deep_hole);
+  }
+  const std::vector<SphericalCodeDescription> six = CertifiedCodeDescriptions(6, 1000);
+  ASSERT_EQ(six.back().name, "E6-roots");
+  EXPECT_EQ(six.back().size, 72);
+  EXPECT_EQ(CertifiedCodeDescriptions(7, 1000).back().name, "E7-roots");
+}
+
 TEST(SphericalCodeTest, BadInputIsNamed) {
   EXPECT_THROW(MakeSimplexCode(0), InvalidArgumentError);
   EXPECT_THROW(MakeDnRootCode(1), InvalidArgumentError);
@@ -156,6 +240,11 @@ TEST(SphericalCodeTest, BadInputIsNamed) {
   EXPECT_THROW(ExactCoveringCosSquared({}), InvalidArgumentError);
   EXPECT_THROW(ExactCoveringCosSquared({{1, 0}, {0, 2}}), InvalidArgumentError);  // two norms
   EXPECT_THROW(ExactCoveringCosSquared({{1, 0}, {0, 1}, {0, 0}}), InvalidArgumentError);  // zero
+  const std::vector<std::vector<std::int64_t>> square = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+  EXPECT_THROW(ExactCoveringCosSquared(square, {{1, 0}}), InvalidArgumentError);          // size
+  EXPECT_THROW(ExactCoveringCosSquared(square, {{1, 1}, {0, 1}}), InvalidArgumentError);  // asym.
+  EXPECT_THROW(ExactCoveringCosSquared(square, {{1, 2}, {2, 1}}), InvalidArgumentError);  // not PD
+  EXPECT_THROW(ExactCoveringCosSquared(square, {{1, 0}, {0, 2}}), InvalidArgumentError);  // norms
   try {
     ExactCoveringCosSquared({{1, 0}, {0, 1}, {-1, 0}});  // the half-plane y < 0 is empty
     ADD_FAILURE() << "no throw";
@@ -192,7 +281,7 @@ TEST(SphericalCodeTest, DescriptionsAreTheBuiltCodesWithoutTheirPoints) {
     const std::vector<SphericalCodeDescription> all = CertifiedCodeDescriptions(n, 1'000'000);
     const std::vector<SphericalCode> built = CertifiedCodes(n, 1'000'000);
     ASSERT_EQ(all.size(), built.size());
-    ASSERT_EQ(all.size(), n == 1 ? 1u : n == 2 ? 2u : n == 8 ? 4u : 3u);
+    ASSERT_EQ(all.size(), n == 1 ? 1u : n == 2 ? 2u : n >= 6 && n <= 8 ? 4u : 3u);
     for (std::size_t k = 0; k < all.size(); ++k) {
       const SphericalCodeDescription& d = all[k];
       const SphericalCode& c = built[k];
@@ -218,6 +307,12 @@ TEST(SphericalCodeTest, DescriptionsAreTheBuiltCodesWithoutTheirPoints) {
       } else if (d.name == "E8-roots") {
         size = 240;
         cos_angle = 1.0 / std::sqrt(2.0);
+      } else if (d.name == "E7-roots") {
+        size = 126;
+        cos_angle = 1.0 / std::sqrt(3.0);
+      } else if (d.name == "E6-roots") {
+        size = 72;
+        cos_angle = std::sqrt(3.0 / 8.0);
       } else {
         EXPECT_EQ(d.name, "D" + std::to_string(n) + "-roots");
         size = 2 * n * (n - 1);

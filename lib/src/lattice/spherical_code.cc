@@ -13,7 +13,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/mpq_matrix_internal.h"
 #include "spherecover/core/error.h"
+#include "spherecover/lattice/constructions.h"
+#include "spherecover/lattice/enumeration.h"
 #include "voronoi_internal.h"
 
 namespace spherecover {
@@ -96,6 +99,29 @@ SphericalCodeDescription E8RootDescription() {
       ClosedForm("the roots of E8, the facets of Gosset's 4_21, cos theta = 1/sqrt(2)"));
 }
 
+// The roots of E6 and E7. cos^2 theta is exact: the enumeration of the
+// facets of their hulls in rational arithmetic (ExactCoveringCosSquared with
+// the lattice's Gram matrix; the tests rerun it) gives 3/8 and 1/3.
+SphericalCodeDescription E6RootDescription() {
+  return Describe("E6-roots", 6, 72, RoundedDown(std::sqrt(3.0 / 8.0)),
+                  "exact: the 54 facets of the hull of E6's roots enumerated (rational "
+                  "arithmetic, E6's Gram matrix), cos^2 = 3/8");
+}
+
+SphericalCodeDescription E7RootDescription() {
+  return Describe("E7-roots", 7, 126, RoundedDown(1.0 / std::sqrt(3.0)),
+                  "exact: the 632 facets of the hull of E7's roots enumerated (rational "
+                  "arithmetic, E7's Gram matrix), cos^2 = 1/3");
+}
+
+// The minimal vectors (+-) of `lattice` as points of its basis()
+// coordinates, normalised, and a deep hole: the direction of a minimal
+// vector of `dual` (whose Gram matrix is the exact inverse of the
+// lattice's, so a coefficient vector d of the dual is the vector
+// basis()^{-T} d of the lattice's coordinates).
+SphericalCode RootCode(const SphericalCodeDescription& description, const Lattice& lattice,
+                       const Lattice& dual);
+
 // A code with the description's name, angle and certificate and no points
 // yet.
 SphericalCode Unbuilt(const SphericalCodeDescription& d) {
@@ -111,6 +137,8 @@ SphericalCode BuildListed(int dim, const std::string& name) {
   if (name == "simplex") return MakeSimplexCode(dim);
   if (name == "cross-polytope") return MakeCrossPolytopeCode(dim);
   if (name == "E8-roots") return MakeE8RootCode();
+  if (name == "E7-roots") return MakeE7RootCode();
+  if (name == "E6-roots") return MakeE6RootCode();
   return MakeDnRootCode(dim);  // the only other family listed, "D<n>-roots"
 }
 
@@ -178,11 +206,14 @@ SphericalCode MakeDnRootCode(int dim) {
   return code;
 }
 
-ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64_t>>& points) {
+namespace {
+
+// The points as GMP rows, checked to be of one length n >= 1 and nonzero.
+std::vector<std::vector<mpz_class>> IntegerRows(
+    const std::vector<std::vector<std::int64_t>>& points) {
   if (points.empty()) throw InvalidArgumentError("ExactCoveringCosSquared: no points");
   const std::size_t n = points[0].size();
   if (n < 1) throw InvalidArgumentError("ExactCoveringCosSquared: points of dimension 0");
-  mpz_class norm = -1;
   std::vector<std::vector<mpz_class>> a;
   a.reserve(points.size());
   for (std::size_t k = 0; k < points.size(); ++k) {
@@ -193,25 +224,43 @@ ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64
       throw InvalidArgumentError(os.str());
     }
     std::vector<mpz_class> row(n);
-    mpz_class sq = 0;
+    bool zero = true;
     for (std::size_t i = 0; i < n; ++i) {
       row[i] = mpz_class(std::to_string(points[k][i]));
-      sq += row[i] * row[i];
+      zero = zero && row[i] == 0;
     }
-    if (sq == 0)
+    if (zero)
       throw InvalidArgumentError("ExactCoveringCosSquared: point " + std::to_string(k) +
                                  " is zero");
-    if (norm >= 0 && sq != norm) {
+    a.push_back(std::move(row));
+  }
+  return a;
+}
+
+// Checks that every row has the norm `norm_of(row)` of row 0 and returns it.
+template <typename NormOf>
+mpq_class CommonNorm(const std::vector<std::vector<mpz_class>>& a, NormOf norm_of) {
+  const mpq_class norm = norm_of(a[0]);
+  for (std::size_t k = 1; k < a.size(); ++k) {
+    const mpq_class sq = norm_of(a[k]);
+    if (sq != norm) {
       throw InvalidArgumentError("ExactCoveringCosSquared: point " + std::to_string(k) +
                                  " has squared norm " + sq.get_str() + ", point 0 has " +
                                  norm.get_str() + " (a code's points are of one norm)");
     }
-    norm = sq;
-    a.push_back(std::move(row));
   }
-  // The facet of conv(U) polar to the vertex y is {x : y.x = 1}, at distance
-  // 1/|y|; for points of norm rho, cos theta = min over facets of
-  // (1/|y|)/rho, so cos^2 theta = 1 / (rho^2 max |y|^2).
+  return norm;
+}
+
+// cos^2 theta of the code of the rows `a` (coefficients, of one norm
+// `norm`), where dual_norm(y) is the squared norm of the linear form
+// x -> y.x. The facet of conv(U) polar to the vertex y of {y : u.y <= 1} is
+// {x : y.x = 1}, at distance 1/|y|_dual from the origin; for points of norm
+// rho^2, cos theta = min over facets of (1/|y|_dual)/rho, so cos^2 theta =
+// 1 / (rho^2 max |y|_dual^2).
+template <typename DualNorm>
+ExactCosSquared CoveringCosSquaredOfRows(const std::vector<std::vector<mpz_class>>& a,
+                                         const mpq_class& norm, DualNorm dual_norm) {
   mpq_class largest = 0;
   std::int64_t facets = 0;
   const std::vector<mpz_class> ones(a.size(), mpz_class(1));
@@ -224,20 +273,20 @@ ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64
     if (CentrallySymmetric(a)) pivoted = internal::PolytopeVerticesByPivoting(a, ones);
     if (pivoted) {
       facets = static_cast<std::int64_t>(pivoted->size());
+      std::vector<mpq_class> y(static_cast<std::size_t>(pivoted->dim));
       for (std::size_t k = 0; k < pivoted->size(); ++k) {
-        mpq_class sq = 0;
         for (int i = 0; i < pivoted->dim; ++i) {
           mpq_class v(mpz_class(std::to_string(pivoted->numerators[k * pivoted->dim + i])),
                       mpz_class(std::to_string(pivoted->denominators[k])));
           v.canonicalize();
-          sq += v * v;
+          y[i] = v;
         }
-        largest = std::max(largest, sq);
+        largest = std::max(largest, dual_norm(y));
       }
     } else {
       const std::vector<std::vector<mpq_class>> vertices = internal::PolytopeVertices(a, ones);
       facets = static_cast<std::int64_t>(vertices.size());
-      for (const auto& y : vertices) largest = std::max(largest, SquaredNorm(y));
+      for (const auto& y : vertices) largest = std::max(largest, dual_norm(y));
     }
   } catch (const std::runtime_error& e) {
     // An unbounded polar: the origin is not interior to the hull, so some
@@ -247,7 +296,7 @@ ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64
                     "points (an open hemisphere holds none of them): ") +
         e.what());
   }
-  mpq_class cos2 = 1 / (largest * mpq_class(norm));
+  mpq_class cos2 = 1 / (largest * norm);
   cos2.canonicalize();
   if (!cos2.get_num().fits_slong_p() || !cos2.get_den().fits_slong_p()) {
     throw OverflowError("ExactCoveringCosSquared: cos^2 theta = " + cos2.get_str() +
@@ -258,6 +307,73 @@ ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64
   out.denominator = cos2.get_den().get_si();
   out.facets = facets;
   return out;
+}
+
+}  // namespace
+
+ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64_t>>& points) {
+  const std::vector<std::vector<mpz_class>> a = IntegerRows(points);
+  const mpq_class norm = CommonNorm(a, [](const std::vector<mpz_class>& u) {
+    mpz_class sq = 0;
+    for (const mpz_class& v : u) sq += v * v;
+    return mpq_class(sq);
+  });
+  return CoveringCosSquaredOfRows(a, norm, SquaredNorm);
+}
+
+ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64_t>>& coefficients,
+                                        const std::vector<std::vector<std::int64_t>>& gram) {
+  const std::vector<std::vector<mpz_class>> a = IntegerRows(coefficients);
+  const std::size_t n = a[0].size();
+  if (gram.size() != n) {
+    throw InvalidArgumentError("ExactCoveringCosSquared: gram has " + std::to_string(gram.size()) +
+                               " rows, the coefficient vectors " + std::to_string(n) + " entries");
+  }
+  internal::MpqMatrix g(n, std::vector<mpq_class>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (gram[i].size() != n) {
+      throw InvalidArgumentError("ExactCoveringCosSquared: gram row " + std::to_string(i) +
+                                 " has " + std::to_string(gram[i].size()) + " entries, not " +
+                                 std::to_string(n));
+    }
+    for (std::size_t j = 0; j < n; ++j) g[i][j] = mpq_class(mpz_class(std::to_string(gram[i][j])));
+  }
+  // Positive definite: symmetric, with positive leading principal minors
+  // (the pivots of an exact LDL' elimination).
+  internal::MpqMatrix d = g;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (g[i][j] != g[j][i]) {
+        throw InvalidArgumentError("ExactCoveringCosSquared: gram is not symmetric (entry (" +
+                                   std::to_string(i) + ", " + std::to_string(j) + "))");
+      }
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (d[k][k] <= 0) {
+      throw InvalidArgumentError("ExactCoveringCosSquared: gram is not positive definite (pivot " +
+                                 std::to_string(k) + " = " + d[k][k].get_str() + ")");
+    }
+    for (std::size_t i = k + 1; i < n; ++i) {
+      const mpq_class f = d[i][k] / d[k][k];
+      for (std::size_t j = k; j < n; ++j) d[i][j] -= f * d[k][j];
+    }
+  }
+  const internal::MpqMatrix g_inv = internal::InverseMpq(g);
+  const mpq_class norm = CommonNorm(a, [&](const std::vector<mpz_class>& u) {
+    mpq_class sq = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j) sq += u[i] * g[i][j] * u[j];
+    return sq;
+  });
+  // The linear form x -> y.x on coefficient vectors x is the vector G^{-1} y
+  // of the lattice's space, of squared length y' G^{-1} y.
+  return CoveringCosSquaredOfRows(a, norm, [&](const std::vector<mpq_class>& y) {
+    mpq_class sq = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j) sq += y[i] * g_inv[i][j] * y[j];
+    return sq;
+  });
 }
 
 namespace {
@@ -312,6 +428,32 @@ SphericalCode MakeE8RootCode() {
   return code;
 }
 
+namespace {
+
+SphericalCode RootCode(const SphericalCodeDescription& description, const Lattice& lattice,
+                       const Lattice& dual) {
+  ShortVectorOptions all;
+  all.modulo_sign = false;
+  const std::vector<IntVector> roots = ShortVectors(lattice, 2.0, all);
+  const int n = lattice.dim();
+  SphericalCode code = Unbuilt(description);
+  code.points.resize(n, static_cast<Eigen::Index>(roots.size()));
+  for (std::size_t k = 0; k < roots.size(); ++k) {
+    const Eigen::VectorXd x = lattice.basis() * roots[k].cast<double>();
+    code.points.col(static_cast<Eigen::Index>(k)) = x / x.norm();
+  }
+  const Eigen::VectorXd hole = lattice.basis().transpose().triangularView<Eigen::Lower>().solve(
+      FindShortestVector(dual).coefficients.cast<double>().eval());
+  code.deep_hole = hole / hole.norm();
+  return code;
+}
+
+}  // namespace
+
+SphericalCode MakeE6RootCode() { return RootCode(E6RootDescription(), MakeE6(), MakeE6Star()); }
+
+SphericalCode MakeE7RootCode() { return RootCode(E7RootDescription(), MakeE7(), MakeE7Star()); }
+
 std::vector<SphericalCodeDescription> CertifiedCodeDescriptions(int dim, std::int64_t max_points) {
   CheckDim("CertifiedCodeDescriptions", dim, 1);
   std::vector<SphericalCodeDescription> codes;
@@ -322,6 +464,8 @@ std::vector<SphericalCodeDescription> CertifiedCodeDescriptions(int dim, std::in
   // In 1-D the cross-polytope {+1, -1} is the simplex: listed once.
   if (dim >= 2) add(CrossPolytopeDescription(dim));
   if (dim >= 3) add(DnRootDescription(dim));
+  if (dim == 6) add(E6RootDescription());
+  if (dim == 7) add(E7RootDescription());
   if (dim == 8) add(E8RootDescription());
   std::stable_sort(codes.begin(), codes.end(),
                    [](const SphericalCodeDescription& x, const SphericalCodeDescription& y) {

@@ -18,6 +18,8 @@
 ///    points, cos theta = 1/n), the cross-polytope (2n, 1/sqrt(n)), the
 ///    root system of D_n (2n(n - 1), min(1, 2/sqrt(n))/sqrt(2)) and the 240
 ///    roots of E8 (1/sqrt(2));
+///  - exact facet enumeration stored as a constant that the tests recompute:
+///    the 72 roots of E6 (cos^2 theta = 3/8) and the 126 of E7 (1/3);
 ///  - exact facet enumeration (ExactCoveringCosSquared): a code of integer
 ///    vectors of one norm has the facets of its hull computed exactly, as
 ///    the vertices of the polar polytope {y : u.y <= 1} (lexicographic
@@ -74,6 +76,19 @@ SphericalCode MakeDnRootCode(int dim);
 /// its 2160 cross-polytopes (docs/theory.md; the tests recompute it by exact
 /// facet enumeration from E8RootsDoubled()).
 SphericalCode MakeE8RootCode();
+/// The 72 roots of E6 and the 126 roots of E7 (the minimal vectors of
+/// MakeE6() and MakeE7(), lattice/constructions.h: the roots of E8
+/// orthogonal to an A2 and to an A1, SPLAG ch. 4 sec. 8.2-8.3), normalised,
+/// in the coordinates of that lattice's basis() (R^6, R^7). cos theta =
+/// sqrt(3/8) and 1/sqrt(3), known exactly by facet enumeration
+/// (ExactCoveringCosSquared with the lattice's Gram matrix; the tests rerun
+/// it). The deep hole is the direction of a minimal vector of the dual
+/// lattice (E6*, norm 4/3; E7*, norm 3/2), at inner product 1 with its
+/// nearest roots.
+///@{
+SphericalCode MakeE6RootCode();
+SphericalCode MakeE7RootCode();
+///@}
 /// The E8 roots doubled to integer vectors of squared norm 8, the input of
 /// ExactCoveringCosSquared.
 std::vector<std::vector<std::int64_t>> E8RootsDoubled();
@@ -97,6 +112,18 @@ struct ExactCosSquared {
 /// worst case (240 points in 8-D, the 19440 facets of 4_21: 1.1 s).
 ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64_t>>& points);
 
+/// cos^2 theta of the code of lattice vectors given by their integer
+/// coefficient vectors in a basis of Gram matrix `gram` (integer,
+/// symmetric, positive definite), all of one norm c' G c, exactly: as
+/// above, in the coefficients' space, with the distance of a facet plane
+/// {c : y.c = 1} measured as 1 / sqrt(y' G^{-1} y). So a code that spans
+/// its space only in a basis (the roots of E6 in 8 integer coordinates lie
+/// in a 6-dimensional subspace) gets an exact angle. Throws as above, and
+/// InvalidArgumentError for a Gram matrix of the wrong size, not symmetric
+/// or not positive definite (naming the entry or pivot).
+ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64_t>>& coefficients,
+                                        const std::vector<std::vector<std::int64_t>>& gram);
+
 /// A certified code described without its points: everything a shell
 /// cover's plan needs (its size and its certified covering angle), at a
 /// cost independent of the size. The fields are those of the SphericalCode
@@ -114,7 +141,8 @@ struct SphericalCodeDescription {
 
 /// Every code above that exists in dimension `dim` and has at most
 /// max_points points, described without building them, sorted by size (a
-/// stable sort of the order simplex, cross-polytope, D_n roots, E8 roots).
+/// stable sort of the order simplex, cross-polytope, D_n roots, E6, E7 and
+/// E8 roots).
 /// A code whose points repeat another's with a worse angle (D_2 = a rotated
 /// cross-polytope in 2-D) is left out, and so is one that repeats another
 /// (in 1-D the cross-polytope {+1, -1} is the simplex). Throws
