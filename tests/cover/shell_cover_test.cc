@@ -90,8 +90,17 @@ TEST(ShellCoverTest, E6AndE7RootsCoverBeyondTheDnRoots) {
     const char* name;
     int count;
   };
-  for (const Case& c : {Case{6, 1.25, "E6-roots", 72}, Case{6, 1.2649, "E6-roots", 72},
-                        Case{7, 1.2, "E7-roots", 126}, Case{7, 1.2247, "E7-roots", 126}}) {
+#ifdef SPHERECOVER_INSTRUMENTED
+  // The sampled verifier is some 40 times slower instrumented: one ratio per
+  // code and fewer samples keep every code path (1.4 s).
+  const std::vector<Case> cases = {Case{6, 1.25, "E6-roots", 72}, Case{7, 1.2, "E7-roots", 126}};
+  const int samples = 1000, ascents = 10;
+#else
+  const std::vector<Case> cases = {Case{6, 1.25, "E6-roots", 72}, Case{6, 1.2649, "E6-roots", 72},
+                                   Case{7, 1.2, "E7-roots", 126}, Case{7, 1.2247, "E7-roots", 126}};
+  const int samples = 4000, ascents = 40;
+#endif
+  for (const Case& c : cases) {
     SCOPED_TRACE(std::to_string(c.n) + "-D, ratio " + std::to_string(c.ratio));
     const std::optional<ShellCoverDesign> plan = PlanShellCover(c.n, c.ratio);
     ASSERT_TRUE(plan);
@@ -103,8 +112,9 @@ TEST(ShellCoverTest, E6AndE7RootsCoverBeyondTheDnRoots) {
                 1e-12);
     EXPECT_LE(cover.certificate.max_gap, 1.0);
     VerifyOptions vo;
-    vo.empirical.samples = 4000;
-    vo.empirical.ascent_starts = 40;
+    vo.empirical.samples = samples;
+    vo.empirical.ascent_starts = ascents;
+    vo.exact_max_work = 0;  // the exact n-D check of 72 or 126 centres is beyond its budget
     const Certificate sampled = VerifyCover(cover, vo);
     EXPECT_LE(sampled.max_gap, cover.certificate.max_gap * (1 + 1e-12))
         << BriefReport(sampled, 1.0);
