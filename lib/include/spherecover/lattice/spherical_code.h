@@ -18,14 +18,15 @@
 ///    points, cos theta = 1/n), the cross-polytope (2n, 1/sqrt(n)), the
 ///    root system of D_n (2n(n - 1), min(1, 2/sqrt(n))/sqrt(2)) and the 240
 ///    roots of E8 (1/sqrt(2));
-///  - exact facet enumeration stored as a constant that the tests recompute:
-///    the 72 roots of E6 (cos^2 theta = 3/8) and the 126 of E7 (1/3);
 ///  - exact facet enumeration (ExactCoveringCosSquared): a code of integer
-///    vectors of one norm has the facets of its hull computed exactly, as
+///    vectors of one norm (or of integer coefficient vectors in a basis of
+///    integer Gram matrix) has the facets of its hull computed exactly, as
 ///    the vertices of the polar polytope {y : u.y <= 1} (lexicographic
 ///    pivoting for a code closed under negation, else cddlib; rational
 ///    arithmetic), so cos^2 theta is an exact rational. The tests check the
-///    closed forms against it.
+///    closed forms against it. For the 72 roots of E6 (cos^2 theta = 3/8)
+///    and the 126 of E7 (1/3) the library stores its result, and the tests
+///    rerun the enumeration.
 ///
 /// Thread safety: the functions are reentrant; the exact enumeration holds
 /// cddlib's global lock while it runs.
