@@ -15,6 +15,7 @@
 
 #include "core/mpq_matrix_internal.h"
 #include "spherecover/core/error.h"
+#include "spherecover/core/rational.h"
 #include "spherecover/lattice/constructions.h"
 #include "spherecover/lattice/enumeration.h"
 #include "voronoi_internal.h"
@@ -329,6 +330,7 @@ ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64
     throw InvalidArgumentError("ExactCoveringCosSquared: gram has " + std::to_string(gram.size()) +
                                " rows, the coefficient vectors " + std::to_string(n) + " entries");
   }
+  RationalMatrix exact(static_cast<int>(n), static_cast<int>(n));
   internal::MpqMatrix g(n, std::vector<mpq_class>(n));
   for (std::size_t i = 0; i < n; ++i) {
     if (gram[i].size() != n) {
@@ -336,44 +338,29 @@ ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64
                                  " has " + std::to_string(gram[i].size()) + " entries, not " +
                                  std::to_string(n));
     }
-    for (std::size_t j = 0; j < n; ++j) g[i][j] = mpq_class(mpz_class(std::to_string(gram[i][j])));
-  }
-  // Positive definite: symmetric, with positive leading principal minors
-  // (the pivots of an exact LDL' elimination).
-  internal::MpqMatrix d = g;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = 0; j < i; ++j) {
-      if (g[i][j] != g[j][i]) {
-        throw InvalidArgumentError("ExactCoveringCosSquared: gram is not symmetric (entry (" +
-                                   std::to_string(i) + ", " + std::to_string(j) + "))");
-      }
+    for (std::size_t j = 0; j < n; ++j) {
+      exact(static_cast<int>(i), static_cast<int>(j)) = gram[i][j];
+      g[i][j] = mpq_class(mpz_class(std::to_string(gram[i][j])));
     }
   }
-  for (std::size_t k = 0; k < n; ++k) {
-    if (d[k][k] <= 0) {
-      throw InvalidArgumentError("ExactCoveringCosSquared: gram is not positive definite (pivot " +
-                                 std::to_string(k) + " = " + d[k][k].get_str() + ")");
-    }
-    for (std::size_t i = k + 1; i < n; ++i) {
-      const mpq_class f = d[i][k] / d[k][k];
-      for (std::size_t j = k; j < n; ++j) d[i][j] -= f * d[k][j];
-    }
+  if (!exact.IsSymmetric() || !IsPositiveDefinite(exact)) {
+    throw InvalidArgumentError(
+        "ExactCoveringCosSquared: gram is not symmetric positive definite (exact check)");
   }
   const internal::MpqMatrix g_inv = internal::InverseMpq(g);
-  const mpq_class norm = CommonNorm(a, [&](const std::vector<mpz_class>& u) {
+  // v' M v, for the points' norms (M = G) and the facets' distances.
+  auto quadratic = [n](const internal::MpqMatrix& m, const auto& v) {
     mpq_class sq = 0;
     for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = 0; j < n; ++j) sq += u[i] * g[i][j] * u[j];
+      for (std::size_t j = 0; j < n; ++j) sq += v[i] * m[i][j] * v[j];
     return sq;
-  });
+  };
+  const mpq_class norm =
+      CommonNorm(a, [&](const std::vector<mpz_class>& u) { return quadratic(g, u); });
   // The linear form x -> y.x on coefficient vectors x is the vector G^{-1} y
   // of the lattice's space, of squared length y' G^{-1} y.
-  return CoveringCosSquaredOfRows(a, norm, [&](const std::vector<mpq_class>& y) {
-    mpq_class sq = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = 0; j < n; ++j) sq += y[i] * g_inv[i][j] * y[j];
-    return sq;
-  });
+  return CoveringCosSquaredOfRows(
+      a, norm, [&](const std::vector<mpq_class>& y) { return quadratic(g_inv, y); });
 }
 
 namespace {

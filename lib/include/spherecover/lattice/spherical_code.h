@@ -120,8 +120,9 @@ ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64
 /// {c : y.c = 1} measured as 1 / sqrt(y' G^{-1} y). So a code that spans
 /// its space only in a basis (the roots of E6 in 8 integer coordinates lie
 /// in a 6-dimensional subspace) gets an exact angle. Throws as above, and
-/// InvalidArgumentError for a Gram matrix of the wrong size, not symmetric
-/// or not positive definite (naming the entry or pivot).
+/// InvalidArgumentError for a Gram matrix of the wrong size (naming the
+/// row) or not symmetric positive definite (IsPositiveDefinite,
+/// core/rational.h, decides it exactly).
 ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64_t>>& coefficients,
                                         const std::vector<std::vector<std::int64_t>>& gram);
 
