@@ -124,6 +124,59 @@ TEST(ShellCoverTest, E6AndE7RootsCoverBeyondTheDnRoots) {
   EXPECT_FALSE(PlanShellCover(7, std::sqrt(3.0 / 2.0) * (1 + 1e-9)));
 }
 
+// The codes of the Leech minimal vectors, whose angles the design bound
+// certifies (lattice/spherical_design.h), reach 1/sin theta: 1.2245 in 24-D,
+// 1.1180 in 23-D, 1.0690 in 22-D and 1.1696 in 16-D (docs/theory.md,
+// "Spherical designs"), where before them only lattice clips of 1e5 to 4e8
+// centres covered. The bound is not attained (the witness is the deepest
+// point known), and the sampled verifier finds no gap above it.
+TEST(ShellCoverTest, LeechDesignCodesCoverTheHighDimensionalGap) {
+  struct Reach {
+    int n;
+    const char* name;
+    int count;
+    double reach;  // 1/sqrt(1 - cos^2), cos the design bound
+  };
+  for (const Reach& r :
+       {Reach{24, "Leech-min", 196560, 1.2244639}, Reach{23, "Leech-4600", 4600, 1.1180340},
+        Reach{22, "Leech-891", 891, 1.0690450}, Reach{16, "BW16-min", 4320, 1.1696297}}) {
+    SCOPED_TRACE(r.name);
+    for (double ratio : {1.05, r.reach * (1 - 1e-7)}) {
+      const std::optional<ShellCoverDesign> plan = PlanShellCover(r.n, ratio);
+      ASSERT_TRUE(plan) << ratio;
+      if (r.n == 16 && ratio == 1.05) {
+        EXPECT_EQ(plan->name(), "D16-roots");  // 480 roots reach 1.069
+        continue;
+      }
+      EXPECT_EQ(plan->name(), r.name) << ratio;
+      EXPECT_EQ(plan->count(), r.count);
+      EXPECT_FALSE(plan->central_ball);
+    }
+    EXPECT_FALSE(PlanShellCover(r.n, r.reach * (1 + 1e-7)));
+  }
+#ifdef SPHERECOVER_INSTRUMENTED
+  const int samples = 500, ascents = 5;
+#else
+  const int samples = 4000, ascents = 40;
+#endif
+  for (const Reach& r : {Reach{22, "Leech-891", 891, 1.06}, Reach{16, "BW16-min", 4320, 1.16}}) {
+    SCOPED_TRACE(r.name);
+    const BallCover cover = MakeShellCover(UnitBall(r.n, r.reach), 1.0);
+    EXPECT_EQ(cover.method, std::string("shell:") + r.name);
+    EXPECT_EQ(cover.centers.cols(), r.count);
+    EXPECT_LE(cover.certificate.max_gap, 1.0);
+    EXPECT_TRUE(cover.certificate.covered);
+    EXPECT_LE(NearestDistance(cover, cover.certificate.witness), cover.certificate.max_gap);
+    VerifyOptions vo;
+    vo.empirical.samples = samples;
+    vo.empirical.ascent_starts = ascents;
+    vo.exact_max_work = 0;  // far beyond the exact n-D check
+    const Certificate sampled = VerifyCover(cover, vo);
+    EXPECT_LE(sampled.max_gap, cover.certificate.max_gap * (1 + 1e-12))
+        << BriefReport(sampled, 1.0);
+  }
+}
+
 // Above 3-D: the bound is attained at the witness (so it is tight), and
 // the independent sampled verifier finds no larger gap.
 TEST(ShellCoverTest, HigherDimensionsAreTightAndPassTheSampledVerifier) {
@@ -138,7 +191,10 @@ TEST(ShellCoverTest, HigherDimensionsAreTightAndPassTheSampledVerifier) {
 #endif
   for (int n : dims) {
     for (double ratio : ratios) {
-      if (!PlanShellCover(n, ratio)) continue;
+      const std::optional<ShellCoverDesign> plan = PlanShellCover(n, ratio);
+      // A code whose angle is a design bound is not tight at its witness
+      // (LeechDesignCodesCoverTheHighDimensionalGap checks those).
+      if (!plan || plan->code_certificate.rfind("design bound", 0) == 0) continue;
       const BallCover cover = MakeShellCover(UnitBall(n, ratio), 1.0);
       SCOPED_TRACE(std::to_string(n) + "-D, ratio " + std::to_string(ratio) + ": " + cover.method);
       EXPECT_NEAR(cover.certificate.witness.norm(), ratio, 1e-12);

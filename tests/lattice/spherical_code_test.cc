@@ -12,6 +12,7 @@
 #include "spherecover/core/error.h"
 #include "spherecover/lattice/constructions.h"
 #include "spherecover/lattice/enumeration.h"
+#include "spherecover/lattice/spherical_design.h"
 
 namespace spherecover {
 namespace spherical_code_test {
@@ -281,7 +282,8 @@ TEST(SphericalCodeTest, DescriptionsAreTheBuiltCodesWithoutTheirPoints) {
     const std::vector<SphericalCodeDescription> all = CertifiedCodeDescriptions(n, 1'000'000);
     const std::vector<SphericalCode> built = CertifiedCodes(n, 1'000'000);
     ASSERT_EQ(all.size(), built.size());
-    ASSERT_EQ(all.size(), n == 1 ? 1u : n == 2 ? 2u : n >= 6 && n <= 8 ? 4u : 3u);
+    const bool design = n == 16 || n >= 22;  // BW16-min, Leech-891, Leech-4600, Leech-min
+    ASSERT_EQ(all.size(), n == 1 ? 1u : n == 2 ? 2u : (n >= 6 && n <= 8) || design ? 4u : 3u);
     for (std::size_t k = 0; k < all.size(); ++k) {
       const SphericalCodeDescription& d = all[k];
       const SphericalCode& c = built[k];
@@ -313,6 +315,13 @@ TEST(SphericalCodeTest, DescriptionsAreTheBuiltCodesWithoutTheirPoints) {
       } else if (d.name == "E6-roots") {
         size = 72;
         cos_angle = std::sqrt(3.0 / 8.0);
+      } else if (design && d.name.find("-roots") == std::string::npos) {
+        // The design bound of the code's strength (lattice/spherical_design.h);
+        // sizes: Leech's kissing number, the tight 7-design of R^23, BW16's
+        // kissing number, and the 891 of the 22-D derived design.
+        const int strength = n == 24 ? 11 : n == 22 ? 5 : 7;
+        size = n == 24 ? 196560 : n == 23 ? 4600 : n == 22 ? 891 : 4320;
+        cos_angle = DesignCoveringCos(n, strength).cos_angle;
       } else {
         EXPECT_EQ(d.name, "D" + std::to_string(n) + "-roots");
         size = 2 * n * (n - 1);

@@ -216,8 +216,8 @@ TEST(StudyTest, CenterCountIsTheTablesBestWithTheShellToggle) {
       // Estimates only: the exact shell, or without it the smallest estimate.
       {24, 1.02, count(100'000'000, false), none, count(60'000'000, false), none, "M", 48, true,
        "shell", "cross-polytope", 60'000'000, false, "fewest", "M"},
-      // Nothing computed.
-      {24, 1.05, none, none, none, none, "", 0, false, "", "", 0, false, "", ""},
+      // Nothing computed, beyond every shell code's reach (Leech's 1.2245).
+      {24, 1.3, none, none, none, none, "", 0, false, "", "", 0, false, "", ""},
   };
   for (const Case& c : cases) {
     CoveringTableRow t;

@@ -14,10 +14,12 @@
 #include <utility>
 
 #include "core/mpq_matrix_internal.h"
+#include "leech_codes_internal.h"
 #include "spherecover/core/error.h"
 #include "spherecover/core/rational.h"
 #include "spherecover/lattice/constructions.h"
 #include "spherecover/lattice/enumeration.h"
+#include "spherecover/lattice/spherical_design.h"
 #include "voronoi_internal.h"
 
 namespace spherecover {
@@ -115,6 +117,44 @@ SphericalCodeDescription E7RootDescription() {
                   "arithmetic, E7's Gram matrix), cos^2 = 1/3");
 }
 
+// The codes of the Leech minimal vectors: cos theta is the design bound of
+// their dimension and strength (DesignCoveringCos; the strengths are
+// rechecked exactly by the tests with SphericalDesignStrength).
+SphericalCodeDescription DesignDescription(const char* name, int dim, std::int64_t size,
+                                           int strength, const char* what) {
+  const DesignCoveringBound b = DesignCoveringCos(dim, strength);
+  std::ostringstream os;
+  os.precision(9);
+  os << "design bound: " << what << ", a spherical " << strength
+     << "-design, and every such design of S^" << dim - 1 << " has cos theta >= " << b.cos_angle
+     << " (Fazekas-Levenshtein; the polynomial bound in rational arithmetic, docs/theory.md)";
+  return Describe(name, dim, size, RoundedDown(b.cos_angle), os.str());
+}
+
+SphericalCodeDescription LeechMinDescription() {
+  return DesignDescription("Leech-min", 24, 196560, 11, "the minimal vectors of Leech");
+}
+SphericalCodeDescription Leech4600Description() {
+  return DesignDescription("Leech-4600", 23, 4600, 7,
+                           "the Leech minimal vectors at 1/2 to one, projected");
+}
+SphericalCodeDescription Leech891Description() {
+  return DesignDescription("Leech-891", 22, 891, 5,
+                           "the Leech minimal vectors at 1/2 to two at 60 degrees, projected");
+}
+SphericalCodeDescription Bw16Description() {
+  return DesignDescription("BW16-min", 16, 4320, 7, "the minimal vectors of BW16");
+}
+
+SphericalCode Unbuilt(const SphericalCodeDescription& d);
+
+SphericalCode DesignCode(const SphericalCodeDescription& description) {
+  SphericalCode code = Unbuilt(description);
+  code.points = internal::LeechDesignCodePoints(description.name);
+  code.deep_hole = internal::LeechDesignCodeHole(description.name, code.points);
+  return code;
+}
+
 // The minimal vectors (+-) of `lattice` as points of its basis()
 // coordinates, normalised, and a deep hole: the direction of a minimal
 // vector of `dual` (whose Gram matrix is the exact inverse of the
@@ -140,6 +180,10 @@ SphericalCode BuildListed(int dim, const std::string& name) {
   if (name == "E8-roots") return MakeE8RootCode();
   if (name == "E7-roots") return MakeE7RootCode();
   if (name == "E6-roots") return MakeE6RootCode();
+  if (name == "Leech-min") return DesignCode(LeechMinDescription());
+  if (name == "Leech-4600") return DesignCode(Leech4600Description());
+  if (name == "Leech-891") return DesignCode(Leech891Description());
+  if (name == "BW16-min") return DesignCode(Bw16Description());
   return MakeDnRootCode(dim);  // the only other family listed, "D<n>-roots"
 }
 
@@ -441,6 +485,10 @@ SphericalCode MakeE6RootCode() { return RootCode(E6RootDescription(), MakeE6(), 
 
 SphericalCode MakeE7RootCode() { return RootCode(E7RootDescription(), MakeE7(), MakeE7Star()); }
 
+IntegerDesignCode DesignCodeIntegerForm(const std::string& name) {
+  return internal::LeechDesignCode(name);
+}
+
 std::vector<SphericalCodeDescription> CertifiedCodeDescriptions(int dim, std::int64_t max_points) {
   CheckDim("CertifiedCodeDescriptions", dim, 1);
   std::vector<SphericalCodeDescription> codes;
@@ -454,6 +502,10 @@ std::vector<SphericalCodeDescription> CertifiedCodeDescriptions(int dim, std::in
   if (dim == 6) add(E6RootDescription());
   if (dim == 7) add(E7RootDescription());
   if (dim == 8) add(E8RootDescription());
+  if (dim == 16) add(Bw16Description());
+  if (dim == 22) add(Leech891Description());
+  if (dim == 23) add(Leech4600Description());
+  if (dim == 24) add(LeechMinDescription());
   std::stable_sort(codes.begin(), codes.end(),
                    [](const SphericalCodeDescription& x, const SphericalCodeDescription& y) {
                      return x.size < y.size;

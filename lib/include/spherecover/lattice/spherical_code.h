@@ -26,7 +26,14 @@
 ///    arithmetic), so cos^2 theta is an exact rational. The tests check the
 ///    closed forms against it. For the 72 roots of E6 (cos^2 theta = 3/8)
 ///    and the 126 of E7 (1/3) the library stores its result, and the tests
-///    rerun the enumeration.
+///    rerun the enumeration;
+///  - the design bound (lattice/spherical_design.h): a spherical t-design of
+///    S^{n-1} has cos theta >= a bound that depends on n and t only, proved
+///    by a polynomial and computed in rational arithmetic. The codes taken
+///    from the minimal vectors of the Leech lattice (DesignCodeIntegerForm)
+///    carry it: their strengths are the literature's, and the tests recompute
+///    them exactly. Here the angle is an upper bound on the true covering
+///    angle, not its value, and deep_hole is only the deepest point known.
 ///
 /// Thread safety: the functions are reentrant; the exact enumeration holds
 /// cddlib's global lock while it runs.
@@ -55,7 +62,9 @@ struct SphericalCode {
   std::string certificate;
   /// A unit vector at the covering angle from its nearest code point (a
   /// deep hole of the code on the sphere): where a shell cover's largest
-  /// gap is attained.
+  /// gap is attained. For a code certified by the design bound, whose
+  /// covering angle is known only to be at most acos(cos_angle), the
+  /// deepest point the construction knows, at an angle <= that.
   Eigen::VectorXd deep_hole;
   int dim() const { return static_cast<int>(points.rows()); }   ///< n
   int size() const { return static_cast<int>(points.cols()); }  ///< M
@@ -90,6 +99,44 @@ SphericalCode MakeE8RootCode();
 SphericalCode MakeE6RootCode();
 SphericalCode MakeE7RootCode();
 ///@}
+/// The codes taken from the 196560 minimal vectors of the Leech lattice
+/// (MakeLeech(), lattice/constructions.h), whose covering angles are
+/// certified by the design bound (DesignCoveringCos, spherical_design.h):
+///
+///  - "Leech-min" (24-D): all 196560, a tight spherical 11-design (Bannai &
+///    Sloane, "Uniqueness of certain spherical codes", Canad. J. Math. 33,
+///    1981);
+///  - "Leech-4600" (23-D): the 4600 at inner product 1/2 with one minimal
+///    vector v, projected onto v's orthogonal complement: the tight
+///    7-design of R^23 (same source);
+///  - "Leech-891" (22-D): the 891 at inner product 1/2 with two minimal
+///    vectors v, w at 60 degrees, projected onto their orthogonal
+///    complement: a 5-design (a derived design of the 4600, Delsarte,
+///    Goethals & Seidel 1977, Thm 8.2, and checked exactly here);
+///  - "BW16-min" (16-D): the 4320 that vanish on an octad, the minimal
+///    vectors of the Barnes-Wall lattice BW16 = Lambda16 (SPLAG ch. 4 sec.
+///    10), a 7-design (Venkov, "Reseaux et designs spheriques", 2001).
+///
+/// The tests recompute each strength with SphericalDesignStrength.
+struct IntegerDesignCode {
+  std::string name;  ///< as in CertifiedCodeDescriptions
+  int dim = 0;       ///< dimension of the subspace the points span
+  int strength = 0;  ///< the design strength the library uses
+  /// Integer vectors of one squared norm (in Z^24 = MakeLeech()'s
+  /// coordinates times sqrt 8, or for BW16-min the 16 coordinates off the
+  /// octad), in the order of the built code's columns; the built code is
+  /// their directions in an orthonormal basis of their span.
+  std::vector<std::vector<std::int64_t>> points;
+  /// Sign changes that map the set onto itself (for Leech-min: twelve
+  /// independent Golay codewords); empty for the others.
+  std::vector<std::vector<int>> sign_symmetries;
+};
+
+/// The integer form of a design-bound code named above. Throws
+/// InvalidArgumentError for another name. Cost: building the 196560 Leech
+/// minimal vectors (about 30 ms) and filtering them.
+IntegerDesignCode DesignCodeIntegerForm(const std::string& name);
+
 /// The E8 roots doubled to integer vectors of squared norm 8, the input of
 /// ExactCoveringCosSquared.
 std::vector<std::vector<std::int64_t>> E8RootsDoubled();
@@ -144,7 +191,7 @@ struct SphericalCodeDescription {
 /// Every code above that exists in dimension `dim` and has at most
 /// max_points points, described without building them, sorted by size (a
 /// stable sort of the order simplex, cross-polytope, D_n roots, E6, E7 and
-/// E8 roots).
+/// E8 roots, BW16-min, Leech-891, Leech-4600, Leech-min).
 /// A code whose points repeat another's with a worse angle (D_2 = a rotated
 /// cross-polytope in 2-D) is left out, and so is one that repeats another
 /// (in 1-D the cross-polytope {+1, -1} is the simplex). Throws

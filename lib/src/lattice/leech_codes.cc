@@ -1,0 +1,226 @@
+// Copyright 2026 The spherecover Authors.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "leech_codes_internal.h"
+#include "spherecover/core/error.h"
+#include "spherecover/lattice/constructions.h"
+
+namespace spherecover {
+namespace internal {
+namespace {
+
+using LeechInt = std::array<std::int64_t, 24>;
+
+// The 196560 minimal vectors of MakeLeech() times sqrt 8 (squared norm 32),
+// in its coordinates (SPLAG ch. 4 sec. 11): (+-2)^8 on an octad with an even
+// number of minus signs (759 x 128), (+-4, +-4, 0^22) (276 x 4), and
+// (-3, 1^23) with the -3 anywhere and the signs of a Golay codeword changed
+// (24 x 4096). Each shape is a subset of 0 + 2c + 4x (sum x even) or
+// 1 + 2c + 4y (sum y odd); the counts add up to Leech's kissing number.
+std::vector<LeechInt> LeechMinimal() {
+  const std::vector<std::uint32_t>& golay = GolayCodewords();
+  std::vector<LeechInt> out;
+  out.reserve(196560);
+  for (std::uint32_t c : golay) {
+    if (__builtin_popcount(c) != 8) continue;
+    std::array<int, 8> at{};
+    int k = 0;
+    for (int i = 0; i < 24; ++i)
+      if (c >> i & 1U) at[static_cast<std::size_t>(k++)] = i;
+    for (unsigned m = 0; m < 256; ++m) {
+      if (__builtin_popcount(m) % 2 != 0) continue;
+      LeechInt x{};
+      for (int j = 0; j < 8; ++j)
+        x[static_cast<std::size_t>(at[static_cast<std::size_t>(j)])] = (m >> j & 1U) ? -2 : 2;
+      out.push_back(x);
+    }
+  }
+  for (int i = 0; i < 24; ++i) {
+    for (int j = i + 1; j < 24; ++j) {
+      for (int si : {4, -4}) {
+        for (int sj : {4, -4}) {
+          LeechInt x{};
+          x[static_cast<std::size_t>(i)] = si;
+          x[static_cast<std::size_t>(j)] = sj;
+          out.push_back(x);
+        }
+      }
+    }
+  }
+  for (std::uint32_t c : golay) {
+    for (int i = 0; i < 24; ++i) {
+      LeechInt x;
+      for (int j = 0; j < 24; ++j) {
+        const int base = j == i ? -3 : 1;
+        x[static_cast<std::size_t>(j)] = (c >> j & 1U) ? -base : base;
+      }
+      out.push_back(x);
+    }
+  }
+  return out;
+}
+
+// v = (4, 4, 0^22) and w = (4, 0, 4, 0^21): minimal vectors at 60 degrees.
+bool OnFirstPlane(const LeechInt& x) { return x[0] + x[1] == 4; }   // x.v = 16
+bool OnSecondPlane(const LeechInt& x) { return x[0] + x[2] == 4; }  // x.w = 16
+
+// The first octad of GolayCodewords() (sorted masks).
+std::uint32_t FirstOctad() {
+  for (std::uint32_t c : GolayCodewords())
+    if (__builtin_popcount(c) == 8) return c;
+  throw std::logic_error("FirstOctad: the Golay code has no octad");
+}
+
+void RequireName(const std::string& name) {
+  if (name != "Leech-min" && name != "Leech-4600" && name != "Leech-891" && name != "BW16-min") {
+    throw InvalidArgumentError("DesignCodeIntegerForm: name = \"" + name +
+                               "\" is none of Leech-min, Leech-4600, Leech-891, BW16-min");
+  }
+}
+
+}  // namespace
+
+IntegerDesignCode LeechDesignCode(const std::string& name) {
+  RequireName(name);
+  IntegerDesignCode code;
+  code.name = name;
+  const std::vector<LeechInt> all = LeechMinimal();
+  auto push = [&](const auto& values) { code.points.emplace_back(values.begin(), values.end()); };
+  if (name == "Leech-min") {
+    code.dim = 24;
+    code.strength = 11;
+    code.points.reserve(all.size());
+    for (const LeechInt& x : all) push(x);
+    // Sign changes on a Golay codeword map Leech onto itself; twelve
+    // independent codewords generate them all.
+    std::vector<std::uint32_t> echelon;
+    for (std::uint32_t c : GolayCodewords()) {
+      std::uint32_t r = c;
+      for (std::uint32_t e : echelon) r = std::min(r, r ^ e);
+      if (r == 0) continue;
+      echelon.push_back(r);
+      std::sort(echelon.rbegin(), echelon.rend());
+      std::vector<int> s(24);
+      for (int i = 0; i < 24; ++i) s[static_cast<std::size_t>(i)] = (c >> i & 1U) ? -1 : 1;
+      code.sign_symmetries.push_back(s);
+    }
+  } else if (name == "Leech-4600") {
+    // 2x - v for the minimal vectors x at x.v = 16: the projection onto v's
+    // orthogonal complement, doubled to integers (squared norm 96).
+    code.dim = 23;
+    code.strength = 7;
+    for (const LeechInt& x : all) {
+      if (!OnFirstPlane(x)) continue;
+      LeechInt y = x;
+      for (auto& e : y) e *= 2;
+      y[0] -= 4;
+      y[1] -= 4;
+      push(y);
+    }
+  } else if (name == "Leech-891") {
+    // 3x - v - w for x.v = x.w = 16 (squared norm 192), in the orthogonal
+    // complement of v and w.
+    code.dim = 22;
+    code.strength = 5;
+    for (const LeechInt& x : all) {
+      if (!OnFirstPlane(x) || !OnSecondPlane(x)) continue;
+      LeechInt y = x;
+      for (auto& e : y) e *= 3;
+      y[0] -= 8;
+      y[1] -= 4;
+      y[2] -= 4;
+      push(y);
+    }
+  } else {  // "BW16-min": the minimal vectors vanishing on an octad
+    code.dim = 16;
+    code.strength = 7;
+    const std::uint32_t octad = FirstOctad();
+    for (const LeechInt& x : all) {
+      bool zero = true;
+      for (int i = 0; i < 24; ++i)
+        if ((octad >> i & 1U) && x[static_cast<std::size_t>(i)] != 0) zero = false;
+      if (!zero) continue;
+      std::vector<std::int64_t> y;
+      for (int i = 0; i < 24; ++i)
+        if (!(octad >> i & 1U)) y.push_back(x[static_cast<std::size_t>(i)]);
+      code.points.push_back(std::move(y));
+    }
+  }
+  return code;
+}
+
+Eigen::MatrixXd LeechDesignCodePoints(const std::string& name) {
+  const IntegerDesignCode code = LeechDesignCode(name);
+  Eigen::MatrixXd p(code.dim, static_cast<Eigen::Index>(code.points.size()));
+  for (std::size_t k = 0; k < code.points.size(); ++k) {
+    const std::vector<std::int64_t>& y = code.points[k];
+    Eigen::VectorXd u(code.dim);
+    if (name == "Leech-4600") {
+      // y_0 + y_1 = 0: the unit vector (e_0 - e_1)/sqrt 2, then e_2..e_23.
+      u[0] = std::sqrt(2.0) * static_cast<double>(y[0]);
+      for (int i = 2; i < 24; ++i) u[i - 1] = static_cast<double>(y[static_cast<std::size_t>(i)]);
+    } else if (name == "Leech-891") {
+      // y = (a, -a, -a, ...): the unit vector (1, -1, -1)/sqrt 3, then e_3..e_23.
+      u[0] = std::sqrt(3.0) * static_cast<double>(y[0]);
+      for (int i = 3; i < 24; ++i) u[i - 2] = static_cast<double>(y[static_cast<std::size_t>(i)]);
+    } else {
+      for (int i = 0; i < code.dim; ++i) u[i] = static_cast<double>(y[static_cast<std::size_t>(i)]);
+    }
+    p.col(static_cast<Eigen::Index>(k)) = u / u.norm();
+  }
+  return p;
+}
+
+Eigen::VectorXd LeechDesignCodeHole(const std::string& name, const Eigen::MatrixXd& points) {
+  const auto n = points.rows();
+  if (name == "Leech-min") {
+    for (std::uint32_t c : GolayCodewords()) {
+      if (__builtin_popcount(c) != 12) continue;
+      Eigen::VectorXd d(24);
+      for (int i = 0; i < 24; ++i) d[i] = (c >> i & 1U) ? 1.0 : 0.0;
+      return d.normalized();
+    }
+  }
+  // The best of 256 fixed pseudo-random directions, then a subgradient
+  // descent of h(w) = max_u u.w on the sphere with geometrically shrinking
+  // steps; the best point seen.
+  std::mt19937_64 rng(20261225);
+  std::normal_distribution<double> normal;
+  auto h_of = [&](const Eigen::VectorXd& w, Eigen::Index* arg) {
+    return (points.transpose() * w).maxCoeff(arg);
+  };
+  Eigen::VectorXd best(n);
+  double best_h = 2.0;
+  Eigen::Index arg = 0;
+  for (int s = 0; s < 256; ++s) {
+    Eigen::VectorXd w(n);
+    for (Eigen::Index i = 0; i < n; ++i) w[i] = normal(rng);
+    w.normalize();
+    const double h = h_of(w, &arg);
+    if (h < best_h) {
+      best_h = h;
+      best = w;
+    }
+  }
+  Eigen::VectorXd w = best;
+  double step = 0.05;
+  for (int it = 0; it < 400; ++it) {
+    const double h = h_of(w, &arg);
+    if (h < best_h) {
+      best_h = h;
+      best = w;
+    }
+    w = (w - step * points.col(arg)).normalized();
+    step *= 0.99;
+  }
+  return best;
+}
+
+}  // namespace internal
+}  // namespace spherecover
