@@ -215,6 +215,9 @@ BallCover MakeShellCover(const Ball& ball, double eps, const ShellCoverOptions& 
        << " code (cos theta = " << code.cos_angle << ", " << code.certificate << ") at radius " << t
        << (plan.central_ball ? " and one at the centre" : "")
        << "; largest gap <= " << plan.gap_factor << " R (docs/theory.md, section 4a)";
+    if (code.certificate.rfind("design bound", 0) == 0) {
+      os << "; the angle is a bound, so the witness, the deepest point known, has a smaller gap";
+    }
   }
   if (eps_placed < eps)
     os << "; built at eps - " << (eps - eps_placed) << " for the rounding of the stored centres";

@@ -64,7 +64,10 @@ struct Certificate {
   /// for kLattice and from the code's covering angle for kShell; a lower
   /// bound on the true gap for kEmpirical).
   double max_gap = 0.0;
-  /// A point of the ball attaining max_gap.
+  /// A point of the ball attaining max_gap; for a kShell cover on a code
+  /// whose covering angle is only bounded (the design bound,
+  /// lattice/spherical_design.h), the deepest point known, whose gap is
+  /// smaller (the method says so).
   Eigen::VectorXd witness;
   /// For kEmpirical: random samples and ascent starts used, and the seed.
   ///@{
