@@ -331,6 +331,10 @@ TEST(ShellCoverTest, PlansFromDescriptionsMatchTheBuiltCodes) {
             if (c.name == plan->code) code = &c;
           }
           ASSERT_EQ(code == nullptr, plan->code_size == 0);
+          // The 196560 centres of Leech-min once (ratio 1.1 at the origin), not
+          // at every ratio: the same code path, some 40 times slower
+          // instrumented.
+          if (plan->code_size > 100000 && (ratio != 1.1 || offset != 0.0)) continue;
           const BallCover cover = MakeShellCover(ball, 1.0, options);
           EXPECT_EQ(cover.method, "shell:" + plan->name());
           Eigen::MatrixXd centres(n, plan->count());

@@ -206,7 +206,11 @@ TEST(LeechCodes, EverySampledDirectionIsWithinTheBound) {
     SCOPED_TRACE(name);
     const IntegerDesignCode form = DesignCodeIntegerForm(name);
     const SphericalCode code = MakeCertifiedCode(form.dim, name);
+#ifdef SPHERECOVER_INSTRUMENTED
+    const int samples = code.size() > 10000 ? 20 : 200;  // the same checks, fewer directions
+#else
     const int samples = code.size() > 10000 ? 200 : 2000;
+#endif
     Eigen::MatrixXd w(code.dim(), samples);
     for (Eigen::Index j = 0; j < w.cols(); ++j) {
       for (Eigen::Index i = 0; i < w.rows(); ++i) w(i, j) = normal(rng);

@@ -15,7 +15,9 @@ namespace spherecover {
 namespace internal {
 namespace {
 
-using LeechInt = std::array<std::int64_t, 24>;
+// Every entry of these codes is below 32 in magnitude: bytes keep the
+// 196560 vectors at 4.7 MB.
+using LeechInt = std::array<std::int8_t, 24>;
 
 // The 196560 minimal vectors of MakeLeech() times sqrt 8 (squared norm 32),
 // in its coordinates (SPLAG ch. 4 sec. 11): (+-2)^8 on an octad with an even
@@ -84,19 +86,74 @@ void RequireName(const std::string& name) {
   }
 }
 
+// The integer points of the code `name` as arrays of 24 (for BW16-min the
+// last 8 entries are zero: the 16 coordinates off the octad come first),
+// with the dimension of their span and the strength the library uses.
+std::vector<LeechInt> LeechCodeArrays(const std::string& name, int* dim, int* strength) {
+  RequireName(name);
+  std::vector<LeechInt> all = LeechMinimal();
+  if (name == "Leech-min") {
+    *dim = 24;
+    *strength = 11;
+    return all;
+  }
+  std::vector<LeechInt> out;
+  if (name == "Leech-4600") {
+    // 2x - v for the minimal vectors x at x.v = 16: the projection onto v's
+    // orthogonal complement, doubled to integers (squared norm 96).
+    *dim = 23;
+    *strength = 7;
+    for (const LeechInt& x : all) {
+      if (!OnFirstPlane(x)) continue;
+      LeechInt y = x;
+      for (auto& e : y) e *= 2;
+      y[0] -= 4;
+      y[1] -= 4;
+      out.push_back(y);
+    }
+  } else if (name == "Leech-891") {
+    // 3x - v - w for x.v = x.w = 16 (squared norm 192), in the orthogonal
+    // complement of v and w.
+    *dim = 22;
+    *strength = 5;
+    for (const LeechInt& x : all) {
+      if (!OnFirstPlane(x) || !OnSecondPlane(x)) continue;
+      LeechInt y = x;
+      for (auto& e : y) e *= 3;
+      y[0] -= 8;
+      y[1] -= 4;
+      y[2] -= 4;
+      out.push_back(y);
+    }
+  } else {  // "BW16-min": the minimal vectors vanishing on an octad
+    *dim = 16;
+    *strength = 7;
+    const std::uint32_t octad = FirstOctad();
+    for (const LeechInt& x : all) {
+      bool zero = true;
+      for (int i = 0; i < 24; ++i)
+        if ((octad >> i & 1U) && x[static_cast<std::size_t>(i)] != 0) zero = false;
+      if (!zero) continue;
+      LeechInt y{};
+      int k = 0;
+      for (int i = 0; i < 24; ++i)
+        if (!(octad >> i & 1U)) y[static_cast<std::size_t>(k++)] = x[static_cast<std::size_t>(i)];
+      out.push_back(y);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 IntegerDesignCode LeechDesignCode(const std::string& name) {
-  RequireName(name);
   IntegerDesignCode code;
   code.name = name;
-  const std::vector<LeechInt> all = LeechMinimal();
-  auto push = [&](const auto& values) { code.points.emplace_back(values.begin(), values.end()); };
+  const std::vector<LeechInt> arrays = LeechCodeArrays(name, &code.dim, &code.strength);
+  const std::size_t length = name == "BW16-min" ? 16 : 24;
+  code.points.reserve(arrays.size());
+  for (const LeechInt& x : arrays) code.points.emplace_back(x.begin(), x.begin() + length);
   if (name == "Leech-min") {
-    code.dim = 24;
-    code.strength = 11;
-    code.points.reserve(all.size());
-    for (const LeechInt& x : all) push(x);
     // Sign changes on a Golay codeword map Leech onto itself; twelve
     // independent codewords generate them all.
     std::vector<std::uint32_t> echelon;
@@ -110,57 +167,17 @@ IntegerDesignCode LeechDesignCode(const std::string& name) {
       for (int i = 0; i < 24; ++i) s[static_cast<std::size_t>(i)] = (c >> i & 1U) ? -1 : 1;
       code.sign_symmetries.push_back(s);
     }
-  } else if (name == "Leech-4600") {
-    // 2x - v for the minimal vectors x at x.v = 16: the projection onto v's
-    // orthogonal complement, doubled to integers (squared norm 96).
-    code.dim = 23;
-    code.strength = 7;
-    for (const LeechInt& x : all) {
-      if (!OnFirstPlane(x)) continue;
-      LeechInt y = x;
-      for (auto& e : y) e *= 2;
-      y[0] -= 4;
-      y[1] -= 4;
-      push(y);
-    }
-  } else if (name == "Leech-891") {
-    // 3x - v - w for x.v = x.w = 16 (squared norm 192), in the orthogonal
-    // complement of v and w.
-    code.dim = 22;
-    code.strength = 5;
-    for (const LeechInt& x : all) {
-      if (!OnFirstPlane(x) || !OnSecondPlane(x)) continue;
-      LeechInt y = x;
-      for (auto& e : y) e *= 3;
-      y[0] -= 8;
-      y[1] -= 4;
-      y[2] -= 4;
-      push(y);
-    }
-  } else {  // "BW16-min": the minimal vectors vanishing on an octad
-    code.dim = 16;
-    code.strength = 7;
-    const std::uint32_t octad = FirstOctad();
-    for (const LeechInt& x : all) {
-      bool zero = true;
-      for (int i = 0; i < 24; ++i)
-        if ((octad >> i & 1U) && x[static_cast<std::size_t>(i)] != 0) zero = false;
-      if (!zero) continue;
-      std::vector<std::int64_t> y;
-      for (int i = 0; i < 24; ++i)
-        if (!(octad >> i & 1U)) y.push_back(x[static_cast<std::size_t>(i)]);
-      code.points.push_back(std::move(y));
-    }
   }
   return code;
 }
 
 Eigen::MatrixXd LeechDesignCodePoints(const std::string& name) {
-  const IntegerDesignCode code = LeechDesignCode(name);
-  Eigen::MatrixXd p(code.dim, static_cast<Eigen::Index>(code.points.size()));
-  for (std::size_t k = 0; k < code.points.size(); ++k) {
-    const std::vector<std::int64_t>& y = code.points[k];
-    Eigen::VectorXd u(code.dim);
+  int dim = 0, strength = 0;
+  const std::vector<LeechInt> arrays = LeechCodeArrays(name, &dim, &strength);
+  Eigen::MatrixXd p(dim, static_cast<Eigen::Index>(arrays.size()));
+  for (std::size_t k = 0; k < arrays.size(); ++k) {
+    const LeechInt& y = arrays[k];
+    auto u = p.col(static_cast<Eigen::Index>(k));
     if (name == "Leech-4600") {
       // y_0 + y_1 = 0: the unit vector (e_0 - e_1)/sqrt 2, then e_2..e_23.
       u[0] = std::sqrt(2.0) * static_cast<double>(y[0]);
@@ -170,9 +187,9 @@ Eigen::MatrixXd LeechDesignCodePoints(const std::string& name) {
       u[0] = std::sqrt(3.0) * static_cast<double>(y[0]);
       for (int i = 3; i < 24; ++i) u[i - 2] = static_cast<double>(y[static_cast<std::size_t>(i)]);
     } else {
-      for (int i = 0; i < code.dim; ++i) u[i] = static_cast<double>(y[static_cast<std::size_t>(i)]);
+      for (int i = 0; i < dim; ++i) u[i] = static_cast<double>(y[static_cast<std::size_t>(i)]);
     }
-    p.col(static_cast<Eigen::Index>(k)) = u / u.norm();
+    u.normalize();
   }
   return p;
 }
