@@ -125,18 +125,8 @@ NaturalBasis NaturalE8() {
 
 std::vector<std::vector<mpq_class>> LeechGenerators() {
   std::vector<std::vector<mpq_class>> g;
-  // 2c for an F2-basis c of the Golay code (x = 0 in 0 + 2c + 4x), chosen
-  // greedily: a word joins the basis if it is not in the span so far.
-  std::vector<std::uint32_t> basis, echelon;
-  for (std::uint32_t c : GolayCodewords()) {
-    std::uint32_t r = c;
-    for (std::uint32_t e : echelon) r = std::min(r, r ^ e);
-    if (r == 0) continue;
-    echelon.push_back(r);
-    std::sort(echelon.rbegin(), echelon.rend());
-    basis.push_back(c);
-  }
-  for (std::uint32_t w : basis) {
+  // 2c for an F2-basis c of the Golay code (x = 0 in 0 + 2c + 4x).
+  for (std::uint32_t w : internal::GolayBasis()) {
     std::vector<mpq_class> v(24, 0);
     for (int i = 0; i < 24; ++i)
       if (w >> i & 1U) v[i] = 2;

@@ -35,6 +35,11 @@ namespace spherecover::internal {
 // Thread-safe (a function-local static).
 const std::vector<std::uint32_t>& GolayCodewords();
 
+// Twelve codewords of GolayCodewords() that form an F2-basis of the code,
+// chosen greedily in the code's sorted order: a word joins the basis if it
+// is not in the span so far.
+std::vector<std::uint32_t> GolayBasis();
+
 // The hexacode words as used above: word w has symbols (w >> 2*j) & 3 for
 // columns j = 0..5, with F4 encoded as 0, 1, w = 2, w-bar = 3 (addition is
 // XOR). 64 entries.

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "lattice/decoders_internal.h"
 #include "leech_codes_internal.h"
 #include "spherecover/core/error.h"
 #include "spherecover/lattice/constructions.h"
@@ -156,13 +157,7 @@ IntegerDesignCode LeechDesignCode(const std::string& name) {
   if (name == "Leech-min") {
     // Sign changes on a Golay codeword map Leech onto itself; twelve
     // independent codewords generate them all.
-    std::vector<std::uint32_t> echelon;
-    for (std::uint32_t c : GolayCodewords()) {
-      std::uint32_t r = c;
-      for (std::uint32_t e : echelon) r = std::min(r, r ^ e);
-      if (r == 0) continue;
-      echelon.push_back(r);
-      std::sort(echelon.rbegin(), echelon.rend());
+    for (std::uint32_t c : GolayBasis()) {
       std::vector<int> s(24);
       for (int i = 0; i < 24; ++i) s[static_cast<std::size_t>(i)] = (c >> i & 1U) ? -1 : 1;
       code.sign_symmetries.push_back(s);

@@ -154,6 +154,19 @@ const std::vector<std::uint32_t>& GolayCodewords() {
   return words;
 }
 
+std::vector<std::uint32_t> GolayBasis() {
+  std::vector<std::uint32_t> basis, echelon;
+  for (std::uint32_t c : GolayCodewords()) {
+    std::uint32_t r = c;
+    for (std::uint32_t e : echelon) r = std::min(r, r ^ e);
+    if (r == 0) continue;
+    echelon.push_back(r);
+    std::sort(echelon.rbegin(), echelon.rend());
+    basis.push_back(c);
+  }
+  return basis;
+}
+
 bool IsLeechPointScaled(const std::int64_t* x) {
   const std::int64_t m = x[0] & 1;
   std::uint32_t c = 0;
