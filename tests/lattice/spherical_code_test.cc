@@ -316,12 +316,24 @@ TEST(SphericalCodeTest, DescriptionsAreTheBuiltCodesWithoutTheirPoints) {
         size = 72;
         cos_angle = std::sqrt(3.0 / 8.0);
       } else if (design && d.name.find("-roots") == std::string::npos) {
-        // The design bound of the code's strength (lattice/spherical_design.h);
-        // sizes: Leech's kissing number, the tight 7-design of R^23, BW16's
+        // The design bound of the code's strength (lattice/spherical_design.h)
+        // is the largest zero of the Gegenbauer polynomial C_k^lambda,
+        // lambda = (n - 2)/2, from its closed form: for a 5-design (k = 3)
+        // x^2 = 3/(n + 2); for a 7-design (k = 4) the larger root y = x^2 of
+        // (2/3)(lambda + 2)(lambda + 3) y^2 - 2 (lambda + 2) y + 1/2 = 0; for
+        // Leech's 11-design (k = 6) 0.5770852, the largest eigenvalue of the
+        // 6 x 6 Jacobi matrix computed independently (numpy's eigvalsh).
+        // Sizes: Leech's kissing number, the tight 7-design of R^23, BW16's
         // kissing number, and the 891 of the 22-D derived design.
-        const int strength = n == 24 ? 11 : n == 22 ? 5 : 7;
         size = n == 24 ? 196560 : n == 23 ? 4600 : n == 22 ? 891 : 4320;
-        cos_angle = DesignCoveringCos(n, strength).cos_angle;
+        const double lambda = (n - 2) / 2.0;
+        const double qa = 2.0 / 3.0 * (lambda + 2) * (lambda + 3), qb = -2.0 * (lambda + 2);
+        const double y7 = (-qb + std::sqrt(qb * qb - 4 * qa * 0.5)) / (2 * qa);
+        cos_angle = n == 24 ? 0.5770852 : n == 22 ? std::sqrt(3.0 / (n + 2)) : std::sqrt(y7);
+        if (n == 24) {
+          EXPECT_NEAR(d.cos_angle, cos_angle, 1e-7);
+          cos_angle = d.cos_angle;  // the tighter checks below use the closed forms
+        }
       } else {
         EXPECT_EQ(d.name, "D" + std::to_string(n) + "-roots");
         size = 2 * n * (n - 1);

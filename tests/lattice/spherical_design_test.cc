@@ -56,6 +56,10 @@ TEST(DesignBound, NeverExceedsTheExactAngleOfAKnownDesign) {
   // cos theta = sqrt((5 + 2 sqrt 5)/15) (vertex to face centre).
   EXPECT_LE(DesignCoveringCos(4, 5).cos_angle, 1.0 / std::sqrt(2.0) + 1e-15);
   EXPECT_LE(DesignCoveringCos(8, 7).cos_angle, 1.0 / std::sqrt(2.0));
+  // For n = 8, t = 7 the bound is the larger root y = x^2 of
+  // (2/3)(lambda + 2)(lambda + 3) y^2 - 2 (lambda + 2) y + 1/2 = 0 with
+  // lambda = 3 (C_4^3): y = (10 + sqrt(60))/40, x = 0.6661 (docs/theory.md).
+  EXPECT_NEAR(DesignCoveringCos(8, 7).cos_angle, std::sqrt((10.0 + std::sqrt(60.0)) / 40.0), 1e-12);
   EXPECT_LE(DesignCoveringCos(3, 5).cos_angle, std::sqrt((5.0 + 2.0 * std::sqrt(5.0)) / 15.0));
   // The exact bound is a fraction, and cos_angle does not exceed it.
   const DesignCoveringBound b = DesignCoveringCos(24, 11);
