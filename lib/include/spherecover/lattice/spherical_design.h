@@ -82,7 +82,8 @@ DesignCoveringBound DesignCoveringCos(int dim, int strength);
 /// an inner product could lose precision (|x|^2 >= 2^50).
 /// Cost: (orbits) x |X| x (length) multiply-adds in doubles, exact for
 /// integers of that size: the 196560 minimal vectors of Leech with the 4096
-/// sign changes of the Golay code have 1059 orbits, about 0.5 s.
+/// sign changes of the Golay code have 1059 orbits (24 + 759 + 276: one per
+/// position of the -3, per octad and per pair), some 5e9 multiply-adds.
 int SphericalDesignStrength(const std::vector<std::vector<std::int64_t>>& points, int dim,
                             int max_strength,
                             const std::vector<std::vector<int>>& sign_symmetries = {});
