@@ -79,11 +79,13 @@ TEST(ShellCoverTest, SimplexAndCrossPolytopeReachTheKnownRadii) {
   }
 }
 
-// The roots of E6 and E7 reach past D6's and D7's: 1/sin theta = sqrt(8/5)
-// and sqrt(3/2) (cos^2 theta = 3/8 and 1/3, docs/theory.md), without a ball
-// at the centre (theta >= 45 degrees, shell_cover.h). Their covers are tight at the witness and
-// pass the sampled verifier, an oracle independent of the angle.
-TEST(ShellCoverTest, E6AndE7RootsCoverBeyondTheDnRoots) {
+// The minimal vectors of E6* and E7* (54 and 56, with the angles of the 72
+// and 126 roots) reach past D6's and D7's roots: 1/sin theta = sqrt(8/5) and
+// sqrt(3/2) (cos^2 theta = 3/8 and 1/3, docs/theory.md), without a ball at
+// the centre (theta >= 45 degrees, shell_cover.h). Their covers are tight at
+// the witness and pass the sampled verifier, an oracle independent of the
+// angle.
+TEST(ShellCoverTest, E6StarAndE7StarMinimaCoverBeyondTheDnRoots) {
   struct Case {
     int n;
     double ratio;
@@ -93,11 +95,11 @@ TEST(ShellCoverTest, E6AndE7RootsCoverBeyondTheDnRoots) {
 #ifdef SPHERECOVER_INSTRUMENTED
   // The sampled verifier is some 40 times slower instrumented: one ratio per
   // code and fewer samples keep every code path (1.4 s).
-  const std::vector<Case> cases = {Case{6, 1.25, "E6-roots", 72}, Case{7, 1.2, "E7-roots", 126}};
+  const std::vector<Case> cases = {Case{6, 1.25, "E6*-min", 54}, Case{7, 1.2, "E7*-min", 56}};
   const int samples = 1000, ascents = 10;
 #else
-  const std::vector<Case> cases = {Case{6, 1.25, "E6-roots", 72}, Case{6, 1.2649, "E6-roots", 72},
-                                   Case{7, 1.2, "E7-roots", 126}, Case{7, 1.2247, "E7-roots", 126}};
+  const std::vector<Case> cases = {Case{6, 1.25, "E6*-min", 54}, Case{6, 1.2649, "E6*-min", 54},
+                                   Case{7, 1.2, "E7*-min", 56}, Case{7, 1.2247, "E7*-min", 56}};
   const int samples = 4000, ascents = 40;
 #endif
   for (const Case& c : cases) {
@@ -126,40 +128,54 @@ TEST(ShellCoverTest, E6AndE7RootsCoverBeyondTheDnRoots) {
 
 // The codes of the Leech minimal vectors, whose angles the design bound
 // certifies (lattice/spherical_design.h), reach 1/sin theta: 1.2245 in 24-D,
-// 1.1180 in 23-D, 1.0690 in 22-D and 1.1696 in 16-D (docs/theory.md,
-// "Spherical designs"), where before them only lattice clips of 1e5 to 4e8
-// centres covered. The bound is not attained (the witness is the deepest
-// point known), and the sampled verifier finds no gap above it.
+// 1.1180 (4600) and 1.0660 (552) in 23-D, 1.0690 in 22-D, 1.1696 in 16-D and
+// 1.1282 in 12-D (docs/theory.md, "Spherical designs"), where before them
+// only lattice clips of 1e4 to 4e8 centres covered. The bound is not
+// attained (the witness is the deepest point known), and the sampled
+// verifier finds no gap above it.
 TEST(ShellCoverTest, LeechDesignCodesCoverTheHighDimensionalGap) {
   struct Reach {
     int n;
     const char* name;
     int count;
     double reach;  // 1/sqrt(1 - cos^2), cos the design bound
+    double low;    // a ratio where this code is the fewest too
   };
   for (const Reach& r :
-       {Reach{24, "Leech-min", 196560, 1.2244639}, Reach{23, "Leech-4600", 4600, 1.1180340},
-        Reach{22, "Leech-891", 891, 1.0690450}, Reach{16, "BW16-min", 4320, 1.1696297}}) {
+       {Reach{24, "Leech-min", 196560, 1.2244639, 1.05},
+        Reach{23, "Leech-4600", 4600, 1.1180340, 1.1}, Reach{23, "Leech-552", 552, 1.0660036, 1.05},
+        Reach{22, "Leech-891", 891, 1.0690450, 1.05}, Reach{16, "BW16-min", 4320, 1.1696297, 1.1},
+        Reach{12, "K12-min", 756, 1.1281521, 1.1}}) {
     SCOPED_TRACE(r.name);
-    for (double ratio : {1.05, r.reach * (1 - 1e-7)}) {
+    for (double ratio : {r.low, r.reach * (1 - 1e-7)}) {
       const std::optional<ShellCoverDesign> plan = PlanShellCover(r.n, ratio);
       ASSERT_TRUE(plan) << ratio;
-      if (r.n == 16 && ratio == 1.05) {
-        EXPECT_EQ(plan->name(), "D16-roots");  // 480 roots reach 1.069
-        continue;
-      }
       EXPECT_EQ(plan->name(), r.name) << ratio;
       EXPECT_EQ(plan->count(), r.count);
       EXPECT_FALSE(plan->central_ball);
+      EXPECT_TRUE(plan->code_angle_is_bound);
     }
-    EXPECT_FALSE(PlanShellCover(r.n, r.reach * (1 + 1e-7)));
+    // Just beyond the reach: the next code of 23-D, nothing elsewhere.
+    const std::optional<ShellCoverDesign> beyond = PlanShellCover(r.n, r.reach * (1 + 1e-7));
+    if (std::string(r.name) == "Leech-552") {
+      ASSERT_TRUE(beyond);
+      EXPECT_EQ(beyond->name(), "Leech-4600");
+    } else {
+      EXPECT_FALSE(beyond);
+    }
   }
+  // Below them the smaller codes win: D16's 480 and D12's 264 roots reach
+  // 1.069 and 1.095.
+  EXPECT_EQ(PlanShellCover(16, 1.05)->name(), "D16-roots");
+  EXPECT_EQ(PlanShellCover(12, 1.05)->name(), "D12-roots");
 #ifdef SPHERECOVER_INSTRUMENTED
   const int samples = 500, ascents = 5;
 #else
   const int samples = 4000, ascents = 40;
 #endif
-  for (const Reach& r : {Reach{22, "Leech-891", 891, 1.06}, Reach{16, "BW16-min", 4320, 1.16}}) {
+  for (const Reach& r :
+       {Reach{22, "Leech-891", 891, 1.06, 0}, Reach{16, "BW16-min", 4320, 1.16, 0},
+        Reach{23, "Leech-552", 552, 1.06, 0}, Reach{12, "K12-min", 756, 1.12, 0}}) {
     SCOPED_TRACE(r.name);
     const BallCover cover = MakeShellCover(UnitBall(r.n, r.reach), 1.0);
     EXPECT_EQ(cover.method, std::string("shell:") + r.name);
@@ -167,6 +183,11 @@ TEST(ShellCoverTest, LeechDesignCodesCoverTheHighDimensionalGap) {
     EXPECT_LE(cover.certificate.max_gap, 1.0);
     EXPECT_TRUE(cover.certificate.covered);
     EXPECT_LE(NearestDistance(cover, cover.certificate.witness), cover.certificate.max_gap);
+    // The report does not call the witness a point at the largest gap.
+    EXPECT_FALSE(cover.certificate.witness_attains_gap);
+    EXPECT_NE(BriefReport(cover.certificate, 1.0).find("the deepest point known ("),
+              std::string::npos)
+        << BriefReport(cover.certificate, 1.0);
     VerifyOptions vo;
     vo.empirical.samples = samples;
     vo.empirical.ascent_starts = ascents;
@@ -194,7 +215,7 @@ TEST(ShellCoverTest, HigherDimensionsAreTightAndPassTheSampledVerifier) {
       const std::optional<ShellCoverDesign> plan = PlanShellCover(n, ratio);
       // A code whose angle is a design bound is not tight at its witness
       // (LeechDesignCodesCoverTheHighDimensionalGap checks those).
-      if (!plan || plan->code_certificate.rfind("design bound", 0) == 0) continue;
+      if (!plan || plan->code_angle_is_bound) continue;
       const BallCover cover = MakeShellCover(UnitBall(n, ratio), 1.0);
       SCOPED_TRACE(std::to_string(n) + "-D, ratio " + std::to_string(ratio) + ": " + cover.method);
       EXPECT_NEAR(cover.certificate.witness.norm(), ratio, 1e-12);

@@ -152,14 +152,15 @@ TEST(SphericalCodeTest, E8RootsHaveTheFacetsOfGossetsPolytope) {
   ExpectUnitAndCovering(code, 1.0 / std::sqrt(2.0), E1(8));
 }
 
-// The integer Gram matrix of a lattice built with an exact one.
-std::vector<std::vector<std::int64_t>> IntegerGram(const Lattice& lattice) {
+// The Gram matrix of a lattice built with an exact one, times `scale`,
+// which must make it integer (the angles do not depend on the scale).
+std::vector<std::vector<std::int64_t>> IntegerGram(const Lattice& lattice, std::int64_t scale = 1) {
   const RationalMatrix& g = *lattice.exact_gram();
   std::vector<std::vector<std::int64_t>> out(g.rows(), std::vector<std::int64_t>(g.cols()));
   for (int i = 0; i < g.rows(); ++i)
     for (int j = 0; j < g.cols(); ++j) {
-      EXPECT_EQ(g(i, j).den(), 1);
-      out[i][j] = g(i, j).num();
+      EXPECT_EQ(g(i, j).num() * scale % g(i, j).den(), 0);
+      out[i][j] = g(i, j).num() * scale / g(i, j).den();
     }
   return out;
 }
@@ -196,32 +197,49 @@ TEST(SphericalCodeTest, GramOverloadAgreesWithIntegerCoordinates) {
   }
 }
 
-TEST(SphericalCodeTest, E6AndE7RootsHaveExactAnglesAndDualDeepHoles) {
+TEST(SphericalCodeTest, E6AndE7RootsAndDualMinimaHaveExactAnglesAndDualDeepHoles) {
   // 72 and 126 roots: the kissing numbers of E6 and E7 (SPLAG Table 1.2).
   // Their hulls are Gosset's 1_22, whose 54 facets are all 1_21, and 2_31,
   // with 576 simplex and 56 2_21 facets (Coxeter, Regular Polytopes, sec.
   // 11.8); the nearest facets of 2_31 are its 2_21, normal to the 56
   // minimal vectors of E7*.
+  //
+  // The 54 minimal vectors of E6* (norm 4/3) and the 56 of E7* (3/2): the
+  // 27 lines and the 28 lines (SPLAG ch. 4 sec. 8.2-8.3), at inner products
+  // +-1/4 and +-1/2, and +-1/3; the 56 are the vertices of Gosset's 3_21,
+  // whose 702 facets are 576 simplices and 126 cross-polytopes (Coxeter,
+  // same section); the 72 facets of the 54's hull are the enumeration's own
+  // count, without a literature oracle. Their angles equal the design bound of a 5-design, 3/(n
+  // + 2) (Delsarte, Goethals & Seidel 1977; docs/theory.md).
   struct Case {
     SphericalCode code;
     Lattice lattice;
+    double norm;              // of the minimal vectors
+    std::int64_t gram_scale;  // makes the Gram matrix integer
+    double multiple;          // every normalised inner product is a multiple of 1/multiple
     std::int64_t size, facets;
     std::int64_t num, den;  // cos^2 theta, from the enumeration below
   };
-  for (const Case& c : {Case{MakeE6RootCode(), MakeE6(), 72, 54, 3, 8},
-                        Case{MakeE7RootCode(), MakeE7(), 126, 576 + 56, 1, 3}}) {
+  for (const Case& c : {Case{MakeE6RootCode(), MakeE6(), 2.0, 1, 2.0, 72, 54, 3, 8},
+                        Case{MakeE7RootCode(), MakeE7(), 2.0, 1, 2.0, 126, 576 + 56, 1, 3},
+                        Case{MakeE6StarCode(), MakeE6Star(), 4.0 / 3.0, 3, 4.0, 54, 72, 3, 8},
+                        Case{MakeE7StarCode(), MakeE7Star(), 1.5, 2, 3.0, 56, 576 + 126, 1, 3}}) {
     SCOPED_TRACE(c.code.name);
     ASSERT_EQ(c.code.size(), c.size);
-    // A root system: normalised inner products in {0, +-1/2, +-1}.
+    EXPECT_FALSE(c.code.angle_is_bound);
+    // Normalised inner products in {0, +-1/2, +-1} for the roots, in
+    // multiples of 1/4 and 1/3 for the duals' minimal vectors.
     const Eigen::MatrixXd g = c.code.points.transpose() * c.code.points;
     for (int i = 0; i < g.rows(); ++i)
       for (int j = 0; j < g.cols(); ++j) {
-        const double twice = 2.0 * g(i, j);
-        EXPECT_NEAR(twice, std::round(twice), 1e-13);
+        const double scaled = c.multiple * g(i, j);
+        EXPECT_NEAR(scaled, std::round(scaled), 1e-13);
       }
-    // The oracle: the exact facet enumeration of the roots' hull.
-    const ExactCosSquared exact =
-        ExactCoveringCosSquared(MinimalCoefficients(c.lattice, 2.0), IntegerGram(c.lattice));
+    // The oracle: the exact facet enumeration of the code's hull.
+    const ExactCosSquared exact = ExactCoveringCosSquared(MinimalCoefficients(c.lattice, c.norm),
+                                                          IntegerGram(c.lattice, c.gram_scale));
+    EXPECT_DOUBLE_EQ(std::sqrt(exact.value()),
+                     DesignCoveringCos(static_cast<int>(c.code.dim()), 5).cos_angle);
     EXPECT_EQ(exact.numerator, c.num);
     EXPECT_EQ(exact.denominator, c.den);
     EXPECT_EQ(exact.facets, c.facets);
@@ -231,7 +249,10 @@ TEST(SphericalCodeTest, E6AndE7RootsHaveExactAnglesAndDualDeepHoles) {
   const std::vector<SphericalCodeDescription> six = CertifiedCodeDescriptions(6, 1000);
   ASSERT_EQ(six.back().name, "E6-roots");
   EXPECT_EQ(six.back().size, 72);
-  EXPECT_EQ(CertifiedCodeDescriptions(7, 1000).back().name, "E7-roots");
+  EXPECT_EQ(six[2].name, "E6*-min");  // 7, 12, then 54 before D6's 60
+  const std::vector<SphericalCodeDescription> seven = CertifiedCodeDescriptions(7, 1000);
+  EXPECT_EQ(seven.back().name, "E7-roots");
+  EXPECT_EQ(seven[2].name, "E7*-min");  // 8, 14, then 56 before D7's 84
 }
 
 TEST(SphericalCodeTest, BadInputIsNamed) {
@@ -282,8 +303,10 @@ TEST(SphericalCodeTest, DescriptionsAreTheBuiltCodesWithoutTheirPoints) {
     const std::vector<SphericalCodeDescription> all = CertifiedCodeDescriptions(n, 1'000'000);
     const std::vector<SphericalCode> built = CertifiedCodes(n, 1'000'000);
     ASSERT_EQ(all.size(), built.size());
-    const bool design = n == 16 || n >= 22;  // BW16-min, Leech-891, Leech-4600, Leech-min
-    ASSERT_EQ(all.size(), n == 1 ? 1u : n == 2 ? 2u : (n >= 6 && n <= 8) || design ? 4u : 3u);
+    // K12-min, BW16-min, Leech-891, Leech-552 and Leech-4600, Leech-min.
+    const bool design = n == 12 || n == 16 || n >= 22;
+    const std::size_t extra = n == 6 || n == 7 || n == 23 ? 2u : n == 8 || design ? 1u : 0u;
+    ASSERT_EQ(all.size(), n == 1 ? 1u : n == 2 ? 2u : 3u + extra);
     for (std::size_t k = 0; k < all.size(); ++k) {
       const SphericalCodeDescription& d = all[k];
       const SphericalCode& c = built[k];
@@ -315,6 +338,12 @@ TEST(SphericalCodeTest, DescriptionsAreTheBuiltCodesWithoutTheirPoints) {
       } else if (d.name == "E6-roots") {
         size = 72;
         cos_angle = std::sqrt(3.0 / 8.0);
+      } else if (d.name == "E6*-min") {
+        size = 54;
+        cos_angle = std::sqrt(3.0 / 8.0);
+      } else if (d.name == "E7*-min") {
+        size = 56;
+        cos_angle = 1.0 / std::sqrt(3.0);
       } else if (design && d.name.find("-roots") == std::string::npos) {
         // The design bound of the code's strength (lattice/spherical_design.h)
         // is the largest zero of the Gegenbauer polynomial C_k^lambda,
@@ -323,13 +352,21 @@ TEST(SphericalCodeTest, DescriptionsAreTheBuiltCodesWithoutTheirPoints) {
         // (2/3)(lambda + 2)(lambda + 3) y^2 - 2 (lambda + 2) y + 1/2 = 0; for
         // Leech's 11-design (k = 6) 0.5770852, the largest eigenvalue of the
         // 6 x 6 Jacobi matrix computed independently (numpy's eigvalsh).
-        // Sizes: Leech's kissing number, the tight 7-design of R^23, BW16's
-        // kissing number, and the 891 of the 22-D derived design.
-        size = n == 24 ? 196560 : n == 23 ? 4600 : n == 22 ? 891 : 4320;
+        // Sizes: Leech's kissing number, the tight 7-design and the tight
+        // 5-design of R^23, BW16's and K12's kissing numbers, and the 891 of
+        // the 22-D derived design.
+        const bool five = n == 22 || n == 12 || d.name == "Leech-552";
+        size = n == 24   ? 196560
+               : n == 23 ? (five ? 552 : 4600)
+               : n == 22 ? 891
+               : n == 12 ? 756
+                         : 4320;
+        EXPECT_TRUE(d.angle_is_bound);
+        EXPECT_TRUE(c.angle_is_bound);
         const double lambda = (n - 2) / 2.0;
         const double qa = 2.0 / 3.0 * (lambda + 2) * (lambda + 3), qb = -2.0 * (lambda + 2);
         const double y7 = (-qb + std::sqrt(qb * qb - 4 * qa * 0.5)) / (2 * qa);
-        cos_angle = n == 24 ? 0.5770852 : n == 22 ? std::sqrt(3.0 / (n + 2)) : std::sqrt(y7);
+        cos_angle = n == 24 ? 0.5770852 : five ? std::sqrt(3.0 / (n + 2)) : std::sqrt(y7);
         if (n == 24) {
           EXPECT_NEAR(d.cos_angle, cos_angle, 1e-7);
           cos_angle = d.cos_angle;  // the tighter checks below use the closed forms

@@ -142,10 +142,34 @@ struct Expected {
   int strength;
 };
 
+// Whether x in Z^24 with squared norm `squares` is a vector of MakeLeech()
+// times sqrt 8, by the lattice's definition (SPLAG ch. 4 sec. 11): either
+// every x_i is even, x/2 mod 2 is a Golay codeword and sum x = 0 mod 8, or
+// every x_i is odd, (x - 1)/2 mod 2 is a codeword and sum x = 4 mod 8.
+bool IsLeechVector(const std::vector<std::int64_t>& x, std::int64_t squares) {
+  const std::vector<std::uint32_t>& golay = GolayCodewords();
+  const bool even = x[0] % 2 == 0;
+  std::uint32_t word = 0;
+  std::int64_t sum = 0, sq = 0;
+  bool same_parity = true;
+  for (int i = 0; i < 24; ++i) {
+    const std::int64_t v = x[static_cast<std::size_t>(i)];
+    same_parity = same_parity && ((v % 2 == 0) == even);
+    const std::int64_t half = even ? v / 2 : (v - 1) / 2;
+    if (((half % 2) + 2) % 2 == 1) word |= 1U << i;
+    sum += v;
+    sq += v * v;
+  }
+  const bool codeword = std::binary_search(golay.begin(), golay.end(), word);
+  const std::int64_t residue = ((sum % 8) + 8) % 8;
+  return same_parity && codeword && residue == (even ? 0 : 4) && sq == squares;
+}
+
 TEST(LeechCodes, StrengthsAndSizesAreTheLiteratures) {
   for (const Expected& e :
        {Expected{"Leech-min", 24, 196560, 11}, Expected{"Leech-4600", 23, 4600, 7},
-        Expected{"Leech-891", 22, 891, 5}, Expected{"BW16-min", 16, 4320, 7}}) {
+        Expected{"Leech-891", 22, 891, 5}, Expected{"BW16-min", 16, 4320, 7},
+        Expected{"Leech-552", 23, 552, 5}, Expected{"K12-min", 12, 756, 5}}) {
     SCOPED_TRACE(e.name);
     const IntegerDesignCode code = DesignCodeIntegerForm(e.name);
     EXPECT_EQ(code.dim, e.dim);
@@ -173,31 +197,53 @@ TEST(LeechCodes, StrengthsAndSizesAreTheLiteratures) {
     }
     EXPECT_LT(worst, 1e-14);
   }
-  // Leech-min lies in MakeLeech()'s lattice, by its definition (SPLAG ch. 4
-  // sec. 11): x in Z^24 (times sqrt 8) is a Leech vector iff either every
-  // x_i is even, x/2 mod 2 is a Golay codeword and sum x = 0 mod 8, or
-  // every x_i is odd, (x - 1)/2 mod 2 is a codeword and sum x = 4 mod 8.
-  const std::vector<std::uint32_t>& golay = GolayCodewords();
-  const IntegerDesignCode code = DesignCodeIntegerForm("Leech-min");
+  // Leech-min lies in MakeLeech()'s lattice, and so do the halves x and
+  // v - x behind each point 2x - v of Leech-552 (v = (5, 1^23)).
   int outside = 0;
-  for (const std::vector<std::int64_t>& x : code.points) {
-    const bool even = x[0] % 2 == 0;
-    std::uint32_t word = 0;
-    std::int64_t sum = 0, squares = 0;
-    bool same_parity = true;
-    for (int i = 0; i < 24; ++i) {
-      const std::int64_t v = x[static_cast<std::size_t>(i)];
-      same_parity = same_parity && ((v % 2 == 0) == even);
-      const std::int64_t half = even ? v / 2 : (v - 1) / 2;
-      if (((half % 2) + 2) % 2 == 1) word |= 1U << i;
-      sum += v;
-      squares += v * v;
+  for (const std::vector<std::int64_t>& x : DesignCodeIntegerForm("Leech-min").points)
+    if (!IsLeechVector(x, 32)) ++outside;
+  EXPECT_EQ(outside, 0);
+  std::vector<std::int64_t> v(24, 1);
+  v[0] = 5;
+  EXPECT_TRUE(IsLeechVector(v, 48));
+  const IntegerDesignCode l552 = DesignCodeIntegerForm("Leech-552");
+  for (const std::vector<std::int64_t>& y : l552.points) {
+    std::vector<std::int64_t> x(24), rest(24);
+    for (std::size_t i = 0; i < 24; ++i) {
+      ASSERT_EQ((y[i] + v[i]) % 2, 0);
+      x[i] = (y[i] + v[i]) / 2;
+      rest[i] = v[i] - x[i];
     }
-    const bool codeword = std::binary_search(golay.begin(), golay.end(), word);
-    const std::int64_t residue = ((sum % 8) + 8) % 8;
-    if (!same_parity || !codeword || residue != (even ? 0 : 4) || squares != 32) ++outside;
+    if (!IsLeechVector(x, 32) || !IsLeechVector(rest, 32)) ++outside;
   }
   EXPECT_EQ(outside, 0);
+  // The 552 are the 276 equiangular lines of R^23 at arccos 1/5 (Lemmens &
+  // Seidel, J. Algebra 24, 1973), and the 756 of K12 are minimal vectors of
+  // a lattice of minimal norm 6 (SPLAG Table 1.2, kissing number 756): two
+  // of them make an angle of at least 60 degrees. Normalised inner products
+  // of the integer forms:
+  for (const char* name : {"Leech-552", "K12-min"}) {
+    SCOPED_TRACE(name);
+    const IntegerDesignCode code = DesignCodeIntegerForm(name);
+    const bool k12 = std::string(name) == "K12-min";
+    std::int64_t norm = 0;
+    for (std::int64_t e : code.points[0]) norm += e * e;
+    EXPECT_EQ(norm, k12 ? 12 : 80);
+    int wrong = 0;
+    for (const auto& a : code.points) {
+      for (const auto& b : code.points) {
+        std::int64_t ip = 0;
+        for (std::size_t c = 0; c < a.size(); ++c) ip += a[c] * b[c];
+        const std::int64_t m = std::abs(ip);
+        if (k12 ? (m != norm && 2 * m > norm) : (m != norm && 5 * m != norm)) ++wrong;
+      }
+      if (k12) {  // each A2 triple sums to zero
+        for (std::size_t i = 0; i < 18; i += 3)
+          if (a[i] + a[i + 1] + a[i + 2] != 0) ++wrong;
+      }
+    }
+    EXPECT_EQ(wrong, 0);
+  }
 }
 
 TEST(LeechCodes, EverySampledDirectionIsWithinTheBound) {
@@ -206,7 +252,8 @@ TEST(LeechCodes, EverySampledDirectionIsWithinTheBound) {
   // 3/(2 sqrt 6)), must all obey it.
   std::mt19937_64 rng(7);
   std::normal_distribution<double> normal;
-  for (const char* name : {"BW16-min", "Leech-891", "Leech-4600", "Leech-min"}) {
+  for (const char* name :
+       {"BW16-min", "Leech-891", "Leech-4600", "Leech-min", "Leech-552", "K12-min"}) {
     SCOPED_TRACE(name);
     const IntegerDesignCode form = DesignCodeIntegerForm(name);
     const SphericalCode code = MakeCertifiedCode(form.dim, name);

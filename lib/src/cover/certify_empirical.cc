@@ -466,7 +466,7 @@ std::string BriefReport(const Certificate& certificate, double eps) {
   os << std::setprecision(6) << ToString(certificate.kind) << ": "
      << (certificate.covered ? "covered" : "NOT covered") << ", " << gap_eps.str();
   if (certificate.witness.size() > 0) {
-    os << " at (";
+    os << (certificate.witness_attains_gap ? " at (" : ", the deepest point known (");
     for (int k = 0; k < certificate.witness.size(); ++k) {
       os << (k ? ", " : "") << certificate.witness[k];
     }

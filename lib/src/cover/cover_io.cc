@@ -94,6 +94,9 @@ std::string CoverToJson(const BallCover& cover, const Provenance& provenance) {
                           {"max_gap", c.max_gap},     {"witness", VectorToJson(c.witness)},
                           {"samples", c.samples},     {"seed", c.seed},
                           {"method", c.method}};
+  // Written only when false, so that the files of every other cover keep
+  // their fields.
+  if (!c.witness_attains_gap) j["certificate"]["witness_attains_gap"] = false;
   j["provenance"] =
       json{{"command", provenance.command},
            {"version", provenance.version.empty() ? std::string(Version()) : provenance.version},
@@ -242,6 +245,14 @@ BallCover CoverFromJson(const std::string& text, const std::string& file, Proven
     }
     if (c.contains("witness") && !(c.at("witness").is_array() && c.at("witness").empty())) {
       cert.witness = Vector(c.at("witness"), dim, "certificate.witness", file);
+    }
+    if (c.contains("witness_attains_gap")) {
+      if (!c.at("witness_attains_gap").is_boolean()) {
+        throw DataFileError(
+            file, "certificate.witness_attains_gap",
+            "expected true or false, got " + internal::Shown(c.at("witness_attains_gap")));
+      }
+      cert.witness_attains_gap = c.at("witness_attains_gap").get<bool>();
     }
     if (c.contains("samples")) {
       cert.samples =

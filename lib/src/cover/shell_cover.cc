@@ -34,6 +34,7 @@ ShellCoverDesign Design(const SphericalCodeDescription& code, bool central_ball)
   ShellCoverDesign d;
   d.code = code.name;
   d.code_certificate = code.certificate;
+  d.code_angle_is_bound = code.angle_is_bound;
   d.code_size = static_cast<int>(code.size);
   d.central_ball = central_ball;
   d.gap_factor = ShellGapFactor(code.cos_angle, central_ball, &d.shell_factor);
@@ -205,6 +206,7 @@ BallCover MakeShellCover(const Ball& ball, double eps, const ShellCoverOptions& 
   cert.max_gap = plan.gap_factor * ball.radius + (eps - eps_placed);
   cert.covered = cert.max_gap <= eps * (1.0 + kCoverTolerance);
   cert.witness = ball.center + back * (ball.radius * code.deep_hole);
+  cert.witness_attains_gap = !code.angle_is_bound;
   std::ostringstream os;
   os.precision(9);
   if (code.size() == 0) {
@@ -215,7 +217,7 @@ BallCover MakeShellCover(const Ball& ball, double eps, const ShellCoverOptions& 
        << " code (cos theta = " << code.cos_angle << ", " << code.certificate << ") at radius " << t
        << (plan.central_ball ? " and one at the centre" : "")
        << "; largest gap <= " << plan.gap_factor << " R (docs/theory.md, section 4a)";
-    if (code.certificate.rfind("design bound", 0) == 0) {
+    if (code.angle_is_bound) {
       os << "; the angle is a bound, so the witness, the deepest point known, has a smaller gap";
     }
   }

@@ -1,7 +1,7 @@
 // Copyright 2026 The spherecover Authors.
 // Private pieces of spherical_code.cc: the spherical codes taken from the
-// minimal vectors of the Leech lattice, whose covering angles the design
-// bound certifies (lattice/spherical_design.h).
+// minimal vectors of the Leech lattice and of K12, whose covering angles the
+// design bound certifies (lattice/spherical_design.h).
 #ifndef SPHERECOVER_LATTICE_LEECH_CODES_INTERNAL_H_
 #define SPHERECOVER_LATTICE_LEECH_CODES_INTERNAL_H_
 
@@ -14,7 +14,8 @@ namespace spherecover {
 namespace internal {
 
 // The integer form of the code `name` ("Leech-min", "Leech-4600",
-// "Leech-891", "BW16-min"); see DesignCodeIntegerForm.
+// "Leech-891", "Leech-552", "BW16-min", "K12-min"); see
+// DesignCodeIntegerForm.
 IntegerDesignCode LeechDesignCode(const std::string& name);
 
 // The unit vectors of that code in its own orthonormal coordinates (R^dim),

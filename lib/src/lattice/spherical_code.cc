@@ -117,6 +117,20 @@ SphericalCodeDescription E7RootDescription() {
                   "arithmetic, E7's Gram matrix), cos^2 = 1/3");
 }
 
+// The minimal vectors of E6* and E7*, known the same way (the Gram matrices
+// of the duals times 3 and 2, which are integer).
+SphericalCodeDescription E6StarDescription() {
+  return Describe("E6*-min", 6, 54, RoundedDown(std::sqrt(3.0 / 8.0)),
+                  "exact: the 72 facets of the hull of E6*'s minimal vectors enumerated "
+                  "(rational arithmetic, E6*'s Gram matrix), cos^2 = 3/8");
+}
+
+SphericalCodeDescription E7StarDescription() {
+  return Describe("E7*-min", 7, 56, RoundedDown(1.0 / std::sqrt(3.0)),
+                  "exact: the 702 facets of the hull of E7*'s minimal vectors (Gosset's 3_21) "
+                  "enumerated (rational arithmetic, E7*'s Gram matrix), cos^2 = 1/3");
+}
+
 // The codes of the Leech minimal vectors: cos theta is the design bound of
 // their dimension and strength (DesignCoveringCos; the strengths are
 // rechecked exactly by the tests with SphericalDesignStrength).
@@ -128,7 +142,9 @@ SphericalCodeDescription DesignDescription(const char* name, int dim, std::int64
   os << "design bound: " << what << ", a spherical " << strength
      << "-design, and every such design of S^" << dim - 1 << " has cos theta >= " << b.cos_angle
      << " (Fazekas-Levenshtein; the polynomial bound in rational arithmetic, docs/theory.md)";
-  return Describe(name, dim, size, RoundedDown(b.cos_angle), os.str());
+  SphericalCodeDescription d = Describe(name, dim, size, RoundedDown(b.cos_angle), os.str());
+  d.angle_is_bound = true;
+  return d;
 }
 
 SphericalCodeDescription LeechMinDescription() {
@@ -142,8 +158,16 @@ SphericalCodeDescription Leech891Description() {
   return DesignDescription("Leech-891", 22, 891, 5,
                            "the Leech minimal vectors at 1/2 to two at 60 degrees, projected");
 }
+SphericalCodeDescription Leech552Description() {
+  return DesignDescription("Leech-552", 23, 552, 5,
+                           "the Leech minimal vectors at 3 to the norm-6 vector (5, 1^23)/sqrt 8, "
+                           "projected");
+}
 SphericalCodeDescription Bw16Description() {
   return DesignDescription("BW16-min", 16, 4320, 7, "the minimal vectors of BW16");
+}
+SphericalCodeDescription K12Description() {
+  return DesignDescription("K12-min", 12, 756, 5, "the minimal vectors of K12");
 }
 
 SphericalCode Unbuilt(const SphericalCodeDescription& d);
@@ -160,8 +184,8 @@ SphericalCode DesignCode(const SphericalCodeDescription& description) {
 // vector of `dual` (whose Gram matrix is the exact inverse of the
 // lattice's, so a coefficient vector d of the dual is the vector
 // basis()^{-T} d of the lattice's coordinates).
-SphericalCode RootCode(const SphericalCodeDescription& description, const Lattice& lattice,
-                       const Lattice& dual);
+SphericalCode MinimalVectorCode(const SphericalCodeDescription& description, const Lattice& lattice,
+                                const Lattice& dual);
 
 // A code with the description's name, angle and certificate and no points
 // yet.
@@ -170,6 +194,7 @@ SphericalCode Unbuilt(const SphericalCodeDescription& d) {
   code.name = d.name;
   code.cos_angle = d.cos_angle;
   code.certificate = d.certificate;
+  code.angle_is_bound = d.angle_is_bound;
   return code;
 }
 
@@ -180,6 +205,10 @@ SphericalCode BuildListed(int dim, const std::string& name) {
   if (name == "E8-roots") return MakeE8RootCode();
   if (name == "E7-roots") return MakeE7RootCode();
   if (name == "E6-roots") return MakeE6RootCode();
+  if (name == "E6*-min") return MakeE6StarCode();
+  if (name == "E7*-min") return MakeE7StarCode();
+  if (name == "Leech-552") return DesignCode(Leech552Description());
+  if (name == "K12-min") return DesignCode(K12Description());
   if (name == "Leech-min") return DesignCode(LeechMinDescription());
   if (name == "Leech-4600") return DesignCode(Leech4600Description());
   if (name == "Leech-891") return DesignCode(Leech891Description());
@@ -461,11 +490,11 @@ SphericalCode MakeE8RootCode() {
 
 namespace {
 
-SphericalCode RootCode(const SphericalCodeDescription& description, const Lattice& lattice,
-                       const Lattice& dual) {
+SphericalCode MinimalVectorCode(const SphericalCodeDescription& description, const Lattice& lattice,
+                                const Lattice& dual) {
   ShortVectorOptions all;
   all.modulo_sign = false;
-  const std::vector<IntVector> roots = ShortVectors(lattice, 2.0, all);
+  const std::vector<IntVector> roots = ShortVectors(lattice, FindShortestVector(lattice).norm, all);
   const int n = lattice.dim();
   SphericalCode code = Unbuilt(description);
   code.points.resize(n, static_cast<Eigen::Index>(roots.size()));
@@ -481,9 +510,21 @@ SphericalCode RootCode(const SphericalCodeDescription& description, const Lattic
 
 }  // namespace
 
-SphericalCode MakeE6RootCode() { return RootCode(E6RootDescription(), MakeE6(), MakeE6Star()); }
+SphericalCode MakeE6RootCode() {
+  return MinimalVectorCode(E6RootDescription(), MakeE6(), MakeE6Star());
+}
 
-SphericalCode MakeE7RootCode() { return RootCode(E7RootDescription(), MakeE7(), MakeE7Star()); }
+SphericalCode MakeE7RootCode() {
+  return MinimalVectorCode(E7RootDescription(), MakeE7(), MakeE7Star());
+}
+
+SphericalCode MakeE6StarCode() {
+  return MinimalVectorCode(E6StarDescription(), MakeE6Star(), MakeE6());
+}
+
+SphericalCode MakeE7StarCode() {
+  return MinimalVectorCode(E7StarDescription(), MakeE7Star(), MakeE7());
+}
 
 IntegerDesignCode DesignCodeIntegerForm(const std::string& name) {
   return internal::LeechDesignCode(name);
@@ -502,8 +543,12 @@ std::vector<SphericalCodeDescription> CertifiedCodeDescriptions(int dim, std::in
   if (dim == 6) add(E6RootDescription());
   if (dim == 7) add(E7RootDescription());
   if (dim == 8) add(E8RootDescription());
+  if (dim == 6) add(E6StarDescription());
+  if (dim == 7) add(E7StarDescription());
+  if (dim == 12) add(K12Description());
   if (dim == 16) add(Bw16Description());
   if (dim == 22) add(Leech891Description());
+  if (dim == 23) add(Leech552Description());
   if (dim == 23) add(Leech4600Description());
   if (dim == 24) add(LeechMinDescription());
   std::stable_sort(codes.begin(), codes.end(),

@@ -67,8 +67,11 @@ struct Certificate {
   /// A point of the ball attaining max_gap; for a kShell cover on a code
   /// whose covering angle is only bounded (the design bound,
   /// lattice/spherical_design.h), the deepest point known, whose gap is
-  /// smaller (the method says so).
+  /// smaller (witness_attains_gap is false, and the method says so).
   Eigen::VectorXd witness;
+  /// False when witness is only the deepest point known and max_gap a bound
+  /// above its gap.
+  bool witness_attains_gap = true;
   /// For kEmpirical: random samples and ascent starts used, and the seed.
   ///@{
   std::int64_t samples = 0;

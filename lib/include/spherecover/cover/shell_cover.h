@@ -64,10 +64,14 @@ struct ShellCoverOptions {
 struct ShellCoverDesign {
   std::string code;              ///< SphericalCode::name
   std::string code_certificate;  ///< SphericalCode::certificate
-  int code_size = 0;             ///< points of the code
-  bool central_ball = false;     ///< a centre at the ball's centre too
-  double gap_factor = 0.0;       ///< gamma: the largest gap is at most gamma R
-  double shell_factor = 0.0;     ///< t / R
+  /// SphericalCode::angle_is_bound: the code's angle is only bounded, so
+  /// the cover's witness is the deepest point known, not a point at the
+  /// largest gap.
+  bool code_angle_is_bound = false;
+  int code_size = 0;          ///< points of the code
+  bool central_ball = false;  ///< a centre at the ball's centre too
+  double gap_factor = 0.0;    ///< gamma: the largest gap is at most gamma R
+  double shell_factor = 0.0;  ///< t / R
   /// Centres: code_size, plus one with the central ball.
   std::int64_t count() const { return code_size + (central_ball ? 1 : 0); }
   /// "cross-polytope", "E8-roots+centre", or "centre" for the central ball

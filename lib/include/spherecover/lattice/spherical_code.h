@@ -25,15 +25,17 @@
 ///    pivoting for a code closed under negation, else cddlib; rational
 ///    arithmetic), so cos^2 theta is an exact rational. The tests check the
 ///    closed forms against it. For the 72 roots of E6 (cos^2 theta = 3/8)
-///    and the 126 of E7 (1/3) the library stores its result, and the tests
-///    rerun the enumeration;
+///    and the 126 of E7 (1/3), and for the 54 and 56 minimal vectors of E6*
+///    and E7* (the same angles), the library stores its result, and the
+///    tests rerun the enumeration;
 ///  - the design bound (lattice/spherical_design.h): a spherical t-design of
 ///    S^{n-1} has cos theta >= a bound that depends on n and t only, proved
 ///    by a polynomial and computed in rational arithmetic. The codes taken
-///    from the minimal vectors of the Leech lattice (DesignCodeIntegerForm)
-///    carry it: their strengths are the literature's, and the tests recompute
-///    them exactly. Here the angle is an upper bound on the true covering
-///    angle, not its value, and deep_hole is only the deepest point known.
+///    from the minimal vectors of the Leech lattice and of the Coxeter-Todd
+///    lattice K12 (DesignCodeIntegerForm) carry it: their strengths are the
+///    literature's, and the tests recompute them exactly. Here the angle is
+///    an upper bound on the true covering angle, not its value
+///    (angle_is_bound), and deep_hole is only the deepest point known.
 ///
 /// Thread safety: the functions are reentrant; the exact enumeration holds
 /// cddlib's global lock while it runs.
@@ -60,6 +62,10 @@ struct SphericalCode {
   /// Spherical codes: the cross-polytope)" or "exact: 19440 facets of the
   /// hull enumerated (cddlib, rational arithmetic), cos^2 = 1/2".
   std::string certificate;
+  /// True when cos_angle is a lower bound on cos theta and not its value
+  /// (the design bound): the covering angle is then at most acos(cos_angle)
+  /// and deep_hole is only the deepest point known.
+  bool angle_is_bound = false;
   /// A unit vector at the covering angle from its nearest code point (a
   /// deep hole of the code on the sphere): where a shell cover's largest
   /// gap is attained. For a code certified by the design bound, whose
@@ -99,6 +105,18 @@ SphericalCode MakeE8RootCode();
 SphericalCode MakeE6RootCode();
 SphericalCode MakeE7RootCode();
 ///@}
+/// The 54 minimal vectors of E6* and the 56 of E7* (MakeE6Star(),
+/// MakeE7Star(): norms 4/3 and 3/2; the 27 and 28 lines of SPLAG ch. 4 sec.
+/// 8.2-8.3), normalised, in the coordinates of that lattice's basis(). They
+/// have the angles of the roots with fewer points: cos^2 theta = 3/8 and
+/// 1/3, known exactly by facet enumeration (as above; the tests rerun it),
+/// and equal to the design bound of a 5-design of S^5 and S^6
+/// (spherical_design.h), which no code of their strength can beat. The
+/// deep hole is the direction of a root of E6 or E7.
+///@{
+SphericalCode MakeE6StarCode();
+SphericalCode MakeE7StarCode();
+///@}
 /// The codes taken from the 196560 minimal vectors of the Leech lattice
 /// (MakeLeech(), lattice/constructions.h), whose covering angles are
 /// certified by the design bound (DesignCoveringCos, spherical_design.h):
@@ -113,9 +131,21 @@ SphericalCode MakeE7RootCode();
 ///    vectors v, w at 60 degrees, projected onto their orthogonal
 ///    complement: a 5-design (a derived design of the 4600, Delsarte,
 ///    Goethals & Seidel 1977, Thm 8.2, and checked exactly here);
+///  - "Leech-552" (23-D): the 552 at inner product 3 with the norm-6
+///    vector (5, 1^23)/sqrt 8 (minimal norm 4; each half of a decomposition of it into two
+///    minimal vectors), projected onto its orthogonal complement: the 276
+///    equiangular lines at arccos 1/5, the tight 5-design of R^23
+///    (Bannai & Sloane, same source; Delsarte, Goethals & Seidel 1977);
 ///  - "BW16-min" (16-D): the 4320 that vanish on an octad, the minimal
 ///    vectors of the Barnes-Wall lattice BW16 = Lambda16 (SPLAG ch. 4 sec.
-///    10), a 7-design (Venkov, "Reseaux et designs spheriques", 2001).
+///    10), a 7-design (Venkov, "Reseaux et designs spheriques", 2001);
+///  - "K12-min" (12-D): the 756 minimal vectors of the Coxeter-Todd lattice
+///    K12, not taken from Leech but built in its Eisenstein form (SPLAG ch.
+///    4 sec. 9): the vectors of E^6, E = Z[omega], with all coordinates
+///    congruent modulo theta = omega - omega^2 and their sum divisible by 3,
+///    of norm 6: the 270 of shape theta (u e_i - u' e_j), u' = u omega^k,
+///    and the 486 of shape +-(omega^{a_1}, .., omega^{a_6}); a 5-design
+///    (Venkov, same source).
 ///
 /// The tests recompute each strength with SphericalDesignStrength.
 struct IntegerDesignCode {
@@ -123,9 +153,11 @@ struct IntegerDesignCode {
   int dim = 0;       ///< dimension of the subspace the points span
   int strength = 0;  ///< the design strength the library uses
   /// Integer vectors of one squared norm (in Z^24 = MakeLeech()'s
-  /// coordinates times sqrt 8, or for BW16-min the 16 coordinates off the
-  /// octad), in the order of the built code's columns; the built code is
-  /// their directions in an orthonormal basis of their span.
+  /// coordinates times sqrt 8; for BW16-min the 16 coordinates off the
+  /// octad; for K12-min 18 coordinates, each Eisenstein coordinate p + q
+  /// omega written as the A2 vector (p, q - p, -q), which doubles the inner
+  /// product Re(x conj(y))), in the order of the built code's columns; the
+  /// built code is their directions in an orthonormal basis of their span.
   std::vector<std::vector<std::int64_t>> points;
   /// Sign changes that map the set onto itself (for Leech-min: twelve
   /// independent Golay codewords); empty for the others.
@@ -179,11 +211,12 @@ ExactCosSquared ExactCoveringCosSquared(const std::vector<std::vector<std::int64
 /// that MakeCertifiedCode(dim, name) builds (size = its size()), bit for
 /// bit: both take them from one closed form per family.
 struct SphericalCodeDescription {
-  std::string name;         ///< SphericalCode::name
-  int dim = 0;              ///< n
-  std::int64_t size = 0;    ///< M, the points the code has when built
-  double cos_angle = 0.0;   ///< SphericalCode::cos_angle (rounded down)
-  std::string certificate;  ///< SphericalCode::certificate
+  std::string name;             ///< SphericalCode::name
+  int dim = 0;                  ///< n
+  std::int64_t size = 0;        ///< M, the points the code has when built
+  double cos_angle = 0.0;       ///< SphericalCode::cos_angle (rounded down)
+  std::string certificate;      ///< SphericalCode::certificate
+  bool angle_is_bound = false;  ///< SphericalCode::angle_is_bound
   /// The covering angle theta in radians.
   double angle() const;
 };
@@ -191,7 +224,8 @@ struct SphericalCodeDescription {
 /// Every code above that exists in dimension `dim` and has at most
 /// max_points points, described without building them, sorted by size (a
 /// stable sort of the order simplex, cross-polytope, D_n roots, E6, E7 and
-/// E8 roots, BW16-min, Leech-891, Leech-4600, Leech-min).
+/// E8 roots, E6* and E7* minimal vectors, K12-min, BW16-min, Leech-891,
+/// Leech-552, Leech-4600, Leech-min).
 /// A code whose points repeat another's with a worse angle (D_2 = a rotated
 /// cross-polytope in 2-D) is left out, and so is one that repeats another
 /// (in 1-D the cross-polytope {+1, -1} is the simplex). Throws
