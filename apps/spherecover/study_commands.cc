@@ -27,6 +27,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -67,7 +68,11 @@ std::vector<std::int64_t> ParseBudgets(const std::string& text) {
 
 std::string CountCell(const json& value, const json& exact) {
   if (value.is_null()) return "-";
-  return (exact == false ? "~" : "") + std::to_string(value.get<std::int64_t>());
+  const std::int64_t count = value.get<std::int64_t>();
+  // An estimate beyond int64 is stored saturated (n_centers_saturated):
+  // printing 2^63 - 1 would pass it off as a count.
+  if (count == std::numeric_limits<std::int64_t>::max()) return "> 9.2e18";
+  return (exact == false ? "~" : "") + std::to_string(count);
 }
 
 std::string CsvValue(const json& v) {

@@ -6,8 +6,8 @@ Usage: side_by_side.py TABLE.json DIMS RATIOS
   RATIOS comma-separated, e.g. 1.02,1.05,1.1,1.158,1.25,1.5,2
 
 Prints two Markdown tables. The first: per (n, R/eps) the fewest certified
-count (`n_best`) and where it comes from (`simplex`, `cross`, `D<n>`, `E6`, `E7`, `E8`,
-`BW16`, `Leech-891`, `Leech-4600`, `Leech`:
+count (`n_best`) and where it comes from (`simplex`, `cross`, `D<n>`, `E6`, `E6*`, `E7`,
+`E7*`, `E8`, `K12`, `BW16`, `Leech-891`, `Leech-552`, `Leech-4600`, `Leech`:
 shell covers, `+c` with a central ball; `refined`: the exactly certified
 refinement of 2-D and 3-D; `lattice`: a lattice clip), then, unless a lattice
 wins, the best lattice clip's count after the slash (the smallest exact count

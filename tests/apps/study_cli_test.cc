@@ -195,6 +195,12 @@ TEST(StudyCliTest, RowsDoNotDependOnTheThreadCount) {
   ASSERT_EQ(a.code, 0) << a.err;
   ASSERT_EQ(b.code, 0) << b.err;
   EXPECT_EQ(Deterministic(Slurp(one + "/study.json")), Deterministic(Slurp(two + "/study.json")));
+  // 23-D at L delta = 1, mu/(L eps) = 2 (R*/eps = 6.15) needs more than
+  // 2^63 balls: the stored count saturates (n_centers_saturated), and what
+  // is printed says so instead of passing 2^63 - 1 off as a count.
+  EXPECT_NE(a.err.find("N = > 9.2e18"), std::string::npos) << a.err;
+  EXPECT_EQ(a.err.find("9223372036854775807"), std::string::npos) << a.err;
+  EXPECT_EQ(a.out.find("9223372036854775807"), std::string::npos) << a.out;
   fs::remove_all(one);
   fs::remove_all(two);
 }
