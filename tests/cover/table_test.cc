@@ -31,12 +31,14 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "cover/table_internal.h"
 #include "spherecover/core/error.h"
 #include "spherecover/cover/ball_cover.h"
 #include "spherecover/cover/lattice_cover.h"
+#include "spherecover/cover/shell_cover.h"
 #include "spherecover/lattice/catalog.h"
 #include "spherecover/lattice/lattice.h"
 
@@ -181,6 +183,49 @@ TEST(CoveringTableTest, LowerBoundIsTheExactCeiling) {
   EXPECT_EQ(ComputeCoveringTableRow(2, 1.5, o).lower_bound, 3);                 // ceil(2.25)
   EXPECT_EQ(ComputeCoveringTableRow(3, 2.35, o).lower_bound, 13);               // ceil(12.977875)
   EXPECT_EQ(ComputeCoveringTableRow(5, 0.5, o).lower_bound, 1);
+}
+
+// Above R/eps = 1 no n balls cover (their centres lie in a hyperplane, and
+// one of the ball's two points on its normal through the centre is at least
+// R from it), so lower_bound is at least n + 1 where the volume bound is
+// smaller; the simplex's n + 1 balls attain it up to 1/sqrt(1 - 1/n^2)
+// (shell_cover.h), an independent check that the bound is tight there.
+TEST(CoveringTableTest, LowerBoundIsAtLeastNPlusOneAboveRatioOne) {
+  CoveringTableOptions o = Fast();
+  o.work_budget = 1;  // bounds only
+  o.refine_max_dim = 0;
+  struct Case {
+    int n;
+    double ratio;
+    std::int64_t bound;
+  };
+  for (const Case& c : {Case{24, 1.02, 25}, Case{2, 1.02, 3}, Case{6, 1.05, 7}, Case{24, 1.0, 1},
+                        Case{3, 1.5, 4}, Case{5, 1.0001, 6}, Case{24, 1.25, 212}}) {
+    SCOPED_TRACE(std::to_string(c.n) + "-D, ratio " + std::to_string(c.ratio));
+    const CoveringTableRow r = ComputeCoveringTableRow(c.n, c.ratio, o);
+    EXPECT_EQ(r.lower_bound, c.bound);
+    EXPECT_GE(static_cast<double>(r.lower_bound), r.volume_bound);
+  }
+  for (int n : {2, 5, 12, 24}) {
+    const double ratio = 1.0 / std::sqrt(1.0 - 1.0 / (n * n)) * (1 - 1e-9);
+    const std::optional<ShellCoverDesign> simplex = PlanShellCover(n, ratio);
+    ASSERT_TRUE(simplex);
+    EXPECT_EQ(simplex->count(), ComputeCoveringTableRow(n, ratio, o).lower_bound) << n;
+  }
+  // A row stored with the volume bound alone (files written before the n + 1
+  // rule) is read with today's bound; any other value is refused by name.
+  auto j = nlohmann::json::parse(
+      CoveringTableToJson({ComputeCoveringTableRow(24, 1.02, o)}, {"test", "9.9.9"}));
+  j["rows"][0]["lower_bound"] = 2;  // ceil(1.02^24)
+  EXPECT_EQ(CoveringTableFromJson(j.dump(), "old.json").at(0).lower_bound, 25);
+  j["rows"][0]["lower_bound"] = 7;
+  try {
+    CoveringTableFromJson(j.dump(), "bad.json");
+    ADD_FAILURE() << "no throw";
+  } catch (const DataFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("lower_bound"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("is 25"), std::string::npos) << e.what();
+  }
 }
 
 TEST(CoveringTableTest, OneDimensionInClosedForm) {

@@ -221,6 +221,15 @@ std::int64_t VolumeLowerBound(double ratio, int n) {
   return std::max<std::int64_t>(1, c.get_si());
 }
 
+// The row's lower_bound (table.h): the volume bound, and n + 1 once R > eps
+// (at most n centres lie in an affine hyperplane H, and of the two points of
+// the ball on H's normal through the ball's centre one is at least R from H,
+// so from every centre: docs/theory.md, section 3).
+std::int64_t CoveringLowerBound(double ratio, int n) {
+  const std::int64_t volume = VolumeLowerBound(ratio, n);
+  return ratio > 1.0 ? std::max<std::int64_t>(volume, n + 1) : volume;
+}
+
 TableCount FromLatticeCount(const LatticeCoverCount& c, double seconds) {
   TableCount t;
   t.kind = c.exact ? TableCount::Kind::kExact : TableCount::Kind::kEstimate;
@@ -431,7 +440,7 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
   row.lattice_thickness = lattice.thickness().value_or(0.0);
   row.options = options;
   row.volume_bound = std::pow(ratio, dim);
-  row.lower_bound = VolumeLowerBound(ratio, dim);
+  row.lower_bound = CoveringLowerBound(ratio, dim);
   row.cfr_thickness = CoxeterFewRogersThickness(dim);
   row.cfr_bound = row.cfr_thickness * row.volume_bound;
 
@@ -823,11 +832,17 @@ CoveringTableRow RowFromJson(const json& j, const std::string& prefix, const std
   r.lower_bound = Integer(f("lower_bound"), prefix + "lower_bound", file);
   // The bound is recomputed (exactly, table.h) and every exact count must
   // respect it: a count below it is no cover, whatever the file says.
-  if (const std::int64_t bound = VolumeLowerBound(r.ratio, r.dim); r.lower_bound != bound) {
+  // A file written when the bound was the volume bound alone carries that
+  // value; it is accepted and the row gets the bound of today's rule.
+  if (const std::int64_t bound = CoveringLowerBound(r.ratio, r.dim);
+      r.lower_bound != bound && r.lower_bound != VolumeLowerBound(r.ratio, r.dim)) {
     throw DataFileError(file, prefix + "lower_bound",
                         "is " + std::to_string(r.lower_bound) +
-                            ", but ceil((R/eps)^n) for R/eps = " + internal::RoundTrip(r.ratio) +
-                            ", n = " + std::to_string(r.dim) + " is " + std::to_string(bound));
+                            ", but max(ceil((R/eps)^n), n + 1 when R/eps > 1) for R/eps = " +
+                            internal::RoundTrip(r.ratio) + ", n = " + std::to_string(r.dim) +
+                            " is " + std::to_string(bound));
+  } else {
+    r.lower_bound = bound;
   }
   for (const auto& [name, count] :
        {std::pair<const char*, const TableCount*>{"n_centered", &r.centered},

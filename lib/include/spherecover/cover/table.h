@@ -21,9 +21,12 @@
 ///    taken as the refined count, as always in 1-D);
 ///  - n_shell: the shell cover (shell_cover.h) with the fewest centres, and
 ///    n_best: the fewest of the row's certified counts (CoveringTableRow);
-///  - volume_bound = (R/eps)^n and lower_bound = ceil(volume_bound): a
-///    RIGOROUS lower bound on the number of balls of ANY cover, since N balls
-///    of radius eps cover a ball of radius R only if N V_n eps^n >= V_n R^n;
+///  - volume_bound = (R/eps)^n and lower_bound = ceil(volume_bound), raised
+///    to n + 1 when R/eps > 1: a RIGOROUS lower bound on the number of balls
+///    of ANY cover, since N balls of radius eps cover a ball of radius R only
+///    if N V_n eps^n >= V_n R^n, and n balls never cover when R > eps (their
+///    centres lie in a hyperplane, and a point of the ball on its normal is
+///    at least R from it; docs/theory.md, section 3);
 ///  - cfr_bound = tau_n (R/eps)^n: the paper's bound (9), N >= tau_2
 ///    (R/eps)^2, generalised to n dimensions with the Coxeter-Few-Rogers
 ///    thickness tau_n. It is the density bound for coverings of the whole
@@ -234,8 +237,9 @@ struct CoveringTableRow {
   /// Where `best` comes from: "lattice:A8*:centered", "lattice:A2*:optimized",
   /// "refined" or "shell:E8-roots"; "" if nothing is computed.
   std::string best_method;
-  double volume_bound = 0.0;     ///< (R/eps)^n, rigorous
-  std::int64_t lower_bound = 0;  ///< ceil(volume_bound), rigorous (saturates)
+  double volume_bound = 0.0;  ///< (R/eps)^n, rigorous
+  /// max(ceil(volume_bound), n + 1 when R/eps > 1), rigorous (saturates)
+  std::int64_t lower_bound = 0;
   double cfr_thickness = 0.0;    ///< tau_n
   double cfr_bound = 0.0;        ///< tau_n (R/eps)^n: heuristic, see above
   CoveringTableOptions options;  ///< what the row was computed with
