@@ -586,13 +586,16 @@ ellipsoid {x : (x-c)' P (x-c) <= radius^2} with distances in |x|_P.)doc")
 How a cover was checked: kind ('lattice', 'exact', 'empirical', 'shell', 'none'),
 covered (max_gap <= eps), max_gap (the largest distance from a point of the
 ball to its nearest centre that the check found: exact for 'exact', a lower
-bound for 'empirical'), witness (a point attaining it), samples, seed and a
-one-line method.)doc")
+bound for 'empirical'), witness (a point attaining it; when
+witness_attains_gap is False, as for a shell cover on a code whose angle is
+only bounded, the deepest point known, whose gap is smaller), samples, seed
+and a one-line method.)doc")
       .def_property_readonly("kind",
                              [](const Certificate& c) { return std::string(ToString(c.kind)); })
       .def_readonly("covered", &Certificate::covered)
       .def_readonly("max_gap", &Certificate::max_gap)
       .def_property_readonly("witness", [](const Certificate& c) { return ToNumpy(c.witness); })
+      .def_readonly("witness_attains_gap", &Certificate::witness_attains_gap)
       .def_readonly("samples", &Certificate::samples)
       .def_readonly("seed", &Certificate::seed)
       .def_readonly("method", &Certificate::method)

@@ -121,6 +121,17 @@ class LatticeCoverTest(unittest.TestCase):
 
 
 class ShellAndFewestTest(unittest.TestCase):
+    def test_design_bound_shell_says_its_witness_is_not_at_the_gap(self):
+        # K12's 756 minimal vectors: the angle is the design bound of a
+        # 5-design, so the witness is only the deepest point known.
+        cover = sc.shell_cover(radius=1.1, eps=1.0, dim=12)
+        self.assertEqual(cover.method, "shell:K12-min")
+        self.assertEqual(len(cover.centers), 756)
+        self.assertFalse(cover.certificate.witness_attains_gap)
+        self.assertIn("the deepest point known", cover.certificate.brief_report(1.0))
+        octahedron = sc.shell_cover(radius=1.2, eps=1.0, dim=3)
+        self.assertTrue(octahedron.certificate.witness_attains_gap)
+
     def test_octahedron_shell(self):
         # Six balls on the octahedron cover R/eps up to 1/sqrt(2/3) = 1.2247.
         cover = sc.shell_cover(radius=1.2, eps=1.0, dim=3)
