@@ -15,6 +15,8 @@
 ///     "centers": [[x, y], ...],       count arrays of dim numbers
 ///     "certificate": {"kind": "exact", "covered": true, "max_gap": ..,
 ///                     "witness": [..], "samples": 0, "seed": 0, "method": ".."},
+///                     (and "witness_attains_gap": false when the witness is only
+///                     the deepest point known: Certificate, ball_cover.h)
 ///     "provenance": {"command": "spherecover cover ...", "version": "0.1.0",
 ///                    "seed": 1}
 ///   }
