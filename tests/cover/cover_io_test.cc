@@ -68,6 +68,24 @@ TEST(CoverIo, RoundTrip) {
     EXPECT_EQ(q.version, p.version);
     EXPECT_EQ(q.seed, p.seed);
     EXPECT_EQ(CoverToJson(b, q), text);
+    EXPECT_TRUE(b.certificate.witness_attains_gap);
+    EXPECT_FALSE(json::parse(text).at("certificate").contains("witness_attains_gap"));
+  }
+  // A witness that is only the deepest point known says so in the file, and
+  // the flag survives the round trip; a flag that is not a boolean is named.
+  BallCover deep = SampleCover(false);
+  deep.certificate.witness_attains_gap = false;
+  const std::string text = CoverToJson(deep, {});
+  EXPECT_EQ(json::parse(text).at("certificate").at("witness_attains_gap"), false);
+  EXPECT_FALSE(CoverFromJson(text, "mem.json").certificate.witness_attains_gap);
+  json bad = json::parse(text);
+  bad["certificate"]["witness_attains_gap"] = "no";
+  try {
+    CoverFromJson(bad.dump(), "bad.json");
+    ADD_FAILURE() << "no throw";
+  } catch (const DataFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("certificate.witness_attains_gap"), std::string::npos)
+        << e.what();
   }
 }
 
