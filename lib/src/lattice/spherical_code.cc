@@ -102,33 +102,32 @@ SphericalCodeDescription E8RootDescription() {
       ClosedForm("the roots of E8, the facets of Gosset's 4_21, cos theta = 1/sqrt(2)"));
 }
 
-// The roots of E6 and E7. cos^2 theta is exact: the enumeration of the
-// facets of their hulls in rational arithmetic (ExactCoveringCosSquared with
-// the lattice's Gram matrix; the tests rerun it) gives 3/8 and 1/3.
+// A code whose cos^2 theta = num/den is exact: the enumeration of the
+// `facets` facets of its hull in rational arithmetic (ExactCoveringCosSquared
+// with the lattice's Gram matrix; the tests rerun it).
+SphericalCodeDescription Enumerated(const char* name, int dim, std::int64_t size, int num, int den,
+                                    int facets, const char* hull, const char* lattice) {
+  std::ostringstream os;
+  os << "exact: the " << facets << " facets of the hull of " << hull
+     << " enumerated (rational arithmetic, " << lattice << "'s Gram matrix), cos^2 = " << num << "/"
+     << den;
+  return Describe(name, dim, size, RoundedDown(std::sqrt(static_cast<double>(num) / den)),
+                  os.str());
+}
+
+// The roots of E6 and E7, and the minimal vectors of E6* and E7* (whose Gram
+// matrices times 3 and 2 are integer).
 SphericalCodeDescription E6RootDescription() {
-  return Describe("E6-roots", 6, 72, RoundedDown(std::sqrt(3.0 / 8.0)),
-                  "exact: the 54 facets of the hull of E6's roots enumerated (rational "
-                  "arithmetic, E6's Gram matrix), cos^2 = 3/8");
+  return Enumerated("E6-roots", 6, 72, 3, 8, 54, "E6's roots", "E6");
 }
-
 SphericalCodeDescription E7RootDescription() {
-  return Describe("E7-roots", 7, 126, RoundedDown(1.0 / std::sqrt(3.0)),
-                  "exact: the 632 facets of the hull of E7's roots enumerated (rational "
-                  "arithmetic, E7's Gram matrix), cos^2 = 1/3");
+  return Enumerated("E7-roots", 7, 126, 1, 3, 632, "E7's roots", "E7");
 }
-
-// The minimal vectors of E6* and E7*, known the same way (the Gram matrices
-// of the duals times 3 and 2, which are integer).
 SphericalCodeDescription E6StarDescription() {
-  return Describe("E6*-min", 6, 54, RoundedDown(std::sqrt(3.0 / 8.0)),
-                  "exact: the 72 facets of the hull of E6*'s minimal vectors enumerated "
-                  "(rational arithmetic, E6*'s Gram matrix), cos^2 = 3/8");
+  return Enumerated("E6*-min", 6, 54, 3, 8, 72, "E6*'s minimal vectors", "E6*");
 }
-
 SphericalCodeDescription E7StarDescription() {
-  return Describe("E7*-min", 7, 56, RoundedDown(1.0 / std::sqrt(3.0)),
-                  "exact: the 702 facets of the hull of E7*'s minimal vectors (Gosset's 3_21) "
-                  "enumerated (rational arithmetic, E7*'s Gram matrix), cos^2 = 1/3");
+  return Enumerated("E7*-min", 7, 56, 1, 3, 702, "E7*'s minimal vectors (Gosset's 3_21)", "E7*");
 }
 
 // The codes of the Leech minimal vectors: cos theta is the design bound of
