@@ -191,9 +191,7 @@ TEST(CoveringTableTest, LowerBoundIsTheExactCeiling) {
 // smaller; the simplex's n + 1 balls attain it up to 1/sqrt(1 - 1/n^2)
 // (shell_cover.h), an independent check that the bound is tight there.
 TEST(CoveringTableTest, LowerBoundIsAtLeastNPlusOneAboveRatioOne) {
-  CoveringTableOptions o = Fast();
-  o.work_budget = 1;  // bounds only
-  o.refine_max_dim = 0;
+  // The rule itself, where rows of 24-D would cost a minute instrumented.
   struct Case {
     int n;
     double ratio;
@@ -201,30 +199,35 @@ TEST(CoveringTableTest, LowerBoundIsAtLeastNPlusOneAboveRatioOne) {
   };
   for (const Case& c : {Case{24, 1.02, 25}, Case{2, 1.02, 3}, Case{6, 1.05, 7}, Case{24, 1.0, 1},
                         Case{3, 1.5, 4}, Case{5, 1.0001, 6}, Case{24, 1.25, 212}}) {
-    SCOPED_TRACE(std::to_string(c.n) + "-D, ratio " + std::to_string(c.ratio));
-    const CoveringTableRow r = ComputeCoveringTableRow(c.n, c.ratio, o);
-    EXPECT_EQ(r.lower_bound, c.bound);
-    EXPECT_GE(static_cast<double>(r.lower_bound), r.volume_bound);
+    EXPECT_EQ(internal::CoveringLowerBound(c.ratio, c.n), c.bound)
+        << c.n << "-D, ratio " << c.ratio;
+    EXPECT_GE(static_cast<double>(internal::CoveringLowerBound(c.ratio, c.n)),
+              std::pow(c.ratio, c.n));
   }
   for (int n : {2, 5, 12, 24}) {
     const double ratio = 1.0 / std::sqrt(1.0 - 1.0 / (n * n)) * (1 - 1e-9);
     const std::optional<ShellCoverDesign> simplex = PlanShellCover(n, ratio);
     ASSERT_TRUE(simplex);
-    EXPECT_EQ(simplex->count(), ComputeCoveringTableRow(n, ratio, o).lower_bound) << n;
+    EXPECT_EQ(simplex->count(), internal::CoveringLowerBound(ratio, n)) << n;
   }
-  // A row stored with the volume bound alone (files written before the n + 1
-  // rule) is read with today's bound; any other value is refused by name.
-  auto j = nlohmann::json::parse(
-      CoveringTableToJson({ComputeCoveringTableRow(24, 1.02, o)}, {"test", "9.9.9"}));
-  j["rows"][0]["lower_bound"] = 2;  // ceil(1.02^24)
-  EXPECT_EQ(CoveringTableFromJson(j.dump(), "old.json").at(0).lower_bound, 25);
-  j["rows"][0]["lower_bound"] = 7;
+  // A computed row carries it; a row stored with the volume bound alone
+  // (files written before the n + 1 rule) is read with today's bound; any
+  // other value is refused by name.
+  CoveringTableOptions o = Fast();
+  o.work_budget = 1;  // bounds only
+  o.refine_max_dim = 0;
+  const CoveringTableRow row = ComputeCoveringTableRow(4, 1.02, o);
+  EXPECT_EQ(row.lower_bound, 5);  // ceil(1.02^4) = 2
+  auto j = nlohmann::json::parse(CoveringTableToJson({row}, {"test", "9.9.9"}));
+  j["rows"][0]["lower_bound"] = 2;
+  EXPECT_EQ(CoveringTableFromJson(j.dump(), "old.json").at(0).lower_bound, 5);
+  j["rows"][0]["lower_bound"] = 4;
   try {
     CoveringTableFromJson(j.dump(), "bad.json");
     ADD_FAILURE() << "no throw";
   } catch (const DataFileError& e) {
     EXPECT_NE(std::string(e.what()).find("lower_bound"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("is 25"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("is 5"), std::string::npos) << e.what();
   }
 }
 

@@ -221,15 +221,6 @@ std::int64_t VolumeLowerBound(double ratio, int n) {
   return std::max<std::int64_t>(1, c.get_si());
 }
 
-// The row's lower_bound (table.h): the volume bound, and n + 1 once R > eps
-// (at most n centres lie in an affine hyperplane H, and of the two points of
-// the ball on H's normal through the ball's centre one is at least R from H,
-// so from every centre: docs/theory.md, section 3).
-std::int64_t CoveringLowerBound(double ratio, int n) {
-  const std::int64_t volume = VolumeLowerBound(ratio, n);
-  return ratio > 1.0 ? std::max<std::int64_t>(volume, n + 1) : volume;
-}
-
 TableCount FromLatticeCount(const LatticeCoverCount& c, double seconds) {
   TableCount t;
   t.kind = c.exact ? TableCount::Kind::kExact : TableCount::Kind::kEstimate;
@@ -247,6 +238,19 @@ TableCount NotComputed(const std::string& why) {
 }
 
 }  // namespace
+
+namespace internal {
+
+// The row's lower_bound (table.h): the volume bound, and n + 1 once R > eps
+// (at most n centres lie in an affine hyperplane H, and of the two points of
+// the ball on H's normal through the ball's centre one is at least R from H,
+// so from every centre: docs/theory.md, section 3).
+std::int64_t CoveringLowerBound(double ratio, int n) {
+  const std::int64_t volume = VolumeLowerBound(ratio, n);
+  return ratio > 1.0 ? std::max<std::int64_t>(volume, n + 1) : volume;
+}
+
+}  // namespace internal
 
 double RegularSimplexVertexAngle(int n) {
   CheckSimplexDim(n);
@@ -440,7 +444,7 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
   row.lattice_thickness = lattice.thickness().value_or(0.0);
   row.options = options;
   row.volume_bound = std::pow(ratio, dim);
-  row.lower_bound = CoveringLowerBound(ratio, dim);
+  row.lower_bound = internal::CoveringLowerBound(ratio, dim);
   row.cfr_thickness = CoxeterFewRogersThickness(dim);
   row.cfr_bound = row.cfr_thickness * row.volume_bound;
 
@@ -834,7 +838,7 @@ CoveringTableRow RowFromJson(const json& j, const std::string& prefix, const std
   // respect it: a count below it is no cover, whatever the file says.
   // A file written when the bound was the volume bound alone carries that
   // value; it is accepted and the row gets the bound of today's rule.
-  if (const std::int64_t bound = CoveringLowerBound(r.ratio, r.dim);
+  if (const std::int64_t bound = internal::CoveringLowerBound(r.ratio, r.dim);
       r.lower_bound != bound && r.lower_bound != VolumeLowerBound(r.ratio, r.dim)) {
     throw DataFileError(file, prefix + "lower_bound",
                         "is " + std::to_string(r.lower_bound) +

@@ -4,6 +4,7 @@
 #ifndef SPHERECOVER_COVER_TABLE_INTERNAL_H_
 #define SPHERECOVER_COVER_TABLE_INTERNAL_H_
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -25,6 +26,10 @@ void PutTableCount(nlohmann::json* j, const std::string& name, const TableCount&
 // With with_shell false the shell count is left not computed, so best is the
 // fewest of the other counts (the study's --lattice-only).
 void DeriveCertifiedCounts(CoveringTableRow* row, bool with_shell = true);
+
+// A row's lower_bound (table.h): ceil((R/eps)^n) in exact arithmetic,
+// saturating at the largest int64, and at least n + 1 when ratio > 1.
+std::int64_t CoveringLowerBound(double ratio, int n);
 
 // RegularSimplexVertexAngle(n) computed with `quadrature` Gauss-Legendre
 // nodes per level and `chebyshev` interpolation nodes (the library uses 40
