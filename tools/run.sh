@@ -19,7 +19,7 @@ mode=${1:-main}
 case "$mode" in main|test|build|sanitize|tsan|fuzz) ;;
   *) echo "usage: bash tools/run.sh main|test|build|sanitize|tsan|fuzz" >&2; exit 2;; esac
 
-deps="build-essential cmake pkg-config libeigen3-dev libcgal-dev libsuitesparse-dev libceres-dev
+deps="build-essential cmake ninja-build pkg-config libeigen3-dev libcgal-dev libsuitesparse-dev libceres-dev
       libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libgmp-dev libcdd-dev
       libboost-dev python3-matplotlib python3-numpy coinor-libipopt-dev
       libopenmpi-dev openmpi-bin doxygen pybind11-dev python3-pybind11 python3-dev python3-pytest
@@ -67,12 +67,21 @@ check_sanitizer_logs() {
 # templates made the instrumented compile 3.3x slower (293 s against 90 s for
 # lib/src/cover/certify_exact.cc, docs/reliability.md).
 sanitizer_build_type=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG")
+# New build trees use Ninja: it starts a target's compiles while the
+# libraries it links are still compiling, where Make waits for each target in
+# turn and leaves a core idle behind the slowest batch. Measured on the
+# sanitize build of commit 61be700 (2 cores): 690 s against 813 s, 1.96 of
+# the 2 cores busy against 1.78. A tree that already exists keeps the
+# generator it was configured with (CMake refuses to switch it).
+generator() {
+  if [ ! -f "$1/CMakeCache.txt" ]; then echo "-GNinja"; fi
+}
 
 case "$mode" in
 main|test|build)
   build=${SPHERECOVER_BUILD_DIR:-build}
   # Warnings in the project's own code fail the build (CONTRIBUTING.md, "Build and test").
-  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DSPHERECOVER_WERROR=ON >/dev/null
+  cmake -S . -B "$build" $(generator "$build") -DCMAKE_BUILD_TYPE=Release -DSPHERECOVER_WERROR=ON >/dev/null
   cmake --build "$build" -j"$(nproc)"
   case "$mode" in
     # The paper's Sec. V end to end; logs and figures go to build/paper-example
@@ -85,7 +94,7 @@ main|test|build)
 
 sanitize)
   build=${SPHERECOVER_ASAN_BUILD_DIR:-build-asan}
-  cmake -S . -B "$build" "${sanitizer_build_type[@]}" -DSPHERECOVER_SANITIZE=address,undefined \
+  cmake -S . -B "$build" $(generator "$build") "${sanitizer_build_type[@]}" -DSPHERECOVER_SANITIZE=address,undefined \
         -DSPHERECOVER_WERROR=ON -DSPHERECOVER_BUILD_BENCH=OFF >/dev/null
   cmake --build "$build" -j"$(nproc)"
   logs="$(cd "$build" && pwd)/sanitizer-logs"
@@ -107,7 +116,7 @@ tsan)
   # Only tests that stay out of Ceres, CGAL's GMP and glog run here: those
   # Debian libraries are not instrumented, and TSan would report races inside
   # them that it cannot see synchronised.
-  cmake -S . -B "$build" "${sanitizer_build_type[@]}" -DSPHERECOVER_SANITIZE=thread \
+  cmake -S . -B "$build" $(generator "$build") "${sanitizer_build_type[@]}" -DSPHERECOVER_SANITIZE=thread \
         -DSPHERECOVER_WERROR=ON -DSPHERECOVER_BUILD_BENCH=OFF -DSPHERECOVER_BUILD_APPS=OFF >/dev/null
   # async_plans_tests for the controller's background plans
   # (AsyncPlansConcurrency: feedback laws and lattice covers, no Ceres).
@@ -126,7 +135,7 @@ fuzz)
   seconds=${SPHERECOVER_FUZZ_SECONDS:-60}
   # Warnings are errors in the g++ builds (test, sanitize, tsan); clang warns
   # differently (e.g. unused inline functions), so here they stay warnings.
-  cmake -S . -B "$build" -DCMAKE_CXX_COMPILER=clang++-14 "${sanitizer_build_type[@]}" \
+  cmake -S . -B "$build" $(generator "$build") -DCMAKE_CXX_COMPILER=clang++-14 "${sanitizer_build_type[@]}" \
         -DSPHERECOVER_FUZZ=ON -DBUILD_SHARED_LIBS=OFF -DSPHERECOVER_WERROR=OFF \
         -DSPHERECOVER_BUILD_TESTS=OFF -DSPHERECOVER_BUILD_BENCH=OFF -DSPHERECOVER_BUILD_APPS=OFF >/dev/null
   # SPHERECOVER_FUZZ_TARGETS picks a subset (default: all four).
