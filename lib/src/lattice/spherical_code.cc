@@ -3,7 +3,6 @@
 
 #include <gmpxx.h>
 
-#include <Eigen/Householder>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -14,7 +13,7 @@
 #include <utility>
 
 #include "core/mpq_matrix_internal.h"
-#include "leech_codes_internal.h"
+#include "design_codes_internal.h"
 #include "spherecover/core/error.h"
 #include "spherecover/core/rational.h"
 #include "spherecover/lattice/constructions.h"
@@ -130,51 +129,29 @@ SphericalCodeDescription E7StarDescription() {
   return Enumerated("E7*-min", 7, 56, 1, 3, 702, "E7*'s minimal vectors (Gosset's 3_21)", "E7*");
 }
 
-// The codes of the Leech minimal vectors: cos theta is the design bound of
-// their dimension and strength (DesignCoveringCos; the strengths are
+// The design codes (design_codes_internal.h): cos theta is the design bound
+// of their dimension and strength (DesignCoveringCos; the strengths are
 // rechecked exactly by the tests with SphericalDesignStrength).
-SphericalCodeDescription DesignDescription(const char* name, int dim, std::int64_t size,
-                                           int strength, const char* what) {
-  const DesignCoveringBound b = DesignCoveringCos(dim, strength);
+SphericalCodeDescription DesignDescription(const internal::DesignCodeSpec& spec) {
+  const DesignCoveringBound b = DesignCoveringCos(spec.dim, spec.strength);
   std::ostringstream os;
   os.precision(9);
-  os << "design bound: " << what << ", a spherical " << strength
-     << "-design, and every such design of S^" << dim - 1 << " has cos theta >= " << b.cos_angle
+  os << "design bound: " << spec.what << ", a spherical " << spec.strength
+     << "-design, and every such design of S^" << spec.dim - 1
+     << " has cos theta >= " << b.cos_angle
      << " (Fazekas-Levenshtein; the polynomial bound in rational arithmetic, docs/theory.md)";
-  SphericalCodeDescription d = Describe(name, dim, size, RoundedDown(b.cos_angle), os.str());
+  SphericalCodeDescription d =
+      Describe(spec.name, spec.dim, spec.size, RoundedDown(b.cos_angle), os.str());
   d.angle_is_bound = true;
   return d;
-}
-
-SphericalCodeDescription LeechMinDescription() {
-  return DesignDescription("Leech-min", 24, 196560, 11, "the minimal vectors of Leech");
-}
-SphericalCodeDescription Leech4600Description() {
-  return DesignDescription("Leech-4600", 23, 4600, 7,
-                           "the Leech minimal vectors at 1/2 to one, projected");
-}
-SphericalCodeDescription Leech891Description() {
-  return DesignDescription("Leech-891", 22, 891, 5,
-                           "the Leech minimal vectors at 1/2 to two at 60 degrees, projected");
-}
-SphericalCodeDescription Leech552Description() {
-  return DesignDescription("Leech-552", 23, 552, 5,
-                           "the Leech minimal vectors at 3 to the norm-6 vector (5, 1^23)/sqrt 8, "
-                           "projected");
-}
-SphericalCodeDescription Bw16Description() {
-  return DesignDescription("BW16-min", 16, 4320, 7, "the minimal vectors of BW16");
-}
-SphericalCodeDescription K12Description() {
-  return DesignDescription("K12-min", 12, 756, 5, "the minimal vectors of K12");
 }
 
 SphericalCode Unbuilt(const SphericalCodeDescription& d);
 
 SphericalCode DesignCode(const SphericalCodeDescription& description) {
   SphericalCode code = Unbuilt(description);
-  code.points = internal::LeechDesignCodePoints(description.name);
-  code.deep_hole = internal::LeechDesignCodeHole(description.name, code.points);
+  code.points = internal::DesignCodePoints(description.name);
+  code.deep_hole = internal::DesignCodeHole(description.name, code.points);
   return code;
 }
 
@@ -206,12 +183,8 @@ SphericalCode BuildListed(int dim, const std::string& name) {
   if (name == "E6-roots") return MakeE6RootCode();
   if (name == "E6*-min") return MakeE6StarCode();
   if (name == "E7*-min") return MakeE7StarCode();
-  if (name == "Leech-552") return DesignCode(Leech552Description());
-  if (name == "K12-min") return DesignCode(K12Description());
-  if (name == "Leech-min") return DesignCode(LeechMinDescription());
-  if (name == "Leech-4600") return DesignCode(Leech4600Description());
-  if (name == "Leech-891") return DesignCode(Leech891Description());
-  if (name == "BW16-min") return DesignCode(Bw16Description());
+  if (const internal::DesignCodeSpec* spec = internal::FindDesignCodeSpec(name))
+    return DesignCode(DesignDescription(*spec));
   return MakeDnRootCode(dim);  // the only other family listed, "D<n>-roots"
 }
 
@@ -227,17 +200,11 @@ SphericalCode MakeSimplexCode(int dim) {
   CheckDim("MakeSimplexCode", dim, 1);
   const int n = dim;
   // e_1..e_{n+1} minus their centroid lie in the hyperplane sum x = 0 of
-  // R^{n+1}; the Householder reflection taking (1,..,1)/sqrt(n+1) to e_{n+1}
-  // maps that hyperplane onto the first n coordinates.
+  // R^{n+1}, in n orthonormal coordinates of it.
   Eigen::MatrixXd v = Eigen::MatrixXd::Identity(n + 1, n + 1);
   v.array() -= 1.0 / (n + 1);
-  Eigen::VectorXd w = Eigen::VectorXd::Constant(n + 1, 1.0 / std::sqrt(n + 1.0));
-  w[n] -= 1.0;
-  const Eigen::MatrixXd h =
-      Eigen::MatrixXd::Identity(n + 1, n + 1) - 2.0 * w * w.transpose() / w.squaredNorm();
-  const Eigen::MatrixXd mapped = h * v;
   SphericalCode code = Unbuilt(SimplexDescription(n));
-  code.points = mapped.topRows(n);
+  code.points = internal::HyperplaneCoordinates(Eigen::VectorXd::Ones(n + 1), v);
   code.points.colwise().normalize();
   code.deep_hole = -code.points.col(0);
   return code;
@@ -526,7 +493,7 @@ SphericalCode MakeE7StarCode() {
 }
 
 IntegerDesignCode DesignCodeIntegerForm(const std::string& name) {
-  return internal::LeechDesignCode(name);
+  return internal::DesignCodeIntegers(name);
 }
 
 std::vector<SphericalCodeDescription> CertifiedCodeDescriptions(int dim, std::int64_t max_points) {
@@ -544,12 +511,8 @@ std::vector<SphericalCodeDescription> CertifiedCodeDescriptions(int dim, std::in
   if (dim == 8) add(E8RootDescription());
   if (dim == 6) add(E6StarDescription());
   if (dim == 7) add(E7StarDescription());
-  if (dim == 12) add(K12Description());
-  if (dim == 16) add(Bw16Description());
-  if (dim == 22) add(Leech891Description());
-  if (dim == 23) add(Leech552Description());
-  if (dim == 23) add(Leech4600Description());
-  if (dim == 24) add(LeechMinDescription());
+  for (const internal::DesignCodeSpec& spec : internal::DesignCodeSpecs())
+    if (spec.dim == dim) add(DesignDescription(spec));
   std::stable_sort(codes.begin(), codes.end(),
                    [](const SphericalCodeDescription& x, const SphericalCodeDescription& y) {
                      return x.size < y.size;

@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "design_codes_internal.h"
 #include "lattice/decoders_internal.h"
-#include "leech_codes_internal.h"
 #include "spherecover/core/error.h"
 #include "spherecover/lattice/constructions.h"
 
@@ -85,18 +85,6 @@ std::uint32_t FirstOctad() {
 constexpr std::array<int, 24> kNormSix = {5, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
                                           1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
 
-constexpr std::array<const char*, 6> kDesignCodeNames = {"Leech-min", "Leech-4600", "Leech-891",
-                                                         "Leech-552", "BW16-min",   "K12-min"};
-
-void RequireName(const std::string& name) {
-  std::string listed;
-  for (const char* known : kDesignCodeNames) {
-    if (name == known) return;
-    listed += std::string(listed.empty() ? "" : ", ") + known;
-  }
-  throw InvalidArgumentError("DesignCodeIntegerForm: name = \"" + name + "\" is none of " + listed);
-}
-
 // The 756 minimal vectors of K12 in its Eisenstein form (SPLAG ch. 4 sec.
 // 9), each coordinate p + q omega as the A2 vector (p, q - p, -q) of Z^3:
 // the Eisenstein integers' inner product Re(x conj(y)) doubled, so the
@@ -159,91 +147,193 @@ std::vector<LeechInt> K12Minimal() {
   return out;
 }
 
-// The integer points of the code `name` as arrays of 24 (for BW16-min the
-// last 8 entries are zero: the 16 coordinates off the octad come first),
-// with the dimension of their span and the strength the library uses.
-std::vector<LeechInt> LeechCodeArrays(const std::string& name, int* dim, int* strength) {
-  RequireName(name);
-  if (name == "K12-min") {
-    *dim = 12;
-    *strength = 5;
-    return K12Minimal();
-  }
-  std::vector<LeechInt> all = LeechMinimal();
-  if (name == "Leech-min") {
-    *dim = 24;
-    *strength = 11;
-    return all;
-  }
+// The codes derived from the Leech minimal vectors `all`, each a filter and
+// an integer map of them.
+
+// 2x - v for the minimal vectors x at x.v = 16, v = (4, 4, 0^22): the
+// projection onto v's orthogonal complement, doubled to integers (squared
+// norm 96).
+std::vector<LeechInt> Leech4600() {
   std::vector<LeechInt> out;
-  if (name == "Leech-4600") {
-    // 2x - v for the minimal vectors x at x.v = 16: the projection onto v's
-    // orthogonal complement, doubled to integers (squared norm 96).
-    *dim = 23;
-    *strength = 7;
-    for (const LeechInt& x : all) {
-      if (!OnFirstPlane(x)) continue;
-      LeechInt y = x;
-      for (auto& e : y) e *= 2;
-      y[0] -= 4;
-      y[1] -= 4;
-      out.push_back(y);
-    }
-  } else if (name == "Leech-891") {
-    // 3x - v - w for x.v = x.w = 16 (squared norm 192), in the orthogonal
-    // complement of v and w.
-    *dim = 22;
-    *strength = 5;
-    for (const LeechInt& x : all) {
-      if (!OnFirstPlane(x) || !OnSecondPlane(x)) continue;
-      LeechInt y = x;
-      for (auto& e : y) e *= 3;
-      y[0] -= 8;
-      y[1] -= 4;
-      y[2] -= 4;
-      out.push_back(y);
-    }
-  } else if (name == "Leech-552") {
-    // 2x - v for the minimal vectors x at x.v = 24 (v = kNormSix; then v - x
-    // is minimal too): squared norm 80, orthogonal to v.
-    *dim = 23;
-    *strength = 5;
-    for (const LeechInt& x : all) {
-      int dot = 0;
-      for (std::size_t i = 0; i < 24; ++i) dot += x[i] * kNormSix[i];
-      if (dot != 24) continue;
-      LeechInt y;
-      for (std::size_t i = 0; i < 24; ++i) y[i] = static_cast<std::int8_t>(2 * x[i] - kNormSix[i]);
-      out.push_back(y);
-    }
-  } else {  // "BW16-min": the minimal vectors vanishing on an octad
-    *dim = 16;
-    *strength = 7;
-    const std::uint32_t octad = FirstOctad();
-    for (const LeechInt& x : all) {
-      bool zero = true;
-      for (int i = 0; i < 24; ++i)
-        if ((octad >> i & 1U) && x[static_cast<std::size_t>(i)] != 0) zero = false;
-      if (!zero) continue;
-      LeechInt y{};
-      int k = 0;
-      for (int i = 0; i < 24; ++i)
-        if (!(octad >> i & 1U)) y[static_cast<std::size_t>(k++)] = x[static_cast<std::size_t>(i)];
-      out.push_back(y);
-    }
+  for (const LeechInt& x : LeechMinimal()) {
+    if (!OnFirstPlane(x)) continue;
+    LeechInt y = x;
+    for (auto& e : y) e *= 2;
+    y[0] -= 4;
+    y[1] -= 4;
+    out.push_back(y);
   }
   return out;
 }
 
+// 3x - v - w for x.v = x.w = 16 (squared norm 192), in the orthogonal
+// complement of v and w.
+std::vector<LeechInt> Leech891() {
+  std::vector<LeechInt> out;
+  for (const LeechInt& x : LeechMinimal()) {
+    if (!OnFirstPlane(x) || !OnSecondPlane(x)) continue;
+    LeechInt y = x;
+    for (auto& e : y) e *= 3;
+    y[0] -= 8;
+    y[1] -= 4;
+    y[2] -= 4;
+    out.push_back(y);
+  }
+  return out;
+}
+
+// 2x - v for the minimal vectors x at x.v = 24 (v = kNormSix; then v - x is
+// minimal too): squared norm 80, orthogonal to v.
+std::vector<LeechInt> Leech552() {
+  std::vector<LeechInt> out;
+  for (const LeechInt& x : LeechMinimal()) {
+    int dot = 0;
+    for (std::size_t i = 0; i < 24; ++i) dot += x[i] * kNormSix[i];
+    if (dot != 24) continue;
+    LeechInt y;
+    for (std::size_t i = 0; i < 24; ++i) y[i] = static_cast<std::int8_t>(2 * x[i] - kNormSix[i]);
+    out.push_back(y);
+  }
+  return out;
+}
+
+// The minimal vectors vanishing on an octad, the 16 coordinates off it
+// first (the last 8 entries are zero).
+std::vector<LeechInt> Bw16Minimal() {
+  const std::uint32_t octad = FirstOctad();
+  std::vector<LeechInt> out;
+  for (const LeechInt& x : LeechMinimal()) {
+    bool zero = true;
+    for (int i = 0; i < 24; ++i)
+      if ((octad >> i & 1U) && x[static_cast<std::size_t>(i)] != 0) zero = false;
+    if (!zero) continue;
+    LeechInt y{};
+    int k = 0;
+    for (int i = 0; i < 24; ++i)
+      if (!(octad >> i & 1U)) y[static_cast<std::size_t>(k++)] = x[static_cast<std::size_t>(i)];
+    out.push_back(y);
+  }
+  return out;
+}
+
+// The integer points, one column each, as doubles.
+Eigen::MatrixXd AsColumns(const std::vector<LeechInt>& arrays, int length) {
+  Eigen::MatrixXd z(length, static_cast<Eigen::Index>(arrays.size()));
+  for (std::size_t k = 0; k < arrays.size(); ++k)
+    for (int i = 0; i < length; ++i)
+      z(i, static_cast<Eigen::Index>(k)) =
+          static_cast<double>(arrays[k][static_cast<std::size_t>(i)]);
+  return z;
+}
+
+// The integer points' coordinates in an orthonormal basis of their span
+// (not yet normalised), one function per code.
+Eigen::MatrixXd FirstCoordinates(const Eigen::MatrixXd& z, int dim) { return z.topRows(dim); }
+
+Eigen::MatrixXd Leech4600Coordinates(const Eigen::MatrixXd& z, int /*dim*/) {
+  // y_0 + y_1 = 0: the unit vector (e_0 - e_1)/sqrt 2, then e_2..e_23.
+  Eigen::MatrixXd u(23, z.cols());
+  u.row(0) = std::sqrt(2.0) * z.row(0);
+  u.bottomRows(22) = z.bottomRows(22);
+  return u;
+}
+
+Eigen::MatrixXd Leech891Coordinates(const Eigen::MatrixXd& z, int /*dim*/) {
+  // y = (a, -a, -a, ...): the unit vector (1, -1, -1)/sqrt 3, then e_3..e_23.
+  Eigen::MatrixXd u(22, z.cols());
+  u.row(0) = std::sqrt(3.0) * z.row(0);
+  u.bottomRows(21) = z.bottomRows(21);
+  return u;
+}
+
+Eigen::MatrixXd Leech552Coordinates(const Eigen::MatrixXd& z, int /*dim*/) {
+  Eigen::VectorXd v(24);
+  for (int i = 0; i < 24; ++i) v[i] = kNormSix[static_cast<std::size_t>(i)];
+  return HyperplaneCoordinates(v, z);
+}
+
+Eigen::MatrixXd K12Coordinates(const Eigen::MatrixXd& z, int /*dim*/) {
+  // Each A2 triple (a, b, c), a + b + c = 0, in the orthonormal basis
+  // (1, -1, 0)/sqrt 2, (1, 1, -2)/sqrt 6 of its plane.
+  Eigen::MatrixXd u(12, z.cols());
+  for (int i = 0; i < 6; ++i) {
+    const auto a = z.row(3 * i).array(), b = z.row(3 * i + 1).array(), c = z.row(3 * i + 2).array();
+    u.row(2 * i) = (a - b) / std::sqrt(2.0);
+    u.row(2 * i + 1) = (a + b - 2 * c) / std::sqrt(6.0);
+  }
+  return u;
+}
+
+// One row per code: its description, how many integer coordinates its
+// integer form has, its integer points and their orthonormal coordinates.
+struct DesignCodeRow {
+  DesignCodeSpec spec;
+  int length;
+  std::vector<LeechInt> (*integers)();
+  Eigen::MatrixXd (*coordinates)(const Eigen::MatrixXd& z, int dim);
+};
+
+const std::vector<DesignCodeRow>& Rows() {
+  static const std::vector<DesignCodeRow> rows = {
+      {{"Leech-min", 24, 196560, 11, "the minimal vectors of Leech"},
+       24,
+       LeechMinimal,
+       FirstCoordinates},
+      {{"Leech-4600", 23, 4600, 7, "the Leech minimal vectors at 1/2 to one, projected"},
+       24,
+       Leech4600,
+       Leech4600Coordinates},
+      {{"Leech-891", 22, 891, 5,
+        "the Leech minimal vectors at 1/2 to two at 60 degrees, projected"},
+       24,
+       Leech891,
+       Leech891Coordinates},
+      {{"Leech-552", 23, 552, 5,
+        "the Leech minimal vectors at 3 to the norm-6 vector (5, 1^23)/sqrt 8, projected"},
+       24,
+       Leech552,
+       Leech552Coordinates},
+      {{"BW16-min", 16, 4320, 7, "the minimal vectors of BW16"}, 16, Bw16Minimal, FirstCoordinates},
+      {{"K12-min", 12, 756, 5, "the minimal vectors of K12"}, 18, K12Minimal, K12Coordinates},
+  };
+  return rows;
+}
+
+const DesignCodeRow& RequireRow(const std::string& name) {
+  std::string listed;
+  for (const DesignCodeRow& row : Rows()) {
+    if (name == row.spec.name) return row;
+    listed += std::string(listed.empty() ? "" : ", ") + row.spec.name;
+  }
+  throw InvalidArgumentError("DesignCodeIntegerForm: name = \"" + name + "\" is none of " + listed);
+}
+
 }  // namespace
 
-IntegerDesignCode LeechDesignCode(const std::string& name) {
+const std::vector<DesignCodeSpec>& DesignCodeSpecs() {
+  static const std::vector<DesignCodeSpec> specs = [] {
+    std::vector<DesignCodeSpec> out;
+    for (const DesignCodeRow& row : Rows()) out.push_back(row.spec);
+    return out;
+  }();
+  return specs;
+}
+
+const DesignCodeSpec* FindDesignCodeSpec(const std::string& name) {
+  for (const DesignCodeSpec& spec : DesignCodeSpecs())
+    if (name == spec.name) return &spec;
+  return nullptr;
+}
+
+IntegerDesignCode DesignCodeIntegers(const std::string& name) {
+  const DesignCodeRow& row = RequireRow(name);
   IntegerDesignCode code;
   code.name = name;
-  const std::vector<LeechInt> arrays = LeechCodeArrays(name, &code.dim, &code.strength);
-  const std::size_t length = name == "BW16-min" ? 16 : name == "K12-min" ? 18 : 24;
+  code.dim = row.spec.dim;
+  code.strength = row.spec.strength;
+  const std::vector<LeechInt> arrays = row.integers();
   code.points.reserve(arrays.size());
-  for (const LeechInt& x : arrays) code.points.emplace_back(x.begin(), x.begin() + length);
+  for (const LeechInt& x : arrays) code.points.emplace_back(x.begin(), x.begin() + row.length);
   if (name == "Leech-min") {
     // Sign changes on a Golay codeword map Leech onto itself; twelve
     // independent codewords generate them all.
@@ -256,52 +346,26 @@ IntegerDesignCode LeechDesignCode(const std::string& name) {
   return code;
 }
 
-Eigen::MatrixXd LeechDesignCodePoints(const std::string& name) {
-  int dim = 0, strength = 0;
-  const std::vector<LeechInt> arrays = LeechCodeArrays(name, &dim, &strength);
-  Eigen::MatrixXd p(dim, static_cast<Eigen::Index>(arrays.size()));
-  // For Leech-552: the Householder reflection taking v/|v| to e_23 maps v's
-  // orthogonal complement onto the first 23 coordinates.
-  Eigen::VectorXd h(24);
-  for (int i = 0; i < 24; ++i) h[i] = kNormSix[static_cast<std::size_t>(i)];
-  h /= h.norm();
-  h[23] -= 1.0;
-  h /= h.norm();
-  for (std::size_t k = 0; k < arrays.size(); ++k) {
-    const LeechInt& y = arrays[k];
-    auto u = p.col(static_cast<Eigen::Index>(k));
-    if (name == "Leech-4600") {
-      // y_0 + y_1 = 0: the unit vector (e_0 - e_1)/sqrt 2, then e_2..e_23.
-      u[0] = std::sqrt(2.0) * static_cast<double>(y[0]);
-      for (int i = 2; i < 24; ++i) u[i - 1] = static_cast<double>(y[static_cast<std::size_t>(i)]);
-    } else if (name == "Leech-891") {
-      // y = (a, -a, -a, ...): the unit vector (1, -1, -1)/sqrt 3, then e_3..e_23.
-      u[0] = std::sqrt(3.0) * static_cast<double>(y[0]);
-      for (int i = 3; i < 24; ++i) u[i - 2] = static_cast<double>(y[static_cast<std::size_t>(i)]);
-    } else if (name == "Leech-552") {
-      Eigen::VectorXd z(24);
-      for (int i = 0; i < 24; ++i) z[i] = static_cast<double>(y[static_cast<std::size_t>(i)]);
-      z -= 2.0 * h.dot(z) * h;
-      u = z.head(23);
-    } else if (name == "K12-min") {
-      // Each A2 triple (a, b, c), a + b + c = 0, in the orthonormal basis
-      // (1, -1, 0)/sqrt 2, (1, 1, -2)/sqrt 6 of its plane.
-      for (int i = 0; i < 6; ++i) {
-        const double a = y[static_cast<std::size_t>(3 * i)];
-        const double b = y[static_cast<std::size_t>(3 * i + 1)];
-        const double c = y[static_cast<std::size_t>(3 * i + 2)];
-        u[2 * i] = (a - b) / std::sqrt(2.0);
-        u[2 * i + 1] = (a + b - 2 * c) / std::sqrt(6.0);
-      }
-    } else {
-      for (int i = 0; i < dim; ++i) u[i] = static_cast<double>(y[static_cast<std::size_t>(i)]);
-    }
-    u.normalize();
-  }
+Eigen::MatrixXd DesignCodePoints(const std::string& name) {
+  const DesignCodeRow& row = RequireRow(name);
+  Eigen::MatrixXd p = row.coordinates(AsColumns(row.integers(), row.length), row.spec.dim);
+  p.colwise().normalize();
   return p;
 }
 
-Eigen::VectorXd LeechDesignCodeHole(const std::string& name, const Eigen::MatrixXd& points) {
+Eigen::MatrixXd HyperplaneCoordinates(const Eigen::VectorXd& normal,
+                                      const Eigen::MatrixXd& points) {
+  const Eigen::Index m = normal.size();
+  Eigen::VectorXd w = normal / normal.norm();
+  w[m - 1] -= 1.0;
+  // normal along e_m already: the hyperplane is the first m - 1 coordinates.
+  if (w.squaredNorm() == 0.0) return points.topRows(m - 1);
+  const Eigen::MatrixXd h =
+      Eigen::MatrixXd::Identity(m, m) - 2.0 * w * w.transpose() / w.squaredNorm();
+  return (h * points).topRows(m - 1);
+}
+
+Eigen::VectorXd DesignCodeHole(const std::string& name, const Eigen::MatrixXd& points) {
   const auto n = points.rows();
   if (name == "Leech-min") {
     for (std::uint32_t c : GolayCodewords()) {
