@@ -120,6 +120,7 @@ struct Args {
   bool lattice_only = false;
   int threads = 0;                  // not given: all cores
   double work_budget = 0.0;         // used only when --work-budget is given
+  int refine_max_count = 0;         // used only when --refine-max-count is given
   int timing_samples = 0;           // used only when --timing-samples is given
   std::int64_t estimate_paths = 0;  // used only when --estimate-paths is given
 };
@@ -137,11 +138,12 @@ Grid QuickGrid() {
   g.options.table.work_budget = 1e7;
   g.options.table.max_points = 200'000;
   g.options.table.optimization_starts = 4;
-  // Refined up to 4-D (the table's default), from at most 10 centres: in
-  // 3-D the optimised clips of the smaller ratios, in 4-D the cross-polytope
-  // (R/eps up to 1.1547), each in about a second (3-D) or 5 s (4-D).
+  // Refined up to 4-D from at most 30 centres (both the table's defaults,
+  // so that the study's counts are the table's): in 3-D the optimised clips
+  // up to R/eps of about 2, in 4-D the cross-polytope and the D4 roots (R/eps
+  // up to sqrt 2).
   g.options.table.refine_max_dim = 4;
-  g.options.table.refine_max_count = 10;
+  g.options.table.refine_max_count = 30;
   g.options.table.refine_starts = 20;
   g.options.budget_max_points = 2'000;
   g.options.budget_tolerance = 3e-3;
@@ -395,7 +397,12 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
              "Random descents of the sampled estimate beyond the budget (0: the volume formula; "
              "default: the grid's, 4000)")
           ->default_str("");
-  runners->emplace_back(sub, [a, work_budget, timing_samples, estimate_paths]() {
+  CLI::Option* refine_max_count =
+      sub->add_option("--refine-max-count", a->refine_max_count,
+                      "Refine 2-D to 4-D covers of at most this many centres (>= 1; default: "
+                      "the grid's, 30, the covering table's)")
+          ->default_str("");
+  runners->emplace_back(sub, [a, work_budget, timing_samples, estimate_paths, refine_max_count]() {
     // Parsed identically on every rank.
     if (a->cores < 1 || a->cores > 1'000'000) {
       throw InvalidArgumentError("--cores: " + std::to_string(a->cores) + " must be in 1..1000000");
@@ -427,6 +434,13 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
                                    " must be >= 0");
       }
       options.table.estimate_paths = a->estimate_paths;
+    }
+    if (refine_max_count->count() > 0) {
+      if (a->refine_max_count < 1) {
+        throw InvalidArgumentError("--refine-max-count: " + std::to_string(a->refine_max_count) +
+                                   " must be >= 1");
+      }
+      options.table.refine_max_count = a->refine_max_count;
     }
     if (timing_samples->count() > 0) {
       if (a->timing_samples < 1 || a->timing_samples > 1000) {
@@ -481,12 +495,18 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       // A row's options are compared with table.refine_max_dim reduced to
       // what it means for the row's dimension, whether the row is refined
       // (as SameTableOptions compares the covering table's rows): a 5-D row
-      // is the same whether 2 or 4 dimensions are refined. Other results
-      // (dim 0) are compared whole.
+      // is the same whether 2 or 4 dimensions are refined, and whatever the
+      // refinement's own settings. Other results (dim 0) are compared whole.
       const auto for_dim = [](json o, int dim) {
         if (dim > 0 && o.contains("table") && o["table"].contains("refine_max_dim")) {
-          json& r = o["table"]["refine_max_dim"];
-          r = r.is_number_integer() && dim <= r.get<int>() ? "refined" : "not refined";
+          json& t = o["table"];
+          json& r = t["refine_max_dim"];
+          const bool refined = r.is_number_integer() && dim <= r.get<int>();
+          r = refined ? "refined" : "not refined";
+          if (!refined) {
+            for (const char* key : {"refine_max_count", "refine_starts", "refine_hops"})
+              t.erase(key);
+          }
         }
         return o;
       };
@@ -543,6 +563,7 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     if (a->work_budget != 0.0) command << " --work-budget " << a->work_budget;
     if (a->timing_samples != 0) command << " --timing-samples " << a->timing_samples;
     if (estimate_paths->count() > 0) command << " --estimate-paths " << a->estimate_paths;
+    if (refine_max_count->count() > 0) command << " --refine-max-count " << a->refine_max_count;
 
     auto assemble = [&](bool requested_only) {
       json out;

@@ -570,6 +570,8 @@ const Row kStudy[] = {
     {"study --no-plots --dims 2 --work-budget 0", kUsage, R"(--work-budget.*0)"},
     {"study --no-plots --dims 2 --work-budget nan", kUsage, R"(--work-budget.*nan)"},
     {"study --no-plots --dims 2 --timing-samples 0", kUsage, R"(--timing-samples.*0)"},
+    {"study --no-plots --dims 2 --refine-max-count 0", kUsage, R"(--refine-max-count.*0)"},
+    {"study --no-plots --dims 2 --refine-max-count x", kUsage, R"(--refine-max-count)"},
     {"study --no-plots --dims 2 --out @DIR@/a_file", kUsage, R"(--out.*a_file)"},
     {"study --no-plots --dims 2 --frobnicate", kUsage, R"(--frobnicate)"},
     // An existing study.json that is not one: refused (3), never replaced

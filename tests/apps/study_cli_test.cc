@@ -139,10 +139,13 @@ TEST(StudyCliTest, EveryDimensionHasARowAndTheRunResumes) {
 //   4-D, r = e^0.02 + (e^0.02 - 1) = 1.0404: n + 1 = 5 balls cover at most
 //   1/sqrt(1 - 1/n^2) = 1.0328 (Euler's inequality for the simplex), so at
 //   least 6, which is what the refinement of the cross-polytope (8) finds.
+// A third row is refined from more than 10 centres (the grid's limit is the
+// covering table's 30): 3-D at r = 2 e^0.2 - 1 = 1.4428, from the 15 of
+// optimised A3*.
 TEST(StudyCliTest, RowsUpToFourDimensionsAreRefinedAndNameTheirStart) {
   const std::string dir = FreshDir("study_cli_refined");
   const CliRun r = Spherecover(
-      "study --dims 3,4 --l-delta 0.02,0.05 --mu-ratio 1 --budgets 10 --timing-samples 1 "
+      "study --dims 3,4 --l-delta 0.02,0.05,0.2 --mu-ratio 1 --budgets 10 --timing-samples 1 "
       "--estimate-paths 100 --no-plots --out " +
       dir);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -165,6 +168,15 @@ TEST(StudyCliTest, RowsUpToFourDimensionsAreRefinedAndNameTheirStart) {
   EXPECT_EQ(four["n_centers_from"], "refined");
   EXPECT_EQ(four["n_centers_lattice"], "cross-polytope");  // the shell it started from
   EXPECT_EQ(four["n_shell"], 8);
+  const auto wide = row(3, 0.2);
+  EXPECT_NEAR(wide["ratio"].get<double>(), 1.4428, 1e-4);
+  EXPECT_GT(wide["n_optimized"].get<int>(), 10) << wide.dump(1);
+  EXPECT_EQ(wide["n_centers_from"], "refined") << wide.dump(1);
+  EXPECT_LT(wide["n_centers"].get<int>(), wide["n_optimized"].get<int>());
+  EXPECT_TRUE(wide["n_refined_exact"].get<bool>());
+  EXPECT_NE(wide["n_refined_method"].get<std::string>().find("certificate exact"),
+            std::string::npos)
+      << wide["n_refined_method"];
   fs::remove_all(dir);
 }
 
@@ -189,7 +201,7 @@ TEST(StudyCliTest, RowsDoNotDependOnTheThreadCount) {
   const std::string one = FreshDir("study_cli_one"), two = FreshDir("study_cli_two");
   const std::string grid =
       "study --dims 2-4,23 --l-delta 0.1,1 --mu-ratio 2 --budgets 10,100 --timing-samples 1 "
-      "--work-budget 1e6 --estimate-paths 100 --no-plots";
+      "--work-budget 1e6 --estimate-paths 100 --refine-max-count 10 --no-plots";
   const CliRun a = Spherecover(grid + " --threads 1 --out " + one);
   const CliRun b = Spherecover(grid + " --threads 2 --out " + two);
   ASSERT_EQ(a.code, 0) << a.err;

@@ -530,6 +530,19 @@ TEST(CoveringTableTest, SameOptionsNamesTheDifference) {
   c.rank_lattices = false;
   EXPECT_FALSE(SameTableOptions(a, c, &why, 4));
   EXPECT_NE(why.find("rank_lattices true != false"), std::string::npos) << why;
+  // The refinement's own settings cannot change a row that neither refines
+  // (refine_max_dim = 4 by default).
+  CoveringTableOptions e;
+  e.refine_max_count = 10;
+  e.refine_starts = 5;
+  EXPECT_FALSE(SameTableOptions(a, e, &why));
+  EXPECT_NE(why.find("refine_max_count 30 != 10"), std::string::npos) << why;
+  EXPECT_FALSE(SameTableOptions(a, e, &why, 3));
+  EXPECT_TRUE(SameTableOptions(a, e, &why, 5));
+  e.refine_max_count = a.refine_max_count;
+  EXPECT_FALSE(SameTableOptions(a, e, &why, 4));
+  EXPECT_NE(why.find("refine_starts"), std::string::npos) << why;
+  EXPECT_TRUE(SameTableOptions(a, e, &why, 12));
   CoveringTableOptions d;
   d.estimate_paths = 0;
   EXPECT_FALSE(SameTableOptions(a, d, &why, 3));

@@ -967,6 +967,7 @@ std::vector<CoveringTableRow> ReadCoveringTableFile(const std::string& path,
 bool SameTableOptions(const CoveringTableOptions& a, const CoveringTableOptions& b,
                       std::string* why, int dim) {
   std::ostringstream os;
+  const bool refined_by_both = dim == 0 || dim <= std::min(a.refine_max_dim, b.refine_max_dim);
   if (a.work_budget != b.work_budget) {
     os << "work_budget " << a.work_budget << " != " << b.work_budget;
   } else if (a.max_points != b.max_points) {
@@ -981,11 +982,13 @@ bool SameTableOptions(const CoveringTableOptions& a, const CoveringTableOptions&
     // Only a row of a dimension that one value refines and the other not
     // differs.
     os << "refine_max_dim " << a.refine_max_dim << " != " << b.refine_max_dim;
-  } else if (a.refine_max_count != b.refine_max_count) {
+  } else if (a.refine_max_count != b.refine_max_count && refined_by_both) {
+    // The refinement's own settings matter only where both refine.
     os << "refine_max_count " << a.refine_max_count << " != " << b.refine_max_count;
-  } else if (a.refine_starts != b.refine_starts) {
+  } else if (a.refine_starts != b.refine_starts && refined_by_both) {
     os << "refine_starts " << a.refine_starts << " != " << b.refine_starts;
-  } else if (a.refine_hops != b.refine_hops && (dim == 0 || dim == 2 || dim == 3)) {
+  } else if (a.refine_hops != b.refine_hops && refined_by_both &&
+             (dim == 0 || dim == 2 || dim == 3)) {
     os << "refine_hops " << a.refine_hops << " != " << b.refine_hops;
   } else if (a.rank_lattices != b.rank_lattices) {
     os << "rank_lattices " << std::boolalpha << a.rank_lattices << " != " << b.rank_lattices;

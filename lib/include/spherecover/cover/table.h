@@ -307,9 +307,10 @@ std::vector<CoveringTableRow> ReadCoveringTableFile(const std::string& path,
 /// first field that differs and both values. With dim in 1..24, only the
 /// options that can change a row of that dimension are compared: the
 /// refinement's hops run in 2-D and 3-D only (FewerBalls, refine.h), so
-/// refine_hops is ignored for other dims, and refine_max_dim matters only
-/// for a dim that one of the two values refines and the other does not
-/// (dim = 0, the default, compares every field).
+/// refine_hops is ignored for other dims, refine_max_dim matters only for a
+/// dim that one of the two values refines and the other does not, and the
+/// refinement's settings (refine_max_count, refine_starts, refine_hops) only
+/// for a dim that both refine (dim = 0, the default, compares every field).
 bool SameTableOptions(const CoveringTableOptions& a, const CoveringTableOptions& b,
                       std::string* why, int dim = 0);
 
