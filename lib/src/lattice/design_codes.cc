@@ -147,54 +147,41 @@ std::vector<LeechInt> K12Minimal() {
   return out;
 }
 
-// The codes derived from the Leech minimal vectors `all`, each a filter and
-// an integer map of them.
-
-// 2x - v for the minimal vectors x at x.v = 16, v = (4, 4, 0^22): the
-// projection onto v's orthogonal complement, doubled to integers (squared
-// norm 96).
-std::vector<LeechInt> Leech4600() {
+// k x - v for the Leech minimal vectors x that `keep` selects: v is k times
+// the projection of those x onto the span of the vectors that select them,
+// so k x - v is the projection onto its orthogonal complement, scaled to
+// integers.
+template <typename Keep>
+std::vector<LeechInt> Projected(int k, const std::array<int, 24>& v, Keep keep) {
   std::vector<LeechInt> out;
   for (const LeechInt& x : LeechMinimal()) {
-    if (!OnFirstPlane(x)) continue;
-    LeechInt y = x;
-    for (auto& e : y) e *= 2;
-    y[0] -= 4;
-    y[1] -= 4;
+    if (!keep(x)) continue;
+    LeechInt y;
+    for (std::size_t i = 0; i < 24; ++i) y[i] = static_cast<std::int8_t>(k * x[i] - v[i]);
     out.push_back(y);
   }
   return out;
 }
 
+// 2x - v for the minimal vectors x at x.v = 16, v = (4, 4, 0^22) (squared
+// norm 96).
+std::vector<LeechInt> Leech4600() { return Projected(2, {4, 4}, OnFirstPlane); }
+
 // 3x - v - w for x.v = x.w = 16 (squared norm 192), in the orthogonal
-// complement of v and w.
+// complement of v and w = (4, 0, 4, 0^21).
 std::vector<LeechInt> Leech891() {
-  std::vector<LeechInt> out;
-  for (const LeechInt& x : LeechMinimal()) {
-    if (!OnFirstPlane(x) || !OnSecondPlane(x)) continue;
-    LeechInt y = x;
-    for (auto& e : y) e *= 3;
-    y[0] -= 8;
-    y[1] -= 4;
-    y[2] -= 4;
-    out.push_back(y);
-  }
-  return out;
+  return Projected(3, {8, 4, 4},
+                   [](const LeechInt& x) { return OnFirstPlane(x) && OnSecondPlane(x); });
 }
 
 // 2x - v for the minimal vectors x at x.v = 24 (v = kNormSix; then v - x is
 // minimal too): squared norm 80, orthogonal to v.
 std::vector<LeechInt> Leech552() {
-  std::vector<LeechInt> out;
-  for (const LeechInt& x : LeechMinimal()) {
+  return Projected(2, kNormSix, [](const LeechInt& x) {
     int dot = 0;
     for (std::size_t i = 0; i < 24; ++i) dot += x[i] * kNormSix[i];
-    if (dot != 24) continue;
-    LeechInt y;
-    for (std::size_t i = 0; i < 24; ++i) y[i] = static_cast<std::int8_t>(2 * x[i] - kNormSix[i]);
-    out.push_back(y);
-  }
-  return out;
+    return dot == 24;
+  });
 }
 
 // The minimal vectors vanishing on an octad, the 16 coordinates off it
