@@ -38,6 +38,7 @@
 #include "spherecover/core/error.h"
 #include "spherecover/cover/ball_cover.h"
 #include "spherecover/cover/lattice_cover.h"
+#include "spherecover/cover/refine.h"
 #include "spherecover/cover/shell_cover.h"
 #include "spherecover/lattice/catalog.h"
 #include "spherecover/lattice/lattice.h"
@@ -330,6 +331,32 @@ TEST(CoveringTableTest, RefinementLimits) {
   const CoveringTableRow r = ComputeCoveringTableRow(2, 2.35, o);
   EXPECT_EQ(r.refined.kind, TableCount::Kind::kNotComputed);
   EXPECT_NE(r.refined.method.find("refine_max_count = 5"), std::string::npos) << r.refined.method;
+}
+
+// A refinement beyond RefineOptions::max_seconds is a count not computed,
+// with its estimate, not an exception that ends the whole table: 3-D at
+// R/eps = 6 starts from several hundred optimised centres.
+TEST(CoveringTableTest, RefinementBeyondItsTimeLimitIsNotComputed) {
+  CoveringTableOptions o;
+  o.refine_max_count = 1000;
+  RefineOptions ro;
+  ro.starts = o.refine_starts;
+  ro.hops = o.refine_hops;
+  ro.seed = o.seed;
+  Ball ball;
+  ball.center = Eigen::VectorXd::Zero(3);
+  ball.radius = 6.0;
+  const double estimate = FewerBallsSeconds(ball, 1.0, best_covering(3), ro);
+  ASSERT_GT(estimate, ro.max_seconds) << "the premise: a refinement beyond the limit";
+  const CoveringTableRow r = ComputeCoveringTableRow(3, 6.0, o);
+  ASSERT_EQ(r.optimized.kind, TableCount::Kind::kExact) << r.optimized.method;
+  EXPECT_LE(r.optimized.value, o.refine_max_count);
+  EXPECT_EQ(r.refined.kind, TableCount::Kind::kNotComputed);
+  EXPECT_NE(r.refined.method.find("would take about"), std::string::npos) << r.refined.method;
+  EXPECT_NE(r.refined.method.find(std::to_string(r.optimized.value) + " centres"),
+            std::string::npos)
+      << r.refined.method;
+  EXPECT_EQ(r.best.value, r.optimized.value) << r.best.method;
 }
 
 TEST(CoveringTableTest, BadInput) {

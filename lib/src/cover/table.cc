@@ -341,9 +341,9 @@ std::optional<ShellCoverDesign> RefineShellStart(const CoveringTableRow& row) {
   ball.center = Eigen::VectorXd::Zero(row.dim);
   ball.radius = row.ratio;
   std::optional<ShellCoverDesign> start = internal::PlanShellRefineStart(ball, 1.0);
-  if (start && row.optimized.kind == TableCount::Kind::kExact &&
-      start->count() >= row.optimized.value) {
-    start.reset();
+  if (!start) return std::nullopt;
+  if (row.optimized.kind == TableCount::Kind::kExact && start->count() >= row.optimized.value) {
+    return std::nullopt;
   }
   return start;
 }
@@ -644,28 +644,44 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
     ro.starts = options.refine_starts;
     ro.hops = options.refine_hops;
     ro.seed = options.seed;
-    const RefineSummary s = shell_start ? FewerBalls(MakeShellCover(ball, eps), ro)
-                                        : FewerBalls(ball, eps, lattice, ro);
-    const Certificate& cert = s.cover.certificate;
-    const bool certified =
-        cert.covered && cert.max_gap <= eps &&
-        (cert.kind == CertificateKind::kExact || cert.kind == CertificateKind::kLattice);
-    if (!certified) {
-      row.refined = NotComputed(std::string("not computed: the refined cover's certificate is ") +
-                                ToString(cert.kind) + (cert.covered ? "" : " and not covered"));
-    } else {
-      row.refined.kind = TableCount::Kind::kExact;
-      row.refined.value = s.cover.count();
-      row.refined.seconds = internal::SecondsSince(t);
-      // BriefReport() without its timing, so that the row is deterministic.
+    // Asked before the refinement, which would refuse with the same
+    // estimate by throwing: a row beyond the limit is a count not computed,
+    // not the end of the whole table or study.
+    // The start is built once, for the estimate and the refinement.
+    const BallCover start = shell_start ? MakeShellCover(ball, eps) : BallCover();
+    const double estimate =
+        shell_start ? FewerBallsSeconds(start, ro) : FewerBallsSeconds(ball, eps, lattice, ro);
+    const std::int64_t start_count = shell_start ? start.count() : row.optimized.value;
+    if (estimate > ro.max_seconds) {
       std::ostringstream os;
-      os << "refine (FewerBalls): " << s.cover.count() << " centres from " << s.initial_count
-         << (shell_start ? " centres of the shell cover (" + shell_start->name() + ")"
-                         : std::string(" optimised lattice centres"))
-         << ", " << s.starts_run << " starts (seed " << options.seed << "), "
-         << ToString(s.termination) << "; certificate " << ToString(cert.kind) << ", largest gap "
-         << Brief(cert.max_gap) << " <= eps = 1";
-      row.refined.method = os.str();
+      os << "not computed: the refinement (FewerBalls) from " << start_count
+         << " centres would take about " << Brief(estimate)
+         << " s (estimate) > max_seconds = " << Brief(ro.max_seconds) << " s";
+      row.refined = NotComputed(os.str());
+    } else {
+      const RefineSummary s =
+          shell_start ? FewerBalls(start, ro) : FewerBalls(ball, eps, lattice, ro);
+      const Certificate& cert = s.cover.certificate;
+      const bool certified =
+          cert.covered && cert.max_gap <= eps &&
+          (cert.kind == CertificateKind::kExact || cert.kind == CertificateKind::kLattice);
+      if (!certified) {
+        row.refined = NotComputed(std::string("not computed: the refined cover's certificate is ") +
+                                  ToString(cert.kind) + (cert.covered ? "" : " and not covered"));
+      } else {
+        row.refined.kind = TableCount::Kind::kExact;
+        row.refined.value = s.cover.count();
+        row.refined.seconds = internal::SecondsSince(t);
+        // BriefReport() without its timing, so that the row is deterministic.
+        std::ostringstream os;
+        os << "refine (FewerBalls): " << s.cover.count() << " centres from " << s.initial_count
+           << (shell_start ? " centres of the shell cover (" + shell_start->name() + ")"
+                           : std::string(" optimised lattice centres"))
+           << ", " << s.starts_run << " starts (seed " << options.seed << "), "
+           << ToString(s.termination) << "; certificate " << ToString(cert.kind) << ", largest gap "
+           << Brief(cert.max_gap) << " <= eps = 1";
+        row.refined.method = os.str();
+      }
     }
   }
   internal::DeriveCertifiedCounts(&row);
