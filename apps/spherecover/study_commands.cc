@@ -510,9 +510,30 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         }
         return o;
       };
-      auto reuse = [&](const json* stored, const json& want, const std::string& what, int dim = 0) {
+      // A budget row's refinement settings count only where its refined
+      // part runs (study.h: 2-D and 3-D, B <= refine_max_count, n <=
+      // refine_max_dim), and there only its starts and hops: elsewhere the
+      // row is the same whatever they are, and rows stored without them
+      // (before the refined part) are reused.
+      const auto for_budget = [](json o, int dim, std::int64_t budget) {
+        const auto number = [&o](const char* key) {
+          return o.contains(key) && o[key].is_number_integer() ? o[key].get<std::int64_t>() : -1;
+        };
+        const bool refined = dim >= 2 && dim <= 3 && dim <= number("refine_max_dim") &&
+                             budget <= number("refine_max_count");
+        for (const char* key : {"refine_max_dim", "refine_max_count"}) o.erase(key);
+        if (!refined) {
+          for (const char* key : {"refine_starts", "refine_hops"}) o.erase(key);
+        }
+        return o;
+      };
+      auto reuse = [&](const json* stored, const json& want, const std::string& what, int dim = 0,
+                       std::int64_t budget = 0) {
         if (!stored || a->force) return false;
-        if (for_dim(stored->at("options"), dim) != for_dim(want, dim)) {
+        const auto normal = [&](const json& o) {
+          return budget > 0 ? for_budget(o, dim, budget) : for_dim(o, dim);
+        };
+        if (normal(stored->at("options")) != normal(want)) {
           throw InvalidArgumentError("the " + what + " in " + path +
                                      " was computed with other options (" +
                                      stored->at("options").dump() + " != " + want.dump() +
@@ -542,7 +563,8 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         for (auto b = budgets.rbegin(); b != budgets.rend(); ++b) {
           const auto it = store.budgets.find({*n, *b});
           if (!reuse(it == store.budgets.end() ? nullptr : &it->second, budget_options,
-                     "budget row n = " + std::to_string(*n) + ", B = " + std::to_string(*b)))
+                     "budget row n = " + std::to_string(*n) + ", B = " + std::to_string(*b), *n,
+                     *b))
             tasks.push_back(BudgetTask(*n, *b));
         }
       }
@@ -707,6 +729,7 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
               {"lattice_max_ratio", b.value("lattice_max_ratio", b["max_ratio"].get<double>())},
               {"shell_code", b.value("shell_code", "")},
               {"shell_max_ratio", b.value("shell_max_ratio", 0.0)},
+              {"refined_max_ratio", b.value("refined_max_ratio", 0.0)},
               {"max_ratio", b["max_ratio"]},
               {"count_at_max_ratio", b["count_at_max_ratio"]},
               {"exact", b["exact"]}};
@@ -717,8 +740,8 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       WriteFileSafely(
           (fs::path(a->out) / "study_budgets.csv").string(),
           Csv(brows, {"dim", "budget", "from", "lattice", "lattice_max_ratio", "shell_code",
-                      "shell_max_ratio", "max_ratio", "count_at_max_ratio", "exact", "l_delta",
-                      "min_steady_bound_over_mu_L", "eps_over_mu_L"}),
+                      "shell_max_ratio", "refined_max_ratio", "max_ratio", "count_at_max_ratio",
+                      "exact", "l_delta", "min_steady_bound_over_mu_L", "eps_over_mu_L"}),
           true);
       std::vector<json> trows;
       for (const json& t : all["timings"]) {

@@ -35,13 +35,16 @@ def other(r):
 def approx(b):
     """'~' when a budget row's r_B rests on an estimated count: a lattice
     r_B that is not exact. A shell r_B is the exact reach of a design of at
-    most B centres (its bracket above may still rest on an estimate)."""
-    return "" if b["exact"] or b.get("from") == "shell" else "~"
+    most B centres, a refined one that of B refined balls certified exactly
+    (the bracket above either may still rest on an estimate)."""
+    return "" if b["exact"] or b.get("from") in ("shell", "refined") else "~"
 
 
 def cover(b):
-    """What reaches a budget row's r_B: its lattice, or "shell:CODE"."""
-    return "shell:" + b["shell_code"] if b.get("from") == "shell" else b["lattice"]
+    """What reaches a budget row's r_B: its lattice, "shell:CODE" or "refined"."""
+    if b.get("from") == "shell":
+        return "shell:" + b["shell_code"]
+    return "refined" if b.get("from") == "refined" else b["lattice"]
 
 
 def num(x, d=4):

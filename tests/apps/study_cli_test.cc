@@ -227,8 +227,10 @@ TEST(StudyCliTest, FiguresAreDrawnWhateverTheOutputDirectoryIsCalled) {
   std::string quoted = "'";
   for (char c : dir) quoted += (c == '\'') ? std::string("'\\''") : std::string(1, c);
   quoted += "'";
+  // At most 9 centres refined: the figures do not depend on it, and the
+  // refined part of the B = 10 budget row takes seconds under the sanitizers.
   const CliRun r = Spherecover(
-      "study --dims 2 --l-delta 0.1 --mu-ratio 0.5 --budgets 10 "
+      "study --dims 2 --l-delta 0.1 --mu-ratio 0.5 --budgets 10 --refine-max-count 9 "
       "--timing-samples 1 --out " +
       quoted);
   ASSERT_EQ(r.code, 0) << r.err;

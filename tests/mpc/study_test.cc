@@ -13,6 +13,7 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@
 #include "spherecover/cover/ball_cover.h"
 #include "spherecover/cover/certificate.h"
 #include "spherecover/cover/lattice_cover.h"
+#include "spherecover/cover/refine.h"
 #include "spherecover/cover/shell_cover.h"
 #include "spherecover/lattice/catalog.h"
 #include "spherecover/mpc/tube.h"
@@ -274,6 +276,66 @@ TEST(StudyTest, RowsAreDeterministicApartFromSeconds) {
   EXPECT_EQ(strip(StudyRowJson(a)), strip(StudyRowJson(b)));
   EXPECT_EQ(strip(BudgetResultJson(LargestRatioWithinBudget(4, 50, Small()))),
             strip(BudgetResultJson(LargestRatioWithinBudget(4, 50, Small()))));
+}
+
+// The refined part: in 2-D and 3-D, B balls of the refinement's radius r
+// cover the unit ball, so r_B = 1/r, beyond the lattice and shell parts at
+// small B. Oracles: the proven disk-covering optimum r_5 = 0.609382
+// (Bezdek 1983; Nurmela and Ostergard 2000) bounds 1/r from above in 2-D; in
+// 3-D the octahedron and the cube reach sqrt(3/2), and r_B^n <= B (volume).
+// The cover is rebuilt and its centres, scaled by r_B, checked independently
+// of the certifier: no sampled point of B(0, r_B) is farther than eps = 1
+// from its nearest centre. Small B and few starts: the 3-D search runs some
+// 40 times slower under the sanitizers.
+TEST(StudyTest, BudgetRowsInTwoAndThreeDimensionsUseTheRefinedCover) {
+  struct Case {
+    int n;
+    std::int64_t budget;
+  };
+  for (const Case& c : {Case{2, 5}, Case{3, 8}}) {
+    StudyOptions o = Small();
+    o.table.refine_max_dim = 3;
+    o.table.refine_max_count = static_cast<int>(c.budget);
+    o.table.refine_starts = c.n == 2 ? 10 : 5;
+    o.table.refine_hops = c.n == 2 ? 20 : 10;
+    const BudgetResult r = LargestRatioWithinBudget(c.n, c.budget, o);
+    ASSERT_EQ(r.from, "refined") << r.method;
+    EXPECT_TRUE(r.exact) << r.method;
+    EXPECT_EQ(r.max_ratio, r.refined_max_ratio);
+    EXPECT_EQ(r.count_at_max_ratio, c.budget);
+    EXPECT_GT(r.max_ratio, std::max(r.lattice_max_ratio, r.shell_max_ratio));
+    EXPECT_GT(r.count_above, c.budget) << r.method;
+    EXPECT_LE(std::pow(r.max_ratio, c.n), static_cast<double>(c.budget));
+    if (c.n == 2) {
+      EXPECT_LE(r.max_ratio, 1.0 / 0.609382 + 1e-5);
+    } else {
+      EXPECT_GT(r.max_ratio, std::sqrt(1.5) + 0.1);
+    }
+    RefineOptions ro;
+    ro.starts = o.table.refine_starts;
+    ro.hops = o.table.refine_hops;
+    ro.seed = o.table.seed;
+    const RefineSummary s = MinimalCoveringRadius(c.n, static_cast<int>(c.budget), ro);
+    const Eigen::MatrixXd centres = s.cover.centers * r.max_ratio;
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> gauss;
+    std::uniform_real_distribution<double> unit;
+    double worst = 0.0;
+    for (int k = 0; k < 100000; ++k) {
+      Eigen::VectorXd y(c.n);
+      for (int i = 0; i < c.n; ++i) y[i] = gauss(rng);
+      // Uniform in the ball, with every tenth point on its sphere.
+      y *= r.max_ratio * (k % 10 == 0 ? 1.0 : std::pow(unit(rng), 1.0 / c.n)) / y.norm();
+      worst = std::max(worst, (centres.colwise() - y).colwise().norm().minCoeff());
+    }
+    EXPECT_LE(worst, 1.0 + 1e-9) << "n = " << c.n;
+    // Above the count limit the refined part does not run.
+    StudyOptions fewer = o;
+    fewer.table.refine_max_count = static_cast<int>(c.budget) - 1;
+    const BudgetResult off = LargestRatioWithinBudget(c.n, c.budget, fewer);
+    EXPECT_NE(off.from, "refined");
+    EXPECT_EQ(off.refined_max_ratio, 0.0);
+  }
 }
 
 TEST(StudyTest, BudgetSearchBracketsTheLargestAdmissibleRatio) {

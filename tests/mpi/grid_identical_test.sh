@@ -69,10 +69,11 @@ compare table-resumed "$work/one/covering_table.json" "$work/resume/covering_tab
 # timings are measurements, so they are left out of the comparison).
 # 100 estimate paths: the comparison does not need precise estimates, and the
 # default 4000 take minutes in 24-D under the sanitizers. Refinement from at
-# most 10 centres: the default 30 would refine the 3-D rows from 11 and 15
-# centres, seconds each in Release and minutes under the sanitizers, for no
-# difference in what is compared.
-sargs=(study --dims "$study_dims" --l-delta 0.1,0.3 --mu-ratio 0.5 --budgets 10,100 --timing-samples 1 --estimate-paths 100 --refine-max-count 10 --no-plots)
+# most 9 centres: the default 30 would refine the 3-D rows from 11 and 15
+# centres, and the refined part of the 2-D and 3-D budget rows of B = 10 run
+# (seconds each in Release, minutes under the sanitizers), for no difference
+# in what is compared.
+sargs=(study --dims "$study_dims" --l-delta 0.1,0.3 --mu-ratio 0.5 --budgets 10,100 --timing-samples 1 --estimate-paths 100 --refine-max-count 9 --no-plots)
 "$sc" "${sargs[@]}" --out "$work/study-one" > /dev/null 2> "$work/study-one.err"
 "${mpi[@]}" "$scmpi" "${sargs[@]}" --out "$work/study-mpi" > /dev/null 2> "$work/study-mpi.err"
 compare study-file "$work/study-one/study.json" "$work/study-mpi/study.json"

@@ -21,6 +21,7 @@
 #include "mpc/study_internal.h"
 #include "spherecover/cover/ball_cover.h"
 #include "spherecover/cover/lattice_cover.h"
+#include "spherecover/cover/refine.h"
 #include "spherecover/cover/shell_cover.h"
 #include "spherecover/lattice/catalog.h"
 #include "spherecover/mpc/autodiff.h"
@@ -36,6 +37,9 @@ constexpr double kMaxLDelta = 10.0;
 constexpr double kMaxMuRatio = 1000.0;
 constexpr double kMaxRatio = 1e6;  // as the covering table
 constexpr double kMaxBudget = 1e15;
+// The dimensions where MinimalCoveringRadius certifies its radius exactly
+// (refine.h): above, it returns a shell construction or a sampled bound.
+constexpr int kMaxExactRefineDim = 3;
 
 using spherecover::internal::Brief;
 
@@ -133,7 +137,11 @@ json BudgetOptions(const StudyOptions& o) {
               {"rank_lattices", o.table.rank_lattices},
               {"estimate_paths", o.table.estimate_paths},
               {"budget_screen_paths", o.budget_screen_paths},
-              {"shell_covers", o.shell_covers}};
+              {"shell_covers", o.shell_covers},
+              {"refine_max_dim", o.table.refine_max_dim},
+              {"refine_max_count", o.table.refine_max_count},
+              {"refine_starts", o.table.refine_starts},
+              {"refine_hops", o.table.refine_hops}};
 }
 
 json TimingOptions(const StudyOptions& o) {
@@ -310,10 +318,12 @@ StudyRow ComputeStudyRow(const StudyPoint& point, const StudyOptions& options) {
 std::string BudgetResult::BriefReport() const {
   std::ostringstream os;
   os << "n = " << dim << ", budget " << budget << " ("
-     << (from == "shell" ? "shell " + shell_code : lattice) << "): r_B = " << Brief(max_ratio)
-     << " (N = " << (exact ? "" : "~") << count_at_max_ratio << "; N(" << Brief(ratio_above)
-     << ") = " << (exact ? "" : "~") << count_above << "), " << evaluations << " counts ("
-     << Brief(seconds) << " s)";
+     << (from == "shell"     ? "shell " + shell_code
+         : from == "refined" ? "refined"
+                             : lattice)
+     << "): r_B = " << Brief(max_ratio) << " (N = " << (exact ? "" : "~") << count_at_max_ratio
+     << "; N(" << Brief(ratio_above) << ") = " << (exact ? "" : "~") << count_above << "), "
+     << evaluations << " counts (" << Brief(seconds) << " s)";
   return os.str();
 }
 
@@ -431,6 +441,34 @@ BudgetResult BudgetForLattice(const Lattice& lattice, int dim, std::int64_t budg
   return result;
 }
 
+// The bracket's upper end of an r_B that a cover without a search reaches
+// (the shell and the refined part): r_B (1 + budget_tolerance), with the
+// fewest count known there, the lattice's centred count or a larger shell
+// design. Sets ratio_above, count_above and exact; returns how.
+std::string CountAbove(const Lattice& lattice, const StudyOptions& options, BudgetResult* result) {
+  result->ratio_above = result->max_ratio * (1.0 + options.budget_tolerance);
+  const LatticeCoverOptions lo = BudgetCountOptions(options);
+  Ball ball;
+  ball.center = Eigen::VectorXd::Zero(result->dim);
+  ball.radius = result->ratio_above;
+  const LatticeCoverCount above = CountLatticeCover(ball, 1.0, lattice, lo);
+  ++result->evaluations;
+  result->count_above = above.count;
+  result->exact = above.exact;
+  std::string how = "the centred " + lattice.name() + " count, " + above.method;
+  if (options.shell_covers) {
+    if (const std::optional<ShellCoverDesign> d =
+            PlanShellCover(result->dim, result->ratio_above)) {
+      if (d->count() <= above.count || !above.exact) {
+        result->count_above = d->count();
+        result->exact = true;
+        how = "shell " + d->name();
+      }
+    }
+  }
+  return how;
+}
+
 // The shell part of LargestRatioWithinBudget (study.h): the design of at
 // most `budget` centres with the largest ratio 1 / gamma replaces the
 // lattice part's r_B when it reaches further.
@@ -464,27 +502,65 @@ void ApplyShellCovers(const Lattice& lattice, std::int64_t budget, const StudyOp
   result->from = "shell";
   result->max_ratio = result->shell_max_ratio;
   result->count_at_max_ratio = within->count();
-  // Above r_B no design of at most B centres reaches; the fewest count known
-  // there is a larger design's or the lattice's centred count.
-  result->ratio_above = result->max_ratio * (1.0 + options.budget_tolerance);
-  const LatticeCoverOptions lo = BudgetCountOptions(options);
-  Ball ball;
-  ball.center = Eigen::VectorXd::Zero(dim);
-  ball.radius = result->ratio_above;
-  const LatticeCoverCount above = CountLatticeCover(ball, 1.0, lattice, lo);
-  ++result->evaluations;
-  result->count_above = above.count;
-  result->exact = above.exact;
-  std::string above_method = "the centred " + lattice.name() + " count, " + above.method;
-  if (const std::optional<ShellCoverDesign> d = PlanShellCover(dim, result->ratio_above)) {
-    if (d->count() <= above.count || !above.exact) {
-      result->count_above = d->count();
-      result->exact = true;
-      above_method = "shell " + d->name();
-    }
-  }
   result->method += os.str() + ", beyond the lattice r_B " + Brief(result->lattice_max_ratio) +
-                    ": r_B is the shell's; above it: " + above_method;
+                    ": r_B is the shell's; above it: " + CountAbove(lattice, options, result);
+}
+
+// The refined part of LargestRatioWithinBudget (study.h): in 2-D and 3-D,
+// where MinimalCoveringRadius certifies its radius exactly, the B balls of
+// radius r that it finds cover the unit ball, so scaled by 1 / r they cover
+// R/eps = 1 / r at eps = 1. It replaces r_B when it reaches further.
+void ApplyRefinedCovers(const Lattice& lattice, std::int64_t budget, const StudyOptions& options,
+                        BudgetResult* result) {
+  const int dim = result->dim;
+  const CoveringTableOptions& t = options.table;
+  if (dim < 2 || dim > kMaxExactRefineDim || dim > t.refine_max_dim ||
+      budget > t.refine_max_count) {
+    return;
+  }
+  RefineOptions ro;
+  ro.starts = t.refine_starts;
+  ro.hops = t.refine_hops;
+  ro.seed = t.seed;
+  const int count = static_cast<int>(budget);
+  std::ostringstream os;
+  os << "; refined part: MinimalCoveringRadius(" << dim << ", " << count << ")";
+  const double estimate = MinimalCoveringRadiusSeconds(dim, count, ro);
+  if (estimate > ro.max_seconds) {
+    os << " not run: about " << Brief(estimate)
+       << " s (estimate) > max_seconds = " << Brief(ro.max_seconds) << " s";
+    result->method += os.str();
+    return;
+  }
+  const RefineSummary s = MinimalCoveringRadius(dim, count, ro);
+  const Certificate& cert = s.cover.certificate;
+  if (s.termination == RefineSummary::Termination::kConstruction) {
+    // The shell part's designs, not a refined cover.
+    os << ": a shell construction, radius " << Brief(s.radius);
+    result->method += os.str();
+    return;
+  }
+  if (cert.kind != CertificateKind::kExact || !cert.covered) {
+    os << ": certificate " << ToString(cert.kind) << (cert.covered ? "" : ", not covered")
+       << ", not used";
+    result->method += os.str();
+    return;
+  }
+  result->refined_max_ratio = 1.0 / s.radius;
+  result->refined_count = s.cover.count();
+  os << ": radius " << Brief(s.radius) << " (exact; " << s.starts_run << " starts, " << s.hops_run
+     << " hops, seed " << t.seed << "), so " << result->refined_count
+     << " balls cover R/eps <= " << Brief(result->refined_max_ratio);
+  if (!(result->refined_max_ratio > result->max_ratio)) {
+    result->method += os.str() + ", not beyond r_B " + Brief(result->max_ratio);
+    return;
+  }
+  os << ", beyond r_B " << Brief(result->max_ratio) << " (" << result->from
+     << "): r_B is the refined cover's";
+  result->from = "refined";
+  result->max_ratio = result->refined_max_ratio;
+  result->count_at_max_ratio = result->refined_count;
+  result->method += os.str() + "; above it: " + CountAbove(lattice, options, result);
 }
 
 }  // namespace
@@ -501,6 +577,7 @@ BudgetResult LargestRatioWithinBudget(int dim, std::int64_t budget, const StudyO
   if (!options.table.rank_lattices) {
     BudgetResult result = BudgetForLattice(best, dim, budget, options);
     ApplyShellCovers(best, budget, options, &result);
+    ApplyRefinedCovers(best, budget, options, &result);
     result.seconds = spherecover::internal::SecondsSince(t0);
     return result;
   }
@@ -540,6 +617,7 @@ BudgetResult LargestRatioWithinBudget(int dim, std::int64_t budget, const StudyO
   result.evaluations = evaluations;
   const Lattice* winner = candidates.front().lattice;
   ApplyShellCovers(*winner, budget, options, &result);
+  ApplyRefinedCovers(*winner, budget, options, &result);
   result.seconds = spherecover::internal::SecondsSince(t0);
   return result;
 }
@@ -708,6 +786,8 @@ std::string BudgetResultJson(const BudgetResult& b) {
   j["shell_code"] = b.shell_code;
   j["shell_max_ratio"] = b.shell_max_ratio;
   j["shell_count"] = b.shell_count;
+  j["refined_max_ratio"] = b.refined_max_ratio;
+  j["refined_count"] = b.refined_count;
   j["max_ratio"] = b.max_ratio;
   j["count_at_max_ratio"] = b.count_at_max_ratio;
   j["ratio_above"] = b.ratio_above;

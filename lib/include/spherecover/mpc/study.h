@@ -62,7 +62,10 @@
 /// (table.rank_lattices). The shell part needs no search: a design of c
 /// centres covers exactly the ratios r <= 1 / gamma (shell_cover.h), so its
 /// r_B is the largest 1 / gamma over the designs with c <= B, exact. The
-/// result is the larger of the two (the lattice one on a tie).
+/// refined part, in 2-D and 3-D for B <= table.refine_max_count, is
+/// 1 / r_B(B^n), the radius that MinimalCoveringRadius (cover/refine.h)
+/// finds and certifies exactly for B balls covering the unit ball. The
+/// result is the largest of the three (lattice, shell, refined on a tie).
 ///
 /// Timing. TimeRepresentativePolicy measures one nominal policy of the
 /// representative system (MakeStudySystem: n/2 double integrators, L = 1
@@ -214,8 +217,8 @@ StudyRow ComputeStudyRow(const StudyPoint& point, const StudyOptions& options = 
 struct BudgetResult {
   int dim = 0;              ///< n
   std::int64_t budget = 0;  ///< B
-  /// Which cover reaches r_B: "lattice" (the centred cover of `lattice`) or
-  /// "shell" (the design `shell_code`).
+  /// Which cover reaches r_B: "lattice" (the centred cover of `lattice`),
+  /// "shell" (the design `shell_code`) or "refined" (the refined part).
   std::string from = "lattice";
   /// The lattice part's r_B and the lattice whose centred cover reaches it: with
   /// options.table.rank_lattices (the default), the one with the largest r_B
@@ -232,11 +235,22 @@ struct BudgetResult {
   double shell_max_ratio = 0.0;
   std::int64_t shell_count = 0;
   ///@}
-  /// r_B: the largest ratio found with a count <= budget (the larger of the
-  /// two parts), and that count; the bracket's other end, whose count
-  /// exceeds the budget (for a shell r_B: r_B (1 + budget_tolerance), where
-  /// no design of at most B centres reaches, with the fewest count known
-  /// there: a larger shell design, or the centred count of `lattice`).
+  /// The refined part (2-D and 3-D, for B <= options.table.refine_max_count
+  /// and n <= options.table.refine_max_dim): 1 / r with r the radius of
+  /// MinimalCoveringRadius(n, B) (cover/refine.h, the table's refine_starts,
+  /// refine_hops and seed), certified exactly, and its centres. 0 and 0 when
+  /// it does not run, its certificate is not exact, or a shell construction
+  /// decided it (that is the shell part's).
+  ///@{
+  double refined_max_ratio = 0.0;
+  std::int64_t refined_count = 0;
+  ///@}
+  /// r_B: the largest ratio found with a count <= budget (the largest of the
+  /// three parts), and that count; the bracket's other end, whose count
+  /// exceeds the budget (for a shell or refined r_B: r_B (1 +
+  /// budget_tolerance), where no design of at most B centres and no refined
+  /// cover found reaches, with the fewest count known there: a larger shell
+  /// design, or the centred count of `lattice`).
   double max_ratio = 0.0;               ///< r_B
   std::int64_t count_at_max_ratio = 0;  ///< N(r_B) <= budget
   double ratio_above = 0.0;             ///< the bracket's upper end
@@ -261,7 +275,10 @@ struct BudgetResult {
 /// N(r) is a step function: the result is the largest ratio of the final
 /// bracket whose count is <= B. Then the shell part (with shell_covers):
 /// the largest 1 / gamma of the designs of at most B centres, which
-/// replaces the lattice r_B if larger. r_B = 1 means that no certified cover
+/// replaces the lattice r_B if larger; then the refined part (2-D and 3-D,
+/// B <= table.refine_max_count, n <= table.refine_max_dim), which replaces
+/// r_B if larger still; it is skipped, and the method says so, when
+/// MinimalCoveringRadiusSeconds exceeds an hour. r_B = 1 means that no certified cover
 /// of a mouth larger than eps fits the budget. Throws InvalidArgumentError if dim
 /// is outside 1..24, budget is outside 1..1e15 or the options are invalid.
 BudgetResult LargestRatioWithinBudget(int dim, std::int64_t budget,
