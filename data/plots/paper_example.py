@@ -55,25 +55,44 @@ def main(d):
     var = read(os.path.join(d, "variant_boundaries.csv"))
     start = meta["start"]
 
-    # Fig. 3: contours of phi, the trajectories, the horizon ends.
-    fig, ax = plt.subplots(figsize=(6.4, 6.4))
-    ax.contour(xs, ys, phi, levels=np.linspace(0.05, 0.95, 19), linewidths=0.6, cmap="viridis")
-    world(ax, meta)
-    vx, vy = col(var, "measured_x0"), col(var, "measured_x1")
-    ax.plot(np.r_[start[0], vx], np.r_[start[1], vy], "-", color="tab:orange", lw=1.2,
-            label="variant K = %g (true, boundaries)" % meta["variant"]["K"])
-    for k, p in traj.items():
-        ax.plot(p[:, 0], p[:, 1], "-", color="tab:red", lw=1.5, label="perturbed (K = 0.01)" if k == 0 else None)
-    for k, p in nom.items():
-        ax.plot(p[:, 0], p[:, 1], ":", color="tab:blue", lw=1.2, label="nominal" if k == 0 else None)
-    ax.plot(col(bnd, "measured_x0"), col(bnd, "measured_x1"), "x", color="k", ms=4, label="horizon ends")
-    ax.plot([start[0]], [start[1]], "o", color="k", ms=5, label="start")
+    # Fig. 3: contours of phi, the trajectories, the horizon ends. With the
+    # paper's gain K = 0.01 the loop moves about 0.01 in its 50 horizons, so
+    # the right panel shows it magnified around the start (the left panel
+    # marks that window); the variant's gain crosses the workspace.
+    fig, (ax, zoom) = plt.subplots(1, 2, figsize=(12.8, 6.6))
+    px = np.concatenate([p[:, 0] for p in traj.values()])
+    py = np.concatenate([p[:, 1] for p in traj.values()])
+    half = 0.6 * max(px.max() - px.min(), py.max() - py.min(), 1e-3)
+    cx, cy = 0.5 * (px.max() + px.min()), 0.5 * (py.max() + py.min())
+    window = (cx - half, cx + half, cy - half, cy + half)
+    for a, full in ((ax, True), (zoom, False)):
+        a.contour(xs, ys, phi, levels=np.linspace(0.05, 0.95, 19), linewidths=0.6, cmap="viridis")
+        world(a, meta)
+        if full:
+            vx, vy = col(var, "measured_x0"), col(var, "measured_x1")
+            a.plot(np.r_[start[0], vx], np.r_[start[1], vy], "-", color="tab:orange", lw=1.2,
+                   label="variant K = %g (true, boundaries)" % meta["variant"]["K"])
+        for k, p in traj.items():
+            a.plot(p[:, 0], p[:, 1], "-", color="tab:red", lw=1.5, label="perturbed (K = 0.01)" if k == 0 else None)
+        for k, p in nom.items():
+            a.plot(p[:, 0], p[:, 1], ":", color="tab:blue", lw=1.2, label="nominal" if k == 0 else None)
+        a.plot(col(bnd, "measured_x0"), col(bnd, "measured_x1"), "o", color="0.3", ms=2 if full else 2.5,
+               mfc="none", mew=0.6, label="horizon ends", zorder=1)
+        a.plot([start[0]], [start[1]], "o", color="k", ms=5, label="start")
+        a.set_aspect("equal")
     ax.plot([0], [0], "*", color="k", ms=8, label="goal")
-    ax.set_aspect("equal")
+    # The window is some 0.02 wide: its frame is drawn at least 0.08 wide to be seen.
+    mark = max(half, 0.04)
+    ax.add_patch(plt.Rectangle((cx - mark, cy - mark), 2 * mark, 2 * mark, fill=False, color="tab:red",
+                               lw=1.0, label="around the right panel's window"))
     ax.set_xlim(-1.05, 1.05)
     ax.set_ylim(-1.05, 1.05)
-    ax.set_title("Navigation function (kappa = 2.3), nominal and perturbed trajectories")
-    ax.legend(loc="lower left", fontsize=7)
+    ax.set_title("Navigation function (kappa = 2.3), the whole workspace")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.06), ncol=3, fontsize=7)
+    zoom.set_xlim(window[0], window[1])
+    zoom.set_ylim(window[2], window[3])
+    zoom.set_title("Paper's gain K = 0.01: %d horizons around the start" % len(bnd))
+    zoom.legend(loc="upper center", bbox_to_anchor=(0.5, -0.06), ncol=3, fontsize=7)
     for ext in ("png", "svg"):
         fig.savefig(os.path.join(d, "fig3." + ext), dpi=150, bbox_inches="tight")
     plt.close(fig)
@@ -108,7 +127,8 @@ def main(d):
         ax.set_ylim(p2[1] - 1.15 * r, p2[1] + 1.15 * r)
         ax.set_aspect("equal")
         ax.set_title(title)
-        ax.legend(loc="lower left", fontsize=7)
+        # Below the axes: inside, the legend hid circles of the cover.
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.06), ncol=3, fontsize=7)
     fig.suptitle("The first two control horizons from (%g, %g): tube mouths and their covers" % tuple(start))
     for ext in ("png", "svg"):
         fig.savefig(os.path.join(d, "fig4." + ext), dpi=150, bbox_inches="tight")
