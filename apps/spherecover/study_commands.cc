@@ -309,8 +309,8 @@ void PrintReport(const std::vector<json>& rows, const std::vector<json>& budgets
         "uncov(k) = the tube without covering after k "
         "horizons; t_pol = measured OCP time of one policy (median); hor@c = ceil(N/c) t_pol; "
         "fit = hor <= delta.\n\n";
-  os << "Budgets: r_B = the largest R*/eps whose certified cover (centred lattice or shell) has <= "
-        "B centres; smallest R* in "
+  os << "Budgets: r_B = the largest R*/eps whose certified cover (centred lattice, shell, or in "
+        "2-D and 3-D refined) has <= B centres; smallest R* in "
         "units of mu/L for each L delta ((S2) of study.h; - = unreachable)\n";
   os << std::left << std::setw(4) << "n" << std::setw(8) << "B" << std::right << std::setw(10)
      << "r_B" << std::setw(22) << "cover";
@@ -320,8 +320,9 @@ void PrintReport(const std::vector<json>& rows, const std::vector<json>& budgets
     os << std::left << std::setw(4) << b["dim"].get<int>() << std::setw(8)
        << b["budget"].get<std::int64_t>() << std::right << std::setw(10)
        << ((b["exact"] == true ? "" : "~") + Fixed(b["max_ratio"], 5)) << std::setw(22)
-       << (b.value("from", "lattice") == "shell" ? "shell " + b.value("shell_code", "")
-                                                 : b["lattice"].get<std::string>());
+       << (b.value("from", "lattice") == "shell"     ? "shell " + b.value("shell_code", "")
+           : b.value("from", "lattice") == "refined" ? std::string("refined")
+                                                     : b["lattice"].get<std::string>());
     for (const json& p : b["by_l_delta"]) {
       os << std::setw(12)
          << (p["min_steady_bound_over_mu_L"].is_null() ? "-"
