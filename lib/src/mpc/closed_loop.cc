@@ -46,8 +46,10 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g,
   out.mu = system.mu();
   out.cover = ToString(mo.cover);
   out.lattice = mo.lattice;
-  // Every tube of the controller is a Euclidean ball (tube.h).
-  out.metric = "euclidean";
+  // The norm of every tube the controller builds (RobustCoverMpc, "A
+  // weighted norm").
+  out.metric = mo.metric.size() > 0 ? "P" : "euclidean";
+  out.metric_matrix = mo.metric;
   if (mo.rate_region) out.rate_region = mo.rate_region->Describe();
   out.steady_bound = mpc.steady_bound();
   out.first_bound = mpc.first_bound();  // with the tube rate (RobustCoverMpcOptions::TubeRate)
@@ -288,6 +290,14 @@ std::string ClosedLoopJson(const ClosedLoopResult& r, bool with_boundaries) {
   j["cover"] = r.cover;
   j["lattice"] = r.lattice;
   j["metric"] = r.metric;
+  if (r.metric_matrix.size() > 0) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < r.metric_matrix.rows(); ++i)
+      rows.push_back(Vec(r.metric_matrix.row(i).transpose()));
+    j["metric_matrix"] = rows;
+  } else {
+    j["metric_matrix"] = nullptr;
+  }
   j["rate_region"] =
       r.rate_region.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.rate_region);
   j["region_state_exits"] = r.region_state_exits;

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "mpc/metric_internal.h"
 #include "mpc/sampling_internal.h"
 #include "spherecover/core/error.h"
 
@@ -44,6 +45,21 @@ double LogNorm(const Eigen::MatrixXd& J) {
 
 // Which supremum an estimate seeks.
 enum class Quantity { kLipschitz, kOneSided };
+
+// The objective of an estimate at a Jacobian J: |J|_2 or mu_2(J), or with a
+// metric P = U'U the same of U J U^{-1}, the Jacobian in the coordinates
+// y = U x where |.|_P is Euclidean (lipschitz.h, "In a weighted norm").
+struct JacobianNorm {
+  Quantity quantity = Quantity::kLipschitz;
+  Eigen::MatrixXd U, U_inv;  // empty: Euclidean
+
+  double operator()(const Eigen::MatrixXd& J) const {
+    const auto norm = quantity == Quantity::kLipschitz ? SpectralNorm : LogNorm;
+    if (U.size() == 0 || J.size() == 0) return norm(J);
+    if (!J.allFinite()) return std::numeric_limits<double>::quiet_NaN();
+    return norm(U * J * U_inv);
+  }
+};
 
 // The search space of one estimate: z = (x, u) with x in the region and u
 // in a box (u empty for a field).
@@ -156,10 +172,16 @@ Search Maximise(const Problem& p, const std::vector<Eigen::VectorXd>& starts_z,
 }
 
 std::string Method(const Search& s, const Problem& p, int samples, std::uint64_t seed,
-                   Quantity quantity, const std::string& what) {
+                   Quantity quantity, const std::string& what, bool metric) {
   std::ostringstream os;
   os.precision(6);
-  if (quantity == Quantity::kLipschitz) {
+  if (metric) {
+    if (quantity == Quantity::kLipschitz) {
+      os << "max |U J U^-1|_2, J = d" << what << "/dx, P = U'U (the norm |.|_P),";
+    } else {
+      os << "max mu_P(J) = lambda_max((M + M^T)/2), M = U J U^-1, J = d" << what << "/dx, P = U'U,";
+    }
+  } else if (quantity == Quantity::kLipschitz) {
     os << "max |d" << what << "/dx|_2";
   } else {
     os << "max lambda_max((J + J^T)/2), J = d" << what << "/dx,";
@@ -187,7 +209,8 @@ LipschitzConstant Estimate(const Problem& p, const std::vector<Eigen::VectorXd>&
   const Search s = Maximise(p, starts_z, options, kEstimateL, what);
   LipschitzConstant L;
   L.value = s.best.value;
-  L.norm = "euclidean";
+  L.norm = options.metric.size() > 0 ? "P" : "euclidean";
+  L.metric = options.metric;
   L.kind = LipschitzConstant::Kind::kEstimated;
   L.samples = samples;
   L.seed = seed;
@@ -195,7 +218,7 @@ LipschitzConstant Estimate(const Problem& p, const std::vector<Eigen::VectorXd>&
   L.margin = p.region->margin();
   L.region = RegionText(p);
   L.domain = *p.region;
-  L.method = Method(s, p, samples, seed, Quantity::kLipschitz, what);
+  L.method = Method(s, p, samples, seed, Quantity::kLipschitz, what, options.metric.size() > 0);
   return L;
 }
 
@@ -207,6 +230,8 @@ OneSidedLipschitzConstant EstimateOneSided(const Problem& p,
   const Search s = Maximise(p, starts_z, options, kEstimateOneSided, what);
   OneSidedLipschitzConstant l;
   l.value = s.best.value;
+  l.norm = options.metric.size() > 0 ? "P" : "euclidean";
+  l.metric = options.metric;
   l.kind = LipschitzConstant::Kind::kEstimated;
   l.samples = samples;
   l.seed = seed;
@@ -214,7 +239,7 @@ OneSidedLipschitzConstant EstimateOneSided(const Problem& p,
   l.margin = p.region->margin();
   l.region = RegionText(p);
   l.domain = *p.region;
-  l.method = Method(s, p, samples, seed, Quantity::kOneSided, what);
+  l.method = Method(s, p, samples, seed, Quantity::kOneSided, what, options.metric.size() > 0);
   return l;
 }
 
@@ -290,6 +315,8 @@ bool LipschitzOptions::IsValid(std::string* why) const {
     os << "ascent_starts = " << ascent_starts << " (must be >= 0)";
   } else if (ascent_iterations < 0) {
     os << "ascent_iterations = " << ascent_iterations << " (must be >= 0)";
+  } else if (const std::string rule = internal::MetricViolation(metric); !rule.empty()) {
+    os << "metric = " << internal::MetricText(metric) << "; " << rule << ")";
   } else {
     return true;
   }
@@ -299,11 +326,29 @@ bool LipschitzOptions::IsValid(std::string* why) const {
 
 namespace {
 
+// The objective of `quantity` in the options' metric, whose size is checked
+// against the region's dimension n (after IsValid).
+JacobianNorm MakeJacobianNorm(const char* function, Quantity quantity,
+                              const LipschitzOptions& options, int n) {
+  JacobianNorm norm;
+  norm.quantity = quantity;
+  if (options.metric.size() == 0) return norm;
+  if (options.metric.rows() != n) {
+    std::ostringstream os;
+    os << "options.metric is " << options.metric.rows() << "x" << options.metric.cols()
+       << ", but the region has dimension " << n << " (it must be n x n)";
+    Fail(function, os.str());
+  }
+  const Eigen::MatrixXd P = 0.5 * (options.metric + options.metric.transpose());
+  norm.U = Eigen::LLT<Eigen::MatrixXd>(P).matrixU();
+  norm.U_inv = norm.U.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(n, n));
+  return norm;
+}
+
 // The problem of a field estimate: x in the region, objective `norm` of
 // dF/dx.
 Problem FieldProblem(const char* function, const DifferentiableMap& field, const Region& region,
-                     int samples, const LipschitzOptions& options,
-                     double (*norm)(const Eigen::MatrixXd&)) {
+                     int samples, const LipschitzOptions& options, Quantity quantity) {
   const int n = region.dim();
   if (!field.eval || field.in_dim != n || field.out_dim != n) {
     std::ostringstream os;
@@ -312,6 +357,7 @@ Problem FieldProblem(const char* function, const DifferentiableMap& field, const
     Fail(function, os.str());
   }
   CheckSamples(function, samples, options);
+  const JacobianNorm norm = MakeJacobianNorm(function, quantity, options, n);
   Problem p;
   p.region = &region;
   p.objective = [&field, n, norm](const Eigen::VectorXd& z) {
@@ -326,8 +372,8 @@ Problem FieldProblem(const char* function, const DifferentiableMap& field, const
 // The same for f(x, u) of a system: z = (x, u), u in the input bounds,
 // objective `norm` of df/dx; *zs receives the starting points.
 Problem SystemProblem(const char* function, const System& system, const Region& region, int samples,
-                      std::uint64_t seed, const LipschitzOptions& options,
-                      double (*norm)(const Eigen::MatrixXd&), std::vector<Eigen::VectorXd>* zs) {
+                      std::uint64_t seed, const LipschitzOptions& options, Quantity quantity,
+                      std::vector<Eigen::VectorXd>* zs) {
   const int n = region.dim();
   const int m = system.input_dim();
   if (system.state_dim() != n) {
@@ -338,6 +384,7 @@ Problem SystemProblem(const char* function, const System& system, const Region& 
   }
   if (!system.map().eval) Fail(function, "system has no dynamics (default-constructed System)");
   CheckSamples(function, samples, options);
+  const JacobianNorm norm = MakeJacobianNorm(function, quantity, options, n);
   const InputBounds& bounds = system.bounds();
   if (m > 0 && (!bounds.bounded() || !bounds.lower.allFinite() || !bounds.upper.allFinite())) {
     Fail(function, "system \"" + system.name() +
@@ -378,7 +425,7 @@ Problem SystemProblem(const char* function, const System& system, const Region& 
 LipschitzConstant EstimateLipschitz(const DifferentiableMap& field, const Region& region,
                                     int samples, std::uint64_t seed,
                                     const LipschitzOptions& options) {
-  const Problem p = FieldProblem(kEstimateL, field, region, samples, options, SpectralNorm);
+  const Problem p = FieldProblem(kEstimateL, field, region, samples, options, Quantity::kLipschitz);
   return Estimate(p, region.Sample(samples, seed), samples, seed, options, "F");
 }
 
@@ -386,7 +433,7 @@ LipschitzConstant EstimateLipschitz(const System& system, const Region& region, 
                                     std::uint64_t seed, const LipschitzOptions& options) {
   std::vector<Eigen::VectorXd> zs;
   const Problem p =
-      SystemProblem(kEstimateL, system, region, samples, seed, options, SpectralNorm, &zs);
+      SystemProblem(kEstimateL, system, region, samples, seed, options, Quantity::kLipschitz, &zs);
   return Estimate(p, zs, samples, seed, options, "f");
 }
 
@@ -394,7 +441,8 @@ OneSidedLipschitzConstant EstimateOneSidedLipschitz(const DifferentiableMap& fie
                                                     const Region& region, int samples,
                                                     std::uint64_t seed,
                                                     const LipschitzOptions& options) {
-  const Problem p = FieldProblem(kEstimateOneSided, field, region, samples, options, LogNorm);
+  const Problem p =
+      FieldProblem(kEstimateOneSided, field, region, samples, options, Quantity::kOneSided);
   return EstimateOneSided(p, region.Sample(samples, seed), samples, seed, options, "F");
 }
 
@@ -402,8 +450,8 @@ OneSidedLipschitzConstant EstimateOneSidedLipschitz(const System& system, const 
                                                     int samples, std::uint64_t seed,
                                                     const LipschitzOptions& options) {
   std::vector<Eigen::VectorXd> zs;
-  const Problem p =
-      SystemProblem(kEstimateOneSided, system, region, samples, seed, options, LogNorm, &zs);
+  const Problem p = SystemProblem(kEstimateOneSided, system, region, samples, seed, options,
+                                  Quantity::kOneSided, &zs);
   return EstimateOneSided(p, zs, samples, seed, options, "f");
 }
 

@@ -1,11 +1,14 @@
 // Copyright 2026 The spherecover Authors.
 #include "spherecover/mpc/robust_cover_mpc.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <functional>
+#include <iomanip>
 #include <limits>
 #include <mutex>
 #include <sstream>
@@ -15,6 +18,8 @@
 #include <vector>
 
 #include "core/clock_internal.h"
+#include "cover/certify_internal.h"
+#include "mpc/metric_internal.h"
 #include "mpc/plan_rk4_internal.h"
 #include "spherecover/core/error.h"
 #include "spherecover/cover/lattice_cover.h"
@@ -51,6 +56,27 @@ constexpr double kBoundaryRoundingUlps = 64.0;
 // of an integrator.
 constexpr double kHorizonTimeSlack = 1e-12;
 
+// A bound on the relative excess of a cached cover's radius over the mouth's
+// R: the ratio is rounded up to 12 significant digits (at most 1e-11
+// relative, CoverCache) and multiplied back by eps' (an ulp); 1e-10 leaves
+// a wide margin at no measurable cost in eps'.
+constexpr double kCachedRadiusExcess = 1e-10;
+
+[[noreturn]] void FailMetric(const Eigen::MatrixXd& m, const std::string& rule) {
+  throw InvalidArgumentError("robust cover MPC: metric = " + internal::MetricText(m) + "; " + rule +
+                             ")");
+}
+
+// The ball {|y|_P <= 1} of a metric, for the cover module's P-norm
+// allowance (certify_internal.h).
+Ball MetricBall(const Eigen::MatrixXd& P) {
+  Ball b;
+  b.center = Eigen::VectorXd::Zero(P.rows());
+  b.radius = 1.0;
+  b.P = P;
+  return b;
+}
+
 }  // namespace
 
 const char* ToString(RobustCoverMpcOptions::CoverKind kind) {
@@ -81,12 +107,26 @@ void RobustCoverMpcOptions::Validate() const {
     throw InvalidArgumentError("robust cover MPC: lipschitz_kind = '" + lipschitz_kind +
                                "' (must be 'given' or 'estimated')");
   if (threads < 0) Fail("threads", threads, "must be >= 0");
+  if (const std::string rule = internal::MetricViolation(metric); !rule.empty())
+    FailMetric(metric, rule);
+  if (metric.size() > 0) {
+    const Eigen::MatrixXd P = 0.5 * (metric + metric.transpose());
+    try {
+      spherecover::internal::MetricAllowance(MetricBall(P));
+    } catch (const InvalidArgumentError& e) {
+      FailMetric(metric, std::string("too ill-conditioned for a certified cover: ") + e.what());
+    }
+  }
 }
 
-// The cover of B(0, R) at eps and its nearest-centre index.
+// The Euclidean cover of B(0, R) (at eps, or at CoverEps(R) in the y = U x
+// coordinates of a metric) with its nearest-centre index, and the cover the
+// controller exposes: the same, or with a metric the ellipsoid cover of
+// {|x|_P <= R} at eps, its centres mapped by U^{-1}.
 struct RobustCoverMpc::Mouth {
   BallCover cover;
   std::unique_ptr<NearestCenterIndex> index;
+  BallCover exposed;
 };
 
 // One job at a time on a thread of its own: ThreadPool::ParallelFor blocks
@@ -178,7 +218,76 @@ RobustCoverMpc::RobustCoverMpc(const NominalPolicy& policy, RobustCoverMpcOption
        << policy_.system().state_dim();
     throw InvalidArgumentError(os.str());
   }
+  if (options_.metric.size() > 0) {
+    if (options_.metric.rows() != policy_.system().state_dim()) {
+      std::ostringstream os;
+      os << "robust cover MPC: metric is " << options_.metric.rows() << "x"
+         << options_.metric.cols() << ", but the system's state has dimension "
+         << policy_.system().state_dim() << " (it must be n x n)";
+      throw InvalidArgumentError(os.str());
+    }
+    metric_P_ = 0.5 * (options_.metric + options_.metric.transpose());
+    const Eigen::LLT<Eigen::MatrixXd> llt(metric_P_);
+    metric_U_ = llt.matrixU();
+    metric_U_inv_ = metric_U_.triangularView<Eigen::Upper>().solve(
+        Eigen::MatrixXd::Identity(metric_P_.rows(), metric_P_.cols()));
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(metric_P_, Eigen::EigenvaluesOnly);
+    metric_sqrt_max_ = std::sqrt(eig.eigenvalues().maxCoeff());
+    metric_inv_sqrt_min_ = 1.0 / std::sqrt(eig.eigenvalues().minCoeff());
+    metric_alpha_ = spherecover::internal::MetricAllowance(MetricBall(metric_P_));
+  }
   if (options_.asynchronous_plans) background_ = std::make_unique<Background>();
+}
+
+double RobustCoverMpc::Norm(const Eigen::VectorXd& v) const {
+  if (metric_U_.size() == 0) return v.norm();
+  return (metric_U_.triangularView<Eigen::Upper>() * v).norm();
+}
+
+BallCover RobustCoverMpc::MappedToMetric(const BallCover& euclidean) const {
+  // x = U^{-1} y maps B(0, R) onto {|x|_P <= R} and every Euclidean distance
+  // in y to the P-distance in x, so the cover, its lattice frame (back =
+  // U^{-1}, the cover module's frame of an ellipsoid, ball_cover.h) and its
+  // witness map with it; the gap is raised by the P-norm's rounding
+  // allowance as the exact checks raise it (ApplyMetricAllowance).
+  BallCover x = euclidean;
+  x.ball.P = metric_P_;
+  x.eps = options_.eps;
+  x.centers = metric_U_inv_ * euclidean.centers;
+  if (x.frame.valid()) {
+    x.frame.back =
+        x.frame.back.size() == 0 ? metric_U_inv_ : Eigen::MatrixXd(metric_U_inv_ * x.frame.back);
+  }
+  if (x.certificate.witness.size() == x.ball.dim())
+    x.certificate.witness = metric_U_inv_ * x.certificate.witness;
+  const double computed = euclidean.certificate.max_gap;
+  x.certificate.max_gap =
+      spherecover::internal::MetricGapBound(x.ball, computed, x.eps, metric_alpha_);
+  x.certificate.covered = euclidean.certificate.covered &&
+                          spherecover::internal::GapCovered(x.certificate.max_gap, x.eps);
+  std::ostringstream os;
+  os << std::setprecision(17) << "; mapped to the metric P by x = U^{-1} y (P = U'U): the gap "
+     << computed << " of the Euclidean cover at eps' = " << euclidean.eps
+     << " raised by the P-norm's rounding allowance alpha = " << std::setprecision(3)
+     << metric_alpha_ << " to gap (1 + alpha) + alpha (R + 2 eps)";
+  x.certificate.method += os.str();
+  x.method += ", metric P";
+  return x;
+}
+
+double RobustCoverMpc::RoundingUnit() const {
+  // The P-norm is known to a relative alpha only (docs/theory.md, 7b).
+  return kBoundaryRoundingUlps * std::numeric_limits<double>::epsilon() + metric_alpha_;
+}
+
+double RobustCoverMpc::CoverEps(double radius) const {
+  if (metric_U_.size() == 0) return options_.eps;
+  // eps' (1 + alpha) + alpha (R' + 2 eps) = eps: the bound of the cover
+  // module's exact checks (MetricGapBound, docs/theory.md, 7b) for a cover
+  // whose computed gap is eps', on a cached ball of radius at most R'.
+  const double a = metric_alpha_;
+  return (options_.eps - a * (radius * (1.0 + kCachedRadiusExcess) + 2.0 * options_.eps)) /
+         (1.0 + a);
 }
 
 const char* ToString(RegionExitRecord::What what) {
@@ -209,16 +318,19 @@ double RobustCoverMpc::CheckStateInRegion(double time, const Eigen::VectorXd& x)
 
 bool RobustCoverMpc::CheckMouthInRegion() {
   if (!options_.rate_region) return false;
-  // B(p, R) lies in the region when p is at least R deep (Region::Depth).
+  // B(p, R) lies in the region when p is at least R deep (Region::Depth);
+  // with a metric the ellipsoid {|x - p|_P <= R} lies in B(p, R /
+  // sqrt(lambda_min(P))).
+  const double euclidean_radius = radius_ * metric_inv_sqrt_min_;
   const double depth = predicted_.allFinite() ? options_.rate_region->Depth(predicted_)
                                               : std::numeric_limits<double>::quiet_NaN();
-  if (depth >= radius_) return false;
+  if (depth >= euclidean_radius) return false;
   RegionExitRecord e;
   e.what = RegionExitRecord::What::kMouth;
   e.horizon = k_;
   e.time = t_start_ + options_.delta;
   e.point = predicted_;
-  e.excess = radius_ - depth;
+  e.excess = euclidean_radius - depth;
   e.radius = radius_;
   region_exits_.push_back(std::move(e));
   return true;
@@ -356,9 +468,11 @@ std::shared_ptr<const RobustCoverMpc::Mouth> RobustCoverMpc::MouthFor(double rad
   const int n = policy_.system().state_dim();
   auto mouth = std::make_shared<Mouth>();
   const Lattice* lattice = nullptr;
+  const bool metric = metric_U_.size() > 0;
   if (radius <= options_.eps) {
     // The mouth fits in one ball: its centre covers it (the paper's first
-    // horizon, where R1 = eps). The gap is exactly R.
+    // horizon, where R1 = eps). The gap is exactly R, in any norm: the
+    // distance to the one centre is the deviation itself.
     BallCover& c = mouth->cover;
     c.ball.center = Eigen::VectorXd::Zero(n);
     c.ball.radius = radius;
@@ -371,12 +485,23 @@ std::shared_ptr<const RobustCoverMpc::Mouth> RobustCoverMpc::MouthFor(double rad
     c.certificate.witness = Eigen::VectorXd::Zero(n);
     c.certificate.witness[0] = radius;
     c.certificate.method = "R <= eps: the ball of radius eps at the centre contains the mouth";
+    mouth->exposed = c;
+    if (metric) {
+      BallCover& x = mouth->exposed;
+      x.ball.P = metric_P_;
+      // A point at P-distance R from the centre: U^{-1} (R e_1).
+      x.certificate.witness = metric_U_inv_.col(0) * radius;
+      x.certificate.method =
+          "R <= eps: the ellipsoid |x - c|_P <= eps at the centre contains the mouth";
+    }
   } else {
     if (!options_.cover_cache) options_.cover_cache = std::make_shared<CoverCache>();
-    const auto entry = options_.cover_cache->Get(n, radius / options_.eps, options_.cover,
+    const double eps_cover = CoverEps(radius);
+    const auto entry = options_.cover_cache->Get(n, radius / eps_cover, options_.cover,
                                                  options_.lattice, options_.seed);
-    mouth->cover = Scaled(entry->cover, options_.eps, Eigen::VectorXd::Zero(n));
+    mouth->cover = Scaled(entry->cover, eps_cover, Eigen::VectorXd::Zero(n));
     lattice = entry->lattice;
+    mouth->exposed = metric ? MappedToMetric(mouth->cover) : mouth->cover;
   }
   mouth->index = std::make_unique<NearestCenterIndex>(mouth->cover, lattice);
   *seconds = spherecover::internal::SecondsSince(start);
@@ -389,7 +514,7 @@ void RobustCoverMpc::Precompute() {
   // cover translated to predicted_ (microseconds), and next_cover() must be
   // readable during the horizon without waiting for the plans.
   mouth_ = MouthFor(radius_, &next_cover_seconds_);
-  next_cover_ = mouth_->cover;
+  next_cover_ = mouth_->exposed;
   next_cover_.ball.center = predicted_;
   next_cover_.centers.colwise() += predicted_;
   if (next_cover_.certificate.witness.size() == predicted_.size())
@@ -542,7 +667,9 @@ InHorizonRecord RobustCoverMpc::Monitor(double t, const Eigen::VectorXd& measure
     rec.integration_error = track_.finite ? (track_.coarse - track_.fine).norm() + rounding
                                           : std::numeric_limits<double>::infinity();
   }
-  rec.deviation = (measured - rec.nominal).norm();
+  // A Euclidean bound, in the tube's norm: |v|_P <= sqrt(lambda_max(P)) |v|.
+  rec.integration_error *= metric_sqrt_max_;
+  rec.deviation = Norm(measured - rec.nominal);
   const double rate = options_.TubeRate();
   rec.tube_radius = TubeRadius(start_uncertainty_, policy_.system().mu(), rate, rec.elapsed);
   rec.excess = rec.deviation - rec.tube_radius;
@@ -550,10 +677,10 @@ InHorizonRecord RobustCoverMpc::Monitor(double t, const Eigen::VectorXd& measure
   // the distance to the exact nominal state, which rec.nominal misses by its
   // integration error; a start beyond eps widens R(s) by its excess times
   // e^{rate s} (R is affine in the start uncertainty); and rounding.
-  rec.tolerance = rec.integration_error + StartExcessAt(rec.elapsed) +
-                  kBoundaryRoundingUlps * std::numeric_limits<double>::epsilon() *
-                      (measured.norm() + (rec.nominal.allFinite() ? rec.nominal.norm() : 0.0) +
-                       rec.tube_radius);
+  rec.tolerance =
+      rec.integration_error + StartExcessAt(rec.elapsed) +
+      RoundingUnit() *
+          (Norm(measured) + (rec.nominal.allFinite() ? Norm(rec.nominal) : 0.0) + rec.tube_radius);
   // Written so that a NaN deviation or an infinite tolerance is an
   // exceedance, never a pass (as the boundary test).
   rec.exceeded =
@@ -585,7 +712,7 @@ const BoundaryRecord& RobustCoverMpc::Boundary(const Eigen::VectorXd& measured) 
   rec.predicted = predicted_;
   rec.tube_radius = radius_;
   rec.measured = measured;
-  rec.deviation = (measured - predicted_).norm();
+  rec.deviation = Norm(measured - predicted_);
   rec.n_centers = next_cover_.count();
   rec.cover_method = next_cover_.method;
   {
@@ -606,16 +733,22 @@ const BoundaryRecord& RobustCoverMpc::Boundary(const Eigen::VectorXd& measured) 
   // every boundary (docs/theory.md, 5a). A start farther than eps from the
   // plan's start (only within the previous tolerance) widens R by its excess
   // times e^{rate delta}.
-  rec.integration_error = predicted_error_;
-  rec.tolerance = predicted_error_ + StartExcessAt(options_.delta) +
-                  kBoundaryRoundingUlps * std::numeric_limits<double>::epsilon() *
-                      (measured.norm() + predicted_.norm() + radius_);
+  // With a metric the Euclidean integration error is converted to the
+  // P-norm, |v|_P <= sqrt(lambda_max(P)) |v|.
+  rec.integration_error = predicted_error_ * metric_sqrt_max_;
+  rec.tolerance = rec.integration_error + StartExcessAt(options_.delta) +
+                  RoundingUnit() * (Norm(measured) + Norm(predicted_) + radius_);
   const double tol = rec.tolerance;
   // Written so that a NaN deviation or an infinite tolerance (a prediction
   // that left the domain) is a violation, never a pass.
   rec.violation = !(std::isfinite(tol) && rec.deviation <= radius_ + tol);
   if (!rec.violation) {
-    const NearestCenterResult r = mouth_->index->Nearest(measured - predicted_);
+    // The index holds the Euclidean cover; with a metric it is queried in
+    // the coordinates y = U x, where its distances are the P-distances.
+    const Eigen::VectorXd offset = measured - predicted_;
+    const NearestCenterResult r = mouth_->index->Nearest(
+        metric_U_.size() > 0 ? Eigen::VectorXd(metric_U_.triangularView<Eigen::Upper>() * offset)
+                             : offset);
     rec.chosen = r.index;
     rec.chosen_center = next_cover_.centers.col(r.index);
     rec.chosen_distance = r.distance;

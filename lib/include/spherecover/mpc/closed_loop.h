@@ -107,8 +107,8 @@ struct ClosedLoopResult {
   /// given), eps, eps0, delta, mu of (6), the cover kind ("centered",
   /// "optimized", "refined", "best"; each boundary's cover_method says which
   /// was used) and lattice (a catalog name or "best"), and the metric of the
-  /// tube's norm: "euclidean", the norm of every tube the controller builds
-  /// (tube.h).
+  /// tube's norm: "euclidean" without RobustCoverMpcOptions::metric, "P" with
+  /// one, whose matrix (as given) is metric_matrix (empty when Euclidean).
   ///@{
   double lipschitz = 0.0;
   std::string lipschitz_kind;
@@ -120,6 +120,7 @@ struct ClosedLoopResult {
   std::string cover;
   std::string lattice;
   std::string metric = "euclidean";
+  Eigen::MatrixXd metric_matrix;
   ///@}
   /// The rate region (RobustCoverMpcOptions::rate_region, Region::Describe;
   /// empty without one) and every state and predicted tube mouth that left
@@ -170,7 +171,9 @@ std::string ClosedLoopCsv(const ClosedLoopResult& result, ClosedLoopTable table)
 
 /// A JSON summary (one object): the scalar fields of ClosedLoopResult (with
 /// what the run assumed: lipschitz, lipschitz_kind, tube_rate, eps, eps0,
-/// delta, mu, cover, lattice, metric, rate_region (null without one); and
+/// delta, mu, cover, lattice, metric, metric_matrix (the rows of P, null
+/// when Euclidean, so a reader of files without the key reads them as
+/// Euclidean), rate_region (null without one); and
 /// in_horizon_checks, in_horizon_exceedance_count,
 /// in_horizon_exceeded_horizons, region_state_exits, region_mouth_exits)
 /// and, when with_boundaries, every BoundaryRecord ("boundaries"), every

@@ -33,6 +33,21 @@
 /// sampled maximum is again a lower bound on the supremum. mu_2(J) <= |J|_2,
 /// and mu_2 can be negative (a contracting field).
 ///
+/// In a weighted norm. With LipschitzOptions::metric = P (symmetric positive
+/// definite, P = U'U by Cholesky) both estimators measure in |x|_P =
+/// sqrt(x' P x), i.e. in the coordinates y = U x, where the Jacobian is
+/// U J U^{-1}: the one-sided estimate maximises the logarithmic norm
+///   mu_P(J) = lambda_max((U J U^{-1} + (U J U^{-1})^T) / 2),
+/// the largest generalised eigenvalue of ((P J + J^T P) / 2, P), which is
+/// sup_{v != 0} <J v, v>_P / <v, v>_P (Soderlind 2006, above, Sec. 2 on
+/// weighted norms; the contraction metric of Lohmiller & Slotine, "On
+/// contraction analysis for non-linear systems", Automatica 34(6) (1998)
+/// 683-696), and the Lipschitz estimate the induced norm |U J U^{-1}|_2.
+/// For a non-normal J the gain can be large: A = [[-1, 10], [0, -1]] has
+/// mu_2(A) = 4 but mu_P(A) < 0 for P solving A'P + P A = -I. The rate of
+/// a controller with RobustCoverMpcOptions::metric = P must be one in the
+/// same P (docs/theory.md, "1b. Tubes in a weighted norm").
+///
 /// Every estimate holds on the set it sampled: the world's admissible
 /// points at the margin, or any Region (region.h: a ball, a box, a tube
 /// around a nominal trajectory); the result records that set (`region`,
@@ -64,9 +79,12 @@ struct LipschitzConstant {
     kEstimated,  ///< a sampled lower bound on the supremum; never certified
   };
   double value = 0.0;  ///< L >= 0 (1/s for a vector field)
-  /// The norm of Assumption 1: "euclidean" (the only one the estimator and
-  /// the tubes use), "l1" or "linf" for user-given constants.
+  /// The norm of Assumption 1: "euclidean", "P" for an estimate in a
+  /// weighted norm (LipschitzOptions::metric, kept in `metric`), or "l1" or
+  /// "linf" for user-given constants.
   std::string norm = "euclidean";
+  /// The metric P of norm "P" (empty otherwise).
+  Eigen::MatrixXd metric;
   Kind kind = Kind::kGiven;  ///< given or estimated
   /// Estimates: the number of random admissible samples (the local ascent's
   /// extra evaluations are counted in `method`) and the seed.
@@ -108,7 +126,15 @@ struct LipschitzOptions {
   /// Iterations per ascent (each costs 2 dim + 1 Jacobian evaluations with
   /// central differences plus the line search).
   int ascent_iterations = 200;
-  /// True if ascent_starts >= 0 and ascent_iterations >= 0; otherwise false,
+  /// The metric P of the norm |x|_P = sqrt(x' P x) the estimate is in
+  /// (header comment, "In a weighted norm"): empty for the Euclidean norm.
+  /// Set, it must be n x n for the region's dimension n (checked by the
+  /// estimators), finite, symmetric to a relative 1e-12 (its symmetric part
+  /// is used) and positive definite (every pivot of its LDLT factorisation
+  /// > 0), as RobustCoverMpcOptions::metric.
+  Eigen::MatrixXd metric;
+  /// True if ascent_starts >= 0, ascent_iterations >= 0 and metric is empty
+  /// or square, finite, symmetric and positive definite; otherwise false,
   /// with the field, value and rule in *why (if not null).
   bool IsValid(std::string* why) const;
 };
@@ -121,9 +147,11 @@ struct LipschitzOptions {
 /// {Clearance >= margin}, step halving) from the best
 /// options.ascent_starts samples. Every point evaluated satisfies
 /// Clearance >= margin, so value <= sup over that set of |dF/dx|_2.
-/// Deterministic per seed. kind = kEstimated.
+/// Deterministic per seed. kind = kEstimated. With options.metric the norm
+/// is |U J U^{-1}|_2 (header comment, "In a weighted norm").
 /// Throws InvalidArgumentError if the field is not R^n -> R^n, samples < 1,
-/// margin is invalid for SampleAdmissible, or the options are invalid.
+/// margin is invalid for SampleAdmissible, or the options are invalid
+/// (options.metric not n x n included).
 LipschitzConstant EstimateLipschitz(const DifferentiableMap& field, const SphereWorld& world,
                                     double margin, int samples, std::uint64_t seed,
                                     const LipschitzOptions& options = {});
@@ -146,8 +174,11 @@ LipschitzConstant EstimateLipschitz(const System& system, const SphereWorld& wor
 struct OneSidedLipschitzConstant {
   /// l (1/s for a vector field); any sign, finite.
   double value = 0.0;
-  /// The norm of the logarithmic norm: "euclidean" (mu_2) only.
+  /// The norm of the logarithmic norm: "euclidean" (mu_2), or "P" (mu_P)
+  /// for an estimate with LipschitzOptions::metric, kept in `metric`.
   std::string norm = "euclidean";
+  /// The metric P of norm "P" (empty otherwise).
+  Eigen::MatrixXd metric;
   LipschitzConstant::Kind kind = LipschitzConstant::Kind::kGiven;  ///< given or estimated
   /// Estimates: as in LipschitzConstant.
   ///@{
@@ -179,7 +210,8 @@ struct OneSidedLipschitzConstant {
 };
 
 /// l of an autonomous field F : R^n -> R^n (n = world.dim()), e.g.
-/// FeedbackPolicy::ClosedLoop(): the largest lambda_max((J + J^T)/2),
+/// FeedbackPolicy::ClosedLoop(): the largest lambda_max((J + J^T)/2)
+/// (mu_P(J) with options.metric),
 /// J = dF/dx(x), over `samples` points of world.SampleAdmissible(samples,
 /// margin, seed), then the projected gradient ascent of EstimateLipschitz
 /// (same options, same sample points for the same seed) on that objective.
@@ -187,7 +219,7 @@ struct OneSidedLipschitzConstant {
 /// value <= sup over that set of mu_2(dF/dx). May be negative.
 /// Deterministic per seed. kind = kEstimated. Throws InvalidArgumentError
 /// (message "EstimateOneSidedLipschitz: <name> = <value> ...") as
-/// EstimateLipschitz.
+/// EstimateLipschitz, and if options.metric is not n x n.
 OneSidedLipschitzConstant EstimateOneSidedLipschitz(const DifferentiableMap& field,
                                                     const SphereWorld& world, double margin,
                                                     int samples, std::uint64_t seed,

@@ -84,6 +84,37 @@
 /// boundary has no plans. (With synchronous plans the same exception leaves
 /// the Boundary() or Reset() that computes the plans.)
 ///
+/// A weighted norm (a "metric"). With RobustCoverMpcOptions::metric = P
+/// (symmetric positive definite) every deviation is measured in |x|_P =
+/// sqrt(x' P x): Theorem 1 holds verbatim in the inner product <x, y>_P =
+/// x' P y (docs/theory.md, "1b. Tubes in a weighted norm"; Lohmiller &
+/// Slotine, Automatica 34(6), 1998), with the one-sided rate l_P = sup
+/// mu_P(J) (EstimateOneSidedLipschitz with LipschitzOptions::metric), |g|_P
+/// <= mu, and eps, eps0 and R in the P-norm. The mouth is the ellipsoid
+/// {|x - p|_P <= R}, covered by ellipsoids {|x - c|_P <= eps}. In the
+/// coordinates y = U x of the Cholesky factor P = U'U it is the Euclidean
+/// ball B(U p, R), so the controller uses the Euclidean cover of B(0, R)
+/// (cached as without a metric) mapped by U^{-1}, and finds the nearest
+/// centre as the Euclidean nearest of U (measured - predicted). The cover
+/// is built at eps' slightly below eps, with eps' (1 + alpha) + alpha (R' +
+/// 2 eps) = eps, where alpha is the relative rounding of the P-norm
+/// (docs/theory.md, "7b. Ellipsoids"; about 2 n (n + 1) 2^-53 cond(P)) and
+/// R' = R (1 + 1e-10) bounds the radius of the cached cover: so the
+/// exposed cover (next_cover(), with ball.P = P) passes VerifyCover in the
+/// P-norm. Its N is that of the Euclidean ball of the same R / eps, up to
+/// that relative enlargement alpha (3 + R / eps) of the ratio, which
+/// changes N only for an R / eps within it of a count's threshold. A mouth
+/// with R <= eps is its own centre (exact in any norm: the distance to the
+/// centre is the deviation itself); VerifyCover, which adds the rounding
+/// allowance to every ellipsoid's gap, confirms that single ball when R
+/// <= eps is not within about 3 alpha eps of eps. The boundary test and
+/// Monitor compare the P-norm deviation with R plus a tolerance in the
+/// P-norm: the integration error, a Euclidean bound, times
+/// sqrt(lambda_max(P)) (|v|_P <= sqrt(lambda_max(P)) |v|), and the
+/// rounding with alpha added. The rate region's mouth check uses the
+/// Euclidean ball B(p, R / sqrt(lambda_min(P))), which contains the
+/// ellipsoid.
+///
 /// What is certified: the cover (its certificate), and the bound R given
 /// the rate and mu. What is assumed: |g| <= mu along the true trajectory and
 /// the rate (L or l) valid over the region the tube sweeps. An estimated
@@ -162,7 +193,20 @@ struct RobustCoverMpcOptions {
   /// Covers shared between controllers (may be null: each controller then
   /// keeps its own). See CoverCache.
   std::shared_ptr<CoverCache> cover_cache;
-  /// Throws InvalidArgumentError naming the field and value.
+  /// The metric P of the tube's norm |x|_P = sqrt(x' P x) (header comment,
+  /// "A weighted norm"): empty for the Euclidean norm (the paper's). Set, it
+  /// must be n x n for the system's state dimension n, finite, symmetric to
+  /// a relative 1e-12 (the symmetric part (P + P')/2 is used), positive
+  /// definite (every pivot of its LDLT factorisation > 0), and conditioned
+  /// well enough that doubles can certify a cover in its norm (the rounding
+  /// allowance alpha <= 1e-4, docs/theory.md, "7b"). Then eps, eps0, mu (of
+  /// the system), the rate (lipschitz, tube_rate) and every deviation and
+  /// radius the controller records are in |.|_P; a rate estimated in the
+  /// Euclidean norm is not one in |.|_P (EstimateOneSidedLipschitz takes
+  /// the metric, lipschitz.h).
+  Eigen::MatrixXd metric;
+  /// Throws InvalidArgumentError naming the field and value. The metric's
+  /// size against the system is checked by the controller's constructor.
   void Validate() const;
 };
 /// "centered", "optimized", "refined" or "best"; "?" for an invalid value.
@@ -202,7 +246,9 @@ struct BoundaryRecord {
   Eigen::VectorXd predicted;  ///< p_k, the centre of the tube mouth
   double tube_radius = 0.0;   ///< R of the mouth
   Eigen::VectorXd measured;   ///< the true state
-  double deviation = 0.0;  ///< |measured - predicted|; <= tube_radius + tolerance unless violated
+  /// |measured - predicted| (|.|_P with a metric); <= tube_radius + tolerance
+  /// unless violated.
+  double deviation = 0.0;
   /// The measured state was outside the mouth (deviation > tube_radius +
   /// tolerance) or farther than eps + tolerance from every centre: an
   /// assumption (|g| <= mu, L) failed and the controller replanned from the
@@ -213,8 +259,10 @@ struct BoundaryRecord {
   std::string certificate;        ///< kind and gap, e.g. "exact, gap 0.01135"
   int chosen = -1;                ///< index of the chosen centre (-1 on a violation)
   Eigen::VectorXd chosen_center;  ///< that centre (empty if deviation > tube_radius + tolerance)
-  double chosen_distance = 0.0;   ///< |measured - chosen centre| (<= eps + tolerance when covered)
-  bool decoded = false;           ///< the lattice decoder found it
+  /// |measured - chosen centre| in the tube's norm (<= eps + tolerance when
+  /// covered).
+  double chosen_distance = 0.0;
+  bool decoded = false;  ///< the lattice decoder found it
   /// Precomputation for this boundary, done during the previous horizon.
   double cover_seconds = 0.0;    ///< 0 when the cover came from the cache
   double policy_seconds = 0.0;   ///< wall time of the N plans (parallel)
@@ -225,9 +273,10 @@ struct BoundaryRecord {
   /// The slack of the boundary test (docs/theory.md, 5a), last so that the
   /// fields above keep their order. Estimated bound on |predicted - exact
   /// nominal state at t_k|, the error of the plan's integration to delta
-  /// (PlanState::error_bound, policy.h). +infinity if that integration left
-  /// the domain, which is reported as a violation (the mouth cannot be
-  /// placed).
+  /// (PlanState::error_bound, policy.h), in the tube's norm: with a metric
+  /// the Euclidean bound times sqrt(lambda_max(P)). +infinity if that
+  /// integration left the domain, which is reported as a violation (the
+  /// mouth cannot be placed).
   double integration_error = 0.0;
   /// The slack of the test: the boundary is a violation when deviation >
   /// tube_radius + tolerance, or when the chosen centre is farther than
@@ -235,9 +284,10 @@ struct BoundaryRecord {
   /// when the previous boundary's chosen centre lay at d > eps (possible
   /// only within the previous tolerance; R is affine in the start
   /// uncertainty); and 64 DBL_EPSILON (|measured| + |predicted| + R) for
-  /// the rounding of the deviation, of R and of the translated cover.
-  /// Always >= integration_error and, for a finite integration_error,
-  /// finite.
+  /// the rounding of the deviation, of R and of the translated cover (with
+  /// a metric, (64 DBL_EPSILON + alpha) times the same sum in |.|_P, alpha
+  /// the P-norm's rounding allowance). Always >= integration_error and, for
+  /// a finite integration_error, finite.
   double tolerance = 0.0;
   /// With a rate region (RobustCoverMpcOptions::rate_region): how far the
   /// measured state lay outside it (Region::Excess; 0 inside or without a
@@ -280,9 +330,11 @@ struct RegionExitRecord {
   double time = 0.0;
   Eigen::VectorXd point;  ///< the state, or the mouth's centre p
   /// A state: Region::Excess (> 0). A mouth: R - Region::Depth(p) (> 0),
-  /// by how much the ball's radius exceeds the depth of its centre.
+  /// by how much the ball's radius exceeds the depth of its centre; with a
+  /// metric R / sqrt(lambda_min(P)), the Euclidean radius of the ball that
+  /// contains the ellipsoid, in place of R.
   double excess = 0.0;
-  double radius = 0.0;  ///< the mouth's R (0 for a state)
+  double radius = 0.0;  ///< the mouth's R (0 for a state), in the tube's norm
 };
 /// "state" or "mouth"; "?" for an invalid value.
 const char* ToString(RegionExitRecord::What what);
@@ -304,7 +356,7 @@ struct InHorizonRecord {
   /// doubling as in IntegratePlan (policy.h), continued from the previous
   /// measurement of the horizon (RobustCoverMpc::Monitor).
   Eigen::VectorXd nominal;
-  double deviation = 0.0;  ///< |measured - nominal|
+  double deviation = 0.0;  ///< |measured - nominal| (|.|_P with a metric)
   /// R(s) of Theorem 1 at the controller's tube rate
   /// (RobustCoverMpcOptions::TubeRate) from the horizon's start uncertainty
   /// (eps, or eps0 after Reset and after a violation); R(delta) is the
@@ -312,13 +364,15 @@ struct InHorizonRecord {
   double tube_radius = 0.0;
   double excess = 0.0;  ///< deviation - tube_radius; negative inside the tube
   /// Estimated bound on |nominal - exact xhat(s)|, as PlanState::error_bound
-  /// (|x_h - x_{h/2}| plus rounding); +infinity if the integration left the
-  /// domain.
+  /// (|x_h - x_{h/2}| plus rounding; with a metric times
+  /// sqrt(lambda_max(P)), as BoundaryRecord::integration_error); +infinity
+  /// if the integration left the domain.
   double integration_error = 0.0;
   /// The slack, as the boundary test's (BoundaryRecord::tolerance) at s:
   /// integration_error + (d - eps)+ e^{l s} (d the distance of the
   /// horizon's start to the plan's start, when it exceeded eps within the
-  /// previous tolerance) + 64 DBL_EPSILON (|measured| + |nominal| + R(s)).
+  /// previous tolerance) + 64 DBL_EPSILON (|measured| + |nominal| + R(s))
+  /// (with a metric as BoundaryRecord::tolerance).
   double tolerance = 0.0;
   /// excess > tolerance, or the nominal state could not be integrated (an
   /// infinite integration_error): an assumption (|g| <= mu, the rate) failed
@@ -356,7 +410,8 @@ struct InHorizonRecord {
 class RobustCoverMpc {
  public:
   /// The policy must outlive the controller. Throws InvalidArgumentError
-  /// if the options are invalid (RobustCoverMpcOptions::Validate).
+  /// if the options are invalid (RobustCoverMpcOptions::Validate), or if
+  /// rate_region or metric does not have the system's state dimension.
   RobustCoverMpc(const NominalPolicy& policy, RobustCoverMpcOptions options);
   /// Joins the worker threads.
   ~RobustCoverMpc();
@@ -412,9 +467,10 @@ class RobustCoverMpc {
   ///@}
   /// The predicted end point of the current horizon (the current plan
   /// integrated to delta, IntegratePlan), the estimated bound on its
-  /// integration error (PlanState::error_bound; the next boundary's
-  /// BoundaryRecord::integration_error) and the radius of the tube mouth
-  /// around it.
+  /// integration error (PlanState::error_bound, Euclidean; the next
+  /// boundary's BoundaryRecord::integration_error, which with a metric is
+  /// it times sqrt(lambda_max(P))) and the radius of the tube mouth around
+  /// it (in the tube's norm).
   ///@{
   const Eigen::VectorXd& predicted() const { return predicted_; }
   double predicted_error() const { return predicted_error_; }
@@ -442,7 +498,9 @@ class RobustCoverMpc {
   const std::vector<RegionExitRecord>& region_exits() const { return region_exits_; }
   /// Time Reset spent computing covers before the loop started.
   double setup_seconds() const { return setup_seconds_; }
-  /// The cover of the next tube mouth (translated to predicted()).
+  /// The cover of the next tube mouth (translated to predicted()). With a
+  /// metric an ellipsoid cover: ball.P and the norm of eps and of the
+  /// certificate are P's (header comment, "A weighted norm").
   const BallCover& next_cover() const;
   /// The options and the policy given to the constructor.
   ///@{
@@ -476,6 +534,19 @@ class RobustCoverMpc {
   /// start_excess_ e^{rate s}: the widening of R(s) by a start beyond eps.
   double StartExcessAt(double s) const;
   std::shared_ptr<const Mouth> MouthFor(double radius, double* seconds);
+  /// |v| in the tube's norm: |U v| with a metric, else Euclidean.
+  double Norm(const Eigen::VectorXd& v) const;
+  /// The radius eps' < eps at which a mouth of radius R is covered in the
+  /// y = U x coordinates (header comment, "A weighted norm"); eps without
+  /// a metric.
+  double CoverEps(double radius) const;
+  /// The Euclidean cover of B(0, R) in the y coordinates as the ellipsoid
+  /// cover of {|x|_P <= R} at eps (centres, frame, witness mapped by
+  /// U^{-1}; the gap raised by the P-norm's rounding allowance).
+  BallCover MappedToMetric(const BallCover& euclidean) const;
+  /// The relative rounding of the tests' norms: 64 DBL_EPSILON, plus the
+  /// P-norm's allowance alpha with a metric.
+  double RoundingUnit() const;
   /// The rate region's checks (RobustCoverMpcOptions::rate_region): of a
   /// measured state (returns Region::Excess, 0 without a region) and of the
   /// mouth B(predicted(), tube_radius()) (returns whether it is not shown
@@ -485,6 +556,17 @@ class RobustCoverMpc {
 
   const NominalPolicy& policy_;
   RobustCoverMpcOptions options_;
+  /// The metric's parts (empty and 1, 1, 0 without one): the symmetric part
+  /// P of options_.metric, its Cholesky factor U (P = U'U, upper
+  /// triangular) and U^{-1}, sqrt(lambda_max(P)) (a Euclidean length to a
+  /// P-norm bound), 1 / sqrt(lambda_min(P)) (a P-norm radius to a
+  /// Euclidean one) and the P-norm's rounding allowance alpha.
+  ///@{
+  Eigen::MatrixXd metric_P_, metric_U_, metric_U_inv_;
+  double metric_sqrt_max_ = 1.0;
+  double metric_inv_sqrt_min_ = 1.0;
+  double metric_alpha_ = 0.0;
+  ///@}
   ThreadPool pool_;
   NominalPlan plan_;  ///< applied in the current horizon
   double t_start_ = 0.0;
