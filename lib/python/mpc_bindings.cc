@@ -347,16 +347,31 @@ reports every state and tube mouth that leaves it.)doc")
 // ---------------------------------------------------------------------------
 // Tubes and Lipschitz constants.
 
+// A metric P (None: the Euclidean norm) as a matrix; the library checks it
+// (square, finite, symmetric, positive definite) and names `metric`, so only
+// its shape as a 2-D array is checked here.
+Eigen::MatrixXd MetricArg(const py::object& metric) {
+  if (metric.is_none()) return Eigen::MatrixXd();
+  return ToMatrix(metric, "metric", -1, -1, false);
+}
+
+// A matrix result, None when empty (a Euclidean norm).
+py::object MetricResult(const Eigen::MatrixXd& metric) {
+  if (metric.size() == 0) return py::none();
+  return ToNumpy(RowMatrix(metric));
+}
+
 // The estimators' common body: a System is estimated in x, uniformly in u
 // over its bounds; anything else is a field R^dim -> R^dim (MapArg). The
 // GIL is released for the C++ work. `estimate(F, options)` is called with
 // the System or the DifferentiableMap.
 template <typename Estimate>
 auto EstimateFor(const py::object& field, int dim, int ascent_starts, int ascent_iterations,
-                 Estimate&& estimate) {
+                 const py::object& metric, Estimate&& estimate) {
   LipschitzOptions o;
   o.ascent_starts = ascent_starts;
   o.ascent_iterations = ascent_iterations;
+  o.metric = MetricArg(metric);
   if (py::isinstance<System>(field)) {
     const System s = field.cast<System>();
     py::gil_scoped_release release;
@@ -415,7 +430,11 @@ stated clearance margin, never certified).)doc")
                   py::arg("norm") = "euclidean",
                   "A user-given L (norm 'euclidean', 'l1' or 'linf'); the proof is yours.")
       .def_readonly("value", &LipschitzConstant::value)
-      .def_readonly("norm", &LipschitzConstant::norm)
+      .def_readonly("norm", &LipschitzConstant::norm,
+                    "'euclidean', 'P' (see metric), 'l1', 'linf'.")
+      .def_property_readonly(
+          "metric", [](const LipschitzConstant& l) { return MetricResult(l.metric); },
+          "The metric P of norm 'P' ((n, n) array), None otherwise.")
       .def_property_readonly(
           "kind", [](const LipschitzConstant& l) { return std::string(ToString(l.kind)); })
       .def_readonly("samples", &LipschitzConstant::samples)
@@ -432,29 +451,33 @@ stated clearance margin, never certified).)doc")
   m.def(
       "estimate_lipschitz",
       [](const py::object& field, const SphereWorld& w, double margin, int samples,
-         std::uint64_t seed, int ascent_starts, int ascent_iterations) {
-        return EstimateFor(field, w.dim(), ascent_starts, ascent_iterations,
+         std::uint64_t seed, int ascent_starts, int ascent_iterations, const py::object& metric) {
+        return EstimateFor(field, w.dim(), ascent_starts, ascent_iterations, metric,
                            [&](const auto& F, const LipschitzOptions& o) {
                              return EstimateLipschitz(F, w, margin, samples, seed, o);
                            });
       },
       py::arg("field"), py::arg("world"), py::arg("margin"), py::arg("samples") = 4000,
-      py::arg("seed") = 1, py::arg("ascent_starts") = 8, py::arg("ascent_iterations") = 200, R"doc(
+      py::arg("seed") = 1, py::arg("ascent_starts") = 8, py::arg("ascent_iterations") = 200,
+      py::arg("metric") = py::none(), R"doc(
 Estimated L of a field R^n -> R^n (a DifferentiableMap, e.g.
 FeedbackPolicy.closed_loop(), or a Python callable F(x), differentiated by
 finite differences) or of a System (in x, uniformly in u over its bounds),
-over the free space at clearance >= margin.)doc");
+over the free space at clearance >= margin. metric: a symmetric positive
+definite (n, n) matrix P to estimate the induced norm |U J U^-1|_2 in
+|x|_P = sqrt(x' P x), P = U'U (None: Euclidean).)doc");
   m.def(
       "estimate_lipschitz",
       [](const py::object& field, const Region& region, int samples, std::uint64_t seed,
-         int ascent_starts, int ascent_iterations) {
-        return EstimateFor(field, region.dim(), ascent_starts, ascent_iterations,
+         int ascent_starts, int ascent_iterations, const py::object& metric) {
+        return EstimateFor(field, region.dim(), ascent_starts, ascent_iterations, metric,
                            [&](const auto& F, const LipschitzOptions& o) {
                              return EstimateLipschitz(F, region, samples, seed, o);
                            });
       },
       py::arg("field"), py::arg("region"), py::arg("samples") = 4000, py::arg("seed") = 1,
       py::arg("ascent_starts") = 8, py::arg("ascent_iterations") = 200,
+      py::arg("metric") = py::none(),
       "The same over a Region (a ball, a box, a tube, or a world's admissible points).");
 
   py::class_<OneSidedLipschitzConstant>(m, "OneSidedLipschitzConstant", R"doc(
@@ -464,7 +487,10 @@ lower bound on the set named by `region`, never certified).)doc")
       .def_static("given", &OneSidedLipschitzConstant::Given, py::arg("value"),
                   "A user-given l (finite, any sign); the proof is yours.")
       .def_readonly("value", &OneSidedLipschitzConstant::value)
-      .def_readonly("norm", &OneSidedLipschitzConstant::norm)
+      .def_readonly("norm", &OneSidedLipschitzConstant::norm, "'euclidean' or 'P' (see metric).")
+      .def_property_readonly(
+          "metric", [](const OneSidedLipschitzConstant& l) { return MetricResult(l.metric); },
+          "The metric P of norm 'P' ((n, n) array), None otherwise.")
       .def_property_readonly(
           "kind", [](const OneSidedLipschitzConstant& l) { return std::string(ToString(l.kind)); })
       .def_readonly("samples", &OneSidedLipschitzConstant::samples)
@@ -484,29 +510,34 @@ lower bound on the set named by `region`, never certified).)doc")
   m.def(
       "estimate_one_sided_lipschitz",
       [](const py::object& field, const SphereWorld& w, double margin, int samples,
-         std::uint64_t seed, int ascent_starts, int ascent_iterations) {
-        return EstimateFor(field, w.dim(), ascent_starts, ascent_iterations,
+         std::uint64_t seed, int ascent_starts, int ascent_iterations, const py::object& metric) {
+        return EstimateFor(field, w.dim(), ascent_starts, ascent_iterations, metric,
                            [&](const auto& F, const LipschitzOptions& o) {
                              return EstimateOneSidedLipschitz(F, w, margin, samples, seed, o);
                            });
       },
       py::arg("field"), py::arg("world"), py::arg("margin"), py::arg("samples") = 4000,
-      py::arg("seed") = 1, py::arg("ascent_starts") = 8, py::arg("ascent_iterations") = 200, R"doc(
+      py::arg("seed") = 1, py::arg("ascent_starts") = 8, py::arg("ascent_iterations") = 200,
+      py::arg("metric") = py::none(), R"doc(
 Estimated one-sided Lipschitz constant l of a field R^n -> R^n or of a System
 (in x, uniformly in u over its bounds), over the free space at clearance >=
 margin: the largest lambda_max((J + J^T)/2) found by sampling and local
-ascent, as estimate_lipschitz. May be negative (a contracting field).)doc");
+ascent, as estimate_lipschitz. May be negative (a contracting field).
+metric: a symmetric positive definite (n, n) matrix P: the estimate is then
+of mu_P(J), the largest generalised eigenvalue of ((P J + J' P)/2, P), the
+rate of a tube in |x|_P (None: Euclidean, mu_2).)doc");
   m.def(
       "estimate_one_sided_lipschitz",
       [](const py::object& field, const Region& region, int samples, std::uint64_t seed,
-         int ascent_starts, int ascent_iterations) {
-        return EstimateFor(field, region.dim(), ascent_starts, ascent_iterations,
+         int ascent_starts, int ascent_iterations, const py::object& metric) {
+        return EstimateFor(field, region.dim(), ascent_starts, ascent_iterations, metric,
                            [&](const auto& F, const LipschitzOptions& o) {
                              return EstimateOneSidedLipschitz(F, region, samples, seed, o);
                            });
       },
       py::arg("field"), py::arg("region"), py::arg("samples") = 4000, py::arg("seed") = 1,
       py::arg("ascent_starts") = 8, py::arg("ascent_iterations") = 200,
+      py::arg("metric") = py::none(),
       "The same over a Region (a ball, a box, a tube, or a world's admissible points).");
 }
 
@@ -842,7 +873,7 @@ to the measured state.)doc")
                        const std::string& cover, const std::string& lattice, std::uint64_t seed,
                        int threads, std::shared_ptr<CoverCache> cache,
                        std::optional<double> tube_rate, std::optional<Region> rate_region,
-                       bool asynchronous_plans) {
+                       bool asynchronous_plans, const py::object& metric) {
              RobustCoverMpcOptions o;
              o.delta = delta;
              o.horizon = horizon;
@@ -858,6 +889,7 @@ to the measured state.)doc")
              o.tube_rate = tube_rate;
              o.rate_region = std::move(rate_region);
              o.asynchronous_plans = asynchronous_plans;
+             o.metric = MetricArg(metric);
              o.Validate();
              return std::unique_ptr<RobustCoverMpc, ReleasingDelete>(new RobustCoverMpc(policy, o));
            }),
@@ -866,7 +898,8 @@ to the measured state.)doc")
            py::arg("lipschitz_kind") = "given", py::arg("cover") = "best",
            py::arg("lattice") = "best", py::arg("seed") = 1, py::arg("threads") = 0,
            py::arg("cover_cache") = nullptr, py::arg("tube_rate") = py::none(),
-           py::arg("rate_region") = py::none(), py::arg("asynchronous_plans") = false, R"doc(
+           py::arg("rate_region") = py::none(), py::arg("asynchronous_plans") = false,
+           py::arg("metric") = py::none(), R"doc(
 delta: control horizon; eps: radius of the cover balls (the reset tube
 radius); lipschitz: L of Theorem 1 for the policy's closed loop; tube_rate:
 the rate of the tube radius, e.g. the one-sided constant l of the closed
@@ -880,7 +913,10 @@ acted on); asynchronous_plans: compute the next horizon's plans in the
 background, so that boundary returns once the chosen plan is applied (the
 next boundary, or wait_for_plans, joins them and raises what the policy
 raised there; the records are the same as without it, apart from the
-timings). The policy is kept alive by the controller.)doc")
+timings); metric: a symmetric positive definite (n, n) matrix P, so that
+every deviation, eps, eps0, mu and the rate are in |x|_P = sqrt(x' P x) and
+the mouths are covered by ellipsoids (next_cover has ball P; None: the
+Euclidean norm). The policy is kept alive by the controller.)doc")
       .def(
           "reset",
           [](RobustCoverMpc& c, const py::object& x0, double t0) {
@@ -956,7 +992,10 @@ wrong size or not finite.)doc")
       .def_property_readonly("records", &RobustCoverMpc::records)
       .def_property_readonly("violations", &RobustCoverMpc::violations)
       .def_property_readonly("setup_seconds", &RobustCoverMpc::setup_seconds)
-      .def_property_readonly("next_cover", &RobustCoverMpc::next_cover);
+      .def_property_readonly("next_cover", &RobustCoverMpc::next_cover)
+      .def_property_readonly(
+          "metric", [](const RobustCoverMpc& c) { return MetricResult(c.options().metric); },
+          "The metric P of the tube's norm ((n, n) array), None when Euclidean.");
 
   py::class_<Perturbation>(m, "Perturbation",
                            "An additive uncertainty g(t, x, u) of (5) with its claimed bound mu.")
@@ -1043,7 +1082,11 @@ wrong size or not finite.)doc")
       .def_readonly("cover", &ClosedLoopResult::cover,
                     "The cover kind asked for ('centered', ..., 'best').")
       .def_readonly("lattice", &ClosedLoopResult::lattice, "A catalog name or 'best'.")
-      .def_readonly("metric", &ClosedLoopResult::metric, "The norm of the tubes: 'euclidean'.")
+      .def_readonly("metric", &ClosedLoopResult::metric,
+                    "The norm of the tubes: 'euclidean', or 'P' with a metric.")
+      .def_property_readonly(
+          "metric_matrix", [](const ClosedLoopResult& r) { return MetricResult(r.metric_matrix); },
+          "The metric P ((n, n) array), None when Euclidean.")
       .def_readonly("rate_region", &ClosedLoopResult::rate_region,
                     "The rate region in words ('' without one).")
       .def_readonly("region_exits", &ClosedLoopResult::region_exits, "A list of RegionExitRecord.")

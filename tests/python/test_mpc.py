@@ -209,6 +209,90 @@ class MpcTest(unittest.TestCase):
         with self.assertRaisesRegex(sc.InvalidArgumentError, "measured"):
             mpc.monitor(1.1, [0.8, -0.6, 0.0])
 
+    def test_metric_tube(self):
+        # Tubes in |x|_P (docs/theory.md, 1b). The loop x' = A x with the non-normal A = [[-1, 10],
+        # [0, -1]] and P from A'P + PA = -I (solved here by its Kronecker form): mu_2(A) = 4, while
+        # mu_P(A) = -1 / (2 lambda_max(P)) < 0 (closed form: <A v, v>_P = -|v|^2 / 2), the largest
+        # generalised eigenvalue of ((PA + A'P)/2, P), which numpy computes as an oracle.
+        A = np.array([[-1.0, 10.0], [0.0, -1.0]])
+        K = np.kron(np.eye(2), A.T) + np.kron(A.T, np.eye(2))
+        P = np.linalg.solve(K, -np.eye(2).reshape(-1, order="F")).reshape(2, 2, order="F")
+        P = 0.5 * (P + P.T)
+        self.assertLess(np.abs(A.T @ P + P @ A + np.eye(2)).max(), 1e-12)
+        lambda_min, lambda_max = np.linalg.eigvalsh(P)
+        rate = -0.5 / lambda_max
+        region = sc.Region.ball([0.2, -0.1], 0.5)
+        field = lambda x: A @ np.asarray(x)  # differentiated by finite differences
+        l = sc.estimate_one_sided_lipschitz(field, region, samples=8, ascent_starts=0, metric=P)
+        generalised = np.linalg.eigvals(np.linalg.solve(P, 0.5 * (P @ A + A.T @ P))).real.max()
+        self.assertAlmostEqual(l.value, generalised, delta=1e-6)
+        self.assertAlmostEqual(l.value, rate, delta=1e-6)
+        self.assertEqual(l.norm, "P")
+        np.testing.assert_array_equal(l.metric, P)
+        euclidean = sc.estimate_one_sided_lipschitz(field, region, samples=8, ascent_starts=0)
+        self.assertAlmostEqual(euclidean.value, 4.0, delta=1e-6)
+        self.assertIsNone(euclidean.metric)
+        L = sc.estimate_lipschitz(field, region, samples=8, ascent_starts=0, metric=P)
+        induced = np.sqrt(np.linalg.eigvals(np.linalg.solve(P, A.T @ P @ A)).real.max())
+        self.assertAlmostEqual(L.value, induced, delta=1e-6 * induced)
+
+        # The controller: x' = u under u = A x, eps = 0.05, mu = 0.02, delta = 0.1, and an outward
+        # disturbance of P-norm 0.99 mu from the exact nominal e^{-s} (I + s N) x(t_k) (a small
+        # offset along P's top eigenvector fixes its direction at an exact start).
+        mu, eps, delta = 0.02, 0.05, 0.1
+        policy = sc.FeedbackPolicy(sc.single_integrator(2, mu), lambda x: A @ np.asarray(x), 0.01,
+                                   jacobian=lambda x: A)
+        options = dict(delta=delta, eps=eps, lipschitz=10.1, cover="optimized", lattice="A2*",
+                       threads=1)
+        mpc = sc.RobustCoverMpc(policy, tube_rate=rate, metric=P, **options)
+        np.testing.assert_array_equal(mpc.metric, P)
+        top = np.linalg.eigh(P)[1][:, 1] * 1e-6
+
+        def outward(t, x, u):
+            s = t - mpc.horizon_start
+            w = x - np.exp(-s) * (np.array([[1.0, 10.0 * s], [0.0, 1.0]]) @ mpc.current_plan.start) + top
+            return 0.99 * mu * w / np.sqrt(w @ P @ w)
+
+        g = sc.Perturbation(outward, bound=mu / np.sqrt(lambda_min), name="outward in P")
+        res = sc.run_closed_loop(mpc, g, [0.8, -0.4], horizons=20, log_covers=False)
+        self.assertEqual(res.violations, 0)
+        self.assertEqual(res.in_horizon_exceedance_count, 0)
+        for b in res.boundaries:
+            e = b.measured - b.predicted
+            self.assertAlmostEqual(b.deviation, np.sqrt(e @ P @ e), delta=1e-12)
+        self.assertEqual(res.metric, "P")
+        np.testing.assert_array_equal(res.metric_matrix, P)
+        import json
+        summary = json.loads(res.json())
+        self.assertEqual(summary["metric"], "P")
+        np.testing.assert_array_equal(np.array(summary["metric_matrix"]), P)
+        # The steady mouth's cover is an ellipsoid cover in P, verified exactly, with the N of the
+        # Euclidean ball of the same R / eps, and fewer centres than the Euclidean rate needs.
+        cover = mpc.next_cover
+        np.testing.assert_array_equal(cover.ball.P, P)
+        cert = sc.verify_cover(cover)
+        self.assertEqual(cert.kind, "exact")
+        self.assertTrue(cert.covered)
+        same = sc.RobustCoverMpc(policy, tube_rate=rate, **options)
+        same.reset([0.8, -0.4])
+        same.boundary(same.predicted)
+        self.assertEqual(same.next_cover.centers.shape[0], cover.centers.shape[0])
+        wide = sc.RobustCoverMpc(policy, tube_rate=4.0, **options)
+        wide.reset([0.8, -0.4])
+        wide.boundary(wide.predicted)
+        self.assertLess(cover.centers.shape[0], wide.next_cover.centers.shape[0])
+        self.assertIsNone(wide.metric)
+
+        # Bad metrics, refused with errors naming metric.
+        bad = [np.eye(3), np.eye(2)[:1], np.array([1.0, 1.0]), np.array([[1.0, 0.0], [0.0, np.nan]]),
+               np.array([[2.0, 0.5], [0.4, 1.0]]), np.array([[1.0, 2.0], [2.0, 1.0]])]
+        for m in bad:
+            with self.assertRaisesRegex(sc.InvalidArgumentError, "metric"):
+                sc.RobustCoverMpc(policy, tube_rate=rate, metric=m, **options)
+        for m in bad[1:]:
+            with self.assertRaisesRegex(sc.InvalidArgumentError, "metric"):
+                sc.estimate_one_sided_lipschitz(field, region, samples=4, metric=m)
+
     def test_asynchronous_plans_match_synchronous(self):
         # A Python law planned on a background thread while the loop runs:
         # the same records as planning before boundary returns (the
