@@ -64,14 +64,21 @@ struct HorizonLog {
 /// The result of RunClosedLoop: the logs, the tube bounds of Theorem 1 and
 /// what was observed against them (CONTRIBUTING.md, "Results and outcomes").
 struct ClosedLoopResult {
-  std::vector<HorizonLog> horizons;          ///< one per simulated horizon
-  std::vector<BoundaryRecord> boundaries;    ///< one per completed horizon
-  double max_boundary_deviation = 0.0;       ///< max over boundaries of |x - p_k|
-  double steady_bound = 0.0;                 ///< R* of (8)
-  double first_bound = 0.0;                  ///< R1 (from eps0)
-  int violations = 0;                        ///< boundaries outside the tube mouth
-  double max_perturbation = 0.0;             ///< largest |g| met by the integrator
-  bool perturbation_bound_exceeded = false;  ///< |g| > mu somewhere
+  std::vector<HorizonLog> horizons;        ///< one per simulated horizon
+  std::vector<BoundaryRecord> boundaries;  ///< one per completed horizon
+  double max_boundary_deviation = 0.0;     ///< max over boundaries of |x - p_k| (tube's norm)
+  double steady_bound = 0.0;               ///< R* of (8)
+  double first_bound = 0.0;                ///< R1 (from eps0)
+  int violations = 0;                      ///< boundaries outside the tube mouth
+  /// The largest Euclidean |g| the integrator met (Simulate), and whether
+  /// it exceeded the perturbation's bound (Perturbation::bound, also
+  /// Euclidean). With a metric P the controller's mu bounds |g|_P instead:
+  /// |g| <= mu / sqrt(lambda_max(P)) implies it, and it implies |g| <= mu /
+  /// sqrt(lambda_min(P)), the bound to give the perturbation.
+  ///@{
+  double max_perturbation = 0.0;
+  bool perturbation_bound_exceeded = false;
+  ///@}
   /// With a world: the smallest clearance of the true trajectory (negative
   /// means a collision) and the number of horizons that had one.
   ///@{

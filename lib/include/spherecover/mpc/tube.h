@@ -34,7 +34,14 @@
 /// |F(x) - F(y)| <= L |x - y|, which no one-sided bound gives) and the rate
 /// of R separately in TubeFeasibilityOptions::tube_rate.
 ///
-/// All norms are Euclidean. The functions are pure and thread-safe.
+/// The norms of CheckTubeFeasibility are Euclidean. TubeRadius,
+/// SteadyStateBound and UncoveredRadius hold in any inner-product norm:
+/// Theorem 1 holds verbatim in |x|_P = sqrt(x' P x) with eps, mu and the
+/// rate in that norm (docs/theory.md, "1b. Tubes in a weighted norm";
+/// RobustCoverMpcOptions::metric). Such a tube lies in the Euclidean one of
+/// eps / s and mu / s at the same rate, s = sqrt(lambda_min(P)), which is
+/// what CheckTubeFeasibility takes for it. The functions are pure and
+/// thread-safe.
 #ifndef SPHERECOVER_MPC_TUBE_H_
 #define SPHERECOVER_MPC_TUBE_H_
 
