@@ -306,6 +306,22 @@ TEST(MetricTube, FewerCentresInTheMetricAndItsEllipsoidCoverIsCertified) {
   EXPECT_EQ(exact.kind, CertificateKind::kExact);
   EXPECT_TRUE(exact.covered) << BriefReport(exact, eps);
   EXPECT_LE(exact.max_gap, eps * (1 + kCoverTolerance));
+  // The same with the refined cover of kBest (FewerBalls, exact-certified
+  // in 2-D), mapped to P.
+  {
+    RobustCoverMpcOptions best = o;
+    best.cover = RobustCoverMpcOptions::CoverKind::kBest;
+    RobustCoverMpc refined(policy, best);
+    refined.Reset(x0);
+    refined.Boundary(refined.predicted());
+    const BallCover& rc = refined.next_cover();
+    const Certificate rcert = VerifyCover(rc);
+    EXPECT_EQ(rcert.kind, CertificateKind::kExact);
+    EXPECT_TRUE(rcert.covered) << BriefReport(rcert, eps);
+    EXPECT_LE(rc.count(), n_metric);
+    std::printf("kBest in P: %d centres (%s), verified gap %.9g\n", rc.count(), rc.method.c_str(),
+                rcert.max_gap);
+  }
   // N is that of the Euclidean ball of the same R / eps: the controller
   // without the metric at the same rate.
   RobustCoverMpc same_ratio(policy, Options(eps, delta, loop.rate_p));
