@@ -787,7 +787,8 @@ R/eps, cover kind, lattice and seed). Thread-safe.)doc")
       .def_readonly("tube_radius", &BoundaryRecord::tube_radius)
       .def_property_readonly("measured",
                              [](const BoundaryRecord& b) { return ToNumpy(b.measured); })
-      .def_readonly("deviation", &BoundaryRecord::deviation)
+      .def_readonly("deviation", &BoundaryRecord::deviation,
+                    "|measured - predicted| in the tube's norm (|.|_P with a metric).")
       .def_readonly("integration_error", &BoundaryRecord::integration_error,
                     "Estimated bound on the predicted centre's integration error (step doubling).")
       .def_readonly("tolerance", &BoundaryRecord::tolerance,
@@ -850,7 +851,8 @@ s = t - t_k (RobustCoverMpc.monitor; run_closed_loop's in-horizon check).)doc")
       .def_property_readonly(
           "nominal", [](const InHorizonRecord& r) { return ToNumpy(r.nominal); },
           "xhat(s): the applied plan integrated to s.")
-      .def_readonly("deviation", &InHorizonRecord::deviation, "|measured - nominal|.")
+      .def_readonly("deviation", &InHorizonRecord::deviation,
+                    "|measured - nominal| in the tube's norm (|.|_P with a metric).")
       .def_readonly("tube_radius", &InHorizonRecord::tube_radius, "R(s) at the tube rate.")
       .def_readonly("excess", &InHorizonRecord::excess,
                     "deviation - tube_radius (negative inside).")
