@@ -10,7 +10,7 @@
 //  - mu_P(A) is the largest generalised eigenvalue of ((P A + A' P)/2, P),
 //    and |A|_P the square root of the largest of (A' P A, P) (Soderlind,
 //    "The logarithmic norm. History and modern theory", BIT 46 (2006)
-//    631-652, Sec. 2), computed by Eigen's GeneralizedSelfAdjointEigenSolver,
+//    631-652, on weighted norms), computed by Eigen's GeneralizedSelfAdjointEigenSolver,
 //    not by the estimator's U A U^{-1};
 //  - for A = [[-1, 10], [0, -1]]: mu_2(A) = lambda_max((A + A')/2) = -1 + 5
 //    = 4, and P solving the Lyapunov equation A'P + PA = -I (solved here by

@@ -39,7 +39,7 @@
 /// U J U^{-1}: the one-sided estimate maximises the logarithmic norm
 ///   mu_P(J) = lambda_max((U J U^{-1} + (U J U^{-1})^T) / 2),
 /// the largest generalised eigenvalue of ((P J + J^T P) / 2, P), which is
-/// sup_{v != 0} <J v, v>_P / <v, v>_P (Soderlind 2006, above, Sec. 2 on
+/// sup_{v != 0} <J v, v>_P / <v, v>_P (Soderlind 2006, above, on
 /// weighted norms; the contraction metric of Lohmiller & Slotine, "On
 /// contraction analysis for non-linear systems", Automatica 34(6) (1998)
 /// 683-696), and the Lipschitz estimate the induced norm |U J U^{-1}|_2.
