@@ -8,8 +8,8 @@
 #include <limits>
 #include <sstream>
 
+#include "cover/cell_geometry_internal.h"
 #include "cover/certify_internal.h"
-#include "cover/lattice_cover_internal.h"
 #include "cover/placement_internal.h"
 #include "spherecover/core/error.h"
 

@@ -22,7 +22,7 @@
 #include "core/data_file_internal.h"
 #include "core/format_internal.h"
 #include "core/json_internal.h"
-#include "cover/lattice_cover_internal.h"
+#include "cover/cell_geometry_internal.h"
 #include "cover/shell_start_internal.h"
 #include "cover/table_internal.h"
 #include "spherecover/core/data_dir.h"

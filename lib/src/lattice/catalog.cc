@@ -6,11 +6,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "spherecover/core/data_dir.h"
 #include "spherecover/core/error.h"
@@ -605,5 +607,27 @@ const Lattice& Catalog::Resolve(const std::string& name, int dim) const {
 }
 
 const Lattice& best_covering(int n) { return Catalog::Default().BestCovering(n); }
+
+std::vector<const Lattice*> CertifiedLattices(const Catalog& catalog, int dim) {
+  std::vector<const Lattice*> out;
+  for (const Lattice& lattice : catalog.lattices()) {
+    if (lattice.dim() != dim || !lattice.covering_radius()) continue;
+    const RadiusCertificate c = lattice.covering_radius()->certificate;
+    if (c == RadiusCertificate::kComputed || c == RadiusCertificate::kLiterature ||
+        c == RadiusCertificate::kUpperBound) {
+      out.push_back(&lattice);
+    }
+  }
+  return out;
+}
+
+bool PreferOnTie(const Lattice& a, const Lattice& b, const Lattice& best) {
+  if ((&a == &best) != (&b == &best)) return &a == &best;
+  const double inf = std::numeric_limits<double>::infinity();
+  const double ta = a.thickness().value_or(inf);
+  const double tb = b.thickness().value_or(inf);
+  if (ta != tb) return ta < tb;
+  return a.name() < b.name();
+}
 
 }  // namespace spherecover

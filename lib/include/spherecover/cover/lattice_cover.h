@@ -293,16 +293,8 @@ MeanLatticeCoverCount EstimateMeanLatticeCoverCount(const Ball& ball, double eps
                                                     const Lattice& lattice, std::int64_t samples,
                                                     std::uint64_t seed);
 
-/// The lattices of `catalog` with dimension `dim` whose covering radius is
-/// certified (kComputed, kLiterature or kUpperBound: the ones
-/// MakeLatticeCover accepts), in catalog order; empty if there are none.
-std::vector<const Lattice*> CertifiedLattices(const Catalog& catalog, int dim);
-
-/// The tie-break of RankLatticesByCount, the covering table's n_fewest and
-/// the study's budget search between two lattices whose covers are equally
-/// good: `best` (best_covering(n)) first, then the smaller thickness, then
-/// the name. True if `a` goes before `b`.
-bool PreferOnTie(const Lattice& a, const Lattice& b, const Lattice& best);
+/// CertifiedLattices and PreferOnTie, which pick the lattices ranked here,
+/// are declared in spherecover/lattice/catalog.h.
 
 /// One lattice of RankLatticesByCount with its count.
 struct LatticeCandidate {

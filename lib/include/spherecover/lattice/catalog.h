@@ -169,6 +169,18 @@ class Catalog {
 /// Catalog::Default().BestCovering(n).
 const Lattice& best_covering(int n);
 
+/// The lattices of `catalog` with dimension `dim` whose covering radius is
+/// certified (kComputed, kLiterature or kUpperBound: the ones
+/// MakeLatticeCover of spherecover/cover/lattice_cover.h accepts), in
+/// catalog order; empty if there are none.
+std::vector<const Lattice*> CertifiedLattices(const Catalog& catalog, int dim);
+
+/// The tie-break between two lattices whose covers are equally good
+/// (RankLatticesByCount, the covering table's n_fewest and the study's
+/// budget search): `best` (best_covering(n)) first, then the smaller
+/// thickness, then the name. True if `a` goes before `b`.
+bool PreferOnTie(const Lattice& a, const Lattice& b, const Lattice& best);
+
 }  // namespace spherecover
 
 #endif  // SPHERECOVER_LATTICE_CATALOG_H_
