@@ -30,7 +30,6 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -204,6 +203,17 @@ Perturbation OutwardInMetric(const RobustCoverMpc& mpc, const Eigen::MatrixXd& P
   return g;
 }
 
+// The closed loop of both tests: the outward disturbance of P-norm 0.99 mu
+// (OutwardInMetric), one monitored point per horizon, no cover logs.
+ClosedLoopResult RunOutward(RobustCoverMpc& mpc, const Eigen::MatrixXd& P, double mu,
+                            const Eigen::Vector2d& x0, int horizons) {
+  ClosedLoopOptions lo;
+  lo.horizons = horizons;
+  lo.log_covers = false;
+  lo.monitor_points_per_horizon = 1;
+  return RunClosedLoop(mpc, OutwardInMetric(mpc, P, 0.99 * mu), x0, lo);
+}
+
 TEST(MetricTube, TheMetricRateFitsTheMouthInOneCentreAndATooSmallRateIsCaught) {
   // l_P eps + mu = -0.0194 * 0.05 + 0.0005 < 0: the tube in |.|_P shrinks
   // and every mouth is its own centre, while the Euclidean rate mu_2 = 4
@@ -219,18 +229,12 @@ TEST(MetricTube, TheMetricRateFitsTheMouthInOneCentreAndATooSmallRateIsCaught) {
     euclidean.Reset(x0);
     euclidean.Boundary(euclidean.predicted());
     EXPECT_GT(euclidean.next_cover().count(), 1);
-    std::printf("Euclidean rate 4: R*/eps = %.4f, N = %d\n", euclidean.steady_bound() / eps,
-                euclidean.next_cover().count());
   }
   RobustCoverMpcOptions o = Options(eps, delta, loop.rate_p);
   o.metric = loop.P;
   RobustCoverMpc mpc(policy, o);
   EXPECT_LE(mpc.steady_bound(), eps);
-  ClosedLoopOptions lo;
-  lo.horizons = 300;
-  lo.log_covers = false;
-  lo.monitor_points_per_horizon = 1;
-  const ClosedLoopResult r = RunClosedLoop(mpc, OutwardInMetric(mpc, loop.P, 0.99 * mu), x0, lo);
+  const ClosedLoopResult r = RunOutward(mpc, loop.P, mu, x0, 300);
   EXPECT_EQ(r.violations, 0);
   EXPECT_EQ(r.in_horizon_exceedance_count, 0);
   EXPECT_GE(r.in_horizon_checks, 300);
@@ -242,8 +246,6 @@ TEST(MetricTube, TheMetricRateFitsTheMouthInOneCentreAndATooSmallRateIsCaught) {
     EXPECT_NEAR(b.deviation, PNorm(loop.P, b.measured - b.predicted), 1e-15 + 1e-12 * b.deviation);
     worst = std::max(worst, b.deviation / b.tube_radius);
   }
-  std::printf("metric rate %.5f: R* = %.5f (eps %.3f), worst deviation / R = %.4f\n", loop.rate_p,
-              mpc.steady_bound(), eps, worst);
   // The disturbance is felt: the deviation is far from 0.
   EXPECT_GT(worst, 0.5);
   EXPECT_EQ(r.metric, "P");
@@ -259,9 +261,7 @@ TEST(MetricTube, TheMetricRateFitsTheMouthInOneCentreAndATooSmallRateIsCaught) {
   bad.tube_rate = -3.0;
   ASSERT_LT(*bad.tube_rate, -0.5 / loop.lambda(0));
   RobustCoverMpc caught(policy, bad);
-  lo.horizons = 20;
-  const ClosedLoopResult c =
-      RunClosedLoop(caught, OutwardInMetric(caught, loop.P, 0.99 * mu), x0, lo);
+  const ClosedLoopResult c = RunOutward(caught, loop.P, mu, x0, 20);
   EXPECT_EQ(c.violations, 20);
   EXPECT_GT(c.in_horizon_exceedance_count, 0);
 }
@@ -277,11 +277,7 @@ TEST(MetricTube, FewerCentresInTheMetricAndItsEllipsoidCoverIsCertified) {
   RobustCoverMpcOptions o = Options(eps, delta, loop.rate_p);
   o.metric = loop.P;
   RobustCoverMpc mpc(policy, o);
-  ClosedLoopOptions lo;
-  lo.horizons = 100;
-  lo.log_covers = false;
-  lo.monitor_points_per_horizon = 1;
-  const ClosedLoopResult r = RunClosedLoop(mpc, OutwardInMetric(mpc, loop.P, 0.99 * mu), x0, lo);
+  const ClosedLoopResult r = RunOutward(mpc, loop.P, mu, x0, 100);
   EXPECT_EQ(r.violations, 0);
   EXPECT_EQ(r.in_horizon_exceedance_count, 0);
   const int n_metric = r.boundaries.back().n_centers;
@@ -289,8 +285,6 @@ TEST(MetricTube, FewerCentresInTheMetricAndItsEllipsoidCoverIsCertified) {
   euclidean.Reset(x0);
   euclidean.Boundary(euclidean.predicted());
   const int n_euclidean = euclidean.next_cover().count();
-  std::printf("R*/eps: metric %.4f -> %d centres, Euclidean rate %.4f -> %d centres\n",
-              mpc.steady_bound() / eps, n_metric, euclidean.steady_bound() / eps, n_euclidean);
   EXPECT_GT(n_metric, 1);
   EXPECT_LT(n_metric, n_euclidean);
 
@@ -319,8 +313,6 @@ TEST(MetricTube, FewerCentresInTheMetricAndItsEllipsoidCoverIsCertified) {
     EXPECT_EQ(rcert.kind, CertificateKind::kExact);
     EXPECT_TRUE(rcert.covered) << BriefReport(rcert, eps);
     EXPECT_LE(rc.count(), n_metric);
-    std::printf("kBest in P: %d centres (%s), verified gap %.9g\n", rc.count(), rc.method.c_str(),
-                rcert.max_gap);
   }
   // N is that of the Euclidean ball of the same R / eps: the controller
   // without the metric at the same rate.
