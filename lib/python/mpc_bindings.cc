@@ -21,6 +21,14 @@
 // exception raised in a callback propagates as py::error_already_set
 // through the pool (which rethrows the first one on the calling thread) and
 // reaches Python unchanged.
+//
+// A NominalPolicy subclassed in Python (PyNominalPolicy below) follows the
+// same rule: its overrides run on the controller's workers, each under the
+// GIL it takes itself, and a plan it returns is checked against the system
+// and the request before C++ uses it, so a malformed plan is an
+// InvalidArgumentError naming the field, not undefined behaviour in the
+// integrator. An OcpPolicy solve releases the GIL: only the system's and
+// the options' Python callbacks take it.
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -34,6 +42,7 @@
 #include "spherecover/core/error.h"
 #include "spherecover/mpc/closed_loop.h"
 #include "spherecover/mpc/lipschitz.h"
+#include "spherecover/mpc/ocp.h"
 #include "spherecover/mpc/policy.h"
 #include "spherecover/mpc/region.h"
 #include "spherecover/mpc/robust_cover_mpc.h"
@@ -542,6 +551,188 @@ rate of a tube in |x|_P (None: Euclidean, mu_2).)doc");
 }
 
 // ---------------------------------------------------------------------------
+// Plans and policies written in Python.
+
+// The rules of policy.h's NominalPlan that the controller's integrator
+// relies on (IntegratePlan reads start, horizon, times and the inputs held
+// from each knot): one entry of states and inputs per knot, equal sizes,
+// knots increasing from 0 to at most the horizon. `what` prefixes the
+// message ("NominalPlan", or the policy whose plan returned it).
+void CheckPlanShape(const NominalPlan& p, const std::string& what) {
+  std::ostringstream os;
+  os << what << ": ";
+  if (!(std::isfinite(p.horizon) && p.horizon > 0)) {
+    os << "horizon = " << p.horizon << " (must be finite and > 0)";
+    throw InvalidArgumentError(os.str());
+  }
+  if (p.start.size() < 1 || !p.start.allFinite()) {
+    os << "start has " << p.start.size() << " entries (must be >= 1, all finite)";
+    throw InvalidArgumentError(os.str());
+  }
+  if (p.times.empty() || p.times.front() != 0.0) {
+    os << "times[0] = " << (p.times.empty() ? std::string("(none)") : std::to_string(p.times[0]))
+       << " (the knots must start at 0)";
+    throw InvalidArgumentError(os.str());
+  }
+  for (std::size_t i = 1; i < p.times.size(); ++i) {
+    if (!(p.times[i] > p.times[i - 1])) {
+      os << "times[" << i << "] = " << p.times[i] << " (must be > times[" << i - 1
+         << "] = " << p.times[i - 1] << ")";
+      throw InvalidArgumentError(os.str());
+    }
+  }
+  // The relative slack of a knot computed as k * (horizon / K).
+  if (!(p.times.back() <= p.horizon * (1 + 1e-12))) {
+    os << "times[" << p.times.size() - 1 << "] = " << p.times.back() << " (beyond horizon "
+       << p.horizon << ")";
+    throw InvalidArgumentError(os.str());
+  }
+  if (p.states.size() != p.times.size() || p.inputs.size() != p.times.size()) {
+    os << "states has " << p.states.size() << " rows and inputs " << p.inputs.size()
+       << ", expected one per knot (" << p.times.size() << ")";
+    throw InvalidArgumentError(os.str());
+  }
+}
+
+NominalPlan MakePlan(const py::object& start, double horizon, const py::object& times,
+                     const py::object& states, const py::object& inputs, double cost,
+                     bool converged, const std::string& termination, double solve_seconds) {
+  NominalPlan p;
+  p.start = ToVector(start, "NominalPlan: start");
+  p.horizon = horizon;
+  const Eigen::VectorXd t = ToVector(times, "NominalPlan: times");
+  p.times.assign(t.data(), t.data() + t.size());
+  const RowMatrix x = ToMatrix(states, "NominalPlan: states", -1, p.start.size(), false);
+  const RowMatrix u = ToMatrix(inputs, "NominalPlan: inputs", -1, -1);
+  for (Eigen::Index i = 0; i < x.rows(); ++i) p.states.emplace_back(x.row(i).transpose());
+  for (Eigen::Index i = 0; i < u.rows(); ++i) p.inputs.emplace_back(u.row(i).transpose());
+  p.cost = cost;
+  p.converged = converged;
+  p.termination = termination;
+  p.solve_seconds = solve_seconds;
+  CheckPlanShape(p, "NominalPlan");
+  return p;
+}
+
+// The trampoline of spherecover.NominalPolicy. It owns a copy of the System
+// (NominalPolicy::system() returns a reference that must outlive every
+// plan). Plan, Control and is_feedback are called on the controller's
+// worker threads without the GIL: each takes it for the Python call, and
+// Plan checks what Python returned before any C++ code reads it.
+class PyNominalPolicy : public NominalPolicy {
+ public:
+  PyNominalPolicy(System system, std::string name)
+      : system_(std::move(system)), name_(std::move(name)) {}
+
+  std::string name() const override { return name_; }
+  const System& system() const override { return system_; }
+
+  NominalPlan Plan(const Eigen::VectorXd& x0, double horizon,
+                   const NominalPlan* warm) const override {
+    py::gil_scoped_acquire gil;
+    const py::function f = Override("plan");
+    const py::object r = f(ToNumpy(x0), horizon, warm ? py::cast(*warm) : py::none());
+    const std::string what = "NominalPolicy '" + name_ + "': plan(x0, horizon, warm)";
+    if (!py::isinstance<NominalPlan>(r))
+      throw InvalidArgumentError(what + " returned " + std::string(Py_TYPE(r.ptr())->tp_name) +
+                                 ", expected a NominalPlan");
+    NominalPlan p = r.cast<NominalPlan>();
+    CheckPlanShape(p, what);
+    std::ostringstream os;
+    os << what << ": ";
+    const Eigen::Index n = system_.state_dim(), m = system_.input_dim();
+    if (p.start.size() != n) {
+      os << "start has " << p.start.size() << " entries, expected state_dim = " << n;
+      throw InvalidArgumentError(os.str());
+    }
+    // The controller integrates the tube's centre from plan.start, so a plan
+    // from elsewhere would put every mouth in the wrong place.
+    const double gap = (p.start - x0).lpNorm<Eigen::Infinity>();
+    if (!(gap <= 1e-9 * (1 + x0.lpNorm<Eigen::Infinity>()))) {
+      os << "start differs from x0 by " << gap << " (max norm); the plan must start at x0";
+      throw InvalidArgumentError(os.str());
+    }
+    if (!(std::abs(p.horizon - horizon) <= 1e-9 * horizon)) {
+      os << "horizon = " << p.horizon << ", expected the requested horizon " << horizon;
+      throw InvalidArgumentError(os.str());
+    }
+    if (p.states.front().size() != n) {
+      os << "states has " << p.states.front().size() << " columns, expected state_dim = " << n;
+      throw InvalidArgumentError(os.str());
+    }
+    if (p.inputs.front().size() != m) {
+      os << "inputs has " << p.inputs.front().size() << " columns, expected input_dim = " << m;
+      throw InvalidArgumentError(os.str());
+    }
+    return p;
+  }
+
+  Eigen::VectorXd Control(const NominalPlan& plan, double t,
+                          const Eigen::VectorXd& x) const override {
+    py::gil_scoped_acquire gil;
+    const py::function f = Override("control");
+    // The plan is passed as a copy: Python may keep it beyond this call.
+    return ToVector(f(py::cast(plan), t, ToNumpy(x)),
+                    "NominalPolicy '" + name_ + "': control(plan, t, x) (returned value)",
+                    system_.input_dim(), false);
+  }
+
+  bool is_feedback() const override {
+    py::gil_scoped_acquire gil;
+    const py::function f = py::get_override(static_cast<const NominalPolicy*>(this), "is_feedback");
+    if (!f) return false;
+    return f().cast<bool>();
+  }
+
+ private:
+  py::function Override(const char* method) const {
+    py::function f = py::get_override(static_cast<const NominalPolicy*>(this), method);
+    if (!f)
+      throw InvalidArgumentError("NominalPolicy '" + name_ + "': a Python subclass must override " +
+                                 method);
+    return f;
+  }
+
+  System system_;
+  std::string name_;
+};
+
+void BindPolicyBase(py::module_& m) {
+  py::class_<NominalPolicy, PyNominalPolicy>(m, "NominalPolicy", R"doc(
+A nominal receding-horizon policy: FeedbackPolicy, OcpPolicy, or a Python
+subclass. A subclass calls ``super().__init__(system, name)`` and overrides
+``plan(self, x0, horizon, warm)`` (returns a NominalPlan starting at x0 over
+exactly ``horizon``; ``warm`` is the previous plan or None) and
+``control(self, plan, t, x)`` (the input at time t of the plan for the true
+state x); ``is_feedback(self)`` (default False) says whether control uses x,
+which decides the Lipschitz constant Theorem 1 needs. The controller calls
+them from its worker threads, one at a time under the GIL.)doc")
+      .def(py::init<System, std::string>(), py::arg("system"), py::arg("name") = "python")
+      .def_property_readonly("name", &NominalPolicy::name)
+      .def_property_readonly("system", &NominalPolicy::system)
+      .def(
+          "plan",
+          [](const NominalPolicy& p, const py::object& x0, double horizon,
+             const NominalPlan* warm) {
+            const Eigen::VectorXd x = ToVector(x0, "x0", p.system().state_dim());
+            py::gil_scoped_release release;
+            return p.Plan(x, horizon, warm);
+          },
+          py::arg("x0"), py::arg("horizon"), py::arg("warm") = nullptr,
+          "The nominal plan from x0 over [0, horizon], warm-started from `warm` if given.")
+      .def(
+          "control",
+          [](const NominalPolicy& p, const NominalPlan& plan, double t, const py::object& x) {
+            const Eigen::VectorXd xv = ToVector(x, "x", p.system().state_dim());
+            py::gil_scoped_release release;
+            return ToNumpy(p.Control(plan, t, xv));
+          },
+          py::arg("plan"), py::arg("t"), py::arg("x"), "The input at time t of plan for state x.")
+      .def("is_feedback", &NominalPolicy::is_feedback,
+           "True if control depends on the state (a feedback law), False for an open-loop plan.");
+}
+
+// ---------------------------------------------------------------------------
 // Systems and policies.
 
 void BindSystems(py::module_& m) {
@@ -628,6 +819,15 @@ called under the GIL, one at a time, from the controller's threads.)doc")
 
   py::class_<NominalPlan>(m, "NominalPlan",
                           "A nominal trajectory xhat over [0, horizon] and its inputs.")
+      .def(py::init(&MakePlan), py::arg("start"), py::arg("horizon"), py::arg("times"),
+           py::arg("states"), py::arg("inputs"),
+           py::arg("cost") = std::numeric_limits<double>::quiet_NaN(), py::arg("converged") = true,
+           py::arg("termination") = "python", py::arg("solve_seconds") = 0.0, R"doc(
+A plan written in Python (what a NominalPolicy subclass returns): ``times``
+the knots, 0 = times[0] < times[1] < ... <= horizon; ``states`` (knots, n)
+the nominal states at the knots, states[0] the start; ``inputs`` (knots, m)
+the input held from each knot (the last one to the end). Raises
+InvalidArgumentError naming the first field that breaks these rules.)doc")
       .def_property_readonly("start", [](const NominalPlan& p) { return ToNumpy(p.start); })
       .def_readonly("horizon", &NominalPlan::horizon)
       .def_property_readonly("times", [](const NominalPlan& p) { return ToNumpy(p.times); })
@@ -645,7 +845,7 @@ called under the GIL, one at a time, from the controller's threads.)doc")
           py::arg("t"),
           "xhat(t), interpolated linearly between knots (t clamped to [0, horizon]).");
 
-  py::class_<NominalPolicy>(m, "NominalPolicy", "A nominal receding-horizon policy (abstract).");
+  BindPolicyBase(m);
   py::class_<FeedbackPolicy, NominalPolicy>(m, "FeedbackPolicy", R"doc(
 A state feedback law u = k(x) as the nominal policy; plans integrate the
 nominal closed loop with RK4 at ``step``.)doc")
@@ -673,6 +873,298 @@ differences otherwise).)doc")
       .def(
           "closed_loop", &FeedbackPolicy::ClosedLoop,
           "x -> f(x, k(x)) with its Jacobian: the field whose Lipschitz constant Theorem 1 needs.");
+}
+
+// ---------------------------------------------------------------------------
+// The optimal control problem (3) as a policy (ocp.h).
+
+// spherecover.OcpOptions: the C++ options and, for each DifferentiableMap
+// field given as a Python callable, that callable. Its dimensions (n, m)
+// are only known once the options meet a system (OcpPolicy, is_valid), so
+// the callable is wrapped then (Resolve).
+struct PyOcpOptions {
+  OcpOptions options;
+  py::object running_residual = py::none();
+  py::object terminal_cost = py::none();
+  py::object terminal_residual = py::none();
+};
+
+// A map field's setter: None unsets it, a DifferentiableMap is stored as it
+// is, anything else must be callable and waits for Resolve.
+void SetMapField(const py::object& value, const char* field, DifferentiableMap* map,
+                 py::object* pending) {
+  *map = DifferentiableMap();
+  *pending = py::none();
+  if (value.is_none()) return;
+  if (py::isinstance<DifferentiableMap>(value)) {
+    *map = value.cast<DifferentiableMap>();
+    return;
+  }
+  if (!PyCallable_Check(value.ptr()))
+    throw InvalidArgumentError(std::string("OcpOptions: ") + field +
+                               ": expected a DifferentiableMap, a callable or None, got " +
+                               std::string(Py_TYPE(value.ptr())->tp_name));
+  *pending = value;
+}
+
+py::object GetMapField(const DifferentiableMap& map, const py::object& pending) {
+  if (!pending.is_none()) return pending;
+  if (!map.eval) return py::none();
+  return py::cast(map);
+}
+
+// A residual callable's output size p, from one call at z = 0 (the options
+// say nothing about p, and a wrong p would be caught only inside a solve).
+int ResidualSize(const py::object& f, int n, int m, bool split, const std::string& what) {
+  const py::object r = split ? f(ToNumpy(Eigen::VectorXd(Eigen::VectorXd::Zero(n))),
+                                 ToNumpy(Eigen::VectorXd(Eigen::VectorXd::Zero(m))))
+                             : f(ToNumpy(Eigen::VectorXd(Eigen::VectorXd::Zero(n))));
+  const Eigen::Index p = ToVector(r, what + " (returned value at 0)", -1, false).size();
+  if (p < 1) throw InvalidArgumentError(what + ": returned an empty array at 0 (need >= 1 entry)");
+  return static_cast<int>(p);
+}
+
+// The C++ options for `system`: the pending callables wrapped as
+// PythonMaps (finite differences for their Jacobians, as for a System's f).
+OcpOptions Resolve(const PyOcpOptions& o, const System& system) {
+  OcpOptions r = o.options;
+  const int n = system.state_dim(), m = system.input_dim();
+  if (!o.running_residual.is_none()) {
+    const std::string what = "OcpOptions: running_residual r(x, u)";
+    r.running_residual = PythonMap(o.running_residual, py::none(), n + m,
+                                   ResidualSize(o.running_residual, n, m, true, what), n, what);
+  }
+  if (!o.terminal_cost.is_none())
+    r.terminal_cost =
+        PythonMap(o.terminal_cost, py::none(), n, 1, -1, "OcpOptions: terminal_cost V(x)");
+  if (!o.terminal_residual.is_none()) {
+    const std::string what = "OcpOptions: terminal_residual r_V(x)";
+    r.terminal_residual = PythonMap(o.terminal_residual, py::none(), n,
+                                    ResidualSize(o.terminal_residual, n, m, false, what), -1, what);
+  }
+  return r;
+}
+
+std::string OptionsRepr(const PyOcpOptions& p) {
+  const OcpOptions& o = p.options;
+  std::ostringstream os;
+  os << "<spherecover.OcpOptions horizon=" << o.horizon << " intervals=" << o.intervals
+     << " substeps=" << o.substeps;
+  const auto vec = [&](const char* name, const Eigen::VectorXd& v) {
+    if (v.size() == 0) return;
+    os << ' ' << name << "=[";
+    for (Eigen::Index i = 0; i < v.size(); ++i) os << (i ? ", " : "") << v[i];
+    os << ']';
+  };
+  vec("state_weight", o.state_weight);
+  vec("state_reference", o.state_reference);
+  vec("input_weight", o.input_weight);
+  if (o.running_residual.eval || !p.running_residual.is_none()) os << " running_residual=set";
+  if (o.terminal_cost.eval || !p.terminal_cost.is_none()) os << " terminal_cost=set";
+  if (o.terminal_residual.eval || !p.terminal_residual.is_none()) os << " terminal_residual=set";
+  os << " terminal_weight=" << o.terminal_weight << " defect_tolerance=" << o.defect_tolerance
+     << " bound_handling='" << ToString(o.bound_handling) << "' linear_solver='"
+     << ToString(o.linear_solver) << "'>";
+  return os.str();
+}
+
+// A scalar field of OcpOptions as a read/write property (checked by
+// is_valid and by OcpPolicy, as in C++).
+template <typename T>
+void ScalarField(py::class_<PyOcpOptions>& c, const char* name, T OcpOptions::*member,
+                 const char* doc) {
+  c.def_property(
+      name, [member](const PyOcpOptions& p) { return p.options.*member; },
+      [member](PyOcpOptions& p, T v) { p.options.*member = v; }, doc);
+}
+
+// A vector field: any 1-D array-like; None or [] means empty. NaN and sizes
+// are left to is_valid, which knows the system and names the entry.
+void VectorField(py::class_<PyOcpOptions>& c, const char* name, Eigen::VectorXd OcpOptions::*member,
+                 const char* doc) {
+  const std::string field = std::string("OcpOptions: ") + name;
+  c.def_property(
+      name, [member](const PyOcpOptions& p) { return ToNumpy(p.options.*member); },
+      [member, field](PyOcpOptions& p, const py::object& v) {
+        p.options.*member = v.is_none() ? Eigen::VectorXd() : ToVector(v, field, -1, false);
+      },
+      doc);
+}
+
+void MapField(py::class_<PyOcpOptions>& c, const char* name, DifferentiableMap OcpOptions::*member,
+              py::object PyOcpOptions::*pending, const char* doc) {
+  c.def_property(
+      name,
+      [member, pending](const PyOcpOptions& p) {
+        return GetMapField(p.options.*member, p.*pending);
+      },
+      [member, pending, name](PyOcpOptions& p, const py::object& v) {
+        SetMapField(v, name, &(p.options.*member), &(p.*pending));
+      },
+      doc);
+}
+
+void BindOcp(py::module_& m) {
+  py::enum_<OcpBoundHandling>(m, "OcpBoundHandling", "How the OCP enforces the input bounds.")
+      .value("active_set", OcpBoundHandling::kActiveSet,
+             "A primal-dual active set around the augmented-Lagrangian rounds (the default).")
+      .value("ceres_parameter_bounds", OcpBoundHandling::kCeresParameterBounds,
+             "Ceres' parameter bounds (stalls on bounded problems; for comparison).");
+  py::enum_<OcpLinearSolver>(m, "OcpLinearSolver", "The linear solver of each LM step.")
+      .value("auto", OcpLinearSolver::kAuto,
+             "dense up to dense_max_variables variables, sparse above.")
+      .value("dense", OcpLinearSolver::kDense, "Dense normal Cholesky (Eigen).")
+      .value("sparse", OcpLinearSolver::kSparse, "Sparse normal Cholesky (SuiteSparse).");
+
+  py::class_<PyOcpOptions> opts(m, "OcpOptions", R"doc(
+The discretisation, cost and solver settings of the OCP (3) (the C++
+OcpOptions of ocp.h; docs/mpc.md). Every field has the C++ default and is
+checked against a system by is_valid and by OcpPolicy, which raise
+InvalidArgumentError naming the field and its value. The map fields take a
+DifferentiableMap, a Python callable (running_residual r(x, u); terminal_cost
+V(x) -> float or (1,) array; terminal_residual r_V(x)), or None; a callable
+is differentiated by central finite differences, and a residual's output size
+is found by one call at zero when the options meet a system (pass a
+DifferentiableMap(in_dim, out_dim, f, jacobian) to give a Jacobian).)doc");
+  opts.def(py::init<>());
+  ScalarField(opts, "horizon", &OcpOptions::horizon, "T (s); with intervals fixes the step T / K.");
+  ScalarField(opts, "intervals", &OcpOptions::intervals, "K, the shooting intervals over horizon.");
+  ScalarField(opts, "substeps", &OcpOptions::substeps, "RK4 steps per interval.");
+  VectorField(opts, "state_weight", &OcpOptions::state_weight, "diag(Q), (n,) or empty.");
+  VectorField(opts, "state_reference", &OcpOptions::state_reference, "x_ref, (n,) or empty (0).");
+  VectorField(opts, "input_weight", &OcpOptions::input_weight, "diag(R), (m,) or empty.");
+  MapField(opts, "running_residual", &OcpOptions::running_residual, &PyOcpOptions::running_residual,
+           "q = |r(x, u)|^2 instead of the weights (a map of the stacked (x, u), or r(x, u)).");
+  MapField(opts, "terminal_cost", &OcpOptions::terminal_cost, &PyOcpOptions::terminal_cost,
+           "V(x) >= 0 of (3), as a scalar map.");
+  MapField(opts, "terminal_residual", &OcpOptions::terminal_residual,
+           &PyOcpOptions::terminal_residual, "V = |r_V(x)|^2 (the full-rank form; ocp.h).");
+  ScalarField(opts, "terminal_weight", &OcpOptions::terminal_weight, "w, the weight of V.");
+  ScalarField(opts, "terminal_offset", &OcpOptions::terminal_offset,
+              "The offset under sqrt(2 w (V + offset)).");
+  ScalarField(opts, "max_iterations", &OcpOptions::max_iterations, "LM iterations per round.");
+  ScalarField(opts, "max_outer_iterations", &OcpOptions::max_outer_iterations,
+              "Augmented-Lagrangian rounds.");
+  ScalarField(opts, "defect_tolerance", &OcpOptions::defect_tolerance,
+              "Converged when max |d_i|_inf <= this.");
+  ScalarField(opts, "function_tolerance", &OcpOptions::function_tolerance,
+              "Ceres' rule per round.");
+  ScalarField(opts, "gradient_tolerance", &OcpOptions::gradient_tolerance,
+              "Ceres' rule per round.");
+  ScalarField(opts, "parameter_tolerance", &OcpOptions::parameter_tolerance,
+              "Ceres' rule per round.");
+  ScalarField(opts, "initial_penalty", &OcpOptions::initial_penalty, "rho of the first round.");
+  ScalarField(opts, "penalty_growth", &OcpOptions::penalty_growth, "rho's growth factor (> 1).");
+  ScalarField(opts, "max_penalty", &OcpOptions::max_penalty, "rho's cap.");
+  ScalarField(opts, "initial_trust_region_radius", &OcpOptions::initial_trust_region_radius,
+              "Ceres' initial trust-region radius.");
+  ScalarField(opts, "bound_handling", &OcpOptions::bound_handling, "An OcpBoundHandling.");
+  ScalarField(opts, "linear_solver", &OcpOptions::linear_solver, "An OcpLinearSolver.");
+  ScalarField(opts, "dense_max_variables", &OcpOptions::dense_max_variables,
+              "auto's crossover from dense to sparse, in variables K (n + m).");
+  VectorField(opts, "initial_input", &OcpOptions::initial_input,
+              "The cold-start input, (m,) or empty (0).");
+  ScalarField(opts, "warm_shift", &OcpOptions::warm_shift,
+              "The warm start's shift (s); negative: inferred from x0.");
+  opts.def(
+          "is_valid",
+          [](const PyOcpOptions& p, const System& s) {
+            std::string why;
+            const bool ok = Resolve(p, s).IsValid(s, &why);
+            return py::make_tuple(ok, why);
+          },
+          py::arg("system"),
+          "(True, '') or (False, why) for `system`; why names the field and its value. Raises "
+          "InvalidArgumentError if a callable map field cannot be evaluated at 0.")
+      .def("__repr__", &OptionsRepr);
+
+  py::class_<OcpSummary>(m, "OcpSummary", "The outcome of one OCP solve (ocp.h).")
+      .def_property_readonly(
+          "termination", [](const OcpSummary& s) { return std::string(ToString(s.termination)); },
+          "'converged', 'no convergence', 'defect tolerance not met', 'failure' or 'no inputs "
+          "(rollout)'.")
+      .def_property_readonly(
+          "converged",
+          [](const OcpSummary& s) {
+            return s.termination == OcpSummary::Termination::kConverged ||
+                   s.termination == OcpSummary::Termination::kNoInputs;
+          },
+          "termination is 'converged' (or 'no inputs (rollout)', where nothing is optimised).")
+      .def_readonly("cost", &OcpSummary::cost, "J_h at the returned plan.")
+      .def_readonly("initial_cost", &OcpSummary::initial_cost, "J_h at the initial guess.")
+      .def_readonly("max_defect", &OcpSummary::max_defect, "max |d_i|_inf at the returned plan.")
+      .def_readonly("initial_defect", &OcpSummary::initial_defect)
+      .def_readonly("intervals", &OcpSummary::intervals)
+      .def_readonly("variables", &OcpSummary::variables, "K (n + m).")
+      .def_readonly("outer_iterations", &OcpSummary::outer_iterations)
+      .def_readonly("iterations", &OcpSummary::iterations, "LM iterations over all rounds.")
+      .def_readonly("final_penalty", &OcpSummary::final_penalty)
+      .def_readonly("active_bounds", &OcpSummary::active_bounds)
+      .def_readonly("active_set_cycled", &OcpSummary::active_set_cycled)
+      .def_readonly("warm_started", &OcpSummary::warm_started)
+      .def_readonly("warm_shift", &OcpSummary::warm_shift)
+      .def_readonly("linear_solver", &OcpSummary::linear_solver)
+      .def_readonly("ceres_termination", &OcpSummary::ceres_termination)
+      .def_readonly("solve_seconds", &OcpSummary::solve_seconds)
+      .def("brief_report", &OcpSummary::BriefReport)
+      .def("__repr__",
+           [](const OcpSummary& s) { return "<spherecover.OcpSummary " + s.BriefReport() + ">"; });
+
+  py::class_<OcpPolicy, NominalPolicy>(m, "OcpPolicy", R"doc(
+The OCP (3) solved by multiple shooting (Ceres) as the nominal policy: an
+open-loop, piecewise-constant input (is_feedback() is False; give the
+controller the Lipschitz constant of f in x, uniformly in u). Plans release
+the GIL; a Python system's f takes it for each call.)doc")
+      .def(py::init([](const System& s, const PyOcpOptions& options, const std::string& name) {
+             OcpOptions resolved = Resolve(options, s);
+             return std::make_unique<OcpPolicy>(s, std::move(resolved), name);
+           }),
+           py::arg("system"), py::arg("options"), py::arg("name") = "ocp",
+           "Raises InvalidArgumentError (a ValueError) naming the field and value if the options "
+           "are invalid for the system.")
+      .def_property_readonly("name", &OcpPolicy::name)
+      .def_property_readonly("system", &OcpPolicy::system)
+      .def_property_readonly(
+          "options",
+          [](const OcpPolicy& p) {
+            PyOcpOptions o;
+            o.options = p.options();
+            return o;
+          },
+          "A copy of the options (callables wrapped as DifferentiableMaps).")
+      .def(
+          "plan",
+          [](const OcpPolicy& p, const py::object& x0, double horizon, const NominalPlan* warm) {
+            const Eigen::VectorXd x = ToVector(x0, "x0", p.system().state_dim());
+            py::gil_scoped_release release;
+            return p.Plan(x, horizon, warm);
+          },
+          py::arg("x0"), py::arg("horizon"), py::arg("warm") = nullptr,
+          "The optimal plan from x0 over [0, horizon] (warm-started from `warm`).")
+      .def(
+          "solve",
+          [](const OcpPolicy& p, const py::object& x0, double horizon, const NominalPlan* warm) {
+            const Eigen::VectorXd x = ToVector(x0, "x0", p.system().state_dim());
+            OcpSummary summary;
+            NominalPlan plan;
+            {
+              py::gil_scoped_release release;
+              plan = p.Solve(x, horizon, warm, &summary);
+            }
+            return py::make_tuple(std::move(plan), std::move(summary));
+          },
+          py::arg("x0"), py::arg("horizon"), py::arg("warm") = nullptr,
+          "(plan, OcpSummary). Not converging is an outcome (summary.termination), not an error.")
+      .def(
+          "control",
+          [](const OcpPolicy& p, const NominalPlan& plan, double t, const py::object& x) {
+            return ToNumpy(p.Control(plan, t, ToVector(x, "x", p.system().state_dim())));
+          },
+          py::arg("plan"), py::arg("t"), py::arg("x"),
+          "The plan's input held at time t (x is ignored: the input is open loop).")
+      .def("__repr__", [](const OcpPolicy& p) {
+        return "<spherecover.OcpPolicy '" + p.name() + "' for " + p.system().name() + ">";
+      });
 }
 
 // ---------------------------------------------------------------------------
@@ -1257,6 +1749,7 @@ void BindMpc(py::module_& m) {
   BindWorld(m);
   BindTubes(m);
   BindSystems(m);
+  BindOcp(m);
   BindController(m);
 }
 
