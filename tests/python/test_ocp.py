@@ -129,6 +129,21 @@ class OcpPolicyTest(unittest.TestCase):
         self.assertLessEqual(res.max_boundary_deviation, res.steady_bound)
         self.assertLess(np.linalg.norm(res.final_state), np.linalg.norm([0.6, -0.3]))
 
+    def test_closed_loop_with_a_python_system(self):
+        # xdot = A x + u with A a rotation generator: |A| = 1 is the
+        # Lipschitz constant in x for every u. The solves run on the
+        # controller's two workers, each Python call of f under the GIL.
+        a = np.array([[0.0, 1.0], [-1.0, 0.0]])
+        system = sc.System("rotation (Python)", 2, 2, lambda x, u: a @ x + u, mu=MU,
+                           jacobian=lambda x, u: (a, np.eye(2)))
+        o = sc.OcpOptions()
+        o.horizon, o.intervals = 0.2, 2
+        o.state_weight, o.input_weight = [1.0, 1.0], [1.0, 1.0]
+        mpc, res = run_loop(sc.OcpPolicy(system, o), 1.0, horizons=2, x0=[0.6, -0.3], delta=0.05)
+        self.assertEqual(len(res.boundaries), 2)
+        self.assertEqual(res.violations, 0)
+        self.assertEqual(sum(b.plans_not_converged for b in res.boundaries), 0)
+
 
 class Decay(sc.NominalPolicy):
     """u = -k x, planned exactly: x(t) = x0 e^{-k t}."""
@@ -187,13 +202,15 @@ class SubclassTest(unittest.TestCase):
                 t = np.array([0.0, horizon])
                 return sc.NominalPlan(x0, horizon, t, np.zeros((2, 2)), np.zeros((2, 3)))
 
+        # These two go wrong only with a warm plan: on the controller's
+        # workers, after reset's cold plan on the calling thread.
         class NotAPlan(Decay):
             def plan(self, x0, horizon, warm):
-                return {"states": x0}
+                return super().plan(x0, horizon, warm) if warm is None else {"states": x0}
 
         class ShortHorizon(Decay):
             def plan(self, x0, horizon, warm):
-                return super().plan(x0, horizon / 2, warm)
+                return super().plan(x0, horizon if warm is None else horizon / 2, warm)
 
         class NoPlan(sc.NominalPolicy):
             pass

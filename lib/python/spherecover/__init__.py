@@ -13,6 +13,8 @@ compiled extension ``spherecover._spherecover`` and is re-exported here:
   may be negative: a one-sided tube), ``estimate_lipschitz``,
   ``estimate_one_sided_lipschitz``;
 - mpc: ``System`` (f(x, u) in Python or C++), ``FeedbackPolicy``,
+  ``OcpPolicy`` with ``OcpOptions`` (the optimal control problem (3)),
+  ``NominalPolicy`` (subclass it for a policy written in Python),
   ``RobustCoverMpc``, ``run_closed_loop``, ``SphereWorld``,
   ``navigation_feedback_law``, ``paper_perturbation``.
 
