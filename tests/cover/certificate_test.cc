@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <functional>
 #include <random>
+#include <string>
 
 #include "cover/certify_internal.h"
 #include "property_seed.h"
@@ -861,6 +862,27 @@ TEST(VerifyCover, LatticeKindIsReplacedByTheCheck) {
   BallCover five = BuildCover(5);
   five.certificate.kind = CertificateKind::kLattice;
   EXPECT_EQ(VerifyCover(five).kind, CertificateKind::kEmpirical);
+}
+
+TEST(VerifyOptions, DefaultsAreValidAndABadFieldIsNamed) {
+  std::string why;
+  EXPECT_TRUE(VerifyOptions{}.IsValid(&why)) << why;
+  VerifyOptions o;
+  o.exact_max_work = std::nan("");
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("exact_max_work"), std::string::npos) << why;
+  o = VerifyOptions{};
+  o.exact_max_centres = -1;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("exact_max_centres = -1"), std::string::npos) << why;
+  o = VerifyOptions{};
+  o.empirical.samples = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("empirical: EmpiricalOptions::samples = 0"), std::string::npos) << why;
+  // 0 or less is allowed: it turns the exact n-D check off.
+  o = VerifyOptions{};
+  o.exact_max_work = -1.0;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
 }
 
 }  // namespace certificate_test

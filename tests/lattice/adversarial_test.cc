@@ -9,6 +9,7 @@
 
 #include <Eigen/Dense>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -97,6 +98,20 @@ TEST(AdversarialTest, RejectsMisuse) {
   const auto decoder3 = MakeGenericDecoder(z3);
   EXPECT_THROW(AdversarialCoveringSearch(z3, *decoder3, Options(0, 10, 1)), InvalidArgumentError);
   EXPECT_THROW(AdversarialCoveringSearch(z3, *decoder3, Options(10, -1, 1)), InvalidArgumentError);
+}
+
+TEST(AdversarialOptions, DefaultsAreValidAndABadFieldIsNamed) {
+  std::string why;
+  EXPECT_TRUE(AdversarialOptions{}.IsValid(&why)) << why;
+  AdversarialOptions o;
+  o.random_starts = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("random_starts must be >= 1, got 0"), std::string::npos) << why;
+  o = AdversarialOptions{};
+  o.ascent_iterations = -2;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("ascent_iterations must be >= 0, got -2"), std::string::npos) << why;
+  EXPECT_FALSE(o.IsValid(nullptr));
 }
 
 }  // namespace adversarial_test

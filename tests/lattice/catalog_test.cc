@@ -311,5 +311,19 @@ TEST(CatalogTest, ANameOfTwoLatticesIsRefused) {
   fs::remove_all(dir);
 }
 
+TEST(CertifyOptions, DefaultsAreValidAndABadFieldIsNamed) {
+  std::string why;
+  EXPECT_TRUE(CertifyOptions{}.IsValid(&why)) << why;
+  CertifyOptions o;
+  o.voronoi_max_dim = -1;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("voronoi_max_dim must be >= 0, got -1"), std::string::npos) << why;
+  o = CertifyOptions{};
+  o.adversarial.random_starts = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("adversarial: options.random_starts"), std::string::npos) << why;
+  EXPECT_THROW(CheckLattice(Catalog::Default().Get("E8"), o), InvalidArgumentError);
+}
+
 }  // namespace catalog_test
 }  // namespace spherecover

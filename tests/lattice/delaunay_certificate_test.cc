@@ -358,5 +358,22 @@ TEST(DelaunayCertificateTest, ExactRadiusTakesTheCertificateWhereThePivotingOver
   EXPECT_THROW(ComputeVoronoiCell(bare, no_cdd), OverflowError);
 }
 
+TEST(DelaunayCertificateOptions, DefaultsAreValidAndABadFieldIsNamed) {
+  std::string why;
+  EXPECT_TRUE(DelaunayCertificateOptions{}.IsValid(&why)) << why;
+  DelaunayCertificateOptions o;
+  o.max_dim = -1;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("max_dim must be >= 1, got -1"), std::string::npos) << why;
+  for (double t : {-1e-9, 0.02, std::nan("")}) {
+    o = DelaunayCertificateOptions{};
+    o.witness_perturbation = t;
+    EXPECT_FALSE(o.IsValid(&why)) << t;
+    EXPECT_NE(why.find("witness_perturbation"), std::string::npos) << why;
+  }
+  o.witness_perturbation = 1e-2;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+}
+
 }  // namespace delaunay_certificate_test
 }  // namespace spherecover

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <random>
 #include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -293,6 +294,15 @@ TEST(EnumerationTest, RejectsMisuse) {
   } catch (const InvalidArgumentError& e) {
     EXPECT_NE(std::string(e.what()).find("max_vectors = 100"), std::string::npos) << e.what();
   }
+}
+
+TEST(ShortVectorOptions, DefaultsAreValidAndABadFieldIsNamed) {
+  std::string why;
+  EXPECT_TRUE(ShortVectorOptions{}.IsValid(&why)) << why;
+  ShortVectorOptions o;
+  o.max_vectors = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("max_vectors must be >= 1, got 0"), std::string::npos) << why;
 }
 
 }  // namespace enumeration_test

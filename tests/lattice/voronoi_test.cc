@@ -22,6 +22,7 @@
 #include <map>
 #include <random>
 #include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -420,6 +421,15 @@ TEST(VoronoiTest, TheWeylChamberCutRefusesOtherLattices) {
   VoronoiOptions small;
   small.max_dim = 4;
   EXPECT_THROW(ComputeVoronoiCellInWeylChamber(MakeCoxeter(5, 2), small), InvalidArgumentError);
+}
+
+TEST(VoronoiOptions, DefaultsAreValidAndABadFieldIsNamed) {
+  std::string why;
+  EXPECT_TRUE(VoronoiOptions{}.IsValid(&why)) << why;
+  VoronoiOptions o;
+  o.max_dim = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("max_dim must be >= 1, got 0"), std::string::npos) << why;
 }
 
 }  // namespace voronoi_test

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "mpc/test_maps.h"
 #include "spherecover/core/error.h"
@@ -178,6 +179,48 @@ TEST(RobustCoverMpc, RejectsBadOptions) {
   RobustCoverMpc mpc(policy, Options(1.0, 0.05, 0.2));
   EXPECT_THROW(mpc.Boundary(Eigen::Vector3d::Zero()), InvalidArgumentError);
   EXPECT_THROW(mpc.Reset(Eigen::Vector2d::Zero()), InvalidArgumentError);
+}
+
+// eps has no default (the user's measurement bound): the defaults name it,
+// and with it set they are valid.
+TEST(RobustCoverMpcOptions, DefaultsNeedOnlyEpsAndABadFieldIsNamed) {
+  std::string why;
+  EXPECT_FALSE(RobustCoverMpcOptions{}.IsValid(&why));
+  EXPECT_EQ(why, "eps = 0 (must be finite and > 0)");
+  RobustCoverMpcOptions o;
+  o.eps = 0.01;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.eps = -1.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "eps = -1 (must be finite and > 0)");
+  try {
+    o.Validate();
+    ADD_FAILURE() << "Validate accepted eps = -1";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_EQ(std::string(e.what()), "robust cover MPC: " + why);
+  }
+  o = RobustCoverMpcOptions{};
+  o.eps = 0.01;
+  o.lipschitz_kind = "guessed";
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("lipschitz_kind = 'guessed'"), std::string::npos) << why;
+}
+
+TEST(ClosedLoopOptions, DefaultsAreValidAndABadFieldIsNamed) {
+  std::string why;
+  EXPECT_TRUE(ClosedLoopOptions{}.IsValid(&why)) << why;
+  ClosedLoopOptions o;
+  o.horizons = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "horizons = 0 (must be >= 1)");
+  o = ClosedLoopOptions{};
+  o.monitor_points_per_horizon = -1;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("monitor_points_per_horizon = -1"), std::string::npos) << why;
+  o = ClosedLoopOptions{};
+  o.simulation.rel_tol = -1.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("simulation: "), std::string::npos) << why;
 }
 
 }  // namespace robust_cover_mpc_test

@@ -19,6 +19,23 @@
 #include "spherecover/cover/certificate.h"
 
 namespace spherecover {
+
+bool VerifyOptions::IsValid(std::string* why) const {
+  std::ostringstream os;
+  std::string empirical_why;
+  if (std::isnan(exact_max_work)) {
+    os << "VerifyOptions::exact_max_work = " << exact_max_work
+       << " must not be NaN (0 or less: never exact above 3-D)";
+  } else if (exact_max_centres < 0) {
+    os << "VerifyOptions::exact_max_centres = " << exact_max_centres << " must be >= 0";
+  } else if (!empirical.IsValid(&empirical_why)) {
+    os << "VerifyOptions::empirical: " << empirical_why;
+  } else {
+    return true;
+  }
+  if (why != nullptr) *why = os.str();
+  return false;
+}
 namespace internal {
 
 void ValidateCoverForCheck(const BallCover& cover) {
@@ -422,6 +439,7 @@ Certificate CertifyEmpirical(const BallCover& cover, const EmpiricalOptions& opt
 }
 
 Certificate VerifyCover(const BallCover& cover, const VerifyOptions& options) {
+  if (std::string why; !options.IsValid(&why)) throw InvalidArgumentError("VerifyCover: " + why);
   internal::ValidateCoverForCheck(cover);
   // A P whose norm doubles cannot resolve is refused by every path, the
   // sampled one included.

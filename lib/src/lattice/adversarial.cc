@@ -25,6 +25,19 @@
 #include "spherecover/lattice/enumeration.h"
 
 namespace spherecover {
+
+bool AdversarialOptions::IsValid(std::string* why) const {
+  std::ostringstream os;
+  if (random_starts < 1) {
+    os << "options.random_starts must be >= 1, got " << random_starts;
+  } else if (ascent_iterations < 0) {
+    os << "options.ascent_iterations must be >= 0, got " << ascent_iterations;
+  } else {
+    return true;
+  }
+  if (why) *why = os.str();
+  return false;
+}
 namespace {
 
 // A double uniform in [0, 1) from the top 53 bits of one 64-bit draw: the
@@ -125,18 +138,8 @@ void CheckArguments(const Lattice& lattice, const ClosestPointDecoder& decoder,
        << " differs from lattice.dim() = " << n << " (the decoder must work in the Cholesky frame)";
     throw InvalidArgumentError(os.str());
   }
-  if (options.random_starts < 1) {
-    std::ostringstream os;
-    os << "AdversarialCoveringSearch: options.random_starts must be >= 1, got "
-       << options.random_starts;
-    throw InvalidArgumentError(os.str());
-  }
-  if (options.ascent_iterations < 0) {
-    std::ostringstream os;
-    os << "AdversarialCoveringSearch: options.ascent_iterations must be >= 0, got "
-       << options.ascent_iterations;
-    throw InvalidArgumentError(os.str());
-  }
+  if (std::string why; !options.IsValid(&why))
+    throw InvalidArgumentError("AdversarialCoveringSearch: " + why);
 }
 
 // Nodes the generic decoder (Schnorr-Euchner enumeration on an LLL-reduced

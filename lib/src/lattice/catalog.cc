@@ -23,6 +23,22 @@
 
 namespace spherecover {
 
+bool CertifyOptions::IsValid(std::string* why) const {
+  std::ostringstream os;
+  if (voronoi_max_dim < 0) {
+    os << "options.voronoi_max_dim must be >= 0, got " << voronoi_max_dim;
+  } else if (exact != ExactRadiusMethod::kAuto && exact != ExactRadiusMethod::kVoronoi &&
+             exact != ExactRadiusMethod::kDelaunay) {
+    os << "options.exact = " << static_cast<int>(exact) << " is not an ExactRadiusMethod";
+  } else if (std::string a; !adversarial.IsValid(&a)) {
+    os << "adversarial: " << a;
+  } else {
+    return true;
+  }
+  if (why) *why = os.str();
+  return false;
+}
+
 CoveringRecord BestKnownCoveringRecord(int n) {
   if (n < 1 || n > 24) {
     throw InvalidArgumentError("BestKnownCoveringRecord: dimension n = " + std::to_string(n) +
@@ -313,6 +329,7 @@ const std::vector<CatalogEntry>& CatalogDefinition() {
 }
 
 LatticeCheckReport CheckLattice(const Lattice& lattice, const CertifyOptions& options) {
+  if (std::string why; !options.IsValid(&why)) throw InvalidArgumentError("CheckLattice: " + why);
   LatticeCheckReport r;
   r.name = lattice.name();
   r.dim = lattice.dim();
@@ -391,6 +408,9 @@ LatticeCheckReport CheckLattice(const Lattice& lattice, const CertifyOptions& op
 }
 
 Lattice BuildCatalogLattice(const CatalogEntry& entry, const CertifyOptions& options) {
+  if (std::string why; !options.IsValid(&why)) {
+    throw InvalidArgumentError("BuildCatalogLattice: " + why);
+  }
   Lattice l = entry.build();
   if (l.name() != entry.name) {
     throw std::logic_error("catalog entry '" + entry.name + "' built lattice '" + l.name() + "'");

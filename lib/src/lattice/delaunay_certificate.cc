@@ -20,6 +20,20 @@
 #include "spherecover/lattice/enumeration.h"
 
 namespace spherecover {
+
+bool DelaunayCertificateOptions::IsValid(std::string* why) const {
+  std::ostringstream os;
+  if (max_dim < 1) {
+    os << "options.max_dim must be >= 1, got " << max_dim;
+  } else if (!(witness_perturbation >= 0 && witness_perturbation <= 1e-2)) {
+    os << "options.witness_perturbation = " << witness_perturbation
+       << " must be finite and in [0, 1e-2]";
+  } else {
+    return true;
+  }
+  if (why) *why = os.str();
+  return false;
+}
 namespace {
 
 using internal::Wide;
@@ -235,7 +249,10 @@ DelaunayCertificate CertifyCoveringRadius(const Lattice& lattice,
                                           const DelaunayCertificateOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const int n = lattice.dim();
-  if (options.max_dim < 1 || n > options.max_dim) {
+  if (std::string why; !options.IsValid(&why)) {
+    throw InvalidArgumentError("CertifyCoveringRadius: " + why);
+  }
+  if (n > options.max_dim) {
     std::ostringstream os;
     os << "CertifyCoveringRadius: lattice '" << lattice.name() << "' has dimension " << n
        << ", beyond options.max_dim = " << options.max_dim;
@@ -430,19 +447,16 @@ DelaunayCertificate CertifyCoveringRadius(const Lattice& lattice,
 DelaunayCertificate CertifyCoveringRadiusByDelaunay(const Lattice& lattice,
                                                     const DelaunayCertificateOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  if (options.max_dim < 1 || lattice.dim() > options.max_dim) {
+  if (std::string why; !options.IsValid(&why)) {
+    throw InvalidArgumentError("CertifyCoveringRadiusByDelaunay: " + why);
+  }
+  if (lattice.dim() > options.max_dim) {
     std::ostringstream os;
     os << "CertifyCoveringRadiusByDelaunay: lattice '" << lattice.name() << "' has dimension "
        << lattice.dim() << ", beyond options.max_dim = " << options.max_dim;
     throw InvalidArgumentError(os.str());
   }
   const double t = options.witness_perturbation;
-  if (!(t >= 0 && t <= 1e-2)) {
-    std::ostringstream os;
-    os << "CertifyCoveringRadiusByDelaunay: options.witness_perturbation = " << t
-       << " must be finite and in [0, 1e-2]";
-    throw InvalidArgumentError(os.str());
-  }
   Eigen::MatrixXd gram = lattice.gram();
   double hint = 0;
   if (t > 0) {

@@ -15,6 +15,12 @@
 #include "spherecover/core/error.h"
 
 namespace spherecover {
+
+bool ShortVectorOptions::IsValid(std::string* why) const {
+  if (max_vectors >= 1) return true;
+  if (why) *why = "options.max_vectors must be >= 1, got " + std::to_string(max_vectors);
+  return false;
+}
 namespace internal {
 namespace {
 
@@ -407,11 +413,7 @@ IntMatrix LllReduce(const Eigen::MatrixXd& gram, double delta) {
 namespace {
 
 void CheckOptions(const ShortVectorOptions& options) {
-  if (options.max_vectors < 1) {
-    std::ostringstream os;
-    os << "ShortVectors: options.max_vectors must be >= 1, got " << options.max_vectors;
-    throw InvalidArgumentError(os.str());
-  }
+  if (std::string why; !options.IsValid(&why)) throw InvalidArgumentError("ShortVectors: " + why);
 }
 
 // Shared body of the two ShortVectors overloads. exact_limit, when present,

@@ -59,6 +59,12 @@
 #include "spherecover/lattice/covering_radius.h"
 
 namespace spherecover {
+
+bool VoronoiOptions::IsValid(std::string* why) const {
+  if (max_dim >= 1) return true;
+  if (why) *why = "options.max_dim must be >= 1, got " + std::to_string(max_dim);
+  return false;
+}
 namespace internal {
 
 namespace {
@@ -1035,11 +1041,8 @@ mpq_class Fraction(const mpz_class& num, const mpz_class& den) {
 }
 
 void CheckDimension(const char* what, const Lattice& lattice, const VoronoiOptions& options) {
-  if (options.max_dim < 1) {
-    std::ostringstream os;
-    os << what << ": options.max_dim must be >= 1, got " << options.max_dim;
-    throw InvalidArgumentError(os.str());
-  }
+  if (std::string why; !options.IsValid(&why))
+    throw InvalidArgumentError(std::string(what) + ": " + why);
   if (lattice.dim() > options.max_dim) {
     std::ostringstream os;
     os << what << ": lattice '" << lattice.name() << "' has dimension " << lattice.dim()

@@ -19,21 +19,27 @@ constexpr int kMaxMonitorPoints = 1000000;
 
 }  // namespace
 
+bool ClosedLoopOptions::IsValid(std::string* why) const {
+  std::ostringstream os;
+  std::string simulation_why;
+  if (horizons < 1) {
+    os << "horizons = " << horizons << " (must be >= 1)";
+  } else if (monitor_points_per_horizon < 0 || monitor_points_per_horizon > kMaxMonitorPoints) {
+    os << "monitor_points_per_horizon = " << monitor_points_per_horizon << " (must be in [0, "
+       << kMaxMonitorPoints << "])";
+  } else if (!simulation.IsValid(&simulation_why)) {
+    os << "simulation: " << simulation_why;
+  } else {
+    return true;
+  }
+  if (why) *why = os.str();
+  return false;
+}
+
 ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g,
                                const Eigen::VectorXd& x0, const ClosedLoopOptions& options,
                                const SphereWorld* world) {
-  if (options.horizons < 1) {
-    std::ostringstream os;
-    os << "closed loop: horizons = " << options.horizons << " (must be >= 1)";
-    throw InvalidArgumentError(os.str());
-  }
-  if (options.monitor_points_per_horizon < 0 ||
-      options.monitor_points_per_horizon > kMaxMonitorPoints) {
-    std::ostringstream os;
-    os << "closed loop: monitor_points_per_horizon = " << options.monitor_points_per_horizon
-       << " (must be in [0, " << kMaxMonitorPoints << "])";
-    throw InvalidArgumentError(os.str());
-  }
+  if (std::string why; !options.IsValid(&why)) throw InvalidArgumentError("closed loop: " + why);
   const RobustCoverMpcOptions& mo = mpc.options();
   const System& system = mpc.policy().system();
   ClosedLoopResult out;

@@ -62,11 +62,6 @@ constexpr double kHorizonTimeSlack = 1e-12;
 // a wide margin at no measurable cost in eps'.
 constexpr double kCachedRadiusExcess = 1e-10;
 
-[[noreturn]] void FailMetric(const Eigen::MatrixXd& m, const std::string& rule) {
-  throw InvalidArgumentError("robust cover MPC: metric = " + internal::MetricText(m) + "; " + rule +
-                             ")");
-}
-
 // The ball {|y|_P <= 1} of a metric, for the cover module's P-norm
 // allowance (certify_internal.h).
 Ball MetricBall(const Eigen::MatrixXd& P) {
@@ -75,6 +70,18 @@ Ball MetricBall(const Eigen::MatrixXd& P) {
   b.radius = 1.0;
   b.P = P;
   return b;
+}
+
+// Whether the cover module can certify covers in the metric's norm (its
+// rounding allowance, certify_internal.h); *why gets its refusal if not.
+bool MetricAllowanceFits(const Eigen::MatrixXd& metric, std::string* why) {
+  try {
+    spherecover::internal::MetricAllowance(MetricBall(0.5 * (metric + metric.transpose())));
+  } catch (const InvalidArgumentError& e) {
+    *why = e.what();
+    return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -93,30 +100,42 @@ const char* ToString(RobustCoverMpcOptions::CoverKind kind) {
   return "?";
 }
 
-void RobustCoverMpcOptions::Validate() const {
-  if (!std::isfinite(delta) || delta <= 0) Fail("delta", delta, "must be finite and > 0");
-  if (!std::isfinite(horizon) || (horizon != 0 && horizon < delta))
-    Fail("horizon", horizon, "must be 0 (= delta) or >= delta");
-  if (!std::isfinite(eps) || eps <= 0) Fail("eps", eps, "must be finite and > 0");
-  if (!std::isfinite(eps0) || eps0 < 0) Fail("eps0", eps0, "must be finite and >= 0");
-  if (!std::isfinite(lipschitz) || lipschitz < 0)
-    Fail("lipschitz", lipschitz, "must be finite and >= 0");
-  if (tube_rate.has_value() && !std::isfinite(*tube_rate))
-    Fail("tube_rate", *tube_rate, "must be finite when set; negative is allowed");
-  if (lipschitz_kind != "given" && lipschitz_kind != "estimated")
-    throw InvalidArgumentError("robust cover MPC: lipschitz_kind = '" + lipschitz_kind +
-                               "' (must be 'given' or 'estimated')");
-  if (threads < 0) Fail("threads", threads, "must be >= 0");
-  if (const std::string rule = internal::MetricViolation(metric); !rule.empty())
-    FailMetric(metric, rule);
-  if (metric.size() > 0) {
-    const Eigen::MatrixXd P = 0.5 * (metric + metric.transpose());
-    try {
-      spherecover::internal::MetricAllowance(MetricBall(P));
-    } catch (const InvalidArgumentError& e) {
-      FailMetric(metric, std::string("too ill-conditioned for a certified cover: ") + e.what());
-    }
+bool RobustCoverMpcOptions::IsValid(std::string* why) const {
+  std::ostringstream os;
+  // "field = value (rule)", as the controller's other messages.
+  auto bad = [&os](const char* field, double value, const char* rule) {
+    os << field << " = " << value << " (" << rule << ")";
+  };
+  if (!std::isfinite(delta) || delta <= 0) {
+    bad("delta", delta, "must be finite and > 0");
+  } else if (!std::isfinite(horizon) || (horizon != 0 && horizon < delta)) {
+    bad("horizon", horizon, "must be 0 (= delta) or >= delta");
+  } else if (!std::isfinite(eps) || eps <= 0) {
+    bad("eps", eps, "must be finite and > 0");
+  } else if (!std::isfinite(eps0) || eps0 < 0) {
+    bad("eps0", eps0, "must be finite and >= 0");
+  } else if (!std::isfinite(lipschitz) || lipschitz < 0) {
+    bad("lipschitz", lipschitz, "must be finite and >= 0");
+  } else if (tube_rate.has_value() && !std::isfinite(*tube_rate)) {
+    bad("tube_rate", *tube_rate, "must be finite when set; negative is allowed");
+  } else if (lipschitz_kind != "given" && lipschitz_kind != "estimated") {
+    os << "lipschitz_kind = '" << lipschitz_kind << "' (must be 'given' or 'estimated')";
+  } else if (threads < 0) {
+    bad("threads", threads, "must be >= 0");
+  } else if (const std::string rule = internal::MetricViolation(metric); !rule.empty()) {
+    os << "metric = " << internal::MetricText(metric) << "; " << rule << ")";
+  } else if (std::string allowance; metric.size() > 0 && !MetricAllowanceFits(metric, &allowance)) {
+    os << "metric = " << internal::MetricText(metric)
+       << "; too ill-conditioned for a certified cover: " << allowance << ")";
+  } else {
+    return true;
   }
+  if (why) *why = os.str();
+  return false;
+}
+
+void RobustCoverMpcOptions::Validate() const {
+  if (std::string why; !IsValid(&why)) throw InvalidArgumentError("robust cover MPC: " + why);
 }
 
 // The Euclidean cover of B(0, R) (at eps, or at CoverEps(R) in the y = U x

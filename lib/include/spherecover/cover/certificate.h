@@ -122,14 +122,17 @@ struct VerifyOptions {
   /// centres of 8-D: 3.1e7) and random covers of up to 30 centres in 4-6 D
   /// (6-D, 30 centres: 6.8e7), and stops where the face count explodes
   /// (8-D, 30 centres: 1.1e9, 7 s). docs/covers.md, "Certificates", has
-  /// the table. 0 or less: never exact above 3-D.
+  /// the table. 0 or less: never exact above 3-D. Must not be NaN.
   double exact_max_work = 1.5e8;
   /// Above 3-D: covers of more centres skip the exact check at once (at 200
   /// centres even 4-D needs several times the default budget, and each
-  /// test costs O(N n) more).
+  /// test costs O(N n) more). Must be >= 0.
   int exact_max_centres = 200;
   /// Used above 3-D when the exact check is not affordable.
   EmpiricalOptions empirical;
+  /// False, with *why (if not null) naming the field, its value and the
+  /// rule, if a field is out of range.
+  bool IsValid(std::string* why) const;
 };
 
 /// The independent verifier used by `spherecover verify`: CertifyExact for

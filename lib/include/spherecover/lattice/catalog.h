@@ -93,7 +93,7 @@ const std::vector<CatalogEntry>& CatalogDefinition();
 /// How BuildCatalogLattice and CheckLattice establish a covering radius.
 struct CertifyOptions {
   /// The exact computation (Voronoi cell or Delaunay certificate) is run up
-  /// to this dimension.
+  /// to this dimension. Must be >= 0 (0: never).
   int voronoi_max_dim = 8;
   /// How CheckLattice computes the radius exactly (ComputeCoveringRadiusExactly).
   ExactRadiusMethod exact = ExactRadiusMethod::kAuto;
@@ -102,6 +102,9 @@ struct CertifyOptions {
   /// keep regenerating the whole catalog within a few minutes on two cores;
   /// `lattice-check --starts` runs longer searches on demand.
   AdversarialOptions adversarial = {/*random_starts=*/256, /*ascent_iterations=*/200, /*seed=*/1};
+  /// False, with *why (if not null) naming the field, its value and the
+  /// rule, if a field is out of range.
+  bool IsValid(std::string* why) const;
 };
 
 /// Builds an entry and establishes its minimal norm and covering radius.

@@ -39,11 +39,15 @@ struct VoronoiOptions {
   /// The vertex enumeration is exact (rational) and its cost explodes with
   /// dimension (A8* has 9! = 362880 vertices, a few seconds; a generic
   /// 9-dimensional cell can have 10! = 3.6 million); refuse beyond this.
+  /// Must be >= 1.
   int max_dim = 8;
   /// When the entries are too large for the fast exact pivoting, fall back
   /// to cddlib's GMP double description (exact, but minutes to hours on a
   /// generic 8-dimensional cell); if false, throw OverflowError instead.
   bool allow_cddlib = true;
+  /// False, with *why (if not null) naming the field, its value and the
+  /// rule, if a field is out of range.
+  bool IsValid(std::string* why) const;
 };
 
 /// The result of ComputeVoronoiCell: the cell's size, the covering radius and
@@ -112,6 +116,7 @@ CoveringRadius CoveringRadiusFromCell(const VoronoiCellSummary& cell);
 struct DelaunayCertificateOptions {
   /// Refuse lattices of higher dimension (the triangulation has up to
   /// (n+1)!/2 simplex classes, 20160 for A8*, 1.8 million for A10*).
+  /// Must be >= 1.
   int max_dim = 10;
   /// Also check that every simplex's circumball is empty, which proves the
   /// witness a Delaunay triangulation; the radius needs only the largest.
@@ -137,6 +142,9 @@ struct DelaunayCertificateOptions {
   double witness_perturbation = 0.0;
   /// Seed (std::mt19937_64) of the perturbation Q.
   std::uint64_t witness_seed = 1;
+  /// False, with *why (if not null) naming the field, its value and the
+  /// rule, if a field is out of range.
+  bool IsValid(std::string* why) const;
 };
 
 /// The result of a Delaunay certificate. Only when `certified` are the
@@ -252,6 +260,9 @@ struct AdversarialOptions {
   /// Seed of std::mt19937_64; results are identical for a seed on every
   /// platform with the same floating-point arithmetic.
   std::uint64_t seed = 1;
+  /// False, with *why (if not null) naming the field, its value and the
+  /// rule, if a field is out of range.
+  bool IsValid(std::string* why) const;
 };
 
 /// The result of AdversarialCoveringSearch: a lower bound on rho^2 and where

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "spherecover/lattice/lattice.h"
@@ -41,9 +42,13 @@ struct ShortVectorOptions {
   /// Throw InvalidArgumentError if more than this many vectors would be
   /// returned; guards against a radius that is far too large (E8 has 240
   /// minimal vectors, Leech 196560; 5e6 vectors of dimension 24 are ~1 GB).
+  /// Must be >= 1.
   std::int64_t max_vectors = 5'000'000;
   /// Return only one of each pair {c, -c}.
   bool modulo_sign = true;
+  /// False, with *why (if not null) naming the field, its value and the
+  /// rule, if a field is out of range.
+  bool IsValid(std::string* why) const;
 };
 
 /// All nonzero lattice vectors with norm (squared length) <= max_norm, as

@@ -45,6 +45,9 @@ struct ClosedLoopOptions {
   /// Must be in [0, 1e6] (a million points per horizon is far beyond any
   /// use and keeps a mistyped value from exhausting memory).
   int monitor_points_per_horizon = 0;
+  /// False, with *why (if not null) naming the field, its value and the
+  /// rule, if a field is out of range (the simulation's options included).
+  bool IsValid(std::string* why) const;
 };
 
 /// What happened in one horizon [t0, t0 + delta] of a closed loop.

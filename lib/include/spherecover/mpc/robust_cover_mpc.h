@@ -205,8 +205,12 @@ struct RobustCoverMpcOptions {
   /// Euclidean norm is not one in |.|_P (EstimateOneSidedLipschitz takes
   /// the metric, lipschitz.h).
   Eigen::MatrixXd metric;
-  /// Throws InvalidArgumentError naming the field and value. The metric's
-  /// size against the system is checked by the controller's constructor.
+  /// False, with *why (if not null) naming the field, its value and the
+  /// rule, if a field is out of range. The metric's size against the
+  /// system is checked by the controller's constructor.
+  bool IsValid(std::string* why) const;
+  /// IsValid, throwing InvalidArgumentError ("robust cover MPC: " and the
+  /// reason) instead of returning false.
   void Validate() const;
 };
 /// "centered", "optimized", "refined" or "best"; "?" for an invalid value.
