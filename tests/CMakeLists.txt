@@ -192,6 +192,15 @@ if(TARGET spherecover_python)
                    --horizons 5 --out ${PROJECT_BINARY_DIR}/python_paper_example_fig3.png)
   set_tests_properties(python_paper_example PROPERTIES TIMEOUT 300 LABELS python COST 300
                        ENVIRONMENT "PYTHONPATH=${SPHERECOVER_PYTHONPATH};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+  # The ```python blocks of README.md and docs/*.md, page by page in one
+  # namespace each (tests/docs/python_snippets_test.py; its docstring gives
+  # the doc-test directives it reads).
+  list(APPEND _sc_python_tests python_snippets)
+  add_test(NAME python_snippets
+           COMMAND ${SPHERECOVER_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/docs/python_snippets_test.py
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_snippets PROPERTIES TIMEOUT 300 LABELS "python;docs"
+                       ENVIRONMENT "PYTHONPATH=${SPHERECOVER_PYTHONPATH};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
   if(SPHERECOVER_PYTHON_PRELOAD)
     # AddressSanitizer build (lib/python/CMakeLists.txt): the interpreter is
     # not instrumented, so ASan's runtime must be loaded before it. Leak
