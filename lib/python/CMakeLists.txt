@@ -1,5 +1,6 @@
 # Python bindings (issue 5, docs/python.md): the `spherecover` package, a
-# pure-python __init__.py over the compiled extension `_spherecover`, built
+# pure-python __init__.py (and plot.py, the matplotlib drawings) over the
+# compiled extension `_spherecover`, built
 # from two translation units with pybind11 and numpy.
 #
 # Optional: built only when Python 3 (with its headers and NumPy) and
@@ -72,8 +73,12 @@ set_target_properties(spherecover_python PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/spherecover)
-# The package directory in the build tree: PYTHONPATH=<build>/lib/python.
-configure_file(spherecover/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/spherecover/__init__.py COPYONLY)
+# The package directory in the build tree: PYTHONPATH=<build>/lib/python. Its
+# pure-Python modules are copied beside the extension.
+set(_sc_py_modules __init__.py plot.py)
+foreach(_sc_py IN LISTS _sc_py_modules)
+  configure_file(spherecover/${_sc_py} ${CMAKE_CURRENT_BINARY_DIR}/spherecover/${_sc_py} COPYONLY)
+endforeach()
 set(SPHERECOVER_PYTHONPATH ${CMAKE_CURRENT_BINARY_DIR} CACHE INTERNAL "PYTHONPATH of the built spherecover package")
 set(SPHERECOVER_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "Interpreter of the spherecover bindings")
 
@@ -97,4 +102,5 @@ file(RELATIVE_PATH _sc_py_to_lib
      "/prefix/${SPHERECOVER_PYTHON_INSTALL_DIR}/spherecover" "/prefix/${CMAKE_INSTALL_LIBDIR}")
 set_target_properties(spherecover_python PROPERTIES INSTALL_RPATH "$ORIGIN/${_sc_py_to_lib}")
 install(TARGETS spherecover_python LIBRARY DESTINATION ${SPHERECOVER_PYTHON_INSTALL_DIR}/spherecover)
-install(FILES spherecover/__init__.py DESTINATION ${SPHERECOVER_PYTHON_INSTALL_DIR}/spherecover)
+list(TRANSFORM _sc_py_modules PREPEND spherecover/)
+install(FILES ${_sc_py_modules} DESTINATION ${SPHERECOVER_PYTHON_INSTALL_DIR}/spherecover)
