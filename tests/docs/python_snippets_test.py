@@ -100,7 +100,7 @@ def run_page(source, rel):
             print(f"FAIL {where}: the block raised (its later blocks are not run):")
             traceback.print_exc(file=sys.stdout)
             return 1
-        print(f"ok   {where}: {code.count(chr(10))} lines in {time.time() - t0:.2f} s")
+        print(f"ok   {where}: {code.count(chr(10))} line(s) in {time.time() - t0:.2f} s")
         for expr in (r for w, r in directives if w == "check"):
             try:
                 value = eval(expr, namespace)
@@ -129,7 +129,7 @@ def main():
         if listing:
             for line, directives, code in found:
                 notes = "; ".join(f"{w} {r}" for w, r in directives)
-                print(f"{rel}:{line}: {code.count(chr(10))} lines" + (f" ({notes})" if notes else ""))
+                print(f"{rel}:{line}: {code.count(chr(10))} line(s)" + (f" ({notes})" if notes else ""))
             continue
         # The scratch directory is removed after a page that passed and kept
         # after one that failed, for a look at what the snippets wrote.
@@ -144,7 +144,7 @@ def main():
         proc = subprocess.run([sys.executable, os.path.abspath(__file__), source, "--run-page", rel],
                               cwd=scratch, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         print(proc.stdout, end="")
-        ran += len(re.findall(r"^ok   .*: \d+ lines in ", proc.stdout, re.M))
+        ran += len(re.findall(r"^ok   .*: \d+ line\(s\) in ", proc.stdout, re.M))
         skipped += len(re.findall(r"^skip ", proc.stdout, re.M))
         print(f"{'ok  ' if proc.returncode == 0 else 'FAIL'} {rel}: {len(found)} block(s), exit"
               f" {proc.returncode} in {time.time() - t0:.1f} s")
