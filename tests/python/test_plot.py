@@ -185,6 +185,26 @@ class PlotClosedLoopTest(unittest.TestCase):
         (measured,) = by_gid(ax, "measured")
         np.testing.assert_array_equal(np.column_stack(measured.get_data()), [b.measured for b in r.boundaries])
 
+    def test_metric_mouths_are_its_ellipses(self):
+        P = np.array([[2.0, 0.3], [0.3, 1.0]])
+        policy = sc.FeedbackPolicy(sc.single_integrator(2, 0.1), sc.navigation_feedback_law(self.world, 2.3, 0.01),
+                                   0.005)
+        mpc = sc.RobustCoverMpc(policy, delta=0.1, eps=EPS, lipschitz=3.0, cover="centered", lattice="A2*",
+                                threads=1, metric=P)
+        r = sc.run_closed_loop(mpc, sc.paper_perturbation([0.4, 0.6], 0.1), [0.4, 0.6], horizons=3)
+        ax = sc.plot.plot_closed_loop(r, covers=[1])
+        (mouths,) = by_gid(ax, "mouths")
+        self.assertEqual(len(mouths.get_paths()), len(r.boundaries))
+        # The last mouth's extent is r sqrt((P^-1)_ii) about the predicted
+        # state (a PatchCollection holds its paths in data coordinates; they
+        # are Bezier arcs, a few 1e-6 of its size away from the ellipse).
+        b = r.boundaries[-1]
+        half = b.tube_radius * np.sqrt(np.diag(np.linalg.inv(P)))
+        extent = mouths.get_paths()[-1].get_extents()
+        np.testing.assert_allclose([extent.x0, extent.y0], b.predicted - half, rtol=0, atol=1e-4 * b.tube_radius)
+        np.testing.assert_allclose([extent.x1, extent.y1], b.predicted + half, rtol=0, atol=1e-4 * b.tube_radius)
+        self.assertTrue(contains(ax.get_xlim(), b.predicted[0] - half[0], b.predicted[0] + half[0]))
+
     def test_bad_arguments_are_named(self):
         r = self.result
         with self.assertRaisesRegex(TypeError, r"^result: expected a spherecover.ClosedLoopResult"):

@@ -275,6 +275,8 @@ def plot_closed_loop(result, ax=None, *, world=None, dims=(0, 1), nominal=True, 
     n = states.shape[1] if states.ndim == 2 else 0
     if n < 2:
         raise ValueError(f"result: plot_closed_loop draws states of two or more coordinates, got {n}")
+    if len(states) == 0:
+        raise ValueError("result: the trajectory is empty")
     dims = _check_dims(dims, n)
     if world is not None:
         if not isinstance(world, SphereWorld):
