@@ -109,6 +109,16 @@ const char* ToString(OcpBoundHandling handling) {
   return "?";
 }
 
+const char* ToString(OcpMouthPlans plans) {
+  switch (plans) {
+    case OcpMouthPlans::kFullSolves:
+      return "full solves";
+    case OcpMouthPlans::kSensitivity:
+      return "sensitivity";
+  }
+  return "?";
+}
+
 const char* ToString(OcpSummary::Termination termination) {
   switch (termination) {
     case OcpSummary::Termination::kConverged:
@@ -230,6 +240,14 @@ bool OcpOptions::IsValid(const System& system, std::string* why) const {
   if (!CheckVector(initial_input, "initial_input", m, false, why)) return false;
   if (std::isnan(warm_shift) || std::isinf(warm_shift)) {
     os << "warm_shift = " << warm_shift << " (must be finite; negative means inferred)";
+    return SetWhy(why, os.str());
+  }
+  if (mouth_plans != OcpMouthPlans::kFullSolves && mouth_plans != OcpMouthPlans::kSensitivity) {
+    os << "mouth_plans = " << static_cast<int>(mouth_plans) << " (not an OcpMouthPlans)";
+    return SetWhy(why, os.str());
+  }
+  if (!Finite(predictor_tolerance) || predictor_tolerance <= 0) {
+    os << "predictor_tolerance = " << predictor_tolerance << " (must be finite and > 0)";
     return SetWhy(why, os.str());
   }
   return true;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 #include <utility>
@@ -11,6 +12,7 @@
 
 #include "mpc/plan_rk4_internal.h"
 #include "spherecover/core/error.h"
+#include "spherecover/core/thread_pool.h"
 
 namespace spherecover::mpc {
 namespace {
@@ -112,6 +114,24 @@ PlanState IntegratePlan(const NominalPolicy& policy, const NominalPlan& plan, do
                                                       std::numeric_limits<double>::epsilon() *
                                                       out.steps * scale;
   return out;
+}
+
+std::vector<NominalPlan> NominalPolicy::PlanMany(const Eigen::VectorXd& hub,
+                                                 const Eigen::MatrixXd& starts, double horizon,
+                                                 const NominalPlan* warm, ThreadPool& pool) const {
+  const int n = system().state_dim();
+  if (hub.size() != n || starts.rows() != n) {
+    std::ostringstream os;
+    os << name() << ": PlanMany: hub has size " << hub.size() << " and starts " << starts.rows()
+       << " rows (expected the state dimension " << n << ")";
+    throw InvalidArgumentError(os.str());
+  }
+  std::vector<NominalPlan> plans(static_cast<std::size_t>(starts.cols()));
+  pool.ParallelFor(starts.cols(), [&](std::int64_t j) {
+    plans[static_cast<std::size_t>(j)] =
+        Plan(starts.col(static_cast<Eigen::Index>(j)), horizon, warm);
+  });
+  return plans;
 }
 
 Eigen::VectorXd NominalPlan::StateAt(double t) const {

@@ -552,10 +552,17 @@ void RobustCoverMpc::Precompute() {
 
 void RobustCoverMpc::ComputePlans() {
   const auto start = std::chrono::steady_clock::now();
-  pool_.ParallelFor(next_cover_.count(), [&](std::int64_t i) {
-    next_plans_[static_cast<std::size_t>(i)] = policy_.Plan(
-        next_cover_.centers.col(static_cast<Eigen::Index>(i)), options_.horizon, &plan_);
-  });
+  // The centres share the hub (the predicted mouth centre), from which a
+  // policy may predict all N plans (NominalPolicy::PlanMany).
+  std::vector<NominalPlan> plans = policy_.PlanMany(next_cover_.ball.center, next_cover_.centers,
+                                                    options_.horizon, &plan_, pool_);
+  if (plans.size() != next_plans_.size()) {
+    std::ostringstream os;
+    os << "robust cover MPC: policy '" << policy_.name() << "' returned " << plans.size()
+       << " plans from PlanMany for " << next_plans_.size() << " centres";
+    throw InvalidArgumentError(os.str());
+  }
+  next_plans_ = std::move(plans);
   next_policy_seconds_ = spherecover::internal::SecondsSince(start);
 }
 

@@ -132,6 +132,22 @@ enum class OcpBoundHandling {
 /// "active set" or "Ceres parameter bounds"; "?" for an invalid value.
 const char* ToString(OcpBoundHandling handling);
 
+/// How OcpPolicy::PlanMany computes the N plans of one mouth (the
+/// controller's plans from every cover centre, robust_cover_mpc.h).
+enum class OcpMouthPlans {
+  /// One full solve per centre, each warm-started from the previous plan.
+  kFullSolves,
+  /// One full solve at the hub (the predicted mouth centre), then, per
+  /// centre, the Gauss-Newton tangential predictor of that solution (the
+  /// neighbouring-extremal feedback of the linear-quadratic model around
+  /// it, as in the real-time iteration of Diehl, Bock & Schloeder 2005;
+  /// OcpPolicy::SolveMany says how it is checked), and a full solve for
+  /// every centre whose prediction is refused.
+  kSensitivity,
+};
+/// "full solves" or "sensitivity"; "?" for an invalid value.
+const char* ToString(OcpMouthPlans plans);
+
 /// The discretisation, cost and solver settings of the OCP (3) (header
 /// comment). Validated against a system by OcpPolicy and OcpTranscription.
 struct OcpOptions {
@@ -245,6 +261,20 @@ struct OcpOptions {
   /// time at which the previous trajectory passes closest to x0. Not NaN.
   double warm_shift = -1.0;
 
+  /// How PlanMany plans from the centres of one mouth (OcpMouthPlans). The
+  /// default keeps one full solve per centre, whose plans do not depend on
+  /// the other centres.
+  OcpMouthPlans mouth_plans = OcpMouthPlans::kFullSolves;
+  /// A predicted plan is refused, and the centre solved in full, when its
+  /// cost J_h differs from the cost the linear-quadratic model predicts
+  /// for that start by more than predictor_tolerance max(|J_h|, |J_model|)
+  /// + 1e-12 (OcpPolicy::SolveMany); finite and > 0. The model error is of
+  /// third order in the distance to the hub, so 1e-3 refuses a prediction
+  /// only where the model has stopped describing the problem (a start far
+  /// from the hub, strong curvature of f); it bounds a disagreement, not
+  /// the suboptimality itself, which is of second order in that error.
+  double predictor_tolerance = 1e-3;
+
   /// False, with *why (if not null) naming the field, its value and the
   /// rule, if a field is out of range or a map or vector has the wrong
   /// dimensions for `system`.
@@ -343,6 +373,34 @@ struct OcpSummary {
 /// "converged", "no convergence", "defect tolerance not met", "failure" or
 /// "no inputs (rollout)"; "?" for an invalid value.
 const char* ToString(OcpSummary::Termination termination);
+
+/// The outcome of OcpPolicy::SolveMany: how the N plans of one mouth were
+/// made.
+struct OcpMouthSummary {
+  OcpMouthPlans mouth_plans = OcpMouthPlans::kFullSolves;  ///< the mode used
+  /// The solve at the hub (kSensitivity only).
+  OcpSummary hub;
+  /// Empty when the predictor was built; otherwise why every centre was
+  /// solved in full ("the solve at the hub did not converge: ...", "the
+  /// input Hessian of interval 3 is not positive definite on the free
+  /// inputs").
+  std::string predictor_unavailable;
+  int predicted = 0;    ///< plans taken from the predictor
+  int full_solves = 0;  ///< centres solved in full (refused predictions and kFullSolves)
+  /// Of the full solves, those that followed a refused prediction, by
+  /// reason: the model error exceeded the tolerance, a free input crossed
+  /// its bound (the active set changed), or the rollout was not finite.
+  ///@{
+  int refused_model_error = 0;
+  int refused_bounds = 0;
+  int refused_not_finite = 0;
+  ///@}
+  /// The largest relative model error |J_h - J_model| / max(|J_h|,
+  /// |J_model|) among the accepted predictions (0 if none).
+  double max_model_error = 0.0;
+  double hub_seconds = 0.0;  ///< wall-clock time of the hub solve and the predictor's build
+  double seconds = 0.0;      ///< wall-clock time of the whole call
+};
 
 /// The discretised problem of the header comment for one horizon: the
 /// flow Phi with its exact Jacobians, the cost J_h, the defects and the
@@ -462,6 +520,52 @@ class OcpPolicy : public NominalPolicy {
   Eigen::VectorXd Control(const NominalPlan& plan, double t,
                           const Eigen::VectorXd& x) const override;
   bool is_feedback() const override { return false; }
+
+  /// SolveMany with options().mouth_plans, without the summary.
+  std::vector<NominalPlan> PlanMany(const Eigen::VectorXd& hub, const Eigen::MatrixXd& starts,
+                                    double horizon, const NominalPlan* warm,
+                                    ThreadPool& pool) const override;
+  /// The plans from every column of `starts` around `hub`
+  /// (NominalPolicy::PlanMany), made as `how` says, with *summary (if not
+  /// null) saying how.
+  ///
+  /// kSensitivity. Solve(hub, horizon, warm) gives the hub solution
+  /// (xbar_i, ubar_i). Around it the problem is replaced by its
+  /// Gauss-Newton linear-quadratic model: the defects linearised (A_i, B_i
+  /// of Linearization), every least-squares residual of J_h linearised, the
+  /// input components at a bound at the hub held there. A backward Riccati
+  /// recursion of that model gives the feedback gains K_i, k_i of the
+  /// neighbouring optimal inputs and the model's optimal cost
+  /// J_model(x0) = J_hub + dV + p_0'(x0 - hub) + (x0 - hub)' P_0 (x0 -
+  /// hub) / 2. For linear f and quadratic q and V the model is the problem
+  /// itself, and the prediction is its solution. The plan from a start s is
+  /// the rollout through the true flow Phi of
+  ///   u_i = ubar_i + K_i (x_i - xbar_i) + k_i,  x_0 = s,
+  /// so its knots satisfy the dynamics exactly (no defect), its inputs are
+  /// those the plant receives, and the tube of Theorem 1 holds around it as
+  /// around any nominal plan: a predicted plan can cost more than the
+  /// solve, never the guarantee. The prediction is refused, and s solved
+  /// in full (as kFullSolves would solve it), when a free input leaves
+  /// its bound, the rollout is not finite, or |J_h - J_model(s)| >
+  /// options().predictor_tolerance max(|J_h|, |J_model|) + 1e-12. Where the
+  /// hub solve does not converge or a reduced input Hessian is not
+  /// positive definite (q without an input term and a singular B'PB),
+  /// every start is solved in full and the summary says why. A start equal
+  /// to the hub gets the hub's plan. The predictions and full solves run on
+  /// `pool`; the hub solve on the calling thread. Cost: one solve, one
+  /// O(K (n + m)^3) recursion, and per start one rollout with Jacobians of
+  /// f, against N solves.
+  ///
+  /// kFullSolves: Solve(starts.col(j), horizon, warm) for every j, on pool.
+  ///
+  /// A predicted plan has converged = true and a termination naming the
+  /// predictor and its model error; a full solve after a refused
+  /// prediction says why in its termination. Throws what Solve throws, and
+  /// InvalidArgumentError if hub or starts do not have n rows or are not
+  /// finite.
+  std::vector<NominalPlan> SolveMany(const Eigen::VectorXd& hub, const Eigen::MatrixXd& starts,
+                                     double horizon, const NominalPlan* warm, ThreadPool& pool,
+                                     OcpMouthPlans how, OcpMouthSummary* summary) const;
 
  private:
   System system_;

@@ -26,6 +26,10 @@
 
 #include "spherecover/mpc/system.h"
 
+namespace spherecover {
+class ThreadPool;
+}  // namespace spherecover
+
 namespace spherecover::mpc {
 
 /// A nominal trajectory over [0, horizon] (time measured from the plan's
@@ -77,6 +81,19 @@ class NominalPolicy {
   /// True for a state-feedback law (Control depends on x), false for an
   /// open-loop plan; decides which Lipschitz constant Theorem 1 needs.
   virtual bool is_feedback() const = 0;
+  /// The plans from every column of `starts` (n x N), the centres of one
+  /// mouth cover around `hub` (the predicted mouth centre, Sec. III-B):
+  /// element j is the plan from starts.col(j) over [0, horizon]. The
+  /// controller calls this once per horizon, from one thread, for the N
+  /// plans of the next boundary. The default calls Plan(starts.col(j),
+  /// horizon, warm) for every j on `pool`; a policy whose plans from nearby
+  /// starts share work overrides it (OcpPolicy with
+  /// OcpMouthPlans::kSensitivity, ocp.h). Every plan must start at its
+  /// column and cover [0, horizon], as Plan's do. Throws what Plan throws;
+  /// InvalidArgumentError if hub or starts have the wrong number of rows.
+  virtual std::vector<NominalPlan> PlanMany(const Eigen::VectorXd& hub,
+                                            const Eigen::MatrixXd& starts, double horizon,
+                                            const NominalPlan* warm, ThreadPool& pool) const;
 };
 
 /// The nominal state of a plan at one time, integrated to that time, with an
