@@ -11,4 +11,7 @@ target_compile_options(spherecover-bench PRIVATE ${SPHERECOVER_WARNINGS})
 # exact data use GMP.
 target_include_directories(spherecover-bench PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 target_link_libraries(spherecover-bench PRIVATE PkgConfig::GMPXX)
+# mpc_bench.cc times the tests' cart-pole (tests/mpc/test_maps.h), so that the
+# benchmark and the tests that check its plans run the same model.
+target_include_directories(spherecover-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 set_target_properties(spherecover-bench PROPERTIES OUTPUT_NAME spherecover-bench)

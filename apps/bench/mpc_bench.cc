@@ -44,6 +44,19 @@
 //                        centers, plans_ms (the N plans' wall time, the
 //                        whole horizon's compute), wait_ms and
 //                        boundary_over_plans
+//   mpc/mouth_plans/<double_integrators|cart_pole>/<full|sensitivity>  one
+//                        Boundary() of the controller of mpc/horizon (sync)
+//                        with the N = 51 plans of the next mouth made by
+//                        OcpPolicy::PlanMany as OcpOptions::mouth_plans
+//                        says: N full solves, or one solve at the mouth
+//                        centre and the tangential predictor per centre.
+//                        double_integrators: the ocp_4d problem;
+//                        cart_pole: tests/mpc/test_maps.h's cart-pole from
+//                        (0.4, -0.3, 0.2, 0.1), T = 1 s in 10 intervals,
+//                        Q = diag(1, 10, 0.1, 0.1), R = 0.01, V = |x|_P^2,
+//                        P = diag(10, 100, 1, 1). Counters as mpc/horizon,
+//                        and applied_predicted (the fraction of boundaries
+//                        whose applied plan came from the predictor)
 //   mpc/ocp_solver/<dense|sparse>/<variables>  one cold solve of a chain
 //                        of n/2 damped masses with m forces (Chain below)
 //                        with K (n + m) variables; counter us_per_iteration,
@@ -61,6 +74,7 @@
 #include <string>
 #include <vector>
 
+#include "mpc/test_maps.h"
 #include "spherecover/cover/lattice_cover.h"
 #include "spherecover/lattice/catalog.h"
 #include "spherecover/mpc/autodiff.h"
@@ -411,15 +425,30 @@ struct DoubleIntegrators {
   }
 };
 
+// V = |x|_P^2 for a diagonal P, as the residual diag(sqrt(P)) x.
+mpc::DifferentiableMap DiagonalRoot(const Eigen::VectorXd& weights) {
+  mpc::DifferentiableMap map;
+  map.in_dim = static_cast<int>(weights.size());
+  map.out_dim = map.in_dim;
+  map.eval = [root = Eigen::VectorXd(weights.cwiseSqrt())](const double* x, double* out,
+                                                           double* jac) {
+    const Eigen::Index n = root.size();
+    Eigen::Map<Eigen::VectorXd>(out, n) =
+        root.cwiseProduct(Eigen::Map<const Eigen::VectorXd>(x, n));
+    if (jac) Eigen::Map<Eigen::MatrixXd>(jac, n, n) = root.asDiagonal();
+  };
+  return map;
+}
+
 // Boundaries of one controller, each timed alone: the measured state is
 // the predicted centre moved by a fixed offset inside the mouth.
-void HorizonBenchmark(benchmark::State& state, const mpc::NominalPolicy& policy,
-                      bool asynchronous) {
+void HorizonBenchmark(benchmark::State& state, const mpc::NominalPolicy& policy, bool asynchronous,
+                      double horizon = 0.5) {
   mpc::RobustCoverMpcOptions o;
   o.delta = 0.1;
   o.eps = 0.02;
   o.lipschitz = 1.0;
-  o.horizon = 0.5;
+  o.horizon = horizon;
   o.cover = mpc::RobustCoverMpcOptions::CoverKind::kOptimized;
   o.threads = 2;
   o.asynchronous_plans = asynchronous;
@@ -429,6 +458,7 @@ void HorizonBenchmark(benchmark::State& state, const mpc::NominalPolicy& policy,
   controller.WaitForPlans();
   double plans = 0.0, wait = 0.0, latency = 0.0;
   int centers = 0;
+  std::int64_t predicted = 0;
   for (auto _ : state) {
     const Eigen::VectorXd measured = controller.predicted() + offset;
     const auto t0 = std::chrono::steady_clock::now();
@@ -439,6 +469,7 @@ void HorizonBenchmark(benchmark::State& state, const mpc::NominalPolicy& policy,
     plans += rec.policy_seconds;
     wait += rec.wait_seconds;
     centers = controller.next_cover().count();
+    predicted += controller.current_plan().termination.rfind("tangential predictor", 0) == 0;
     // The rest of the horizon, untimed: the background plans finish.
     controller.WaitForPlans();
     // A long run drifts towards the origin; start again where the plans
@@ -453,6 +484,7 @@ void HorizonBenchmark(benchmark::State& state, const mpc::NominalPolicy& policy,
   state.counters["plans_ms"] = plans / n * 1e3;
   state.counters["wait_ms"] = wait / n * 1e3;
   state.counters["boundary_over_plans"] = plans > 0 ? latency / plans : 0.0;
+  state.counters["applied_predicted"] = static_cast<double>(predicted) / n;
 }
 
 }  // namespace
@@ -548,6 +580,46 @@ void RegisterMpcBenchmarks() {
         ->UseManualTime()
         ->Iterations(kHorizonIterations)
         ->Unit(benchmark::kMicrosecond);
+  }
+
+  for (const bool cart_pole : {false, true}) {
+    for (const mpc::OcpMouthPlans how :
+         {mpc::OcpMouthPlans::kFullSolves, mpc::OcpMouthPlans::kSensitivity}) {
+      const std::string name = std::string("mpc/mouth_plans/") +
+                               (cart_pole ? "cart_pole/" : "double_integrators/") +
+                               (how == mpc::OcpMouthPlans::kFullSolves ? "full" : "sensitivity");
+      benchmark::RegisterBenchmark(
+          name.c_str(),
+          [cart_pole, how](benchmark::State& state) {
+            mpc::InputBounds b;
+            b.lower = Eigen::VectorXd::Constant(2, -2.0);
+            b.upper = Eigen::VectorXd::Constant(2, 2.0);
+            OcpOptions oo;
+            if (cart_pole) {
+              oo.horizon = 1.0;
+              oo.intervals = 10;
+              oo.substeps = 2;
+              oo.state_weight = Eigen::Vector4d(1.0, 10.0, 0.1, 0.1);
+              oo.input_weight = Eigen::VectorXd::Constant(1, 0.01);
+              oo.terminal_residual = DiagonalRoot(Eigen::Vector4d(10.0, 100.0, 1.0, 1.0));
+            } else {
+              oo.horizon = 0.5;
+              oo.intervals = 5;
+              oo.state_weight = Eigen::VectorXd::Ones(4);
+              oo.input_weight = Eigen::VectorXd::Constant(2, 0.1);
+            }
+            oo.mouth_plans = how;
+            const mpc::System system = cart_pole
+                                           ? mpc::test_maps::CartPoleSystem()
+                                           : mpc::MakeFixedAutoDiffSystem<4, 2>(
+                                                 "double integrators", DoubleIntegrators{}, 0.1, b);
+            const OcpPolicy policy(system, oo);
+            HorizonBenchmark(state, policy, false, oo.horizon);
+          })
+          ->UseManualTime()
+          ->Iterations(kHorizonIterations)
+          ->Unit(benchmark::kMicrosecond);
+    }
   }
 
   struct Size {

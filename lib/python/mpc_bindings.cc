@@ -40,6 +40,7 @@
 
 #include "conversions.h"
 #include "spherecover/core/error.h"
+#include "spherecover/core/thread_pool.h"
 #include "spherecover/mpc/closed_loop.h"
 #include "spherecover/mpc/lipschitz.h"
 #include "spherecover/mpc/ocp.h"
@@ -1010,6 +1011,13 @@ void BindOcp(py::module_& m) {
              "A primal-dual active set around the augmented-Lagrangian rounds (the default).")
       .value("ceres_parameter_bounds", OcpBoundHandling::kCeresParameterBounds,
              "Ceres' parameter bounds (stalls on bounded problems; for comparison).");
+  py::enum_<OcpMouthPlans>(m, "OcpMouthPlans",
+                           "How OcpPolicy makes the N plans of one mouth (ocp.h).")
+      .value("full_solves", OcpMouthPlans::kFullSolves,
+             "One full solve per centre, warm-started from the previous plan.")
+      .value("sensitivity", OcpMouthPlans::kSensitivity,
+             "One solve at the mouth centre, the tangential predictor per centre, a full "
+             "solve where a prediction is refused.");
   py::enum_<OcpLinearSolver>(m, "OcpLinearSolver", "The linear solver of each LM step.")
       .value("auto", OcpLinearSolver::kAuto,
              "dense up to dense_max_variables variables, sparse above.")
@@ -1066,6 +1074,11 @@ DifferentiableMap(in_dim, out_dim, f, jacobian) to give a Jacobian).)doc");
               "The cold-start input, (m,) or empty (0).");
   ScalarField(opts, "warm_shift", &OcpOptions::warm_shift,
               "The warm start's shift (s); negative: inferred from x0.");
+  ScalarField(opts, "mouth_plans", &OcpOptions::mouth_plans,
+              "An OcpMouthPlans: how the N plans of one mouth are made.");
+  ScalarField(opts, "predictor_tolerance", &OcpOptions::predictor_tolerance,
+              "A prediction is refused when its cost and the model's differ by more than this, "
+              "relatively.");
   opts.def(
           "is_valid",
           [](const PyOcpOptions& p, const System& s) {
@@ -1109,6 +1122,29 @@ DifferentiableMap(in_dim, out_dim, f, jacobian) to give a Jacobian).)doc");
       .def("brief_report", &OcpSummary::BriefReport)
       .def("__repr__",
            [](const OcpSummary& s) { return "<spherecover.OcpSummary " + s.BriefReport() + ">"; });
+
+  py::class_<OcpMouthSummary>(m, "OcpMouthSummary",
+                              "How OcpPolicy.solve_many made the plans of one mouth (ocp.h).")
+      .def_readonly("mouth_plans", &OcpMouthSummary::mouth_plans)
+      .def_readonly("hub", &OcpMouthSummary::hub, "The OcpSummary of the solve at the hub.")
+      .def_readonly("predictor_unavailable", &OcpMouthSummary::predictor_unavailable,
+                    "'' when the predictor was built, else why every centre was solved.")
+      .def_readonly("predicted", &OcpMouthSummary::predicted)
+      .def_readonly("full_solves", &OcpMouthSummary::full_solves)
+      .def_readonly("refused_model_error", &OcpMouthSummary::refused_model_error)
+      .def_readonly("refused_bounds", &OcpMouthSummary::refused_bounds)
+      .def_readonly("refused_not_finite", &OcpMouthSummary::refused_not_finite)
+      .def_readonly("max_model_error", &OcpMouthSummary::max_model_error)
+      .def_readonly("hub_seconds", &OcpMouthSummary::hub_seconds)
+      .def_readonly("seconds", &OcpMouthSummary::seconds)
+      .def("__repr__", [](const OcpMouthSummary& s) {
+        std::ostringstream os;
+        os << "<spherecover.OcpMouthSummary " << ToString(s.mouth_plans) << ": " << s.predicted
+           << " predicted, " << s.full_solves << " full solves";
+        if (!s.predictor_unavailable.empty()) os << " (" << s.predictor_unavailable << ")";
+        os << ">";
+        return os.str();
+      });
 
   py::class_<OcpPolicy, NominalPolicy>(m, "OcpPolicy", R"doc(
 The OCP (3) solved by multiple shooting (Ceres) as the nominal policy: an
@@ -1155,6 +1191,29 @@ the GIL; a Python system's f takes it for each call.)doc")
           },
           py::arg("x0"), py::arg("horizon"), py::arg("warm") = nullptr,
           "(plan, OcpSummary). Not converging is an outcome (summary.termination), not an error.")
+      .def(
+          "solve_many",
+          [](const OcpPolicy& p, const py::object& hub, const py::object& starts, double horizon,
+             const NominalPlan* warm, const py::object& how, int threads) {
+            const int n = p.system().state_dim();
+            const Eigen::VectorXd h = ToVector(hub, "hub", n);
+            const Eigen::MatrixXd c = ToMatrix(starts, "starts", -1, n).transpose();
+            const OcpMouthPlans mode =
+                how.is_none() ? p.options().mouth_plans : how.cast<OcpMouthPlans>();
+            OcpMouthSummary summary;
+            std::vector<NominalPlan> plans;
+            {
+              py::gil_scoped_release release;
+              ThreadPool pool(threads);
+              plans = p.SolveMany(h, c, horizon, warm, pool, mode, &summary);
+            }
+            return py::make_tuple(std::move(plans), std::move(summary));
+          },
+          py::arg("hub"), py::arg("starts"), py::arg("horizon"), py::arg("warm") = nullptr,
+          py::arg("how") = py::none(), py::arg("threads") = 0,
+          "(plans, OcpMouthSummary): the plans from every row of `starts` (N, n), the centres of "
+          "one mouth around `hub`, made as `how` (an OcpMouthPlans; None: options.mouth_plans) "
+          "says, on `threads` threads (0: all cores).")
       .def(
           "control",
           [](const OcpPolicy& p, const NominalPlan& plan, double t, const py::object& x) {

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "mpc/test_maps.h"
 #include "spherecover/core/error.h"
 #include "spherecover/core/thread_pool.h"
 #include "spherecover/mpc/autodiff.h"
@@ -34,26 +35,6 @@ struct DoubleIntegrators {
     xdot[1] = u[0];
     xdot[2] = x[3];
     xdot[3] = u[1];
-  }
-};
-
-// The cart-pole of Barto, Sutton & Anderson (1983) with the pole angle
-// measured from upright: cart mass 1, pole mass 0.1, half-length 0.5,
-// g = 9.81; state (position, angle, velocity, angular velocity), input the
-// force on the cart.
-struct CartPole {
-  template <typename T>
-  void operator()(const T* x, const T* u, T* xdot) const {
-    using std::cos;
-    using std::sin;
-    const double mc = 1.0, mp = 0.1, l = 0.5, g = 9.81;
-    const T s = sin(x[1]), c = cos(x[1]);
-    const T tmp = (u[0] + mp * l * x[3] * x[3] * s) / (mc + mp);
-    const T alpha = (g * s - c * tmp) / (l * (4.0 / 3.0 - mp * c * c / (mc + mp)));
-    xdot[0] = x[2];
-    xdot[1] = x[3];
-    xdot[2] = tmp - mp * l * alpha * c / (mc + mp);
-    xdot[3] = alpha;
   }
 };
 
@@ -161,7 +142,7 @@ TEST(OcpSensitivityTest, LinearQuadraticPredictionsAreTheSolutions) {
 }
 
 TEST(OcpSensitivityTest, CartPolePredictionsNearTheHubAndAFullSolveFarFromIt) {
-  const System system = MakeFixedAutoDiffSystem<4, 1>("cart-pole", CartPole{}, 0.1);
+  const System system = test_maps::CartPoleSystem();
   const OcpPolicy policy(system, CartPoleOptions());
   ThreadPool pool(2);
   const Eigen::Vector4d hub(0.2, 0.15, -0.1, 0.05);

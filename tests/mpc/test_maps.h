@@ -1,10 +1,12 @@
 // Copyright 2026 The spherecover Authors.
-// Small systems and maps shared by the tests of tests/mpc: the planar single
-// integrator of the paper's Sec. V and V = |x|^2.
+// Small systems and maps shared by the tests of tests/mpc (and the MPC
+// benchmarks of apps/bench): the planar single integrator of the paper's
+// Sec. V, V = |x|^2 and a cart-pole.
 #ifndef SPHERECOVER_TESTS_MPC_TEST_MAPS_H_
 #define SPHERECOVER_TESTS_MPC_TEST_MAPS_H_
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "spherecover/mpc/autodiff.h"
 #include "spherecover/mpc/system.h"
@@ -19,6 +21,31 @@ struct SingleIntegrator2 {
     xdot[1] = u[1];
   }
 };
+
+/// The cart-pole of Barto, Sutton & Anderson (1983), with the pole angle
+/// measured from upright: cart mass 1, pole mass 0.1, half-length 0.5,
+/// g = 9.81; state (position, angle, velocity, angular velocity), input the
+/// force on the cart.
+struct CartPole {
+  template <typename T>
+  void operator()(const T* x, const T* u, T* xdot) const {
+    using std::cos;
+    using std::sin;
+    const double mc = 1.0, mp = 0.1, l = 0.5, g = 9.81;
+    const T s = sin(x[1]), c = cos(x[1]);
+    const T tmp = (u[0] + mp * l * x[3] * x[3] * s) / (mc + mp);
+    const T alpha = (g * s - c * tmp) / (l * (4.0 / 3.0 - mp * c * c / (mc + mp)));
+    xdot[0] = x[2];
+    xdot[1] = x[3];
+    xdot[2] = tmp - mp * l * alpha * c / (mc + mp);
+    xdot[3] = alpha;
+  }
+};
+
+/// The cart-pole with mu = 0.1 and no input bounds.
+inline System CartPoleSystem() {
+  return MakeFixedAutoDiffSystem<4, 1>("cart-pole", CartPole{}, 0.1);
+}
 
 /// xdot = u with |u_j| <= bound and mu = 0.1 (the paper's Sec. V plant for
 /// bound 1).

@@ -88,6 +88,36 @@ class OcpPolicyTest(unittest.TestCase):
         self.assertTrue(warm.warm_started)
         self.assertTrue(warm.converged, warm.brief_report())
 
+    def test_solve_many_predicts_the_full_solves(self):
+        # Linear dynamics, quadratic cost, bounds inactive near the hub: the
+        # tangential predictor is the solution, so its plans equal the full
+        # solves' (the oracle: one Ceres solve per start).
+        o = sc.OcpOptions()
+        o.horizon, o.intervals = 1.0, 10
+        o.state_weight = [1.0, 1.0]
+        o.input_weight = [0.5]
+        o.defect_tolerance = 1e-10
+        o.mouth_plans = sc.OcpMouthPlans.sensitivity
+        policy = sc.OcpPolicy(double_integrator(), o)
+        hub = np.array([0.3, -0.2])
+        starts = hub + 0.02 * np.array([[1.0, 0.0], [0.0, 1.0], [-0.6, 0.8]])
+        plans, summary = policy.solve_many(hub, starts, 1.0, threads=2)
+        full, full_summary = policy.solve_many(hub, starts, 1.0,
+                                               how=sc.OcpMouthPlans.full_solves, threads=1)
+        self.assertEqual((summary.predicted, summary.full_solves), (3, 0), repr(summary))
+        self.assertEqual(full_summary.full_solves, 3)
+        self.assertEqual(summary.predictor_unavailable, "")
+        self.assertTrue(summary.hub.converged)
+        self.assertIn("3 predicted", repr(summary))
+        for start, p, f in zip(starts, plans, full):
+            np.testing.assert_array_equal(p.start, start)
+            self.assertIn("tangential predictor", p.termination)
+            np.testing.assert_allclose(p.inputs, f.inputs, atol=1e-6)
+        with self.assertRaisesRegex(ValueError, "starts"):
+            policy.solve_many(hub, np.zeros((2, 3)), 1.0)
+        o.predictor_tolerance = 0.0
+        self.assertIn("predictor_tolerance", o.is_valid(double_integrator())[1])
+
     def test_scalar_lq_matches_riccati(self):
         q, r, s, T, x0 = 1.0, 1.0, 0.5, 1.0, 1.0
         p0 = riccati_p0(q, r, s, T)
