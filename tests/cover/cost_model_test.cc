@@ -20,7 +20,9 @@
 //
 // Then each huge request of the issue is refused by the library within a
 // second, with InvalidArgumentError naming the option and the estimate (the
-// program's refusals, with its flags, are rows of tests/apps/bad_input_test.cc).
+// program's refusals, with its flags, are rows of tests/apps/bad_input_test.cc),
+// and TryFewerBalls returns FewerBalls' refusal as data, checked against
+// the covers it counts, built separately, and the text FewerBalls throws.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -34,6 +36,7 @@
 #include <string>
 #include <tuple>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "cover/placement_internal.h"
@@ -307,6 +310,68 @@ TEST(CostModel, HugeRequestsAreRefusedAtOnceWithTheEstimate) {
   ExpectRefusedAtOnce(
       "CertifyEmpirical, 6-D, 10^9 samples", [&] { CertifyEmpirical(six, many); },
       "1000000000 samples.*" + about + ".*max_seconds");
+}
+
+// TryFewerBalls returns FewerBalls' refusal as data: the stage, the
+// estimate beyond the limit, the centres it is taken from (counted here by
+// building the same covers separately) and the very text FewerBalls throws;
+// below the limit, FewerBalls' summary.
+TEST(CostModel, TryFewerBallsReturnsTheRefusalAsData) {
+  const RefineOptions defaults;
+  const auto refusal = [](const FewerBallsOutcome& outcome) {
+    const auto* over = std::get_if<FewerBallsOverBudget>(&outcome);
+    EXPECT_NE(over, nullptr) << "ran below the limit";
+    return over ? *over : FewerBallsOverBudget{};
+  };
+  const auto thrown = [](const std::function<void()>& call) {
+    try {
+      call();
+    } catch (const InvalidArgumentError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(not thrown)");
+  };
+
+  const FewerBallsOverBudget search =
+      refusal(TryFewerBalls(UnitBall(8, 4.0), 1.0, best_covering(8)));
+  EXPECT_EQ(search.stage, FewerBallsOverBudget::Stage::kOffsetSearch);
+  EXPECT_GT(search.estimate_seconds, defaults.max_seconds);
+  EXPECT_EQ(search.max_seconds, defaults.max_seconds);
+  EXPECT_EQ(search.centres, 0);
+  EXPECT_EQ(search.message, thrown([] { FewerBalls(UnitBall(8, 4.0), 1.0, best_covering(8)); }));
+
+  const RefineOptions many = Refine(100000, 200);
+  const FewerBallsOverBudget removals =
+      refusal(TryFewerBalls(UnitBall(3, 2.0), 1.0, best_covering(3), many));
+  LatticeCoverOptions optimized;
+  optimized.placement = LatticeCoverOptions::Placement::kOptimized;
+  optimized.seed = many.seed;
+  EXPECT_EQ(removals.stage, FewerBallsOverBudget::Stage::kRefinement);
+  EXPECT_GT(removals.estimate_seconds, removals.max_seconds);
+  EXPECT_EQ(removals.centres,
+            MakeLatticeCover(UnitBall(3, 2.0), 1.0, best_covering(3), optimized).count());
+  EXPECT_EQ(removals.message,
+            thrown([&] { FewerBalls(UnitBall(3, 2.0), 1.0, best_covering(3), many); }));
+
+  // From a start (a shell cover of 12 centres), under a limit of 1 ns.
+  const BallCover shell = MakeShellCover(UnitBall(3, 1.4), 1.0);
+  RefineOptions tight = Refine(10, 20);
+  tight.max_seconds = 1e-9;
+  const FewerBallsOverBudget from_start = refusal(TryFewerBalls(shell, tight));
+  EXPECT_EQ(from_start.stage, FewerBallsOverBudget::Stage::kRefinement);
+  EXPECT_GT(from_start.estimate_seconds, from_start.max_seconds);
+  EXPECT_EQ(from_start.max_seconds, tight.max_seconds);
+  EXPECT_EQ(from_start.centres, shell.count());
+  EXPECT_EQ(from_start.message, thrown([&] { FewerBalls(shell, tight); }));
+
+  const RefineOptions few = Refine(10, 20);
+  const FewerBallsOutcome ran = TryFewerBalls(UnitBall(2, 2.0), 1.0, best_covering(2), few);
+  const auto* summary = std::get_if<RefineSummary>(&ran);
+  ASSERT_NE(summary, nullptr) << std::get<FewerBallsOverBudget>(ran).message;
+  const RefineSummary direct = FewerBalls(UnitBall(2, 2.0), 1.0, best_covering(2), few);
+  EXPECT_EQ(summary->cover.count(), direct.cover.count());
+  EXPECT_EQ(summary->radius, direct.radius);
+  EXPECT_EQ(summary->cover.centers, direct.cover.centers);
 }
 
 TEST(CostModel, TheLimitIsAnOptionThatMustBePositive) {

@@ -334,8 +334,10 @@ TEST(CoveringTableTest, RefinementLimits) {
 }
 
 // A refinement beyond RefineOptions::max_seconds is a count not computed,
-// with its estimate, not an exception that ends the whole table: 3-D at
-// R/eps = 6 starts from several hundred optimised centres.
+// with its estimate as data, not an exception that ends the whole table:
+// 3-D at R/eps = 6 starts from several hundred optimised centres. The
+// oracle is FewerBallsSeconds, the cost model asked separately (the row
+// asks TryFewerBalls, which estimates from the lattice cover it builds).
 TEST(CoveringTableTest, RefinementBeyondItsTimeLimitIsNotComputed) {
   CoveringTableOptions o;
   o.refine_max_count = 1000;
@@ -352,11 +354,51 @@ TEST(CoveringTableTest, RefinementBeyondItsTimeLimitIsNotComputed) {
   ASSERT_EQ(r.optimized.kind, TableCount::Kind::kExact) << r.optimized.method;
   EXPECT_LE(r.optimized.value, o.refine_max_count);
   EXPECT_EQ(r.refined.kind, TableCount::Kind::kNotComputed);
-  EXPECT_NE(r.refined.method.find("would take about"), std::string::npos) << r.refined.method;
-  EXPECT_NE(r.refined.method.find(std::to_string(r.optimized.value) + " centres"),
-            std::string::npos)
-      << r.refined.method;
+  EXPECT_EQ(r.refined_reason, CoveringTableRow::RefinedReason::kOverTimeLimit)
+      << ToString(r.refined_reason) << ": " << r.refined.method;
+  ASSERT_TRUE(r.refined_over_budget.has_value()) << r.refined.method;
+  const FewerBallsOverBudget& over = *r.refined_over_budget;
+  EXPECT_EQ(over.stage, FewerBallsOverBudget::Stage::kRefinement);
+  EXPECT_EQ(over.max_seconds, ro.max_seconds);
+  EXPECT_GT(over.estimate_seconds, over.max_seconds);
+  // The removals start from an optimised lattice cover: a cover, so not
+  // below the row's lower bound, and no larger than the centred one, which
+  // is among the offsets its search starts from.
+  EXPECT_GE(over.centres, r.lower_bound);
+  EXPECT_LE(over.centres, r.centered.value);
+  // The cost model is the same one: the two estimates agree within the
+  // factor by which the lattice cover's size may move them.
+  EXPECT_LT(over.estimate_seconds, 10 * estimate);
+  EXPECT_GT(over.estimate_seconds, estimate / 10);
   EXPECT_EQ(r.best.value, r.optimized.value) << r.best.method;
+  // The throwing FewerBalls refuses the same call, with the message kept.
+  try {
+    FewerBalls(ball, 1.0, best_covering(3), ro);
+    ADD_FAILURE() << "FewerBalls ran beyond its time limit";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_EQ(std::string(e.what()), over.message);
+  }
+}
+
+// Every other reason a refined count is what it is, as data.
+TEST(CoveringTableTest, RefinedReasons) {
+  CoveringTableOptions o = Faster();
+  using Reason = CoveringTableRow::RefinedReason;
+  EXPECT_EQ(ComputeCoveringTableRow(5, 1.5, o).refined_reason, Reason::kAboveMaxDim);
+  const CoveringTableRow refined = ComputeCoveringTableRow(2, 2.35, o);
+  o.refine_max_count = 5;
+  const CoveringTableRow capped = ComputeCoveringTableRow(2, 2.35, o);
+  EXPECT_EQ(capped.refined_reason, Reason::kAboveMaxCount) << capped.refined.method;
+  EXPECT_FALSE(capped.refined_over_budget.has_value());
+  EXPECT_EQ(refined.refined_reason, Reason::kRefined) << refined.refined.method;
+  EXPECT_EQ(refined.refined.kind, TableCount::Kind::kExact);
+  // A row read back from its JSON keeps the prose only.
+  const std::vector<CoveringTableRow> back =
+      CoveringTableFromJson(CoveringTableToJson({capped}, {"test", "9.9.9"}), "t.json");
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].refined_reason, Reason::kNotRecorded);
+  EXPECT_EQ(back[0].refined.method, capped.refined.method);
+  EXPECT_STREQ(ToString(Reason::kOverTimeLimit), "over_time_limit");
 }
 
 TEST(CoveringTableTest, BadInput) {

@@ -13,6 +13,7 @@
 #include <random>
 #include <sstream>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "core/clock_internal.h"
@@ -1275,26 +1276,34 @@ RefineSummary RemoveCentres(const BallCover& start, const RefineOptions& options
 
 }  // namespace
 
-RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
-                         const RefineOptions& options) {
+FewerBallsOutcome TryFewerBalls(const Ball& ball, double eps, const Lattice& lattice,
+                                const RefineOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const LatticeCoverOptions lo = FewerBallsPlacement(ball, eps, options);
   const int dim = ball.dim();
   // Before the offset search, its own estimate; before the refinement, the
   // estimate from the lattice cover's actual size.
-  const auto refuse = [&](const std::string& what, double estimate, const std::string& advice) {
+  const auto refusal = [&](FewerBallsOverBudget::Stage stage, const std::string& what,
+                           double estimate, std::int64_t centres, const std::string& advice) {
+    FewerBallsOverBudget over;
+    over.stage = stage;
+    over.estimate_seconds = estimate;
+    over.max_seconds = options.max_seconds;
+    over.centres = centres;
     std::ostringstream os;
     os << "refine: " << what << " would take about " << BriefSeconds(estimate)
        << " s (estimate; options.max_seconds = " << BriefSeconds(options.max_seconds)
        << " s): " << advice;
-    throw InvalidArgumentError(os.str());
+    over.message = os.str();
+    return over;
   };
   const double place = internal::LatticeCoverSeconds(ball, eps, lattice, lo, /*builds_cover=*/true);
   if (place > options.max_seconds) {
     std::ostringstream what;
     what << "the optimised lattice cover of a ball of radius " << ball.radius << " at eps = " << eps
          << " in dimension " << dim << " (its offset search)";
-    refuse(what.str(), place, "use a larger eps");
+    return refusal(FewerBallsOverBudget::Stage::kOffsetSearch, what.str(), place, 0,
+                   "use a larger eps");
   }
   const BallCover lat = MakeLatticeCover(ball, eps, lattice, lo);  // checks the dimension
   const double refinement = RefinementSeconds(dim, lat.count(), eps / ball.radius, options);
@@ -1307,10 +1316,27 @@ RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
     const bool hopping = dim == 2 || dim == 3;
     if (hopping) what << ", hops = " << options.hops;
     what << ", max_iterations = " << options.max_iterations;
-    refuse(what.str(), refinement,
-           std::string("use a larger eps or fewer starts") + (hopping ? " or hops" : ""));
+    return refusal(FewerBallsOverBudget::Stage::kRefinement, what.str(), refinement, lat.count(),
+                   std::string("use a larger eps or fewer starts") + (hopping ? " or hops" : ""));
   }
   return RemoveCentres(lat, options, t0);
+}
+
+namespace {
+
+// The throwing form of both FewerBalls: the refusal's text is the message.
+RefineSummary SummaryOrThrow(FewerBallsOutcome outcome) {
+  if (const auto* over = std::get_if<FewerBallsOverBudget>(&outcome)) {
+    throw InvalidArgumentError(over->message);
+  }
+  return std::get<RefineSummary>(std::move(outcome));
+}
+
+}  // namespace
+
+RefineSummary FewerBalls(const Ball& ball, double eps, const Lattice& lattice,
+                         const RefineOptions& options) {
+  return SummaryOrThrow(TryFewerBalls(ball, eps, lattice, options));
 }
 
 namespace {
@@ -1355,7 +1381,7 @@ double FewerBallsSeconds(const BallCover& start, const RefineOptions& options) {
   return RefinementSeconds(start.ball.dim(), start.count(), start.eps / start.ball.radius, options);
 }
 
-RefineSummary FewerBalls(const BallCover& start, const RefineOptions& options) {
+FewerBallsOutcome TryFewerBalls(const BallCover& start, const RefineOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const Certificate cert = CheckStart(start, options);
   if (!cert.covered || cert.kind == CertificateKind::kEmpirical) {
@@ -1363,17 +1389,27 @@ RefineSummary FewerBalls(const BallCover& start, const RefineOptions& options) {
   }
   const double refinement = FewerBallsSeconds(start, options);
   if (refinement > options.max_seconds) {
+    FewerBallsOverBudget over;
+    over.stage = FewerBallsOverBudget::Stage::kRefinement;
+    over.estimate_seconds = refinement;
+    over.max_seconds = options.max_seconds;
+    over.centres = start.count();
     std::ostringstream os;
     os << "refine: FewerBalls from " << start.count() << " centres in dimension "
        << start.ball.dim() << " with starts = " << options.starts << " would take about "
        << BriefSeconds(refinement)
        << " s (estimate; options.max_seconds = " << BriefSeconds(options.max_seconds)
        << " s): use a larger eps or fewer starts";
-    throw InvalidArgumentError(os.str());
+    over.message = os.str();
+    return over;
   }
   BallCover first = start;
   first.certificate = cert;
   return RemoveCentres(first, options, t0);
+}
+
+RefineSummary FewerBalls(const BallCover& start, const RefineOptions& options) {
+  return SummaryOrThrow(TryFewerBalls(start, options));
 }
 
 }  // namespace spherecover

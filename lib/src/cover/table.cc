@@ -17,6 +17,7 @@
 #include <set>
 #include <sstream>
 #include <utility>
+#include <variant>
 
 #include "core/clock_internal.h"
 #include "core/data_file_internal.h"
@@ -307,6 +308,29 @@ const char* ToString(TableCount::Kind kind) {
       return "estimate";
     case TableCount::Kind::kNotComputed:
       return "not_computed";
+  }
+  return "?";
+}
+
+const char* ToString(CoveringTableRow::RefinedReason reason) {
+  using Reason = CoveringTableRow::RefinedReason;
+  switch (reason) {
+    case Reason::kRefined:
+      return "refined";
+    case Reason::kAlreadyFewest:
+      return "already_fewest";
+    case Reason::kAboveMaxDim:
+      return "above_refine_max_dim";
+    case Reason::kAboveMaxCount:
+      return "above_refine_max_count";
+    case Reason::kNoExactStart:
+      return "no_exact_start";
+    case Reason::kOverTimeLimit:
+      return "over_time_limit";
+    case Reason::kNotCertified:
+      return "not_certified";
+    case Reason::kNotRecorded:
+      return "not_recorded";
   }
   return "?";
 }
@@ -610,12 +634,15 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
   // the optimised lattice cover (as FewestCover; the lattice clips have
   // 20-31 centres there at the ratios a shell code reaches).
   const std::optional<ShellCoverDesign> shell_start = RefineShellStart(row);
+  using Reason = CoveringTableRow::RefinedReason;
   if (dim > options.refine_max_dim) {
+    row.refined_reason = Reason::kAboveMaxDim;
     row.refined =
         NotComputed("not computed: n = " + std::to_string(dim) +
                     " > refine_max_dim = " + std::to_string(options.refine_max_dim) +
                     (dim > kMaxRefineDim ? " (above 4 dimensions the refinement is not run)" : ""));
   } else if (shell_start && internal::FewestPossible(shell_start->count(), dim)) {
+    row.refined_reason = Reason::kAlreadyFewest;
     row.refined.kind = TableCount::Kind::kExact;
     row.refined.value = shell_start->count();
     row.refined.seconds = 0.0;
@@ -623,18 +650,22 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
                          std::to_string(shell_start->count()) + " = n + 1 (" + shell_start->name() +
                          ")";
   } else if (shell_start && shell_start->count() > options.refine_max_count) {
+    row.refined_reason = Reason::kAboveMaxCount;
     row.refined =
         NotComputed("not computed: the shell cover has " + std::to_string(shell_start->count()) +
                     " centres > refine_max_count = " + std::to_string(options.refine_max_count));
   } else if (!shell_start && row.optimized.kind != TableCount::Kind::kExact) {
+    row.refined_reason = Reason::kNoExactStart;
     row.refined = NotComputed("not computed: no exact optimised count to start from");
   } else if (!shell_start && row.optimized.value <= row.lower_bound) {
     // No cover has fewer than lower_bound balls: nothing left to refine.
+    row.refined_reason = Reason::kAlreadyFewest;
     row.refined = row.optimized;
     row.refined.seconds = 0.0;
     row.refined.method = "the optimised lattice cover already has the fewest balls possible: " +
                          std::to_string(row.optimized.value) + " = lower_bound (volume)";
   } else if (!shell_start && row.optimized.value > options.refine_max_count) {
+    row.refined_reason = Reason::kAboveMaxCount;
     row.refined =
         NotComputed("not computed: the optimised cover has " + std::to_string(row.optimized.value) +
                     " centres > refine_max_count = " + std::to_string(options.refine_max_count));
@@ -644,31 +675,34 @@ CoveringTableRow ComputeCoveringTableRow(int dim, double ratio,
     ro.starts = options.refine_starts;
     ro.hops = options.refine_hops;
     ro.seed = options.seed;
-    // Asked before the refinement, which would refuse with the same
-    // estimate by throwing: a row beyond the limit is a count not computed,
-    // not the end of the whole table or study.
-    // The start is built once, for the estimate and the refinement.
-    const BallCover start = shell_start ? MakeShellCover(ball, eps) : BallCover();
-    const double estimate =
-        shell_start ? FewerBallsSeconds(start, ro) : FewerBallsSeconds(ball, eps, lattice, ro);
-    const std::int64_t start_count = shell_start ? start.count() : row.optimized.value;
-    if (estimate > ro.max_seconds) {
+    // TryFewerBalls, not FewerBalls: a row beyond the time limit is a count
+    // not computed, with its estimate, not the end of the whole table or
+    // study.
+    const FewerBallsOutcome outcome = shell_start ? TryFewerBalls(MakeShellCover(ball, eps), ro)
+                                                  : TryFewerBalls(ball, eps, lattice, ro);
+    if (const auto* over = std::get_if<FewerBallsOverBudget>(&outcome)) {
+      row.refined_reason = Reason::kOverTimeLimit;
+      row.refined_over_budget = *over;
       std::ostringstream os;
-      os << "not computed: the refinement (FewerBalls) from " << start_count
-         << " centres would take about " << Brief(estimate)
-         << " s (estimate) > max_seconds = " << Brief(ro.max_seconds) << " s";
+      os << "not computed: the "
+         << (over->stage == FewerBallsOverBudget::Stage::kOffsetSearch
+                 ? "offset search of the lattice cover to refine (FewerBalls)"
+                 : "refinement (FewerBalls) from " + std::to_string(over->centres) + " centres")
+         << " would take about " << Brief(over->estimate_seconds)
+         << " s (estimate) > max_seconds = " << Brief(over->max_seconds) << " s";
       row.refined = NotComputed(os.str());
     } else {
-      const RefineSummary s =
-          shell_start ? FewerBalls(start, ro) : FewerBalls(ball, eps, lattice, ro);
+      const RefineSummary& s = std::get<RefineSummary>(outcome);
       const Certificate& cert = s.cover.certificate;
       const bool certified =
           cert.covered && cert.max_gap <= eps &&
           (cert.kind == CertificateKind::kExact || cert.kind == CertificateKind::kLattice);
       if (!certified) {
+        row.refined_reason = Reason::kNotCertified;
         row.refined = NotComputed(std::string("not computed: the refined cover's certificate is ") +
                                   ToString(cert.kind) + (cert.covered ? "" : " and not covered"));
       } else {
+        row.refined_reason = Reason::kRefined;
         row.refined.kind = TableCount::Kind::kExact;
         row.refined.value = s.cover.count();
         row.refined.seconds = internal::SecondsSince(t);

@@ -114,6 +114,7 @@
 
 #include <cstdint>
 #include <string>
+#include <variant>
 
 #include "spherecover/cover/ball_cover.h"
 #include "spherecover/lattice/lattice.h"
@@ -284,6 +285,46 @@ RefineSummary FewerBalls(const BallCover& start, const RefineOptions& options = 
 /// (VerifyCover of the start is not included). Throws InvalidArgumentError
 /// for an invalid ball or options.
 double FewerBallsSeconds(const BallCover& start, const RefineOptions& options = {});
+
+/// Why TryFewerBalls did not run: the estimated wall time of a stage of the
+/// call exceeds options.max_seconds. The estimate is checked before the
+/// stage runs, so nothing beyond the checks named under FewerBalls has been
+/// done (the optimised lattice cover is built before its refinement's
+/// estimate; a start cover is verified before it).
+struct FewerBallsOverBudget {
+  /// The stage whose estimate is beyond the limit.
+  enum class Stage {
+    kOffsetSearch,  ///< the offset search of the optimised lattice cover
+    kRefinement,    ///< the removals from the start cover
+  };
+  Stage stage = Stage::kRefinement;  ///< see Stage
+  double estimate_seconds = 0.0;     ///< the stage's estimate: > max_seconds
+  double max_seconds = 0.0;          ///< options.max_seconds
+  /// Centres of the cover the removals would start from (the optimised
+  /// lattice cover, or `start`), whose number the estimate is taken from;
+  /// 0 for kOffsetSearch, where that cover is not built.
+  std::int64_t centres = 0;
+  /// The InvalidArgumentError text FewerBalls throws instead: the call, the
+  /// options that multiply the work, the estimate and the advice.
+  std::string message;
+};
+
+/// TryFewerBalls' outcome: the summary FewerBalls returns, or the reason it
+/// did not run. A caller for whom a call beyond the limit is a result to
+/// record, not an error (the covering table's rows), asks once and gets the
+/// estimate as data instead of estimating first and calling again.
+using FewerBallsOutcome = std::variant<RefineSummary, FewerBallsOverBudget>;
+
+/// FewerBalls(ball, eps, lattice, options) and FewerBalls(start, options),
+/// with an estimate beyond options.max_seconds returned as a
+/// FewerBallsOverBudget instead of thrown; the same checks in the same
+/// order, the same estimates, and the same summary when the call runs.
+/// Throws InvalidArgumentError for everything else FewerBalls refuses.
+///@{
+FewerBallsOutcome TryFewerBalls(const Ball& ball, double eps, const Lattice& lattice,
+                                const RefineOptions& options = {});
+FewerBallsOutcome TryFewerBalls(const BallCover& start, const RefineOptions& options = {});
+///@}
 
 }  // namespace spherecover
 

@@ -98,8 +98,11 @@
 #define SPHERECOVER_COVER_TABLE_H_
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "spherecover/cover/refine.h"
 
 namespace spherecover {
 
@@ -207,6 +210,34 @@ struct CoveringTableRow {
   ///@{
   TableCount centered, optimized, refined;
   ///@}
+  /// Why `refined` has the value it has, as data (refined.method says it in
+  /// prose, for people): a caller tells a count beyond the time limit from
+  /// one beyond refine_max_count without reading the text.
+  enum class RefinedReason {
+    kRefined,        ///< FewerBalls ran and its cover is certified: its count
+    kAlreadyFewest,  ///< the start already has the fewest balls possible
+                     ///< (lower_bound, or a shell of n + 1): its count, no
+                     ///< refinement run
+    kAboveMaxDim,    ///< not computed: n > options.refine_max_dim
+    kAboveMaxCount,  ///< not computed: the start has more than
+                     ///< options.refine_max_count centres
+    kNoExactStart,   ///< not computed: the optimised count is not exact
+    kOverTimeLimit,  ///< not computed: FewerBalls' estimate exceeds
+                     ///< RefineOptions::max_seconds (refined_over_budget)
+    kNotCertified,   ///< not computed: the refined cover's certificate is
+                     ///< not exact (or kLattice) within eps
+    kNotRecorded,    ///< the row was read from a table file (below)
+  };
+  /// Set by ComputeCoveringTableRow. Not written to table files, whose
+  /// n_refined_method already records the reason for a reader and whose
+  /// format (spherecover-table/1) stays as it is: a row read from a file
+  /// has kNotRecorded.
+  RefinedReason refined_reason = RefinedReason::kNotRecorded;
+  /// With kOverTimeLimit, FewerBalls' refusal (TryFewerBalls, refine.h):
+  /// the stage, its estimate (> max_seconds), the limit, and the centres of
+  /// the cover it would start from. Empty otherwise, and not written to
+  /// files either.
+  std::optional<FewerBallsOverBudget> refined_over_budget;
   /// The fewest centres of a centred cover over every certified catalog
   /// lattice of dimension n, each counted like `centered` (same budget
   /// rule). The smallest EXACT count wins; only when no count is exact the
@@ -248,6 +279,11 @@ struct CoveringTableRow {
   ///  lower bound 6, CFR 6.68 (2.1 s)", estimates marked with '~'.
   std::string BriefReport() const;
 };
+
+/// "refined", "already_fewest", "above_refine_max_dim",
+/// "above_refine_max_count", "no_exact_start", "over_time_limit",
+/// "not_certified" or "not_recorded"; "?" for an invalid value.
+const char* ToString(CoveringTableRow::RefinedReason reason);
 
 /// Computes one row: the ball B(0, ratio) covered at eps = 1 (counts depend
 /// on R/eps only). Throws InvalidArgumentError if dim is outside 1..24 (the
