@@ -512,16 +512,22 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         return o;
       };
       // A budget row's refinement settings count only where its refined
-      // part runs (study.h: 2-D and 3-D, B <= refine_max_count, n <=
-      // refine_max_dim), and there only its starts and hops: elsewhere the
-      // row is the same whatever they are, and rows stored without them
-      // (before the refined part) are reused.
+      // part runs (BudgetRefinedPartRuns, study.h), and there only its
+      // starts and hops: elsewhere the row is the same whatever they are,
+      // and rows stored without them (before the refined part) are reused.
       const auto for_budget = [](json o, int dim, std::int64_t budget) {
-        const auto number = [&o](const char* key) {
-          return o.contains(key) && o[key].is_number_integer() ? o[key].get<std::int64_t>() : -1;
+        // A missing or non-integer limit (a row stored before the refined
+        // part) reads as -1, which no dimension or budget is within. A limit
+        // beyond int, which the program never writes, is clamped to it.
+        const auto limit = [&o](const char* key) {
+          const std::int64_t x =
+              o.contains(key) && o[key].is_number_integer() ? o[key].get<std::int64_t>() : -1;
+          return static_cast<int>(std::clamp<std::int64_t>(x, -1, std::numeric_limits<int>::max()));
         };
-        const bool refined = dim >= 2 && dim <= 3 && dim <= number("refine_max_dim") &&
-                             budget <= number("refine_max_count");
+        StudyOptions stored;
+        stored.table.refine_max_dim = limit("refine_max_dim");
+        stored.table.refine_max_count = limit("refine_max_count");
+        const bool refined = BudgetRefinedPartRuns(dim, budget, stored);
         for (const char* key : {"refine_max_dim", "refine_max_count"}) o.erase(key);
         if (!refined) {
           for (const char* key : {"refine_starts", "refine_hops"}) o.erase(key);

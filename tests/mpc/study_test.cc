@@ -338,6 +338,37 @@ TEST(StudyTest, BudgetRowsInTwoAndThreeDimensionsUseTheRefinedCover) {
   }
 }
 
+// BudgetRefinedPartRuns is the rule LargestRatioWithinBudget applies (and
+// the program's reuse of stored budget rows): where it says so the refined
+// part runs and, for these small budgets, gives a certified cover of B
+// centres (refined_count = B); elsewhere none, whatever the refinement's
+// settings.
+TEST(StudyTest, BudgetRefinedPartRunsWhereTheSearchRunsIt) {
+  struct Case {
+    int n;
+    std::int64_t budget;
+    int refine_max_dim;
+    int refine_max_count;
+    bool runs;
+  };
+  for (const Case& c : {Case{2, 5, 3, 5, true}, Case{3, 8, 3, 8, true}, Case{3, 8, 4, 30, true},
+                        Case{4, 8, 4, 30, false}, Case{1, 2, 4, 30, false}, Case{3, 9, 3, 8, false},
+                        Case{3, 8, 2, 8, false}, Case{2, 5, 1, 5, false}}) {
+    StudyOptions o = Small();
+    o.table.refine_max_dim = c.refine_max_dim;
+    o.table.refine_max_count = c.refine_max_count;
+    o.table.refine_starts = c.n == 2 ? 10 : 5;
+    o.table.refine_hops = c.n == 2 ? 20 : 10;
+    const std::string what = "n = " + std::to_string(c.n) + ", B = " + std::to_string(c.budget) +
+                             ", refine_max_dim = " + std::to_string(c.refine_max_dim) +
+                             ", refine_max_count = " + std::to_string(c.refine_max_count);
+    EXPECT_EQ(BudgetRefinedPartRuns(c.n, c.budget, o), c.runs) << what;
+    const BudgetResult r = LargestRatioWithinBudget(c.n, c.budget, o);
+    EXPECT_EQ(r.refined_count, c.runs ? c.budget : 0) << what << ": " << r.method;
+    EXPECT_EQ(r.refined_max_ratio > 0.0, c.runs) << what << ": " << r.method;
+  }
+}
+
 TEST(StudyTest, BudgetSearchBracketsTheLargestAdmissibleRatio) {
   const StudyOptions o = Small();
   for (int n : {2, 3, 4}) {

@@ -514,10 +514,7 @@ void ApplyRefinedCovers(const Lattice& lattice, std::int64_t budget, const Study
                         BudgetResult* result) {
   const int dim = result->dim;
   const CoveringTableOptions& t = options.table;
-  if (dim < 2 || dim > kMaxExactRefineDim || dim > t.refine_max_dim ||
-      budget > t.refine_max_count) {
-    return;
-  }
+  if (!BudgetRefinedPartRuns(dim, budget, options)) return;
   RefineOptions ro;
   ro.starts = t.refine_starts;
   ro.hops = t.refine_hops;
@@ -564,6 +561,12 @@ void ApplyRefinedCovers(const Lattice& lattice, std::int64_t budget, const Study
 }
 
 }  // namespace
+
+bool BudgetRefinedPartRuns(int dim, std::int64_t budget, const StudyOptions& options) {
+  const CoveringTableOptions& t = options.table;
+  return dim >= 2 && dim <= kMaxExactRefineDim && dim <= t.refine_max_dim &&
+         budget <= t.refine_max_count;
+}
 
 BudgetResult LargestRatioWithinBudget(int dim, std::int64_t budget, const StudyOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();

@@ -276,13 +276,24 @@ struct BudgetResult {
 /// bracket whose count is <= B. Then the shell part (with shell_covers):
 /// the largest 1 / gamma of the designs of at most B centres, which
 /// replaces the lattice r_B if larger; then the refined part (2-D and 3-D,
-/// B <= table.refine_max_count, n <= table.refine_max_dim), which replaces
+/// B <= table.refine_max_count, n <= table.refine_max_dim:
+/// BudgetRefinedPartRuns), which replaces
 /// r_B if larger still; it is skipped, and the method says so, when
 /// MinimalCoveringRadiusSeconds exceeds an hour. r_B = 1 means that no certified cover
 /// of a mouth larger than eps fits the budget. Throws InvalidArgumentError if dim
 /// is outside 1..24, budget is outside 1..1e15 or the options are invalid.
 BudgetResult LargestRatioWithinBudget(int dim, std::int64_t budget,
                                       const StudyOptions& options = {});
+
+/// Whether LargestRatioWithinBudget(dim, budget, options) tries its refined
+/// part: 2 <= dim <= 3 (where MinimalCoveringRadius certifies its radius
+/// exactly), dim <= options.table.refine_max_dim and budget <=
+/// options.table.refine_max_count. Only then can table.refine_starts and
+/// refine_hops change the result (also when the part is then skipped by its
+/// time estimate, which they set); elsewhere it is the same whatever they
+/// are, which is how stored budget rows are matched for reuse. A pure
+/// function of the three fields: the options are not validated.
+bool BudgetRefinedPartRuns(int dim, std::int64_t budget, const StudyOptions& options);
 
 /// The representative n-dimensional system of the timing: ceil(n/2) point
 /// masses on a line, x_{2i}' = x_{2i+1}, x_{2i+1}' = u_i (the last state a
