@@ -420,18 +420,22 @@ InvalidArgumentError for NaN or inf arguments, or negative eps, mu or t.)doc");
   m.def(
       "check_tube_feasibility",
       [](const NominalPlan& plan, double delta, double eps, double mu, double L,
-         const SphereWorld& w, double speed_bound, std::optional<double> tube_rate) {
+         const SphereWorld& w, double speed_bound, std::optional<double> tube_rate,
+         const py::object& metric) {
         TubeFeasibilityOptions o;
         o.speed_bound = speed_bound;
         o.tube_rate = tube_rate;
+        o.metric = MetricArg(metric);
         return CheckTubeFeasibility(plan, delta, eps, mu, L, w, o);
       },
       py::arg("plan"), py::arg("delta"), py::arg("eps"), py::arg("mu"), py::arg("L"),
       py::arg("world"), py::arg("speed_bound") = std::numeric_limits<double>::infinity(),
-      py::arg("tube_rate") = py::none(),
+      py::arg("tube_rate") = py::none(), py::arg("metric") = py::none(),
       R"doc(Does every tube ball B(xhat(t), R(t)), t in [0, delta], lie in the free space? (Sec. III-C)
 L: the Lipschitz constant (>= 0; it bounds the motion between knots);
-tube_rate: the rate of R, e.g. a one-sided constant l (None: L).)doc");
+tube_rate: the rate of R, e.g. a one-sided constant l (None: L);
+metric: P, (n, n), for a tube in |x|_P (eps, mu and tube_rate, then required, in
+that norm; the Euclidean ball of radius R / sqrt(lambda_min(P)) is checked).)doc");
 
   py::class_<LipschitzConstant>(m, "LipschitzConstant", R"doc(
 L of Assumption 1: given (your proof) or estimated (a sampled lower bound at a
@@ -1605,6 +1609,10 @@ wrong size or not finite.)doc")
       .def_readonly("violations", &ClosedLoopResult::violations)
       .def_readonly("max_perturbation", &ClosedLoopResult::max_perturbation)
       .def_readonly("perturbation_bound_exceeded", &ClosedLoopResult::perturbation_bound_exceeded)
+      .def_readonly("max_perturbation_tube_norm", &ClosedLoopResult::max_perturbation_tube_norm,
+                    "The largest |g| in the tube's norm (|g|_P with a metric).")
+      .def_readonly("tube_mu_exceeded", &ClosedLoopResult::tube_mu_exceeded,
+                    "max_perturbation_tube_norm > mu: the premise of Theorem 1 failed.")
       .def_readonly("min_clearance", &ClosedLoopResult::min_clearance)
       .def_readonly("collisions", &ClosedLoopResult::collisions)
       .def_readonly("setup_seconds", &ClosedLoopResult::setup_seconds)

@@ -42,10 +42,12 @@
 #include "spherecover/cover/certificate.h"
 #include "spherecover/mpc/autodiff.h"
 #include "spherecover/mpc/closed_loop.h"
+#include "spherecover/mpc/feasibility.h"
 #include "spherecover/mpc/lipschitz.h"
 #include "spherecover/mpc/region.h"
 #include "spherecover/mpc/robust_cover_mpc.h"
 #include "spherecover/mpc/simulation.h"
+#include "spherecover/mpc/sphere_world.h"
 #include "spherecover/mpc/tube.h"
 
 namespace spherecover::mpc {
@@ -203,15 +205,16 @@ Perturbation OutwardInMetric(const RobustCoverMpc& mpc, const Eigen::MatrixXd& P
   return g;
 }
 
-// The closed loop of both tests: the outward disturbance of P-norm 0.99 mu
-// (OutwardInMetric), one monitored point per horizon, no cover logs.
+// The closed loop of the tests: the outward disturbance of P-norm
+// factor * mu (OutwardInMetric; 0.99 keeps it within the tube's premise),
+// one monitored point per horizon, no cover logs.
 ClosedLoopResult RunOutward(RobustCoverMpc& mpc, const Eigen::MatrixXd& P, double mu,
-                            const Eigen::Vector2d& x0, int horizons) {
+                            const Eigen::Vector2d& x0, int horizons, double factor = 0.99) {
   ClosedLoopOptions lo;
   lo.horizons = horizons;
   lo.log_covers = false;
   lo.monitor_points_per_horizon = 1;
-  return RunClosedLoop(mpc, OutwardInMetric(mpc, P, 0.99 * mu), x0, lo);
+  return RunClosedLoop(mpc, OutwardInMetric(mpc, P, factor * mu), x0, lo);
 }
 
 TEST(MetricTube, TheMetricRateFitsTheMouthInOneCentreAndATooSmallRateIsCaught) {
@@ -248,7 +251,20 @@ TEST(MetricTube, TheMetricRateFitsTheMouthInOneCentreAndATooSmallRateIsCaught) {
   }
   // The disturbance is felt: the deviation is far from 0.
   EXPECT_GT(worst, 0.5);
+  // Within the premise in the tube's norm, |g|_P = 0.99 mu exactly, while
+  // its Euclidean norm is another number.
+  EXPECT_FALSE(r.tube_mu_exceeded);
+  EXPECT_NEAR(r.max_perturbation_tube_norm, 0.99 * mu, 1e-12 * mu);
+  EXPECT_GT(std::abs(r.max_perturbation - r.max_perturbation_tube_norm), 1e-3 * mu);
   EXPECT_EQ(r.metric, "P");
+  // The loop's tubes checked for feasibility in its own metric and rate: the
+  // tube shrinks, so its largest P-radius is eps, in the Euclidean ball of
+  // radius eps / sqrt(lambda_min(P)) (TubeFeasibilityOptions::metric).
+  const SphereWorld room(Eigen::Vector2d::Zero(), 10.0, {});
+  const ClosedLoopFeasibility f =
+      CheckClosedLoopFeasibility(r, room, delta, eps, eps, mu, loop.rate_2);
+  EXPECT_TRUE(f.feasible()) << f.BriefReport();
+  EXPECT_NEAR(f.tube.max_radius, eps / std::sqrt(loop.lambda(0)), 1e-12);
   const nlohmann::json j = nlohmann::json::parse(ClosedLoopJson(r, false));
   EXPECT_EQ(j["metric"].get<std::string>(), "P");
   ASSERT_EQ(j["metric_matrix"].size(), 2u);
@@ -264,6 +280,16 @@ TEST(MetricTube, TheMetricRateFitsTheMouthInOneCentreAndATooSmallRateIsCaught) {
   const ClosedLoopResult c = RunOutward(caught, loop.P, mu, x0, 20);
   EXPECT_EQ(c.violations, 20);
   EXPECT_GT(c.in_horizon_exceedance_count, 0);
+  EXPECT_FALSE(c.tube_mu_exceeded);  // the rate was wrong, not mu
+
+  // A disturbance of P-norm 1.2 mu breaks the premise, and the result says
+  // so in the tube's norm (Simulate's metric is the controller's).
+  RobustCoverMpc over(policy, o);
+  const ClosedLoopResult e = RunOutward(over, loop.P, mu, x0, 5, 1.2);
+  EXPECT_TRUE(e.tube_mu_exceeded);
+  EXPECT_NEAR(e.max_perturbation_tube_norm, 1.2 * mu, 1e-12 * mu);
+  const nlohmann::json je = nlohmann::json::parse(ClosedLoopJson(e, false));
+  EXPECT_TRUE(je["tube_mu_exceeded"].get<bool>());
 }
 
 TEST(MetricTube, FewerCentresInTheMetricAndItsEllipsoidCoverIsCertified) {

@@ -153,6 +153,41 @@ TEST(Simulate, ReportsTheLargestPerturbationAndStops) {
   EXPECT_LT(s.times.back(), 1.0);
 }
 
+TEST(Simulate, ThePerturbationIsMeasuredInAMetric) {
+  // A constant g = (0.03, 0.04): |g| = 0.05 and |g|_P = sqrt(g'Pg), here
+  // sqrt(4 * 0.0009 + 2 * 0.5 * 0.0012 + 0.0016) = sqrt(0.0064).
+  const System sys = Integrator(2);
+  Perturbation g;
+  g.name = "constant";
+  g.bound = 0.05;
+  g.g = [](double, const Eigen::VectorXd&, const Eigen::VectorXd&) {
+    return Eigen::VectorXd(Eigen::Vector2d(0.03, 0.04));
+  };
+  auto zero = [](double, const Eigen::VectorXd&) { return Eigen::VectorXd(Eigen::Vector2d(0, 0)); };
+  const SimulationResult euclidean = Simulate(sys, zero, g, Eigen::Vector2d::Zero(), 0.0, 0.1);
+  EXPECT_NEAR(euclidean.max_perturbation, 0.05, 1e-15);
+  EXPECT_EQ(euclidean.max_perturbation_in_metric, euclidean.max_perturbation);
+  SimulationOptions o;
+  o.metric = (Eigen::Matrix2d() << 4.0, 0.5, 0.5, 1.0).finished();
+  const SimulationResult r = Simulate(sys, zero, g, Eigen::Vector2d::Zero(), 0.0, 0.1, o);
+  EXPECT_NEAR(r.max_perturbation, 0.05, 1e-15);
+  EXPECT_NEAR(r.max_perturbation_in_metric, 0.08, 1e-15);
+  EXPECT_FALSE(r.bound_exceeded);  // the claim is Euclidean
+  // Not n x n, not symmetric, not positive definite: named.
+  for (const Eigen::MatrixXd& bad :
+       {Eigen::MatrixXd(Eigen::Matrix3d::Identity()),
+        Eigen::MatrixXd((Eigen::Matrix2d() << 1.0, 0.5, 0.0, 1.0).finished()),
+        Eigen::MatrixXd((Eigen::Matrix2d() << 1.0, 2.0, 2.0, 1.0).finished())}) {
+    o.metric = bad;
+    try {
+      Simulate(sys, zero, g, Eigen::Vector2d::Zero(), 0.0, 0.1, o);
+      ADD_FAILURE() << "metric accepted:\n" << bad;
+    } catch (const InvalidArgumentError& e) {
+      EXPECT_NE(std::string(e.what()).find("options.metric"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Simulate, NonFiniteStateIsReported) {
   const System sys = Integrator(1);
   const SimulationResult r = Simulate(

@@ -290,6 +290,64 @@ TEST(TubeFeasibility, DeltaInsideAnInterval) {
   EXPECT_NEAR(f.time, 0.25, 1e-15);
 }
 
+TEST(TubeFeasibility, InAMetricTheEllipsoidTubeIsInsideTheCheckedBalls) {
+  // The straight line of StraightLineExact with the tube in |x|_P,
+  // P = diag(4, 0.25): the ellipsoid {|x - xhat|_P <= R} has semi-axes R/2
+  // and 2R, and the check tests the Euclidean ball of radius R /
+  // sqrt(lambda_min) = 2R around it.
+  const SphereWorld world = SphereWorld::PaperExample();
+  const Eigen::Vector2d x0(-0.5, -0.2), v(0.0, -1.0);
+  auto xhat = [&](double t) { return Eigen::VectorXd(x0 + v * t); };
+  const NominalPlan plan = PlanFrom(xhat, 0.2, 20);
+  const double eps = 0.01, mu = 0.1, rate = 3.0;
+  TubeFeasibilityOptions options;
+  options.speed_bound = 1.0;
+  options.tube_rate = rate;
+  options.metric = Eigen::Vector2d(4.0, 0.25).asDiagonal();
+  const TubeFeasibility f = CheckTubeFeasibility(plan, 0.2, eps, mu, 3.0, world, options);
+  EXPECT_TRUE(f.feasible);
+  EXPECT_NEAR(f.max_radius, 2.0 * TubeRadius(eps, mu, rate, 0.2), 1e-15);
+  EXPECT_NEAR(f.margin, 1.0 - std::hypot(0.5, 0.4) - 2.0 * TubeRadius(eps, mu, rate, 0.2), 1e-9);
+  // Soundness against the ellipsoids themselves: every sampled boundary
+  // point of every tube ellipsoid on a dense grid of t keeps at least the
+  // reported margin of clearance.
+  double worst = kInf;
+  for (int k = 0; k <= 200; ++k) {
+    const double t = 0.2 * k / 200;
+    const double R = TubeRadius(eps, mu, rate, t);
+    for (int j = 0; j < 360; ++j) {
+      const double a = 2.0 * M_PI * j / 360;
+      const Eigen::Vector2d point =
+          xhat(t) + R * Eigen::Vector2d(std::cos(a) / 2.0, 2.0 * std::sin(a));
+      worst = std::min(worst, world.Clearance(point).distance);
+    }
+  }
+  EXPECT_GE(worst, f.margin - 1e-12);
+  // A multiple of the identity, c^2 I, is the Euclidean check at eps / c
+  // and mu / c exactly.
+  options.metric = 9.0 * Eigen::Matrix2d::Identity();
+  TubeFeasibilityOptions euclidean;
+  euclidean.speed_bound = 1.0;
+  euclidean.tube_rate = rate;
+  EXPECT_NEAR(CheckTubeFeasibility(plan, 0.2, eps, mu, 3.0, world, options).margin,
+              CheckTubeFeasibility(plan, 0.2, eps / 3.0, mu / 3.0, 3.0, world, euclidean).margin,
+              1e-15);
+  // Refused by name: no rate in the metric, not positive definite, the
+  // wrong size.
+  std::string why;
+  TubeFeasibilityOptions bad = options;
+  bad.tube_rate.reset();
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("tube_rate is not"), std::string::npos) << why;
+  bad = options;
+  bad.metric = Eigen::Vector2d(1.0, -1.0).asDiagonal();
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("not positive definite"), std::string::npos) << why;
+  bad = options;
+  bad.metric = Eigen::Matrix3d::Identity();
+  EXPECT_THROW(CheckTubeFeasibility(plan, 0.2, eps, mu, 3.0, world, bad), InvalidArgumentError);
+}
+
 TEST(TubeFeasibility, BadArguments) {
   const SphereWorld world = SphereWorld::PaperExample();
   auto xhat = [](double t) { return Eigen::VectorXd(Eigen::Vector2d(-0.5, -0.5 * t)); };

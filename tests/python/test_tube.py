@@ -42,6 +42,22 @@ class TubeTest(unittest.TestCase):
         np.testing.assert_allclose(r, theorem1(0.01, 0.1, 3.0, 0.1 * np.arange(5)), rtol=1e-13)
         self.assertTrue(all(b > a for a, b in zip(r, r[1:])))
 
+    def test_feasibility_in_a_metric(self):
+        # A straight plan in the empty unit disk: with P = 9 I the tube in
+        # |.|_P is the Euclidean one at eps / 3 and mu / 3, and its margin
+        # is 1 - |end| - R(delta) / 3 exactly (the speed bound makes the
+        # between-knot deviation 0).
+        world = sc.SphereWorld([0.0, 0.0], 1.0, [])
+        times = np.linspace(0.0, 0.2, 11)
+        states = np.array([[-0.5, -0.2 - t] for t in times])
+        plan = sc.NominalPlan(states[0], 0.2, times, states, np.zeros((11, 2)))
+        f = sc.check_tube_feasibility(plan, 0.2, 0.01, 0.1, 3.0, world, speed_bound=1.0,
+                                      tube_rate=3.0, metric=9.0 * np.eye(2))
+        self.assertAlmostEqual(f.margin, 1.0 - np.hypot(0.5, 0.4) - theorem1(0.01, 0.1, 3.0, 0.2) / 3,
+                               places=9)
+        with self.assertRaisesRegex(ValueError, "tube_rate"):
+            sc.check_tube_feasibility(plan, 0.2, 0.01, 0.1, 3.0, world, metric=np.eye(2))
+
     def test_negative_rate(self):
         # A one-sided rate l < 0 (a contracting loop): the closed form of
         # e' = l e + mu, e(0) = eps, and its limit mu / |l|.

@@ -86,6 +86,9 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g,
     if (options.log_covers) log.cover_centers = mpc.next_cover().centers;
     const double t1 = log.t0 + mo.delta;
     SimulationOptions sim_options = options.simulation;
+    // |g| in the tube's norm too, for tube_mu_exceeded: the controller's
+    // metric replaces any other (ClosedLoopOptions::simulation).
+    sim_options.metric = mo.metric;
     const int m = options.monitor_points_per_horizon;
     for (int j = 1; j <= m; ++j)
       sim_options.output_times.push_back(log.t0 + mo.delta * j / (m + 1));
@@ -103,6 +106,8 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g,
     }
     out.max_perturbation = std::max(out.max_perturbation, sim.max_perturbation);
     out.perturbation_bound_exceeded = out.perturbation_bound_exceeded || sim.bound_exceeded;
+    out.max_perturbation_tube_norm =
+        std::max(out.max_perturbation_tube_norm, sim.max_perturbation_in_metric);
     if (world != nullptr) {
       bool hit = false;
       for (const Eigen::VectorXd& s : sim.states) {
@@ -145,6 +150,9 @@ ClosedLoopResult RunClosedLoop(RobustCoverMpc& mpc, const Perturbation& g,
   out.mean_compute_seconds =
       out.boundaries.empty() ? 0.0 : compute_sum / static_cast<double>(out.boundaries.size());
   out.final_state = x;
+  // The tube was built for |g| <= mu in its norm; a rounding slack keeps a
+  // field of norm exactly mu (an attained bound) within it.
+  out.tube_mu_exceeded = out.max_perturbation_tube_norm > out.mu * (1.0 + 1e-12);
   if (world == nullptr) out.min_clearance = std::numeric_limits<double>::quiet_NaN();
   return out;
 }
@@ -273,6 +281,8 @@ std::string ClosedLoopJson(const ClosedLoopResult& r, bool with_boundaries) {
   j["violations"] = r.violations;
   j["max_perturbation"] = r.max_perturbation;
   j["perturbation_bound_exceeded"] = r.perturbation_bound_exceeded;
+  j["max_perturbation_tube_norm"] = r.max_perturbation_tube_norm;
+  j["tube_mu_exceeded"] = r.tube_mu_exceeded;
   j["min_clearance"] =
       std::isfinite(r.min_clearance) ? nlohmann::json(r.min_clearance) : nlohmann::json(nullptr);
   j["collisions"] = r.collisions;

@@ -179,9 +179,17 @@ std::string ClosedLoopFeasibility::BriefReport() const {
 ClosedLoopFeasibility CheckClosedLoopFeasibility(const ClosedLoopResult& result,
                                                  const SphereWorld& world, double delta, double eps,
                                                  double eps0, double mu, double L,
-                                                 const TubeFeasibilityOptions& options) {
+                                                 const TubeFeasibilityOptions& given) {
   if (result.horizons.empty())
     throw InvalidArgumentError("CheckClosedLoopFeasibility: result has no horizons");
+  // A loop whose tubes were in a metric has eps, eps0 and mu in |.|_P: its
+  // tubes are checked in that metric, at the loop's own rate unless the
+  // caller gives one.
+  TubeFeasibilityOptions options = given;
+  if (options.metric.size() == 0 && result.metric_matrix.size() > 0) {
+    options.metric = result.metric_matrix;
+    if (!options.tube_rate) options.tube_rate = result.tube_rate;
+  }
   ClosedLoopFeasibility out;
   out.horizons = static_cast<int>(result.horizons.size());
   std::vector<double> nominal_times, true_times;

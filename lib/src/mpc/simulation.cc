@@ -1,6 +1,7 @@
 // Copyright 2026 The spherecover Authors.
 #include "spherecover/mpc/simulation.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/controlled_step_result.hpp>
@@ -206,6 +207,25 @@ SimulationResult Simulate(const System& system, const ControlLaw& control,
     Fail(kFn, "control is empty but the system has " + std::to_string(m) + " inputs");
   }
 
+  // |g|_P = |U g| with the Cholesky factor P = U'U.
+  Eigen::MatrixXd metric_U;
+  if (options.metric.size() > 0) {
+    const Eigen::MatrixXd& P = options.metric;
+    if (P.rows() != n || P.cols() != n || !P.allFinite()) {
+      os << "options.metric is " << P.rows() << " x " << P.cols() << " (expected " << n << " x "
+         << n << ", finite)";
+      Fail(kFn, os.str());
+    }
+    if (!(P - P.transpose()).isZero(1e-12 * std::max(1.0, P.cwiseAbs().maxCoeff()))) {
+      Fail(kFn, "options.metric is not symmetric");
+    }
+    const Eigen::LLT<Eigen::MatrixXd> llt(0.5 * (P + P.transpose()));
+    if (llt.info() != Eigen::Success || !(llt.matrixLLT().diagonal().minCoeff() > 0)) {
+      Fail(kFn, "options.metric is not positive definite");
+    }
+    metric_U = llt.matrixU();
+  }
+
   SimulationResult result;
   result.max_perturbation_state = x0;
   result.max_perturbation_time = t0;
@@ -246,6 +266,12 @@ SimulationResult Simulate(const System& system, const ControlLaw& control,
         Fail(kFn, e.str());
       }
       const double norm = g.norm();
+      if (metric_U.size() > 0) {
+        const double pn = (metric_U * g).norm();
+        if (pn > result.max_perturbation_in_metric || std::isnan(pn))
+          result.max_perturbation_in_metric =
+              std::isnan(pn) ? std::numeric_limits<double>::infinity() : pn;
+      }
       if (norm > result.max_perturbation || std::isnan(norm)) {
         result.max_perturbation = std::isnan(norm) ? std::numeric_limits<double>::infinity() : norm;
         result.max_perturbation_time = te;
@@ -344,6 +370,7 @@ SimulationResult Simulate(const System& system, const ControlLaw& control,
         it != result.times.end() && *it == want ? static_cast<int>(it - result.times.begin()) : -1);
   }
   result.bound_exceeded = result.max_perturbation > perturbation.bound;
+  if (metric_U.size() == 0) result.max_perturbation_in_metric = result.max_perturbation;
   result.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;

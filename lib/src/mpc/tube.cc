@@ -1,6 +1,7 @@
 // Copyright 2026 The spherecover Authors.
 #include "spherecover/mpc/tube.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -74,6 +75,13 @@ double Radius(double eps, double mu, double l, double t) {
 }
 
 // The rate of R in a feasibility check: the option if set, else L.
+// The smallest eigenvalue of the symmetric part of P.
+double MinEigenvalue(const Eigen::MatrixXd& P) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (P + P.transpose()),
+                                                           Eigen::EigenvaluesOnly);
+  return eig.eigenvalues()(0);
+}
+
 double RateOf(const TubeFeasibilityOptions& options, double L) {
   return options.tube_rate.has_value() ? *options.tube_rate : L;
 }
@@ -168,6 +176,25 @@ bool TubeFeasibilityOptions::IsValid(std::string* why) const {
     }
     return false;
   }
+  if (metric.size() > 0) {
+    std::ostringstream os;
+    if (metric.rows() != metric.cols() || !metric.allFinite()) {
+      os << "metric is " << metric.rows() << " x " << metric.cols()
+         << " (must be square and finite)";
+    } else if (!(metric - metric.transpose())
+                    .isZero(1e-12 * std::max(1.0, metric.cwiseAbs().maxCoeff()))) {
+      os << "metric is not symmetric";
+    } else if (!(MinEigenvalue(metric) > 0.0)) {
+      os << "metric is not positive definite (smallest eigenvalue " << MinEigenvalue(metric) << ")";
+    } else if (!tube_rate.has_value()) {
+      os << "metric is set but tube_rate is not (the rate of a tube in |.|_P must be given: the "
+            "Euclidean L is not one)";
+    }
+    if (!os.str().empty()) {
+      if (why != nullptr) *why = os.str();
+      return false;
+    }
+  }
   return true;
 }
 
@@ -245,6 +272,20 @@ TubeFeasibility CheckTubeFeasibility(const NominalPlan& plan, double delta, doub
     Fail(kFn, os.str());
   }
 
+  // With a metric, the P-ball of radius R lies in the Euclidean ball of
+  // radius R / sqrt(lambda_min(P)); R is linear in (eps, mu), so scaling
+  // both by that factor scales every radius.
+  double to_euclidean = 1.0;
+  if (options.metric.size() > 0) {
+    if (options.metric.rows() != world.dim()) {
+      os << "options.metric is " << options.metric.rows() << " x " << options.metric.cols()
+         << " (expected the world's dimension " << world.dim() << ")";
+      Fail(kFn, os.str());
+    }
+    to_euclidean = 1.0 / std::sqrt(MinEigenvalue(options.metric));
+  }
+  eps *= to_euclidean;
+  mu *= to_euclidean;
   const Eigen::VectorXd& c0 = world.workspace_center();
   const double r0 = world.workspace_radius();
   const double rate = RateOf(options, L);

@@ -23,8 +23,11 @@ namespace spherecover::mpc {
 
 /// Length, integrator and logging of RunClosedLoop.
 struct ClosedLoopOptions {
-  int horizons = 100;            ///< >= 1
-  SimulationOptions simulation;  ///< the true plant's integrator (simulation.h)
+  int horizons = 100;  ///< >= 1
+  /// The true plant's integrator (simulation.h). Its metric is replaced by
+  /// the controller's (RobustCoverMpcOptions::metric), in which
+  /// ClosedLoopResult::max_perturbation_tube_norm is measured.
+  SimulationOptions simulation;
   /// Keep the centres of every cover in the log (for figures); off for long
   /// Monte Carlo runs.
   bool log_covers = true;
@@ -81,6 +84,16 @@ struct ClosedLoopResult {
   ///@{
   double max_perturbation = 0.0;
   bool perturbation_bound_exceeded = false;
+  ///@}
+  /// The assumption of Theorem 1 as the controller uses it, in the tube's
+  /// norm: the largest |g| the integrator met measured in that norm (|g|_P
+  /// with a metric, SimulationOptions::metric; else max_perturbation), and
+  /// whether it exceeded the mu the tube was built with (mu, the system's).
+  /// A run with tube_mu_exceeded broke the premise of the guarantee, so its
+  /// violations do not refute it.
+  ///@{
+  double max_perturbation_tube_norm = 0.0;
+  bool tube_mu_exceeded = false;
   ///@}
   /// With a world: the smallest clearance of the true trajectory (negative
   /// means a collision) and the number of horizons that had one.

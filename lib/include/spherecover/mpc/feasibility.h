@@ -122,6 +122,9 @@ struct ClosedLoopFeasibility {
   std::string BriefReport() const;
 };
 
+/// A result whose tubes were in a metric (ClosedLoopResult::metric_matrix)
+/// has its tubes checked in it: options.metric defaults to that matrix and
+/// options.tube_rate to the result's tube_rate (TubeFeasibilityOptions::metric).
 /// Throws InvalidArgumentError if the result has no horizons, a horizon has
 /// fewer than two nominal knots or its nominal knots do not reach delta, or
 /// the tube arguments are invalid (as CheckTubeFeasibility).

@@ -105,6 +105,12 @@ struct SimulationOptions {
   /// Optional: stop after the first accepted step where stop(t, x) is true
   /// (for instance, the state left the free space).
   std::function<bool(double t, const Eigen::VectorXd& x)> stop;
+  /// Optional: a metric P (n x n, symmetric positive definite, finite) in
+  /// which Simulate also measures the perturbation, |g|_P = sqrt(g' P g)
+  /// (SimulationResult::max_perturbation_in_metric): the norm of a tube in
+  /// a weighted norm (RobustCoverMpcOptions::metric), whose mu bounds
+  /// |g|_P. Empty: Euclidean. Checked by Simulate against the system's n.
+  Eigen::MatrixXd metric;
   /// True if abs_tol and rel_tol are finite, >= 0 and not both 0,
   /// initial_step is finite and > 0, max_step > 0 (or +inf), max_steps >= 1
   /// and every output time is finite; otherwise false, with the field,
@@ -146,6 +152,10 @@ struct SimulationResult {
   ///@}
   /// max_perturbation > perturbation.bound: the run violated (6).
   bool bound_exceeded = false;
+  /// The largest |g|_P over the same evaluations, with options.metric = P
+  /// (docs/theory.md, "1b. Tubes in a weighted norm"); without a metric
+  /// equal to max_perturbation.
+  double max_perturbation_in_metric = 0.0;
   std::int64_t steps = 0;           ///< accepted steps
   std::int64_t rejected_steps = 0;  ///< trial steps rejected by the error check
   std::int64_t evaluations = 0;     ///< of the right-hand side

@@ -34,14 +34,14 @@
 /// |F(x) - F(y)| <= L |x - y|, which no one-sided bound gives) and the rate
 /// of R separately in TubeFeasibilityOptions::tube_rate.
 ///
-/// The norms of CheckTubeFeasibility are Euclidean. TubeRadius,
-/// SteadyStateBound and UncoveredRadius hold in any inner-product norm:
-/// Theorem 1 holds verbatim in |x|_P = sqrt(x' P x) with eps, mu and the
-/// rate in that norm (docs/theory.md, "1b. Tubes in a weighted norm";
-/// RobustCoverMpcOptions::metric). Such a tube lies in the Euclidean one of
-/// eps / s and mu / s at the same rate, s = sqrt(lambda_min(P)), which is
-/// what CheckTubeFeasibility takes for it. The functions are pure and
-/// thread-safe.
+/// TubeRadius, SteadyStateBound and UncoveredRadius hold in any
+/// inner-product norm: Theorem 1 holds verbatim in |x|_P = sqrt(x' P x)
+/// with eps, mu and the rate in that norm (docs/theory.md, "1b. Tubes in a
+/// weighted norm"; RobustCoverMpcOptions::metric). Such a tube lies in the
+/// Euclidean one of eps / s and mu / s at the same rate, s =
+/// sqrt(lambda_min(P)), which is what CheckTubeFeasibility checks with
+/// TubeFeasibilityOptions::metric; without it its norms are Euclidean. The
+/// functions are pure and thread-safe.
 #ifndef SPHERECOVER_MPC_TUBE_H_
 #define SPHERECOVER_MPC_TUBE_H_
 
@@ -125,8 +125,20 @@ struct TubeFeasibilityOptions {
   /// (any sign; see the header comment). Unset: R uses L. The between-knot
   /// bound always uses L. Must be finite when set.
   std::optional<double> tube_rate;
-  /// True if speed_bound >= 0 (or +inf) and tube_rate, if set, is finite;
-  /// otherwise false, with the field, value and rule in *why (if not null).
+  /// A metric P (n x n, symmetric positive definite): the tube is the one
+  /// of a controller with RobustCoverMpcOptions::metric = P, whose eps, mu
+  /// and tube_rate (then required: the rate in |.|_P, docs/theory.md, "1b.
+  /// Tubes in a weighted norm") are in |.|_P. Its ball {|x - xhat(t)|_P <=
+  /// R(t)} lies in the Euclidean ball of radius R(t) / sqrt(lambda_min(P)),
+  /// which the check tests instead: sound, and exact when P is a multiple
+  /// of the identity. L stays the Euclidean Lipschitz constant of the
+  /// between-knot bound. Empty: Euclidean. Its size is checked against the
+  /// world's dimension by CheckTubeFeasibility.
+  Eigen::MatrixXd metric;
+  /// True if speed_bound >= 0 (or +inf), tube_rate, if set, is finite, and
+  /// a metric, if given, is square, finite, symmetric (to 1e-12 relative)
+  /// and positive definite with tube_rate set; otherwise false, with the
+  /// field, value and rule in *why (if not null).
   bool IsValid(std::string* why) const;
 };
 
@@ -148,8 +160,9 @@ struct TubeFeasibility {
   int interval = 0;
   ///@}
   /// The largest R(t) over [0, delta] (R(delta), unless the tube shrinks,
-  /// when it is R(0) = eps), and the largest between-knot deviation bound b
-  /// used.
+  /// when it is R(0) = eps; with a metric the Euclidean radius R(t) /
+  /// sqrt(lambda_min(P)) of the balls checked), and the largest
+  /// between-knot deviation bound b used.
   ///@{
   double max_radius = 0.0;
   double deviation_bound = 0.0;
