@@ -7,21 +7,28 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <filesystem>
 #include <functional>
 #include <iomanip>
 #include <limits>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 #include <thread>
 #include <utility>
 #include <vector>
 
 #include "core/clock_internal.h"
+#include "core/data_file_internal.h"
+#include "core/json_internal.h"
 #include "cover/certify_internal.h"
 #include "mpc/metric_internal.h"
 #include "mpc/plan_rk4_internal.h"
+#include "spherecover/core/atomic_file.h"
 #include "spherecover/core/error.h"
+#include "spherecover/cover/certificate.h"
+#include "spherecover/cover/cover_io.h"
 #include "spherecover/cover/lattice_cover.h"
 #include "spherecover/cover/refine.h"
 #include "spherecover/lattice/catalog.h"
@@ -408,6 +415,14 @@ double RoundUpRatio(double ratio) {
   return r;
 }
 
+std::string CacheKey(int dim, double key_ratio, RobustCoverMpcOptions::CoverKind kind,
+                     const std::string& lattice, std::uint64_t seed) {
+  std::ostringstream key;
+  key.precision(17);
+  key << dim << '/' << key_ratio << '/' << ToString(kind) << '/' << lattice << '/' << seed;
+  return key.str();
+}
+
 BallCover Scaled(const BallCover& unit, double eps, const Eigen::VectorXd& center) {
   BallCover c = unit;
   c.ball.radius *= eps;
@@ -431,15 +446,13 @@ std::shared_ptr<const CoverCache::Entry> CoverCache::Get(int dim, double ratio,
   if (!std::isfinite(ratio) || ratio <= 1.0)
     Fail("cover ratio R / eps", ratio, "must be finite and > 1");
   const double key_ratio = RoundUpRatio(ratio);
-  std::ostringstream key;
-  key.precision(17);
-  key << dim << '/' << key_ratio << '/' << ToString(kind) << '/' << lattice_name << '/' << seed;
+  const std::string key = CacheKey(dim, key_ratio, kind, lattice_name, seed);
   // Held while computing: concurrent requests for a new cover would only
   // compute it twice.
   std::lock_guard<std::mutex> lock(mutex_);
-  if (auto it = entries_.find(key.str()); it != entries_.end()) {
+  if (auto it = entries_.find(key); it != entries_.end()) {
     if (computed) *computed = false;
-    return it->second;
+    return it->second.entry;
   }
   const auto start = std::chrono::steady_clock::now();
   auto entry = std::make_shared<Entry>();
@@ -468,13 +481,294 @@ std::shared_ptr<const CoverCache::Entry> CoverCache::Get(int dim, double ratio,
   entry->lattice = entry->cover.frame.valid() ? lattice : nullptr;
   entry->seconds = spherecover::internal::SecondsSince(start);
   if (computed) *computed = true;
-  entries_.emplace(key.str(), entry);
+  ++computed_;
+  entries_.emplace(key, Slot{dim, key_ratio, kind, lattice_name, seed, entry});
   return entry;
 }
 
 std::size_t CoverCache::size() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return entries_.size();
+}
+
+std::size_t CoverCache::computed() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return computed_;
+}
+
+namespace {
+
+constexpr const char* kCacheIndexName = "cover_cache.json";
+
+std::string CoverFileName(std::size_t i) {
+  std::ostringstream os;
+  os << "cover-" << std::setw(3) << std::setfill('0') << i << ".json";
+  return os.str();
+}
+
+RobustCoverMpcOptions::CoverKind KindFromName(const std::string& name, const std::string& file,
+                                              const std::string& field) {
+  using Kind = RobustCoverMpcOptions::CoverKind;
+  for (Kind k : {Kind::kCentered, Kind::kOptimized, Kind::kRefined, Kind::kBest}) {
+    if (name == ToString(k)) return k;
+  }
+  throw DataFileError(file, field,
+                      "'" + name + "' is not one of centered, optimized, refined, best");
+}
+
+std::uint64_t UnsignedField(const nlohmann::json& v, const std::string& field,
+                            const std::string& file) {
+  if (!v.is_number_unsigned()) {
+    throw DataFileError(file, field,
+                        "expected a non-negative integer, got " + spherecover::internal::Shown(v));
+  }
+  return v.get<std::uint64_t>();
+}
+
+bool EndsWith(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// The checks of CoverCache::Load on one cover against its key (the header
+// comment): a stored cover is used for every mouth of its key without a
+// further look, so a file that does not fit is refused here.
+void CheckStoredCover(const BallCover& c, int dim, double ratio,
+                      RobustCoverMpcOptions::CoverKind kind, const std::string& file) {
+  auto fail = [&](const std::string& field, const std::string& why) {
+    throw DataFileError(file, field, why);
+  };
+  auto shown = [](double x) {
+    std::ostringstream os;
+    os.precision(17);
+    os << x;
+    return os.str();
+  };
+  if (c.ball.dim() != dim) {
+    fail("dim", "is " + std::to_string(c.ball.dim()) + " but the index's key has dim " +
+                    std::to_string(dim));
+  }
+  if (c.ball.radius != ratio) {
+    fail("radius", "is " + shown(c.ball.radius) + " but the index's key has ratio " + shown(ratio));
+  }
+  if (!c.ball.center.isZero(0.0)) fail("ball_center", "must be the origin (a cache cover)");
+  if (c.eps != 1.0) fail("eps", "is " + shown(c.eps) + ", a cache cover has eps = 1");
+  if (!c.ball.euclidean()) fail("norm", "must be \"euclidean\" (a cache cover)");
+  using Kind = RobustCoverMpcOptions::CoverKind;
+  const bool lattice_method = c.method.rfind("lattice:", 0) == 0;
+  const bool centered = lattice_method && EndsWith(c.method, ":centered");
+  const bool optimized = lattice_method && EndsWith(c.method, ":optimized");
+  const bool fits = kind == Kind::kCentered    ? centered
+                    : kind == Kind::kOptimized ? optimized
+                                               : optimized || !lattice_method;
+  if (!fits) {
+    fail("method",
+         "'" + c.method + "' is not a cover of kind '" + ToString(kind) + "' (the index's key)");
+  }
+  const Certificate& cert = c.certificate;
+  if (!cert.covered || !(cert.max_gap <= c.eps * (1.0 + kCoverTolerance))) {
+    fail("certificate", "does not say covered with max_gap <= eps (covered " +
+                            std::string(cert.covered ? "true" : "false") + ", max_gap " +
+                            shown(cert.max_gap) + ")");
+  }
+  if (dim <= 3) {
+    // Cheap next to computing the cover (CertifyExact: 1e4 centres in
+    // 0.7 s in 3-D), and independent of what the file claims.
+    const Certificate exact = CertifyExact(c);
+    if (!exact.covered) {
+      fail("centers", "do not cover the ball: the exact largest gap is " + shown(exact.max_gap) +
+                          " > eps = 1");
+    }
+  }
+}
+
+}  // namespace
+
+std::size_t CoverCache::Store(const std::string& dir, bool overwrite) const {
+  namespace fs = std::filesystem;
+  std::vector<Slot> slots;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& kv : entries_) slots.push_back(kv.second);
+  }
+  if (dir.empty())
+    throw DataFileError(dir, "", "cannot store the cover cache: empty directory name");
+  const fs::path root(dir);
+  std::error_code ec;
+  if (fs::exists(root, ec) && !fs::is_directory(root, ec))
+    throw DataFileError(dir, "", "cannot store the cover cache: not a directory");
+  fs::create_directories(root, ec);
+  if (ec) throw DataFileError(dir, "", "cannot create the directory: " + ec.message());
+  const std::string index_path = (root / kCacheIndexName).string();
+  if (!overwrite) {
+    // Checked for every file before any is written, so a refused store
+    // leaves the directory as it was.
+    std::vector<std::string> paths{index_path};
+    for (std::size_t i = 0; i < slots.size(); ++i)
+      paths.push_back((root / CoverFileName(i)).string());
+    for (const std::string& p : paths) {
+      if (fs::exists(p, ec)) throw DataFileError(p, "", "exists; pass overwrite to replace it");
+    }
+  }
+  nlohmann::json covers = nlohmann::json::array();
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    const Slot& s = slots[i];
+    const std::string name = CoverFileName(i);
+    Provenance provenance;
+    std::ostringstream command;
+    command.precision(17);
+    command << "CoverCache::Store: the cover of B(0, " << s.ratio << ") at eps 1, dim " << s.dim
+            << ", cover " << ToString(s.kind) << ", lattice " << s.lattice << ", seed " << s.seed;
+    provenance.command = command.str();
+    provenance.seed = s.seed;
+    WriteCoverFile((root / name).string(), s.entry->cover, provenance);
+    nlohmann::json j = {{"file", name},
+                        {"dim", s.dim},
+                        {"ratio", s.ratio},
+                        {"cover", ToString(s.kind)},
+                        {"lattice", s.lattice},
+                        {"seed", s.seed},
+                        {"seconds", s.entry->seconds}};
+    const LatticeFrame& f = s.entry->cover.frame;
+    if (s.entry->lattice != nullptr && f.valid()) {
+      nlohmann::json offset = nlohmann::json::array();
+      for (Eigen::Index k = 0; k < f.offset.size(); ++k) offset.push_back(f.offset[k]);
+      j["frame"] = {{"lattice", s.entry->lattice->name()}, {"scale", f.scale}, {"offset", offset}};
+    }
+    covers.push_back(j);
+  }
+  const nlohmann::json index = {{"format", kCoverCacheFormat}, {"covers", covers}};
+  try {
+    WriteFileAtomically(index_path, index.dump(2) + "\n", /*replace=*/overwrite);
+  } catch (const std::system_error& e) {
+    throw DataFileError(index_path, "", std::string("cannot write: ") + e.what());
+  }
+  return slots.size();
+}
+
+std::size_t CoverCache::Load(const std::string& dir) {
+  namespace fs = std::filesystem;
+  using spherecover::internal::Field;
+  using spherecover::internal::Number;
+  using spherecover::internal::String;
+  const fs::path root(dir);
+  const std::string index_path = (root / kCacheIndexName).string();
+  const nlohmann::json index = spherecover::internal::ParseJson(
+      spherecover::internal::ReadDataFile(index_path, spherecover::internal::kMaxCoverFileBytes),
+      index_path);
+  if (!index.is_object()) throw DataFileError(index_path, "", "expected a JSON object");
+  const std::string format = String(Field(index, "format", index_path), "format", index_path);
+  if (format != kCoverCacheFormat) {
+    throw DataFileError(index_path, "format",
+                        "'" + format + "' is not supported (expected " + kCoverCacheFormat + ")");
+  }
+  const nlohmann::json& covers = Field(index, "covers", index_path);
+  if (!covers.is_array()) {
+    throw DataFileError(index_path, "covers",
+                        "expected an array, got " + spherecover::internal::Shown(covers));
+  }
+  std::map<std::string, Slot> loaded;
+  for (std::size_t i = 0; i < covers.size(); ++i) {
+    const nlohmann::json& e = covers[i];
+    const std::string at = "covers[" + std::to_string(i) + "]";
+    if (!e.is_object()) throw DataFileError(index_path, at, "expected an object");
+    const std::string name =
+        String(Field(e, "file", at + ".file", index_path), at + ".file", index_path);
+    // A bare file name: the index names files of its own directory only.
+    if (name.empty() || fs::path(name).filename().string() != name || name == "." || name == "..")
+      throw DataFileError(index_path, at + ".file", "'" + name + "' is not a file name");
+    const nlohmann::json& jdim = Field(e, "dim", at + ".dim", index_path);
+    if (!jdim.is_number_integer() || jdim.get<std::int64_t>() < 1 ||
+        jdim.get<std::int64_t>() > 1000000) {
+      throw DataFileError(index_path, at + ".dim",
+                          "expected an integer >= 1, got " + spherecover::internal::Shown(jdim));
+    }
+    Slot slot;
+    slot.dim = jdim.get<int>();
+    slot.ratio = Number(Field(e, "ratio", at + ".ratio", index_path), at + ".ratio", index_path);
+    if (!(slot.ratio > 1.0) || RoundUpRatio(slot.ratio) != slot.ratio) {
+      std::ostringstream os;
+      os.precision(17);
+      os << slot.ratio << " is not a ratio > 1 rounded up to 12 significant digits (CoverCache)";
+      throw DataFileError(index_path, at + ".ratio", os.str());
+    }
+    slot.kind = KindFromName(
+        String(Field(e, "cover", at + ".cover", index_path), at + ".cover", index_path), index_path,
+        at + ".cover");
+    slot.lattice =
+        String(Field(e, "lattice", at + ".lattice", index_path), at + ".lattice", index_path);
+    slot.seed = UnsignedField(Field(e, "seed", at + ".seed", index_path), at + ".seed", index_path);
+    auto entry = std::make_shared<Entry>();
+    if (e.contains("seconds")) {
+      entry->seconds = Number(e.at("seconds"), at + ".seconds", index_path);
+    }
+    const std::string file = (root / name).string();
+    entry->cover = ReadCoverFile(file);
+    CheckStoredCover(entry->cover, slot.dim, slot.ratio, slot.kind, file);
+    if (e.contains("frame")) {
+      const std::string fat = at + ".frame";
+      const nlohmann::json& f = e.at("frame");
+      if (!f.is_object()) throw DataFileError(index_path, fat, "expected an object");
+      const std::string lname =
+          String(Field(f, "lattice", fat + ".lattice", index_path), fat + ".lattice", index_path);
+      if (lname != entry->cover.lattice) {
+        throw DataFileError(
+            index_path, fat + ".lattice",
+            "'" + lname + "' but the cover file says '" + entry->cover.lattice + "'");
+      }
+      const Lattice* lattice = nullptr;
+      try {
+        lattice = &Catalog::Default().Resolve(lname, slot.dim);
+      } catch (const InvalidArgumentError& ex) {
+        throw DataFileError(index_path, fat + ".lattice", ex.what());
+      }
+      if (slot.lattice != "best" && slot.lattice != lname) {
+        throw DataFileError(index_path, fat + ".lattice",
+                            "'" + lname + "' is not the key's lattice '" + slot.lattice + "'");
+      }
+      if (!lattice->covering_radius().has_value() || !(lattice->covering_radius()->squared > 0))
+        throw DataFileError(index_path, fat + ".lattice", "'" + lname + "' has no covering radius");
+      LatticeFrame frame;
+      frame.scale =
+          Number(Field(f, "scale", fat + ".scale", index_path), fat + ".scale", index_path);
+      const double want = entry->cover.eps / std::sqrt(lattice->covering_radius()->squared);
+      if (!(std::abs(frame.scale - want) <= 1e-9 * want)) {
+        std::ostringstream os;
+        os.precision(17);
+        os << frame.scale << " is not eps / covering radius of " << lname << " = " << want;
+        throw DataFileError(index_path, fat + ".scale", os.str());
+      }
+      const nlohmann::json& off = Field(f, "offset", fat + ".offset", index_path);
+      if (!off.is_array() || static_cast<int>(off.size()) != slot.dim)
+        throw DataFileError(index_path, fat + ".offset", "expected an array of dim numbers");
+      frame.offset.resize(slot.dim);
+      for (int k = 0; k < slot.dim; ++k)
+        frame.offset[k] = Number(off[k], fat + ".offset[" + std::to_string(k) + "]", index_path);
+      frame.back = Eigen::MatrixXd::Identity(slot.dim, slot.dim);
+      // Every centre must be a point of the frame's lattice: the decoder
+      // answers with lattice points, and one not among the centres would
+      // not be found (nearest_center.h).
+      const Eigen::MatrixXd basis_inv = lattice->basis().inverse();
+      for (int j = 0; j < entry->cover.count(); ++j) {
+        const Eigen::VectorXd k =
+            basis_inv * (entry->cover.centers.col(j) / frame.scale) + frame.offset;
+        if (!((k - k.array().round().matrix()).cwiseAbs().maxCoeff() <= 1e-6)) {
+          throw DataFileError(file, "centers[" + std::to_string(j) + "]",
+                              "is not a point of lattice " + lname + " in the index's frame");
+        }
+      }
+      entry->cover.frame = std::move(frame);
+      entry->lattice = lattice;
+    } else if (entry->cover.method.rfind("lattice:", 0) == 0) {
+      throw DataFileError(index_path, at + ".frame", "missing for the lattice cover " + name);
+    }
+    slot.entry = std::move(entry);
+    loaded.emplace(CacheKey(slot.dim, slot.ratio, slot.kind, slot.lattice, slot.seed),
+                   std::move(slot));
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::size_t added = 0;
+  for (auto& kv : loaded) added += entries_.emplace(kv.first, std::move(kv.second)).second ? 1 : 0;
+  return added;
 }
 
 std::shared_ptr<const RobustCoverMpc::Mouth> RobustCoverMpc::MouthFor(double radius,

@@ -237,11 +237,53 @@ class CoverCache {
                                    bool* computed = nullptr);
   /// Number of covers held.
   std::size_t size() const;
+  /// Number of covers Get has computed (not found held or loaded): a cache
+  /// filled by Load serves its keys without raising it.
+  std::size_t computed() const;
+
+  /// Stores ("persisting covers"). Writes every held cover to the directory
+  /// dir (created if missing) as a cover file (cover_io.h, format
+  /// "spherecover-cover/1", which `spherecover verify` checks) named
+  /// cover-<i>.json, i = 0, 1, ... in key order, and the index
+  /// cover_cache.json (format kCoverCacheFormat) that gives each file its
+  /// key (dim, ratio, cover, lattice, seed), the seconds it took and, for a
+  /// lattice cover, its LatticeFrame (which the cover file does not hold;
+  /// the nearest-centre decoder needs it). Every file is written atomically,
+  /// the index last. Without overwrite, DataFileError (the file, field "")
+  /// before anything is written when the index or any of the cover files
+  /// exists. Returns the number of covers written.
+  std::size_t Store(const std::string& dir, bool overwrite = false) const;
+  /// Reads a directory written by Store and adds its covers; a key already
+  /// held keeps the held cover. Every cover is re-validated before any is
+  /// added (all or nothing): DataFileError naming the file and the field
+  /// for a malformed index or cover file, and for a cover that does not fit
+  /// its key: its dim, radius (the key's ratio, which must be a rounded-up
+  /// ratio Get would use), centre (the origin), eps (1) and norm
+  /// (Euclidean); its method against the cover kind (centered: a centered
+  /// lattice cover; optimized: an optimised one; refined and best: an
+  /// optimised lattice cover or a refined one); a certificate that says
+  /// covered with max_gap <= eps (1 + kCoverTolerance); and in 1-3 D the
+  /// exact gap (CertifyExact) recomputed. A frame must be the key's
+  /// lattice's (scale eps / covering radius, every centre an integer point
+  /// of it). Returns the number of covers added.
+  std::size_t Load(const std::string& dir);
 
  private:
+  struct Slot {
+    int dim = 0;
+    double ratio = 0.0;  // rounded up (the class comment)
+    RobustCoverMpcOptions::CoverKind kind = RobustCoverMpcOptions::CoverKind::kBest;
+    std::string lattice;
+    std::uint64_t seed = 0;
+    std::shared_ptr<const Entry> entry;
+  };
   mutable std::mutex mutex_;
-  std::map<std::string, std::shared_ptr<const Entry>> entries_;
+  std::map<std::string, Slot> entries_;
+  std::size_t computed_ = 0;
 };
+
+/// The format tag of CoverCache::Store's index file, cover_cache.json.
+inline constexpr const char* kCoverCacheFormat = "spherecover-cover-cache/1";
 
 /// One horizon boundary t_k (k >= 1).
 struct BoundaryRecord {
