@@ -118,11 +118,12 @@ struct Args {
   std::string out;
   bool json = false, force = false, no_plots = false;
   bool lattice_only = false;
-  int threads = 0;                  // not given: all cores
-  double work_budget = 0.0;         // used only when --work-budget is given
-  int refine_max_count = 0;         // used only when --refine-max-count is given
-  int timing_samples = 0;           // used only when --timing-samples is given
-  std::int64_t estimate_paths = 0;  // used only when --estimate-paths is given
+  int threads = 0;                                // not given: all cores
+  double work_budget = 0.0;                       // used only when --work-budget is given
+  int refine_max_count = 0;                       // used only when --refine-max-count is given
+  int timing_samples = 0;                         // used only when --timing-samples is given
+  std::int64_t estimate_paths = 0;                // used only when --estimate-paths is given
+  double one_sided_rate = kStudySystemRateRatio;  // l / L of the rows at the one-sided rate
 };
 
 // The two grids (docs/study.md says why each value).
@@ -241,17 +242,43 @@ void AddTimingToRow(json* row, const json* timing, int local_cores, int cores) {
   (*row)["horizon_at_cores_seconds"] = HorizonSeconds(n, t, cores);
 }
 
-void AddLDeltaToBudget(json* b, const std::vector<double>& l_deltas) {
+// The smallest steady bound per L delta, at the rate L and, for rho < 1, at
+// the one-sided rate l = rho L ((S2') of study.h): the same r_B, since the
+// count depends on R*/eps alone.
+void AddLDeltaToBudget(json* b, const std::vector<double>& l_deltas, double rho) {
   json per = json::array();
   const double r = b->at("max_ratio");
+  const auto or_null = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   for (double a : l_deltas) {
-    const double s = SteadyBoundOverMuL(a, r);
-    const double e = EpsOverMuL(a, r);
-    per.push_back({{"l_delta", a},
-                   {"min_steady_bound_over_mu_L", std::isfinite(s) ? json(s) : json(nullptr)},
-                   {"eps_over_mu_L", std::isfinite(e) ? json(e) : json(nullptr)}});
+    json p = {{"l_delta", a},
+              {"min_steady_bound_over_mu_L", or_null(SteadyBoundOverMuL(a, r))},
+              {"eps_over_mu_L", or_null(EpsOverMuL(a, r))}};
+    if (rho < 1) p["min_steady_bound_one_sided_over_mu_L"] = or_null(SteadyBoundOverMuL(a, r, rho));
+    per.push_back(p);
   }
   (*b)["by_l_delta"] = per;
+}
+
+// The row's counterpart at the one-sided rate l = rho L: the stored row at
+// OneSidedStudyPoint (study.h), when there is one.
+void AddOneSidedToRow(json* row, const std::map<std::tuple<int, double, double>, json>& rows,
+                      double rho) {
+  if (!(rho < 1)) return;
+  StudyPoint p{row->at("dim").get<int>(), row->at("l_delta").get<double>(),
+               row->at("mu_ratio").get<double>()};
+  if (!(p.mu_ratio / rho <= 1000)) return;
+  const StudyPoint q = OneSidedStudyPoint(p, rho);
+  const auto it = rows.find({q.dim, q.l_delta, q.mu_ratio});
+  if (it == rows.end()) return;
+  const json& r = it->second;
+  (*row)["one_sided"] = {{"rate_ratio", rho},
+                         {"l_delta", q.l_delta},
+                         {"mu_ratio", q.mu_ratio},
+                         {"ratio", r.at("ratio")},
+                         {"n_centers", r.at("n_centers")},
+                         {"exact", r.at("exact")},
+                         {"n_centers_from", r.at("n_centers_from")},
+                         {"uncovered_bound_after_k", r.at("uncovered_bound_after_k")}};
 }
 
 void AddTimedToTiming(json* t, const Store& store, const std::vector<std::int64_t>& budgets,
@@ -277,7 +304,7 @@ void AddTimedToTiming(json* t, const Store& store, const std::vector<std::int64_
 }
 
 void PrintReport(const std::vector<json>& rows, const std::vector<json>& budgets,
-                 const std::vector<json>& timings, const std::vector<double>& l_deltas,
+                 const std::vector<json>& timings, const std::vector<double>& l_deltas, double rho,
                  int local_cores, int cores, std::ostream& os) {
   os << "Grid (eps = 1, L = 1: R*/eps = steady_bound; delta = L delta / L with L = 1 of the "
         "timing system)\n";
@@ -285,8 +312,9 @@ void PrintReport(const std::vector<json>& rows, const std::vector<json>& budgets
      << std::setw(9) << "R*/eps" << std::setw(10) << "lattice" << std::right << std::setw(14) << "N"
      << std::setw(10) << "from" << std::setw(14) << "uncov(k)" << std::setw(11) << "t_pol[s]"
      << std::setw(13) << "hor@" + std::to_string(local_cores) + "[s]" << std::setw(5) << "fit"
-     << std::setw(13) << "hor@" + std::to_string(cores) + "[s]" << std::setw(5) << "fit"
-     << "\n";
+     << std::setw(13) << "hor@" + std::to_string(cores) + "[s]" << std::setw(5) << "fit";
+  if (rho < 1) os << std::setw(14) << "N(l)";
+  os << "\n";
   auto fits = [](const json& r, const char* f) -> std::string {
     if (r[f].is_null()) return "-";
     return r[f].get<double>() <= r["delta_seconds"].get<double>() ? "yes" : "no";
@@ -302,13 +330,24 @@ void PrintReport(const std::vector<json>& rows, const std::vector<json>& budgets
        << (r["horizon_seconds"].is_null() ? "-" : Fixed(r["horizon_seconds"], 3)) << std::setw(5)
        << fits(r, "horizon_seconds") << std::setw(13)
        << (r["horizon_at_cores_seconds"].is_null() ? "-" : Fixed(r["horizon_at_cores_seconds"], 3))
-       << std::setw(5) << fits(r, "horizon_at_cores_seconds") << "\n";
+       << std::setw(5) << fits(r, "horizon_at_cores_seconds");
+    if (rho < 1) {
+      os << std::setw(14)
+         << (r.contains("one_sided")
+                 ? CountCell(r["one_sided"]["n_centers"], r["one_sided"]["exact"])
+                 : std::string("-"));
+    }
+    os << "\n";
   }
   os << "~ an estimate (CountLatticeCover beyond the work budget: sampled, or the volume formula "
         "where the options say estimate_paths = 0; the row's n_*_method says which and why); "
         "uncov(k) = the tube without covering after k "
         "horizons; t_pol = measured OCP time of one policy (median); hor@c = ceil(N/c) t_pol; "
-        "fit = hor <= delta.\n\n";
+        "fit = hor <= delta"
+     << (rho < 1 ? "; N(l) = N at the one-sided rate l = " + Fixed(rho, 4) +
+                       " L (the row at rho L delta, mu/(rho L eps); - not in the grid)"
+                 : std::string())
+     << ".\n\n";
   os << "Budgets: r_B = the largest R*/eps whose certified cover (centred lattice, shell, or in "
         "2-D and 3-D refined) has <= B centres; smallest R* in "
         "units of mu/L for each L delta ((S2) of study.h; - = unreachable)\n";
@@ -329,6 +368,24 @@ void PrintReport(const std::vector<json>& rows, const std::vector<json>& budgets
                                                        : Fixed(p["min_steady_bound_over_mu_L"], 4));
     }
     os << "\n";
+  }
+  if (rho < 1 && !budgets.empty()) {
+    os << "\nThe same at the one-sided rate l = " << Fixed(rho, 4)
+       << " L ((S2'): the same r_B, the tube growing at l)\n";
+    os << std::left << std::setw(4) << "n" << std::setw(8) << "B" << std::right << std::setw(10)
+       << "r_B";
+    for (double a : l_deltas) os << std::setw(12) << "a=" + Fixed(a, 3);
+    os << "\n";
+    for (const json& b : budgets) {
+      os << std::left << std::setw(4) << b["dim"].get<int>() << std::setw(8)
+         << b["budget"].get<std::int64_t>() << std::right << std::setw(10)
+         << ((b["exact"] == true ? "" : "~") + Fixed(b["max_ratio"], 5));
+      for (const json& p : b["by_l_delta"]) {
+        const json& v = p["min_steady_bound_one_sided_over_mu_L"];
+        os << std::setw(12) << (v.is_null() ? "-" : Fixed(v, 4));
+      }
+      os << "\n";
+    }
   }
   os << "\nMeasured policy times (this machine; timing-dependent), and the smallest R*/(mu/L) "
         "when delta must hold ceil(B/c) policies\n";
@@ -403,6 +460,11 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
                       "Refine 2-D to 4-D covers of at most this many centres (>= 1; default: "
                       "the grid's, 30, the covering table's)")
           ->default_str("");
+  sub->add_option("--one-sided-rate", a->one_sided_rate,
+                  "l / L of the plant for the rows at the one-sided rate, in (0, 1]: each grid "
+                  "point (a, m) also gets the row at (l/L a, m L/l); 1: none (default: 0.5, the "
+                  "representative system's)")
+      ->default_str("0.5");
   runners->emplace_back(sub, [a, work_budget, timing_samples, estimate_paths, refine_max_count]() {
     // Parsed identically on every rank.
     if (a->cores < 1 || a->cores > 1'000'000) {
@@ -411,6 +473,11 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
     if (a->k < 1 || a->k > 1000) {
       throw InvalidArgumentError("--k: " + std::to_string(a->k) + " must be in 1..1000");
     }
+    if (!std::isfinite(a->one_sided_rate) || !(a->one_sided_rate > 0) || a->one_sided_rate > 1) {
+      throw InvalidArgumentError("--one-sided-rate: " + Fixed(a->one_sided_rate, 6) +
+                                 " must be in (0, 1]");
+    }
+    const double rho = a->one_sided_rate;
     Grid grid = a->full ? FullGrid() : QuickGrid();
     const std::vector<int> dims = ParseDims(a->dims);
     const std::vector<double> l_deltas = ParseNumberList(
@@ -458,6 +525,26 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         }
       }
     }
+    // The grid's (a, m) and, below rho = 1, each one's point at the
+    // one-sided rate (OneSidedStudyPoint), computed as ordinary rows; a
+    // point already in the grid is not repeated.
+    std::vector<std::pair<double, double>> points;
+    for (double l : l_deltas)
+      for (double m : mu_ratios) points.emplace_back(l, m);
+    if (rho < 1) {
+      for (double l : l_deltas) {
+        for (double m : mu_ratios) {
+          if (!(m / rho <= 1000)) {
+            throw InvalidArgumentError("--one-sided-rate: " + Fixed(rho, 6) + " with --mu-ratio " +
+                                       Fixed(m, 6) + " gives mu/(L eps) > 1000");
+          }
+          const StudyPoint q = OneSidedStudyPoint(StudyPoint{1, l, m}, rho);
+          points.emplace_back(q.l_delta, q.mu_ratio);
+        }
+      }
+    }
+    std::sort(points.begin(), points.end());
+    points.erase(std::unique(points.begin(), points.end()), points.end());
     std::string why;
     if (!options.IsValid(&why)) throw InvalidArgumentError(why);
     const int local_cores = std::max(1u, std::thread::hardware_concurrency());
@@ -557,15 +644,14 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       }
       // Largest dimensions and ratios first: the slowest tasks start early.
       for (auto n = dims.rbegin(); n != dims.rend(); ++n) {
-        for (auto l = l_deltas.rbegin(); l != l_deltas.rend(); ++l) {
-          for (auto m = mu_ratios.rbegin(); m != mu_ratios.rend(); ++m) {
-            const auto it = store.rows.find({*n, *l, *m});
-            if (!reuse(it == store.rows.end() ? nullptr : &it->second, row_options,
-                       "row n = " + std::to_string(*n) + ", L delta = " + Fixed(*l, 17) +
-                           ", mu/(L eps) = " + Fixed(*m, 17),
-                       *n))
-              tasks.push_back(PointTask(*n, *l, *m));
-          }
+        for (auto pt = points.rbegin(); pt != points.rend(); ++pt) {
+          const auto [l, m] = *pt;
+          const auto it = store.rows.find({*n, l, m});
+          if (!reuse(it == store.rows.end() ? nullptr : &it->second, row_options,
+                     "row n = " + std::to_string(*n) + ", L delta = " + Fixed(l, 17) +
+                         ", mu/(L eps) = " + Fixed(m, 17),
+                     *n))
+            tasks.push_back(PointTask(*n, l, m));
         }
         for (auto b = budgets.rbegin(); b != budgets.rend(); ++b) {
           const auto it = store.budgets.find({*n, *b});
@@ -575,8 +661,7 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
             tasks.push_back(BudgetTask(*n, *b));
         }
       }
-      const std::size_t requested =
-          dims.size() * (1 + l_deltas.size() * mu_ratios.size() + budgets.size());
+      const std::size_t requested = dims.size() * (1 + points.size() + budgets.size());
       std::cerr << "study: " << (a->full ? "full" : "quick") << " grid, " << requested
                 << " results requested; " << reused << " already in "
                 << (path.empty() ? "(no --out)" : path) << ", computing "
@@ -588,7 +673,7 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
             << (a->l_delta.empty() ? grid.l_delta : a->l_delta) << " --mu-ratio "
             << (a->mu_ratio.empty() ? grid.mu_ratio : a->mu_ratio) << " --k " << a->k
             << " --budgets " << (a->budgets.empty() ? grid.budgets : a->budgets) << " --cores "
-            << a->cores << (a->full ? " --full" : "");
+            << a->cores << (a->full ? " --full" : "") << " --one-sided-rate " << rho;
     if (a->work_budget != 0.0) command << " --work-budget " << a->work_budget;
     if (a->timing_samples != 0) command << " --timing-samples " << a->timing_samples;
     if (estimate_paths->count() > 0) command << " --estimate-paths " << a->estimate_paths;
@@ -604,11 +689,13 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       std::set<int> dim_set(dims.begin(), dims.end());
       json rows = json::array(), bud = json::array(), tim = json::array();
       for (const auto& [key, r] : store.rows) {
-        if (requested_only && (!dim_set.count(std::get<0>(key)) ||
-                               !std::count(l_deltas.begin(), l_deltas.end(), std::get<1>(key)) ||
-                               !std::count(mu_ratios.begin(), mu_ratios.end(), std::get<2>(key))))
+        if (requested_only &&
+            (!dim_set.count(std::get<0>(key)) ||
+             !std::binary_search(points.begin(), points.end(),
+                                 std::make_pair(std::get<1>(key), std::get<2>(key)))))
           continue;
         json row = r;
+        AddOneSidedToRow(&row, store.rows, rho);
         const auto t = store.timings.find(std::get<0>(key));
         AddTimingToRow(&row, t == store.timings.end() ? nullptr : &t->second, local_cores,
                        a->cores);
@@ -619,7 +706,7 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
             (!dim_set.count(key.first) || !std::count(budgets.begin(), budgets.end(), key.second)))
           continue;
         json row = b;
-        AddLDeltaToBudget(&row, l_deltas);
+        AddLDeltaToBudget(&row, l_deltas, rho);
         bud.push_back(row);
       }
       for (const auto& [n, t] : store.timings) {
@@ -688,6 +775,13 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
         };
         r["fits_in_delta"] = fit("horizon_seconds");
         r["fits_in_delta_at_cores"] = fit("horizon_at_cores_seconds");
+        if (r.contains("one_sided")) {
+          const json& o = r["one_sided"];
+          r["one_sided_rate_ratio"] = o["rate_ratio"];
+          r["ratio_one_sided"] = o["ratio"];
+          r["n_centers_one_sided"] = o["n_centers"];
+          r["exact_one_sided"] = o["exact"];
+        }
       }
       WriteFileSafely((fs::path(a->out) / "study.csv").string(),
                       Csv(rows, {"dim",
@@ -723,7 +817,11 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
                                  "horizon_seconds",
                                  "fits_in_delta",
                                  "horizon_at_cores_seconds",
-                                 "fits_in_delta_at_cores"}),
+                                 "fits_in_delta_at_cores",
+                                 "one_sided_rate_ratio",
+                                 "ratio_one_sided",
+                                 "n_centers_one_sided",
+                                 "exact_one_sided"}),
                       true);
       std::vector<json> brows;
       for (const json& b : all["budgets"]) {
@@ -748,7 +846,8 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
           (fs::path(a->out) / "study_budgets.csv").string(),
           Csv(brows, {"dim", "budget", "from", "lattice", "lattice_max_ratio", "shell_code",
                       "shell_max_ratio", "refined_max_ratio", "max_ratio", "count_at_max_ratio",
-                      "exact", "l_delta", "min_steady_bound_over_mu_L", "eps_over_mu_L"}),
+                      "exact", "l_delta", "min_steady_bound_over_mu_L", "eps_over_mu_L",
+                      "min_steady_bound_one_sided_over_mu_L"}),
           true);
       std::vector<json> trows;
       for (const json& t : all["timings"]) {
@@ -778,7 +877,7 @@ void RegisterStudyCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Runne
       std::vector<json> rows(requested["rows"].begin(), requested["rows"].end());
       std::vector<json> bud(requested["budgets"].begin(), requested["budgets"].end());
       std::vector<json> tim(requested["timings"].begin(), requested["timings"].end());
-      PrintReport(rows, bud, tim, l_deltas, local_cores, a->cores, std::cout);
+      PrintReport(rows, bud, tim, l_deltas, rho, local_cores, a->cores, std::cout);
     }
     return 0;
   });

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -70,7 +71,7 @@ std::string FreshDir(const std::string& name) {
 // precision, and 4000 cost minutes under the sanitizers).
 const char* kGrid =
     "study --l-delta 0.3 --mu-ratio 0.5 --budgets 10 --timing-samples 1 --work-budget 1e6 "
-    "--estimate-paths 100 --no-plots";
+    "--estimate-paths 100 --one-sided-rate 1 --no-plots";
 
 TEST(StudyCliTest, EveryDimensionHasARowAndTheRunResumes) {
   const std::string dir = FreshDir("study_cli");
@@ -201,7 +202,7 @@ TEST(StudyCliTest, RowsDoNotDependOnTheThreadCount) {
   const std::string one = FreshDir("study_cli_one"), two = FreshDir("study_cli_two");
   const std::string grid =
       "study --dims 2-4,23 --l-delta 0.1,1 --mu-ratio 2 --budgets 10,100 --timing-samples 1 "
-      "--work-budget 1e6 --estimate-paths 100 --refine-max-count 10 --no-plots";
+      "--work-budget 1e6 --estimate-paths 100 --refine-max-count 10 --one-sided-rate 1 --no-plots";
   const CliRun a = Spherecover(grid + " --threads 1 --out " + one);
   const CliRun b = Spherecover(grid + " --threads 2 --out " + two);
   ASSERT_EQ(a.code, 0) << a.err;
@@ -221,6 +222,83 @@ TEST(StudyCliTest, RowsDoNotDependOnTheThreadCount) {
 // with no shell in between: a directory name with a quote, a space and a `$`
 // reaches it unchanged (a shell command line with the path in single quotes
 // broke on the quote). Needs python3-matplotlib, which tools/run.sh installs.
+// The one-sided rate (study.h, OneSidedStudyPoint): with the default
+// --one-sided-rate 0.5 each grid point (a, m) also gets the row at
+// (a / 2, 2 m), and its "one_sided" field is that row. The oracles: Theorem
+// 1 at the rate l = L / 2 written out here (R*/eps = e^(l delta) + (mu /
+// (l eps)) (e^(l delta) - 1) with L = eps = 1), and the eps substituted
+// into it for the budget's smallest R*.
+TEST(StudyCliTest, RowsAtTheOneSidedRateAreTheRowsAtTheScaledPoint) {
+  const std::string dir = FreshDir("study_cli_one_sided");
+  const CliRun r = Spherecover(
+      "study --dims 2,5 --l-delta 0.2 --mu-ratio 0.5 --budgets 10 --timing-samples 1 "
+      "--work-budget 1e6 --estimate-paths 100 --refine-max-count 9 --no-plots --json --out " +
+      dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["rows"].size(), 4u);  // (0.1, 1) and (0.2, 0.5) in each dimension
+  const double l = 0.5, delta = 0.2, m = 0.5;
+  const double ratio_l = std::exp(l * delta) + (m / l) * std::expm1(l * delta);
+  int checked = 0;
+  for (const auto& row : j["rows"]) {
+    if (row["l_delta"] != 0.2) {
+      EXPECT_EQ(row["l_delta"], 0.1);
+      EXPECT_EQ(row["mu_ratio"], 1.0);
+      EXPECT_NEAR(row["ratio"].get<double>(), ratio_l, 1e-14);
+      continue;
+    }
+    ASSERT_TRUE(row.contains("one_sided")) << row.dump();
+    const auto& o = row["one_sided"];
+    EXPECT_EQ(o["rate_ratio"], 0.5);
+    EXPECT_NEAR(o["ratio"].get<double>(), ratio_l, 1e-14);
+    // The same dimension's row at (0.1, 1).
+    for (const auto& other : j["rows"]) {
+      if (other["dim"] == row["dim"] && other["l_delta"] == 0.1) {
+        EXPECT_EQ(o["n_centers"], other["n_centers"]);
+        EXPECT_EQ(o["uncovered_bound_after_k"], other["uncovered_bound_after_k"]);
+        ++checked;
+      }
+    }
+    // No more balls at the one-sided rate, whose mouth is smaller; in 5-D
+    // fewer (40 D5 roots at 1.21 against 83 balls at 1.33).
+    EXPECT_LE(o["n_centers"].get<double>(), row["n_centers"].get<double>()) << row.dump();
+    if (row["dim"] == 5) {
+      EXPECT_LT(o["n_centers"].get<double>(), row["n_centers"].get<double>());
+    }
+  }
+  EXPECT_EQ(checked, 2);
+  for (const auto& b : j["budgets"]) {
+    const double rb = b["max_ratio"];
+    for (const auto& p : b["by_l_delta"]) {
+      const double a = p["l_delta"];
+      const double eps = std::expm1(l * a) / l / (rb - std::exp(l * a));  // mu = L = 1
+      const double bound = rb * eps;
+      ASSERT_TRUE(p.contains("min_steady_bound_one_sided_over_mu_L")) << b.dump();
+      if (rb > std::exp(l * a)) {
+        EXPECT_NEAR(p["min_steady_bound_one_sided_over_mu_L"].get<double>(), bound, 1e-12 * bound);
+        // The tube at l is never worse than at L.
+        if (!p["min_steady_bound_over_mu_L"].is_null()) {
+          EXPECT_LT(bound, p["min_steady_bound_over_mu_L"].get<double>());
+        }
+      }
+    }
+  }
+  // The CSV columns.
+  const std::string csv = Slurp(dir + "/study.csv");
+  EXPECT_NE(csv.find("n_centers_one_sided"), std::string::npos);
+  EXPECT_NE(Slurp(dir + "/study_budgets.csv").find("min_steady_bound_one_sided_over_mu_L"),
+            std::string::npos);
+  // --one-sided-rate 1: no rows at the scaled point, no one_sided fields.
+  const CliRun none = Spherecover(
+      "study --dims 2 --l-delta 0.2 --mu-ratio 0.5 --budgets 10 --timing-samples 1 "
+      "--refine-max-count 9 --one-sided-rate 1 --no-plots --json");
+  ASSERT_EQ(none.code, 0) << none.err;
+  const nlohmann::json n = nlohmann::json::parse(none.out);
+  ASSERT_EQ(n["rows"].size(), 1u);
+  EXPECT_FALSE(n["rows"][0].contains("one_sided"));
+  fs::remove_all(dir);
+}
+
 TEST(StudyCliTest, FiguresAreDrawnWhateverTheOutputDirectoryIsCalled) {
   const std::string dir = FreshDir("study it's $HOME");
   fs::create_directories(dir);
@@ -231,7 +309,7 @@ TEST(StudyCliTest, FiguresAreDrawnWhateverTheOutputDirectoryIsCalled) {
   // refined part of the B = 10 budget row takes seconds under the sanitizers.
   const CliRun r = Spherecover(
       "study --dims 2 --l-delta 0.1 --mu-ratio 0.5 --budgets 10 --refine-max-count 9 "
-      "--timing-samples 1 --out " +
+      "--timing-samples 1 --one-sided-rate 1 --out " +
       quoted);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err.find("drawing the figures failed"), std::string::npos) << r.err;

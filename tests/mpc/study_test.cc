@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <cmath>
 #include <limits>
@@ -27,6 +28,8 @@
 #include "spherecover/cover/refine.h"
 #include "spherecover/cover/shell_cover.h"
 #include "spherecover/lattice/catalog.h"
+#include "spherecover/mpc/lipschitz.h"
+#include "spherecover/mpc/region.h"
 #include "spherecover/mpc/tube.h"
 
 namespace spherecover::mpc {
@@ -493,6 +496,65 @@ TEST(StudyTest, TimedBoundIsTheSteadyBoundAtTheShortestHorizon) {
   EXPECT_DOUBLE_EQ(HorizonSeconds(0, 0.5, 64), 0.0);
   EXPECT_THROW(HorizonSeconds(10, 0.5, 0), InvalidArgumentError);
   EXPECT_THROW(HorizonSeconds(10, -1.0, 2), InvalidArgumentError);
+}
+
+TEST(StudyTest, TheOneSidedRatioAndBoundAreTheTubeAtRateL) {
+  // (S1') and (S2') against TubeRadius and SteadyStateBound at the rate
+  // l = rho L in physical units, eps chosen by substitution; any sign of l.
+  for (double rho : {1.0, 0.5, 0.25, 1e-9, 0.0, -0.5}) {
+    for (double a : {0.05, 0.3, 1.0}) {
+      for (double m : {0.0, 0.5, 2.0}) {
+        const double L = 2.0, eps = 0.3, delta = a / L, mu = m * L * eps, l = rho * L;
+        SCOPED_TRACE(testing::Message() << "rho " << rho << " a " << a << " m " << m);
+        EXPECT_NEAR(StudyRatio(a, m, rho), TubeRadius(eps, mu, l, delta) / eps,
+                    1e-12 * StudyRatio(a, m, rho));
+      }
+      for (double r : {1.01, 1.5, 4.0}) {
+        const double bound = SteadyBoundOverMuL(a, r, rho);
+        if (r <= std::exp(rho * a)) {
+          EXPECT_TRUE(std::isinf(bound));
+          continue;
+        }
+        // eps with R*/eps = r at rate l, mu = L = 1: r = e^x + expm1(x) / (l eps).
+        const double l = rho, x = rho * a;
+        const double eps = (l == 0.0 ? a : std::expm1(x) / l) / (r - std::exp(x));
+        EXPECT_NEAR(SteadyStateBound(eps, 1.0, l, a) / eps, r, 1e-9 * r);
+        EXPECT_NEAR(SteadyStateBound(eps, 1.0, l, a), bound, 1e-9 * bound);
+      }
+    }
+  }
+  // rho = 1 is (S1) and (S2).
+  EXPECT_DOUBLE_EQ(StudyRatio(0.3, 0.5, 1.0), StudyRatio(0.3, 0.5));
+  EXPECT_NEAR(SteadyBoundOverMuL(0.3, 2.0, 1.0), SteadyBoundOverMuL(0.3, 2.0), 1e-15);
+  // The one-sided point: the same ratio at (rho a, m / rho), exactly for
+  // rho = 1/2 (halving and doubling are exact).
+  const StudyPoint p{5, 0.1, 0.25};
+  const StudyPoint q = OneSidedStudyPoint(p, kStudySystemRateRatio);
+  EXPECT_EQ(q.dim, 5);
+  EXPECT_EQ(q.l_delta, 0.05);
+  EXPECT_EQ(q.mu_ratio, 0.5);
+  EXPECT_NEAR(StudyRatio(q.l_delta, q.mu_ratio), StudyRatio(0.1, 0.25, 0.5), 1e-15);
+  EXPECT_THROW(OneSidedStudyPoint(p, 0.0), InvalidArgumentError);
+  EXPECT_THROW(OneSidedStudyPoint(p, 1.5), InvalidArgumentError);
+  EXPECT_THROW(OneSidedStudyPoint(StudyPoint{5, 0.1, 900.0}, 0.5), InvalidArgumentError);
+  EXPECT_THROW(StudyRatio(0.1, 0.5, std::nan("")), InvalidArgumentError);
+}
+
+TEST(StudyTest, RepresentativeSystemHasTheOneSidedRateOneHalf) {
+  // The logarithmic norm of the Jacobian, lambda_max((A + A') / 2), from
+  // Eigen, and the sampling estimator of lipschitz.h on a box: both 1/2.
+  for (int n : {2, 3, 6, 11}) {
+    const System s = MakeStudySystem(n);
+    Eigen::MatrixXd A, B;
+    s.Linearize(Eigen::VectorXd::Constant(n, -0.4), Eigen::VectorXd::Constant(s.input_dim(), 0.7),
+                &A, &B);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (A + A.transpose()));
+    EXPECT_NEAR(eig.eigenvalues().maxCoeff(), kStudySystemRateRatio, 1e-12) << n;
+    const OneSidedLipschitzConstant l = EstimateOneSidedLipschitz(
+        s, Region::Box(Eigen::VectorXd::Constant(n, -1.0), Eigen::VectorXd::Constant(n, 1.0)), 64,
+        3);
+    EXPECT_NEAR(l.value, kStudySystemRateRatio, 1e-9) << n;
+  }
 }
 
 TEST(StudyTest, RepresentativeSystemHasLipschitzOneAndTimesRun) {

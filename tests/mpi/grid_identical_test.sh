@@ -73,7 +73,7 @@ compare table-resumed "$work/one/covering_table.json" "$work/resume/covering_tab
 # centres, and the refined part of the 2-D and 3-D budget rows of B = 10 run
 # (seconds each in Release, minutes under the sanitizers), for no difference
 # in what is compared.
-sargs=(study --dims "$study_dims" --l-delta 0.1,0.3 --mu-ratio 0.5 --budgets 10,100 --timing-samples 1 --estimate-paths 100 --refine-max-count 9 --no-plots)
+sargs=(study --dims "$study_dims" --l-delta 0.1,0.3 --mu-ratio 0.5 --budgets 10,100 --timing-samples 1 --estimate-paths 100 --refine-max-count 9 --one-sided-rate 1 --no-plots)
 "$sc" "${sargs[@]}" --out "$work/study-one" > /dev/null 2> "$work/study-one.err"
 "${mpi[@]}" "$scmpi" "${sargs[@]}" --out "$work/study-mpi" > /dev/null 2> "$work/study-mpi.err"
 compare study-file "$work/study-one/study.json" "$work/study-mpi/study.json"

@@ -200,6 +200,58 @@ double SteadyBoundOverMuL(double l_delta, double ratio) {
   return std::expm1(l_delta) * ratio / (ratio - ea);
 }
 
+namespace {
+
+// expm1(x) / x, with its limit 1 at x = 0 (no cancellation near 0).
+double Expm1Over(double x) { return x == 0.0 ? 1.0 : std::expm1(x) / x; }
+
+void CheckRateRatio(const char* who, double rate_ratio) {
+  if (!std::isfinite(rate_ratio))
+    internal::Fail(who, "rate_ratio = " + RoundTrip(rate_ratio) + " (must be finite)");
+}
+
+}  // namespace
+
+double StudyRatio(double l_delta, double mu_ratio, double rate_ratio) {
+  CheckRateRatio("StudyRatio", rate_ratio);
+  CheckLDelta("StudyRatio", l_delta);
+  if (!std::isfinite(mu_ratio) || mu_ratio < 0) {
+    internal::Fail("StudyRatio",
+                   "mu_ratio = " + RoundTrip(mu_ratio) + " (must be finite and >= 0)");
+  }
+  const double x = rate_ratio * l_delta;
+  return std::exp(x) + mu_ratio * l_delta * Expm1Over(x);
+}
+
+double SteadyBoundOverMuL(double l_delta, double ratio, double rate_ratio) {
+  CheckRateRatio("SteadyBoundOverMuL", rate_ratio);
+  CheckLDelta("SteadyBoundOverMuL", l_delta);
+  if (!std::isfinite(ratio) || !(ratio > 0)) {
+    internal::Fail("SteadyBoundOverMuL",
+                   "ratio = " + RoundTrip(ratio) + " (must be finite and > 0)");
+  }
+  const double x = rate_ratio * l_delta;
+  const double ex = std::exp(x);
+  if (!(ratio > ex)) return std::numeric_limits<double>::infinity();
+  return ratio * l_delta * Expm1Over(x) / (ratio - ex);
+}
+
+StudyPoint OneSidedStudyPoint(const StudyPoint& point, double rate_ratio) {
+  if (!std::isfinite(rate_ratio) || !(rate_ratio > 0) || rate_ratio > 1) {
+    internal::Fail("OneSidedStudyPoint",
+                   "rate_ratio = " + RoundTrip(rate_ratio) + " (must be in (0, 1])");
+  }
+  StudyPoint out = point;
+  out.l_delta = rate_ratio * point.l_delta;
+  out.mu_ratio = point.mu_ratio / rate_ratio;
+  if (!std::isfinite(out.mu_ratio) || out.mu_ratio > 1000) {
+    internal::Fail("OneSidedStudyPoint", "mu_ratio / rate_ratio = " + RoundTrip(out.mu_ratio) +
+                                             " (must be <= 1000, the grid's limit)");
+  }
+  StudyRatio(out.l_delta, out.mu_ratio);  // checks the point's a and m
+  return out;
+}
+
 double EpsOverMuL(double l_delta, double ratio) {
   CheckLDelta("EpsOverMuL", l_delta);
   if (!std::isfinite(ratio) || !(ratio > 0)) {

@@ -158,6 +158,37 @@ struct StudyPoint {
   double mu_ratio = 0.5;  ///< m = mu / (L eps), finite, in [0, 1000]
 };
 
+/// The tube at a one-sided rate (docs/theory.md, "1a. One-sided tubes";
+/// docs/study.md, "Both rates"). Theorem 1 holds with the one-sided
+/// Lipschitz constant l <= L in place of L, so a plant with rate l = rho L
+/// has, in the study's units (eps = 1, L = 1, a = L delta, m = mu / (L eps)),
+///   R*/eps = e^(rho a) + m expm1(rho a) / rho                          (S1')
+/// (= 1 + m a at rho = 0; any finite rho, negative for a contracting loop),
+/// and with eps chosen so that R*/eps = r,
+///   R* / (mu/L) = r (expm1(rho a) / rho) / (r - e^(rho a))             (S2')
+/// (+infinity when r <= e^(rho a)). At rho = 1 they are (S1) and (S2).
+/// Throws InvalidArgumentError unless a is finite and > 0, m finite and
+/// >= 0 (r finite and > 0), and rho finite.
+///@{
+double StudyRatio(double l_delta, double mu_ratio, double rate_ratio);
+double SteadyBoundOverMuL(double l_delta, double ratio, double rate_ratio);
+///@}
+
+/// l / L of the representative system (MakeStudySystem): the Jacobian of
+/// f is the same 0/1 shift for every x and u, with blocks [[0, 1], [0, 0]]
+/// (and a trailing 0 for odd n), whose logarithmic norm lambda_max((J +
+/// J') / 2) is 1/2 while |J|_2 = 1. tests/mpc/study_test.cc checks both
+/// against the sampling estimators of lipschitz.h.
+inline constexpr double kStudySystemRateRatio = 0.5;
+
+/// The grid point whose rate-L row is the row of `point` at the one-sided
+/// rate l = rho L, 0 < rho <= 1: (S1') at (a, m) is (S1) at (rho a, m /
+/// rho), and so are the uncovered tube after k horizons and N, which
+/// depends on (n, R*/eps) alone. So the study's rows at l are ordinary rows
+/// at that point. Throws InvalidArgumentError unless rho is in (0, 1] and
+/// the point is valid with m / rho <= 1000.
+StudyPoint OneSidedStudyPoint(const StudyPoint& point, double rate_ratio);
+
 /// One row of the grid: the counts and bounds at a StudyPoint.
 struct StudyRow {
   StudyPoint point;      ///< the grid point
