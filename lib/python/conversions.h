@@ -19,6 +19,7 @@
 #include <pybind11/stl.h>
 
 #include <Eigen/Core>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -187,6 +188,71 @@ struct __attribute__((visibility("hidden"))) PyRef {
     obj = py::object();
   }
   py::object obj;
+};
+
+// A file or directory argument: a str or an os.PathLike (pathlib.Path), as
+// Python's own file functions take (os.fspath); anything else raises
+// InvalidArgumentError naming the argument.
+inline std::string PathArg(const py::handle& obj, const std::string& name) {
+  if (py::isinstance<py::str>(obj)) return obj.cast<std::string>();
+  py::object p;
+  try {
+    p = py::module_::import("os").attr("fspath")(obj);
+  } catch (const py::error_already_set&) {
+    throw InvalidArgumentError(name + ": expected a str or os.PathLike, got " +
+                               std::string(Py_TYPE(obj.ptr())->tp_name));
+  }
+  if (!py::isinstance<py::str>(p))
+    throw InvalidArgumentError(name + ": expected a str path, got bytes");
+  return p.cast<std::string>();
+}
+
+// Ctrl-C in a call that released the GIL (docs/python.md, "Interrupts").
+// Python's SIGINT handler only sets a flag; the KeyboardInterrupt is raised
+// when the main thread next runs Python code or calls PyErr_CheckSignals,
+// which a C++ loop without the GIL never does. The library's own stop hooks
+// (ClosedLoopOptions::stop, SimulationOptions::stop) call this: it takes the
+// GIL at most every kInterval (the first call checks at once), calls
+// PyErr_CheckSignals, and on an error keeps it (so that no Python code run
+// later on this thread sees it set) and answers true from then on; the
+// binding then raises it with RaiseIfInterrupted once the GIL is back. Off
+// the main thread PyErr_CheckSignals is a no-op, so so is this. The hooks
+// it serves run on the calling thread only, so its state needs no lock; it
+// is shared through a shared_ptr because the library copies its
+// std::functions.
+class __attribute__((visibility("hidden"))) InterruptCheck {
+ public:
+  // 100 ms: an interrupt is seen within a tenth of a second of the next
+  // check, and a hook called at every integrator step takes the GIL at most
+  // ten times a second, so Python callbacks on other threads barely wait.
+  static constexpr std::chrono::milliseconds kInterval{100};
+
+  // Called without the GIL.
+  bool operator()() {
+    if (interrupted_) return true;
+    const auto now = std::chrono::steady_clock::now();
+    if (checked_ && now - last_ < kInterval) return false;
+    checked_ = true;
+    last_ = now;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) {
+      error_ = std::make_unique<py::error_already_set>();  // fetches and clears it
+      interrupted_ = true;
+    }
+    return interrupted_;
+  }
+  bool interrupted() const { return interrupted_; }
+  // With the GIL held: raises the kept exception (KeyboardInterrupt, or
+  // whatever a signal handler raised) if there is one.
+  void RaiseIfInterrupted() {
+    if (interrupted_) throw *error_;
+  }
+
+ private:
+  bool interrupted_ = false;
+  bool checked_ = false;
+  std::chrono::steady_clock::time_point last_;
+  std::unique_ptr<py::error_already_set> error_;
 };
 
 // Bindings of the two translation units.

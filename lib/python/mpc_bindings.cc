@@ -1331,7 +1331,49 @@ R/eps, cover kind, lattice and seed). Thread-safe.)doc")
             return c.Get(dim, ratio, k, lattice, seed)->cover;
           },
           py::arg("dim"), py::arg("ratio"), py::arg("cover") = "best", py::arg("lattice") = "best",
-          py::arg("seed") = 1, "The cover of B(0, ratio) at eps = 1 (computed once, then cached).");
+          py::arg("seed") = 1, "The cover of B(0, ratio) at eps = 1 (computed once, then cached).")
+      .def_property_readonly("computed", &CoverCache::computed,
+                             "Number of covers this cache has computed (loaded ones are not).")
+      .def(
+          "store",
+          [](const CoverCache& c, const py::object& path, bool overwrite) {
+            const std::string dir = PathArg(path, "path");
+            py::gil_scoped_release release;
+            return c.Store(dir, overwrite);
+          },
+          py::arg("path"), py::arg("overwrite") = false, R"doc(
+Writes every cover to the directory ``path`` (created if missing): one
+spherecover-cover/1 file per cover (cover-000.json, ...; ``spherecover
+verify`` checks each) and the index cover_cache.json with each file's key.
+Raises DataFileError naming the file, before writing anything, if the index
+or a cover file exists and ``overwrite`` is False. Returns the number of
+covers written.)doc")
+      .def_static(
+          "load",
+          [](const py::object& path) {
+            const std::string dir = PathArg(path, "path");
+            auto cache = std::make_shared<CoverCache>();
+            py::gil_scoped_release release;
+            cache->Load(dir);
+            return cache;
+          },
+          py::arg("path"), R"doc(
+A new CoverCache holding the covers a store wrote to the directory ``path``;
+its controllers use them without computing them (``computed`` stays 0 for
+their keys). Every cover is re-validated first: DataFileError naming the
+file and field for a malformed file, or a cover that does not fit its key
+(dimension, ratio, cover kind, lattice frame) or does not cover (re-certified
+exactly in 1-3 D).)doc")
+      .def(
+          "add_from",
+          [](CoverCache& c, const py::object& path) {
+            const std::string dir = PathArg(path, "path");
+            py::gil_scoped_release release;
+            return c.Load(dir);
+          },
+          py::arg("path"),
+          "Adds the covers stored in the directory ``path`` (as load; a key already held keeps "
+          "its cover). Returns the number added.");
 
   py::class_<BoundaryRecord>(m, "BoundaryRecord",
                              "One horizon boundary t_k: the tube mouth and the chosen centre.")
@@ -1704,19 +1746,28 @@ wrong size or not finite.)doc")
         o.simulation.abs_tol = abs_tol;
         o.simulation.rel_tol = rel_tol;
         o.simulation.max_step = max_step;
-        if (!stop.is_none()) {
-          auto ref = std::make_shared<PyRef>(stop);
-          o.stop = [ref](const Eigen::VectorXd& x) {
-            py::gil_scoped_acquire gil;
-            return ref->obj(ToNumpy(x)).cast<bool>();
-          };
-        }
+        // Ctrl-C: checked at every boundary and, through the plant's
+        // integrator, at its steps; the N plans of a boundary are not
+        // interrupted (RobustCoverMpc has no hook).
+        auto interrupt = std::make_shared<InterruptCheck>();
+        std::shared_ptr<PyRef> ref;
+        if (!stop.is_none()) ref = std::make_shared<PyRef>(stop);
+        o.stop = [ref, interrupt](const Eigen::VectorXd& x) {
+          if ((*interrupt)()) return true;
+          if (!ref) return false;
+          py::gil_scoped_acquire gil;
+          return ref->obj(ToNumpy(x)).cast<bool>();
+        };
+        o.simulation.stop = [interrupt](double, const Eigen::VectorXd&) { return (*interrupt)(); };
         const Eigen::VectorXd x = ToVector(x0, "x0", mpc.policy().system().state_dim());
         ClosedLoopResult r;
         {
           py::gil_scoped_release release;
           r = RunClosedLoop(mpc, g, x, o, world);
         }
+        // Before on_failure: an interrupted integration ends the run as a
+        // failed simulation, but what happened is the interrupt.
+        interrupt->RaiseIfInterrupted();
         if (r.ending == ClosedLoopResult::Ending::kSimulationFailed && on_failure == "raise") {
           const std::string what = "run_closed_loop: " + r.termination;  // before r is moved
           RaiseSimulationError(what, std::move(r));
