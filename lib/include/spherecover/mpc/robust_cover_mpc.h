@@ -241,10 +241,10 @@ class CoverCache {
   /// filled by Load serves its keys without raising it.
   std::size_t computed() const;
 
-  /// Stores ("persisting covers"). Writes every held cover to the directory
+  /// Writes every held cover to the directory
   /// dir (created if missing) as a cover file (cover_io.h, format
   /// "spherecover-cover/1", which `spherecover verify` checks) named
-  /// cover-<i>.json, i = 0, 1, ... in key order, and the index
+  /// cover-000.json, cover-001.json, ... in key order, and the index
   /// cover_cache.json (format kCoverCacheFormat) that gives each file its
   /// key (dim, ratio, cover, lattice, seed), the seconds it took and, for a
   /// lattice cover, its LatticeFrame (which the cover file does not hold;
