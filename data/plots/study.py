@@ -31,8 +31,17 @@ def save(fig, d, name):
     plt.close(fig)
 
 
-def counts(meta, d):
+def grid_rows(meta):
+    """The grid's rows: with rows at the one-sided rate (study --one-sided-rate),
+    those that name their counterpart, which are drawn through them."""
     rows = meta["rows"]
+    if any("one_sided" in r for r in rows):
+        return [r for r in rows if "one_sided" in r]
+    return rows
+
+
+def counts(meta, d):
+    rows = grid_rows(meta)
     points = sorted({(r["l_delta"], r["mu_ratio"]) for r in rows}, key=lambda p: p[0] + p[1] * 1e-3)
     fig, ax = plt.subplots(figsize=(7.5, 5.2))
     cmap = plt.get_cmap("viridis")
@@ -88,7 +97,7 @@ def budget(meta, d):
 
 
 def timing(meta, d):
-    rows = [r for r in meta["rows"] if r.get("horizon_seconds") is not None]
+    rows = [r for r in grid_rows(meta) if r.get("horizon_seconds") is not None]
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), sharey=True)
     cmap = plt.get_cmap("plasma")
     dims = sorted({r["dim"] for r in rows}) or [2]

@@ -54,7 +54,11 @@ def num(x, d=4):
 def main(path, only=None):
     meta = json.load(open(path))
     rows = meta["rows"]
-    points = sorted({(r["l_delta"], r["mu_ratio"]) for r in rows})
+    # With rows at the one-sided rate (spherecover study --one-sided-rate),
+    # the grid's points are the rows that name their one-sided counterpart;
+    # the counterparts' own points are listed through them.
+    one_sided = any("one_sided" in r for r in rows)
+    points = sorted({(r["l_delta"], r["mu_ratio"]) for r in rows if "one_sided" in r or not one_sided})
     if only:
         want = [tuple(float(v) for v in p.split(":")) for p in only.split(",")]
         points = [p for p in points if p in want]
@@ -129,6 +133,46 @@ def main(path, only=None):
                     c.append("%s%.4g, %s%s" % (approx(b), b["max_ratio"],
                                                num(at["min_steady_bound_over_mu_L"], 3),
                                                "" if cover(b) == best else " (%s)" % cover(b)))
+                print("| " + " | ".join(c) + " |")
+
+    if one_sided:
+        rho = next(r["one_sided"]["rate_ratio"] for r in rows if "one_sided" in r)
+        print("\n### N at the rate L and at the one-sided rate l = %g L (N(L) / N(l); ~ estimate)\n" % rho)
+        head = ["n"] + ["a=%g, m=%g: r=%.4g / %.4g" % (a, m, by[(dims[0], a, m)]["ratio"],
+                                                        by[(dims[0], a, m)]["one_sided"]["ratio"])
+                        for a, m in points]
+        print("| " + " | ".join(head) + " |")
+        print("|" + "---|" * len(head))
+        for n in dims:
+            cells = [str(n)]
+            for p in points:
+                r = by.get((n,) + p)
+                if r is None or "one_sided" not in r:
+                    cells.append("-")
+                    continue
+                o = r["one_sided"]
+                cells.append("%s / %s" % (count(r["n_centers"], r["exact"], r.get("n_centers_saturated")),
+                                          count(o["n_centers"], o["exact"])))
+            print("| " + " | ".join(cells) + " |")
+        if budgets:
+            bs = sorted({b["budget"] for b in budgets})
+            bb = {(b["dim"], b["budget"]): b for b in budgets}
+            a = 0.1 if 0.1 in ls else ls[0]
+            print("\n### Budgets at a = L delta = %g: the smallest R*/(mu/L) at the rate L and at l = %g L "
+                  "(- unreachable)\n" % (a, rho))
+            h = ["n"] + ["B = %d: L / l" % b for b in bs]
+            print("| " + " | ".join(h) + " |")
+            print("|" + "---|" * len(h))
+            for n in dims:
+                c = [str(n)]
+                for B in bs:
+                    b = bb.get((n, B))
+                    if b is None:
+                        c.append("-")
+                        continue
+                    at = next(p for p in b["by_l_delta"] if p["l_delta"] == a)
+                    c.append("%s / %s" % (num(at["min_steady_bound_over_mu_L"], 3),
+                                          num(at.get("min_steady_bound_one_sided_over_mu_L"), 3)))
                 print("| " + " | ".join(c) + " |")
 
     tim = meta["timings"]
