@@ -1,7 +1,8 @@
 // Copyright 2026 The spherecover Authors.
 // Lattice clipping internals (private): the clip test of
-// spherecover/cover/lattice_cover.h (clip.cc) and its sampled estimate
-// (clip_estimate.cc), on the cell geometry of cell_geometry_internal.h;
+// spherecover/cover/lattice_cover.h (clip.cc), its sampled estimate
+// (clip_estimate.cc) and the placement's offset that the covers clip at
+// (offset_search.cc), on the cell geometry of cell_geometry_internal.h;
 // exposed for the tests.
 #ifndef SPHERECOVER_COVER_LATTICE_COVER_INTERNAL_H_
 #define SPHERECOVER_COVER_LATTICE_COVER_INTERNAL_H_
@@ -16,6 +17,8 @@
 #include <vector>
 
 #include "cover/cell_geometry_internal.h"
+#include "spherecover/cover/ball_cover.h"
+#include "spherecover/cover/lattice_cover.h"
 #include "spherecover/lattice/enumeration.h"
 #include "spherecover/lattice/lattice.h"
 
@@ -80,6 +83,22 @@ struct SampledClip {
   std::int64_t paths = 0;
 };
 SampledClip SampleClip(const ClipProblem& problem, std::int64_t paths, std::uint64_t seed);
+
+// The offset search of Placement::kOptimized (lattice_cover.h): the centred,
+// deep-hole and options.optimization_starts random starts (options.seed),
+// each refined by a pattern search with halving steps, minimising the clip's
+// count and, on a tie, its slack. problem is the clip at the lattice's scale
+// (its offset is not read). Returns t in [0,1)^n; *evaluations is the number
+// of clips (at most options.max_clips when that is > 0).
+Eigen::VectorXd OptimizeOffset(const ClipProblem& problem, const Lattice& lattice,
+                               const LatticeCoverOptions& options, std::int64_t* evaluations);
+
+// The offset t in [0,1)^n of Placement::kAnchored, which puts a lattice
+// point at the anchor (the origin when anchor is empty), for the cell scaled
+// by `scale` (y = scale B (k - t)) and stored as x = ball.center + back y.
+// Throws InvalidArgumentError when the anchor is more than 2^32 cells away.
+Eigen::VectorXd AnchorOffset(const CellGeometry& cell, double scale, const Eigen::MatrixXd& back,
+                             const Ball& ball, const Eigen::VectorXd& anchor);
 
 }  // namespace spherecover::internal
 
