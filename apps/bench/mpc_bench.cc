@@ -415,30 +415,7 @@ struct Gain4 {
     for (int i = 0; i < 4; ++i) u[i] = -1.5 * x[i];
   }
 };
-struct DoubleIntegrators {
-  template <typename T>
-  void operator()(const T* x, const T* u, T* xdot) const {
-    xdot[0] = x[1];
-    xdot[1] = u[0];
-    xdot[2] = x[3];
-    xdot[3] = u[1];
-  }
-};
-
-// V = |x|_P^2 for a diagonal P, as the residual diag(sqrt(P)) x.
-mpc::DifferentiableMap DiagonalRoot(const Eigen::VectorXd& weights) {
-  mpc::DifferentiableMap map;
-  map.in_dim = static_cast<int>(weights.size());
-  map.out_dim = map.in_dim;
-  map.eval = [root = Eigen::VectorXd(weights.cwiseSqrt())](const double* x, double* out,
-                                                           double* jac) {
-    const Eigen::Index n = root.size();
-    Eigen::Map<Eigen::VectorXd>(out, n) =
-        root.cwiseProduct(Eigen::Map<const Eigen::VectorXd>(x, n));
-    if (jac) Eigen::Map<Eigen::MatrixXd>(jac, n, n) = root.asDiagonal();
-  };
-  return map;
-}
+using mpc::test_maps::DoubleIntegrators;
 
 // Boundaries of one controller, each timed alone: the measured state is
 // the predicted centre moved by a fixed offset inside the mouth.
@@ -601,7 +578,8 @@ void RegisterMpcBenchmarks() {
               oo.substeps = 2;
               oo.state_weight = Eigen::Vector4d(1.0, 10.0, 0.1, 0.1);
               oo.input_weight = Eigen::VectorXd::Constant(1, 0.01);
-              oo.terminal_residual = DiagonalRoot(Eigen::Vector4d(10.0, 100.0, 1.0, 1.0));
+              oo.terminal_residual =
+                  mpc::test_maps::DiagonalRootResidual(Eigen::Vector4d(10.0, 100.0, 1.0, 1.0));
             } else {
               oo.horizon = 0.5;
               oo.intervals = 5;

@@ -42,16 +42,7 @@ using Linear = test_maps::ScalarLinear<N>;
 template <int N>
 using Gain = test_maps::ScalarGain<N>;
 
-// Two double integrators: (p1, v1, p2, v2)' = (v1, u1, v2, u2).
-struct DoubleIntegrators {
-  template <typename T>
-  void operator()(const T* x, const T* u, T* xdot) const {
-    xdot[0] = x[1];
-    xdot[1] = u[0];
-    xdot[2] = x[3];
-    xdot[3] = u[1];
-  }
-};
+using test_maps::DoubleIntegrators;
 
 RobustCoverMpcOptions Options(double L, double eps, double delta, bool asynchronous) {
   RobustCoverMpcOptions o;

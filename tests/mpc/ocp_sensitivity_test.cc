@@ -28,23 +28,8 @@
 namespace spherecover::mpc {
 namespace {
 
-struct DoubleIntegrators {
-  template <typename T>
-  void operator()(const T* x, const T* u, T* xdot) const {
-    xdot[0] = x[1];
-    xdot[1] = u[0];
-    xdot[2] = x[3];
-    xdot[3] = u[1];
-  }
-};
-
 System Integrators(double bound = std::numeric_limits<double>::infinity()) {
-  InputBounds b;
-  if (std::isfinite(bound)) {
-    b.lower = Eigen::VectorXd::Constant(2, -bound);
-    b.upper = Eigen::VectorXd::Constant(2, bound);
-  }
-  return MakeFixedAutoDiffSystem<4, 2>("double integrators", DoubleIntegrators{}, 0.1, b);
+  return test_maps::DoubleIntegratorsSystem(0.1, bound);
 }
 
 OcpOptions IntegratorOptions() {
@@ -57,24 +42,6 @@ OcpOptions IntegratorOptions() {
   return o;
 }
 
-// The terminal cost |x|_P^2 as the residual diag(sqrt(P)) x.
-DifferentiableMap DiagonalResidual(const Eigen::VectorXd& weights) {
-  DifferentiableMap map;
-  map.in_dim = static_cast<int>(weights.size());
-  map.out_dim = map.in_dim;
-  const Eigen::VectorXd root = weights.cwiseSqrt();
-  map.eval = [root](const double* x, double* out, double* jac) {
-    const Eigen::Index n = root.size();
-    for (Eigen::Index i = 0; i < n; ++i) out[i] = root[i] * x[i];
-    if (jac) {
-      Eigen::Map<Eigen::MatrixXd> J(jac, n, n);
-      J.setZero();
-      J.diagonal() = root;
-    }
-  };
-  return map;
-}
-
 OcpOptions CartPoleOptions() {
   OcpOptions o;
   o.horizon = 1.0;
@@ -82,7 +49,7 @@ OcpOptions CartPoleOptions() {
   o.substeps = 2;
   o.state_weight = Eigen::Vector4d(1.0, 10.0, 0.1, 0.1);
   o.input_weight = Eigen::VectorXd::Constant(1, 0.01);
-  o.terminal_residual = DiagonalResidual(Eigen::Vector4d(10.0, 100.0, 1.0, 1.0));
+  o.terminal_residual = test_maps::DiagonalRootResidual(Eigen::Vector4d(10.0, 100.0, 1.0, 1.0));
   o.defect_tolerance = 1e-10;
   return o;
 }
@@ -111,21 +78,36 @@ double MaxInputDifference(const NominalPlan& a, const NominalPlan& b, int interv
   return worst;
 }
 
+// The plans from `starts` both ways, on 2 threads: predicted
+// (kSensitivity, with its summary) and the oracle, one full solve each
+// (kFullSolves).
+struct BothWays {
+  std::vector<NominalPlan> predicted, solved;
+  OcpMouthSummary summary, full_summary;
+};
+BothWays SolveBothWays(const OcpPolicy& policy, const Eigen::VectorXd& hub,
+                       const Eigen::MatrixXd& starts, double horizon) {
+  ThreadPool pool(2);
+  BothWays out;
+  out.predicted = policy.SolveMany(hub, starts, horizon, nullptr, pool, OcpMouthPlans::kSensitivity,
+                                   &out.summary);
+  out.solved = policy.SolveMany(hub, starts, horizon, nullptr, pool, OcpMouthPlans::kFullSolves,
+                                &out.full_summary);
+  return out;
+}
+
 TEST(OcpSensitivityTest, LinearQuadraticPredictionsAreTheSolutions) {
   const OcpPolicy policy(Integrators(), IntegratorOptions());
-  ThreadPool pool(2);
   const Eigen::Vector4d hub(0.4, -0.3, 0.2, 0.1);
   const Eigen::MatrixXd starts = StartsAround(hub, 0.05, 12);
-  OcpMouthSummary summary;
-  const std::vector<NominalPlan> predicted =
-      policy.SolveMany(hub, starts, 0.5, nullptr, pool, OcpMouthPlans::kSensitivity, &summary);
-  OcpMouthSummary full_summary;
-  const std::vector<NominalPlan> solved =
-      policy.SolveMany(hub, starts, 0.5, nullptr, pool, OcpMouthPlans::kFullSolves, &full_summary);
+  const BothWays both = SolveBothWays(policy, hub, starts, 0.5);
+  const std::vector<NominalPlan>& predicted = both.predicted;
+  const std::vector<NominalPlan>& solved = both.solved;
+  const OcpMouthSummary& summary = both.summary;
   EXPECT_TRUE(summary.predictor_unavailable.empty()) << summary.predictor_unavailable;
   EXPECT_EQ(summary.predicted, 12);
   EXPECT_EQ(summary.full_solves, 0);
-  EXPECT_EQ(full_summary.full_solves, 12);
+  EXPECT_EQ(both.full_summary.full_solves, 12);
   EXPECT_LT(summary.max_model_error, 1e-8);
   ASSERT_EQ(predicted.size(), 12u);
   for (int j = 0; j < 12; ++j) {
@@ -144,16 +126,14 @@ TEST(OcpSensitivityTest, LinearQuadraticPredictionsAreTheSolutions) {
 TEST(OcpSensitivityTest, CartPolePredictionsNearTheHubAndAFullSolveFarFromIt) {
   const System system = test_maps::CartPoleSystem();
   const OcpPolicy policy(system, CartPoleOptions());
-  ThreadPool pool(2);
   const Eigen::Vector4d hub(0.2, 0.15, -0.1, 0.05);
   Eigen::MatrixXd starts(4, 9);
   starts.leftCols(8) = StartsAround(hub, 0.02, 8);
   starts.col(8) = hub + Eigen::Vector4d(0.0, 1.2, 0.0, 0.0);  // the pole far from the hub's
-  OcpMouthSummary summary;
-  const std::vector<NominalPlan> predicted =
-      policy.SolveMany(hub, starts, 1.0, nullptr, pool, OcpMouthPlans::kSensitivity, &summary);
-  const std::vector<NominalPlan> solved =
-      policy.SolveMany(hub, starts, 1.0, nullptr, pool, OcpMouthPlans::kFullSolves, nullptr);
+  const BothWays both = SolveBothWays(policy, hub, starts, 1.0);
+  const std::vector<NominalPlan>& predicted = both.predicted;
+  const std::vector<NominalPlan>& solved = both.solved;
+  const OcpMouthSummary& summary = both.summary;
   EXPECT_TRUE(summary.predictor_unavailable.empty()) << summary.predictor_unavailable;
   EXPECT_EQ(summary.hub.termination, OcpSummary::Termination::kConverged);
   EXPECT_EQ(summary.predicted, 8);
@@ -186,14 +166,12 @@ TEST(OcpSensitivityTest, AnInputCrossingItsBoundIsSolvedInFull) {
   // just inside the bound, so starts 0.2 away push some predicted inputs
   // across it (the gain of the first input is about 0.6 per unit of x0).
   const OcpPolicy policy(Integrators(1.85), IntegratorOptions());
-  ThreadPool pool(2);
   const Eigen::Vector4d hub(3.0, 0.0, -2.0, 0.0);
   const Eigen::MatrixXd starts = StartsAround(hub, 0.2, 16);
-  OcpMouthSummary summary;
-  const std::vector<NominalPlan> predicted =
-      policy.SolveMany(hub, starts, 0.5, nullptr, pool, OcpMouthPlans::kSensitivity, &summary);
-  const std::vector<NominalPlan> solved =
-      policy.SolveMany(hub, starts, 0.5, nullptr, pool, OcpMouthPlans::kFullSolves, nullptr);
+  const BothWays both = SolveBothWays(policy, hub, starts, 0.5);
+  const std::vector<NominalPlan>& predicted = both.predicted;
+  const std::vector<NominalPlan>& solved = both.solved;
+  const OcpMouthSummary& summary = both.summary;
   EXPECT_TRUE(summary.predictor_unavailable.empty()) << summary.predictor_unavailable;
   EXPECT_GT(summary.refused_bounds, 0);
   EXPECT_GT(summary.predicted, 0);
@@ -216,14 +194,12 @@ TEST(OcpSensitivityTest, InputsHeldAtTheirBoundStayThereAndTheRestArePredicted) 
   // active set does not change, and on this linear-quadratic problem the
   // prediction with that active set is the solution.
   const OcpPolicy policy(Integrators(1.5), IntegratorOptions());
-  ThreadPool pool(2);
   const Eigen::Vector4d hub(3.0, 0.0, -2.0, 0.0);
   const Eigen::MatrixXd starts = StartsAround(hub, 0.02, 8);
-  OcpMouthSummary summary;
-  const std::vector<NominalPlan> predicted =
-      policy.SolveMany(hub, starts, 0.5, nullptr, pool, OcpMouthPlans::kSensitivity, &summary);
-  const std::vector<NominalPlan> solved =
-      policy.SolveMany(hub, starts, 0.5, nullptr, pool, OcpMouthPlans::kFullSolves, nullptr);
+  const BothWays both = SolveBothWays(policy, hub, starts, 0.5);
+  const std::vector<NominalPlan>& predicted = both.predicted;
+  const std::vector<NominalPlan>& solved = both.solved;
+  const OcpMouthSummary& summary = both.summary;
   EXPECT_GT(summary.hub.active_bounds, 0);
   EXPECT_EQ(summary.predicted, 8);
   for (int j = 0; j < 8; ++j) {

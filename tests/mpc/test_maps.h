@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <limits>
 
 #include "spherecover/mpc/autodiff.h"
 #include "spherecover/mpc/system.h"
@@ -21,6 +22,44 @@ struct SingleIntegrator2 {
     xdot[1] = u[1];
   }
 };
+
+/// Two double integrators: (p1, v1, p2, v2)' = (v1, u1, v2, u2).
+struct DoubleIntegrators {
+  template <typename T>
+  void operator()(const T* x, const T* u, T* xdot) const {
+    xdot[0] = x[1];
+    xdot[1] = u[0];
+    xdot[2] = x[3];
+    xdot[3] = u[1];
+  }
+};
+
+/// The two double integrators with |u_j| <= bound (none when infinite).
+inline System DoubleIntegratorsSystem(double mu,
+                                      double bound = std::numeric_limits<double>::infinity()) {
+  InputBounds b;
+  if (std::isfinite(bound)) {
+    b.lower = Eigen::VectorXd::Constant(2, -bound);
+    b.upper = Eigen::VectorXd::Constant(2, bound);
+  }
+  return MakeFixedAutoDiffSystem<4, 2>("double integrators", DoubleIntegrators{}, mu, b);
+}
+
+/// V = |x|_P^2 for a diagonal P as the residual diag(sqrt(P)) x
+/// (OcpOptions::terminal_residual).
+inline DifferentiableMap DiagonalRootResidual(const Eigen::VectorXd& weights) {
+  DifferentiableMap map;
+  map.in_dim = static_cast<int>(weights.size());
+  map.out_dim = map.in_dim;
+  map.eval = [root = Eigen::VectorXd(weights.cwiseSqrt())](const double* x, double* out,
+                                                           double* jac) {
+    const Eigen::Index n = root.size();
+    Eigen::Map<Eigen::VectorXd>(out, n) =
+        root.cwiseProduct(Eigen::Map<const Eigen::VectorXd>(x, n));
+    if (jac) Eigen::Map<Eigen::MatrixXd>(jac, n, n) = root.asDiagonal();
+  };
+  return map;
+}
 
 /// The cart-pole of Barto, Sutton & Anderson (1983), with the pole angle
 /// measured from upright: cart mass 1, pole mass 0.1, half-length 0.5,
