@@ -59,34 +59,16 @@ import sys
 import tempfile
 import time
 
+from doc_blocks import fenced_blocks
+
 KNOWN = {"skip", "append", "setup", "expect", "output", "instrumented-skip", "instrumented-set",
          "instrumented-python", "instrumented-no-leaks"}
-FENCE = re.compile(r"^```(\S*)\s*$")
-DIRECTIVE = re.compile(r"^<!--\s*doc-test:\s*(.*?)\s*-->\s*$")
-
-
 def blocks(path):
     """Yields (line number, directives, commands) for each ```sh block."""
-    lines = open(path, encoding="utf-8").read().split("\n")
-    i = 0
-    while i < len(lines):
-        m = FENCE.match(lines[i])
-        if not m:
-            i += 1
-            continue
-        info, start = m.group(1), i + 1
-        directives = []
-        d = DIRECTIVE.match(lines[i - 1]) if i > 0 else None
-        if d:
-            for part in d.group(1).split(" ; "):
-                word, _, rest = part.strip().partition(" ")
-                directives.append((word, rest.strip()))
-        j = start
-        while j < len(lines) and not lines[j].startswith("```"):
-            j += 1
+    for info, start, directives, body in fenced_blocks(path):
         if info == "sh":
             commands, current = [], ""
-            for raw in lines[start:j]:
+            for raw in body:
                 line = raw.rstrip()
                 if current:
                     current += "\n" + line
@@ -101,7 +83,6 @@ def blocks(path):
             if current:
                 commands.append(current)
             yield start, directives, commands
-        i = j + 1
 
 
 def strip_comment(command):

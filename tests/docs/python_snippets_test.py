@@ -37,34 +37,16 @@ import tempfile
 import time
 import traceback
 
+from doc_blocks import fenced_blocks
+
+
 KNOWN = {"skip", "check"}
-FENCE = re.compile(r"^```(\S*)\s*$")
-DIRECTIVE = re.compile(r"^<!--\s*doc-test:\s*(.*?)\s*-->\s*$")
-
-
 def blocks(path):
     """Yields (line number of the block's first line, directives, source) for
     each ```python block of the page."""
-    lines = open(path, encoding="utf-8").read().split("\n")
-    i = 0
-    while i < len(lines):
-        m = FENCE.match(lines[i])
-        if not m:
-            i += 1
-            continue
-        info, start = m.group(1), i + 1
-        directives = []
-        d = DIRECTIVE.match(lines[i - 1]) if i > 0 else None
-        if d:
-            for part in d.group(1).split(" ; "):
-                word, _, rest = part.strip().partition(" ")
-                directives.append((word, rest.strip()))
-        j = start
-        while j < len(lines) and not lines[j].startswith("```"):
-            j += 1
+    for info, start, directives, body in fenced_blocks(path):
         if info == "python":
-            yield start + 1, directives, "\n".join(lines[start:j]) + "\n"
-        i = j + 1
+            yield start + 1, directives, "\n".join(body) + "\n"
 
 
 def pages(source):
