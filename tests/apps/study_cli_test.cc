@@ -147,7 +147,7 @@ TEST(StudyCliTest, RowsUpToFourDimensionsAreRefinedAndNameTheirStart) {
   const std::string dir = FreshDir("study_cli_refined");
   const CliRun r = Spherecover(
       "study --dims 3,4 --l-delta 0.02,0.05,0.2 --mu-ratio 1 --budgets 10 --timing-samples 1 "
-      "--estimate-paths 100 --no-plots --out " +
+      "--estimate-paths 100 --one-sided-rate 1 --no-plots --out " +
       dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rows = nlohmann::json::parse(Slurp(dir + "/study.json"))["rows"];
